@@ -1,0 +1,19 @@
+# One set of compile flags for every graspdb target (libraries, tools, tests):
+# Eigen users must agree on alignment, and sanitizers must cover everything.
+add_library(graspdb_build_flags INTERFACE)
+target_compile_features(graspdb_build_flags INTERFACE cxx_std_17)
+target_compile_options(graspdb_build_flags INTERFACE -Wall -Wextra -Wpedantic -Wno-sign-compare)
+if(GRASPDB_WERROR)
+  target_compile_options(graspdb_build_flags INTERFACE -Werror)
+endif()
+if(GRASPDB_SANITIZE)
+  target_compile_options(graspdb_build_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+                                                       -fno-sanitize-recover=undefined)
+  target_link_options(graspdb_build_flags INTERFACE -fsanitize=address,undefined)
+endif()
+
+# graspdb_target_defaults(<target>): the flags above, privately.
+function(graspdb_target_defaults target)
+  target_link_libraries(${target} PRIVATE $<BUILD_INTERFACE:graspdb_build_flags>)
+  set_target_properties(${target} PROPERTIES CXX_EXTENSIONS OFF)
+endfunction()

@@ -1,0 +1,42 @@
+// File helpers shared by every tool that writes or maps artifacts.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <string_view>
+
+namespace graspdb::schema {
+
+// Writes `size` bytes to `path` atomically: a temporary file in the same
+// directory is written, flushed to disk and renamed over `path`, so readers
+// see either the old file or the whole new one. Returns false and sets
+// `error` (one line naming the file) on failure, leaving `path` untouched.
+[[nodiscard]] bool WriteFileAtomically(const std::string& path, const void* data, std::size_t size,
+                                       std::string* error);
+[[nodiscard]] bool WriteFileAtomically(const std::string& path, std::string_view text,
+                                       std::string* error);
+
+// A read-only memory map of a whole file. Move-only; unmaps on destruction.
+class MappedFile {
+ public:
+  MappedFile() = default;
+  MappedFile(MappedFile&& other) noexcept;
+  MappedFile& operator=(MappedFile&& other) noexcept;
+  MappedFile(const MappedFile&) = delete;
+  MappedFile& operator=(const MappedFile&) = delete;
+  ~MappedFile();
+
+  // Maps `path`; on failure returns false with a one-line `error`. An empty
+  // file maps successfully with size() == 0.
+  [[nodiscard]] bool Open(const std::string& path, std::string* error);
+
+  const unsigned char* data() const { return data_; }
+  std::size_t size() const { return size_; }
+
+ private:
+  void Reset();
+  const unsigned char* data_ = nullptr;
+  std::size_t size_ = 0;
+};
+
+}  // namespace graspdb::schema

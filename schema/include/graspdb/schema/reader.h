@@ -1,0 +1,88 @@
+// Validating reader of artifact files: every offset, count, checksum and value
+// is checked before anything is handed out (schema/FORMAT.md, "Validation").
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "graspdb/schema/file_io.h"
+#include "graspdb/schema/types.h"
+
+namespace graspdb::schema {
+
+enum class LoadStatus {
+  kOk,
+  kCannotOpen,          // missing, unreadable, not a regular file
+  kTruncated,           // shorter than its header or directory says
+  kBadMagic,            // not an artifact
+  kUnsupportedVersion,  // a major version this reader does not know
+  kBadHeader,           // header fields inconsistent
+  kBadDirectory,        // section directory inconsistent (layout, duplicates)
+  kChecksumMismatch,    // a header, directory or section CRC-32C differs
+  kMissingSection,      // a section format 1.0 requires is absent
+  kBadSection,          // a section's size or record layout is wrong
+  kBadValue,            // a record holds a value outside its domain
+};
+const char* LoadStatusToString(LoadStatus status);
+
+struct ReadOptions {
+  // Off only for fuzzing: lets mutated bytes reach the structural checks
+  // instead of stopping at the first checksum.
+  bool verify_checksums = true;
+};
+
+// Outcome of a load: a status and, unless kOk, one line saying what was
+// expected and what was found.
+struct [[nodiscard]] LoadResult {
+  LoadStatus status = LoadStatus::kOk;
+  std::string message;
+  explicit operator bool() const { return status == LoadStatus::kOk; }
+  std::string AsString() const;
+};
+
+// A validated, non-owning view of artifact bytes. Small sections are decoded
+// into values; the surface samples and the distance grid stay in the bytes.
+struct ArtifactView {
+  uint16_t major_version = 0;
+  uint16_t minor_version = 0;
+  MetaEntries meta;
+  Gripper gripper;
+  std::vector<Primitive> primitives;
+  std::vector<PrimitiveEdge> edges;
+  std::vector<Symmetry> symmetries;
+  std::vector<Grasp> grasps;
+  SurfaceSamplesView surface;
+  DistanceGridView distance_grid;
+
+  std::string Meta(std::string_view key) const;
+  Artifact ToArtifact() const;  // copies the viewed arrays
+};
+
+// Validates `size` bytes at `data` and fills `view`, which points into them.
+LoadResult ParseArtifact(const unsigned char* data, std::size_t size, const ReadOptions& options,
+                         ArtifactView* view);
+
+// An artifact file mapped read-only and validated once; immutable afterwards
+// and safe to share between threads.
+class MappedArtifact {
+ public:
+  // Messages of a failed open start with the path.
+  static LoadResult Open(const std::string& path, const ReadOptions& options,
+                         std::shared_ptr<const MappedArtifact>* artifact);
+
+  const ArtifactView& view() const { return view_; }
+  const std::string& path() const { return path_; }
+  std::size_t size_bytes() const { return file_.size(); }
+
+ private:
+  MappedFile file_;
+  ArtifactView view_;
+  std::string path_;
+};
+
+// Reads a whole artifact into owning values (tools and tests).
+LoadResult ReadArtifactFile(const std::string& path, Artifact* artifact,
+                            const ReadOptions& options = {});
+
+}  // namespace graspdb::schema

@@ -1,0 +1,124 @@
+// POSIX implementation of atomic writes and read-only mappings.
+#include "graspdb/schema/file_io.h"
+
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <utility>
+#include <vector>
+
+namespace graspdb::schema {
+namespace {
+
+std::string Errno() { return std::strerror(errno); }
+
+}  // namespace
+
+bool WriteFileAtomically(const std::string& path, const void* data, std::size_t size,
+                         std::string* error) {
+  // mkstemp in the target's own directory, so rename() never crosses file systems.
+  std::vector<char> temp(path.begin(), path.end());
+  const char suffix[] = ".tmp.XXXXXX";
+  temp.insert(temp.end(), suffix, suffix + sizeof suffix);  // includes the NUL
+  const int fd = ::mkstemp(temp.data());
+  if (fd < 0) {
+    *error = path + ": cannot create a temporary file beside it: " + Errno();
+    return false;
+  }
+  const auto* p = static_cast<const char*>(data);
+  std::size_t left = size;
+  bool ok = true;
+  while (left > 0) {
+    const ssize_t n = ::write(fd, p, left);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      *error = path + ": write failed: " + Errno();
+      ok = false;
+      break;
+    }
+    p += n;
+    left -= std::size_t(n);
+  }
+  // Readable by everyone like a normally created file (mkstemp makes 0600).
+  if (ok && ::fchmod(fd, 0644) != 0) {
+    *error = path + ": chmod failed: " + Errno();
+    ok = false;
+  }
+  if (ok && ::fsync(fd) != 0) {
+    *error = path + ": fsync failed: " + Errno();
+    ok = false;
+  }
+  if (::close(fd) != 0 && ok) {
+    *error = path + ": close failed: " + Errno();
+    ok = false;
+  }
+  if (ok && ::rename(temp.data(), path.c_str()) != 0) {
+    *error = path + ": cannot rename the temporary file into place: " + Errno();
+    ok = false;
+  }
+  if (!ok) ::unlink(temp.data());
+  return ok;
+}
+
+bool WriteFileAtomically(const std::string& path, std::string_view text, std::string* error) {
+  return WriteFileAtomically(path, text.data(), text.size(), error);
+}
+
+MappedFile::MappedFile(MappedFile&& other) noexcept
+    : data_(std::exchange(other.data_, nullptr)), size_(std::exchange(other.size_, 0)) {}
+
+MappedFile& MappedFile::operator=(MappedFile&& other) noexcept {
+  if (this != &other) {
+    Reset();
+    data_ = std::exchange(other.data_, nullptr);
+    size_ = std::exchange(other.size_, 0);
+  }
+  return *this;
+}
+
+MappedFile::~MappedFile() { Reset(); }
+
+void MappedFile::Reset() {
+  if (data_ != nullptr && size_ > 0) ::munmap(const_cast<unsigned char*>(data_), size_);
+  data_ = nullptr;
+  size_ = 0;
+}
+
+bool MappedFile::Open(const std::string& path, std::string* error) {
+  Reset();
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) {
+    *error = path + ": cannot open: " + Errno();
+    return false;
+  }
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) {
+    *error = path + ": cannot stat: " + Errno();
+    ::close(fd);
+    return false;
+  }
+  if (!S_ISREG(st.st_mode)) {
+    *error = path + ": not a regular file";
+    ::close(fd);
+    return false;
+  }
+  if (st.st_size == 0) {
+    ::close(fd);
+    return true;
+  }
+  void* p = ::mmap(nullptr, std::size_t(st.st_size), PROT_READ, MAP_PRIVATE, fd, 0);
+  ::close(fd);
+  if (p == MAP_FAILED) {
+    *error = path + ": cannot map: " + Errno();
+    return false;
+  }
+  data_ = static_cast<const unsigned char*>(p);
+  size_ = std::size_t(st.st_size);
+  return true;
+}
+
+}  // namespace graspdb::schema
