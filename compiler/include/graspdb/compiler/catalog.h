@@ -1,0 +1,24 @@
+// A catalogue of models to compile together with one gripper
+// (models/objects/catalog.json is the shipped one).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace graspdb::compiler {
+
+struct CatalogEntry {
+  std::string name;
+  std::string mesh_path;  // resolved against the catalogue's directory
+  std::string units = "m";
+};
+
+struct Catalog {
+  std::string gripper_path;  // resolved against the catalogue's directory
+  std::vector<CatalogEntry> models;
+};
+
+// Throws CompileError naming the file and the offending entry.
+Catalog LoadCatalog(const std::string& path);
+
+}  // namespace graspdb::compiler

@@ -1,0 +1,47 @@
+// Grasp sampling on each primitive's parametric form and pruning against the
+// object itself (FCL). The artifact keeps only grasps whose width fits the
+// gripper and whose whole approach, pre-grasp to grasp, is free.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "graspdb/compiler/mesh.h"
+#include "graspdb/compiler/mesh_query.h"
+#include "graspdb/schema/types.h"
+
+namespace graspdb::compiler {
+
+struct GraspSamplingOptions {
+  double cylinder_step = 0.01;        // spacing of side grasps along an axis (m)
+  double angle_step = M_PI / 12;      // around a cylinder axis, and roll steps (rad)
+  size_t sphere_directions = 48;      // approach directions per sphere
+  size_t sphere_rolls = 4;            // closing directions per sphere approach
+  double plane_step = 0.01;           // grid spacing on plane pairs (m)
+  size_t plane_directions = 8;        // approach directions per plane-pair point
+  double palm_margin = 0.005;         // space kept between palm and object (m)
+  double face_margin = 0.005;         // plane-pair grasp point inside both faces by (m)
+  double pre_grasp_standoff = 0.10;   // pre-grasp distance back along the approach (m)
+};
+
+// Every candidate from the primitives' parametric forms, before any check.
+// Widths are the object's width across the jaws; scores rank cylinders (their
+// central part first) over plane pairs over spheres (docs/COMPILER.md).
+std::vector<Grasp> SampleGrasps(const std::vector<Primitive>& primitives, const Gripper& gripper,
+                                const GraspSamplingOptions& options);
+
+struct PruneReport {
+  size_t sampled = 0;
+  size_t too_wide = 0;   // width + clearance above the gripper's opening
+  size_t colliding = 0;  // the gripper meets the object between pre-grasp and grasp
+  size_t kept = 0;
+};
+
+// Keeps grasps with width + clearance <= max_opening whose gripper, with the
+// jaws at width + clearance, sweeps from pre-grasp to grasp without touching
+// the object (the swept volume of each box is tested exactly with FCL, and a
+// box entirely inside the solid counts as touching). Order is preserved.
+std::vector<Grasp> PruneGrasps(const std::vector<Grasp>& candidates, const TriangleMesh& mesh,
+                               const MeshQuery& query, const Gripper& gripper, PruneReport* report);
+
+}  // namespace graspdb::compiler
