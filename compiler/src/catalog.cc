@@ -42,6 +42,9 @@ Catalog LoadCatalog(const std::string& path) {
     e.units = m.value("units", "m");
     double scale;
     if (!UnitScale(e.units, &scale)) fail("model '" + e.name + "': units must be m, cm, mm or in, got '" + e.units + "'");
+    const std::string kind = m.value("kind", "cad");
+    if (kind != "cad" && kind != "scan") fail("model '" + e.name + "': kind must be cad or scan, got '" + kind + "'");
+    e.scanned = kind == "scan";
     if (!names.insert(e.name).second) fail("model name '" + e.name + "' appears twice");
     c.models.push_back(e);
   }

@@ -104,6 +104,7 @@ std::vector<std::pair<std::string, std::string>> CompileOptions::AsMeta() const 
       {"param.grasp.plane_step", Exact(grasps.plane_step)},
       {"param.grasp.sphere_directions", std::to_string(grasps.sphere_directions)},
       {"param.grasp.sphere_rolls", std::to_string(grasps.sphere_rolls)},
+      {"param.mesh_kind", mesh_kind == MeshKind::kScan ? "scan" : "cad"},
       {"param.min_primitive_fraction", Exact(min_primitive_fraction)},
       {"param.samples", std::to_string(samples)},
       {"param.scale", Exact(mesh.scale)},
@@ -143,8 +144,10 @@ Artifact CompileMesh(const TriangleMesh& mesh, const Gripper& gripper, const Com
   const runtime::OrientedPoints samples = SampleSurface(mesh, options.samples, options.seed);
   const double spacing = std::sqrt(area / double(options.samples));
 
+  const double roughness = EstimateRoughness(samples, 20, 1000);
+
   runtime::DetectionOptions det;
-  det.epsilon = std::max(2.0 * tol.facet_sag, 1e-5 * diagonal);
+  const double base_epsilon = std::max({2.0 * tol.facet_sag, 4.0 * roughness, 1e-5 * diagonal});
   det.normal_angle = std::clamp(tol.normal_spread + 1.0 * M_PI / 180.0, 2.0 * M_PI / 180.0, 25.0 * M_PI / 180.0);
   det.cluster_epsilon = 3.0 * spacing;
   det.min_points = std::max<size_t>(30, size_t(options.min_primitive_fraction * double(options.samples)));
@@ -153,13 +156,56 @@ Artifact CompileMesh(const TriangleMesh& mesh, const Gripper& gripper, const Com
   det.area_per_point = area / double(options.samples);
   // A "cylinder" wider than the object is a slightly curved plane of a scan.
   det.max_radius = diagonal;
+
+  // A primitive of the model explains its points with margin: an exactly
+  // tessellated primitive leaves an RMS of about 0.15 epsilon after the
+  // refit (0.3 facet sags), noise sigma leaves sigma <= epsilon / 3. Patches
+  // that RANSAC grows on a freeform surface (a torus, a blob) stop where
+  // their deviation reaches epsilon, and leave 0.4-0.6 epsilon. Scanned
+  // meshes deviate from their ideal shape more than their local noise says,
+  // so epsilon doubles until the accepted primitives explain half the
+  // surface, up to 1 % of the model's size -- for scans only: a CAD model's
+  // tolerance is its tessellation, and a looser one would let a torus pass
+  // as a chain of cylinders.
+  constexpr double kRmsPerEpsilon = 0.35;
+  const double max_epsilon = options.mesh_kind == MeshKind::kScan ? std::max(base_epsilon, 0.01 * diagonal) : base_epsilon;
+  runtime::DetectionResult detected;
+  double best_coverage = -1.0;
+  size_t refused = 0;
+  for (double eps = base_epsilon; eps <= max_epsilon * (1 + 1e-9); eps *= 2) {
+    runtime::DetectionOptions trial = det;
+    trial.epsilon = eps;
+    runtime::DetectionResult r = runtime::DetectPrimitives(samples, trial);
+    size_t loose = 0;
+    for (auto it = r.primitives.begin(); it != r.primitives.end();) {
+      if (it->primitive.fit_rms > kRmsPerEpsilon * eps) {
+        r.unassigned_points += it->support.size();
+        it = r.primitives.erase(it);
+        ++loose;
+      } else {
+        ++it;
+      }
+    }
+    const double coverage = 1.0 - double(r.unassigned_points) / double(samples.size());
+    if (coverage > best_coverage) {
+      best_coverage = coverage;
+      detected = std::move(r);
+      det.epsilon = eps;
+      refused = loose;
+    }
+    if (best_coverage >= 0.5) break;
+  }
   report->epsilon = det.epsilon;
   report->normal_angle = det.normal_angle;
   report->facet_sag = tol.facet_sag;
-  runtime::DetectionResult detected = runtime::DetectPrimitives(samples, det);
-  if (detected.primitives.empty())
-    throw CompileError(name + ": no primitive found (" + std::to_string(samples.size()) + " samples, epsilon " +
-                       Fixed(det.epsilon * 1000, 4) + " mm): the model is not made of planes, cylinders and spheres");
+  report->roughness = roughness;
+  report->rejected_loose = refused;
+  constexpr double kMinCoverage = 0.25;
+  if (detected.primitives.empty() || best_coverage < kMinCoverage)
+    throw CompileError(name + ": no primitive found: the best decomposition (epsilon " + Fixed(det.epsilon * 1000, 4) +
+                       " mm) explains " + Fixed(100 * std::max(0.0, best_coverage), 1) + " % of the surface, " +
+                       std::to_string(refused) + " patches fit no better than epsilon: the model is not made of planes, "
+                       "cylinders and spheres");
   report->merged_fragments = detected.merged_fragments;
   report->coverage = 1.0 - double(detected.unassigned_points) / double(samples.size());
   if (report->coverage < 0.9)
@@ -222,6 +268,8 @@ Artifact CompileMesh(const TriangleMesh& mesh, const Gripper& gripper, const Com
   m.emplace_back("inputs.sha256", Sha256Hex(inputs));
   m.emplace_back("detect.epsilon", Exact(det.epsilon));
   m.emplace_back("detect.normal_angle", Exact(det.normal_angle));
+  m.emplace_back("detect.facet_sag", Exact(tol.facet_sag));
+  m.emplace_back("detect.roughness", Exact(roughness));
   m.emplace_back("stats.coverage", Fixed(report->coverage, 4));
   m.emplace_back("stats.grasps_colliding", std::to_string(report->grasps.colliding));
   m.emplace_back("stats.grasps_sampled", std::to_string(report->grasps.sampled));

@@ -130,10 +130,10 @@ TriangleMesh CheckMesh(TriangleMesh mesh, const std::string& name, const MeshLoa
   }
   if (non_manifold > 0)
     throw CompileError(name + ": non-manifold mesh: " + std::to_string(non_manifold) +
-                       " edges are shared by more than two faces (a solid's surface has exactly two per edge)");
+                       " edge(s) shared by more than two faces (a solid's surface has exactly two per edge)");
   if (boundary > 0)
     throw CompileError(name + ": the mesh is not closed: " + std::to_string(boundary) +
-                       " edges border a single face (objects must be closed solids)");
+                       " edge(s) border a single face (objects must be closed solids)");
 
   std::vector<Kernel::Point_3> points;
   points.reserve(mesh.vertices.size());

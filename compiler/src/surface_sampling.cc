@@ -7,6 +7,12 @@
 #include <random>
 #include <tuple>
 
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Orthogonal_k_neighbor_search.h>
+#include <CGAL/Search_traits_3.h>
+#include <Eigen/Eigenvalues>
+#include <Eigen/QR>
+
 namespace graspdb::compiler {
 namespace {
 
@@ -66,6 +72,44 @@ std::vector<SurfaceSample> EvenSubset(const runtime::OrientedPoints& points, dou
     out.push_back(s);
   }
   return out;
+}
+
+double EstimateRoughness(const runtime::OrientedPoints& points, size_t k, size_t probes) {
+  using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+  using Traits = CGAL::Search_traits_3<Kernel>;
+  using Search = CGAL::Orthogonal_k_neighbor_search<Traits>;
+  if (points.size() < k + 1 || probes == 0) return 0.0;
+  std::vector<Kernel::Point_3> pts;
+  pts.reserve(points.size());
+  for (const auto& p : points.positions) pts.emplace_back(p.x(), p.y(), p.z());
+  const Search::Tree tree(pts.begin(), pts.end());
+  const size_t stride = std::max<size_t>(1, points.size() / probes);
+  std::vector<double> residuals;
+  for (size_t i = 0; i < points.size(); i += stride) {
+    const Search search(tree, pts[i], unsigned(k));
+    std::vector<Eigen::Vector3d> nb;
+    for (const auto& hit : search) nb.emplace_back(hit.first.x(), hit.first.y(), hit.first.z());
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const auto& q : nb) mean += q;
+    mean /= double(nb.size());
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (const auto& q : nb) cov += (q - mean) * (q - mean).transpose();
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+    const Eigen::Vector3d n = eig.eigenvectors().col(0), u = eig.eigenvectors().col(2), v = eig.eigenvectors().col(1);
+    // Height over the local tangent plane as a quadric in (u, v).
+    Eigen::MatrixXd A(long(nb.size()), 6);
+    Eigen::VectorXd h(long(nb.size()));
+    for (size_t j = 0; j < nb.size(); ++j) {
+      const Eigen::Vector3d d = nb[j] - mean;
+      const double x = d.dot(u), y = d.dot(v);
+      A.row(long(j)) << x * x, x * y, y * y, x, y, 1.0;
+      h[long(j)] = d.dot(n);
+    }
+    const Eigen::VectorXd c = A.colPivHouseholderQr().solve(h);
+    const double ss = (A * c - h).squaredNorm();
+    residuals.push_back(std::sqrt(ss / double(nb.size() - 6)));
+  }
+  return Percentile(residuals, 0.5);
 }
 
 MeshTolerances EstimateTolerances(const TriangleMesh& mesh, double crease_angle) {

@@ -186,6 +186,9 @@ std::vector<Symmetry> FindSymmetries(const MeshQuery& surface, const runtime::Or
     result.push_back(s);
   }
   const std::vector<Symmetry> continuous = result;
+  // Two continuous axes generate every rotation about the centroid (a lone
+  // sphere): nothing discrete is left to find.
+  if (continuous.size() >= 2) return result;
 
   // Discrete candidates: rotations about the centroid that map one pair of
   // non-parallel features onto another pair with equal labels and angle.

@@ -32,7 +32,7 @@ constexpr int kExitError = 2;
 const char kUsage[] =
     "usage: graspc <command> [options]\n"
     "  compile MESH --gripper FILE -o OUT.graspdb [--name NAME] [--units m|cm|mm|in] [--scale S]\n"
-    "          [--samples N] [--seed N] [--standoff METRES] [--dump OUT.txt] [--quiet]\n"
+    "          [--samples N] [--seed N] [--standoff METRES] [--mesh-kind cad|scan] [--dump OUT.txt] [--quiet]\n"
     "  build CATALOG.json -o DIR [--dumps]    compile every model of a catalogue\n"
     "  dump [--json] [--full] FILE.graspdb    stable text (or JSON) rendering\n"
     "  diff [--tolerance T] BEFORE AFTER      semantic diff; exit 0 same, 1 different, 2 error\n"
@@ -117,6 +117,11 @@ graspdb::compiler::CompileOptions OptionsFrom(const Args& args) {
     o.mesh.scale = ParseNumber("--scale", args.Get("--scale"));
     if (!(o.mesh.scale > 0)) throw CompileError("option --scale must be positive, got '" + args.Get("--scale") + "'");
   }
+  if (args.options.count("--mesh-kind")) {
+    const std::string kind = args.Get("--mesh-kind");
+    if (kind != "cad" && kind != "scan") throw CompileError("option --mesh-kind expects cad or scan, got '" + kind + "'");
+    o.mesh_kind = kind == "scan" ? graspdb::compiler::MeshKind::kScan : graspdb::compiler::MeshKind::kCad;
+  }
   if (args.options.count("--samples")) o.samples = ParseCount("--samples", args.Get("--samples"));
   if (args.options.count("--seed")) o.seed = ParseCount("--seed", args.Get("--seed"));
   if (args.options.count("--standoff")) {
@@ -129,7 +134,7 @@ graspdb::compiler::CompileOptions OptionsFrom(const Args& args) {
 }
 
 int Compile(int argc, char** argv) {
-  const Args args(argc, argv, 2, {"--gripper", "-o", "--name", "--units", "--scale", "--samples", "--seed", "--standoff", "--dump"},
+  const Args args(argc, argv, 2, {"--gripper", "-o", "--name", "--units", "--scale", "--samples", "--seed", "--standoff", "--dump", "--mesh-kind"},
                   {"--quiet"});
   if (args.positional.size() != 1) throw CompileError("compile takes one mesh file (see graspc --help)");
   if (args.Get("--gripper").empty()) throw CompileError("compile needs --gripper FILE");
@@ -151,6 +156,7 @@ int Build(int argc, char** argv) {
     graspdb::compiler::CompileOptions o;
     o.name = m.name;
     graspdb::compiler::UnitScale(m.units, &o.mesh.scale);
+    if (m.scanned) o.mesh_kind = graspdb::compiler::MeshKind::kScan;
     const std::string out = dir + "/" + m.name + ".graspdb";
     try {
       const std::string line = CompileOne(m.mesh_path, catalog.gripper_path, out, o, args.Has("--dumps") ? out + ".txt" : "");

@@ -11,6 +11,7 @@ struct CatalogEntry {
   std::string name;
   std::string mesh_path;  // resolved against the catalogue's directory
   std::string units = "m";
+  bool scanned = false;  // "kind": "scan" (default "cad"), see MeshKind
 };
 
 struct Catalog {

@@ -17,9 +17,17 @@ namespace graspdb::compiler {
 // `databases/` goes stale exactly when it should.
 inline constexpr int kAlgorithmVersion = 1;
 
+// Where a mesh comes from decides its tolerance (docs/COMPILER.md).
+enum class MeshKind {
+  kCad,   // exact CAD tessellation: epsilon from facet sag and roughness only
+  kScan,  // a scanned object: epsilon may grow (doubling, up to 1 % of the
+          // model's size) until primitives explain half its surface
+};
+
 struct CompileOptions {
   std::string name;          // model name; default: the mesh file's stem
   MeshLoadOptions mesh;      // scale (units) and extent sanity range
+  MeshKind mesh_kind = MeshKind::kCad;
   size_t samples = 20000;    // dense surface samples for primitive detection
   uint64_t seed = 1;         // sampling and RANSAC seed
   size_t surface_samples = 2048;  // verification samples stored in the artifact
@@ -41,6 +49,8 @@ struct CompileReport {
   double epsilon = 0.0;       // RANSAC epsilon derived from the mesh (m)
   double normal_angle = 0.0;  // RANSAC normal threshold (rad)
   double facet_sag = 0.0;
+  double roughness = 0.0;       // local quadric residual of the samples (m)
+  size_t rejected_loose = 0;    // RANSAC patches refused: fit no better than epsilon
   size_t planes = 0, cylinders = 0, spheres = 0;
   double coverage = 0.0;  // share of samples supporting a primitive
   size_t merged_fragments = 0;

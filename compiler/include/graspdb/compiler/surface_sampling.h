@@ -33,4 +33,10 @@ struct MeshTolerances {
 };
 MeshTolerances EstimateTolerances(const TriangleMesh& mesh, double crease_angle);
 
+// Local roughness of sampled surface points: the median RMS residual of a
+// quadric fitted to each point's k nearest neighbours (a quadric absorbs the
+// curvature, so what remains is noise: scan noise on a scanned mesh, facet
+// steps on a tessellated one). Evaluated on about `probes` points.
+double EstimateRoughness(const runtime::OrientedPoints& points, size_t k, size_t probes);
+
 }  // namespace graspdb::compiler
