@@ -10,6 +10,7 @@ packages=(
   nlohmann-json3-dev                  # gripper and config files
   libssl-dev                          # SHA-256 of compiler inputs
   googletest libgtest-dev libgmock-dev libbenchmark-dev
+  python3 binutils                    # test scripts (JSON checks, readelf)
 )
 
 missing=()

@@ -1,0 +1,64 @@
+# graspdb's test suite. Labels: `core` (schema, runtime and compiler unit
+# tests: also run under ASan/UBSan), `tools` (command-line behaviour),
+# `integration` (databases freshness, installed package, fuzzing).
+find_package(GTest REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+include(GoogleTest)
+
+set(GRASPDB_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
+    "Third-party test data (depth scans, meshes, robots); see ../shared/data/README.md")
+if(EXISTS "${GRASPDB_SHARED_DATA}/README.md")
+  set(have_shared_data ON)
+else()
+  set(have_shared_data OFF)
+  message(WARNING "GRASPDB_SHARED_DATA=${GRASPDB_SHARED_DATA} does not exist: the tests on real "
+                  "third-party data are not registered")
+endif()
+
+# graspdb_add_test(<name> SOURCES ... LIBRARIES ... LABELS ...)
+function(graspdb_add_test name)
+  cmake_parse_arguments(PARSE_ARGV 1 ARG "" "" "SOURCES;LIBRARIES;LABELS")
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBRARIES} GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    GRASPDB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    GRASPDB_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    GRASPDB_SHARED_DATA="${GRASPDB_SHARED_DATA}")
+  graspdb_target_defaults(${name})
+  gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}" DISCOVERY_TIMEOUT 60)
+endfunction()
+
+graspdb_add_test(schema_test
+  SOURCES schema/checksum_test.cc schema/format_test.cc schema/dump_test.cc schema/conformance_test.cc
+          schema/test_artifacts.cc
+  LIBRARIES graspdb::schema
+  LABELS core)
+
+add_executable(make_conformance_corpus conformance/make_corpus.cc schema/test_artifacts.cc)
+target_link_libraries(make_conformance_corpus PRIVATE graspdb::schema)
+target_include_directories(make_conformance_corpus PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+graspdb_target_defaults(make_conformance_corpus)
+
+if(NOT GRASPDB_SCHEMA_ONLY)
+  graspdb_add_test(runtime_test
+    SOURCES runtime/primitive_fit_test.cc runtime/primitive_detection_test.cc runtime/primitive_graph_test.cc
+            runtime/database_test.cc
+    LIBRARIES graspdb::runtime
+    LABELS core)
+  target_compile_definitions(runtime_test PRIVATE
+    GRASPDB_RUNTIME_LIBRARY="$<TARGET_FILE:graspdb_runtime>")
+
+  graspdb_add_test(compiler_test
+    SOURCES compiler/mesh_test.cc compiler/gripper_test.cc compiler/compile_test.cc compiler/distance_grid_test.cc
+            compiler/test_meshes.cc
+    LIBRARIES graspdb::compiler
+    LABELS core)
+  if(have_shared_data)
+    target_compile_definitions(compiler_test PRIVATE GRASPDB_HAVE_SHARED_DATA=1)
+  endif()
+
+  add_subdirectory(tools)
+  add_subdirectory(integration)
+endif()
+add_subdirectory(fuzz)

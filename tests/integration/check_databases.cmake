@@ -1,0 +1,21 @@
+# Fails when databases/ differs from what the current compiler makes of the
+# current models (artifacts and their text dumps).
+set(stale "")
+foreach(name ${MODELS})
+  foreach(file ${name}.graspdb ${name}.graspdb.txt)
+    if(NOT EXISTS "${COMMITTED}/${file}")
+      list(APPEND stale "${file} (missing)")
+      continue()
+    endif()
+    execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files "${BUILT}/${file}" "${COMMITTED}/${file}" RESULT_VARIABLE differs)
+    if(differs)
+      list(APPEND stale "${file}")
+    endif()
+  endforeach()
+endforeach()
+if(stale)
+  string(REPLACE ";" ", " stale "${stale}")
+  message(FATAL_ERROR "databases/ is stale against the current compiler and models: ${stale}. "
+                      "Refresh with: cmake --build build --target refresh_databases (then review and commit)")
+endif()
+message(STATUS "databases/ is fresh")

@@ -1,0 +1,64 @@
+// The conformance corpus (tests/conformance/): each binary case with its text
+// dump or expected error. The minimal case is rebuilt from code and must give
+// the committed bytes exactly, so any change to the encoding shows up here.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "graspdb/schema/dump.h"
+#include "graspdb/schema/reader.h"
+#include "test_artifacts.h"
+
+namespace graspdb::schema {
+namespace {
+
+const std::string kCorpus = std::string(GRASPDB_SOURCE_DIR) + "/tests/conformance/";
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(ConformanceTest, MinimalCaseBytesMatchTheCorpus) {
+  const std::vector<unsigned char> bytes = testing::Serialize(testing::MakeMinimalArtifact());
+  const std::string golden = ReadFile(kCorpus + "minimal.graspdb");
+  ASSERT_FALSE(golden.empty()) << "missing " << kCorpus << "minimal.graspdb (regenerate: build/tests/make_conformance_corpus tests/conformance)";
+  EXPECT_EQ(std::string(bytes.begin(), bytes.end()), golden)
+      << "the encoding changed: if on purpose, bump the format version and regenerate the corpus";
+}
+
+TEST(ConformanceTest, MinimalCaseDumpMatchesTheCorpus) {
+  Artifact a;
+  const LoadResult r = ReadArtifactFile(kCorpus + "minimal.graspdb", &a);
+  ASSERT_TRUE(r) << r.message;
+  EXPECT_EQ(DumpText(a), ReadFile(kCorpus + "minimal.txt"));
+}
+
+// Each damaged case names its expected status in damaged.txt: "FILE STATUS".
+TEST(ConformanceTest, DamagedCasesGiveTheirStatus) {
+  std::istringstream list(ReadFile(kCorpus + "damaged.txt"));
+  std::string file, status;
+  int cases = 0;
+  while (list >> file >> status) {
+    if (file[0] == '#') {
+      std::getline(list, file);
+      continue;
+    }
+    Artifact a;
+    const LoadResult r = ReadArtifactFile(kCorpus + file, &a);
+    EXPECT_EQ(std::string(LoadStatusToString(r.status)), [&] {
+      std::string s = status;
+      for (char& c : s)
+        if (c == '_') c = ' ';
+      return s;
+    }()) << file << ": " << r.message;
+    ++cases;
+  }
+  EXPECT_GE(cases, 5);
+}
+
+}  // namespace
+}  // namespace graspdb::schema

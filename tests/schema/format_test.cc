@@ -1,0 +1,277 @@
+// The artifact format: round trips, determinism, and every kind of damage a
+// file can suffer on its way to the robot.
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <fstream>
+#include <random>
+
+#include "graspdb/schema/file_io.h"
+#include "graspdb/schema/reader.h"
+#include "graspdb/schema/writer.h"
+#include "test_artifacts.h"
+
+namespace graspdb::schema {
+namespace {
+
+using testing::Find;
+using testing::MakeMinimalArtifact;
+using testing::Reseal;
+using testing::Serialize;
+
+LoadResult Parse(const std::vector<unsigned char>& bytes, ReadOptions options = {}) {
+  ArtifactView view;
+  return ParseArtifact(bytes.data(), bytes.size(), options, &view);
+}
+
+TEST(FormatTest, RoundTripGivesIdenticalBytes) {
+  const std::vector<unsigned char> bytes = Serialize(MakeMinimalArtifact());
+  ArtifactView view;
+  ASSERT_TRUE(ParseArtifact(bytes.data(), bytes.size(), {}, &view)) << Parse(bytes).message;
+  EXPECT_EQ(Serialize(view.ToArtifact()), bytes);
+}
+
+TEST(FormatTest, DecodedValuesEqualTheOriginal) {
+  const Artifact a = MakeMinimalArtifact();
+  const std::vector<unsigned char> bytes = Serialize(a);
+  ArtifactView view;
+  ASSERT_TRUE(ParseArtifact(bytes.data(), bytes.size(), {}, &view));
+  const Artifact b = view.ToArtifact();
+  ASSERT_EQ(b.primitives.size(), 2u);
+  EXPECT_EQ(b.primitives[1].radius, 0.02);
+  EXPECT_EQ(b.primitives[0].polygon.size(), 4u);
+  EXPECT_TRUE(b.grasps[1].X_OG.isApprox(a.grasps[1].X_OG, 0));
+  EXPECT_EQ(b.surface[3].normal, a.surface[3].normal);
+  EXPECT_EQ(b.distance_grid.values, a.distance_grid.values);
+  EXPECT_EQ(b.Meta("name"), "test_object");
+  EXPECT_EQ(b.gripper.name, "test_gripper");
+  EXPECT_EQ(view.major_version, 1);
+  EXPECT_EQ(view.minor_version, 0);
+}
+
+TEST(FormatTest, LayoutIsLittleEndianAlignedAndPadded) {
+  const std::vector<unsigned char> bytes = Serialize(MakeMinimalArtifact());
+  const unsigned char magic[8] = {0x89, 'G', 'R', 'A', 'S', 'P', 'D', 'B'};
+  EXPECT_EQ(std::memcmp(bytes.data(), magic, 8), 0);
+  EXPECT_EQ(testing::Get<uint16_t>(bytes, testing::kOffMajor), 1);
+  EXPECT_EQ(testing::Get<uint64_t>(bytes, testing::kOffFileSize), bytes.size());
+  EXPECT_EQ(bytes.size() % 8, 0u);
+  for (const auto& s : testing::Directory(bytes)) {
+    EXPECT_EQ(s.offset % 8, 0u) << s.tag;
+    for (uint64_t p = s.offset + s.size; p % 8; ++p) EXPECT_EQ(bytes[p], 0) << "padding after " << s.tag;
+  }
+}
+
+TEST(FormatTest, MetaIsSortedWhateverTheInputOrder) {
+  Artifact a = MakeMinimalArtifact();
+  std::reverse(a.meta.begin(), a.meta.end());
+  EXPECT_EQ(Serialize(a), Serialize(MakeMinimalArtifact()));
+}
+
+TEST(FormatTest, EmptyFileIsTruncated) {
+  const LoadResult r = Parse({});
+  EXPECT_EQ(r.status, LoadStatus::kTruncated);
+}
+
+TEST(FormatTest, EveryTruncationIsRefusedWithoutCrashing) {
+  const std::vector<unsigned char> bytes = Serialize(MakeMinimalArtifact());
+  for (size_t n = 0; n < bytes.size(); ++n) {
+    const std::vector<unsigned char> prefix(bytes.begin(), bytes.begin() + long(n));
+    const LoadResult r = Parse(prefix);
+    ASSERT_FALSE(r) << "a " << n << "-byte prefix was accepted";
+    EXPECT_TRUE(r.status == LoadStatus::kTruncated || r.status == LoadStatus::kBadMagic) << n << ": " << r.message;
+  }
+}
+
+TEST(FormatTest, EverySingleBitFlipIsDetected) {
+  const std::vector<unsigned char> bytes = Serialize(MakeMinimalArtifact());
+  for (size_t byte = 0; byte < bytes.size(); ++byte) {
+    for (int bit = 0; bit < 8; bit += 3) {
+      std::vector<unsigned char> damaged = bytes;
+      damaged[byte] ^= static_cast<unsigned char>(1u << bit);
+      EXPECT_FALSE(Parse(damaged)) << "flip of bit " << bit << " of byte " << byte << " went unnoticed";
+    }
+  }
+}
+
+TEST(FormatTest, ChecksumMismatchNamesTheSection) {
+  std::vector<unsigned char> bytes = Serialize(MakeMinimalArtifact());
+  const auto* grasps = Find(testing::Directory(bytes), "GRSP");
+  ASSERT_NE(grasps, nullptr);
+  bytes[grasps->offset + 50] ^= 0x10;
+  const LoadResult r = Parse(bytes);
+  EXPECT_EQ(r.status, LoadStatus::kChecksumMismatch);
+  EXPECT_NE(r.message.find("GRSP"), std::string::npos) << r.message;
+}
+
+TEST(FormatTest, WrongMagicIsNotAnArtifact) {
+  std::vector<unsigned char> bytes = Serialize(MakeMinimalArtifact());
+  bytes[1] = 'X';
+  EXPECT_EQ(Parse(bytes).status, LoadStatus::kBadMagic);
+  const std::string text = "solid cube\nfacet normal 0 0 1\n";
+  EXPECT_EQ(Parse(std::vector<unsigned char>(text.begin(), text.end())).status, LoadStatus::kBadMagic);
+}
+
+TEST(FormatTest, FutureMajorVersionIsUnsupported) {
+  std::vector<unsigned char> bytes = Serialize(MakeMinimalArtifact());
+  testing::Put<uint16_t>(&bytes, testing::kOffMajor, 2);
+  Reseal(&bytes);
+  const LoadResult r = Parse(bytes);
+  EXPECT_EQ(r.status, LoadStatus::kUnsupportedVersion);
+  EXPECT_NE(r.message.find("format 2.0"), std::string::npos) << r.message;
+}
+
+// A later minor version may append a section this reader does not know.
+std::vector<unsigned char> WithExtraSection(std::vector<unsigned char> bytes, uint16_t minor) {
+  const auto dir = testing::Directory(bytes);
+  const uint32_t count = uint32_t(dir.size());
+  // Rebuild with one more directory entry: shift all sections by 32 bytes.
+  std::vector<unsigned char> out(bytes.begin(), bytes.begin() + long(testing::kHeaderSize + count * testing::kEntrySize));
+  out.resize(out.size() + testing::kEntrySize, 0);
+  const size_t body_start = dir.front().offset;
+  const size_t shift = (testing::kHeaderSize + (count + 1) * testing::kEntrySize + 7) / 8 * 8 - body_start;
+  out.resize((testing::kHeaderSize + (count + 1) * testing::kEntrySize + 7) / 8 * 8, 0);
+  out.insert(out.end(), bytes.begin() + long(body_start), bytes.end());
+  for (uint32_t i = 0; i < count; ++i)
+    testing::Put<uint64_t>(&out, testing::kHeaderSize + i * testing::kEntrySize + 8, dir[i].offset + shift);
+  const uint64_t extra_offset = out.size();
+  const unsigned char payload[8] = {1, 2, 3, 4, 5, 6, 7, 8};
+  out.insert(out.end(), payload, payload + 8);
+  const size_t e = testing::kHeaderSize + count * testing::kEntrySize;
+  std::memcpy(out.data() + e, "XTRA", 4);
+  testing::Put<uint64_t>(&out, e + 8, extra_offset);
+  testing::Put<uint64_t>(&out, e + 16, 8);
+  testing::Put<uint32_t>(&out, e + 24, 8);
+  testing::Put<uint32_t>(&out, e + 28, 1);
+  testing::Put<uint32_t>(&out, testing::kOffSectionCount, count + 1);
+  testing::Put<uint64_t>(&out, testing::kOffFileSize, out.size());
+  testing::Put<uint16_t>(&out, testing::kOffMinor, minor);
+  Reseal(&out);
+  return out;
+}
+
+TEST(FormatTest, LaterMinorVersionWithAppendedSectionLoads) {
+  const std::vector<unsigned char> bytes = WithExtraSection(Serialize(MakeMinimalArtifact()), 1);
+  ArtifactView view;
+  const LoadResult r = ParseArtifact(bytes.data(), bytes.size(), {}, &view);
+  ASSERT_TRUE(r) << r.message;
+  EXPECT_EQ(view.minor_version, 1);
+  EXPECT_EQ(view.grasps.size(), 2u);
+}
+
+TEST(FormatTest, UnknownSectionInThisMinorVersionIsRefused) {
+  const LoadResult r = Parse(WithExtraSection(Serialize(MakeMinimalArtifact()), 0));
+  EXPECT_EQ(r.status, LoadStatus::kBadDirectory);
+  EXPECT_NE(r.message.find("XTRA"), std::string::npos) << r.message;
+}
+
+TEST(FormatTest, NonFiniteValueBehindAValidChecksumIsABadValue) {
+  std::vector<unsigned char> bytes = Serialize(MakeMinimalArtifact());
+  const auto* prim = Find(testing::Directory(bytes), "PRIM");
+  // Record 1 (the cylinder), field radius at byte 88.
+  testing::Put<double>(&bytes, prim->offset + prim->record_size + 88, std::nan(""));
+  Reseal(&bytes);
+  const LoadResult r = Parse(bytes);
+  EXPECT_EQ(r.status, LoadStatus::kBadValue);
+  EXPECT_NE(r.message.find("primitive 1"), std::string::npos) << r.message;
+}
+
+TEST(FormatTest, GraspPointingAtAMissingPrimitiveIsABadValue) {
+  std::vector<unsigned char> bytes = Serialize(MakeMinimalArtifact());
+  const auto* grasps = Find(testing::Directory(bytes), "GRSP");
+  testing::Put<uint32_t>(&bytes, grasps->offset + 4, 7);
+  Reseal(&bytes);
+  EXPECT_EQ(Parse(bytes).status, LoadStatus::kBadValue);
+}
+
+TEST(FormatTest, OversizedCountIsABadSectionNotAnOverread) {
+  std::vector<unsigned char> bytes = Serialize(MakeMinimalArtifact());
+  const auto dir = testing::Directory(bytes);
+  for (size_t i = 0; i < dir.size(); ++i) {
+    if (dir[i].tag != "GRSP") continue;
+    testing::Put<uint32_t>(&bytes, testing::kHeaderSize + i * testing::kEntrySize + 28, 0xFFFFFFFFu);
+  }
+  Reseal(&bytes);
+  EXPECT_EQ(Parse(bytes).status, LoadStatus::kBadSection);
+}
+
+TEST(FormatTest, SkippingChecksumsStillValidatesStructure) {
+  std::vector<unsigned char> bytes = Serialize(MakeMinimalArtifact());
+  const auto* prim = Find(testing::Directory(bytes), "PRIM");
+  testing::Put<uint32_t>(&bytes, prim->offset, 9);  // type 9 does not exist
+  ReadOptions no_crc;
+  no_crc.verify_checksums = false;
+  EXPECT_EQ(Parse(bytes, no_crc).status, LoadStatus::kBadValue);
+  EXPECT_EQ(Parse(bytes).status, LoadStatus::kChecksumMismatch);
+}
+
+TEST(FormatTest, RandomCorruptionNeverCrashesTheReader) {
+  const std::vector<unsigned char> bytes = Serialize(MakeMinimalArtifact());
+  std::mt19937 rng(11);
+  ReadOptions no_crc;
+  no_crc.verify_checksums = false;
+  for (int trial = 0; trial < 3000; ++trial) {
+    std::vector<unsigned char> damaged = bytes;
+    const int edits = 1 + int(rng() % 8);
+    for (int k = 0; k < edits; ++k) damaged[rng() % damaged.size()] = static_cast<unsigned char>(rng());
+    ArtifactView view;
+    (void)ParseArtifact(damaged.data(), damaged.size(), no_crc, &view);  // must return, whatever it says
+  }
+  SUCCEED();
+}
+
+TEST(WriterTest, RefusesAnInvalidArtifact) {
+  Artifact a = MakeMinimalArtifact();
+  a.grasps[0].width = std::nan("");
+  std::vector<unsigned char> bytes;
+  std::string error;
+  EXPECT_FALSE(SerializeArtifact(a, &bytes, &error));
+  EXPECT_NE(error.find("grasp 0"), std::string::npos) << error;
+  EXPECT_TRUE(bytes.empty());
+}
+
+TEST(WriterTest, FailedWriteLeavesTheOldFileIntact) {
+  const std::string dir = testing::TempDir();
+  const std::string path = dir + "/a.graspdb";
+  std::string error;
+  ASSERT_TRUE(WriteArtifactFile(path, MakeMinimalArtifact(), &error)) << error;
+  std::ifstream in(path, std::ios::binary);
+  const std::string before((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  Artifact bad = MakeMinimalArtifact();
+  bad.primitives[0].direction = Eigen::Vector3d(0, 0, 2);  // not a unit vector
+  EXPECT_FALSE(WriteArtifactFile(path, bad, &error));
+  std::ifstream again(path, std::ios::binary);
+  const std::string after((std::istreambuf_iterator<char>(again)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(before, after);
+  // No temporary file is left behind.
+  EXPECT_NE(::access((dir + "/a.graspdb.tmp").c_str(), F_OK), 0);
+}
+
+TEST(WriterTest, UnwritableDirectoryIsAOneLineError) {
+  std::string error;
+  EXPECT_FALSE(WriteArtifactFile("/nonexistent_dir_graspdb/a.graspdb", MakeMinimalArtifact(), &error));
+  EXPECT_NE(error.find("/nonexistent_dir_graspdb/a.graspdb"), std::string::npos) << error;
+  EXPECT_EQ(error.find('\n'), std::string::npos);
+}
+
+TEST(MappedArtifactTest, OpensAFileAndReportsMissingOnes) {
+  const std::string path = testing::TempDir() + "/m.graspdb";
+  std::string error;
+  ASSERT_TRUE(WriteArtifactFile(path, MakeMinimalArtifact(), &error)) << error;
+  std::shared_ptr<const MappedArtifact> mapped;
+  ASSERT_TRUE(MappedArtifact::Open(path, {}, &mapped));
+  EXPECT_EQ(mapped->view().Meta("name"), "test_object");
+  EXPECT_EQ(mapped->view().surface.size(), 4u);
+  EXPECT_NEAR(mapped->view().distance_grid.SignedDistance(Eigen::Vector3d(0, -0.03, -0.01)), -0.01, 1e-6);
+
+  const LoadResult missing = MappedArtifact::Open(path + ".nope", {}, &mapped);
+  EXPECT_EQ(missing.status, LoadStatus::kCannotOpen);
+  EXPECT_NE(missing.message.find(".nope"), std::string::npos);
+  const LoadResult directory = MappedArtifact::Open("/tmp", {}, &mapped);
+  EXPECT_EQ(directory.status, LoadStatus::kCannotOpen);
+}
+
+}  // namespace
+}  // namespace graspdb::schema

@@ -1,0 +1,11 @@
+# Command-line behaviour of graspc: exit codes, one-line errors, no partial output.
+set(cases
+  compile_ok dump_stable dump_json verify_ok verify_corrupt diff_same diff_changed diff_error
+  missing_mesh empty_mesh garbage_mesh wrong_units malformed_gripper no_primitive open_mesh
+  unwritable_output keeps_old_output_on_error bad_option build_catalog)
+foreach(case ${cases})
+  add_test(NAME graspc_cli.${case}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/graspc_cli_test.sh ${case}
+            $<TARGET_FILE:graspc> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_${case})
+  set_tests_properties(graspc_cli.${case} PROPERTIES LABELS tools TIMEOUT 120)
+endforeach()
