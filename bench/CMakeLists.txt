@@ -1,1 +1,13 @@
+# Benchmarks (not part of ctest): see docs/BENCHMARKS.md for how to run them.
+find_package(benchmark REQUIRED)
 
+add_executable(compile_bench compile_bench.cc)
+target_link_libraries(compile_bench PRIVATE graspdb::compiler)
+target_include_directories(compile_bench PRIVATE ${PROJECT_SOURCE_DIR}/models)
+target_compile_definitions(compile_bench PRIVATE GRASPDB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+graspdb_target_defaults(compile_bench)
+
+add_executable(artifact_load_bench artifact_load_bench.cc)
+target_link_libraries(artifact_load_bench PRIVATE graspdb::compiler benchmark::benchmark)
+target_compile_definitions(artifact_load_bench PRIVATE GRASPDB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+graspdb_target_defaults(artifact_load_bench)

@@ -54,6 +54,7 @@ if(NOT GRASPDB_SCHEMA_ONLY)
             compiler/test_meshes.cc
     LIBRARIES graspdb::compiler
     LABELS core)
+  target_include_directories(compiler_test PRIVATE ${PROJECT_SOURCE_DIR}/models)
   if(have_shared_data)
     target_compile_definitions(compiler_test PRIVATE GRASPDB_HAVE_SHARED_DATA=1)
   endif()

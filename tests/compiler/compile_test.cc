@@ -9,6 +9,7 @@
 #include "graspdb/compiler/gripper_file.h"
 #include "graspdb/schema/writer.h"
 #include "test_meshes.h"
+#include "tools/shipped_truth.h"
 
 namespace graspdb::compiler {
 namespace {
@@ -17,25 +18,34 @@ using testing::SourcePath;
 
 const std::string kGripper = "models/grippers/parallel_jaw.json";
 
+using models::ShippedModel;
+
 struct Compiled {
   Artifact artifact;
   CompileReport report;
 };
+
+const ShippedModel& Model(const std::string& name) {
+  for (const ShippedModel& m : models::ShippedModels())
+    if (m.name == name) return m;
+  throw std::runtime_error("no shipped model " + name);
+}
+
+Compiled CompileShipped(const ShippedModel& m) {
+  CompileOptions o;
+  o.name = m.name;
+  o.mesh.scale = m.scale;
+  Compiled c;
+  c.artifact = CompileModel(SourcePath("models/objects/" + m.file), SourcePath(kGripper), o, &c.report);
+  return c;
+}
 
 // Each shipped model compiled once per test process.
 const Compiled& Shipped(const std::string& name) {
   static std::map<std::string, Compiled> cache;
   auto it = cache.find(name);
   if (it != cache.end()) return it->second;
-  static const std::map<std::string, std::pair<std::string, double>> files = {
-      {"dumbbell", {"dumbbell.stl", 1.0}}, {"pipe_tee", {"pipe_tee.obj", 1.0}}, {"pipe_elbow", {"pipe_elbow.ply", 1.0}},
-      {"can", {"can_mm.stl", 0.001}},      {"box", {"box.obj", 1.0}}};
-  CompileOptions o;
-  o.name = name;
-  o.mesh.scale = files.at(name).second;
-  Compiled c;
-  c.artifact = CompileModel(SourcePath("models/objects/" + files.at(name).first), SourcePath(kGripper), o, &c.report);
-  return cache[name] = std::move(c);
+  return cache[name] = CompileShipped(Model(name));
 }
 
 double AxisErrorDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
@@ -54,34 +64,20 @@ size_t Count(const Artifact& a, PrimitiveType type) {
   return size_t(std::count_if(a.primitives.begin(), a.primitives.end(), [&](const Primitive& p) { return p.type == type; }));
 }
 
-struct Expected {
-  std::string name;
-  size_t planes, cylinders, spheres;
-  std::vector<std::tuple<Eigen::Vector3d, Eigen::Vector3d, double>> cylinder_axes;  // point on axis, axis, radius
-  std::vector<std::pair<Eigen::Vector3d, double>> spheres_at;                        // centre, radius
-  std::vector<Eigen::Vector3d> plane_normals;
-  size_t continuous, discrete;
-};
+}  // namespace
+}  // namespace graspdb::compiler
 
-const std::vector<Expected>& Table() {
-  using V = Eigen::Vector3d;
-  static const std::vector<Expected> t = {
-      {"dumbbell", 0, 1, 2, {{V(0, 0, 0), V::UnitX(), 0.015}}, {{V(-0.06, 0, 0), 0.025}, {V(0.06, 0, 0), 0.025}}, {}, 1, 1},
-      {"pipe_tee", 3, 2, 0, {{V(0, 0, 0), V::UnitX(), 0.02}, {V(0, 0.04, 0), V::UnitY(), 0.02}}, {}, {V::UnitX(), V::UnitY(), -V::UnitX()}, 0, 1},
-      {"pipe_elbow", 2, 2, 1, {{V(0.035, 0, 0), V::UnitX(), 0.02}, {V(0, 0.035, 0), V::UnitY(), 0.02}}, {{V(0, 0, 0), 0.02}},
-       {V::UnitX(), V::UnitY()}, 0, 1},
-      {"can", 2, 1, 0, {{V(0, 0, 0.05), V::UnitZ(), 0.035}}, {}, {V::UnitZ(), -V::UnitZ()}, 1, 1},
-      {"box", 6, 0, 0, {}, {}, {V::UnitX(), -V::UnitX(), V::UnitY(), -V::UnitY(), V::UnitZ(), -V::UnitZ()}, 0, 3},
-  };
-  return t;
-}
+namespace graspdb::models {
+void PrintTo(const ShippedModel& m, std::ostream* os) { *os << m.name; }
+}  // namespace graspdb::models
 
-void PrintTo(const Expected& e, std::ostream* os) { *os << e.name; }
+namespace graspdb::compiler {
+namespace {
 
-class ShippedModelTest : public ::testing::TestWithParam<Expected> {};
+class ShippedModelTest : public ::testing::TestWithParam<ShippedModel> {};
 
 TEST_P(ShippedModelTest, FindsEveryPrimitiveAndNoSpuriousOne) {
-  const Expected& e = GetParam();
+  const ShippedModel& e = GetParam();
   const Artifact& a = Shipped(e.name).artifact;
   EXPECT_EQ(Count(a, PrimitiveType::kPlane), e.planes);
   EXPECT_EQ(Count(a, PrimitiveType::kCylinder), e.cylinders);
@@ -89,9 +85,9 @@ TEST_P(ShippedModelTest, FindsEveryPrimitiveAndNoSpuriousOne) {
 }
 
 TEST_P(ShippedModelTest, ParametersMatchTheTrueDimensions) {
-  const Expected& e = GetParam();
+  const ShippedModel& e = GetParam();
   const Artifact& a = Shipped(e.name).artifact;
-  for (const auto& [point, axis, radius] : e.cylinder_axes) {
+  for (const auto& [point, axis, radius] : e.cylinders_at) {
     const Primitive* p = Nearest(a, PrimitiveType::kCylinder, point);
     ASSERT_NE(p, nullptr);
     EXPECT_LE(std::abs(p->radius - radius), 0.0002) << e.name << " cylinder radius " << p->radius;
@@ -113,7 +109,7 @@ TEST_P(ShippedModelTest, ParametersMatchTheTrueDimensions) {
 }
 
 TEST_P(ShippedModelTest, SymmetriesAreFoundAndMapTheSurfaceOntoItself) {
-  const Expected& e = GetParam();
+  const ShippedModel& e = GetParam();
   const Artifact& a = Shipped(e.name).artifact;
   size_t continuous = 0, discrete = 0;
   const DistanceGridView sdf = a.distance_grid.View();
@@ -125,12 +121,12 @@ TEST_P(ShippedModelTest, SymmetriesAreFoundAndMapTheSurfaceOntoItself) {
     for (const SurfaceSample& x : a.surface) worst = std::max(worst, std::abs(sdf.SignedDistance(X * x.position.cast<double>())));
     EXPECT_LT(worst, 0.5 * a.distance_grid.voxel) << e.name << " symmetry moves the surface";
   }
-  EXPECT_EQ(continuous, e.continuous) << e.name;
-  EXPECT_EQ(discrete, e.discrete) << e.name;
+  EXPECT_EQ(continuous, e.continuous_symmetries) << e.name;
+  EXPECT_EQ(discrete, e.discrete_symmetries) << e.name;
 }
 
 TEST_P(ShippedModelTest, GraspsFitTheGripperAndApproachFreely) {
-  const Expected& e = GetParam();
+  const ShippedModel& e = GetParam();
   const Artifact& a = Shipped(e.name).artifact;
   ASSERT_FALSE(a.grasps.empty()) << e.name;
   const DistanceGridView sdf = a.distance_grid.View();
@@ -158,25 +154,19 @@ TEST_P(ShippedModelTest, GraspsFitTheGripperAndApproachFreely) {
 }
 
 TEST_P(ShippedModelTest, CompilesDeterministicallyAndWithinASecond) {
-  const Expected& e = GetParam();
+  const ShippedModel& e = GetParam();
   const Compiled& first = Shipped(e.name);
-  CompileOptions o;
-  o.name = e.name;
-  o.mesh.scale = e.name == "can" ? 0.001 : 1.0;
-  const std::string file = e.name == "dumbbell" ? "dumbbell.stl" : e.name == "pipe_tee" ? "pipe_tee.obj"
-                           : e.name == "pipe_elbow" ? "pipe_elbow.ply" : e.name == "can" ? "can_mm.stl" : "box.obj";
-  CompileReport report;
-  const Artifact again = CompileModel(SourcePath("models/objects/" + file), SourcePath(kGripper), o, &report);
+  const Compiled again = CompileShipped(e);
   std::vector<unsigned char> a, b;
   std::string error;
   ASSERT_TRUE(schema::SerializeArtifact(first.artifact, &a, &error)) << error;
-  ASSERT_TRUE(schema::SerializeArtifact(again, &b, &error)) << error;
+  ASSERT_TRUE(schema::SerializeArtifact(again.artifact, &b, &error)) << error;
   EXPECT_EQ(a, b) << e.name << " is not deterministic";
   // Generous bound here; the 1 s target is measured in bench/, not asserted.
-  EXPECT_LT(report.seconds, 20.0);
+  EXPECT_LT(again.report.seconds, 20.0);
 }
 
-INSTANTIATE_TEST_SUITE_P(Models, ShippedModelTest, ::testing::ValuesIn(Table()),
+INSTANTIATE_TEST_SUITE_P(Models, ShippedModelTest, ::testing::ValuesIn(models::ShippedModels()),
                          [](const auto& info) { return info.param.name; });
 
 TEST(CompileTest, CylindersScoreAboveSpheresAndTheCentreAboveTheEnds) {

@@ -98,7 +98,8 @@ TEST(FormatTest, EverySingleBitFlipIsDetected) {
 
 TEST(FormatTest, ChecksumMismatchNamesTheSection) {
   std::vector<unsigned char> bytes = Serialize(MakeMinimalArtifact());
-  const auto* grasps = Find(testing::Directory(bytes), "GRSP");
+  const auto dir = testing::Directory(bytes);
+  const auto* grasps = Find(dir, "GRSP");
   ASSERT_NE(grasps, nullptr);
   bytes[grasps->offset + 50] ^= 0x10;
   const LoadResult r = Parse(bytes);
@@ -169,7 +170,8 @@ TEST(FormatTest, UnknownSectionInThisMinorVersionIsRefused) {
 
 TEST(FormatTest, NonFiniteValueBehindAValidChecksumIsABadValue) {
   std::vector<unsigned char> bytes = Serialize(MakeMinimalArtifact());
-  const auto* prim = Find(testing::Directory(bytes), "PRIM");
+  const auto dir = testing::Directory(bytes);
+  const auto* prim = Find(dir, "PRIM");
   // Record 1 (the cylinder), field radius at byte 88.
   testing::Put<double>(&bytes, prim->offset + prim->record_size + 88, std::nan(""));
   Reseal(&bytes);
@@ -180,7 +182,8 @@ TEST(FormatTest, NonFiniteValueBehindAValidChecksumIsABadValue) {
 
 TEST(FormatTest, GraspPointingAtAMissingPrimitiveIsABadValue) {
   std::vector<unsigned char> bytes = Serialize(MakeMinimalArtifact());
-  const auto* grasps = Find(testing::Directory(bytes), "GRSP");
+  const auto dir = testing::Directory(bytes);
+  const auto* grasps = Find(dir, "GRSP");
   testing::Put<uint32_t>(&bytes, grasps->offset + 4, 7);
   Reseal(&bytes);
   EXPECT_EQ(Parse(bytes).status, LoadStatus::kBadValue);
@@ -199,7 +202,8 @@ TEST(FormatTest, OversizedCountIsABadSectionNotAnOverread) {
 
 TEST(FormatTest, SkippingChecksumsStillValidatesStructure) {
   std::vector<unsigned char> bytes = Serialize(MakeMinimalArtifact());
-  const auto* prim = Find(testing::Directory(bytes), "PRIM");
+  const auto dir = testing::Directory(bytes);
+  const auto* prim = Find(dir, "PRIM");
   testing::Put<uint32_t>(&bytes, prim->offset, 9);  // type 9 does not exist
   ReadOptions no_crc;
   no_crc.verify_checksums = false;

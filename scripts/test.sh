@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# The whole test suite: install what is missing, build with warnings as
+# errors, run ctest; then build the core libraries and their unit tests with
+# AddressSanitizer + UndefinedBehaviorSanitizer and run those again.
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
+start=$SECONDS
+configure "$repo/build" -DGRASPDB_WERROR=ON
+build "$repo/build"
+(cd "$repo/build" && ctest -j "$(nproc)" --output-on-failure --timeout 900)
+echo "test.sh: main suite passed after $((SECONDS - start)) s; now the core tests under ASan + UBSan"
+
+configure "$repo/build-asan" -DGRASPDB_WERROR=ON -DGRASPDB_SANITIZE=ON -DGRASPDB_BUILD_BENCHMARKS=OFF
+build "$repo/build-asan" schema_test runtime_test compiler_test
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+(cd "$repo/build-asan" && ctest -j "$(nproc)" --output-on-failure -L core --timeout 900)
+echo "test.sh: all passed in $((SECONDS - start)) s"
