@@ -17,3 +17,18 @@ function(graspdb_target_defaults target)
   target_link_libraries(${target} PRIVATE $<BUILD_INTERFACE:graspdb_build_flags>)
   set_target_properties(${target} PROPERTIES CXX_EXTENSIONS OFF)
 endfunction()
+
+# graspdb_add_library(<target> EXPORT_NAME <name> SOURCES ...): a graspdb
+# library with its public headers in include/, the ALIAS graspdb::<name>
+# and the flags above.
+function(graspdb_add_library target)
+  cmake_parse_arguments(PARSE_ARGV 1 ARG "" "EXPORT_NAME" "SOURCES")
+  add_library(${target} ${ARG_SOURCES})
+  add_library(graspdb::${ARG_EXPORT_NAME} ALIAS ${target})
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${ARG_EXPORT_NAME})
+  target_include_directories(${target} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_compile_features(${target} PUBLIC cxx_std_17)
+  graspdb_target_defaults(${target})
+endfunction()

@@ -35,9 +35,8 @@ uint32_t Crc32cPortable(const unsigned char* p, std::size_t n, uint32_t crc) {
     uint64_t word;
     std::memcpy(&word, p, 8);
     word ^= crc;
-    crc = t[7][word & 0xFF] ^ t[6][(word >> 8) & 0xFF] ^ t[5][(word >> 16) & 0xFF] ^
-          t[4][(word >> 24) & 0xFF] ^ t[3][(word >> 32) & 0xFF] ^ t[2][(word >> 40) & 0xFF] ^
-          t[1][(word >> 48) & 0xFF] ^ t[0][word >> 56];
+    crc = t[7][word & 0xFF] ^ t[6][(word >> 8) & 0xFF] ^ t[5][(word >> 16) & 0xFF] ^ t[4][(word >> 24) & 0xFF] ^
+          t[3][(word >> 32) & 0xFF] ^ t[2][(word >> 40) & 0xFF] ^ t[1][(word >> 48) & 0xFF] ^ t[0][word >> 56];
     p += 8;
     n -= 8;
   }
@@ -46,8 +45,7 @@ uint32_t Crc32cPortable(const unsigned char* p, std::size_t n, uint32_t crc) {
 }
 
 #if defined(__x86_64__)
-__attribute__((target("sse4.2"))) uint32_t Crc32cHardware(const unsigned char* p, std::size_t n,
-                                                           uint32_t crc) {
+__attribute__((target("sse4.2"))) uint32_t Crc32cHardware(const unsigned char* p, std::size_t n, uint32_t crc) {
   uint64_t c = crc;
   while (n >= 8) {
     uint64_t word;

@@ -59,6 +59,11 @@ class Differ {
   void Scalar(const std::string& what, double a, double b) {
     if (std::abs(a - b) > tol_) changes_.push_back(what + " " + Fixed(a, 8) + " -> " + Fixed(b, 8));
   }
+  // An angle between two directions (radians, compared with the tolerance in
+  // radians), printed in degrees.
+  void Angle(const std::string& what, double radians) {
+    if (radians > tol_) changes_.push_back(what + " turned " + Fixed(radians * fmt::kRadToDeg, 4) + " deg");
+  }
   void Vector(const std::string& what, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
     if ((a - b).norm() > tol_) changes_.push_back(what + " " + Tuple(a) + " -> " + Tuple(b));
   }
@@ -97,11 +102,14 @@ DiffResult Diff(const Artifact& before, const Artifact& after, const DiffOptions
   Differ d(options.tolerance, &out);
 
   // Meta, key by key.
-  std::map<std::string, std::string> ma(before.meta.begin(), before.meta.end()), mb(after.meta.begin(), after.meta.end());
+  std::map<std::string, std::string> ma(before.meta.begin(), before.meta.end()),
+      mb(after.meta.begin(), after.meta.end());
   for (const auto& [k, v] : ma) {
     auto it = mb.find(k);
-    if (it == mb.end()) out.push_back("- meta " + k + " " + v);
-    else if (it->second != v) out.push_back("~ meta " + k + ": " + v + " -> " + it->second);
+    if (it == mb.end())
+      out.push_back("- meta " + k + " " + v);
+    else if (it->second != v)
+      out.push_back("~ meta " + k + ": " + v + " -> " + it->second);
   }
   for (const auto& [k, v] : mb)
     if (!ma.count(k)) out.push_back("+ meta " + k + " " + v);
@@ -129,11 +137,18 @@ DiffResult Diff(const Artifact& before, const Artifact& after, const DiffOptions
     b_matched[size_t(pmap[i])] = true;
     d.Scalar("radius", pa.radius, pb.radius);
     d.Vector("position", pa.position, pb.position);
-    d.Scalar("direction_deg", 0.0, DirectionAngle(pa.direction, pb.direction, pa.type == PrimitiveType::kCylinder) * fmt::kRadToDeg);
+    d.Angle("direction", DirectionAngle(pa.direction, pb.direction, pa.type == PrimitiveType::kCylinder));
+    d.Angle("reference", DirectionAngle(pa.reference, pb.reference, false));  // grasp angles count from it
     d.Scalar("half_length", pa.half_length, pb.half_length);
     d.Scalar("area", pa.area, pb.area);
-    if (pa.polygon.size() != pb.polygon.size())
+    d.Scalar("fit_rms", pa.fit_rms, pb.fit_rms);
+    if (pa.polygon.size() != pb.polygon.size()) {
       d.Scalar("polygon_vertices", double(pa.polygon.size()), double(pb.polygon.size()));
+    } else {
+      double moved = 0.0;
+      for (size_t v = 0; v < pa.polygon.size(); ++v) moved = std::max(moved, (pa.polygon[v] - pb.polygon[v]).norm());
+      d.Scalar("polygon_vertex_moved", 0.0, moved);
+    }
     std::string subject = "primitive p" + std::to_string(i);
     if (size_t(pmap[i]) != i) subject += " (now p" + std::to_string(pmap[i]) + ")";
     d.Flush(subject + " " + PrimitiveTypeToString(pa.type));
@@ -162,7 +177,7 @@ DiffResult Diff(const Artifact& before, const Artifact& after, const DiffOptions
     const PrimitiveEdge& f = *it->second;
     d.Scalar("angle", e.angle, f.angle);
     d.Scalar("distance", e.distance, f.distance);
-    // Positions flip sign if the mapping swapped the endpoints.
+    // The matching may have swapped the endpoints: then a's position is b's.
     const bool swapped = uint32_t(pmap[e.a]) != f.a;
     d.Scalar("position_a", e.position_a, swapped ? f.position_b : f.position_a);
     d.Scalar("position_b", e.position_b, swapped ? f.position_a : f.position_b);
@@ -196,7 +211,9 @@ DiffResult Diff(const Artifact& before, const Artifact& after, const DiffOptions
     // Any point on the axis describes the same line: compare the line itself.
     const Eigen::Vector3d offset = (yb.point - ya.point);
     d.Scalar("axis_offset", 0.0, (offset - offset.dot(ya.axis) * ya.axis).norm());
-    d.Scalar("axis_deg", 0.0, DirectionAngle(ya.axis, yb.axis, true) * fmt::kRadToDeg);
+    d.Angle("axis", DirectionAngle(ya.axis, yb.axis, true));
+    d.Scalar("angle", ya.angle, yb.angle);
+    d.Scalar("residual", ya.residual, yb.residual);
     d.Flush(describe_sym(ya, i));
   }
   for (size_t j = 0; j < after.symmetries.size(); ++j)
@@ -204,6 +221,7 @@ DiffResult Diff(const Artifact& before, const Artifact& after, const DiffOptions
 
   // Grasps by key, with `before`'s primitive indices translated to `after`'s.
   std::map<std::string, const Grasp*> grasps_after;
+  // Keys are unique by construction (each sample of a primitive is drawn once).
   for (const Grasp& g : after.grasps) grasps_after[g.Key()] = &g;
   std::map<std::string, bool> grasp_seen;
   std::vector<std::string> removed, changed_lines;
@@ -241,8 +259,8 @@ DiffResult Diff(const Artifact& before, const Artifact& after, const DiffOptions
     surface_changed = (before.surface[i].position - after.surface[i].position).norm() > options.tolerance ||
                       (before.surface[i].normal - after.surface[i].normal).norm() > options.tolerance;
   if (surface_changed)
-    out.push_back("~ surface: " + std::to_string(before.surface.size()) + " -> " + std::to_string(after.surface.size()) +
-                  " samples (positions or normals differ)");
+    out.push_back("~ surface: " + std::to_string(before.surface.size()) + " -> " +
+                  std::to_string(after.surface.size()) + " samples (positions or normals differ)");
   const DistanceGrid &da = before.distance_grid, &db = after.distance_grid;
   bool grid_changed = da.dims != db.dims || std::abs(da.voxel - db.voxel) > options.tolerance ||
                       (da.origin - db.origin).norm() > options.tolerance;
@@ -252,9 +270,10 @@ DiffResult Diff(const Artifact& before, const Artifact& after, const DiffOptions
       max_value_change = std::max(max_value_change, double(std::abs(da.values[i] - db.values[i])));
   if (grid_changed || max_value_change > options.tolerance)
     out.push_back("~ distance_grid: " + std::to_string(da.dims.x()) + "x" + std::to_string(da.dims.y()) + "x" +
-                  std::to_string(da.dims.z()) + " -> " + std::to_string(db.dims.x()) + "x" + std::to_string(db.dims.y()) +
-                  "x" + std::to_string(db.dims.z()) +
-                  (grid_changed ? std::string(" (layout differs)") : " (values differ by up to " + Fixed(max_value_change * 1000, 4) + " mm)"));
+                  std::to_string(da.dims.z()) + " -> " + std::to_string(db.dims.x()) + "x" +
+                  std::to_string(db.dims.y()) + "x" + std::to_string(db.dims.z()) +
+                  (grid_changed ? std::string(" (layout differs)")
+                                : " (values differ by up to " + Fixed(max_value_change * 1000, 4) + " mm)"));
   return result;
 }
 

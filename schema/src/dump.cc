@@ -83,7 +83,8 @@ std::string DumpText(const Artifact& a, const DumpOptions& options) {
   const Gripper& g = a.gripper;
   line("gripper max_opening=" + Fixed(g.max_opening) + " clearance=" + Fixed(g.clearance) +
        " pre_grasp_standoff=" + Fixed(g.pre_grasp_standoff) + " pad_length=" + Fixed(g.pad_length));
-  line("gripper finger_size=" + Tuple(g.finger_size) + " palm_size=" + Tuple(g.palm_size) + " X_FG " + fmt::Pose(g.X_FG));
+  line("gripper finger_size=" + Tuple(g.finger_size) + " palm_size=" + Tuple(g.palm_size) + " X_FG " +
+       fmt::Pose(g.X_FG));
   for (size_t i = 0; i < a.primitives.size(); ++i) {
     const Primitive& p = a.primitives[i];
     std::string s = "primitive p" + std::to_string(i) + " " + PrimitiveTypeToString(p.type);
@@ -107,11 +108,11 @@ std::string DumpText(const Artifact& a, const DumpOptions& options) {
     }
   }
   for (const PrimitiveEdge& e : a.edges) {
-    std::string types = std::string(e.a < a.primitives.size() ? PrimitiveTypeToString(a.primitives[e.a].type) : "?") + "-" +
-                        (e.b < a.primitives.size() ? PrimitiveTypeToString(a.primitives[e.b].type) : "?");
-    line("edge p" + std::to_string(e.a) + "-p" + std::to_string(e.b) + " " + types + " angle_deg=" +
-         Fixed(e.angle * fmt::kRadToDeg, 4) + " distance=" + Fixed(e.distance) + " position_a=" + Fixed(e.position_a) +
-         " position_b=" + Fixed(e.position_b) + " gap=" + Fixed(e.gap));
+    std::string types = std::string(e.a < a.primitives.size() ? PrimitiveTypeToString(a.primitives[e.a].type) : "?") +
+                        "-" + (e.b < a.primitives.size() ? PrimitiveTypeToString(a.primitives[e.b].type) : "?");
+    line("edge p" + std::to_string(e.a) + "-p" + std::to_string(e.b) + " " + types +
+         " angle_deg=" + Fixed(e.angle * fmt::kRadToDeg, 4) + " distance=" + Fixed(e.distance) +
+         " position_a=" + Fixed(e.position_a) + " position_b=" + Fixed(e.position_b) + " gap=" + Fixed(e.gap));
   }
   for (size_t i = 0; i < a.symmetries.size(); ++i) {
     const Symmetry& y = a.symmetries[i];
@@ -123,17 +124,18 @@ std::string DumpText(const Artifact& a, const DumpOptions& options) {
   std::vector<std::string> keys;
   for (size_t i : GraspOrder(a.grasps, &keys)) {
     const Grasp& gr = a.grasps[i];
-    line("grasp " + keys[i] + " width=" + Fixed(gr.width) + " score=" + Fixed(gr.score, 4) + " X_OG " + fmt::Pose(gr.X_OG) +
-         " X_OPre " + fmt::Pose(gr.X_OPre));
+    line("grasp " + keys[i] + " width=" + Fixed(gr.width) + " score=" + Fixed(gr.score, 4) + " X_OG " +
+         fmt::Pose(gr.X_OG) + " X_OPre " + fmt::Pose(gr.X_OPre));
   }
   line("surface samples=" + std::to_string(a.surface.size()) + " crc32c=" + Hex32(SurfaceCrc(a.surface)));
   const DistanceGrid& d = a.distance_grid;
-  line("distance_grid dims=" + std::to_string(d.dims.x()) + "x" + std::to_string(d.dims.y()) + "x" + std::to_string(d.dims.z()) +
-       " voxel=" + Fixed(d.voxel) + " origin=" + Tuple(d.origin) +
+  line("distance_grid dims=" + std::to_string(d.dims.x()) + "x" + std::to_string(d.dims.y()) + "x" +
+       std::to_string(d.dims.z()) + " voxel=" + Fixed(d.voxel) + " origin=" + Tuple(d.origin) +
        " crc32c=" + Hex32(Crc32c(d.values.data(), d.values.size() * sizeof(float))));
   if (options.full) {
     for (size_t i = 0; i < a.surface.size(); ++i)
-      line("surface s" + std::to_string(i) + " position=" + Tuple(a.surface[i].position) + " normal=" + Tuple(a.surface[i].normal));
+      line("surface s" + std::to_string(i) + " position=" + Tuple(a.surface[i].position) +
+           " normal=" + Tuple(a.surface[i].normal));
     for (size_t i = 0; i < d.values.size(); ++i) line("distance_grid v" + std::to_string(i) + " " + Fixed(d.values[i]));
   }
   return out;
@@ -141,11 +143,13 @@ std::string DumpText(const Artifact& a, const DumpOptions& options) {
 
 std::string DumpJson(const Artifact& a) {
   std::string o = "{\n";
-  o += "  \"format\": \"" + std::to_string(layout::kMajorVersion) + "." + std::to_string(layout::kMinorVersion) + "\",\n";
+  o += "  \"format\": \"" + std::to_string(layout::kMajorVersion) + "." + std::to_string(layout::kMinorVersion) +
+       "\",\n";
   MetaEntries meta = a.meta;
   std::sort(meta.begin(), meta.end());
   o += "  \"meta\": {";
-  for (size_t i = 0; i < meta.size(); ++i) o += std::string(i ? ", " : "") + JsonString(meta[i].first) + ": " + JsonString(meta[i].second);
+  for (size_t i = 0; i < meta.size(); ++i)
+    o += std::string(i ? ", " : "") + JsonString(meta[i].first) + ": " + JsonString(meta[i].second);
   o += "},\n";
   const Gripper& g = a.gripper;
   o += "  \"gripper\": {\"name\": " + JsonString(g.name) + ", \"max_opening\": " + fmt::Exact(g.max_opening) +
@@ -155,13 +159,15 @@ std::string DumpJson(const Artifact& a) {
   o += "  \"primitives\": [";
   for (size_t i = 0; i < a.primitives.size(); ++i) {
     const Primitive& p = a.primitives[i];
-    o += std::string(i ? "," : "") + "\n    {\"index\": " + std::to_string(i) + ", \"type\": \"" + PrimitiveTypeToString(p.type) + "\"";
+    o += std::string(i ? "," : "") + "\n    {\"index\": " + std::to_string(i) + ", \"type\": \"" +
+         PrimitiveTypeToString(p.type) + "\"";
     if (p.type != PrimitiveType::kPlane) o += ", \"radius\": " + fmt::Exact(p.radius);
     if (p.type == PrimitiveType::kPlane)
-      o += ", \"point\": " + JsonArray(p.position) + ", \"normal\": " + JsonArray(p.direction) + ", \"u\": " + JsonArray(p.reference);
+      o += ", \"point\": " + JsonArray(p.position) + ", \"normal\": " + JsonArray(p.direction) +
+           ", \"u\": " + JsonArray(p.reference);
     if (p.type == PrimitiveType::kCylinder)
-      o += ", \"center\": " + JsonArray(p.position) + ", \"axis\": " + JsonArray(p.direction) + ", \"half_length\": " +
-           fmt::Exact(p.half_length) + ", \"reference\": " + JsonArray(p.reference);
+      o += ", \"center\": " + JsonArray(p.position) + ", \"axis\": " + JsonArray(p.direction) +
+           ", \"half_length\": " + fmt::Exact(p.half_length) + ", \"reference\": " + JsonArray(p.reference);
     if (p.type == PrimitiveType::kSphere) o += ", \"center\": " + JsonArray(p.position);
     o += ", \"area\": " + fmt::Exact(p.area) + ", \"fit_rms\": " + fmt::Exact(p.fit_rms);
     if (!p.polygon.empty()) {
@@ -175,32 +181,37 @@ std::string DumpJson(const Artifact& a) {
   for (size_t i = 0; i < a.edges.size(); ++i) {
     const PrimitiveEdge& e = a.edges[i];
     o += std::string(i ? "," : "") + "\n    {\"a\": " + std::to_string(e.a) + ", \"b\": " + std::to_string(e.b) +
-         ", \"angle\": " + fmt::Exact(e.angle) + ", \"distance\": " + fmt::Exact(e.distance) + ", \"position_a\": " +
-         fmt::Exact(e.position_a) + ", \"position_b\": " + fmt::Exact(e.position_b) + ", \"gap\": " + fmt::Exact(e.gap) + "}";
+         ", \"angle\": " + fmt::Exact(e.angle) + ", \"distance\": " + fmt::Exact(e.distance) +
+         ", \"position_a\": " + fmt::Exact(e.position_a) + ", \"position_b\": " + fmt::Exact(e.position_b) +
+         ", \"gap\": " + fmt::Exact(e.gap) + "}";
   }
   o += "\n  ],\n  \"symmetries\": [";
   for (size_t i = 0; i < a.symmetries.size(); ++i) {
     const Symmetry& y = a.symmetries[i];
-    o += std::string(i ? "," : "") + "\n    {\"kind\": \"" + SymmetryKindToString(y.kind) + "\", \"order\": " +
-         std::to_string(y.order) + ", \"point\": " + JsonArray(y.point) + ", \"axis\": " + JsonArray(y.axis) +
-         ", \"angle\": " + fmt::Exact(y.angle) + ", \"residual\": " + fmt::Exact(y.residual) + "}";
+    o += std::string(i ? "," : "") + "\n    {\"kind\": \"" + SymmetryKindToString(y.kind) +
+         "\", \"order\": " + std::to_string(y.order) + ", \"point\": " + JsonArray(y.point) +
+         ", \"axis\": " + JsonArray(y.axis) + ", \"angle\": " + fmt::Exact(y.angle) +
+         ", \"residual\": " + fmt::Exact(y.residual) + "}";
   }
   o += "\n  ],\n  \"grasps\": [";
   std::vector<std::string> keys;
   bool first = true;
   for (size_t i : GraspOrder(a.grasps, &keys)) {
     const Grasp& gr = a.grasps[i];
-    o += std::string(first ? "" : ",") + "\n    {\"key\": " + JsonString(keys[i]) + ", \"kind\": \"" + GraspKindToString(gr.kind) +
-         "\", \"primitive\": " + std::to_string(gr.primitive) +
+    o += std::string(first ? "" : ",") + "\n    {\"key\": " + JsonString(keys[i]) + ", \"kind\": \"" +
+         GraspKindToString(gr.kind) + "\", \"primitive\": " + std::to_string(gr.primitive) +
          (gr.secondary != kNoPrimitive ? ", \"secondary\": " + std::to_string(gr.secondary) : std::string()) +
-         ", \"parameters\": " + JsonArray(gr.parameters) + ", \"width\": " + fmt::Exact(gr.width) + ", \"score\": " +
-         fmt::Exact(gr.score) + ", \"X_OG\": " + JsonMatrix4(gr.X_OG) + ", \"X_OPre\": " + JsonMatrix4(gr.X_OPre) + "}";
+         ", \"parameters\": " + JsonArray(gr.parameters) + ", \"width\": " + fmt::Exact(gr.width) +
+         ", \"score\": " + fmt::Exact(gr.score) + ", \"X_OG\": " + JsonMatrix4(gr.X_OG) +
+         ", \"X_OPre\": " + JsonMatrix4(gr.X_OPre) + "}";
     first = false;
   }
   const DistanceGrid& d = a.distance_grid;
-  o += "\n  ],\n  \"surface\": {\"count\": " + std::to_string(a.surface.size()) + ", \"crc32c\": \"" + Hex32(SurfaceCrc(a.surface)) + "\"},\n";
-  o += "  \"distance_grid\": {\"dims\": " + JsonArray(d.dims) + ", \"voxel\": " + fmt::Exact(d.voxel) + ", \"origin\": " +
-       JsonArray(d.origin) + ", \"crc32c\": \"" + Hex32(Crc32c(d.values.data(), d.values.size() * sizeof(float))) + "\"}\n}\n";
+  o += "\n  ],\n  \"surface\": {\"count\": " + std::to_string(a.surface.size()) + ", \"crc32c\": \"" +
+       Hex32(SurfaceCrc(a.surface)) + "\"},\n";
+  o += "  \"distance_grid\": {\"dims\": " + JsonArray(d.dims) + ", \"voxel\": " + fmt::Exact(d.voxel) +
+       ", \"origin\": " + JsonArray(d.origin) + ", \"crc32c\": \"" +
+       Hex32(Crc32c(d.values.data(), d.values.size() * sizeof(float))) + "\"}\n}\n";
   return o;
 }
 

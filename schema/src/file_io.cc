@@ -18,8 +18,11 @@ std::string Errno() { return std::strerror(errno); }
 
 }  // namespace
 
-bool WriteFileAtomically(const std::string& path, const void* data, std::size_t size,
-                         std::string* error) {
+namespace {
+
+// Writes `size` bytes to a fresh temporary file beside `path`, flushed to
+// disk; returns its name, or "" with `error` set (nothing left behind).
+std::string WriteTemporary(const std::string& path, const void* data, std::size_t size, std::string* error) {
   // mkstemp in the target's own directory, so rename() never crosses file systems.
   std::vector<char> temp(path.begin(), path.end());
   const char suffix[] = ".tmp.XXXXXX";
@@ -27,7 +30,7 @@ bool WriteFileAtomically(const std::string& path, const void* data, std::size_t 
   const int fd = ::mkstemp(temp.data());
   if (fd < 0) {
     *error = path + ": cannot create a temporary file beside it: " + Errno();
-    return false;
+    return "";
   }
   const auto* p = static_cast<const char*>(data);
   std::size_t left = size;
@@ -56,12 +59,37 @@ bool WriteFileAtomically(const std::string& path, const void* data, std::size_t 
     *error = path + ": close failed: " + Errno();
     ok = false;
   }
-  if (ok && ::rename(temp.data(), path.c_str()) != 0) {
-    *error = path + ": cannot rename the temporary file into place: " + Errno();
-    ok = false;
+  if (!ok) {
+    ::unlink(temp.data());
+    return "";
   }
-  if (!ok) ::unlink(temp.data());
-  return ok;
+  return temp.data();
+}
+
+}  // namespace
+
+bool WriteFilesAtomically(const std::vector<std::pair<std::string, std::string>>& files, std::string* error) {
+  std::vector<std::string> temps;
+  for (const auto& [path, bytes] : files) {
+    const std::string temp = WriteTemporary(path, bytes.data(), bytes.size(), error);
+    if (temp.empty()) {
+      for (const std::string& t : temps) ::unlink(t.c_str());
+      return false;
+    }
+    temps.push_back(temp);
+  }
+  for (size_t i = 0; i < files.size(); ++i) {
+    if (::rename(temps[i].c_str(), files[i].first.c_str()) != 0) {
+      *error = files[i].first + ": cannot rename the temporary file into place: " + Errno();
+      for (size_t k = i; k < temps.size(); ++k) ::unlink(temps[k].c_str());
+      return false;
+    }
+  }
+  return true;
+}
+
+bool WriteFileAtomically(const std::string& path, const void* data, std::size_t size, std::string* error) {
+  return WriteFilesAtomically({{path, std::string(static_cast<const char*>(data), size)}}, error);
 }
 
 bool WriteFileAtomically(const std::string& path, std::string_view text, std::string* error) {

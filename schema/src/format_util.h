@@ -29,7 +29,19 @@ std::string Tuple(const Vec& v, int decimals = 6) {
 // short, and equal poses print equally.
 inline std::string Pose(const Eigen::Isometry3d& X) {
   const Eigen::AngleAxisd aa(X.linear());
-  const Eigen::Vector3d rot = aa.axis() * aa.angle() * 180.0 / M_PI;
+  Eigen::Vector3d axis = aa.axis();
+  // At a half turn +axis and -axis are the same rotation, and which one the
+  // conversion returns hangs on the last bit: print the one whose first
+  // clearly non-zero component is positive.
+  if (aa.angle() > M_PI - 1e-6) {
+    for (int k = 0; k < 3; ++k) {
+      if (std::abs(axis[k]) > 1e-6) {
+        if (axis[k] < 0) axis = -axis;
+        break;
+      }
+    }
+  }
+  const Eigen::Vector3d rot = axis * aa.angle() * 180.0 / M_PI;
   return "t=" + Tuple(X.translation()) + " rot_deg=" + Tuple(rot, 3);
 }
 

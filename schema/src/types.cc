@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 
 namespace graspdb {
 namespace {
@@ -65,13 +66,9 @@ bool StringToPrimitiveType(std::string_view text, PrimitiveType* type) {
   return LookUp(kPrimitiveTypeNames, text, type);
 }
 const char* SymmetryKindToString(SymmetryKind kind) { return NameOf(kSymmetryKindNames, kind); }
-bool StringToSymmetryKind(std::string_view text, SymmetryKind* kind) {
-  return LookUp(kSymmetryKindNames, text, kind);
-}
+bool StringToSymmetryKind(std::string_view text, SymmetryKind* kind) { return LookUp(kSymmetryKindNames, text, kind); }
 const char* GraspKindToString(GraspKind kind) { return NameOf(kGraspKindNames, kind); }
-bool StringToGraspKind(std::string_view text, GraspKind* kind) {
-  return LookUp(kGraspKindNames, text, kind);
-}
+bool StringToGraspKind(std::string_view text, GraspKind* kind) { return LookUp(kGraspKindNames, text, kind); }
 
 Eigen::Isometry3d Symmetry::Transform(double theta) const {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
@@ -127,6 +124,8 @@ float DistanceGridView::Value(int i, int j, int k) const {
 }
 
 double DistanceGridView::SignedDistance(const Eigen::Vector3d& p_O) const {
+  // A missing scan return (NaN) is nowhere: never inside the object.
+  if (!p_O.allFinite()) return std::numeric_limits<double>::infinity();
   const Eigen::Vector3d g = (p_O - origin) / voxel;
   Eigen::Vector3d clamped;
   Eigen::Vector3i i0;
@@ -163,10 +162,12 @@ SurfaceSample SurfaceSamplesView::operator[](std::size_t i) const {
   return s;
 }
 
-std::string Artifact::Meta(std::string_view key) const {
+std::string FindMeta(const MetaEntries& meta, std::string_view key) {
   for (const auto& [k, v] : meta)
     if (k == key) return v;
   return {};
 }
+
+std::string Artifact::Meta(std::string_view key) const { return FindMeta(meta, key); }
 
 }  // namespace graspdb

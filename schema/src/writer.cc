@@ -48,8 +48,8 @@ bool SerializeArtifact(const Artifact& artifact, std::vector<unsigned char>* byt
     }
     sections.push_back(std::move(s));
   }
-  sections.push_back(FixedSection(kTagGripper, kGripperRecordSize, std::vector<Gripper>{artifact.gripper},
-                                  codec::EncodeGripper));
+  sections.push_back(
+      FixedSection(kTagGripper, kGripperRecordSize, std::vector<Gripper>{artifact.gripper}, codec::EncodeGripper));
   {
     Section prim{kTagPrimitives, kPrimitiveRecordSize, static_cast<uint32_t>(artifact.primitives.size()), {}};
     Section poly{kTagPolygons, kPolygonVertexRecordSize, 0, {}};
@@ -68,11 +68,11 @@ bool SerializeArtifact(const Artifact& artifact, std::vector<unsigned char>* byt
   sections.push_back(FixedSection(kTagEdges, kEdgeRecordSize, artifact.edges, codec::EncodeEdge));
   sections.push_back(FixedSection(kTagSymmetries, kSymmetryRecordSize, artifact.symmetries, codec::EncodeSymmetry));
   sections.push_back(FixedSection(kTagGrasps, kGraspRecordSize, artifact.grasps, codec::EncodeGrasp));
-  sections.push_back(FixedSection(kTagSurface, kSurfaceRecordSize, artifact.surface,
-                                  [](const SurfaceSample& s, codec::Encoder* e) {
-                                    for (int i = 0; i < 3; ++i) e->F32(s.position[i]);
-                                    for (int i = 0; i < 3; ++i) e->F32(s.normal[i]);
-                                  }));
+  sections.push_back(
+      FixedSection(kTagSurface, kSurfaceRecordSize, artifact.surface, [](const SurfaceSample& s, codec::Encoder* e) {
+        for (int i = 0; i < 3; ++i) e->F32(s.position[i]);
+        for (int i = 0; i < 3; ++i) e->F32(s.normal[i]);
+      }));
   {
     const DistanceGrid& g = artifact.distance_grid;
     Section h{kTagGridHeader, kGridHeaderRecordSize, 1, {}};

@@ -25,7 +25,8 @@ std::string ReadFile(const std::string& path) {
 TEST(ConformanceTest, MinimalCaseBytesMatchTheCorpus) {
   const std::vector<unsigned char> bytes = testing::Serialize(testing::MakeMinimalArtifact());
   const std::string golden = ReadFile(kCorpus + "minimal.graspdb");
-  ASSERT_FALSE(golden.empty()) << "missing " << kCorpus << "minimal.graspdb (regenerate: build/tests/make_conformance_corpus tests/conformance)";
+  ASSERT_FALSE(golden.empty()) << "missing " << kCorpus
+                               << "minimal.graspdb (regenerate: build/tests/make_conformance_corpus tests/conformance)";
   EXPECT_EQ(std::string(bytes.begin(), bytes.end()), golden)
       << "the encoding changed: if on purpose, bump the format version and regenerate the corpus";
 }
@@ -49,12 +50,14 @@ TEST(ConformanceTest, DamagedCasesGiveTheirStatus) {
     }
     Artifact a;
     const LoadResult r = ReadArtifactFile(kCorpus + file, &a);
-    EXPECT_EQ(std::string(LoadStatusToString(r.status)), [&] {
-      std::string s = status;
-      for (char& c : s)
-        if (c == '_') c = ' ';
-      return s;
-    }()) << file << ": " << r.message;
+    EXPECT_EQ(std::string(LoadStatusToString(r.status)),
+              [&] {
+                std::string s = status;
+                for (char& c : s)
+                  if (c == '_') c = ' ';
+                return s;
+              }())
+        << file << ": " << r.message;
     ++cases;
   }
   EXPECT_GE(cases, 5);

@@ -65,7 +65,8 @@ TEST(DiffTest, ReportsAChangedRadius) {
   const DiffResult d = Diff(MakeMinimalArtifact(), b);
   ASSERT_FALSE(d.same());
   bool found = false;
-  for (const auto& l : d.lines) found = found || (l.rfind("~ primitive p1 cylinder: radius 0.02000000 -> 0.02100000", 0) == 0);
+  for (const auto& l : d.lines)
+    found = found || (l.rfind("~ primitive p1 cylinder: radius 0.02000000 -> 0.02100000", 0) == 0);
   EXPECT_TRUE(found) << ::testing::PrintToString(d.lines);
 }
 

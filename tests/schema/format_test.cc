@@ -1,6 +1,7 @@
 // The artifact format: round trips, determinism, and every kind of damage a
 // file can suffer on its way to the robot.
 #include <gtest/gtest.h>
+#include <dirent.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -88,7 +89,7 @@ TEST(FormatTest, EveryTruncationIsRefusedWithoutCrashing) {
 TEST(FormatTest, EverySingleBitFlipIsDetected) {
   const std::vector<unsigned char> bytes = Serialize(MakeMinimalArtifact());
   for (size_t byte = 0; byte < bytes.size(); ++byte) {
-    for (int bit = 0; bit < 8; bit += 3) {
+    for (int bit = 0; bit < 8; ++bit) {
       std::vector<unsigned char> damaged = bytes;
       damaged[byte] ^= static_cast<unsigned char>(1u << bit);
       EXPECT_FALSE(Parse(damaged)) << "flip of bit " << bit << " of byte " << byte << " went unnoticed";
@@ -129,7 +130,8 @@ std::vector<unsigned char> WithExtraSection(std::vector<unsigned char> bytes, ui
   const auto dir = testing::Directory(bytes);
   const uint32_t count = uint32_t(dir.size());
   // Rebuild with one more directory entry: shift all sections by 32 bytes.
-  std::vector<unsigned char> out(bytes.begin(), bytes.begin() + long(testing::kHeaderSize + count * testing::kEntrySize));
+  std::vector<unsigned char> out(bytes.begin(),
+                                 bytes.begin() + long(testing::kHeaderSize + count * testing::kEntrySize));
   out.resize(out.size() + testing::kEntrySize, 0);
   const size_t body_start = dir.front().offset;
   const size_t shift = (testing::kHeaderSize + (count + 1) * testing::kEntrySize + 7) / 8 * 8 - body_start;
@@ -236,21 +238,54 @@ TEST(WriterTest, RefusesAnInvalidArtifact) {
   EXPECT_TRUE(bytes.empty());
 }
 
-TEST(WriterTest, FailedWriteLeavesTheOldFileIntact) {
+// Names in `dir` that look like one of WriteFilesAtomically's temporaries.
+std::vector<std::string> Temporaries(const std::string& dir) {
+  std::vector<std::string> found;
+  if (DIR* d = ::opendir(dir.c_str())) {
+    while (const dirent* e = ::readdir(d))
+      if (std::string(e->d_name).find(".tmp.") != std::string::npos) found.push_back(e->d_name);
+    ::closedir(d);
+  }
+  return found;
+}
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+TEST(WriterTest, InvalidArtifactLeavesTheOldFileIntact) {
   const std::string dir = testing::TempDir();
   const std::string path = dir + "/a.graspdb";
   std::string error;
   ASSERT_TRUE(WriteArtifactFile(path, MakeMinimalArtifact(), &error)) << error;
-  std::ifstream in(path, std::ios::binary);
-  const std::string before((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string before = Slurp(path);
   Artifact bad = MakeMinimalArtifact();
   bad.primitives[0].direction = Eigen::Vector3d(0, 0, 2);  // not a unit vector
   EXPECT_FALSE(WriteArtifactFile(path, bad, &error));
-  std::ifstream again(path, std::ios::binary);
-  const std::string after((std::istreambuf_iterator<char>(again)), std::istreambuf_iterator<char>());
-  EXPECT_EQ(before, after);
-  // No temporary file is left behind.
-  EXPECT_NE(::access((dir + "/a.graspdb.tmp").c_str(), F_OK), 0);
+  EXPECT_EQ(Slurp(path), before);
+  EXPECT_TRUE(Temporaries(dir).empty());
+}
+
+TEST(WriterTest, FailedRenameRemovesItsTemporaries) {
+  // The second target is a directory: both temporaries get written, the
+  // second rename fails, and nothing may be left behind.
+  const std::string dir = testing::TempDir();
+  const std::string blocked = dir + "/b.txt";
+  ASSERT_EQ(::mkdir(blocked.c_str(), 0755), 0);
+  std::string error;
+  EXPECT_FALSE(WriteFilesAtomically({{dir + "/c.txt", "one"}, {blocked, "two"}}, &error));
+  EXPECT_NE(error.find("b.txt: cannot rename"), std::string::npos) << error;
+  EXPECT_TRUE(Temporaries(dir).empty()) << ::testing::PrintToString(Temporaries(dir));
+}
+
+TEST(WriterTest, FailedFirstWriteTouchesNoTarget) {
+  const std::string dir = testing::TempDir();
+  std::string error;
+  ASSERT_TRUE(WriteFileAtomically(dir + "/x.txt", std::string_view("old"), &error));
+  EXPECT_FALSE(WriteFilesAtomically({{dir + "/x.txt", "new"}, {dir + "/missing/y.txt", "new"}}, &error));
+  EXPECT_EQ(Slurp(dir + "/x.txt"), "old");
+  EXPECT_TRUE(Temporaries(dir).empty());
 }
 
 TEST(WriterTest, UnwritableDirectoryIsAOneLineError) {
@@ -258,6 +293,87 @@ TEST(WriterTest, UnwritableDirectoryIsAOneLineError) {
   EXPECT_FALSE(WriteArtifactFile("/nonexistent_dir_graspdb/a.graspdb", MakeMinimalArtifact(), &error));
   EXPECT_NE(error.find("/nonexistent_dir_graspdb/a.graspdb"), std::string::npos) << error;
   EXPECT_EQ(error.find('\n'), std::string::npos);
+}
+
+TEST(FormatTest, SectionsOutOfOrderAreRefused) {
+  std::vector<unsigned char> bytes = Serialize(MakeMinimalArtifact());
+  // Swap the tags of two equally shaped directory entries? They differ in
+  // size, so swap the names only: the directory then lists EDGE before PPLY.
+  const auto dir = testing::Directory(bytes);
+  size_t ppl = 0, edg = 0;
+  for (size_t i = 0; i < dir.size(); ++i) {
+    if (dir[i].tag == "PPLY") ppl = i;
+    if (dir[i].tag == "EDGE") edg = i;
+  }
+  std::memcpy(bytes.data() + testing::kHeaderSize + ppl * testing::kEntrySize, "EDGE", 4);
+  std::memcpy(bytes.data() + testing::kHeaderSize + edg * testing::kEntrySize, "PPLY", 4);
+  Reseal(&bytes);
+  const LoadResult r = Parse(bytes);
+  EXPECT_EQ(r.status, LoadStatus::kBadDirectory) << r.message;
+  EXPECT_NE(r.message.find("expected PPLY"), std::string::npos) << r.message;
+}
+
+// Each invariant below is checked by the reader; the writer runs the reader,
+// so serializing a violating artifact fails with the reader's message.
+std::string WriteError(const Artifact& a) {
+  std::vector<unsigned char> bytes;
+  std::string error;
+  EXPECT_FALSE(SerializeArtifact(a, &bytes, &error));
+  return error;
+}
+
+TEST(FormatTest, GraspKindMustMatchItsPrimitive) {
+  Artifact a = MakeMinimalArtifact();
+  a.grasps[0].primitive = 0;  // a cylinder-side grasp on the plane
+  EXPECT_NE(WriteError(a).find("cylinder_side grasp on a plane"), std::string::npos);
+}
+
+TEST(FormatTest, PreGraspMustBeTheStandoffBehindTheGrasp) {
+  Artifact a = MakeMinimalArtifact();
+  a.grasps[1].X_OPre = a.grasps[1].X_OG * Eigen::Translation3d(0, 0, -0.05);
+  EXPECT_NE(WriteError(a).find("X_OPre is not X_OG moved back"), std::string::npos);
+}
+
+TEST(FormatTest, PolygonMustBeConvexAndCounterClockwise) {
+  Artifact a = MakeMinimalArtifact();
+  std::reverse(a.primitives[0].polygon.begin(), a.primitives[0].polygon.end());
+  EXPECT_NE(WriteError(a).find("polygon"), std::string::npos);
+  a = MakeMinimalArtifact();
+  a.primitives[0].polygon.insert(a.primitives[0].polygon.begin() + 2, Eigen::Vector2d(0.0, 0.0));  // a dent
+  EXPECT_NE(WriteError(a).find("not convex"), std::string::npos);
+}
+
+TEST(FormatTest, MetaValuesMustBeUtf8) {
+  Artifact a = MakeMinimalArtifact();
+  a.meta.emplace_back("note", std::string("caf\xC3", 4));  // cut-off two-byte sequence
+  EXPECT_NE(WriteError(a).find("not UTF-8"), std::string::npos);
+  a = MakeMinimalArtifact();
+  a.meta.emplace_back("note", "Greifer \xC3\xBC\xE2\x9C\x93");
+  std::vector<unsigned char> bytes;
+  std::string error;
+  EXPECT_TRUE(SerializeArtifact(a, &bytes, &error)) << error;
+}
+
+TEST(FormatTest, DiscreteSymmetryMustBeAWholeTurnInOrderSteps) {
+  Artifact a = MakeMinimalArtifact();
+  Symmetry s;
+  s.kind = SymmetryKind::kDiscreteRotation;
+  s.axis = Eigen::Vector3d::UnitX();
+  s.order = 4;
+  s.angle = 1.5 * M_PI;  // 270 degrees: three quarter turns, fine
+  a.symmetries.push_back(s);
+  std::vector<unsigned char> bytes;
+  std::string error;
+  EXPECT_TRUE(SerializeArtifact(a, &bytes, &error)) << error;
+  a.symmetries.back().angle = 1.0;
+  EXPECT_NE(WriteError(a).find("not a whole turn"), std::string::npos);
+}
+
+TEST(FormatTest, EdgeEndpointsAreOrderedByType) {
+  Artifact a = MakeMinimalArtifact();
+  std::swap(a.primitives[0], a.primitives[1]);  // cylinder now p0, plane p1: edge p0-p1 is cylinder-plane
+  for (auto& g : a.grasps) g.primitive = 0;
+  EXPECT_NE(WriteError(a).find("type of a must not exceed type of b"), std::string::npos);
 }
 
 TEST(MappedArtifactTest, OpensAFileAndReportsMissingOnes) {
@@ -269,6 +385,7 @@ TEST(MappedArtifactTest, OpensAFileAndReportsMissingOnes) {
   EXPECT_EQ(mapped->view().Meta("name"), "test_object");
   EXPECT_EQ(mapped->view().surface.size(), 4u);
   EXPECT_NEAR(mapped->view().distance_grid.SignedDistance(Eigen::Vector3d(0, -0.03, -0.01)), -0.01, 1e-6);
+  EXPECT_EQ(mapped->view().distance_grid.SignedDistance(Eigen::Vector3d(std::nan(""), 0, 0)), INFINITY);
 
   const LoadResult missing = MappedArtifact::Open(path + ".nope", {}, &mapped);
   EXPECT_EQ(missing.status, LoadStatus::kCannotOpen);

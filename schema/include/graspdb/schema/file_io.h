@@ -4,6 +4,8 @@
 #include <cstddef>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 namespace graspdb::schema {
 
@@ -11,10 +13,14 @@ namespace graspdb::schema {
 // directory is written, flushed to disk and renamed over `path`, so readers
 // see either the old file or the whole new one. Returns false and sets
 // `error` (one line naming the file) on failure, leaving `path` untouched.
-[[nodiscard]] bool WriteFileAtomically(const std::string& path, const void* data, std::size_t size,
-                                       std::string* error);
-[[nodiscard]] bool WriteFileAtomically(const std::string& path, std::string_view text,
-                                       std::string* error);
+[[nodiscard]] bool WriteFileAtomically(const std::string& path, const void* data, std::size_t size, std::string* error);
+[[nodiscard]] bool WriteFileAtomically(const std::string& path, std::string_view text, std::string* error);
+
+// Several files that belong together (an artifact and its dump): all are
+// written to temporary files first and renamed only when every write
+// succeeded, so a failed write leaves every target as it was.
+[[nodiscard]] bool WriteFilesAtomically(const std::vector<std::pair<std::string, std::string>>& path_and_bytes,
+                                        std::string* error);
 
 // A read-only memory map of a whole file. Move-only; unmaps on destruction.
 class MappedFile {

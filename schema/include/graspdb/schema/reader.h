@@ -60,8 +60,7 @@ struct ArtifactView {
 };
 
 // Validates `size` bytes at `data` and fills `view`, which points into them.
-LoadResult ParseArtifact(const unsigned char* data, std::size_t size, const ReadOptions& options,
-                         ArtifactView* view);
+LoadResult ParseArtifact(const unsigned char* data, std::size_t size, const ReadOptions& options, ArtifactView* view);
 
 // An artifact file mapped read-only and validated once; immutable afterwards
 // and safe to share between threads.
@@ -82,7 +81,6 @@ class MappedArtifact {
 };
 
 // Reads a whole artifact into owning values (tools and tests).
-LoadResult ReadArtifactFile(const std::string& path, Artifact* artifact,
-                            const ReadOptions& options = {});
+LoadResult ReadArtifactFile(const std::string& path, Artifact* artifact, const ReadOptions& options = {});
 
 }  // namespace graspdb::schema

@@ -99,8 +99,8 @@ struct Grasp {
   Eigen::Vector3d parameters = Eigen::Vector3d::Zero();
   Eigen::Isometry3d X_OG = Eigen::Isometry3d::Identity();    // grasp pose
   Eigen::Isometry3d X_OPre = Eigen::Isometry3d::Identity();  // pre-grasp pose
-  double width = 0.0;  // object width between the jaws at closure (m)
-  double score = 0.0;  // preference in [0, 1], higher first
+  double width = 0.0;                                        // object width between the jaws at closure (m)
+  double score = 0.0;                                        // preference in [0, 1], higher first
 
   // Stable, human-readable key, e.g. "cylinder_side/p0/t=+0.0200/phi=090.0".
   std::string Key() const;
@@ -115,12 +115,12 @@ struct GripperBox {
 // A parallel-jaw gripper: a palm box and two finger boxes that slide along y.
 struct Gripper {
   std::string name;
-  double max_opening = 0.0;         // largest jaw distance (m)
-  double clearance = 0.0;           // approach opening = width + clearance (m)
-  double pre_grasp_standoff = 0.0;  // pre-grasp distance back along -z (m)
-  Eigen::Vector3d finger_size = Eigen::Vector3d::Zero();  // x width, y thickness, z length
-  double pad_length = 0.0;  // contact pad length from the fingertip along -z (m)
-  Eigen::Vector3d palm_size = Eigen::Vector3d::Zero();  // x, y, z; behind the fingers
+  double max_opening = 0.0;                                // largest jaw distance (m)
+  double clearance = 0.0;                                  // approach opening = width + clearance (m)
+  double pre_grasp_standoff = 0.0;                         // pre-grasp distance back along -z (m)
+  Eigen::Vector3d finger_size = Eigen::Vector3d::Zero();   // x width, y thickness, z length
+  double pad_length = 0.0;                                 // contact pad length from the fingertip along -z (m)
+  Eigen::Vector3d palm_size = Eigen::Vector3d::Zero();     // x, y, z; behind the fingers
   Eigen::Isometry3d X_FG = Eigen::Isometry3d::Identity();  // TCP in the robot flange frame
 
   // Collision boxes with the jaws `opening` apart: palm, left finger (-y), right finger (+y).
@@ -146,6 +146,7 @@ struct DistanceGridView {
   float Value(int i, int j, int k) const;
   // Trilinear interpolation; outside the grid, the nearest border value plus
   // the distance to the grid's box (keeps the sign and stays a lower bound).
+  // A non-finite point gives +infinity.
   double SignedDistance(const Eigen::Vector3d& p_O) const;
 };
 
@@ -170,6 +171,9 @@ struct SurfaceSamplesView {
 
 // Free-form facts about how the artifact was made, sorted by key.
 using MetaEntries = std::vector<std::pair<std::string, std::string>>;
+
+// The value of `key` in `meta`, or empty.
+std::string FindMeta(const MetaEntries& meta, std::string_view key);
 
 // Everything an artifact holds, as owning values.
 struct Artifact {
