@@ -24,7 +24,8 @@ using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using PointNormalIndex = std::tuple<Kernel::Point_3, Kernel::Vector_3, int>;
 using PointMap = CGAL::Nth_of_tuple_property_map<0, PointNormalIndex>;
 using NormalMap = CGAL::Nth_of_tuple_property_map<1, PointNormalIndex>;
-using Traits = CGAL::Shape_detection::Efficient_RANSAC_traits<Kernel, std::vector<PointNormalIndex>, PointMap, NormalMap>;
+using Traits =
+    CGAL::Shape_detection::Efficient_RANSAC_traits<Kernel, std::vector<PointNormalIndex>, PointMap, NormalMap>;
 using Ransac = CGAL::Shape_detection::Efficient_RANSAC<Traits>;
 using RansacPlane = CGAL::Shape_detection::Plane<Traits>;
 using RansacCylinder = CGAL::Shape_detection::Cylinder<Traits>;
@@ -33,13 +34,14 @@ using RansacSphere = CGAL::Shape_detection::Sphere<Traits>;
 Eigen::Vector3d ToEigen(const Kernel::Point_3& p) { return {p.x(), p.y(), p.z()}; }
 Eigen::Vector3d ToEigen(const Kernel::Vector_3& v) { return {v.x(), v.y(), v.z()}; }
 
-// Sign convention for undirected axes: the largest component is positive
-// (near-ties go to the lower coordinate, so tiny refit changes never flip it).
+// Sign convention for undirected axes: the largest component is positive,
+// where components within 1e-3 of the largest tie and go to the lower
+// coordinate (refit noise is ~1e-5, so a refit never flips the sign).
 Eigen::Vector3d CanonicalAxis(Eigen::Vector3d a) {
   a.normalize();
   const double largest = a.cwiseAbs().maxCoeff();
   for (int k = 0; k < 3; ++k)
-    if (std::abs(a[k]) > largest - 1e-6) return a[k] < 0 ? Eigen::Vector3d(-a) : a;
+    if (std::abs(a[k]) > largest - 1e-3) return a[k] < 0 ? Eigen::Vector3d(-a) : a;
   return a;
 }
 
@@ -166,21 +168,29 @@ bool DetectionOptions::IsValid(std::string* error) const {
     *error = m;
     return false;
   };
-  if (!(epsilon > 0 && std::isfinite(epsilon))) return fail("epsilon must be > 0 (derive it from the input), got " + std::to_string(epsilon));
-  if (!(cluster_epsilon > 0 && std::isfinite(cluster_epsilon))) return fail("cluster_epsilon must be > 0, got " + std::to_string(cluster_epsilon));
-  if (!(normal_angle > 0 && normal_angle < M_PI / 2)) return fail("normal_angle must be in (0, pi/2), got " + std::to_string(normal_angle));
-  if (!(probability > 0 && probability < 1)) return fail("probability must be in (0, 1), got " + std::to_string(probability));
+  if (!(epsilon > 0 && std::isfinite(epsilon)))
+    return fail("epsilon must be > 0 (derive it from the input), got " + std::to_string(epsilon));
+  if (!(cluster_epsilon > 0 && std::isfinite(cluster_epsilon)))
+    return fail("cluster_epsilon must be > 0, got " + std::to_string(cluster_epsilon));
+  if (!(normal_angle > 0 && normal_angle < M_PI / 2))
+    return fail("normal_angle must be in (0, pi/2), got " + std::to_string(normal_angle));
+  if (!(probability > 0 && probability < 1))
+    return fail("probability must be in (0, 1), got " + std::to_string(probability));
   if (min_points < 3) return fail("min_points must be >= 3");
   if (!planes && !cylinders && !spheres) return fail("no primitive type enabled");
-  if (!(min_radius >= 0 && max_radius > min_radius)) return fail("radius range must satisfy 0 <= min_radius < max_radius");
+  if (!(min_radius >= 0 && max_radius > min_radius))
+    return fail("radius range must satisfy 0 <= min_radius < max_radius");
   return true;
 }
 
 double SurfaceDistance(const Primitive& p, const Eigen::Vector3d& x) {
   switch (p.type) {
-    case PrimitiveType::kPlane: return std::abs((x - p.position).dot(p.direction));
-    case PrimitiveType::kCylinder: return std::abs(LineDistance(x, p.position, p.direction) - p.radius);
-    case PrimitiveType::kSphere: return std::abs((x - p.position).norm() - p.radius);
+    case PrimitiveType::kPlane:
+      return std::abs((x - p.position).dot(p.direction));
+    case PrimitiveType::kCylinder:
+      return std::abs(LineDistance(x, p.position, p.direction) - p.radius);
+    case PrimitiveType::kSphere:
+      return std::abs((x - p.position).norm() - p.radius);
   }
   return INFINITY;
 }

@@ -119,15 +119,22 @@ PlaneFit FitPlane(const std::vector<Eigen::Vector3d>& points) {
   return fit;
 }
 
+// Both fits report the RMS of the parameters they return, converged or not,
+// so a caller that filters on fit quality never sees a flattering zero.
 CylinderFit FitCylinder(const std::vector<Eigen::Vector3d>& points, const CylinderFit& initial, double fixed_radius) {
   CylinderFit fit = initial;
   fit.axis = initial.axis.normalized();
-  if (points.size() < 6) return fit;
+  fit.converged = false;
+  if (points.empty()) return fit;
   CylinderResidual functor(points, fit, fixed_radius);
-  Eigen::VectorXd x = Eigen::VectorXd::Zero(functor.inputs());
-  if (fixed_radius <= 0) x[4] = initial.radius;
-  fit.converged = Minimize(functor, &x);
-  if (!fit.converged) return initial;
+  const Eigen::VectorXd x0 = [&] {
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(functor.inputs());
+    if (fixed_radius <= 0) x[4] = initial.radius;
+    return x;
+  }();
+  Eigen::VectorXd x = x0;
+  if (points.size() >= 6) fit.converged = Minimize(functor, &x);
+  if (!fit.converged) x = x0;
   functor.Unpack(x, &fit.point, &fit.axis, &fit.radius);
   Eigen::VectorXd f(functor.values());
   functor(x, f);
@@ -137,13 +144,15 @@ CylinderFit FitCylinder(const std::vector<Eigen::Vector3d>& points, const Cylind
 
 SphereFit FitSphere(const std::vector<Eigen::Vector3d>& points, const SphereFit& initial, double fixed_radius) {
   SphereFit fit = initial;
-  if (points.size() < 4) return fit;
+  fit.converged = false;
+  if (points.empty()) return fit;
   SphereResidual functor(points, fixed_radius);
-  Eigen::VectorXd x(functor.inputs());
-  x.head<3>() = initial.center;
-  if (fixed_radius <= 0) x[3] = initial.radius;
-  fit.converged = Minimize(functor, &x);
-  if (!fit.converged) return initial;
+  Eigen::VectorXd x0(functor.inputs());
+  x0.head<3>() = initial.center;
+  if (fixed_radius <= 0) x0[3] = initial.radius;
+  Eigen::VectorXd x = x0;
+  if (points.size() >= 4) fit.converged = Minimize(functor, &x);
+  if (!fit.converged) x = x0;
   fit.center = x.head<3>();
   fit.radius = functor.Radius(x);
   Eigen::VectorXd f(functor.values());

@@ -89,8 +89,9 @@ std::vector<PrimitiveEdge> BuildPrimitiveGraph(const std::vector<Primitive>& pri
       edges.push_back(e);
     }
   }
-  std::sort(edges.begin(), edges.end(),
-            [](const PrimitiveEdge& x, const PrimitiveEdge& y) { return std::make_pair(x.a, x.b) < std::make_pair(y.a, y.b); });
+  std::sort(edges.begin(), edges.end(), [](const PrimitiveEdge& x, const PrimitiveEdge& y) {
+    return std::make_pair(x.a, x.b) < std::make_pair(y.a, y.b);
+  });
   return edges;
 }
 

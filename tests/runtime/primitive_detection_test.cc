@@ -81,10 +81,16 @@ TEST(PrimitiveDetectionTest, RadiusRangeDropsOthers) {
   o.min_radius = 0.022;
   o.max_radius = 0.03;
   const DetectionResult r = DetectPrimitives(Scene(4, 0.0), o);
-  for (const auto& d : r.primitives)
-    if (d.primitive.type != PrimitiveType::kPlane) {
-      EXPECT_EQ(d.primitive.type, PrimitiveType::kSphere);
+  size_t spheres = 0;
+  for (const auto& d : r.primitives) {
+    EXPECT_NE(d.primitive.type, PrimitiveType::kCylinder) << "the 20 mm cylinder is outside the range";
+    if (d.primitive.type == PrimitiveType::kSphere) {
+      ++spheres;
+      EXPECT_GE(d.primitive.radius, o.min_radius);
+      EXPECT_LE(d.primitive.radius, o.max_radius);
     }
+  }
+  EXPECT_EQ(spheres, 1u) << "the 25 mm sphere is inside the range";
 }
 
 TEST(PrimitiveDetectionTest, TooFewPointsFindNothing) {

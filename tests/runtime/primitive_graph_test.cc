@@ -47,7 +47,8 @@ TEST(EdgeAttributesTest, TeeOfTwoCylinders) {
 }
 
 TEST(EdgeAttributesTest, SkewCylindersGiveTheirAxisDistance) {
-  const std::vector<Primitive> p = {Cylinder({0, 0, 0}, {1, 0, 0}, 0.01, 0.05), Cylinder({0.01, 0, 0.03}, {0, 1, 1}, 0.01, 0.05)};
+  const std::vector<Primitive> p = {Cylinder({0, 0, 0}, {1, 0, 0}, 0.01, 0.05),
+                                    Cylinder({0.01, 0, 0.03}, {0, 1, 1}, 0.01, 0.05)};
   const PrimitiveEdge e = ComputeEdgeAttributes(p, 0, 1, GraphOptions{});
   EXPECT_NEAR(e.angle, M_PI / 2, 1e-12);
   // Lines x-axis and (0.01, t, 0.03 + t)/√2 param: closest points at x = 0.01 and t = -0.03 ... distance 0.03/√2.
@@ -98,9 +99,10 @@ TEST(PrimitiveGraphTest, JoinsOnlyPrimitivesWhoseSupportsTouch) {
     for (size_t i = before; i < pts.size(); ++i) supports[size_t(which)].push_back(int(i));
   };
   add(0, [&] { testing::AddPlane(&pts, {0, 0, 0}, {0, 0, 1}, 0.05, 2000, rng); });
-  add(1, [&] { testing::AddSphere(&pts, {0, 0, 0.02}, 0.02, 2000, rng); });     // touches the plane
-  add(2, [&] { testing::AddSphere(&pts, {0.3, 0, 0.02}, 0.02, 2000, rng); });   // far away
-  const std::vector<Primitive> prims = {Plane({0, 0, 0}, {0, 0, 1}), Sphere({0, 0, 0.02}, 0.02), Sphere({0.3, 0, 0.02}, 0.02)};
+  add(1, [&] { testing::AddSphere(&pts, {0, 0, 0.02}, 0.02, 2000, rng); });    // touches the plane
+  add(2, [&] { testing::AddSphere(&pts, {0.3, 0, 0.02}, 0.02, 2000, rng); });  // far away
+  const std::vector<Primitive> prims = {Plane({0, 0, 0}, {0, 0, 1}), Sphere({0, 0, 0.02}, 0.02),
+                                        Sphere({0.3, 0, 0.02}, 0.02)};
   GraphOptions o;
   o.adjacency_distance = 0.005;
   const std::vector<PrimitiveEdge> edges = BuildPrimitiveGraph(prims, supports, pts, o);

@@ -10,7 +10,7 @@
 namespace graspdb::runtime {
 
 struct PlaneFit {
-  Eigen::Vector3d point = Eigen::Vector3d::Zero();   // centroid of the points
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();    // centroid of the points
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // unit; sign unspecified
   double rms = 0.0;
 };
@@ -36,7 +36,6 @@ PlaneFit FitPlane(const std::vector<Eigen::Vector3d>& points);
 // at that value (primitives with predetermined parameters).
 CylinderFit FitCylinder(const std::vector<Eigen::Vector3d>& points, const CylinderFit& initial,
                         double fixed_radius = 0.0);
-SphereFit FitSphere(const std::vector<Eigen::Vector3d>& points, const SphereFit& initial,
-                    double fixed_radius = 0.0);
+SphereFit FitSphere(const std::vector<Eigen::Vector3d>& points, const SphereFit& initial, double fixed_radius = 0.0);
 
 }  // namespace graspdb::runtime
