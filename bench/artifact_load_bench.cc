@@ -23,8 +23,9 @@ const std::string& LargeArtifact() {
     o.distance_grid.cells_on_longest_side = 96;
     o.surface_samples = 8192;
     compiler::CompileReport report;
-    const Artifact a = compiler::CompileModel(std::string(GRASPDB_SOURCE_DIR) + "/models/objects/pipe_tee.obj",
-                                              std::string(GRASPDB_SOURCE_DIR) + "/models/grippers/parallel_jaw.json", o, &report);
+    const Artifact a =
+        compiler::CompileModel(std::string(GRASPDB_SOURCE_DIR) + "/models/objects/pipe_tee.obj",
+                               std::string(GRASPDB_SOURCE_DIR) + "/models/grippers/parallel_jaw.json", o, &report);
     const std::string out = "/tmp/graspdb_bench_pipe_tee_fine.graspdb";
     std::string error;
     if (!schema::WriteArtifactFile(out, a, &error)) throw std::runtime_error(error);

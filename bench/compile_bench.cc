@@ -87,7 +87,8 @@ int main(int argc, char** argv) {
     for (const auto& [point, axis, radius] : m.cylinders_at) {
       const Primitive* best = nullptr;
       for (const Primitive& p : a.primitives)
-        if (p.type == PrimitiveType::kCylinder && (!best || (p.position - point).cross(axis).norm() < (best->position - point).cross(axis).norm()))
+        if (p.type == PrimitiveType::kCylinder &&
+            (!best || (p.position - point).cross(axis).norm() < (best->position - point).cross(axis).norm()))
           best = &p;
       if (!best) continue;
       ++matched;
@@ -97,7 +98,9 @@ int main(int argc, char** argv) {
     for (const auto& [centre, radius] : m.spheres_at) {
       const Primitive* best = nullptr;
       for (const Primitive& p : a.primitives)
-        if (p.type == PrimitiveType::kSphere && (!best || (p.position - centre).norm() < (best->position - centre).norm())) best = &p;
+        if (p.type == PrimitiveType::kSphere &&
+            (!best || (p.position - centre).norm() < (best->position - centre).norm()))
+          best = &p;
       if (!best) continue;
       ++matched;
       radius_err = std::max(radius_err, std::abs(best->radius - radius));
@@ -105,7 +108,8 @@ int main(int argc, char** argv) {
     for (const Eigen::Vector3d& n : m.plane_normals) {
       double best = 180;
       for (const Primitive& p : a.primitives)
-        if (p.type == PrimitiveType::kPlane) best = std::min(best, std::acos(std::clamp(p.direction.dot(n), -1.0, 1.0)) * 180 / M_PI);
+        if (p.type == PrimitiveType::kPlane)
+          best = std::min(best, std::acos(std::clamp(p.direction.dot(n), -1.0, 1.0)) * 180 / M_PI);
       if (best < 1) ++matched;
       axis_err = std::max(axis_err, best);
     }
@@ -118,8 +122,9 @@ int main(int argc, char** argv) {
     r.axis_err = Fmt("%.4f", axis_err);
     r.spurious = std::to_string(a.primitives.size() > matched ? a.primitives.size() - matched : 0) +
                  (matched < truth ? " (" + std::to_string(truth - matched) + " missed)" : "");
-    r.symmetries = std::to_string(rep.continuous_symmetries) + "+" + std::to_string(rep.discrete_symmetries) + " (true " +
-                   std::to_string(m.continuous_symmetries) + "+" + std::to_string(m.discrete_symmetries) + ")";
+    r.symmetries = std::to_string(rep.continuous_symmetries) + "+" + std::to_string(rep.discrete_symmetries) +
+                   " (true " + std::to_string(m.continuous_symmetries) + "+" + std::to_string(m.discrete_symmetries) +
+                   ")";
     r.grasps = std::to_string(rep.grasps.sampled) + " / " + std::to_string(rep.grasps.kept);
     r.size = Fmt("%.0f", double(Bytes(a)) / 1024);
     r.median = Fmt("%.3f", Quantile(t, 0.5));
@@ -147,7 +152,8 @@ int main(int argc, char** argv) {
     r.name = "ycb_master_chef_can (scan)";
     r.primitives = Counts(rep.planes, rep.cylinders, rep.spheres);
     r.truth = "body: 1 cyl r≈51 mm";
-    r.radius_err = body > 0 ? Fmt("%.2f", std::abs(body - 0.051) * 1000) + " (body r " + Fmt("%.2f", body * 1000) + ")" : "body missed";
+    r.radius_err = body > 0 ? Fmt("%.2f", std::abs(body - 0.051) * 1000) + " (body r " + Fmt("%.2f", body * 1000) + ")"
+                            : "body missed";
     r.axis_err = Fmt("%.3f", body_axis);
     r.spurious = "-";
     r.symmetries = std::to_string(rep.continuous_symmetries) + "+" + std::to_string(rep.discrete_symmetries);
@@ -156,16 +162,17 @@ int main(int argc, char** argv) {
     r.median = Fmt("%.3f", Quantile(t, 0.5));
     r.p95 = Fmt("%.3f", Quantile(t, 0.95));
     rows.push_back(r);
-    ycb_note = "YCB can: epsilon " + Fmt("%.3f", rep.epsilon * 1000) + " mm (scan mode), coverage " + Fmt("%.1f", rep.coverage * 100) + " %";
+    ycb_note = "YCB can: epsilon " + Fmt("%.3f", rep.epsilon * 1000) + " mm (scan mode), coverage " +
+               Fmt("%.1f", rep.coverage * 100) + " %";
   }
 
   std::cout << "| model | primitives found | true | max radius error (mm) | max axis/normal error (deg) | spurious | "
                "symmetries cont+disc | grasps sampled / kept | artifact (KiB) | compile median (s) | p95 (s) |\n"
                "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const Row& r : rows)
-    std::cout << "| " << r.name << " | " << r.primitives << " | " << r.truth << " | " << r.radius_err << " | " << r.axis_err
-              << " | " << r.spurious << " | " << r.symmetries << " | " << r.grasps << " | " << r.size << " | " << r.median
-              << " | " << r.p95 << " |\n";
+    std::cout << "| " << r.name << " | " << r.primitives << " | " << r.truth << " | " << r.radius_err << " | "
+              << r.axis_err << " | " << r.spurious << " | " << r.symmetries << " | " << r.grasps << " | " << r.size
+              << " | " << r.median << " | " << r.p95 << " |\n";
   std::cout << "\n" << runs << " runs per model. " << ycb_note << "\n";
   return 0;
 }

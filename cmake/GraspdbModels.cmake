@@ -5,7 +5,7 @@
 # Compiles a grasp database at build time with graspc. Creates a target
 # <name> (built by default); the artifact's meta.name is NAME (default <name>) and sets its GRASPDB_ARTIFACT property to the
 # artifact's path. The artifact is rebuilt when the mesh, the gripper file,
-# the options or the graspc executable change.
+# the options, graspc or graspdb's libraries change.
 include_guard(GLOBAL)
 
 function(graspdb_add_model name)
@@ -60,6 +60,7 @@ function(graspdb_add_model name)
     OUTPUT ${outputs}
     COMMAND graspdb::graspc ${args}
     DEPENDS "${model}" "${gripper}" "${stamp}" graspdb::graspc $<TARGET_FILE:graspdb::graspc>
+            $<TARGET_FILE:graspdb::compiler> $<TARGET_FILE:graspdb::runtime> $<TARGET_FILE:graspdb::schema>
     COMMENT "graspdb: compiling ${name}"
     VERBATIM)
   add_custom_target(${name} ALL DEPENDS ${outputs})

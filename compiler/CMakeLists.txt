@@ -6,7 +6,7 @@ find_package(fcl REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 
-add_library(graspdb_compiler
+graspdb_add_library(graspdb_compiler EXPORT_NAME compiler SOURCES
   src/catalog.cc
   src/compile.cc
   src/distance_grid.cc
@@ -18,16 +18,10 @@ add_library(graspdb_compiler
   src/surface_sampling.cc
   src/symmetry.cc
 )
-add_library(graspdb::compiler ALIAS graspdb_compiler)
-set_target_properties(graspdb_compiler PROPERTIES EXPORT_NAME compiler OUTPUT_NAME graspdb_compiler)
-target_include_directories(graspdb_compiler PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(graspdb_compiler
   PUBLIC graspdb::runtime graspdb::schema
   PRIVATE assimp::assimp CGAL::CGAL fcl nlohmann_json::nlohmann_json OpenSSL::Crypto)
 target_compile_definitions(graspdb_compiler PRIVATE GRASPDB_VERSION="${PROJECT_VERSION}")
-graspdb_target_defaults(graspdb_compiler)
 
 add_executable(graspc tools/graspc.cc)
 add_executable(graspdb::graspc ALIAS graspc)

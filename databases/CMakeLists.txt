@@ -18,13 +18,18 @@ foreach(i RANGE ${last})
   if(no_units)
     set(units m)
   endif()
+  string(JSON kind ERROR_VARIABLE no_kind GET "${catalog_json}" models ${i} kind)
+  if(no_kind)
+    set(kind cad)
+  endif()
   graspdb_add_model(database_${name}
     MODEL "${PROJECT_SOURCE_DIR}/models/objects/${mesh}"
     GRIPPER "${PROJECT_SOURCE_DIR}/models/objects/${gripper}"
     UNITS ${units}
     OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/${name}.graspdb"
     DUMP "${CMAKE_CURRENT_BINARY_DIR}/${name}.graspdb.txt"
-    NAME ${name})
+    NAME ${name}
+    OPTIONS --mesh-kind ${kind})
   list(APPEND GRASPDB_SHIPPED_MODELS ${name})
   list(APPEND refresh_commands
     COMMAND ${CMAKE_COMMAND} -E copy "${CMAKE_CURRENT_BINARY_DIR}/${name}.graspdb" "${CMAKE_CURRENT_SOURCE_DIR}/${name}.graspdb"

@@ -24,24 +24,28 @@ Catalog LoadCatalog(const std::string& path) {
     throw CompileError(path + ": malformed catalogue: " + e.what());
   }
   auto fail = [&path](const std::string& m) { throw CompileError(path + ": " + m); };
-  if (!j.is_object() || j.value("format", "") != "graspdb-catalog/1") fail("expected \"format\": \"graspdb-catalog/1\"");
+  if (!j.is_object() || j.value("format", "") != "graspdb-catalog/1")
+    fail("expected \"format\": \"graspdb-catalog/1\"");
   const size_t slash = path.find_last_of('/');
   const std::string dir = slash == std::string::npos ? "" : path.substr(0, slash + 1);
   auto resolve = [&dir](const std::string& p) { return !p.empty() && p[0] == '/' ? p : dir + p; };
   Catalog c;
   if (!j.contains("gripper") || !j["gripper"].is_string()) fail("\"gripper\" must name a gripper file");
   c.gripper_path = resolve(j["gripper"].get<std::string>());
-  if (!j.contains("models") || !j["models"].is_array() || j["models"].empty()) fail("\"models\" must be a non-empty array");
+  if (!j.contains("models") || !j["models"].is_array() || j["models"].empty())
+    fail("\"models\" must be a non-empty array");
   std::set<std::string> names;
   for (const auto& m : j["models"]) {
     CatalogEntry e;
-    if (!m.is_object() || !m.contains("name") || !m.contains("mesh") || !m["name"].is_string() || !m["mesh"].is_string())
+    if (!m.is_object() || !m.contains("name") || !m.contains("mesh") || !m["name"].is_string() ||
+        !m["mesh"].is_string())
       fail("every model needs \"name\" and \"mesh\" strings, got " + m.dump());
     e.name = m["name"].get<std::string>();
     e.mesh_path = resolve(m["mesh"].get<std::string>());
     e.units = m.value("units", "m");
     double scale;
-    if (!UnitScale(e.units, &scale)) fail("model '" + e.name + "': units must be m, cm, mm or in, got '" + e.units + "'");
+    if (!UnitScale(e.units, &scale))
+      fail("model '" + e.name + "': units must be m, cm, mm or in, got '" + e.units + "'");
     const std::string kind = m.value("kind", "cad");
     if (kind != "cad" && kind != "scan") fail("model '" + e.name + "': kind must be cad or scan, got '" + kind + "'");
     e.scanned = kind == "scan";

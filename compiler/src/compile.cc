@@ -76,13 +76,18 @@ bool CompileOptions::IsValid(std::string* error) const {
     *error = m;
     return false;
   };
-  if (samples < 1000 || samples > 5000000) return fail("samples must be in [1000, 5000000], got " + std::to_string(samples));
+  if (samples < 1000 || samples > 5000000)
+    return fail("samples must be in [1000, 5000000], got " + std::to_string(samples));
   if (surface_samples < 16 || surface_samples > 1000000) return fail("surface_samples must be in [16, 1000000]");
   if (!(crease_angle > 0 && crease_angle < M_PI / 2)) return fail("crease_angle must be in (0, 90) degrees");
-  if (!(min_primitive_fraction > 0 && min_primitive_fraction < 0.5)) return fail("min_primitive_fraction must be in (0, 0.5)");
-  if (!(grasps.cylinder_step > 0 && grasps.plane_step > 0 && grasps.angle_step > 0)) return fail("grasp steps must be > 0");
-  if (!(grasps.pre_grasp_standoff >= 0 && grasps.pre_grasp_standoff <= 1.0)) return fail("pre-grasp standoff must be in [0, 1] m");
-  if (grasps.sphere_directions < 1 || grasps.sphere_directions > 10000 || grasps.sphere_rolls < 1 || grasps.plane_directions < 1)
+  if (!(min_primitive_fraction > 0 && min_primitive_fraction < 0.5))
+    return fail("min_primitive_fraction must be in (0, 0.5)");
+  if (!(grasps.cylinder_step > 0 && grasps.plane_step > 0 && grasps.angle_step > 0))
+    return fail("grasp steps must be > 0");
+  if (!(grasps.pre_grasp_standoff >= 0 && grasps.pre_grasp_standoff <= 1.0))
+    return fail("pre-grasp standoff must be in [0, 1] m");
+  if (grasps.sphere_directions < 1 || grasps.sphere_directions > 10000 || grasps.sphere_rolls < 1 ||
+      grasps.plane_directions < 1)
     return fail("sphere_directions, sphere_rolls and plane_directions must be >= 1");
   if (distance_grid.cells_on_longest_side < 4 || distance_grid.cells_on_longest_side > 512)
     return fail("distance grid resolution must be in [4, 512] cells");
@@ -117,19 +122,20 @@ std::vector<std::pair<std::string, std::string>> CompileOptions::AsMeta() const 
 
 std::string CompileReport::BriefReport(const std::string& name, size_t artifact_bytes) const {
   std::ostringstream s;
-  s << name << ": primitives " << (planes + cylinders + spheres) << " (" << planes << " plane, " << cylinders << " cylinder, "
-    << spheres << " sphere), symmetries " << continuous_symmetries << " continuous + " << discrete_symmetries
-    << " discrete, grasps " << grasps.kept << " kept of " << grasps.sampled << " sampled (" << grasps.too_wide
-    << " too wide, " << grasps.colliding << " colliding), " << Fixed(seconds, 2) << " s, " << (artifact_bytes + 512) / 1024
-    << " KiB";
+  s << name << ": primitives " << (planes + cylinders + spheres) << " (" << planes << " plane, " << cylinders
+    << " cylinder, " << spheres << " sphere), symmetries " << continuous_symmetries << " continuous + "
+    << discrete_symmetries << " discrete, grasps " << grasps.kept << " kept of " << grasps.sampled << " sampled ("
+    << grasps.too_wide << " too wide, " << grasps.colliding << " colliding), " << Fixed(seconds, 2) << " s, "
+    << (artifact_bytes + 512) / 1024 << " KiB";
   return s.str();
 }
 
 Artifact CompileMesh(const TriangleMesh& mesh, const Gripper& gripper, const CompileOptions& options,
                      const MetaEntries& input_meta, CompileReport* report) {
   const auto start = std::chrono::steady_clock::now();
-  const std::string& name = options.name;
-  if (name.empty()) throw CompileError("the model needs a name");
+  if (options.name.empty()) throw CompileError("the model needs a name");
+  // Messages name the mesh file when there is one.
+  const std::string& name = options.source_label.empty() ? options.name : options.source_label;
   std::string error;
   if (!options.IsValid(&error)) throw CompileError(name + ": " + error);
   *report = CompileReport{};
@@ -168,7 +174,8 @@ Artifact CompileMesh(const TriangleMesh& mesh, const Gripper& gripper, const Com
   // tolerance is its tessellation, and a looser one would let a torus pass
   // as a chain of cylinders.
   constexpr double kRmsPerEpsilon = 0.35;
-  const double max_epsilon = options.mesh_kind == MeshKind::kScan ? std::max(base_epsilon, 0.01 * diagonal) : base_epsilon;
+  const double max_epsilon =
+      options.mesh_kind == MeshKind::kScan ? std::max(base_epsilon, 0.01 * diagonal) : base_epsilon;
   runtime::DetectionResult detected;
   double best_coverage = -1.0;
   size_t refused = 0;
@@ -204,7 +211,8 @@ Artifact CompileMesh(const TriangleMesh& mesh, const Gripper& gripper, const Com
   if (detected.primitives.empty() || best_coverage < kMinCoverage)
     throw CompileError(name + ": no primitive found: the best decomposition (epsilon " + Fixed(det.epsilon * 1000, 4) +
                        " mm) explains " + Fixed(100 * std::max(0.0, best_coverage), 1) + " % of the surface, " +
-                       std::to_string(refused) + " patches fit no better than epsilon: the model is not made of planes, "
+                       std::to_string(refused) +
+                       " patches fit no better than epsilon: the model is not made of planes, "
                        "cylinders and spheres");
   report->merged_fragments = detected.merged_fragments;
   report->coverage = 1.0 - double(detected.unassigned_points) / double(samples.size());
@@ -218,9 +226,15 @@ Artifact CompileMesh(const TriangleMesh& mesh, const Gripper& gripper, const Com
     a.primitives.push_back(d.primitive);
     supports.push_back(std::move(d.support));
     switch (d.primitive.type) {
-      case PrimitiveType::kPlane: ++report->planes; break;
-      case PrimitiveType::kCylinder: ++report->cylinders; break;
-      case PrimitiveType::kSphere: ++report->spheres; break;
+      case PrimitiveType::kPlane:
+        ++report->planes;
+        break;
+      case PrimitiveType::kCylinder:
+        ++report->cylinders;
+        break;
+      case PrimitiveType::kSphere:
+        ++report->spheres;
+        break;
     }
   }
   runtime::GraphOptions graph;
@@ -241,18 +255,20 @@ Artifact CompileMesh(const TriangleMesh& mesh, const Gripper& gripper, const Com
   a.grasps = PruneGrasps(candidates, mesh, query, gripper, &report->grasps);
   if (a.grasps.empty())
     report->warnings.push_back(name + ": no grasp kept: " + std::to_string(report->grasps.too_wide) +
-                               " candidates are wider than the gripper opening (" + Fixed(gripper.max_opening * 1000, 1) +
-                               " mm minus " + Fixed(gripper.clearance * 1000, 1) + " mm clearance), " +
+                               " candidates are wider than the gripper opening (" +
+                               Fixed(gripper.max_opening * 1000, 1) + " mm minus " +
+                               Fixed(gripper.clearance * 1000, 1) + " mm clearance), " +
                                std::to_string(report->grasps.colliding) + " collide with the object");
 
   a.gripper = gripper;
+  a.gripper.pre_grasp_standoff = grasp_options.pre_grasp_standoff;  // --standoff overrides the gripper file
   a.surface = EvenSubset(samples, area, options.surface_samples);
   a.distance_grid = ComputeDistanceGrid(query, options.distance_grid);
 
   // Meta: what went in, never when or where it was built.
   MetaEntries& m = a.meta;
   m = input_meta;
-  m.emplace_back("name", name);
+  m.emplace_back("name", options.name);
   m.emplace_back("algorithm_version", std::to_string(kAlgorithmVersion));
   m.emplace_back("compiler", std::string("graspc ") + GRASPDB_VERSION);
   m.emplace_back("gripper.name", gripper.name);
@@ -262,7 +278,8 @@ Artifact CompileMesh(const TriangleMesh& mesh, const Gripper& gripper, const Com
     params += kv.first + "=" + kv.second + "\n";
   }
   m.emplace_back("params.sha256", Sha256Hex(params));
-  std::string inputs = "algorithm_version=" + std::to_string(kAlgorithmVersion) + "\nparams=" + Sha256Hex(params) + "\n";
+  std::string inputs =
+      "algorithm_version=" + std::to_string(kAlgorithmVersion) + "\nparams=" + Sha256Hex(params) + "\n";
   for (const auto& [k, v] : input_meta)
     if (k.size() > 7 && k.compare(k.size() - 7, 7, ".sha256") == 0) inputs += k + "=" + v + "\n";
   m.emplace_back("inputs.sha256", Sha256Hex(inputs));
@@ -293,6 +310,7 @@ Artifact CompileModel(const std::string& mesh_path, const std::string& gripper_p
       {"input.model.file", Basename(mesh_path)},
       {"input.model.sha256", Sha256OfFile(mesh_path)},
   };
+  o.source_label = mesh_path;
   Artifact a = CompileMesh(mesh, gripper, o, input_meta, report);
   report->mesh_vertices = mesh.vertices.size();
   report->mesh_faces = mesh.faces.size();

@@ -21,7 +21,8 @@ DistanceGrid ComputeDistanceGrid(const MeshQuery& query, const DistanceGridOptio
   const double jitter = grid.voxel * 1e-4 * std::sqrt(2.0);
   for (int k = 0; k < grid.dims.z(); ++k) {
     for (int j = 0; j < grid.dims.y(); ++j) {
-      const Eigen::Vector3d row = grid.origin + grid.voxel * Eigen::Vector3d(0, j, k) + Eigen::Vector3d(0, jitter, jitter * M_PI / 3);
+      const Eigen::Vector3d row =
+          grid.origin + grid.voxel * Eigen::Vector3d(0, j, k) + Eigen::Vector3d(0, jitter, jitter * M_PI / 3);
       const auto crossings = query.LineCrossingsX(row);
       size_t next = 0;
       int winding = 0;

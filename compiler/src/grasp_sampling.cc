@@ -8,8 +8,9 @@
 namespace graspdb::compiler {
 namespace {
 
-// Scores: cylinders before plane pairs before spheres (the paper prefers
-// cylinders to spheres); on a cylinder, the central part first.
+// Scores: cylinder sides (0.6-1.0) first, then plane pairs (0.45-0.55) and
+// cylinder ends (0.5), then spheres (0.4) -- the paper prefers cylinders to
+// spheres; on a cylinder, the central part first.
 constexpr double kCylinderSideBase = 0.6, kCylinderSideCentral = 0.4;
 constexpr double kCylinderEnd = 0.5;
 constexpr double kPlanePairBase = 0.45, kPlanePairCentral = 0.1;
@@ -87,7 +88,8 @@ void SampleCylinder(const Primitive& p, uint32_t index, const Gripper& gripper, 
     const int n_t = int(std::floor(usable / o.cylinder_step));
     for (int it = -n_t; it <= n_t; ++it) {
       const double t = it * o.cylinder_step;
-      const double score = kCylinderSideBase + kCylinderSideCentral * (1.0 - std::abs(t) / std::max(p.half_length, 1e-9));
+      const double score =
+          kCylinderSideBase + kCylinderSideCentral * (1.0 - std::abs(t) / std::max(p.half_length, 1e-9));
       for (size_t k = 0; k < n_phi; ++k) {
         const double phi = double(k) * 2 * M_PI / double(n_phi);
         const Eigen::Vector3d radial = std::cos(phi) * r0 + std::sin(phi) * r1;
@@ -118,7 +120,8 @@ void SampleSphere(const Primitive& p, uint32_t index, const Gripper& gripper, co
   const double depth = RoundDepth(gripper, p.radius, o.palm_margin);
   for (const Eigen::Vector3d& dir : SphereDirections(o.sphere_directions)) {
     const Eigen::Vector3d z = -dir;  // approach towards the centre from `dir`
-    const Eigen::Vector3d e1 = (std::abs(z.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX()).cross(z).normalized();
+    const Eigen::Vector3d e1 =
+        (std::abs(z.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX()).cross(z).normalized();
     const Eigen::Vector3d e2 = z.cross(e1);
     const double azimuth = std::atan2(dir.y(), dir.x());
     const double elevation = std::asin(std::clamp(dir.z(), -1.0, 1.0));
@@ -126,7 +129,8 @@ void SampleSphere(const Primitive& p, uint32_t index, const Gripper& gripper, co
       const double roll = double(k) * M_PI / double(o.sphere_rolls);
       const Eigen::Vector3d y = std::cos(roll) * e1 + std::sin(roll) * e2;
       out->push_back(Make(GraspKind::kSphere, index, GraspFrame(z, y, p.position + depth * z), 2 * p.radius, kSphere,
-                          Eigen::Vector3d(azimuth < 0 ? azimuth + 2 * M_PI : azimuth, elevation, roll), o.pre_grasp_standoff));
+                          Eigen::Vector3d(azimuth < 0 ? azimuth + 2 * M_PI : azimuth, elevation, roll),
+                          o.pre_grasp_standoff));
     }
   }
 }
@@ -162,8 +166,9 @@ void SamplePlanePair(const std::vector<Primitive>& prims, uint32_t ia, uint32_t 
         const double alpha = double(k) * 2 * M_PI / double(o.plane_directions);
         const Eigen::Vector3d z = std::cos(alpha) * u + std::sin(alpha) * v;
         const Eigen::Vector3d tcp = mid + (gripper.pad_length / 2) * z;
-        Grasp g = Make(GraspKind::kPlanePair, ia, GraspFrame(z, n, tcp), width, kPlanePairBase + kPlanePairCentral * centrality,
-                       Eigen::Vector3d(q.x(), q.y(), alpha), o.pre_grasp_standoff);
+        Grasp g = Make(GraspKind::kPlanePair, ia, GraspFrame(z, n, tcp), width,
+                       kPlanePairBase + kPlanePairCentral * centrality, Eigen::Vector3d(q.x(), q.y(), alpha),
+                       o.pre_grasp_standoff);
         g.secondary = ib;
         out->push_back(g);
       }

@@ -43,13 +43,16 @@ class Reader {
     return v;
   }
 
-  // A length in the file's units, converted to metres, within (lo, hi] m.
-  double Length(const json& parent, const std::string& key, const std::string& where, double lo, double hi) const {
+  // A length in the file's units, converted to metres, within (lo, hi] m
+  // ([lo, hi] with `allow_lo`). The bounds match what the artifact reader
+  // accepts, so a gripper that parses always serializes.
+  double Length(const json& parent, const std::string& key, const std::string& where, double lo, double hi,
+                bool allow_lo = false) const {
     const std::string field = where.empty() ? key : where + "." + key;
     const double v = Number(Child(parent, key, where), field) * scale_;
-    if (!(v > lo && v <= hi)) {
+    if (!((allow_lo ? v >= lo : v > lo) && v <= hi)) {
       std::ostringstream s;
-      s << "expected a length in (" << lo << ", " << hi << "] m, got " << v << " m";
+      s << "expected a length in " << (allow_lo ? "[" : "(") << lo << ", " << hi << "] m, got " << v << " m";
       Fail(field, s.str());
     }
     return v;
@@ -77,8 +80,9 @@ Gripper ParseGripper(const std::string& text, const std::string& name) {
     throw CompileError(name + ": malformed gripper file: " + e.what());
   }
   Reader probe(name, 1.0);
-  probe.OnlyKeys(j, "", {"format", "name", "units", "max_opening", "clearance", "pre_grasp_standoff", "finger", "palm",
-                         "tcp_in_flange", "comment"});
+  probe.OnlyKeys(j, "",
+                 {"format", "name", "units", "max_opening", "clearance", "pre_grasp_standoff", "finger", "palm",
+                  "tcp_in_flange", "comment"});
   const json& format = probe.Child(j, "format", "");
   if (!format.is_string() || format.get<std::string>() != "graspdb-gripper/1")
     probe.Fail("format", "expected \"graspdb-gripper/1\", got " + format.dump());
@@ -94,14 +98,15 @@ Gripper ParseGripper(const std::string& text, const std::string& name) {
   g.name = gname.get<std::string>();
   for (unsigned char c : g.name)
     if (c < 0x20 || c == 0x7F) r.Fail("name", "contains a control character");
-  g.max_opening = r.Length(j, "max_opening", "", 0.0, 0.5);
-  g.clearance = r.Length(j, "clearance", "", -1e-12, 0.1);
-  g.pre_grasp_standoff = r.Length(j, "pre_grasp_standoff", "", 0.0, 1.0);
+  g.max_opening = r.Length(j, "max_opening", "", 1e-4, 0.5, true);
+  g.clearance = r.Length(j, "clearance", "", 0.0, 0.1, true);
+  g.pre_grasp_standoff = r.Length(j, "pre_grasp_standoff", "", 0.0, 1.0, true);
 
   const json& finger = r.Child(j, "finger", "");
   r.OnlyKeys(finger, "finger", {"width", "thickness", "length", "pad_length"});
-  g.finger_size = Eigen::Vector3d(r.Length(finger, "width", "finger", 0.0, 0.5), r.Length(finger, "thickness", "finger", 0.0, 0.5),
-                                  r.Length(finger, "length", "finger", 0.0, 0.5));
+  g.finger_size =
+      Eigen::Vector3d(r.Length(finger, "width", "finger", 1e-4, 0.5, true), r.Length(finger, "thickness", "finger", 1e-4, 0.5, true),
+                      r.Length(finger, "length", "finger", 1e-4, 0.5, true));
   g.pad_length = r.Length(finger, "pad_length", "finger", 0.0, 0.5);
   if (g.pad_length > g.finger_size.z()) r.Fail("finger.pad_length", "longer than the finger");
 
@@ -109,9 +114,10 @@ Gripper ParseGripper(const std::string& text, const std::string& name) {
   r.OnlyKeys(palm, "palm", {"size"});
   g.palm_size = r.Triple(r.Child(palm, "size", "palm"), "palm.size", scale);
   for (int i = 0; i < 3; ++i)
-    if (!(g.palm_size[i] > 0 && g.palm_size[i] <= 1.0)) r.Fail("palm.size", "each side must be in (0, 1] m");
+    if (!(g.palm_size[i] >= 1e-4 && g.palm_size[i] <= 1.0)) r.Fail("palm.size", "each side must be in [0.0001, 1] m");
   if (g.palm_size.y() + 1e-9 < g.max_opening + 2 * g.finger_size.y())
-    r.Fail("palm.size", "the palm (y) must be at least max_opening + 2 finger thicknesses wide, the fingers slide on it");
+    r.Fail("palm.size",
+           "the palm (y) must be at least max_opening + 2 finger thicknesses wide, the fingers slide on it");
   if (g.clearance >= g.max_opening) r.Fail("clearance", "must be smaller than max_opening");
 
   if (j.contains("tcp_in_flange")) {
@@ -122,9 +128,10 @@ Gripper ParseGripper(const std::string& text, const std::string& name) {
     g.X_FG = Eigen::Isometry3d::Identity();
     g.X_FG.translation() = xyz;
     // URDF convention: fixed-axis roll (x), pitch (y), yaw (z).
-    g.X_FG.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
-                       Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
-                          .toRotationMatrix();
+    g.X_FG.linear() =
+        (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+         Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+            .toRotationMatrix();
   } else {
     // Default: TCP straight out of the flange behind palm and fingers.
     g.X_FG = Eigen::Isometry3d::Identity();

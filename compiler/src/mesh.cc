@@ -16,9 +16,9 @@
 #include <CGAL/Polygon_mesh_processing/orientation.h>
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/Surface_mesh.h>
-#include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <assimp/Importer.hpp>
 
 #include "graspdb/compiler/error.h"
 #include "graspdb/schema/file_io.h"
@@ -111,7 +111,8 @@ TriangleMesh CheckMesh(TriangleMesh mesh, const std::string& name, const MeshLoa
   if (!std::isfinite(diagonal)) throw CompileError(name + ": the mesh has non-finite vertex coordinates");
   if (diagonal > options.max_extent)
     throw CompileError(name + ": the model is " + Num(diagonal) + " m across (bounding-box diagonal), more than " +
-                       Num(options.max_extent) + " m: wrong units? Pass --units mm (or --scale) for a model drawn in millimetres");
+                       Num(options.max_extent) +
+                       " m: wrong units? Pass --units mm (or --scale) for a model drawn in millimetres");
   if (diagonal < options.min_extent)
     throw CompileError(name + ": the model is " + Num(diagonal) + " m across, less than " + Num(options.min_extent) +
                        " m: wrong units? Check --units / --scale");
@@ -146,8 +147,9 @@ TriangleMesh CheckMesh(TriangleMesh mesh, const std::string& name, const MeshLoa
     const size_t before = points.size();
     const bool oriented = PMP::orient_polygon_soup(points, polygons);
     if (!oriented || points.size() != before)
-      throw CompileError(name + ": non-manifold mesh: " + std::to_string(points.size() - before) +
-                         " vertices join surface sheets that only touch at a point, or faces cannot be oriented consistently");
+      throw CompileError(
+          name + ": non-manifold mesh: " + std::to_string(points.size() - before) +
+          " vertices join surface sheets that only touch at a point, or faces cannot be oriented consistently");
   }
   SurfaceMesh sm;
   PMP::polygon_soup_to_polygon_mesh(points, polygons, sm);
@@ -183,15 +185,15 @@ TriangleMesh LoadMesh(const std::string& path, const MeshLoadOptions& options) {
   Assimp::Importer importer;
   // Only positions matter; dropping everything else lets JoinIdenticalVertices
   // weld vertices that differ only in normals or texture coordinates.
-  importer.SetPropertyInteger(AI_CONFIG_PP_RVC_FLAGS,
-                              aiComponent_NORMALS | aiComponent_TANGENTS_AND_BITANGENTS | aiComponent_COLORS |
-                                  aiComponent_TEXCOORDS | aiComponent_BONEWEIGHTS | aiComponent_ANIMATIONS |
-                                  aiComponent_TEXTURES | aiComponent_LIGHTS | aiComponent_CAMERAS |
-                                  aiComponent_MATERIALS);
+  importer.SetPropertyInteger(AI_CONFIG_PP_RVC_FLAGS, aiComponent_NORMALS | aiComponent_TANGENTS_AND_BITANGENTS |
+                                                          aiComponent_COLORS | aiComponent_TEXCOORDS |
+                                                          aiComponent_BONEWEIGHTS | aiComponent_ANIMATIONS |
+                                                          aiComponent_TEXTURES | aiComponent_LIGHTS |
+                                                          aiComponent_CAMERAS | aiComponent_MATERIALS);
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  const aiScene* scene = importer.ReadFile(
-      path, aiProcess_RemoveComponent | aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                aiProcess_PreTransformVertices | aiProcess_SortByPType);
+  const aiScene* scene =
+      importer.ReadFile(path, aiProcess_RemoveComponent | aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                                  aiProcess_PreTransformVertices | aiProcess_SortByPType);
   if (scene == nullptr) throw CompileError(path + ": cannot read the mesh: " + importer.GetErrorString());
 
   std::vector<Eigen::Vector3d> positions;

@@ -32,7 +32,9 @@ Eigen::Matrix3d Frame(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return m;
 }
 
-bool Parallel(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double cos_tol) { return std::abs(a.dot(b)) > cos_tol; }
+bool Parallel(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double cos_tol) {
+  return std::abs(a.dot(b)) > cos_tol;
+}
 
 int RoundedLabel(int kind, double size) { return kind * 100000 + int(std::lround(size * 2000)); }  // 0.5 mm bins
 
@@ -212,8 +214,9 @@ std::vector<Symmetry> FindSymmetries(const MeshQuery& surface, const runtime::Or
     features.push_back({eig.eigenvectors().col(k), 6});
     features.push_back({-eig.eigenvectors().col(k), 6});
   }
-  features.erase(std::remove_if(features.begin(), features.end(), [&](const Feature& f) { return f.direction.norm() < line_tol; }),
-                 features.end());
+  features.erase(
+      std::remove_if(features.begin(), features.end(), [&](const Feature& f) { return f.direction.norm() < line_tol; }),
+      features.end());
   for (Feature& f : features) f.direction.normalize();
 
   // Anchor pair: the first two non-parallel features.
@@ -281,13 +284,14 @@ std::vector<Symmetry> FindSymmetries(const MeshQuery& surface, const runtime::Or
     }
   }
   // Canonical order of the discrete ones, by angle then axis.
-  std::stable_sort(result.begin() + std::ptrdiff_t(continuous.size()), result.end(), [](const Symmetry& x, const Symmetry& y) {
-    auto key = [](const Symmetry& s) {
-      return std::make_tuple(std::lround(s.angle * 1e4), std::lround(s.axis.x() * 1e4), std::lround(s.axis.y() * 1e4),
-                             std::lround(s.axis.z() * 1e4));
-    };
-    return key(x) < key(y);
-  });
+  std::stable_sort(result.begin() + std::ptrdiff_t(continuous.size()), result.end(),
+                   [](const Symmetry& x, const Symmetry& y) {
+                     auto key = [](const Symmetry& s) {
+                       return std::make_tuple(std::lround(s.angle * 1e4), std::lround(s.axis.x() * 1e4),
+                                              std::lround(s.axis.y() * 1e4), std::lround(s.axis.z() * 1e4));
+                     };
+                     return key(x) < key(y);
+                   });
   return result;
 }
 

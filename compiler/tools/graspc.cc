@@ -32,7 +32,8 @@ constexpr int kExitError = 2;
 const char kUsage[] =
     "usage: graspc <command> [options]\n"
     "  compile MESH --gripper FILE -o OUT.graspdb [--name NAME] [--units m|cm|mm|in] [--scale S]\n"
-    "          [--samples N] [--seed N] [--standoff METRES] [--mesh-kind cad|scan] [--dump OUT.txt] [--quiet]\n"
+    "          [--samples N] [--seed N] [--standoff METRES] [--mesh-kind cad|scan] [--surface-samples N]\n"
+    "          [--dump OUT.txt] [--quiet]\n"
     "  build CATALOG.json -o DIR [--dumps]    compile every model of a catalogue\n"
     "  dump [--json] [--full] FILE.graspdb    stable text (or JSON) rendering\n"
     "  diff [--tolerance T] BEFORE AFTER      semantic diff; exit 0 same, 1 different, 2 error\n"
@@ -45,7 +46,8 @@ struct Args {
   std::map<std::string, std::string> options;
   std::vector<std::string> switches;
 
-  Args(int argc, char** argv, int first, const std::vector<std::string>& valued, const std::vector<std::string>& flags) {
+  Args(int argc, char** argv, int first, const std::vector<std::string>& valued,
+       const std::vector<std::string>& flags) {
     for (int i = first; i < argc; ++i) {
       const std::string a = argv[i];
       if (a.size() > 1 && a[0] == '-') {
@@ -62,7 +64,9 @@ struct Args {
       }
     }
   }
-  bool Has(const std::string& flag) const { return std::find(switches.begin(), switches.end(), flag) != switches.end(); }
+  bool Has(const std::string& flag) const {
+    return std::find(switches.begin(), switches.end(), flag) != switches.end();
+  }
   std::string Get(const std::string& key, const std::string& fallback = "") const {
     auto it = options.find(key);
     return it == options.end() ? fallback : it->second;
@@ -80,13 +84,9 @@ double ParseNumber(const std::string& flag, const std::string& text) {
 
 size_t ParseCount(const std::string& flag, const std::string& text) {
   const double v = ParseNumber(flag, text);
-  if (v < 0 || v != std::floor(v) || v > 1e12) throw CompileError("option " + flag + " expects a whole number, got '" + text + "'");
+  if (v < 0 || v != std::floor(v) || v > 1e12)
+    throw CompileError("option " + flag + " expects a whole number, got '" + text + "'");
   return size_t(v);
-}
-
-void WriteText(const std::string& path, const std::string& text) {
-  std::string error;
-  if (!graspdb::schema::WriteFileAtomically(path, text, &error)) throw CompileError(error);
 }
 
 // Compiles one model and writes the artifact (and optionally its dump).
@@ -98,8 +98,10 @@ std::string CompileOne(const std::string& mesh, const std::string& gripper, cons
   std::vector<unsigned char> bytes;
   std::string error;
   if (!graspdb::schema::SerializeArtifact(artifact, &bytes, &error)) throw CompileError(out + ": " + error);
-  if (!graspdb::schema::WriteFileAtomically(out, bytes.data(), bytes.size(), &error)) throw CompileError(error);
-  if (!dump_path.empty()) WriteText(dump_path, graspdb::schema::DumpText(artifact));
+  // The artifact and its dump are one result: both land, or neither.
+  std::vector<std::pair<std::string, std::string>> files = {{out, std::string(bytes.begin(), bytes.end())}};
+  if (!dump_path.empty()) files.emplace_back(dump_path, graspdb::schema::DumpText(artifact));
+  if (!graspdb::schema::WriteFilesAtomically(files, &error)) throw CompileError(error);
   for (const std::string& w : report.warnings) std::cerr << "graspc: warning: " << w << "\n";
   return report.BriefReport(artifact.Meta("name"), bytes.size());
 }
@@ -119,11 +121,14 @@ graspdb::compiler::CompileOptions OptionsFrom(const Args& args) {
   }
   if (args.options.count("--mesh-kind")) {
     const std::string kind = args.Get("--mesh-kind");
-    if (kind != "cad" && kind != "scan") throw CompileError("option --mesh-kind expects cad or scan, got '" + kind + "'");
+    if (kind != "cad" && kind != "scan")
+      throw CompileError("option --mesh-kind expects cad or scan, got '" + kind + "'");
     o.mesh_kind = kind == "scan" ? graspdb::compiler::MeshKind::kScan : graspdb::compiler::MeshKind::kCad;
   }
   if (args.options.count("--samples")) o.samples = ParseCount("--samples", args.Get("--samples"));
   if (args.options.count("--seed")) o.seed = ParseCount("--seed", args.Get("--seed"));
+  if (args.options.count("--surface-samples"))
+    o.surface_samples = ParseCount("--surface-samples", args.Get("--surface-samples"));
   if (args.options.count("--standoff")) {
     o.standoff_from_gripper = false;
     o.grasps.pre_grasp_standoff = ParseNumber("--standoff", args.Get("--standoff"));
@@ -134,12 +139,15 @@ graspdb::compiler::CompileOptions OptionsFrom(const Args& args) {
 }
 
 int Compile(int argc, char** argv) {
-  const Args args(argc, argv, 2, {"--gripper", "-o", "--name", "--units", "--scale", "--samples", "--seed", "--standoff", "--dump", "--mesh-kind"},
-                  {"--quiet"});
+  const Args args(
+      argc, argv, 2,
+      {"--gripper", "-o", "--name", "--units", "--scale", "--samples", "--seed", "--standoff", "--dump", "--mesh-kind", "--surface-samples"},
+      {"--quiet"});
   if (args.positional.size() != 1) throw CompileError("compile takes one mesh file (see graspc --help)");
   if (args.Get("--gripper").empty()) throw CompileError("compile needs --gripper FILE");
   if (args.Get("-o").empty()) throw CompileError("compile needs -o OUT.graspdb");
-  const std::string line = CompileOne(args.positional[0], args.Get("--gripper"), args.Get("-o"), OptionsFrom(args), args.Get("--dump"));
+  const std::string line =
+      CompileOne(args.positional[0], args.Get("--gripper"), args.Get("-o"), OptionsFrom(args), args.Get("--dump"));
   if (!args.Has("--quiet")) std::cout << line << "\n";
   return 0;
 }
@@ -149,7 +157,8 @@ int Build(int argc, char** argv) {
   if (args.positional.size() != 1) throw CompileError("build takes one catalogue file");
   const std::string dir = args.Get("-o");
   if (dir.empty()) throw CompileError("build needs -o DIR");
-  if (::mkdir(dir.c_str(), 0755) != 0 && errno != EEXIST) throw CompileError(dir + ": cannot create: " + std::strerror(errno));
+  if (::mkdir(dir.c_str(), 0755) != 0 && errno != EEXIST)
+    throw CompileError(dir + ": cannot create: " + std::strerror(errno));
   const graspdb::compiler::Catalog catalog = graspdb::compiler::LoadCatalog(args.positional[0]);
   int failures = 0;
   for (const auto& m : catalog.models) {
@@ -159,7 +168,8 @@ int Build(int argc, char** argv) {
     if (m.scanned) o.mesh_kind = graspdb::compiler::MeshKind::kScan;
     const std::string out = dir + "/" + m.name + ".graspdb";
     try {
-      const std::string line = CompileOne(m.mesh_path, catalog.gripper_path, out, o, args.Has("--dumps") ? out + ".txt" : "");
+      const std::string line =
+          CompileOne(m.mesh_path, catalog.gripper_path, out, o, args.Has("--dumps") ? out + ".txt" : "");
       if (!args.Has("--quiet")) std::cout << line << "\n" << std::flush;
     } catch (const CompileError& e) {
       std::cerr << "graspc: " << e.what() << "\n";
@@ -229,7 +239,8 @@ int main(int argc, char** argv) {
     if (command == "diff") return Diff(argc, argv);
     if (command == "verify") return Verify(argc, argv);
     if (command == "--version") {
-      std::cout << "graspc " << GRASPDB_VERSION << " (algorithm " << graspdb::compiler::kAlgorithmVersion << ", format 1.0)\n";
+      std::cout << "graspc " << GRASPDB_VERSION << " (algorithm " << graspdb::compiler::kAlgorithmVersion
+                << ", format 1.0)\n";
       return 0;
     }
     if (command == "--help" || command == "help" || command == "-h") {

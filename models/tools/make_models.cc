@@ -17,10 +17,10 @@
 
 namespace {
 
-using graspdb::compiler::TriangleMesh;
 using Eigen::Vector3d;
+using graspdb::compiler::TriangleMesh;
 
-constexpr int kAround = 128;      // facets around every round surface
+constexpr int kAround = 128;        // facets around every round surface
 constexpr double kRowStep = 0.005;  // ring spacing along cylinder axes (m)
 
 // cos and sin of 2 pi k / kAround, exactly symmetric: c[N/2 - k] = -c[k],
@@ -88,9 +88,7 @@ class Builder {
  private:
   // Exact positions identify vertices (the Circle table makes shared points
   // bit-identical); -0 and +0 are one.
-  static std::tuple<double, double, double> Key(const Vector3d& p) {
-    return {p.x() + 0.0, p.y() + 0.0, p.z() + 0.0};
-  }
+  static std::tuple<double, double, double> Key(const Vector3d& p) { return {p.x() + 0.0, p.y() + 0.0, p.z() + 0.0}; }
   TriangleMesh mesh_;
   std::map<std::tuple<double, double, double>, int> index_;
 };
@@ -175,7 +173,8 @@ TriangleMesh Dumbbell() {
   // Remove repeated points where the pieces meet.
   std::vector<std::pair<double, double>> clean;
   for (const auto& p : profile)
-    if (clean.empty() || std::abs(clean.back().first - p.first) > 1e-12 || std::abs(clean.back().second - p.second) > 1e-12)
+    if (clean.empty() || std::abs(clean.back().first - p.first) > 1e-12 ||
+        std::abs(clean.back().second - p.second) > 1e-12)
       clean.push_back(p);
   return Revolve(clean);
 }
@@ -184,7 +183,8 @@ TriangleMesh Dumbbell() {
 TriangleMesh Can() {
   const double r = 0.035, h = 0.1;
   Builder b;
-  CylinderSide(&b, 2, r, [](int) { return 0.0; }, [h](int) { return h; });
+  CylinderSide(
+      &b, 2, r, [](int) { return 0.0; }, [h](int) { return h; });
   Cap(&b, 2, r, 0.0);
   Cap(&b, 2, r, h);
   return b.Take();
@@ -197,8 +197,10 @@ TriangleMesh PipeTee() {
   Builder b;
   // Main side minus the hole the branch covers: |x| < r cos(theta) where cos > 0.
   auto hole = [r](int k) { return std::max(0.0, r * kCircle.C(k)); };
-  CylinderSide(&b, 0, r, [half](int) { return -half; }, [&](int k) { return -hole(k); });
-  CylinderSide(&b, 0, r, [&](int k) { return hole(k); }, [half](int) { return half; });
+  CylinderSide(
+      &b, 0, r, [half](int) { return -half; }, [&](int k) { return -hole(k); });
+  CylinderSide(
+      &b, 0, r, [&](int k) { return hole(k); }, [half](int) { return half; });
   // Branch side, radial axes (z, x): it starts where it leaves the main pipe,
   // y = r |x| / r = |r cos| of its own angle measured from... use a helper.
   for (int k = 0; k < kAround; ++k) {
@@ -321,16 +323,19 @@ std::string Num(double v) {
 void WriteObj(const TriangleMesh& m, const std::string& path, const std::string& comment) {
   std::string s = "# " + comment + "\n";
   for (const auto& v : m.vertices) s += "v " + Num(v.x()) + " " + Num(v.y()) + " " + Num(v.z()) + "\n";
-  for (const auto& f : m.faces) s += "f " + std::to_string(f[0] + 1) + " " + std::to_string(f[1] + 1) + " " + std::to_string(f[2] + 1) + "\n";
+  for (const auto& f : m.faces)
+    s += "f " + std::to_string(f[0] + 1) + " " + std::to_string(f[1] + 1) + " " + std::to_string(f[2] + 1) + "\n";
   WriteText(path, s);
 }
 
 void WritePly(const TriangleMesh& m, const std::string& path, const std::string& comment) {
-  std::string s = "ply\nformat ascii 1.0\ncomment " + comment + "\nelement vertex " + std::to_string(m.vertices.size()) +
-                  "\nproperty float x\nproperty float y\nproperty float z\nelement face " + std::to_string(m.faces.size()) +
-                  "\nproperty list uchar int vertex_indices\nend_header\n";
+  std::string s = "ply\nformat ascii 1.0\ncomment " + comment + "\nelement vertex " +
+                  std::to_string(m.vertices.size()) +
+                  "\nproperty float x\nproperty float y\nproperty float z\nelement face " +
+                  std::to_string(m.faces.size()) + "\nproperty list uchar int vertex_indices\nend_header\n";
   for (const auto& v : m.vertices) s += Num(v.x()) + " " + Num(v.y()) + " " + Num(v.z()) + "\n";
-  for (const auto& f : m.faces) s += "3 " + std::to_string(f[0]) + " " + std::to_string(f[1]) + " " + std::to_string(f[2]) + "\n";
+  for (const auto& f : m.faces)
+    s += "3 " + std::to_string(f[0]) + " " + std::to_string(f[1]) + " " + std::to_string(f[2]) + "\n";
   WriteText(path, s);
 }
 

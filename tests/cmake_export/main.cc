@@ -11,6 +11,7 @@ int main() {
     return 1;
   }
   const auto& a = db.artifact();
-  std::cout << "loaded " << db.name() << ": " << a.primitives.size() << " primitives, " << a.grasps.size() << " grasps\n";
+  std::cout << "loaded " << db.name() << ": " << a.primitives.size() << " primitives, " << a.grasps.size()
+            << " grasps\n";
   return a.grasps.empty() ? 1 : 0;
 }

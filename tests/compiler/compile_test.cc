@@ -61,7 +61,8 @@ const Primitive* Nearest(const Artifact& a, PrimitiveType type, const Eigen::Vec
 }
 
 size_t Count(const Artifact& a, PrimitiveType type) {
-  return size_t(std::count_if(a.primitives.begin(), a.primitives.end(), [&](const Primitive& p) { return p.type == type; }));
+  return size_t(
+      std::count_if(a.primitives.begin(), a.primitives.end(), [&](const Primitive& p) { return p.type == type; }));
 }
 
 }  // namespace
@@ -103,7 +104,8 @@ TEST_P(ShippedModelTest, ParametersMatchTheTrueDimensions) {
   for (const Eigen::Vector3d& n : e.plane_normals) {
     double best = 180;
     for (const Primitive& p : a.primitives)
-      if (p.type == PrimitiveType::kPlane) best = std::min(best, std::acos(std::clamp(p.direction.dot(n), -1.0, 1.0)) * 180 / M_PI);
+      if (p.type == PrimitiveType::kPlane)
+        best = std::min(best, std::acos(std::clamp(p.direction.dot(n), -1.0, 1.0)) * 180 / M_PI);
     EXPECT_LE(best, 0.1) << e.name << ": no outward plane normal along " << n.transpose();
   }
 }
@@ -118,7 +120,8 @@ TEST_P(ShippedModelTest, SymmetriesAreFoundAndMapTheSurfaceOntoItself) {
     const Eigen::Isometry3d X = s.kind == SymmetryKind::kContinuousRotation ? s.Transform(1.234) : s.Transform();
     // Independent check through the artifact's own distance grid.
     double worst = 0;
-    for (const SurfaceSample& x : a.surface) worst = std::max(worst, std::abs(sdf.SignedDistance(X * x.position.cast<double>())));
+    for (const SurfaceSample& x : a.surface)
+      worst = std::max(worst, std::abs(sdf.SignedDistance(X * x.position.cast<double>())));
     EXPECT_LT(worst, 0.5 * a.distance_grid.voxel) << e.name << " symmetry moves the surface";
   }
   EXPECT_EQ(continuous, e.continuous_symmetries) << e.name;
@@ -130,30 +133,36 @@ TEST_P(ShippedModelTest, GraspsFitTheGripperAndApproachFreely) {
   const Artifact& a = Shipped(e.name).artifact;
   ASSERT_FALSE(a.grasps.empty()) << e.name;
   const DistanceGridView sdf = a.distance_grid.View();
+  // Trilinear interpolation of the grid is exact at nodes and a fraction of
+  // a voxel off between them near edges; real penetration would be deeper.
+  const double tolerance = 0.25 * a.distance_grid.voxel;
   for (const Grasp& g : a.grasps) {
     EXPECT_LE(g.width + a.gripper.clearance, a.gripper.max_opening + 1e-12);
-    const Eigen::Isometry3d expected_pre = g.X_OG * Eigen::Translation3d(0, 0, -0.10);
+    const Eigen::Isometry3d expected_pre = g.X_OG * Eigen::Translation3d(0, 0, -a.gripper.pre_grasp_standoff);
     EXPECT_TRUE(g.X_OPre.isApprox(expected_pre, 1e-12));
-    EXPECT_GE(g.X_OG.translation().norm(), 0.0);
-    // Every gripper box, sampled on its surface at the grasp pose, stays
-    // out of the object (checked against the distance grid, not FCL).
-    for (const GripperBox& box : a.gripper.CollisionBoxes(g.width + a.gripper.clearance)) {
-      for (int i = -2; i <= 2; ++i)
-        for (int j = -2; j <= 2; ++j)
-          for (int face = 0; face < 6; ++face) {
-            Eigen::Vector3d u = Eigen::Vector3d::Zero();
-            const int axis = face / 2;
-            u[axis] = face % 2 ? 1 : -1;
-            u[(axis + 1) % 3] = i / 2.0;
-            u[(axis + 2) % 3] = j / 2.0;
-            const Eigen::Vector3d p_G = box.center_G + box.half_extents.cwiseProduct(u);
-            ASSERT_GT(sdf.SignedDistance(g.X_OG * p_G), -0.6 * a.distance_grid.voxel) << e.name << " " << g.Key();
-          }
+    // Every gripper box, sampled on its surface at five poses from pre-grasp
+    // to grasp, stays out of the object (checked against the artifact's
+    // distance grid, independently of the FCL pruning).
+    for (double s = 0; s <= 1.0 + 1e-9; s += 0.25) {
+      const Eigen::Isometry3d X_OG_s = g.X_OG * Eigen::Translation3d(0, 0, -s * a.gripper.pre_grasp_standoff);
+      for (const GripperBox& box : a.gripper.CollisionBoxes(g.width + a.gripper.clearance)) {
+        for (int i = -2; i <= 2; ++i)
+          for (int j = -2; j <= 2; ++j)
+            for (int face = 0; face < 6; ++face) {
+              Eigen::Vector3d u = Eigen::Vector3d::Zero();
+              const int axis = face / 2;
+              u[axis] = face % 2 ? 1 : -1;
+              u[(axis + 1) % 3] = i / 2.0;
+              u[(axis + 2) % 3] = j / 2.0;
+              const Eigen::Vector3d p_G = box.center_G + box.half_extents.cwiseProduct(u);
+              ASSERT_GT(sdf.SignedDistance(X_OG_s * p_G), -tolerance) << e.name << " " << g.Key() << " at " << s;
+            }
+      }
     }
   }
 }
 
-TEST_P(ShippedModelTest, CompilesDeterministicallyAndWithinASecond) {
+TEST_P(ShippedModelTest, CompilesDeterministically) {
   const ShippedModel& e = GetParam();
   const Compiled& first = Shipped(e.name);
   const Compiled again = CompileShipped(e);
@@ -162,8 +171,6 @@ TEST_P(ShippedModelTest, CompilesDeterministicallyAndWithinASecond) {
   ASSERT_TRUE(schema::SerializeArtifact(first.artifact, &a, &error)) << error;
   ASSERT_TRUE(schema::SerializeArtifact(again.artifact, &b, &error)) << error;
   EXPECT_EQ(a, b) << e.name << " is not deterministic";
-  // Generous bound here; the 1 s target is measured in bench/, not asserted.
-  EXPECT_LT(again.report.seconds, 20.0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Models, ShippedModelTest, ::testing::ValuesIn(models::ShippedModels()),
@@ -175,8 +182,10 @@ TEST(CompileTest, CylindersScoreAboveSpheresAndTheCentreAboveTheEnds) {
   for (const Grasp& g : a.grasps) {
     if (g.kind == GraspKind::kSphere) best_sphere = std::max(best_sphere, g.score);
     if (g.kind == GraspKind::kCylinderSide) {
-      if (std::abs(g.parameters.x()) < 1e-9) centre = std::max(centre, g.score);
-      else end = std::min(end, g.score);
+      if (std::abs(g.parameters.x()) < 1e-9)
+        centre = std::max(centre, g.score);
+      else
+        end = std::min(end, g.score);
     }
   }
   EXPECT_GT(centre, end);
@@ -192,6 +201,9 @@ TEST(CompileTest, ChangingTheSeedChangesSamplesButNotTheModel) {
   EXPECT_EQ(a.primitives.size(), 6u);
   EXPECT_EQ(a.symmetries.size(), 3u);
   EXPECT_EQ(a.Meta("param.seed"), "99");
+  const Artifact& seed1 = Shipped("box").artifact;
+  ASSERT_FALSE(a.surface.empty());
+  EXPECT_NE(a.surface[0].position, seed1.surface[0].position) << "the seed did not reach the sampler";
   EXPECT_NE(a.Meta("inputs.sha256"), Shipped("box").artifact.Meta("inputs.sha256"));
 }
 
@@ -252,8 +264,9 @@ TEST(CompileTest, RealScannedCanBodyIsOneCylinder) {
   o.name = "ycb_master_chef_can";
   o.mesh_kind = MeshKind::kScan;
   CompileReport report;
-  const Artifact a = CompileModel(std::string(GRASPDB_SHARED_DATA) + "/models/ycb/002_master_chef_can/textured_simple_reoriented.obj",
-                                  SourcePath(kGripper), o, &report);
+  const Artifact a =
+      CompileModel(std::string(GRASPDB_SHARED_DATA) + "/models/ycb/002_master_chef_can/textured_simple_reoriented.obj",
+                   SourcePath(kGripper), o, &report);
   size_t bodies = 0;
   for (const Primitive& p : a.primitives)
     if (p.type == PrimitiveType::kCylinder && p.half_length > 0.04) {
@@ -264,9 +277,10 @@ TEST(CompileTest, RealScannedCanBodyIsOneCylinder) {
   EXPECT_EQ(bodies, 1u);
   // As an exact CAD model the same scan explains too little of its surface.
   o.mesh_kind = MeshKind::kCad;
-  EXPECT_THROW(CompileModel(std::string(GRASPDB_SHARED_DATA) + "/models/ycb/002_master_chef_can/textured_simple_reoriented.obj",
-                            SourcePath(kGripper), o, &report),
-               CompileError);
+  EXPECT_THROW(
+      CompileModel(std::string(GRASPDB_SHARED_DATA) + "/models/ycb/002_master_chef_can/textured_simple_reoriented.obj",
+                   SourcePath(kGripper), o, &report),
+      CompileError);
   // 102 mm across: wider than the 85 mm gripper, so no grasp, said plainly.
   EXPECT_TRUE(a.grasps.empty());
 }

@@ -60,14 +60,18 @@ TEST(GripperTest, MalformedJsonNamesTheFileAndPosition) {
 }
 
 TEST(GripperTest, UnknownKeyIsAnError) {
-  EXPECT_NE(ParseError(Replace(kValid, "\"clearance\"", "\"clearence\"")).find("'clearence': unknown key"), std::string::npos);
+  EXPECT_NE(ParseError(Replace(kValid, "\"clearance\"", "\"clearence\"")).find("'clearence': unknown key"),
+            std::string::npos);
 }
 
 TEST(GripperTest, BadValuesNameTheField) {
-  EXPECT_NE(ParseError(Replace(kValid, "\"max_opening\": 85", "\"max_opening\": -85")).find("'max_opening'"), std::string::npos);
-  EXPECT_NE(ParseError(Replace(kValid, "\"length\": 50", "\"length\": \"long\"")).find("'finger.length': expected a number"),
+  EXPECT_NE(ParseError(Replace(kValid, "\"max_opening\": 85", "\"max_opening\": -85")).find("'max_opening'"),
             std::string::npos);
-  EXPECT_NE(ParseError(Replace(kValid, "\"units\": \"mm\"", "\"units\": \"furlong\"")).find("'units'"), std::string::npos);
+  EXPECT_NE(
+      ParseError(Replace(kValid, "\"length\": 50", "\"length\": \"long\"")).find("'finger.length': expected a number"),
+      std::string::npos);
+  EXPECT_NE(ParseError(Replace(kValid, "\"units\": \"mm\"", "\"units\": \"furlong\"")).find("'units'"),
+            std::string::npos);
   EXPECT_NE(ParseError(Replace(kValid, "[70, 125, 80]", "[70, 60, 80]")).find("'palm.size'"), std::string::npos);
   EXPECT_NE(ParseError(Replace(kValid, "\"pad_length\": 35", "\"pad_length\": 60")).find("longer than the finger"),
             std::string::npos);

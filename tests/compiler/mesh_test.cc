@@ -21,7 +21,8 @@ std::string LoadError(const std::string& path, MeshLoadOptions o = {}) {
 }
 
 TEST(MeshTest, ReadsStlObjAndPly) {
-  for (const char* f : {"models/objects/dumbbell.stl", "models/objects/pipe_tee.obj", "models/objects/pipe_elbow.ply"}) {
+  for (const char* f :
+       {"models/objects/dumbbell.stl", "models/objects/pipe_tee.obj", "models/objects/pipe_elbow.ply"}) {
     const TriangleMesh m = LoadMesh(SourcePath(f), {});
     EXPECT_GT(m.faces.size(), 1000u) << f;
     EXPECT_GT(m.SurfaceArea(), 0.01) << f;
@@ -121,7 +122,8 @@ TEST(MeshTest, ScaleMustBePositive) {
 #ifdef GRASPDB_HAVE_SHARED_DATA
 TEST(MeshTest, RealScanWithNonManifoldEdgesIsRefused) {
   // YCB mustard bottle (../shared/data): edges shared by four faces.
-  const std::string path = std::string(GRASPDB_SHARED_DATA) + "/models/ycb/006_mustard_bottle/006_mustard_bottle_textured.obj";
+  const std::string path =
+      std::string(GRASPDB_SHARED_DATA) + "/models/ycb/006_mustard_bottle/006_mustard_bottle_textured.obj";
   const std::string e = LoadError(path);
   EXPECT_NE(e.find("non-manifold mesh: 1 edge(s) shared by more than two faces"), std::string::npos) << e;
 }

@@ -2,7 +2,7 @@
 set(cases
   compile_ok dump_stable dump_json verify_ok verify_corrupt diff_same diff_changed diff_error
   missing_mesh empty_mesh garbage_mesh wrong_units malformed_gripper no_primitive open_mesh
-  unwritable_output keeps_old_output_on_error bad_option build_catalog)
+  unwritable_output keeps_old_output_on_error write_failure_keeps_outputs bad_option build_catalog)
 foreach(case ${cases})
   add_test(NAME graspc_cli.${case}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/graspc_cli_test.sh ${case}

@@ -141,7 +141,7 @@ for a, b, c in f:
     out.write("f %d %d %d\n" % (a + 1, b + 1, c + 1))
 PY
   run 2 "$graspc" compile blob.obj --gripper "$gripper" -o x.graspdb
-  one_line_error "no primitive found"
+  one_line_error "blob.obj: no primitive found"
   ;;
 open_mesh)
   head -n -1 "$models/box.obj" >open.obj
@@ -157,6 +157,18 @@ keeps_old_output_on_error)
   cp out.graspdb before.graspdb
   run 2 "$graspc" compile "$models/can_mm.stl" --gripper "$gripper" -o out.graspdb
   cmp -s out.graspdb before.graspdb || fail "a failed compile changed the existing output"
+  ;;
+write_failure_keeps_outputs)
+  # The failure comes at the very end, when the files are written.
+  compile_box out.graspdb
+  cp out.graspdb before.graspdb
+  run 2 "$graspc" compile "$models/box.obj" --gripper "$gripper" -o out.graspdb --dump /nonexistent_dir/out.txt --seed 5
+  one_line_error "/nonexistent_dir/out.txt"
+  cmp -s out.graspdb before.graspdb || fail "the artifact was replaced although its dump could not be written"
+  mkdir blocked.graspdb
+  run 2 "$graspc" compile "$models/box.obj" --gripper "$gripper" -o blocked.graspdb
+  one_line_error "blocked.graspdb: cannot rename"
+  ls | grep -q "\.tmp\." && fail "temporary file left behind: $(ls)"
   ;;
 bad_option)
   run 2 "$graspc" compile "$models/box.obj" --gripper "$gripper" -o x.graspdb --samples many

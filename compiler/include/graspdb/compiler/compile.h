@@ -26,11 +26,12 @@ enum class MeshKind {
 
 struct CompileOptions {
   std::string name;          // model name; default: the mesh file's stem
-  MeshLoadOptions mesh;      // scale (units) and extent sanity range
+  std::string source_label;  // what error messages name (CompileModel: the mesh path); not an output option
+  MeshLoadOptions mesh;  // scale (units) and extent sanity range
   MeshKind mesh_kind = MeshKind::kCad;
-  size_t samples = 20000;    // dense surface samples for primitive detection
-  uint64_t seed = 1;         // sampling and RANSAC seed
-  size_t surface_samples = 2048;  // verification samples stored in the artifact
+  size_t samples = 20000;                     // dense surface samples for primitive detection
+  uint64_t seed = 1;                          // sampling and RANSAC seed
+  size_t surface_samples = 2048;              // verification samples stored in the artifact
   double crease_angle = 30.0 * M_PI / 180.0;  // dihedral angle of a sharp edge
   double min_primitive_fraction = 0.005;      // smallest primitive support (share of samples)
   GraspSamplingOptions grasps;
@@ -49,8 +50,8 @@ struct CompileReport {
   double epsilon = 0.0;       // RANSAC epsilon derived from the mesh (m)
   double normal_angle = 0.0;  // RANSAC normal threshold (rad)
   double facet_sag = 0.0;
-  double roughness = 0.0;       // local quadric residual of the samples (m)
-  size_t rejected_loose = 0;    // RANSAC patches refused: fit no better than epsilon
+  double roughness = 0.0;     // local quadric residual of the samples (m)
+  size_t rejected_loose = 0;  // RANSAC patches refused: fit no better than epsilon
   size_t planes = 0, cylinders = 0, spheres = 0;
   double coverage = 0.0;  // share of samples supporting a primitive
   size_t merged_fragments = 0;

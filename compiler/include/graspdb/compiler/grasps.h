@@ -13,20 +13,21 @@
 namespace graspdb::compiler {
 
 struct GraspSamplingOptions {
-  double cylinder_step = 0.01;        // spacing of side grasps along an axis (m)
-  double angle_step = M_PI / 12;      // around a cylinder axis, and roll steps (rad)
-  size_t sphere_directions = 48;      // approach directions per sphere
-  size_t sphere_rolls = 4;            // closing directions per sphere approach
-  double plane_step = 0.01;           // grid spacing on plane pairs (m)
-  size_t plane_directions = 8;        // approach directions per plane-pair point
-  double palm_margin = 0.005;         // space kept between palm and object (m)
-  double face_margin = 0.005;         // plane-pair grasp point inside both faces by (m)
-  double pre_grasp_standoff = 0.10;   // pre-grasp distance back along the approach (m)
+  double cylinder_step = 0.01;       // spacing of side grasps along an axis (m)
+  double angle_step = M_PI / 12;     // around a cylinder axis, and roll steps (rad)
+  size_t sphere_directions = 48;     // approach directions per sphere
+  size_t sphere_rolls = 4;           // closing directions per sphere approach
+  double plane_step = 0.01;          // grid spacing on plane pairs (m)
+  size_t plane_directions = 8;       // approach directions per plane-pair point
+  double palm_margin = 0.005;        // space kept between palm and object (m)
+  double face_margin = 0.005;        // plane-pair grasp point inside both faces by (m)
+  double pre_grasp_standoff = 0.10;  // pre-grasp distance back along the approach (m)
 };
 
 // Every candidate from the primitives' parametric forms, before any check.
-// Widths are the object's width across the jaws; scores rank cylinders (their
-// central part first) over plane pairs over spheres (docs/COMPILER.md).
+// Widths are the object's width across the jaws; scores rank cylinder sides
+// (their central part first) over plane pairs and cylinder ends over spheres
+// (docs/COMPILER.md).
 std::vector<Grasp> SampleGrasps(const std::vector<Primitive>& primitives, const Gripper& gripper,
                                 const GraspSamplingOptions& options);
 
@@ -41,7 +42,7 @@ struct PruneReport {
 // jaws at width + clearance, sweeps from pre-grasp to grasp without touching
 // the object (the swept volume of each box is tested exactly with FCL, and a
 // box entirely inside the solid counts as touching). Order is preserved.
-std::vector<Grasp> PruneGrasps(const std::vector<Grasp>& candidates, const TriangleMesh& mesh,
-                               const MeshQuery& query, const Gripper& gripper, PruneReport* report);
+std::vector<Grasp> PruneGrasps(const std::vector<Grasp>& candidates, const TriangleMesh& mesh, const MeshQuery& query,
+                               const Gripper& gripper, PruneReport* report);
 
 }  // namespace graspdb::compiler

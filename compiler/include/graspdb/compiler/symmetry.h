@@ -13,8 +13,8 @@
 namespace graspdb::compiler {
 
 struct SymmetryOptions {
-  double distance_tolerance = 1e-4;  // a mapped sample must lie this close to the surface (m)
-  double normal_tolerance = 0.05;    // ... with its normal this close to the surface's (rad)
+  double distance_tolerance = 1e-4;   // a mapped sample must lie this close to the surface (m)
+  double normal_tolerance = 0.05;     // ... with its normal this close to the surface's (rad)
   double min_inlier_fraction = 0.98;  // share of check samples that must pass
   size_t check_samples = 600;
 };
@@ -27,7 +27,7 @@ std::vector<Symmetry> FindSymmetries(const MeshQuery& surface, const runtime::Or
 
 // RMS surface distance of the samples mapped by X_OO' if at least the
 // required share passes the checks; negative otherwise.
-double ConfirmSymmetry(const MeshQuery& surface, const runtime::OrientedPoints& samples,
-                       const Eigen::Isometry3d& X, const SymmetryOptions& options);
+double ConfirmSymmetry(const MeshQuery& surface, const runtime::OrientedPoints& samples, const Eigen::Isometry3d& X,
+                       const SymmetryOptions& options);
 
 }  // namespace graspdb::compiler
