@@ -8,6 +8,7 @@ packages=(
   clang libclang-rt-14-dev            # libFuzzer target and sanitizers
   libeigen3-dev libpcl-dev libcgal-dev libfcl-dev libompl-dev libassimp-dev
   nlohmann-json3-dev                  # gripper and config files
+  libmujoco-dev libpng-dev            # simulator: physics, images
   libssl-dev                          # SHA-256 of compiler inputs
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   python3 binutils                    # test scripts (JSON checks, readelf)

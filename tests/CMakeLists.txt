@@ -59,6 +59,11 @@ if(NOT GRASPDB_SCHEMA_ONLY)
     target_compile_definitions(compiler_test PRIVATE GRASPDB_HAVE_SHARED_DATA=1)
   endif()
 
+  graspdb_add_test(sim_test
+    SOURCES sim/sim_test.cc compiler/test_meshes.cc
+    LIBRARIES graspdb::sim
+    LABELS core)
+
   add_subdirectory(tools)
   add_subdirectory(integration)
 endif()

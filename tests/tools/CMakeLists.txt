@@ -9,3 +9,13 @@ foreach(case ${cases})
             $<TARGET_FILE:graspc> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_${case})
   set_tests_properties(graspc_cli.${case} PROPERTIES LABELS tools TIMEOUT 120)
 endforeach()
+
+# graspsim: scene files, determinism, bad input.
+set(sim_cases scene_files deterministic mesh_path unknown_model unreadable_mesh bad_counts too_many
+              unwritable_output bad_option)
+foreach(case ${sim_cases})
+  add_test(NAME graspsim_cli.${case}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/graspsim_cli_test.sh ${case}
+            $<TARGET_FILE:graspsim> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sim_${case})
+  set_tests_properties(graspsim_cli.${case} PROPERTIES LABELS tools TIMEOUT 300)
+endforeach()

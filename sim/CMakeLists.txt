@@ -1,0 +1,25 @@
+# graspdb::sim — test and benchmark worlds: physics-settled piles in a
+# transport box (MuJoCo), a simulated Kinect (own CPU z-buffer), ground truth.
+find_package(mujoco REQUIRED)
+find_package(PNG REQUIRED)
+find_package(PCL 1.10 REQUIRED COMPONENTS common io)
+find_package(nlohmann_json 3 REQUIRED)
+
+graspdb_add_library(graspdb_sim EXPORT_NAME sim SOURCES
+  src/depth_render.cc
+  src/kinect_noise.cc
+  src/object_model.cc
+  src/physics.cc
+  src/scan_io.cc
+  src/scene.cc
+  src/world.cc
+)
+target_link_libraries(graspdb_sim
+  PUBLIC graspdb::compiler graspdb::runtime graspdb::schema
+  PRIVATE mujoco::mujoco PNG::PNG ${PCL_LIBRARIES} nlohmann_json::nlohmann_json)
+target_include_directories(graspdb_sim SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+
+add_executable(graspsim tools/graspsim.cc)
+target_link_libraries(graspsim PRIVATE graspdb::sim)
+target_compile_definitions(graspsim PRIVATE GRASPDB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+graspdb_target_defaults(graspsim)

@@ -1,0 +1,101 @@
+// Scenes of objects piled in the transport box, settled by MuJoCo: the API
+// the box-clearing experiment drives (create, render, remove, re-settle).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "graspdb/sim/depth_render.h"
+#include "graspdb/sim/kinect_noise.h"
+#include "graspdb/sim/object_model.h"
+#include "graspdb/sim/world.h"
+
+namespace graspdb::sim {
+
+namespace detail {
+class Physics;
+}
+
+struct SceneRequest {
+  // (model, count): model is a catalogue name or a mesh path (see LoadObjectModel).
+  std::vector<std::pair<std::string, int>> objects;
+  uint64_t seed = 1;
+  double scale = 1.0;               // metres per unit of mesh paths
+  std::string catalog;              // the model catalogue (models/objects/catalog.json)
+  ModelLibrary* library = nullptr;  // optional: reuse models loaded for earlier scenes
+  TransportBox box;
+  int max_objects = 60;
+
+  [[nodiscard]] bool IsValid(std::string* error) const;
+};
+
+// Parses "dumbbell:6,pipe_tee:4"; throws SimError on a malformed item.
+std::vector<std::pair<std::string, int>> ParseObjectList(const std::string& text);
+
+struct SceneObject {
+  std::shared_ptr<const ObjectModel> model;
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  bool present = true;  // false once removed
+};
+
+struct SettleReport {
+  double simulated_seconds = 0.0;
+  double wall_seconds = 0.0;
+  bool at_rest = false;
+};
+
+class Scene {
+ public:
+  // Drops the objects from random poses above the box (deterministic in the
+  // seed) and settles them. Throws SimError: unknown models, unreadable
+  // meshes, counts out of range, more objects than fit in the box.
+  static std::unique_ptr<Scene> Create(const SceneRequest& request);
+  ~Scene();
+
+  const std::vector<SceneObject>& objects() const { return objects_; }
+  const TransportBox& box() const { return box_; }
+  const SettleReport& last_settle() const { return last_settle_; }
+
+  // Takes object i out of the box; call Settle() to let the rest move.
+  void Remove(size_t i);
+  const SettleReport& Settle();
+
+  // Meshes to render: the box (label 0) and every present object (label i + 1).
+  std::vector<RenderInstance> RenderInstances() const;
+  // Largest depth (m) by which any two present objects' meshes overlap, or
+  // an object's mesh pokes through the floor or walls.
+  double MaxInterpenetration() const;
+
+ private:
+  Scene() = default;
+  TransportBox box_;
+  compiler::TriangleMesh box_mesh_;
+  std::vector<SceneObject> objects_;
+  std::unique_ptr<detail::Physics> physics_;
+  SettleReport last_settle_;
+};
+
+// What the sensor saw, with ground truth per object.
+struct Scan {
+  Camera camera;
+  DepthImage clean;          // noise-free render with labels
+  std::vector<float> depth;  // the sensor's reading (NaN: no return)
+  struct Truth {
+    std::string model;
+    Eigen::Isometry3d X_WO;
+    double visible_fraction = 0.0;  // visible pixels / pixels when rendered alone at the same pose
+    int visible_points = 0;         // valid scan points on the object
+    size_t index = 0;               // in Scene::objects()
+  };
+  std::vector<Truth> truth;     // present objects only
+  double render_seconds = 0.0;  // the z-buffer pass
+  double noise_seconds = 0.0;   // the sensor model
+  double truth_seconds = 0.0;   // visibility ground truth (one render per object)
+};
+
+Scan RenderScan(const Scene& scene, const Camera& camera, const KinectNoise& noise, uint64_t seed);
+
+}  // namespace graspdb::sim

@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# One case of graspsim's command-line contract:
+#   graspsim_cli_test.sh CASE GRASPSIM SOURCE_DIR WORK_DIR
+set -u
+case_name=$1 graspsim=$2 src=$3 work=$4
+rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
+
+fail() { echo "FAIL [$case_name]: $*" >&2; exit 1; }
+run() {
+  local expected=$1; shift
+  "$@" >out.txt 2>err.txt
+  local code=$?
+  [[ $code == "$expected" ]] || fail "exit $code, expected $expected: $* (stderr: $(cat err.txt))"
+}
+one_line_error() {
+  [[ $(wc -l <err.txt) == 1 ]] || fail "expected one line on stderr, got: $(cat err.txt)"
+  grep -q "^graspsim: " err.txt || fail "error does not start with 'graspsim: ': $(cat err.txt)"
+  grep -qF -- "$1" err.txt || fail "error does not mention '$1': $(cat err.txt)"
+}
+
+case $case_name in
+scene_files)
+  run 0 "$graspsim" scene --objects dumbbell:2,pipe_tee:1 --seed 7 -o a
+  for f in scan.pcd truth.json depth.png labels.png; do [[ -s a/$f ]] || fail "missing a/$f"; done
+  head -c 200 a/scan.pcd | grep -q "^WIDTH 640" || fail "not an organized 640-wide PCD"
+  head -c 200 a/scan.pcd | grep -q "^VIEWPOINT 0 0 1 0 1 0 0" || fail "VIEWPOINT is not the sensor pose"
+  python3 - a/truth.json <<'PY' || fail "truth.json contract"
+import json, sys
+j = json.load(open(sys.argv[1]))
+c = j["camera"]
+assert (c["width"], c["height"], c["fx"], c["fy"]) == (640, 480, 525.0, 525.0)
+assert len(c["X_WC"]) == 4 and all(len(r) == 4 for r in c["X_WC"])
+assert sorted(o["model"] for o in j["objects"]) == ["dumbbell", "dumbbell", "pipe_tee"]
+for o in j["objects"]:
+    assert 0 <= o["visible_fraction"] <= 1 and o["visible_points"] >= 0 and len(o["X_WO"]) == 4
+PY
+  ;;
+deterministic)
+  run 0 "$graspsim" scene --objects can:2,box:2 --seed 3 -o a
+  run 0 "$graspsim" scene --objects can:2,box:2 --seed 3 -o b
+  for f in scan.pcd truth.json; do cmp -s a/$f b/$f || fail "$f differs between two runs"; done
+  run 0 "$graspsim" scene --objects can:2,box:2 --seed 4 -o c
+  cmp -s a/truth.json c/truth.json && fail "another seed gave the same scene"
+  ;;
+mesh_path)
+  run 0 "$graspsim" scene --objects "$src/models/objects/can_mm.stl:1" --scale 0.001 --seed 1 -o m
+  grep -q '"model": "can_mm"' m/truth.json || fail "a mesh path's model is its file stem: $(grep model m/truth.json)"
+  ;;
+unknown_model)
+  run 2 "$graspsim" scene --objects teapot:3 -o x
+  one_line_error "unknown model 'teapot'"
+  ;;
+unreadable_mesh)
+  echo "not a mesh" >junk.stl
+  run 2 "$graspsim" scene --objects junk.stl:1 -o x
+  one_line_error "junk.stl"
+  ;;
+bad_counts)
+  for spec in dumbbell:-1 dumbbell:0 dumbbell:abc dumbbell:1000 dumbbell; do
+    run 2 "$graspsim" scene --objects "$spec" -o x
+    [[ $(wc -l <err.txt) == 1 ]] || fail "$spec: $(cat err.txt)"
+  done
+  ;;
+too_many)
+  run 2 "$graspsim" scene --objects dumbbell:40,can:30 -o x
+  one_line_error "at most 60"
+  ;;
+unwritable_output)
+  run 2 "$graspsim" scene --objects can:1 -o /proc/graspdb_not_here
+  one_line_error "/proc/graspdb_not_here"
+  ;;
+bad_option)
+  run 2 "$graspsim" scene --objects can:1 -o x --noise maybe
+  one_line_error "--noise expects on or off"
+  run 2 "$graspsim" scene --objects can:1 -o x --camera-height 9
+  one_line_error "--camera-height"
+  ;;
+*) fail "unknown case" ;;
+esac
+exit 0
