@@ -11,3 +11,8 @@ add_executable(artifact_load_bench artifact_load_bench.cc)
 target_link_libraries(artifact_load_bench PRIVATE graspdb::compiler benchmark::benchmark)
 target_compile_definitions(artifact_load_bench PRIVATE GRASPDB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 graspdb_target_defaults(artifact_load_bench)
+
+add_executable(scene_bench scene_bench.cc)
+target_link_libraries(scene_bench PRIVATE graspdb::sim)
+target_compile_definitions(scene_bench PRIVATE GRASPDB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+graspdb_target_defaults(scene_bench)
