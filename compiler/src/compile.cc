@@ -130,24 +130,18 @@ std::string CompileReport::BriefReport(const std::string& name, size_t artifact_
   return s.str();
 }
 
-Artifact CompileMesh(const TriangleMesh& mesh, const Gripper& gripper, const CompileOptions& options,
-                     const MetaEntries& input_meta, CompileReport* report) {
-  const auto start = std::chrono::steady_clock::now();
+ModelPrimitives DetectModelPrimitives(const TriangleMesh& mesh, const CompileOptions& options, CompileReport* report) {
   if (options.name.empty()) throw CompileError("the model needs a name");
   // Messages name the mesh file when there is one.
   const std::string& name = options.source_label.empty() ? options.name : options.source_label;
   std::string error;
   if (!options.IsValid(&error)) throw CompileError(name + ": " + error);
-  *report = CompileReport{};
-  report->mesh_vertices = mesh.vertices.size();
-  report->mesh_faces = mesh.faces.size();
-
   // Tolerances from the mesh itself: how far its facets sag from the exact
   // surfaces, how much their normals spread on smooth parts.
   const MeshTolerances tol = EstimateTolerances(mesh, options.crease_angle);
   const double area = mesh.SurfaceArea();
   const double diagonal = mesh.Bounds().diagonal().norm();
-  const runtime::OrientedPoints samples = SampleSurface(mesh, options.samples, options.seed);
+  runtime::OrientedPoints samples = SampleSurface(mesh, options.samples, options.seed);
   const double spacing = std::sqrt(area / double(options.samples));
 
   const double roughness = EstimateRoughness(samples, 20, 1000);
@@ -220,11 +214,10 @@ Artifact CompileMesh(const TriangleMesh& mesh, const Gripper& gripper, const Com
     report->warnings.push_back(name + ": primitives cover only " + Fixed(100 * report->coverage, 1) +
                                " % of the surface; recognition will lean on verification");
 
-  Artifact a;
-  std::vector<std::vector<int>> supports;
+  ModelPrimitives out;
   for (auto& d : detected.primitives) {
-    a.primitives.push_back(d.primitive);
-    supports.push_back(std::move(d.support));
+    out.primitives.push_back(d.primitive);
+    out.supports.push_back(std::move(d.support));
     switch (d.primitive.type) {
       case PrimitiveType::kPlane:
         ++report->planes;
@@ -239,7 +232,30 @@ Artifact CompileMesh(const TriangleMesh& mesh, const Gripper& gripper, const Com
   }
   runtime::GraphOptions graph;
   graph.adjacency_distance = 2.0 * det.cluster_epsilon;
-  a.edges = runtime::BuildPrimitiveGraph(a.primitives, supports, samples, graph);
+  out.edges = runtime::BuildPrimitiveGraph(out.primitives, out.supports, samples, graph);
+  out.samples = samples;
+  out.detection = det;
+  out.area = area;
+  out.diagonal = diagonal;
+  return out;
+}
+
+Artifact CompileMesh(const TriangleMesh& mesh, const Gripper& gripper, const CompileOptions& options,
+                     const MetaEntries& input_meta, CompileReport* report) {
+  const auto start = std::chrono::steady_clock::now();
+  *report = CompileReport{};
+  report->mesh_vertices = mesh.vertices.size();
+  report->mesh_faces = mesh.faces.size();
+  const ModelPrimitives model = DetectModelPrimitives(mesh, options, report);
+  // Messages name the mesh file when there is one.
+  const std::string& name = options.source_label.empty() ? options.name : options.source_label;
+  Artifact a;
+  a.primitives = model.primitives;
+  a.edges = model.edges;
+  const runtime::OrientedPoints& samples = model.samples;
+  const runtime::DetectionOptions& det = model.detection;
+  const double area = model.area;
+  const double diagonal = model.diagonal;
 
   const MeshQuery query(mesh);
   SymmetryOptions sym;
@@ -285,8 +301,8 @@ Artifact CompileMesh(const TriangleMesh& mesh, const Gripper& gripper, const Com
   m.emplace_back("inputs.sha256", Sha256Hex(inputs));
   m.emplace_back("detect.epsilon", Exact(det.epsilon));
   m.emplace_back("detect.normal_angle", Exact(det.normal_angle));
-  m.emplace_back("detect.facet_sag", Exact(tol.facet_sag));
-  m.emplace_back("detect.roughness", Exact(roughness));
+  m.emplace_back("detect.facet_sag", Exact(report->facet_sag));
+  m.emplace_back("detect.roughness", Exact(report->roughness));
   m.emplace_back("stats.coverage", Fixed(report->coverage, 4));
   m.emplace_back("stats.grasps_colliding", std::to_string(report->grasps.colliding));
   m.emplace_back("stats.grasps_sampled", std::to_string(report->grasps.sampled));

@@ -110,17 +110,7 @@ std::shared_ptr<const ObjectModel> MakeObjectModel(const std::string& name, comp
     compiler::CompileOptions o;
     o.name = name;
     compiler::CompileReport report;
-    const Gripper unused = [] {
-      Gripper g;  // grasps are not needed here; any valid gripper will do
-      g.max_opening = 0.085;
-      g.clearance = 0.01;
-      g.pre_grasp_standoff = 0.1;
-      g.finger_size = Eigen::Vector3d(0.02, 0.01, 0.05);
-      g.pad_length = 0.03;
-      g.palm_size = Eigen::Vector3d(0.07, 0.12, 0.08);
-      return g;
-    }();
-    primitives = compiler::CompileMesh(m->mesh, unused, o, {}, &report).primitives;
+    primitives = compiler::DetectModelPrimitives(m->mesh, o, &report).primitives;
   } catch (const compiler::CompileError&) {
     // Not made of primitives: the convex hull below.
   }

@@ -7,20 +7,8 @@ rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
 gripper=$src/models/grippers/parallel_jaw.json
 models=$src/models/objects
 
-fail() { echo "FAIL [$case_name]: $*" >&2; exit 1; }
-# run EXPECTED_EXIT CMD... : captures stdout/stderr, checks the exit code.
-run() {
-  local expected=$1; shift
-  "$@" >out.txt 2>err.txt
-  local code=$?
-  [[ $code == "$expected" ]] || fail "exit $code, expected $expected: $* (stderr: $(cat err.txt))"
-}
-# The error must be exactly one line, start with "graspc: " and contain $1.
-one_line_error() {
-  [[ $(wc -l <err.txt) == 1 ]] || fail "expected one line on stderr, got: $(cat err.txt)"
-  grep -q "^graspc: " err.txt || fail "error does not start with 'graspc: ': $(cat err.txt)"
-  grep -qF -- "$1" err.txt || fail "error does not mention '$1': $(cat err.txt)"
-}
+tool=graspc
+source "$(dirname "${BASH_SOURCE[0]}")/cli_lib.sh"
 compile_box() { run 0 "$graspc" compile "$models/box.obj" --gripper "$gripper" -o "${1:-box.graspdb}" --quiet; }
 
 case $case_name in

@@ -5,19 +5,8 @@ set -u
 case_name=$1 graspsim=$2 src=$3 work=$4
 rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
 
-fail() { echo "FAIL [$case_name]: $*" >&2; exit 1; }
-run() {
-  local expected=$1; shift
-  "$@" >out.txt 2>err.txt
-  local code=$?
-  [[ $code == "$expected" ]] || fail "exit $code, expected $expected: $* (stderr: $(cat err.txt))"
-}
-one_line_error() {
-  [[ $(wc -l <err.txt) == 1 ]] || fail "expected one line on stderr, got: $(cat err.txt)"
-  grep -q "^graspsim: " err.txt || fail "error does not start with 'graspsim: ': $(cat err.txt)"
-  grep -qF -- "$1" err.txt || fail "error does not mention '$1': $(cat err.txt)"
-}
-
+tool=graspsim
+source "$(dirname "${BASH_SOURCE[0]}")/cli_lib.sh"
 case $case_name in
 scene_files)
   run 0 "$graspsim" scene --objects dumbbell:2,pipe_tee:1 --seed 7 -o a

@@ -8,6 +8,8 @@
 #include "graspdb/compiler/grasps.h"
 #include "graspdb/compiler/mesh.h"
 #include "graspdb/compiler/symmetry.h"
+#include "graspdb/runtime/point_set.h"
+#include "graspdb/runtime/primitive_detection.h"
 #include "graspdb/schema/types.h"
 
 namespace graspdb::compiler {
@@ -27,7 +29,7 @@ enum class MeshKind {
 struct CompileOptions {
   std::string name;          // model name; default: the mesh file's stem
   std::string source_label;  // what error messages name (CompileModel: the mesh path); not an output option
-  MeshLoadOptions mesh;  // scale (units) and extent sanity range
+  MeshLoadOptions mesh;      // scale (units) and extent sanity range
   MeshKind mesh_kind = MeshKind::kCad;
   size_t samples = 20000;                     // dense surface samples for primitive detection
   uint64_t seed = 1;                          // sampling and RANSAC seed
@@ -62,6 +64,20 @@ struct CompileReport {
 
   std::string BriefReport(const std::string& name, size_t artifact_bytes) const;
 };
+
+// The model's primitives and their graph from its mesh (samples, tolerances,
+// RANSAC, the fit-quality filter): the part of the pipeline that needs no
+// gripper. Fills the primitive fields of `report`; throws CompileError.
+struct ModelPrimitives {
+  std::vector<Primitive> primitives;
+  std::vector<std::vector<int>> supports;  // indices into `samples`
+  std::vector<PrimitiveEdge> edges;
+  runtime::OrientedPoints samples;      // dense surface samples, O frame
+  runtime::DetectionOptions detection;  // with the epsilon finally used
+  double area = 0.0;                    // mesh surface area (m^2)
+  double diagonal = 0.0;                // bounding-box diagonal (m)
+};
+ModelPrimitives DetectModelPrimitives(const TriangleMesh& mesh, const CompileOptions& options, CompileReport* report);
 
 // Compiles; throws CompileError (one line naming the file and the problem).
 Artifact CompileModel(const std::string& mesh_path, const std::string& gripper_path, const CompileOptions& options,
