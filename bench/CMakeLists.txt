@@ -16,3 +16,8 @@ add_executable(scene_bench scene_bench.cc)
 target_link_libraries(scene_bench PRIVATE graspdb::sim)
 target_compile_definitions(scene_bench PRIVATE GRASPDB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 graspdb_target_defaults(scene_bench)
+
+add_executable(recognition_bench recognition_bench.cc)
+target_link_libraries(recognition_bench PRIVATE graspdb::sim graspdb::runtime)
+target_compile_definitions(recognition_bench PRIVATE GRASPDB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+graspdb_target_defaults(recognition_bench)

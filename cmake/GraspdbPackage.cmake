@@ -3,13 +3,13 @@
 # graspdb_add_model().
 include(CMakePackageConfigHelpers)
 
-install(TARGETS graspdb_schema graspdb_runtime graspdb_compiler graspc
+install(TARGETS graspdb_schema graspdb_runtime graspdb_compiler graspdb_sim graspc grasprt graspsim
   EXPORT graspdbTargets
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY schema/include/ runtime/include/ compiler/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY schema/include/ runtime/include/ compiler/include/ sim/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES schema/FORMAT.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 set(GRASPDB_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/graspdb)

@@ -1,16 +1,29 @@
 # graspdb::runtime — what runs on the robot. Heavy dependencies (PCL, CGAL)
 # are PRIVATE: a consumer needs only Eigen and graspdb's own headers.
-find_package(PCL 1.10 REQUIRED COMPONENTS common kdtree)
+find_package(PCL 1.10 REQUIRED COMPONENTS common kdtree search io features filters registration)
+find_package(nlohmann_json 3 REQUIRED)
 find_package(CGAL REQUIRED)
 
 graspdb_add_library(graspdb_runtime EXPORT_NAME runtime SOURCES
   src/database.cc
+  src/model_matching.cc
   src/point_index.cc
+  src/preprocess.cc
   src/primitive_detection.cc
   src/primitive_fit.cc
   src/primitive_graph.cc
+  src/recognition.cc
+  src/scan.cc
 )
 target_link_libraries(graspdb_runtime
   PUBLIC graspdb::schema Eigen3::Eigen
   PRIVATE CGAL::CGAL ${PCL_LIBRARIES})
 target_include_directories(graspdb_runtime SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+
+add_executable(grasprt tools/grasprt.cc)
+target_link_libraries(grasprt PRIVATE graspdb::runtime nlohmann_json::nlohmann_json)
+graspdb_target_defaults(grasprt)
+
+# PCL's ICP instantiates Eigen::umeyama on float matrices, where g++ 12 warns
+# about a vector load it cannot prove in bounds (a known false positive).
+set_source_files_properties(src/recognition.cc PROPERTIES COMPILE_OPTIONS -Wno-array-bounds)

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numeric>
 #include <tuple>
 
@@ -13,6 +14,7 @@
 #include <CGAL/property_map.h>
 
 #include "graspdb/runtime/primitive_fit.h"
+#include "known_radius_shapes.h"
 #include "point_index.h"
 
 namespace graspdb::runtime {
@@ -30,6 +32,8 @@ using Ransac = CGAL::Shape_detection::Efficient_RANSAC<Traits>;
 using RansacPlane = CGAL::Shape_detection::Plane<Traits>;
 using RansacCylinder = CGAL::Shape_detection::Cylinder<Traits>;
 using RansacSphere = CGAL::Shape_detection::Sphere<Traits>;
+using KnownCylinder = detail::KnownRadiusCylinder<Traits>;
+using KnownSphere = detail::KnownRadiusSphere<Traits>;
 
 Eigen::Vector3d ToEigen(const Kernel::Point_3& p) { return {p.x(), p.y(), p.z()}; }
 Eigen::Vector3d ToEigen(const Kernel::Vector_3& v) { return {v.x(), v.y(), v.z()}; }
@@ -69,8 +73,9 @@ Eigen::Vector3d MeanNormal(const OrientedPoints& points, const std::vector<int>&
   return n;
 }
 
-// Least-squares refit of a primitive on its support, keeping its type.
-void Refit(const OrientedPoints& points, const std::vector<int>& support, Primitive* p) {
+// Least-squares refit of a primitive on its support, keeping its type (and
+// its radius, when that was predetermined).
+void Refit(const OrientedPoints& points, const std::vector<int>& support, bool fixed_radius, Primitive* p) {
   const std::vector<Eigen::Vector3d> pts = Gather(points, support);
   switch (p->type) {
     case PrimitiveType::kPlane: {
@@ -87,7 +92,7 @@ void Refit(const OrientedPoints& points, const std::vector<int>& support, Primit
       init.point = p->position;
       init.axis = p->direction;
       init.radius = p->radius;
-      const CylinderFit fit = FitCylinder(pts, init);
+      const CylinderFit fit = FitCylinder(pts, init, fixed_radius ? p->radius : 0.0);
       p->position = fit.point;
       p->direction = CanonicalAxis(fit.axis);
       p->radius = std::abs(fit.radius);
@@ -98,7 +103,7 @@ void Refit(const OrientedPoints& points, const std::vector<int>& support, Primit
       SphereFit init;
       init.center = p->position;
       init.radius = p->radius;
-      const SphereFit fit = FitSphere(pts, init);
+      const SphereFit fit = FitSphere(pts, init, fixed_radius ? p->radius : 0.0);
       p->position = fit.center;
       p->radius = std::abs(fit.radius);
       p->fit_rms = fit.rms;
@@ -129,9 +134,70 @@ bool SameGeometry(const Primitive& a, const Primitive& b, double dist, double an
   return false;
 }
 
+// True when the support's normals turn with the surface: between their
+// 10th and 90th percentile they span at least 30 degrees about the axis (a
+// cylinder) or about their mean (a sphere). A strip of a flat face that a
+// predetermined-radius cylinder happens to fit has one normal, up to noise.
+bool NormalsTurn(const OrientedPoints& points, const std::vector<int>& support, const Primitive& p) {
+  if (support.size() < 10) return false;
+  std::vector<double> angles;
+  angles.reserve(support.size());
+  if (p.type == PrimitiveType::kCylinder) {
+    const Eigen::Vector3d a = p.direction;
+    const Eigen::Vector3d u = CanonicalReference(a), v = a.cross(u);
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    for (int i : support) {
+      const Eigen::Vector3d n = points.normals[size_t(i)].cast<double>();
+      mean += Eigen::Vector2d(n.dot(u), n.dot(v)).normalized();
+    }
+    const double m = std::atan2(mean.y(), mean.x());
+    for (int i : support) {
+      const Eigen::Vector3d n = points.normals[size_t(i)].cast<double>();
+      angles.push_back(std::remainder(std::atan2(n.dot(v), n.dot(u)) - m, 2 * M_PI));
+    }
+    std::sort(angles.begin(), angles.end());
+    const double spread = angles[size_t(0.9 * (angles.size() - 1))] - angles[size_t(0.1 * (angles.size() - 1))];
+    return spread >= 30.0 * M_PI / 180.0;
+  }
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (int i : support) mean += points.normals[size_t(i)].cast<double>();
+  if (mean.norm() < 1e-9) return true;
+  mean.normalize();
+  for (int i : support) angles.push_back(std::acos(std::clamp(points.normals[size_t(i)].cast<double>().dot(mean), -1.0, 1.0)));
+  std::sort(angles.begin(), angles.end());
+  return 2 * angles[size_t(0.8 * (angles.size() - 1))] >= 30.0 * M_PI / 180.0;
+}
+
+// Points near a primitive's support that fit it with radius r: within
+// epsilon of its surface, normals within the threshold of its own.
+size_t InliersWithRadius(const OrientedPoints& points, const detail::PointIndex& index, const std::vector<int>& support,
+                         Primitive p, double r, const DetectionOptions& o, Primitive* fitted) {
+  p.radius = r;
+  Refit(points, support, true, &p);
+  *fitted = p;
+  Eigen::Vector3f centre = Eigen::Vector3f::Zero();
+  for (int i : support) centre += points.positions[size_t(i)];
+  centre /= float(support.size());
+  double reach = 0;
+  for (int i : support) reach = std::max(reach, double((points.positions[size_t(i)] - centre).norm()));
+  std::vector<int> near;
+  index.RadiusSearch(centre, reach + 0.02, &near);
+  const double cos_tol = std::cos(o.normal_angle);
+  size_t count = 0;
+  for (int i : near) {
+    const Eigen::Vector3d x = points.positions[size_t(i)].cast<double>();
+    if (SurfaceDistance(p, x) > o.epsilon) continue;
+    Eigen::Vector3d radial = x - p.position;
+    if (p.type == PrimitiveType::kCylinder) radial -= radial.dot(p.direction) * p.direction;
+    if (radial.normalized().dot(points.normals[size_t(i)].cast<double>()) >= cos_tol) ++count;
+  }
+  return count;
+}
+
 struct Candidate {
   Primitive primitive;
   std::vector<int> support;
+  bool fixed_radius = false;  // a predetermined radius: the refit keeps it
 };
 
 size_t MergeFragments(const OrientedPoints& points, const DetectionOptions& o, std::vector<Candidate>* candidates) {
@@ -151,7 +217,7 @@ size_t MergeFragments(const OrientedPoints& points, const DetectionOptions& o, s
         a.support.insert(a.support.end(), b.support.begin(), b.support.end());
         std::sort(a.support.begin(), a.support.end());
         a.support.erase(std::unique(a.support.begin(), a.support.end()), a.support.end());
-        Refit(points, a.support, &a.primitive);
+        Refit(points, a.support, a.fixed_radius, &a.primitive);
         candidates->erase(candidates->begin() + std::ptrdiff_t(j));
         ++merged;
         changed = true;
@@ -266,8 +332,13 @@ DetectionResult DetectPrimitives(const OrientedPoints& points, const DetectionOp
   Ransac ransac;
   ransac.set_input(input);
   if (o.planes) ransac.add_shape_factory<RansacPlane>();
-  if (o.cylinders) ransac.add_shape_factory<RansacCylinder>();
-  if (o.spheres) ransac.add_shape_factory<RansacSphere>();
+  // Predetermined radii replace the free-radius shapes of their type.
+  detail::PredeterminedRadii radii{o.cylinder_radii, o.sphere_radii, o.radius_tolerance};
+  const detail::RadiiScope scope(&radii);
+  if (o.cylinders && radii.cylinder.empty()) ransac.add_shape_factory<RansacCylinder>();
+  if (o.cylinders && !radii.cylinder.empty()) ransac.add_shape_factory<KnownCylinder>();
+  if (o.spheres && radii.sphere.empty()) ransac.add_shape_factory<RansacSphere>();
+  if (o.spheres && !radii.sphere.empty()) ransac.add_shape_factory<KnownSphere>();
   ransac.preprocess();
   Ransac::Parameters params;
   params.probability = o.probability;
@@ -278,6 +349,7 @@ DetectionResult DetectPrimitives(const OrientedPoints& points, const DetectionOp
   ransac.detect(params);
 
   std::vector<Candidate> candidates;
+  std::unique_ptr<detail::PointIndex> index;  // built when a radius has to be chosen
   for (const auto& shape : ransac.shapes()) {
     Candidate c;
     for (std::size_t k : shape->indices_of_assigned_points()) c.support.push_back(std::get<2>(input[k]));
@@ -295,10 +367,47 @@ DetectionResult DetectPrimitives(const OrientedPoints& points, const DetectionOp
       p.type = PrimitiveType::kSphere;
       p.position = ToEigen(sph->center());
       p.radius = sph->radius();
+    } else if (const auto* kc = dynamic_cast<const KnownCylinder*>(shape.get())) {
+      p.type = PrimitiveType::kCylinder;
+      p.position = kc->point_on_axis();
+      p.direction = kc->axis();
+      p.radius = kc->radius();
+      c.fixed_radius = true;
+    } else if (const auto* ks = dynamic_cast<const KnownSphere*>(shape.get())) {
+      p.type = PrimitiveType::kSphere;
+      p.position = ks->center();
+      p.radius = ks->radius();
+      c.fixed_radius = true;
     } else {
       continue;
     }
-    Refit(points, c.support, &p);
+    if (c.fixed_radius) {
+      // The sample pair chose its radius from two noisy normals; the
+      // neighbourhood chooses better: the predetermined radius (near the
+      // pair's) whose fixed fit gathers the most inliers.
+      const std::vector<double>& radii = p.type == PrimitiveType::kCylinder ? o.cylinder_radii : o.sphere_radii;
+      if (!index) index = std::make_unique<detail::PointIndex>(points.positions);
+      Primitive best = p;
+      size_t best_count = 0;
+      for (double r : radii) {
+        if (std::abs(r - p.radius) > 2 * o.radius_tolerance) continue;
+        Primitive fitted;
+        const size_t n = InliersWithRadius(points, *index, c.support, p, r, o, &fitted);
+        if (n > best_count) {
+          best_count = n;
+          best = fitted;
+        }
+      }
+      p = best;
+      // A round shape's normals turn with its surface: two clusters (the
+      // edge of a box) or one (a strip of a face) are not a cylinder.
+      if (!NormalsTurn(points, c.support, p)) {
+        ++result.dropped_small;
+        continue;
+      }
+    } else {
+      Refit(points, c.support, c.fixed_radius, &p);
+    }
     candidates.push_back(std::move(c));
   }
 

@@ -74,11 +74,18 @@ std::vector<PrimitiveEdge> BuildPrimitiveGraph(const std::vector<Primitive>& pri
                                                const std::vector<std::vector<int>>& supports,
                                                const OrientedPoints& points, const GraphOptions& options) {
   std::vector<std::unique_ptr<detail::PointIndex>> indices;
+  std::vector<Eigen::AlignedBox3f> boxes(supports.size());
   indices.reserve(primitives.size());
-  for (const auto& s : supports) indices.push_back(std::make_unique<detail::PointIndex>(points.positions, &s));
+  for (size_t k = 0; k < supports.size(); ++k) {
+    indices.push_back(std::make_unique<detail::PointIndex>(points.positions, &supports[k]));
+    for (int i : supports[k]) boxes[k].extend(points.positions[size_t(i)]);
+  }
   std::vector<PrimitiveEdge> edges;
   for (uint32_t i = 0; i < primitives.size(); ++i) {
     for (uint32_t j = i + 1; j < primitives.size(); ++j) {
+      // Supports whose bounding boxes are apart cannot be close.
+      if (boxes[i].isEmpty() || boxes[j].isEmpty() || boxes[i].exteriorDistance(boxes[j]) > options.adjacency_distance)
+        continue;
       // Query the smaller support against the larger one's tree.
       const bool i_small = supports[i].size() <= supports[j].size();
       const double gap = i_small ? indices[j]->MinDistance(points.positions, supports[i])

@@ -66,6 +66,10 @@ bool SceneRequest::IsValid(std::string* error) const {
     *error = std::to_string(total) + " objects requested; at most " + std::to_string(max_objects) + " fit a scene";
     return false;
   }
+  if (!(drop_area > 0.05 && drop_area <= 1.0)) {
+    *error = "drop_area must be in (0.05, 1]";
+    return false;
+  }
   if (!(scale > 0 && std::isfinite(scale))) {
     *error = "scale must be a positive number";
     return false;
@@ -113,7 +117,8 @@ std::unique_ptr<Scene> Scene::Create(const SceneRequest& request) {
   for (size_t i = list.size(); i > 1; --i) std::swap(list[i - 1], list[size_t(rng() % i)]);  // drop order
   // Spawn in layers of grid cells above the walls, so no two overlap.
   const double cell = largest + 0.01;
-  const int nx = std::max(1, int(box.inner_size.x() / cell)), ny = std::max(1, int(box.inner_size.y() / cell));
+  const double side = std::sqrt(request.drop_area);
+  const int nx = std::max(1, int(side * box.inner_size.x() / cell)), ny = std::max(1, int(side * box.inner_size.y() / cell));
   std::vector<Eigen::Isometry3d> X_WO;
   for (size_t i = 0; i < list.size(); ++i) {
     const int layer = int(i) / (nx * ny), slot = int(i) % (nx * ny);

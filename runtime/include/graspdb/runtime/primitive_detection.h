@@ -34,6 +34,14 @@ struct DetectionOptions {
   // Primitives whose radius falls outside [min_radius, max_radius] are dropped.
   double min_radius = 0.0;
   double max_radius = std::numeric_limits<double>::infinity();
+  // Predetermined radii (from the loaded models). When a list is non-empty,
+  // cylinders (spheres) are detected only with one of these radii: RANSAC
+  // builds a candidate from fewer, surer samples and the refit keeps the
+  // radius fixed. `radius_tolerance` is how far a sample pair's own radius
+  // may differ from the nearest predetermined one (m).
+  std::vector<double> cylinder_radii;
+  std::vector<double> sphere_radii;
+  double radius_tolerance = 0.004;
   // Fragments whose parameters agree within these tolerances and whose
   // supports touch (within 2 cluster_epsilon) are merged and refit.
   double merge_distance = -1.0;  // m; default 3 epsilon

@@ -28,6 +28,9 @@ struct SceneRequest {
   ModelLibrary* library = nullptr;  // optional: reuse models loaded for earlier scenes
   TransportBox box;
   int max_objects = 60;
+  // Objects are dropped over this share of the box's floor (centred); a
+  // smaller area piles them onto each other.
+  double drop_area = 1.0;
 
   [[nodiscard]] bool IsValid(std::string* error) const;
 };

@@ -1,0 +1,55 @@
+// Sub-graph matching of a model's primitive graph into the scene's (the
+// paper's step 4), and poses from the matched primitives (step 5).
+// Internal to graspdb::runtime.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "graspdb/runtime/primitive_detection.h"
+#include "graspdb/schema/types.h"
+
+namespace graspdb::runtime::detail {
+
+struct MatchOptions {
+  double angle_sigma = 0.14;      // rad
+  double distance_sigma = 0.006;  // m
+  double radius_tolerance = 0.002;
+  double length_slack = 0.015;    // a scene cylinder may look this much longer than the model's (m)
+};
+
+struct Correspondence {
+  uint32_t model = 0;
+  uint32_t scene = 0;
+};
+
+// A partial match: corresponding primitives and the sum of edge scores.
+struct MatchHypothesis {
+  std::vector<Correspondence> pairs;
+  double score = 0.0;
+};
+
+// All partial matches of one model: from every model edge as start edge,
+// every similar scene edge, best first, expanded along adjacent edges of
+// both graphs simultaneously; plus single-primitive hypotheses for objects
+// seen as one primitive. Duplicates (equal correspondence sets) are merged.
+std::vector<MatchHypothesis> MatchModel(const std::vector<Primitive>& model, const std::vector<PrimitiveEdge>& model_edges,
+                                        const std::vector<Primitive>& scene, const std::vector<PrimitiveEdge>& scene_edges,
+                                        const MatchOptions& options);
+
+// Candidate poses X_WO (scene frame W, model frame O) that map the matched
+// model primitives onto the scene primitives. Where the correspondences
+// leave degrees of freedom open (a single cylinder: rotation about and
+// shift along its axis), they are sampled, except about axes of continuous
+// symmetry.
+std::vector<Eigen::Isometry3d> PosesFromCorrespondences(const std::vector<Primitive>& model,
+                                                        const std::vector<Primitive>& scene,
+                                                        const std::vector<Correspondence>& pairs,
+                                                        const std::vector<Symmetry>& symmetries);
+
+// Node compatibility: same type, radius, and not larger in the scene.
+bool Compatible(const Primitive& model, const Primitive& scene, const MatchOptions& options);
+
+}  // namespace graspdb::runtime::detail

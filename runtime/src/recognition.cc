@@ -1,0 +1,499 @@
+// The recognition pipeline: preprocess, primitives with the models' radii,
+// scene graph, matching, poses, depth-image verification, ICP, ranking.
+#include "graspdb/runtime/recognition.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <set>
+
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <pcl/registration/icp.h>
+
+#include "graspdb/runtime/primitive_graph.h"
+#include "model_matching.h"
+
+namespace graspdb::runtime {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Ms(Clock::time_point since) { return std::chrono::duration<double, std::milli>(Clock::now() - since).count(); }
+
+// Kinect axial noise (Nguyen, Izadi, Lovell 2012), the scale of every
+// depth tolerance below.
+double Sigma(double z) { return 0.0012 + 0.0019 * (z - 0.4) * (z - 0.4); }
+
+// The scan as a depth image in C, and for each pixel the scan point there.
+struct DepthView {
+  CameraIntrinsics K;
+  std::vector<float>* depth = nullptr;
+  std::vector<int> pixel_to_point;  // -1 where none (unorganized clouds only)
+  bool organized = false;
+  float At(int u, int v) const { return (*depth)[size_t(v) * size_t(K.width) + size_t(u)]; }
+};
+
+void BuildDepthView(const ScanCloud& scan, DepthView* view) {
+  std::vector<float>& depth = *view->depth;
+  depth.assign(size_t(view->K.width) * size_t(view->K.height), std::numeric_limits<float>::quiet_NaN());
+  if (scan.organized() && scan.width == view->K.width && scan.height == view->K.height) {
+    view->organized = true;
+    for (size_t i = 0; i < scan.points_C.size(); ++i)
+      if (scan.points_C[i].allFinite()) depth[i] = scan.points_C[i].z();
+    return;
+  }
+  // An unorganized cloud: a z-buffer of its points.
+  view->pixel_to_point.assign(depth.size(), -1);
+  for (size_t i = 0; i < scan.points_C.size(); ++i) {
+    const Eigen::Vector3f& p = scan.points_C[i];
+    int u, v;
+    if (!p.allFinite() || !view->K.Project(p.cast<double>(), &u, &v)) continue;
+    const size_t k = size_t(v) * size_t(view->K.width) + size_t(u);
+    if (!(depth[k] <= p.z())) {
+      depth[k] = p.z();
+      view->pixel_to_point[k] = int(i);
+    }
+  }
+}
+
+struct Verification {
+  int supported = 0, violated = 0, occluded = 0, unknown = 0;
+  double overlap = 0.0, free_space = 0.0, inside = 0.0;
+  std::vector<int> pixels;  // pixels of the supported samples
+  double Score() const { return overlap * (1.0 - free_space); }
+};
+
+// Places the model's surface samples with X_WO and compares each sample
+// that faces the sensor with the depth measured along its ray.
+Verification Verify(const schema::ArtifactView& model, const Eigen::Isometry3d& X_WO, const Eigen::Isometry3d& X_CW,
+                    const DepthView& view, double tau_extra) {
+  Verification r;
+  const Eigen::Isometry3d X_CO = X_CW * X_WO;
+  for (size_t i = 0; i < model.surface.size(); ++i) {
+    const SurfaceSample s = model.surface[i];
+    const Eigen::Vector3d p = X_CO * s.position.cast<double>();
+    const Eigen::Vector3d n = X_CO.linear() * s.normal.cast<double>();
+    if (n.dot(-p) <= 0.1 * p.norm()) continue;  // faces away (or grazing): no evidence either way
+    int u, v;
+    if (!view.K.Project(p, &u, &v)) continue;
+    const double measured = view.At(u, v);
+    if (!std::isfinite(measured)) {
+      ++r.unknown;
+      continue;
+    }
+    const double tau = 3 * Sigma(p.z()) + tau_extra;
+    if (measured > p.z() + tau) {
+      ++r.violated;  // the sensor saw through where the model is solid
+    } else if (measured < p.z() - tau) {
+      ++r.occluded;  // something in front: no evidence against the pose
+    } else {
+      ++r.supported;
+      r.pixels.push_back(v * view.K.width + u);
+    }
+  }
+  const int seen = r.supported + r.violated;
+  r.overlap = seen ? double(r.supported) / double(seen) : 0.0;
+  r.free_space = seen ? double(r.violated) / double(seen) : 1.0;
+  return r;
+}
+
+double InsideShare(const schema::ArtifactView& model, const Eigen::Isometry3d& X_WO, const OrientedPoints& points,
+                   const std::vector<int>& indices, double tau) {
+  if (indices.empty()) return 0.0;
+  const Eigen::Isometry3d X_OW = X_WO.inverse();
+  size_t inside = 0;
+  for (int i : indices)
+    inside += model.distance_grid.SignedDistance(X_OW * points.positions[size_t(i)].cast<double>()) < -tau;
+  return double(inside) / double(indices.size());
+}
+
+// Point-to-plane ICP (PCL) of the model's sensor-facing samples onto the
+// prepared scan points near the object.
+Eigen::Isometry3d RefineIcp(const schema::ArtifactView& model, const Eigen::Isometry3d& X_WO,
+                            const Eigen::Vector3d& camera_W, const OrientedPoints& scene, double radius,
+                            const RecognitionOptions& o) {
+  using PN = pcl::PointNormal;
+  pcl::PointCloud<PN>::Ptr source(new pcl::PointCloud<PN>), target(new pcl::PointCloud<PN>);
+  // Every third sample is plenty for a rigid fit and a third of the cost.
+  for (size_t i = 0; i < model.surface.size(); i += 3) {
+    const SurfaceSample s = model.surface[i];
+    const Eigen::Vector3d p = X_WO * s.position.cast<double>(), n = X_WO.linear() * s.normal.cast<double>();
+    if (n.dot(camera_W - p) <= 0) continue;
+    PN q;
+    q.x = float(p.x()), q.y = float(p.y()), q.z = float(p.z());
+    q.normal_x = float(n.x()), q.normal_y = float(n.y()), q.normal_z = float(n.z());
+    source->push_back(q);
+  }
+  const Eigen::Vector3d centre = X_WO.translation();
+  for (size_t i = 0; i < scene.size(); ++i) {
+    const Eigen::Vector3f& p = scene.positions[i];
+    if ((p.cast<double>() - centre).norm() > radius) continue;
+    const Eigen::Vector3f& n = scene.normals[i];
+    PN q;
+    q.x = p.x(), q.y = p.y(), q.z = p.z();
+    q.normal_x = n.x(), q.normal_y = n.y(), q.normal_z = n.z();
+    target->push_back(q);
+  }
+  if (source->size() < 10 || target->size() < 10) return X_WO;
+  pcl::IterativeClosestPointWithNormals<PN, PN> icp;
+  icp.setInputSource(source);
+  icp.setInputTarget(target);
+  icp.setMaximumIterations(o.icp_iterations);
+  icp.setMaxCorrespondenceDistance(o.icp_max_distance);
+  icp.setTransformationEpsilon(1e-9);
+  icp.setEuclideanFitnessEpsilon(1e-9);
+  pcl::PointCloud<PN> aligned;
+  icp.align(aligned);
+  if (!icp.hasConverged()) return X_WO;
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.matrix() = icp.getFinalTransformation().cast<double>();
+  Eigen::Isometry3d X = T * X_WO;
+  // Re-orthonormalize (float accumulation).
+  X.linear() = Eigen::Quaterniond(X.linear()).normalized().toRotationMatrix();
+  return X;
+}
+
+std::vector<double> UniqueRadii(const std::vector<const Database*>& databases, PrimitiveType type) {
+  std::vector<double> radii;
+  for (const Database* db : databases)
+    for (const Primitive& p : db->artifact().primitives)
+      if (p.type == type) {
+        bool seen = false;
+        for (double r : radii) seen = seen || std::abs(r - p.radius) < 5e-4;
+        if (!seen) radii.push_back(p.radius);
+      }
+  std::sort(radii.begin(), radii.end());
+  return radii;
+}
+
+double BoundingRadius(const schema::ArtifactView& a) {
+  double r = 0;
+  for (size_t i = 0; i < a.surface.size(); ++i) r = std::max(r, double(a.surface[i].position.norm()));
+  return r;
+}
+
+DetectionOptions SceneDetectionOptions(const RecognitionOptions& o, const OrientedPoints& points, const Eigen::Isometry3d& X_WC) {
+  DetectionOptions d;
+  double eps = o.epsilon;
+  if (eps <= 0) {
+    // The noise at the scene's median depth sets the inlier band.
+    std::vector<double> z;
+    const Eigen::Isometry3d X_CW = X_WC.inverse();
+    for (size_t i = 0; i < points.size(); i += 7) z.push_back((X_CW * points.positions[i].cast<double>()).z());
+    std::nth_element(z.begin(), z.begin() + long(z.size() / 2), z.end());
+    eps = 2.0 * Sigma(z.empty() ? 1.0 : z[z.size() / 2]) + 0.001;
+  }
+  d.epsilon = eps;
+  d.normal_angle = o.normal_angle;
+  d.cluster_epsilon = o.cluster_epsilon;
+  d.min_points = o.min_points;
+  d.probability = 0.05;
+  d.seed = o.seed;
+  d.radius_tolerance = o.radius_tolerance;
+  d.merge_distance = 2 * eps;
+  d.merge_angle = 5.0 * M_PI / 180.0;
+  return d;
+}
+
+// Cylinders and spheres first, then planes on what is left: within a
+// scan's noise the top of a lying cylinder is flat enough to pass for a
+// plane, and RANSAC takes the largest shape first.
+DetectionResult DetectRoundFirst(const OrientedPoints& points, const DetectionOptions& options) {
+  DetectionOptions round = options;
+  round.planes = false;
+  DetectionResult result;
+  std::vector<bool> taken(points.size(), false);
+  if (round.cylinders || round.spheres) {
+    result = DetectPrimitives(points, round);
+    for (const DetectedPrimitive& d : result.primitives)
+      for (int i : d.support) taken[size_t(i)] = true;
+  }
+  if (!options.planes) return result;
+  OrientedPoints rest;
+  std::vector<int> index;
+  for (size_t i = 0; i < points.size(); ++i)
+    if (!taken[i]) {
+      rest.positions.push_back(points.positions[i]);
+      rest.normals.push_back(points.normals[i]);
+      index.push_back(int(i));
+    }
+  DetectionOptions flat = options;
+  flat.cylinders = flat.spheres = false;
+  DetectionResult planes = DetectPrimitives(rest, flat);
+  for (DetectedPrimitive& d : planes.primitives) {
+    for (int& i : d.support) i = index[size_t(i)];
+    result.primitives.push_back(std::move(d));
+  }
+  result.unassigned_points = planes.unassigned_points;
+  result.merged_fragments += planes.merged_fragments;
+  return result;
+}
+
+// Share of the model's surface samples that a pose puts through the box's
+// floor or walls (more than `slack` outside the workspace's sides and floor).
+double OutsideWorkspace(const schema::ArtifactView& model, const Eigen::Isometry3d& X_WO, const Eigen::AlignedBox3d& box,
+                        double slack) {
+  if (model.surface.size() == 0) return 0.0;
+  size_t outside = 0;
+  for (size_t i = 0; i < model.surface.size(); ++i) {
+    const Eigen::Vector3d p = X_WO * model.surface[i].position.cast<double>();
+    outside += p.x() < box.min().x() - slack || p.x() > box.max().x() + slack || p.y() < box.min().y() - slack ||
+               p.y() > box.max().y() + slack || p.z() < box.min().z() - slack;
+  }
+  return double(outside) / double(model.surface.size());
+}
+
+}  // namespace
+
+const char* RecognitionStatusToString(RecognitionStatus s) {
+  switch (s) {
+    case RecognitionStatus::kOk: return "ok";
+    case RecognitionStatus::kTimeout: return "timeout";
+    case RecognitionStatus::kInvalidRequest: return "invalid request";
+    case RecognitionStatus::kNoPoints: return "no points";
+  }
+  return "unknown";
+}
+
+bool RecognitionOptions::IsValid(std::string* error) const {
+  if (!preprocess.IsValid(error)) return false;
+  if (!(normal_angle > 0 && normal_angle < M_PI / 2) || !(cluster_epsilon > 0) || min_points < 10 ||
+      !(radius_tolerance > 0) || !(angle_sigma > 0) || !(distance_sigma > 0) || !(min_overlap > 0 && min_overlap <= 1) ||
+      !(max_free_space >= 0 && max_free_space < 1) || icp_iterations < 0 || !(icp_max_distance > 0)) {
+    *error = "recognition options out of range";
+    return false;
+  }
+  return true;
+}
+
+RecognitionResult Recognize(const RecognitionRequest& req, RecognitionWorkspace* ws) {
+  const auto start = Clock::now();
+  RecognitionResult result;
+  auto fail = [&](RecognitionStatus s, const std::string& m) {
+    result.status = s;
+    result.message = m;
+    result.timings.total = Ms(start);
+    return result;
+  };
+  std::string error;
+  if (req.scan == nullptr) return fail(RecognitionStatus::kInvalidRequest, "no scan");
+  if (req.databases.empty()) return fail(RecognitionStatus::kInvalidRequest, "no model databases");
+  for (const Database* db : req.databases)
+    if (db == nullptr || !db->loaded()) return fail(RecognitionStatus::kInvalidRequest, "a database is not loaded");
+  if (!req.options.IsValid(&error)) return fail(RecognitionStatus::kInvalidRequest, error);
+  const ScanCloud& scan = *req.scan;
+  if (scan.points_C.empty() || scan.CountValid() == 0)
+    return fail(RecognitionStatus::kNoPoints, "the scan has no valid points");
+  const RecognitionOptions& o = req.options;
+  auto late = [&] { return Clock::now() > req.deadline; };
+
+  DepthView view;
+  view.depth = &ws->depth;
+  if (req.intrinsics) view.K = *req.intrinsics;
+  else if (!EstimateIntrinsics(scan, &view.K) && scan.organized() && req.log)
+    req.log("intrinsics could not be estimated from the cloud; assuming Kinect v1");
+  BuildDepthView(scan, &view);
+  const Eigen::Isometry3d X_CW = scan.X_WC.inverse();
+  const Eigen::Vector3d camera_W = scan.X_WC.translation();
+
+  auto t0 = Clock::now();
+  const PreparedCloud prepared = Preprocess(scan, o.preprocess);
+  result.timings.preprocess = Ms(t0);
+  if (prepared.points_W.empty()) {
+    if (req.log) req.log("no scan point lies in the workspace");
+    for (size_t i = 0; i < scan.size(); ++i)
+      if (scan.points_C[i].allFinite()) result.background.push_back(int(i));
+    result.timings.total = Ms(start);
+    return result;
+  }
+  if (late()) return fail(RecognitionStatus::kTimeout, "deadline passed after preprocessing");
+
+  t0 = Clock::now();
+  DetectionOptions det = SceneDetectionOptions(o, prepared.points_W, scan.X_WC);
+  det.cylinder_radii = UniqueRadii(req.databases, PrimitiveType::kCylinder);
+  det.sphere_radii = UniqueRadii(req.databases, PrimitiveType::kSphere);
+  det.cylinders = !det.cylinder_radii.empty();
+  det.spheres = !det.sphere_radii.empty();
+  const DetectionResult detected = DetectRoundFirst(prepared.points_W, det);
+  result.timings.primitives = Ms(t0);
+  if (late()) return fail(RecognitionStatus::kTimeout, "deadline passed after primitive detection");
+
+  t0 = Clock::now();
+  std::vector<Primitive> scene;
+  std::vector<std::vector<int>> supports;
+  for (const DetectedPrimitive& d : detected.primitives) {
+    scene.push_back(d.primitive);
+    supports.push_back(d.support);
+  }
+  GraphOptions graph;
+  graph.adjacency_distance = 0.015;
+  graph.parallel_angle = 5.0 * M_PI / 180.0;
+  result.scene_edges = BuildPrimitiveGraph(scene, supports, prepared.points_W, graph);
+  result.timings.graph = Ms(t0);
+
+  // Matching and the poses of every hypothesis, each verified.
+  struct Candidate {
+    size_t database;
+    Eigen::Isometry3d X_WO;
+    Verification check;
+    std::vector<uint32_t> scene_primitives;
+    double match_score;
+  };
+  std::vector<Candidate> candidates;
+  double verify_ms = 0.0;
+  t0 = Clock::now();
+  detail::MatchOptions mo;
+  mo.angle_sigma = o.angle_sigma;
+  mo.distance_sigma = o.distance_sigma;
+  for (size_t d = 0; d < req.databases.size(); ++d) {
+    const schema::ArtifactView& model = req.databases[d]->artifact();
+    const std::vector<detail::MatchHypothesis> hyps = detail::MatchModel(model.primitives, model.edges, scene, result.scene_edges, mo);
+    for (const detail::MatchHypothesis& h : hyps) {
+      if (late()) return fail(RecognitionStatus::kTimeout, "deadline passed while matching");
+      const auto v0 = Clock::now();
+      const std::vector<Eigen::Isometry3d> poses =
+          detail::PosesFromCorrespondences(model.primitives, scene, h.pairs, model.symmetries);
+      Candidate best{d, Eigen::Isometry3d::Identity(), {}, {}, h.score};
+      bool any = false;
+      for (const Eigen::Isometry3d& X : poses) {
+        // With a world frame, nothing rests in the floor or the walls.
+        if (o.preprocess.crop && OutsideWorkspace(model, X, o.preprocess.workspace_W, 0.008) > 0.01) continue;
+        Verification v = Verify(model, X, X_CW, view, o.tau_extra);
+        ++result.hypotheses;
+        if (v.supported < o.min_supported_samples) continue;
+        if (!any || v.Score() * v.supported > best.check.Score() * best.check.supported) {
+          best.X_WO = X;
+          best.check = std::move(v);
+          any = true;
+        }
+      }
+      verify_ms += Ms(v0);
+      if (!any) continue;
+      for (const auto& c : h.pairs) best.scene_primitives.push_back(c.scene);
+      candidates.push_back(std::move(best));
+    }
+  }
+  result.timings.verification = verify_ms;
+  result.timings.matching = Ms(t0) - verify_ms;
+
+  // Refine the promising ones, then accept greedily: best first, not
+  // claiming what an accepted object already explains.
+  t0 = Clock::now();
+  std::stable_sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
+    return a.check.Score() * a.check.supported > b.check.Score() * b.check.supported;
+  });
+  // A scan point belongs to the first accepted object whose placed surface
+  // it lies on; a candidate whose confirmed samples fall on points already
+  // owned is a duplicate (or a rival) of an accepted object.
+  std::vector<int> owner(scan.size(), -1);
+  auto owned = [&](int pixel) {
+    const int point = view.organized ? pixel : view.pixel_to_point[size_t(pixel)];
+    return point >= 0 && owner[size_t(point)] >= 0;
+  };
+  double icp_ms = 0.0;
+  for (Candidate& c : candidates) {
+    if (late()) return fail(RecognitionStatus::kTimeout, "deadline passed while verifying");
+    // Only candidates close to acceptance are worth an ICP run.
+    if (c.check.overlap < 0.8 * o.min_overlap || c.check.free_space > 1.5 * o.max_free_space) continue;
+    size_t taken = 0;
+    for (int px : c.check.pixels) taken += owned(px);
+    if (taken > 0.3 * c.check.pixels.size()) continue;
+    const schema::ArtifactView& model = req.databases[c.database]->artifact();
+    const auto i0 = Clock::now();
+    const double radius = BoundingRadius(model);
+    Eigen::Isometry3d X = RefineIcp(model, c.X_WO, camera_W, prepared.points_W, radius + 0.01, o);
+    icp_ms += Ms(i0);
+    Verification v = Verify(model, X, X_CW, view, o.tau_extra);
+    if (v.Score() < c.check.Score() - 0.02) {  // ICP went astray: keep the matched pose
+      X = c.X_WO;
+      v = c.check;
+    }
+    std::vector<int> claimed_support;
+    for (uint32_t sp : c.scene_primitives) claimed_support.insert(claimed_support.end(), supports[sp].begin(), supports[sp].end());
+    const double inside = InsideShare(model, X, prepared.points_W, claimed_support, 3 * Sigma(1.0) + o.tau_extra);
+    if (v.overlap < o.min_overlap || v.free_space > o.max_free_space || inside > o.max_inside ||
+        v.supported < o.min_supported_samples)
+      continue;
+    taken = 0;
+    for (int px : v.pixels) taken += owned(px);
+    if (taken > 0.3 * v.pixels.size()) continue;
+    // Its support at full resolution: scan points on the placed surface.
+    RecognizedObject obj;
+    obj.model = model.Meta("name");
+    obj.database = c.database;
+    obj.X_WO = X;
+    obj.score = v.overlap;
+    const Eigen::Isometry3d X_OC = X.inverse() * scan.X_WC;
+    const Eigen::Vector3d c_C = X_CW * X.translation();
+    const int id = int(result.objects.size());
+    for (size_t i = 0; i < scan.size(); ++i) {
+      const Eigen::Vector3f& p = scan.points_C[i];
+      if (!p.allFinite() || owner[i] >= 0 || (p.cast<double>() - c_C).norm() > radius + 0.01) continue;
+      const double tau = 3 * Sigma(p.z()) + o.tau_extra;
+      if (std::abs(model.distance_grid.SignedDistance(X_OC * p.cast<double>())) <= tau) {
+        owner[i] = id;
+        obj.support.push_back(int(i));
+      }
+    }
+    obj.visible_points = int(obj.support.size());
+    result.objects.push_back(std::move(obj));
+  }
+  result.timings.icp = icp_ms;
+  result.timings.verification += Ms(t0) - icp_ms;
+
+  std::stable_sort(result.objects.begin(), result.objects.end(),
+                   [](const RecognizedObject& a, const RecognizedObject& b) { return a.visible_points > b.visible_points; });
+  for (size_t k = 0; k < result.objects.size(); ++k) result.objects[k].rank = int(k + 1);
+  for (size_t i = 0; i < scan.size(); ++i)
+    if (owner[i] < 0 && scan.points_C[i].allFinite()) result.background.push_back(int(i));
+  for (const DetectedPrimitive& d : detected.primitives) {
+    DetectedPrimitive out = d;
+    for (int& i : out.support) i = prepared.source[size_t(i)];
+    result.scene_primitives.push_back(std::move(out));
+  }
+  result.timings.total = Ms(start);
+  return result;
+}
+
+PrimitivesResult DetectScanPrimitives(const PrimitivesRequest& req) {
+  const auto start = Clock::now();
+  PrimitivesResult result;
+  std::string error;
+  if (req.scan == nullptr || req.scan->CountValid() == 0) {
+    result.ok = false;
+    result.message = "the scan has no valid points";
+    return result;
+  }
+  if (!req.options.IsValid(&error)) {
+    result.ok = false;
+    result.message = error;
+    return result;
+  }
+  const PreparedCloud prepared = Preprocess(*req.scan, req.options.preprocess);
+  if (prepared.points_W.empty()) {
+    result.message = "no scan point lies in the workspace";
+    return result;
+  }
+  DetectionOptions det = SceneDetectionOptions(req.options, prepared.points_W, req.scan->X_WC);
+  if (!req.databases.empty()) {
+    det.cylinder_radii = UniqueRadii(req.databases, PrimitiveType::kCylinder);
+    det.sphere_radii = UniqueRadii(req.databases, PrimitiveType::kSphere);
+    det.cylinders = !det.cylinder_radii.empty();
+    det.spheres = !det.sphere_radii.empty();
+  } else {
+    det.min_radius = req.min_radius;
+    det.max_radius = req.max_radius;
+  }
+  DetectionResult detected = DetectRoundFirst(prepared.points_W, det);
+  for (DetectedPrimitive& d : detected.primitives) {
+    for (int& i : d.support) i = prepared.source[size_t(i)];
+    result.primitives.push_back(std::move(d));
+  }
+  result.milliseconds = Ms(start);
+  return result;
+}
+
+}  // namespace graspdb::runtime

@@ -1,0 +1,202 @@
+// grasprt: the robot-side tool. Runtime only: it links neither assimp nor
+// the compiler, and it never reads a mesh.
+//   grasprt detect --db A.graspdb [--db ...] --scan scan.pcd -o result.json [--background bg.pcd]
+//   grasprt primitives --scan scan.pcd [--db ... | --radius-range 0.01:0.10] -o prims.json
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "graspdb/runtime/database.h"
+#include "graspdb/runtime/recognition.h"
+#include "graspdb/runtime/scan.h"
+#include "graspdb/schema/file_io.h"
+
+namespace {
+
+using graspdb::runtime::Database;
+using nlohmann::json;
+
+struct Failure {
+  std::string message;
+};
+
+const char kUsage[] =
+    "usage: grasprt <command> [options]\n"
+    "  detect --db A.graspdb [--db ...] --scan SCAN.pcd -o RESULT.json [--background BG.pcd]\n"
+    "         [--crop on|off] [--deadline-ms N] [--seed N]\n"
+    "  primitives --scan SCAN.pcd [--db A.graspdb ... | --radius-range MIN:MAX] -o PRIMS.json [--crop on|off]\n";
+
+struct Args {
+  std::vector<std::string> dbs;
+  std::string scan, out, background, radius_range, crop = "auto";
+  double deadline_ms = 0;
+  uint32_t seed = 1;
+};
+
+double Number(const std::string& flag, const std::string& v) {
+  char* end = nullptr;
+  const double x = std::strtod(v.c_str(), &end);
+  if (v.empty() || *end || !std::isfinite(x)) throw Failure{flag + " expects a number, got '" + v + "'"};
+  return x;
+}
+
+Args Parse(int argc, char** argv) {
+  Args a;
+  for (int i = 2; i < argc; ++i) {
+    const std::string f = argv[i];
+    if (i + 1 >= argc) throw Failure{"option " + f + " needs a value (see grasprt --help)"};
+    const std::string v = argv[++i];
+    if (f == "--db") a.dbs.push_back(v);
+    else if (f == "--scan") a.scan = v;
+    else if (f == "-o") a.out = v;
+    else if (f == "--background") a.background = v;
+    else if (f == "--radius-range") a.radius_range = v;
+    else if (f == "--crop") {
+      if (v != "on" && v != "off") throw Failure{"--crop expects on or off, got '" + v + "'"};
+      a.crop = v;
+    } else if (f == "--deadline-ms") a.deadline_ms = Number(f, v);
+    else if (f == "--seed") a.seed = uint32_t(Number(f, v));
+    else throw Failure{"unknown option " + f + " (see grasprt --help)"};
+  }
+  if (a.scan.empty()) throw Failure{"--scan SCAN.pcd is required"};
+  if (a.out.empty()) throw Failure{"-o OUT.json is required"};
+  return a;
+}
+
+json Matrix4(const Eigen::Isometry3d& X) {
+  json rows = json::array();
+  for (int r = 0; r < 4; ++r) rows.push_back({X.matrix()(r, 0), X.matrix()(r, 1), X.matrix()(r, 2), X.matrix()(r, 3)});
+  return rows;
+}
+
+json Vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+std::vector<Database> LoadDatabases(const std::vector<std::string>& paths) {
+  std::vector<Database> dbs(paths.size());
+  for (size_t i = 0; i < paths.size(); ++i) {
+    const auto r = Database::Load(paths[i], &dbs[i]);
+    if (!r) throw Failure{r.message};
+  }
+  return dbs;
+}
+
+graspdb::runtime::ScanCloud LoadScan(const std::string& path) {
+  graspdb::runtime::ScanCloud scan;
+  const auto r = graspdb::runtime::LoadScanPcd(path, &scan);
+  if (!r) throw Failure{r.message};
+  if (!r.warning.empty()) std::cerr << "grasprt: warning: " << r.warning << "\n";
+  return scan;
+}
+
+void Write(const std::string& path, const json& j) {
+  std::string error;
+  if (!graspdb::schema::WriteFileAtomically(path, j.dump(1) + "\n", &error)) throw Failure{error};
+}
+
+// The default crop is the transport box, which needs the world frame: a
+// scan without VIEWPOINT is not cropped unless asked to.
+bool Crop(const Args& a, const graspdb::runtime::ScanCloud& scan) {
+  return a.crop == "auto" ? scan.has_viewpoint : a.crop == "on";
+}
+
+int Detect(const Args& a) {
+  if (a.dbs.empty()) throw Failure{"detect needs at least one --db"};
+  const std::vector<Database> dbs = LoadDatabases(a.dbs);
+  const graspdb::runtime::ScanCloud scan = LoadScan(a.scan);
+  graspdb::runtime::RecognitionRequest req;
+  for (const Database& d : dbs) req.databases.push_back(&d);
+  req.scan = &scan;
+  req.options.seed = a.seed;
+  req.options.preprocess.crop = Crop(a, scan);
+  if (a.deadline_ms > 0)
+    req.deadline = std::chrono::steady_clock::now() + std::chrono::microseconds(long(a.deadline_ms * 1000));
+  req.log = [](const std::string& m) { std::cerr << "grasprt: " << m << "\n"; };
+  graspdb::runtime::RecognitionWorkspace ws;
+  const graspdb::runtime::RecognitionResult r = graspdb::runtime::Recognize(req, &ws);
+  if (!r) throw Failure{std::string(graspdb::runtime::RecognitionStatusToString(r.status)) + ": " + r.message};
+  json objects = json::array();
+  for (const auto& o : r.objects)
+    objects.push_back({{"model", o.model}, {"X_WO", Matrix4(o.X_WO)}, {"score", o.score},
+                       {"visible_points", o.visible_points}, {"rank", o.rank}});
+  const auto& t = r.timings;
+  json out = {{"objects", objects},
+              {"background_points", r.background.size()},
+              {"timings_ms", {{"preprocess", t.preprocess}, {"primitives", t.primitives}, {"graph", t.graph},
+                              {"matching", t.matching}, {"verification", t.verification}, {"icp", t.icp}, {"total", t.total}}}};
+  Write(a.out, out);
+  if (!a.background.empty()) {
+    std::string error;
+    if (!graspdb::runtime::WritePointsPcd(a.background, scan, r.background, &error)) throw Failure{error};
+  }
+  std::cout << "detect: " << r.objects.size() << " objects, " << r.scene_primitives.size() << " primitives, "
+            << r.hypotheses << " poses verified, " << t.total << " ms\n";
+  return 0;
+}
+
+int Primitives(const Args& a) {
+  const std::vector<Database> dbs = LoadDatabases(a.dbs);
+  if (!dbs.empty() && !a.radius_range.empty()) throw Failure{"give --db or --radius-range, not both"};
+  const graspdb::runtime::ScanCloud scan = LoadScan(a.scan);
+  graspdb::runtime::PrimitivesRequest req;
+  for (const Database& d : dbs) req.databases.push_back(&d);
+  req.scan = &scan;
+  req.options.preprocess.crop = Crop(a, scan);
+  if (!a.radius_range.empty()) {
+    const size_t colon = a.radius_range.find(':');
+    if (colon == std::string::npos) throw Failure{"--radius-range expects MIN:MAX in metres, got '" + a.radius_range + "'"};
+    req.min_radius = Number("--radius-range", a.radius_range.substr(0, colon));
+    req.max_radius = Number("--radius-range", a.radius_range.substr(colon + 1));
+    if (!(req.min_radius >= 0 && req.max_radius > req.min_radius)) throw Failure{"--radius-range needs 0 <= MIN < MAX"};
+  }
+  const graspdb::runtime::PrimitivesResult r = graspdb::runtime::DetectScanPrimitives(req);
+  if (!r.ok) throw Failure{r.message};
+  if (!r.message.empty()) std::cerr << "grasprt: warning: " << r.message << "\n";
+  json list = json::array();
+  for (const auto& d : r.primitives) {
+    const auto& p = d.primitive;
+    json j = {{"type", graspdb::PrimitiveTypeToString(p.type)}, {"support", d.support}};
+    if (p.type == graspdb::PrimitiveType::kPlane) {
+      j["normal"] = Vec(p.direction);
+      j["point"] = Vec(p.position);
+    } else {
+      j["radius"] = p.radius;
+      j["center"] = Vec(p.position);
+      if (p.type == graspdb::PrimitiveType::kCylinder) {
+        j["axis"] = Vec(p.direction);
+        j["half_length"] = p.half_length;
+      }
+    }
+    list.push_back(j);
+  }
+  Write(a.out, {{"primitives", list}});
+  std::cout << "primitives: " << r.primitives.size() << " found in " << r.milliseconds << " ms\n";
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::cerr << kUsage;
+    return 2;
+  }
+  const std::string command = argv[1];
+  try {
+    if (command == "detect") return Detect(Parse(argc, argv));
+    if (command == "primitives") return Primitives(Parse(argc, argv));
+    if (command == "--help" || command == "help" || command == "-h") {
+      std::cout << kUsage;
+      return 0;
+    }
+    std::cerr << "grasprt: unknown command '" << command << "'\n" << kUsage;
+  } catch (const Failure& f) {
+    std::cerr << "grasprt: " << f.message << "\n";
+  } catch (const std::exception& e) {
+    std::cerr << "grasprt: internal error: " << e.what() << "\n";
+  }
+  return 2;
+}
