@@ -68,12 +68,13 @@ int main(int argc, char** argv) {
   int scenes = 50;
   uint64_t first = 1;
   double drop_area = 0.35;
-  bool verbose = false;
+  bool verbose = false, noise = true;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--scenes") && i + 1 < argc) scenes = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--first-seed") && i + 1 < argc) first = uint64_t(std::atoll(argv[++i]));
     else if (!std::strcmp(argv[i], "--drop-area") && i + 1 < argc) drop_area = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--verbose")) verbose = true;
+    else if (!std::strcmp(argv[i], "--noise-off")) noise = false;
   }
   const std::string source = GRASPDB_SOURCE_DIR;
   sim::ModelLibrary library(source + "/models/objects/catalog.json");
@@ -96,7 +97,7 @@ int main(int argc, char** argv) {
   for (uint64_t seed = first; seed < first + uint64_t(scenes); ++seed) {
     bench::EvalScene e;
     try {
-      e = bench::MakeScene(seed, &library, drop_area);
+      e = bench::MakeScene(seed, &library, drop_area, noise);
     } catch (const sim::SimError& err) {
       std::cerr << "seed " << seed << ": " << err.what() << " (skipped)\n";
       ++skipped;

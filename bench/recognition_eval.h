@@ -30,7 +30,7 @@ struct EvalScene {
   runtime::ScanCloud cloud;
 };
 
-inline EvalScene MakeScene(uint64_t seed, sim::ModelLibrary* library, double drop_area) {
+inline EvalScene MakeScene(uint64_t seed, sim::ModelLibrary* library, double drop_area, bool noise = true) {
   std::mt19937_64 rng(seed * 104729 + 7);
   const int count = 5 + int(rng() % 6);
   std::vector<int> per_model(ModelNames().size(), 0);
@@ -45,7 +45,9 @@ inline EvalScene MakeScene(uint64_t seed, sim::ModelLibrary* library, double dro
   EvalScene e;
   e.seed = seed;
   e.scene = sim::Scene::Create(r);
-  e.scan = sim::RenderScan(*e.scene, sim::Camera::KinectLookingDown(1.0), sim::KinectNoise{}, seed * 7919 + 1);
+  sim::KinectNoise kinect;
+  kinect.enabled = noise;
+  e.scan = sim::RenderScan(*e.scene, sim::Camera::KinectLookingDown(1.0), kinect, seed * 7919 + 1);
   const sim::Camera& c = e.scan.camera;
   e.cloud.width = c.width;
   e.cloud.height = c.height;
@@ -99,6 +101,12 @@ inline double RotationError(const schema::ArtifactView& model, const Eigen::Isom
   return best;
 }
 
+inline Eigen::Vector3d Centroid(const schema::ArtifactView& model) {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (size_t i = 0; i < model.surface.size(); ++i) c += model.surface[i].position.cast<double>();
+  return model.surface.size() ? Eigen::Vector3d(c / double(model.surface.size())) : c;
+}
+
 inline double Diameter(const schema::ArtifactView& model) {
   double r = 0;
   for (size_t i = 0; i < model.surface.size(); ++i)
@@ -139,7 +147,10 @@ inline void ScoreScene(const EvalScene& e, const std::vector<Detection>& detecti
     size_t best_i = 0;
     for (size_t i = 0; i < e.scan.truth.size(); ++i) {
       if (matched[i] || e.scan.truth[i].model != d.model) continue;
-      if ((e.scan.truth[i].X_WO.translation() - d.X_WO.translation()).norm() > 0.1) continue;
+      // Compare centres, not origins: a can's origin is at one end, and its
+      // flipped pose (equally right) has it at the other.
+      const Eigen::Vector3d c = Centroid(db->artifact());
+      if ((e.scan.truth[i].X_WO * c - d.X_WO * c).norm() > 0.05) continue;
       const double a = AddS(db->artifact(), d.X_WO, e.scan.truth[i].X_WO);
       if (a < best) {
         best = a;

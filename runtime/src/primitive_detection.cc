@@ -156,8 +156,12 @@ bool NormalsTurn(const OrientedPoints& points, const std::vector<int>& support, 
       angles.push_back(std::remainder(std::atan2(n.dot(v), n.dot(u)) - m, 2 * M_PI));
     }
     std::sort(angles.begin(), angles.end());
-    const double spread = angles[size_t(0.9 * (angles.size() - 1))] - angles[size_t(0.1 * (angles.size() - 1))];
-    return spread >= 30.0 * M_PI / 180.0;
+    const size_t lo = size_t(0.1 * double(angles.size() - 1)), hi = size_t(0.9 * double(angles.size() - 1));
+    // Continuous, too: the two faces at a box's edge spread wide but leave
+    // a gap between their normals.
+    double gap = 0;
+    for (size_t k = lo; k < hi; ++k) gap = std::max(gap, angles[k + 1] - angles[k]);
+    return angles[hi] - angles[lo] >= 30.0 * M_PI / 180.0 && gap <= 20.0 * M_PI / 180.0;
   }
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (int i : support) mean += points.normals[size_t(i)].cast<double>();
@@ -168,30 +172,55 @@ bool NormalsTurn(const OrientedPoints& points, const std::vector<int>& support, 
   return 2 * angles[size_t(0.8 * (angles.size() - 1))] >= 30.0 * M_PI / 180.0;
 }
 
-// Points near a primitive's support that fit it with radius r: within
-// epsilon of its surface, normals within the threshold of its own.
-size_t InliersWithRadius(const OrientedPoints& points, const detail::PointIndex& index, const std::vector<int>& support,
-                         Primitive p, double r, const DetectionOptions& o, Primitive* fitted) {
-  p.radius = r;
-  Refit(points, support, true, &p);
-  *fitted = p;
+// Points near a RANSAC shape that could belong to the same surface: within
+// twice epsilon of it, normals within twice the threshold. A wrong-radius
+// shape keeps only a strip of the true surface as its support; this wider
+// set still holds the flanks, where the radii part.
+std::vector<int> Neighbourhood(const OrientedPoints& points, const detail::PointIndex& index, const std::vector<int>& support,
+                               const Primitive& p, const DetectionOptions& o) {
   Eigen::Vector3f centre = Eigen::Vector3f::Zero();
   for (int i : support) centre += points.positions[size_t(i)];
   centre /= float(support.size());
   double reach = 0;
   for (int i : support) reach = std::max(reach, double((points.positions[size_t(i)] - centre).norm()));
-  std::vector<int> near;
+  std::vector<int> near, out;
   index.RadiusSearch(centre, reach + 0.02, &near);
-  const double cos_tol = std::cos(o.normal_angle);
-  size_t count = 0;
+  const double cos_tol = std::cos(std::min(2 * o.normal_angle, 0.5 * M_PI));
   for (int i : near) {
     const Eigen::Vector3d x = points.positions[size_t(i)].cast<double>();
-    if (SurfaceDistance(p, x) > o.epsilon) continue;
+    if (SurfaceDistance(p, x) > 2 * o.epsilon) continue;
     Eigen::Vector3d radial = x - p.position;
     if (p.type == PrimitiveType::kCylinder) radial -= radial.dot(p.direction) * p.direction;
-    if (radial.normalized().dot(points.normals[size_t(i)].cast<double>()) >= cos_tol) ++count;
+    if (radial.normalized().dot(points.normals[size_t(i)].cast<double>()) >= cos_tol) out.push_back(i);
   }
-  return count;
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// How well `near` fits the shape refit with radius r: the sum of Tukey
+// biweights of the residuals (scale 0.7 epsilon), over points whose normals
+// agree. A count of inliers would favour the wrong radius: its compromise
+// fit gathers points of the neighbouring surfaces loosely, while the right
+// radius fits its own surface tightly.
+double FitQualityWithRadius(const OrientedPoints& points, const std::vector<int>& near, Primitive p, double r,
+                            const DetectionOptions& o, Primitive* fitted) {
+  p.radius = r;
+  Refit(points, near, true, &p);
+  *fitted = p;
+  const double cos_tol = std::cos(o.normal_angle);
+  const double scale = 0.7 * o.epsilon;
+  double quality = 0;
+  for (int i : near) {
+    const Eigen::Vector3d x = points.positions[size_t(i)].cast<double>();
+    const double u = SurfaceDistance(p, x) / scale;
+    if (u >= 1) continue;
+    Eigen::Vector3d radial = x - p.position;
+    if (p.type == PrimitiveType::kCylinder) radial -= radial.dot(p.direction) * p.direction;
+    if (radial.normalized().dot(points.normals[size_t(i)].cast<double>()) < cos_tol) continue;
+    const double w = 1 - u * u;
+    quality += w * w * w;
+  }
+  return quality;
 }
 
 struct Candidate {
@@ -384,17 +413,18 @@ DetectionResult DetectPrimitives(const OrientedPoints& points, const DetectionOp
     if (c.fixed_radius) {
       // The sample pair chose its radius from two noisy normals; the
       // neighbourhood chooses better: the predetermined radius (near the
-      // pair's) whose fixed fit gathers the most inliers.
+      // pair's) whose fixed fit explains it best.
       const std::vector<double>& radii = p.type == PrimitiveType::kCylinder ? o.cylinder_radii : o.sphere_radii;
       if (!index) index = std::make_unique<detail::PointIndex>(points.positions);
       Primitive best = p;
-      size_t best_count = 0;
+      double best_value = 0;
+      const std::vector<int> near = Neighbourhood(points, *index, c.support, p, o);
       for (double r : radii) {
         if (std::abs(r - p.radius) > 2 * o.radius_tolerance) continue;
         Primitive fitted;
-        const size_t n = InliersWithRadius(points, *index, c.support, p, r, o, &fitted);
-        if (n > best_count) {
-          best_count = n;
+        const double value = FitQualityWithRadius(points, near, p, r, o, &fitted);
+        if (value > best_value) {
+          best_value = value;
           best = fitted;
         }
       }

@@ -110,49 +110,87 @@ double InsideShare(const schema::ArtifactView& model, const Eigen::Isometry3d& X
   return double(inside) / double(indices.size());
 }
 
-// Point-to-plane ICP (PCL) of the model's sensor-facing samples onto the
-// prepared scan points near the object.
-Eigen::Isometry3d RefineIcp(const schema::ArtifactView& model, const Eigen::Isometry3d& X_WO,
-                            const Eigen::Vector3d& camera_W, const OrientedPoints& scene, double radius,
+// Two ICP stages (PCL) of the model's visible samples onto the prepared scan
+// points near the object. Point-to-plane first: fast and precise across
+// surfaces, but blind along them (a lying can slides along its axis, a box
+// seen from above across its top). Then point-to-point, whose nearest
+// neighbours at the object's boundary pull it back into place. Samples
+// hidden behind other objects are left out: they would be pulled onto the
+// occluder.
+Eigen::Isometry3d RefineIcp(const schema::ArtifactView& model, const Eigen::Isometry3d& X_WO, const Eigen::Isometry3d& X_CW,
+                            const DepthView& view, const OrientedPoints& scene, double radius,
                             const RecognitionOptions& o) {
   using PN = pcl::PointNormal;
+  const Eigen::Vector3d camera_W = X_CW.inverse().translation();
+  auto visible_samples = [&](const Eigen::Isometry3d& X, pcl::PointCloud<PN>* out) {
+    out->clear();
+    const Eigen::Isometry3d X_CO = X_CW * X;
+    for (size_t i = 0; i < model.surface.size(); i += 2) {
+      const SurfaceSample s = model.surface[i];
+      const Eigen::Vector3d p = X * s.position.cast<double>(), n = X.linear() * s.normal.cast<double>();
+      if (n.dot(camera_W - p) <= 0) continue;
+      const Eigen::Vector3d p_C = X_CO * s.position.cast<double>();
+      int u, v;
+      if (view.K.Project(p_C, &u, &v)) {
+        const double measured = view.At(u, v);
+        if (std::isfinite(measured) && measured < p_C.z() - (3 * Sigma(p_C.z()) + o.tau_extra)) continue;  // occluded
+      }
+      PN q;
+      q.x = float(p.x()), q.y = float(p.y()), q.z = float(p.z());
+      q.normal_x = float(n.x()), q.normal_y = float(n.y()), q.normal_z = float(n.z());
+      out->push_back(q);
+    }
+  };
   pcl::PointCloud<PN>::Ptr source(new pcl::PointCloud<PN>), target(new pcl::PointCloud<PN>);
-  // Every third sample is plenty for a rigid fit and a third of the cost.
-  for (size_t i = 0; i < model.surface.size(); i += 3) {
-    const SurfaceSample s = model.surface[i];
-    const Eigen::Vector3d p = X_WO * s.position.cast<double>(), n = X_WO.linear() * s.normal.cast<double>();
-    if (n.dot(camera_W - p) <= 0) continue;
-    PN q;
-    q.x = float(p.x()), q.y = float(p.y()), q.z = float(p.z());
-    q.normal_x = float(n.x()), q.normal_y = float(n.y()), q.normal_z = float(n.z());
-    source->push_back(q);
-  }
+  // The target: scan points near the placed model's surface. Neighbours in
+  // contact would otherwise drag the model towards them.
   const Eigen::Vector3d centre = X_WO.translation();
+  const Eigen::Isometry3d X_OW = X_WO.inverse();
   for (size_t i = 0; i < scene.size(); ++i) {
     const Eigen::Vector3f& p = scene.positions[i];
     if ((p.cast<double>() - centre).norm() > radius) continue;
+    if (std::abs(model.distance_grid.SignedDistance(X_OW * p.cast<double>())) > 1.5 * o.icp_max_distance) continue;
     const Eigen::Vector3f& n = scene.normals[i];
     PN q;
     q.x = p.x(), q.y = p.y(), q.z = p.z();
     q.normal_x = n.x(), q.normal_y = n.y(), q.normal_z = n.z();
     target->push_back(q);
   }
+  Eigen::Isometry3d X = X_WO;
+  auto apply = [&X](const Eigen::Matrix4f& T) {
+    Eigen::Isometry3d D = Eigen::Isometry3d::Identity();
+    D.matrix() = T.cast<double>();
+    X = D * X;
+    X.linear() = Eigen::Quaterniond(X.linear()).normalized().toRotationMatrix();  // float accumulation
+  };
+  visible_samples(X, source.get());
   if (source->size() < 10 || target->size() < 10) return X_WO;
-  pcl::IterativeClosestPointWithNormals<PN, PN> icp;
-  icp.setInputSource(source);
-  icp.setInputTarget(target);
-  icp.setMaximumIterations(o.icp_iterations);
-  icp.setMaxCorrespondenceDistance(o.icp_max_distance);
-  icp.setTransformationEpsilon(1e-9);
-  icp.setEuclideanFitnessEpsilon(1e-9);
-  pcl::PointCloud<PN> aligned;
-  icp.align(aligned);
-  if (!icp.hasConverged()) return X_WO;
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.matrix() = icp.getFinalTransformation().cast<double>();
-  Eigen::Isometry3d X = T * X_WO;
-  // Re-orthonormalize (float accumulation).
-  X.linear() = Eigen::Quaterniond(X.linear()).normalized().toRotationMatrix();
+  {
+    pcl::IterativeClosestPointWithNormals<PN, PN> icp;
+    icp.setInputSource(source);
+    icp.setInputTarget(target);
+    icp.setMaximumIterations(o.icp_iterations);
+    icp.setMaxCorrespondenceDistance(o.icp_max_distance);
+    icp.setTransformationEpsilon(1e-10);
+    icp.setEuclideanFitnessEpsilon(1e-10);
+    pcl::PointCloud<PN> aligned;
+    icp.align(aligned);
+    if (icp.hasConverged()) apply(icp.getFinalTransformation());
+  }
+  visible_samples(X, source.get());
+  if (source->size() < 10) return X;
+  {
+    pcl::IterativeClosestPoint<PN, PN> icp;
+    icp.setInputSource(source);
+    icp.setInputTarget(target);
+    icp.setMaximumIterations(o.icp_iterations);
+    icp.setMaxCorrespondenceDistance(0.75 * o.icp_max_distance);
+    icp.setTransformationEpsilon(1e-10);
+    icp.setEuclideanFitnessEpsilon(1e-10);
+    pcl::PointCloud<PN> aligned;
+    icp.align(aligned);
+    if (icp.hasConverged()) apply(icp.getFinalTransformation());
+  }
   return X;
 }
 
@@ -297,7 +335,6 @@ RecognitionResult Recognize(const RecognitionRequest& req, RecognitionWorkspace*
     req.log("intrinsics could not be estimated from the cloud; assuming Kinect v1");
   BuildDepthView(scan, &view);
   const Eigen::Isometry3d X_CW = scan.X_WC.inverse();
-  const Eigen::Vector3d camera_W = scan.X_WC.translation();
 
   auto t0 = Clock::now();
   const PreparedCloud prepared = Preprocess(scan, o.preprocess);
@@ -341,6 +378,11 @@ RecognitionResult Recognize(const RecognitionRequest& req, RecognitionWorkspace*
     Verification check;
     std::vector<uint32_t> scene_primitives;
     double match_score;
+    double area_per_sample;  // m^2 of model surface each sample stands for
+    // Confirmed surface area, discounted by disagreement: where two models
+    // fit the same points (an elbow inside a tee), the one explaining more
+    // of the scan wins.
+    double Value() const { return check.supported * area_per_sample * check.Score(); }
   };
   std::vector<Candidate> candidates;
   double verify_ms = 0.0;
@@ -356,7 +398,9 @@ RecognitionResult Recognize(const RecognitionRequest& req, RecognitionWorkspace*
       const auto v0 = Clock::now();
       const std::vector<Eigen::Isometry3d> poses =
           detail::PosesFromCorrespondences(model.primitives, scene, h.pairs, model.symmetries);
-      Candidate best{d, Eigen::Isometry3d::Identity(), {}, {}, h.score};
+      double area = 0;
+      for (const Primitive& p : model.primitives) area += p.area;
+      Candidate best{d, Eigen::Isometry3d::Identity(), {}, {}, h.score, area / double(std::max<size_t>(1, model.surface.size()))};
       bool any = false;
       for (const Eigen::Isometry3d& X : poses) {
         // With a world frame, nothing rests in the floor or the walls.
@@ -382,9 +426,7 @@ RecognitionResult Recognize(const RecognitionRequest& req, RecognitionWorkspace*
   // Refine the promising ones, then accept greedily: best first, not
   // claiming what an accepted object already explains.
   t0 = Clock::now();
-  std::stable_sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
-    return a.check.Score() * a.check.supported > b.check.Score() * b.check.supported;
-  });
+  std::stable_sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) { return a.Value() > b.Value(); });
   // A scan point belongs to the first accepted object whose placed surface
   // it lies on; a candidate whose confirmed samples fall on points already
   // owned is a duplicate (or a rival) of an accepted object.
@@ -404,7 +446,7 @@ RecognitionResult Recognize(const RecognitionRequest& req, RecognitionWorkspace*
     const schema::ArtifactView& model = req.databases[c.database]->artifact();
     const auto i0 = Clock::now();
     const double radius = BoundingRadius(model);
-    Eigen::Isometry3d X = RefineIcp(model, c.X_WO, camera_W, prepared.points_W, radius + 0.01, o);
+    Eigen::Isometry3d X = RefineIcp(model, c.X_WO, X_CW, view, prepared.points_W, radius + 0.01, o);
     icp_ms += Ms(i0);
     Verification v = Verify(model, X, X_CW, view, o.tau_extra);
     if (v.Score() < c.check.Score() - 0.02) {  // ICP went astray: keep the matched pose

@@ -140,27 +140,29 @@ std::shared_ptr<const ObjectModel> LoadObjectModel(const std::string& spec, doub
                                                    const std::string& catalog_path) {
   std::string mesh_path = spec, name;
   double metres_per_unit = scale;
-  struct stat st {};
-  const bool is_file = ::stat(spec.c_str(), &st) == 0 && S_ISREG(st.st_mode);
-  if (!is_file) {
-    compiler::Catalog catalog;
-    try {
-      catalog = compiler::LoadCatalog(catalog_path);
-    } catch (const compiler::CompileError& e) {
-      throw SimError(e.what());
-    }
-    const auto it = std::find_if(catalog.models.begin(), catalog.models.end(),
-                                 [&](const compiler::CatalogEntry& e) { return e.name == spec; });
-    if (it == catalog.models.end()) {
-      std::string names;
-      for (const auto& e : catalog.models) names += (names.empty() ? "" : ", ") + e.name;
-      throw SimError("unknown model '" + spec + "': neither a mesh file nor a model of " + catalog_path + " (" + names +
-                     ")");
-    }
+  // A catalogue name wins over a file of the same name in the working
+  // directory; anything else must be a mesh file.
+  compiler::Catalog catalog;
+  std::string catalog_error;
+  try {
+    catalog = compiler::LoadCatalog(catalog_path);
+  } catch (const compiler::CompileError& e) {
+    catalog_error = e.what();
+  }
+  const auto it = std::find_if(catalog.models.begin(), catalog.models.end(),
+                               [&](const compiler::CatalogEntry& e) { return e.name == spec; });
+  if (it != catalog.models.end()) {
     mesh_path = it->mesh_path;
     name = it->name;
     compiler::UnitScale(it->units, &metres_per_unit);
   } else {
+    struct stat st {};
+    if (::stat(spec.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) {
+      if (!catalog_error.empty()) throw SimError(catalog_error);
+      std::string names;
+      for (const auto& e : catalog.models) names += (names.empty() ? "" : ", ") + e.name;
+      throw SimError("unknown model '" + spec + "': neither a mesh file nor a model of " + catalog_path + " (" + names + ")");
+    }
     const size_t slash = spec.find_last_of('/');
     name = spec.substr(slash == std::string::npos ? 0 : slash + 1);
     const size_t dot = name.find_last_of('.');

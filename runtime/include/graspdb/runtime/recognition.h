@@ -37,7 +37,7 @@ struct RecognitionOptions {
   double max_inside = 0.05;           // share of supporting scan points inside the model
   int min_supported_samples = 25;     // confirmed samples, absolute
   // ICP (PCL point-to-plane) on the supporting points.
-  int icp_iterations = 25;
+  int icp_iterations = 10;
   double icp_max_distance = 0.008;  // m
   uint32_t seed = 1;
 
