@@ -6,6 +6,7 @@ find_package(CGAL REQUIRED)
 
 graspdb_add_library(graspdb_runtime EXPORT_NAME runtime SOURCES
   src/database.cc
+  src/icp_refinement.cc
   src/model_matching.cc
   src/point_index.cc
   src/preprocess.cc
@@ -26,4 +27,13 @@ graspdb_target_defaults(grasprt)
 
 # PCL's ICP instantiates Eigen::umeyama on float matrices, where g++ 12 warns
 # about a vector load it cannot prove in bounds (a known false positive).
-set_source_files_properties(src/recognition.cc PROPERTIES COMPILE_OPTIONS -Wno-array-bounds)
+set_source_files_properties(src/icp_refinement.cc PROPERTIES COMPILE_OPTIONS -Wno-array-bounds)
+
+# The files that run PCL's k-d tree searches instantiate PCL's templates
+# themselves, on point types of their own, without OpenMP (src/pcl_points.h).
+set_source_files_properties(src/point_index.cc src/preprocess.cc src/icp_refinement.cc
+  PROPERTIES COMPILE_DEFINITIONS PCL_NO_PRECOMPILE)
+
+# Our calls bind to our own OpenMP-free instantiations of FLANN's search
+# functions (src/pcl_points.h), even in a program that loads PCL first.
+target_link_options(graspdb_runtime PRIVATE -Wl,-Bsymbolic-functions)

@@ -1,5 +1,6 @@
-// PCL k-d tree behind PointIndex (kept out of headers: PCL is a private
-// dependency of graspdb::runtime).
+// PCL's k-d tree behind PointIndex, on graspdb's own point type (see
+// pcl_points.h for why). Kept out of headers: PCL is a private dependency
+// of graspdb::runtime.
 #include "point_index.h"
 
 #include <cmath>
@@ -7,14 +8,15 @@
 
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_cloud.h>
-#include <pcl/point_types.h>
+
+#include "pcl_points.h"
 
 namespace graspdb::runtime::detail {
 
 struct PointIndex::Impl {
-  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud{new pcl::PointCloud<pcl::PointXYZ>};
+  pcl::PointCloud<Point>::Ptr cloud{new pcl::PointCloud<Point>};
   std::vector<int> original;  // cloud index -> index into the caller's array
-  pcl::KdTreeFLANN<pcl::PointXYZ> tree{/*sorted=*/true};
+  pcl::KdTreeFLANN<Point> tree{/*sorted=*/true};
 };
 
 PointIndex::PointIndex(const std::vector<Eigen::Vector3f>& points, const std::vector<int>* indices)
@@ -25,7 +27,7 @@ PointIndex::PointIndex(const std::vector<Eigen::Vector3f>& points, const std::ve
   for (size_t i = 0; i < n; ++i) {
     const int k = indices ? (*indices)[i] : int(i);
     const Eigen::Vector3f& p = points[size_t(k)];
-    (*impl_->cloud)[i] = pcl::PointXYZ(p.x(), p.y(), p.z());
+    (*impl_->cloud)[i] = Point(p);
     impl_->original[i] = k;
   }
   if (n > 0) impl_->tree.setInputCloud(impl_->cloud);
@@ -39,7 +41,7 @@ double PointIndex::NearestDistance(const Eigen::Vector3f& q) const {
   if (empty()) return std::numeric_limits<double>::infinity();
   std::vector<int> idx(1);
   std::vector<float> d2(1);
-  if (impl_->tree.nearestKSearch(pcl::PointXYZ(q.x(), q.y(), q.z()), 1, idx, d2) < 1)
+  if (impl_->tree.nearestKSearch(Point(q), 1, idx, d2) < 1)
     return std::numeric_limits<double>::infinity();
   return std::sqrt(double(d2[0]));
 }
@@ -55,7 +57,7 @@ void PointIndex::RadiusSearch(const Eigen::Vector3f& q, double radius, std::vect
   if (empty()) return;
   std::vector<int> idx;
   std::vector<float> d2;
-  impl_->tree.radiusSearch(pcl::PointXYZ(q.x(), q.y(), q.z()), radius, idx, d2);
+  impl_->tree.radiusSearch(Point(q), radius, idx, d2);
   for (int i : idx) found->push_back(impl_->original[size_t(i)]);
 }
 

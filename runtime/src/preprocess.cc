@@ -1,4 +1,5 @@
-// Scan preprocessing with PCL.
+// Scan preprocessing with PCL, on graspdb's own point type where a k-d
+// tree is searched (pcl_points.h).
 #include "graspdb/runtime/preprocess.h"
 
 #include <cmath>
@@ -9,34 +10,32 @@
 #include <pcl/features/normal_3d.h>
 #include <pcl/filters/statistical_outlier_removal.h>
 #include <pcl/point_cloud.h>
-#include <pcl/point_types.h>
 #include <pcl/search/kdtree.h>
+
+#include "pcl_points.h"
 
 namespace graspdb::runtime {
 namespace {
 
-using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+using Cloud = pcl::PointCloud<detail::Point>;
 
-Cloud::Ptr ToPcl(const ScanCloud& scan) {
-  Cloud::Ptr cloud(new Cloud);
+void ToPcl(const ScanCloud& scan, Cloud* cloud) {
   cloud->width = uint32_t(scan.width);
   cloud->height = uint32_t(scan.height);
   cloud->is_dense = false;
   cloud->resize(scan.points_C.size());
   for (size_t i = 0; i < scan.points_C.size(); ++i) {
-    const Eigen::Vector3f& p = scan.points_C[i];
-    (*cloud)[i] = pcl::PointXYZ(p.x(), p.y(), p.z());
+    (*cloud)[i] = detail::Point(scan.points_C[i]);
   }
-  return cloud;
 }
 
 // Normals at `keep_indices` (one per index, in order): unit, towards the
 // sensor at the camera origin, or NaN.
 pcl::PointCloud<pcl::Normal> Normals(const ScanCloud& scan, const Cloud::Ptr& cloud, const PreprocessOptions& o,
-                                     const std::vector<int>& keep_indices) {
+                                     const std::vector<int>& keep_indices,
+                                     pcl::IntegralImageNormalEstimation<detail::Point, pcl::Normal>& ne) {
   pcl::PointCloud<pcl::Normal> normals;
   if (scan.organized()) {
-    pcl::IntegralImageNormalEstimation<pcl::PointXYZ, pcl::Normal> ne;
     ne.setNormalEstimationMethod(ne.AVERAGE_3D_GRADIENT);
     ne.setMaxDepthChangeFactor(float(o.normal_depth_change));
     ne.setNormalSmoothingSize(float(o.normal_smoothing));
@@ -46,8 +45,8 @@ pcl::PointCloud<pcl::Normal> Normals(const ScanCloud& scan, const Cloud::Ptr& cl
     ne.setIndices(keep);
     ne.compute(normals);  // one normal per kept index, in that order
   } else {
-    pcl::NormalEstimation<pcl::PointXYZ, pcl::Normal> ne;
-    pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
+    pcl::NormalEstimation<detail::Point, pcl::Normal> ne;
+    pcl::search::KdTree<detail::Point>::Ptr tree(new pcl::search::KdTree<detail::Point>);
     ne.setSearchMethod(tree);
     ne.setKSearch(o.normal_neighbours);
     ne.setViewPoint(0, 0, 0);
@@ -61,6 +60,16 @@ pcl::PointCloud<pcl::Normal> Normals(const ScanCloud& scan, const Cloud::Ptr& cl
 
 }  // namespace
 
+struct PreprocessWorkspace::Impl {
+  Cloud::Ptr cloud{new Cloud};
+  // Keeps its integral images between calls (std::vector resizes to the
+  // same size reuse their memory).
+  pcl::IntegralImageNormalEstimation<detail::Point, pcl::Normal> integral_normals;
+};
+
+PreprocessWorkspace::PreprocessWorkspace() : impl_(std::make_unique<Impl>()) {}
+PreprocessWorkspace::~PreprocessWorkspace() = default;
+
 bool PreprocessOptions::IsValid(std::string* error) const {
   if (stride < 1 || stride > 16 || !(voxel > 0 && voxel < 0.1) || !(normal_smoothing >= 1) || normal_neighbours < 3 ||
       outlier_neighbours < 0 || !(outlier_stddev > 0) || (crop && workspace_W.isEmpty())) {
@@ -70,9 +79,12 @@ bool PreprocessOptions::IsValid(std::string* error) const {
   return true;
 }
 
-PreparedCloud Preprocess(const ScanCloud& scan, const PreprocessOptions& o) {
+PreparedCloud Preprocess(const ScanCloud& scan, const PreprocessOptions& o, PreprocessWorkspace* workspace) {
   PreparedCloud out;
-  const Cloud::Ptr cloud = ToPcl(scan);
+  PreprocessWorkspace local;
+  PreprocessWorkspace::Impl& ws = (workspace ? workspace : &local)->impl();
+  const Cloud::Ptr& cloud = ws.cloud;
+  ToPcl(scan, cloud.get());
   const Eigen::Matrix3f R = scan.X_WC.linear().cast<float>();
   const Eigen::Vector3f t = scan.X_WC.translation().cast<float>();
   auto in_workspace = [&](const Eigen::Vector3f& p_C) {
@@ -102,7 +114,7 @@ PreparedCloud Preprocess(const ScanCloud& scan, const PreprocessOptions& o) {
     std::sort(candidates.begin(), candidates.end());
   }
   if (candidates.empty()) return out;
-  const pcl::PointCloud<pcl::Normal> normals = Normals(scan, cloud, o, candidates);
+  const pcl::PointCloud<pcl::Normal> normals = Normals(scan, cloud, o, candidates, ws.integral_normals);
 
   std::vector<int> with_normal;
   for (size_t k = 0; k < candidates.size(); ++k) {
@@ -116,7 +128,7 @@ PreparedCloud Preprocess(const ScanCloud& scan, const PreprocessOptions& o) {
   if (o.outlier_neighbours > 0 && with_normal.size() > size_t(o.outlier_neighbours) + 1) {
     Cloud::Ptr sub(new Cloud);
     for (int k : with_normal) sub->push_back((*cloud)[size_t(candidates[size_t(k)])]);
-    pcl::StatisticalOutlierRemoval<pcl::PointXYZ> sor;
+    pcl::StatisticalOutlierRemoval<detail::Point> sor;
     sor.setInputCloud(sub);
     sor.setMeanK(o.outlier_neighbours);
     sor.setStddevMulThresh(o.outlier_stddev);

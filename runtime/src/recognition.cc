@@ -9,11 +9,8 @@
 #include <map>
 #include <set>
 
-#include <pcl/point_cloud.h>
-#include <pcl/point_types.h>
-#include <pcl/registration/icp.h>
-
 #include "graspdb/runtime/primitive_graph.h"
+#include "icp_refinement.h"
 #include "model_matching.h"
 
 namespace graspdb::runtime {
@@ -110,20 +107,16 @@ double InsideShare(const schema::ArtifactView& model, const Eigen::Isometry3d& X
   return double(inside) / double(indices.size());
 }
 
-// Two ICP stages (PCL) of the model's visible samples onto the prepared scan
-// points near the object. Point-to-plane first: fast and precise across
-// surfaces, but blind along them (a lying can slides along its axis, a box
-// seen from above across its top). Then point-to-point, whose nearest
-// neighbours at the object's boundary pull it back into place. Samples
-// hidden behind other objects are left out: they would be pulled onto the
-// occluder.
+// ICP of the model's visible samples onto the prepared scan points near the
+// object (icp_refinement.h). Samples hidden behind other objects are left
+// out: they would be pulled onto the occluder.
 Eigen::Isometry3d RefineIcp(const schema::ArtifactView& model, const Eigen::Isometry3d& X_WO, const Eigen::Isometry3d& X_CW,
                             const DepthView& view, const OrientedPoints& scene, double radius,
                             const RecognitionOptions& o) {
-  using PN = pcl::PointNormal;
   const Eigen::Vector3d camera_W = X_CW.inverse().translation();
-  auto visible_samples = [&](const Eigen::Isometry3d& X, pcl::PointCloud<PN>* out) {
-    out->clear();
+  auto visible_samples = [&](const Eigen::Isometry3d& X, OrientedPoints* out) {
+    out->positions.clear();
+    out->normals.clear();
     const Eigen::Isometry3d X_CO = X_CW * X;
     for (size_t i = 0; i < model.surface.size(); i += 2) {
       const SurfaceSample s = model.surface[i];
@@ -135,63 +128,26 @@ Eigen::Isometry3d RefineIcp(const schema::ArtifactView& model, const Eigen::Isom
         const double measured = view.At(u, v);
         if (std::isfinite(measured) && measured < p_C.z() - (3 * Sigma(p_C.z()) + o.tau_extra)) continue;  // occluded
       }
-      PN q;
-      q.x = float(p.x()), q.y = float(p.y()), q.z = float(p.z());
-      q.normal_x = float(n.x()), q.normal_y = float(n.y()), q.normal_z = float(n.z());
-      out->push_back(q);
+      out->positions.push_back(p.cast<float>());
+      out->normals.push_back(n.cast<float>());
     }
   };
-  pcl::PointCloud<PN>::Ptr source(new pcl::PointCloud<PN>), target(new pcl::PointCloud<PN>);
   // The target: scan points near the placed model's surface. Neighbours in
   // contact would otherwise drag the model towards them.
+  OrientedPoints target;
   const Eigen::Vector3d centre = X_WO.translation();
   const Eigen::Isometry3d X_OW = X_WO.inverse();
   for (size_t i = 0; i < scene.size(); ++i) {
     const Eigen::Vector3f& p = scene.positions[i];
     if ((p.cast<double>() - centre).norm() > radius) continue;
     if (std::abs(model.distance_grid.SignedDistance(X_OW * p.cast<double>())) > 1.5 * o.icp_max_distance) continue;
-    const Eigen::Vector3f& n = scene.normals[i];
-    PN q;
-    q.x = p.x(), q.y = p.y(), q.z = p.z();
-    q.normal_x = n.x(), q.normal_y = n.y(), q.normal_z = n.z();
-    target->push_back(q);
+    target.positions.push_back(p);
+    target.normals.push_back(scene.normals[i]);
   }
-  Eigen::Isometry3d X = X_WO;
-  auto apply = [&X](const Eigen::Matrix4f& T) {
-    Eigen::Isometry3d D = Eigen::Isometry3d::Identity();
-    D.matrix() = T.cast<double>();
-    X = D * X;
-    X.linear() = Eigen::Quaterniond(X.linear()).normalized().toRotationMatrix();  // float accumulation
-  };
-  visible_samples(X, source.get());
-  if (source->size() < 10 || target->size() < 10) return X_WO;
-  {
-    pcl::IterativeClosestPointWithNormals<PN, PN> icp;
-    icp.setInputSource(source);
-    icp.setInputTarget(target);
-    icp.setMaximumIterations(o.icp_iterations);
-    icp.setMaxCorrespondenceDistance(o.icp_max_distance);
-    icp.setTransformationEpsilon(1e-10);
-    icp.setEuclideanFitnessEpsilon(1e-10);
-    pcl::PointCloud<PN> aligned;
-    icp.align(aligned);
-    if (icp.hasConverged()) apply(icp.getFinalTransformation());
-  }
-  visible_samples(X, source.get());
-  if (source->size() < 10) return X;
-  {
-    pcl::IterativeClosestPoint<PN, PN> icp;
-    icp.setInputSource(source);
-    icp.setInputTarget(target);
-    icp.setMaximumIterations(o.icp_iterations);
-    icp.setMaxCorrespondenceDistance(0.75 * o.icp_max_distance);
-    icp.setTransformationEpsilon(1e-10);
-    icp.setEuclideanFitnessEpsilon(1e-10);
-    pcl::PointCloud<PN> aligned;
-    icp.align(aligned);
-    if (icp.hasConverged()) apply(icp.getFinalTransformation());
-  }
-  return X;
+  detail::IcpOptions icp;
+  icp.iterations = o.icp_iterations;
+  icp.max_distance = o.icp_max_distance;
+  return detail::RefineWithIcp(visible_samples, target, X_WO, icp);
 }
 
 std::vector<double> UniqueRadii(const std::vector<const Database*>& databases, PrimitiveType type) {
@@ -337,7 +293,7 @@ RecognitionResult Recognize(const RecognitionRequest& req, RecognitionWorkspace*
   const Eigen::Isometry3d X_CW = scan.X_WC.inverse();
 
   auto t0 = Clock::now();
-  const PreparedCloud prepared = Preprocess(scan, o.preprocess);
+  const PreparedCloud prepared = Preprocess(scan, o.preprocess, &ws->preprocess);
   result.timings.preprocess = Ms(t0);
   if (prepared.points_W.empty()) {
     if (req.log) req.log("no scan point lies in the workspace");
@@ -430,7 +386,8 @@ RecognitionResult Recognize(const RecognitionRequest& req, RecognitionWorkspace*
   // A scan point belongs to the first accepted object whose placed surface
   // it lies on; a candidate whose confirmed samples fall on points already
   // owned is a duplicate (or a rival) of an accepted object.
-  std::vector<int> owner(scan.size(), -1);
+  std::vector<int>& owner = ws->owner;
+  owner.assign(scan.size(), -1);
   auto owned = [&](int pixel) {
     const int point = view.organized ? pixel : view.pixel_to_point[size_t(pixel)];
     return point >= 0 && owner[size_t(point)] >= 0;

@@ -4,6 +4,7 @@
 // subsample; unorganized clouds take the slower k-nearest-neighbour path.
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -36,6 +37,23 @@ struct PreparedCloud {
   std::vector<int> source;
 };
 
-PreparedCloud Preprocess(const ScanCloud& scan, const PreprocessOptions& options);
+// Buffers Preprocess() can keep between calls: a 640x480 scan's PCL copy
+// and integral images take ~30 MB, and on a virtual machine faulting in that
+// much fresh memory costs several times what computing the normals does.
+// One per thread; optional.
+class PreprocessWorkspace {
+ public:
+  PreprocessWorkspace();
+  ~PreprocessWorkspace();
+  PreprocessWorkspace(const PreprocessWorkspace&) = delete;
+  PreprocessWorkspace& operator=(const PreprocessWorkspace&) = delete;
+  struct Impl;
+  Impl& impl() { return *impl_; }
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+PreparedCloud Preprocess(const ScanCloud& scan, const PreprocessOptions& options, PreprocessWorkspace* workspace = nullptr);
 
 }  // namespace graspdb::runtime

@@ -88,7 +88,9 @@ struct RecognitionResult {
 // Reusable buffers of one caller: one per thread; Recognize() allocates less
 // when given the same workspace again.
 struct RecognitionWorkspace {
+  PreprocessWorkspace preprocess;
   std::vector<float> depth;  // the scan's depth image for verification
+  std::vector<int> owner;    // per scan point: the object it supports, or -1
 };
 
 RecognitionResult Recognize(const RecognitionRequest& request, RecognitionWorkspace* workspace);
