@@ -17,7 +17,14 @@ target_link_libraries(scene_bench PRIVATE graspdb::sim)
 target_compile_definitions(scene_bench PRIVATE GRASPDB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 graspdb_target_defaults(scene_bench)
 
-add_executable(recognition_bench recognition_bench.cc)
+add_executable(recognition_bench recognition_bench.cc ppf_peer.cc)
 target_link_libraries(recognition_bench PRIVATE graspdb::sim graspdb::runtime)
 target_compile_definitions(recognition_bench PRIVATE GRASPDB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 graspdb_target_defaults(recognition_bench)
+# The peer, OpenCV's surface_matching (libopencv-contrib-dev). Debian ships
+# no CMake package for it without the whole of libopencv-dev: find it by hand.
+find_path(OPENCV_INCLUDE_DIR opencv2/surface_matching.hpp PATH_SUFFIXES opencv4 REQUIRED)
+find_library(OPENCV_SURFACE_MATCHING_LIBRARY opencv_surface_matching REQUIRED)
+find_library(OPENCV_CORE_LIBRARY opencv_core REQUIRED)
+target_include_directories(recognition_bench SYSTEM PRIVATE ${OPENCV_INCLUDE_DIR})
+target_link_libraries(recognition_bench PRIVATE ${OPENCV_SURFACE_MATCHING_LIBRARY} ${OPENCV_CORE_LIBRARY})

@@ -1,20 +1,64 @@
 // Recognition on simulated piles: recall by visibility, precision, pose
-// error (ADD-S and symmetry-aware rotation), time per scan by stage; and the
-// primitive stage against CGAL's Efficient RANSAC without predetermined
-// radii, on the same scenes.
-//   recognition_bench [--scenes N] [--first-seed S] [--drop-area A] [--verbose]
+// error (ADD minimised over the symmetries, and rotation), time per scan by
+// stage; beside it, on the same scenes, OpenCV's PPF detector with its ICP,
+// and for the primitive stage CGAL's Efficient RANSAC without
+// predetermined radii. Prints Markdown tables.
+//   recognition_bench [--scenes N] [--first-seed S] [--drop-area A] [--repeats R]
+//                     [--ppf-scenes N] [--ppf-sampling F] [--ppf-scene-step F] [--ppf-time-limit S]
+//                     [--stride N] [--noise-off] [--verbose]
 #include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <iostream>
+#include <map>
 
 #include "graspdb/runtime/preprocess.h"
 #include "graspdb/runtime/recognition.h"
+#include "ppf_peer.h"
 #include "recognition_eval.h"
 
 namespace {
 
 using namespace graspdb;
+using Clock = std::chrono::steady_clock;
+
+struct Args {
+  int scenes = 50;
+  uint64_t first = 1;
+  double drop_area = 0.2;
+  int repeats = 3;
+  int ppf_scenes = -1;  // all
+  bench::PpfParams ppf;
+  int stride = 2;
+  bool noise = true, verbose = false;
+};
+
+bool Parse(int argc, char** argv, Args* a) {
+  for (int i = 1; i < argc; ++i) {
+    auto value = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
+    const char* f = argv[i];
+    const char* v = nullptr;
+    if (!std::strcmp(f, "--noise-off")) a->noise = false;
+    else if (!std::strcmp(f, "--verbose")) a->verbose = true;
+    else if (!(v = value())) {
+      std::cerr << "recognition_bench: " << f << " needs a value\n";
+      return false;
+    } else if (!std::strcmp(f, "--scenes")) a->scenes = std::atoi(v);
+    else if (!std::strcmp(f, "--first-seed")) a->first = uint64_t(std::atoll(v));
+    else if (!std::strcmp(f, "--drop-area")) a->drop_area = std::atof(v);
+    else if (!std::strcmp(f, "--repeats")) a->repeats = std::max(1, std::atoi(v));
+    else if (!std::strcmp(f, "--ppf-scenes")) a->ppf_scenes = std::atoi(v);
+    else if (!std::strcmp(f, "--ppf-sampling")) a->ppf.model_sampling = std::atof(v);
+    else if (!std::strcmp(f, "--ppf-scene-step")) a->ppf.scene_sample_step = std::atof(v);
+    else if (!std::strcmp(f, "--ppf-time-limit")) a->ppf.time_limit_s = std::atof(v);
+    else if (!std::strcmp(f, "--stride")) a->stride = std::atoi(v);
+    else {
+      std::cerr << "recognition_bench: unknown flag " << f << "\n";
+      return false;
+    }
+  }
+  return true;
+}
 
 struct PrimitiveStats {
   std::vector<double> ms, radius_error;
@@ -62,20 +106,48 @@ std::string F(double v, int decimals = 1) {
   return buf;
 }
 
+std::string Percent(int n, int of) { return F(100.0 * n / std::max(1, of)) + " % (" + std::to_string(n) + "/" + std::to_string(of) + ")"; }
+
+double Median(std::vector<double> v) { return bench::Quantile(std::move(v), 0.5); }
+
+bool SameObjects(const runtime::RecognitionResult& a, const runtime::RecognitionResult& b) {
+  if (a.objects.size() != b.objects.size()) return false;
+  for (size_t i = 0; i < a.objects.size(); ++i)
+    if (a.objects[i].model != b.objects[i].model || !a.objects[i].X_WO.isApprox(b.objects[i].X_WO, 0.0) ||
+        a.objects[i].support != b.objects[i].support)
+      return false;
+  return a.background == b.background;
+}
+
+void PrintRecallByVisibility(const std::vector<std::pair<const char*, const bench::Score*>>& scores) {
+  std::cout << "\nRecall by visible fraction:\n\n| visible | objects";
+  for (const auto& [name, s] : scores) std::cout << " | " << name;
+  std::cout << " |\n|---|---";
+  for (size_t i = 0; i < scores.size(); ++i) std::cout << "|---";
+  std::cout << "|\n";
+  for (int b = 0; b < 5; ++b) {
+    std::cout << "| " << F(20.0 * b, 0) << "-" << F(20.0 * (b + 1), 0) << " % ";
+    bool first = true;
+    for (const auto& [name, s] : scores) {
+      int n = 0, f = 0;
+      for (const auto& [v, found] : s->by_visibility)
+        if (v >= 0.2 * b && (v < 0.2 * (b + 1) || (b == 4 && v <= 1.0))) {
+          ++n;
+          f += found;
+        }
+      if (first) std::cout << "| " << n << " ";
+      first = false;
+      std::cout << "| " << (n ? F(100.0 * f / n) + " %" : std::string("-")) << " ";
+    }
+    std::cout << "|\n";
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  int scenes = 50;
-  uint64_t first = 1;
-  double drop_area = 0.35;
-  bool verbose = false, noise = true;
-  for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--scenes") && i + 1 < argc) scenes = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--first-seed") && i + 1 < argc) first = uint64_t(std::atoll(argv[++i]));
-    else if (!std::strcmp(argv[i], "--drop-area") && i + 1 < argc) drop_area = std::atof(argv[++i]);
-    else if (!std::strcmp(argv[i], "--verbose")) verbose = true;
-    else if (!std::strcmp(argv[i], "--noise-off")) noise = false;
-  }
+  Args args;
+  if (!Parse(argc, argv, &args)) return 2;
   const std::string source = GRASPDB_SOURCE_DIR;
   sim::ModelLibrary library(source + "/models/objects/catalog.json");
   std::vector<runtime::Database> databases(bench::ModelNames().size());
@@ -89,99 +161,157 @@ int main(int argc, char** argv) {
     dbs.push_back(&databases[i]);
   }
 
-  bench::Score score;
-  PrimitiveStats ours, free_radii;
-  std::vector<double> total, preprocess, primitives, graph, matching, verification, icp;
-  int partly = 0, objects = 0, skipped = 0;
-  runtime::RecognitionWorkspace ws;
-  for (uint64_t seed = first; seed < first + uint64_t(scenes); ++seed) {
-    bench::EvalScene e;
+  // All scenes first: the timed runs below see a warm process, as a robot's
+  // recognition service would, and no simulator state in between.
+  std::vector<bench::EvalScene> scenes;
+  int objects = 0, partly = 0, skipped = 0;
+  std::string seeds;
+  const auto g0 = Clock::now();
+  for (uint64_t seed = args.first; seed < args.first + uint64_t(args.scenes); ++seed) {
     try {
-      e = bench::MakeScene(seed, &library, drop_area, noise);
+      scenes.push_back(bench::MakeScene(seed, &library, args.drop_area, args.noise));
     } catch (const sim::SimError& err) {
       std::cerr << "seed " << seed << ": " << err.what() << " (skipped)\n";
       ++skipped;
       continue;
     }
-    for (const auto& t : e.scan.truth) {
+    for (const auto& t : scenes.back().scan.truth) {
       ++objects;
       partly += t.visible_fraction >= 0.2 && t.visible_fraction <= 0.8;
     }
+  }
+  const double generation_s = std::chrono::duration<double>(Clock::now() - g0).count();
+
+  runtime::RecognitionOptions options;
+  options.preprocess.stride = args.stride;
+  bench::Score ours;
+  PrimitiveStats our_primitives, free_radii;
+  std::vector<double> total, preprocess, primitives, graph, matching, verification, icp;
+  int nondeterministic = 0;
+  runtime::RecognitionWorkspace ws;
+  // One untimed run: the first call in a process pays for page faults and
+  // lazy binding of the PCL libraries (~80 ms).
+  if (!scenes.empty()) {
+    runtime::RecognitionRequest req;
+    req.databases = dbs;
+    req.scan = &scenes[0].cloud;
+    req.options = options;
+    (void)runtime::Recognize(req, &ws);
+  }
+  for (const bench::EvalScene& e : scenes) {
     runtime::RecognitionRequest req;
     req.databases = dbs;
     req.scan = &e.cloud;
-    const runtime::RecognitionResult r = runtime::Recognize(req, &ws);
+    req.options = options;
+    std::vector<runtime::RecognitionResult> runs;
+    for (int k = 0; k < args.repeats; ++k) runs.push_back(runtime::Recognize(req, &ws));
+    const runtime::RecognitionResult& r = runs[0];
+    for (const auto& x : runs) nondeterministic += !SameObjects(x, r);
+    auto median_of = [&](double runtime::RecognitionTimings::*field) {
+      std::vector<double> v;
+      for (const auto& x : runs) v.push_back(x.timings.*field);
+      return Median(v);
+    };
+    total.push_back(median_of(&runtime::RecognitionTimings::total));
+    preprocess.push_back(median_of(&runtime::RecognitionTimings::preprocess));
+    primitives.push_back(median_of(&runtime::RecognitionTimings::primitives));
+    graph.push_back(median_of(&runtime::RecognitionTimings::graph));
+    matching.push_back(median_of(&runtime::RecognitionTimings::matching));
+    verification.push_back(median_of(&runtime::RecognitionTimings::verification));
+    icp.push_back(median_of(&runtime::RecognitionTimings::icp));
+
     std::vector<bench::Detection> detections;
     for (const auto& o : r.objects) detections.push_back({o.model, o.X_WO});
-    const int before = score.correct, truth_before = score.truth_visible, found_before = score.found_visible;
-    bench::ScoreScene(e, detections, dbs, &score);
-    total.push_back(r.timings.total);
-    preprocess.push_back(r.timings.preprocess);
-    primitives.push_back(r.timings.primitives);
-    graph.push_back(r.timings.graph);
-    matching.push_back(r.timings.matching);
-    verification.push_back(r.timings.verification);
-    icp.push_back(r.timings.icp);
-    ScorePrimitives(e, r.scene_primitives, dbs, r.timings.primitives, &ours);
-    // The peer for the primitive stage: Efficient RANSAC with free radii
-    // (10-100 mm) on the same preprocessed points, same tolerances.
+    const int before = ours.correct, truth_before = ours.truth_visible, found_before = ours.found_visible;
+    bench::ScoreScene(e, detections, dbs, &ours);
+    ScorePrimitives(e, r.scene_primitives, dbs, primitives.back(), &our_primitives);
+    // The primitive stage's peer: Efficient RANSAC with free radii (10-100
+    // mm) on the same preprocessed points, same tolerances; its time
+    // without the preprocessing, as ours is reported.
     {
       runtime::PrimitivesRequest pr;
       pr.scan = &e.cloud;
-      const auto t0 = std::chrono::steady_clock::now();
-      runtime::PrimitivesResult p = runtime::DetectScanPrimitives(pr);
-      const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-      // Its time without preprocessing, as ours is reported.
-      ScorePrimitives(e, p.primitives, dbs, ms - r.timings.preprocess, &free_radii);
+      pr.options = options;
+      const auto t0 = Clock::now();
+      const runtime::PreparedCloud prepared = runtime::Preprocess(e.cloud, options.preprocess);
+      const double preprocess_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+      const runtime::PrimitivesResult p = runtime::DetectScanPrimitives(pr);
+      ScorePrimitives(e, p.primitives, dbs, p.milliseconds - preprocess_ms, &free_radii);
     }
-    if (verbose)
-      std::cout << "seed " << seed << ": " << e.scan.truth.size() << " objects, " << detections.size() << " detections, "
-                << score.correct - before << " correct, visible>=50%: " << score.found_visible - found_before << "/"
-                << score.truth_visible - truth_before << ", " << F(r.timings.total) << " ms\n";
+    if (args.verbose)
+      std::cout << "seed " << e.seed << ": " << e.scan.truth.size() << " objects, " << detections.size() << " detections, "
+                << ours.correct - before << " correct, visible>=50%: " << ours.found_visible - found_before << "/"
+                << ours.truth_visible - truth_before << ", " << F(total.back()) << " ms\n";
   }
 
-  const double recall = double(score.found_visible) / std::max(1, score.truth_visible);
-  const double precision = double(score.correct) / std::max(1, score.detections);
-  std::cout << "\n" << scenes - skipped << " scenes (seeds " << first << ".." << first + uint64_t(scenes) - 1 << ", "
-            << skipped << " skipped), " << objects << " objects, drop area " << drop_area << " of the floor; "
-            << partly << " objects (" << F(100.0 * partly / std::max(1, objects)) << " %) 20-80 % visible.\n\n";
-  std::cout << "| metric | ours | target | paper |\n|---|---|---|---|\n";
-  std::cout << "| recall, objects >= 50 % visible | " << F(100 * recall) << " % (" << score.found_visible << "/"
-            << score.truth_visible << ") | >= 95 % | 76 % |\n";
-  std::cout << "| recall, all objects present | " << F(100.0 * score.found_all / std::max(1, score.truth_all)) << " % ("
-            << score.found_all << "/" << score.truth_all << ") | | 76 % |\n";
-  std::cout << "| precision | " << F(100 * precision) << " % (" << score.correct << "/" << score.detections
-            << ") | >= 98 % | |\n";
-  std::cout << "| ADD-S median / p95 | " << F(1000 * bench::Quantile(score.adds, 0.5), 2) << " / "
-            << F(1000 * bench::Quantile(score.adds, 0.95), 2) << " mm | <= 2 mm | |\n";
-  std::cout << "| rotation error median / p95 (symmetry-aware) | " << F(bench::Quantile(score.rotation, 0.5) * 180 / M_PI, 2)
-            << " / " << F(bench::Quantile(score.rotation, 0.95) * 180 / M_PI, 2) << " deg | <= 1 deg | |\n";
-  std::cout << "| time per scan median / p95 | " << F(bench::Quantile(total, 0.5)) << " / " << F(bench::Quantile(total, 0.95))
-            << " ms | <= 300 ms | 5 s |\n\n";
-  std::cout << "| stage | median (ms) | p95 (ms) |\n|---|---|---|\n";
+  // OpenCV's PPF on the same scenes, from the same preprocessed points.
+  bench::Score ppf;
+  bench::PpfRun ppf_run;
+  const int ppf_scenes = args.ppf_scenes < 0 ? int(scenes.size()) : std::min(args.ppf_scenes, int(scenes.size()));
+  if (ppf_scenes > 0) {
+    std::vector<bench::PpfScene> inputs;
+    for (int s = 0; s < ppf_scenes; ++s) {
+      bench::PpfScene in;
+      in.points_W = runtime::Preprocess(scenes[size_t(s)].cloud, options.preprocess).points_W;
+      for (const auto& t : scenes[size_t(s)].scan.truth) ++in.instances[t.model];
+      inputs.push_back(std::move(in));
+    }
+    ppf_run = bench::RunPpf(dbs, inputs, args.ppf);
+    if (!ppf_run.error.empty()) std::cerr << "PPF: " << ppf_run.error << "\n";
+    for (int s = 0; s < ppf_run.finished_scenes; ++s) {
+      bench::ScoreScene(scenes[size_t(s)], ppf_run.detections[size_t(s)], dbs, &ppf);
+      if (args.verbose) std::cout << "seed " << scenes[size_t(s)].seed << " PPF: " << F(ppf_run.milliseconds[size_t(s)]) << " ms\n";
+    }
+  }
+  const std::vector<double>& ppf_ms = ppf_run.milliseconds;
+  const std::string ppf_status =
+      ppf_scenes == 0 ? "not run"
+      : !ppf_run.trained
+          ? "training did not finish in " + F(args.ppf.time_limit_s, 0) + " s"
+          : std::to_string(ppf_run.finished_scenes) + " of " + std::to_string(ppf_scenes) + " scenes in " +
+                F(args.ppf.time_limit_s, 0) + " s; sampling " + F(args.ppf.model_sampling, 3) + ", scene step " +
+                F(args.ppf.scene_sample_step, 3);
+  const double ppf_training_ms = ppf_run.training_ms;
+
+  std::cout << "\n" << scenes.size() << " scenes (seeds " << args.first << ".." << args.first + uint64_t(args.scenes) - 1 << ", "
+            << skipped << " skipped; generated in " << F(generation_s) << " s), " << objects << " objects, drop area "
+            << args.drop_area << " of the floor, noise " << (args.noise ? "on" : "off") << "; " << partly << " objects ("
+            << F(100.0 * partly / std::max(1, objects)) << " %) 20-80 % visible. Times: median over scenes of the median of "
+            << args.repeats << " runs each; every run gave " << (nondeterministic ? "DIFFERENT" : "identical")
+            << " results.\n\n";
+  std::cout << "| metric | ours | OpenCV PPF + ICP (" << ppf_status << ") | target | paper |\n|---|---|---|---|---|\n";
+  std::cout << "| recall, objects >= 50 % visible | " << Percent(ours.found_visible, ours.truth_visible) << " | "
+            << Percent(ppf.found_visible, ppf.truth_visible) << " | >= 95 % | 76 % |\n";
+  std::cout << "| recall, all objects present | " << Percent(ours.found_all, ours.truth_all) << " | "
+            << Percent(ppf.found_all, ppf.truth_all) << " | | |\n";
+  std::cout << "| precision | " << Percent(ours.correct, ours.detections) << " | " << Percent(ppf.correct, ppf.detections)
+            << " (told the instance counts) | >= 98 % | |\n";
+  auto mm = [](const bench::Score& s) {
+    return F(1000 * bench::Quantile(s.add, 0.5), 2) + " / " + F(1000 * bench::Quantile(s.add, 0.95), 2) + " mm";
+  };
+  auto deg = [](const bench::Score& s) {
+    return F(bench::Quantile(s.rotation, 0.5) * 180 / M_PI, 2) + " / " + F(bench::Quantile(s.rotation, 0.95) * 180 / M_PI, 2) +
+           " deg";
+  };
+  std::cout << "| pose error (ADD, min over symmetries) median / p95 | " << mm(ours) << " | " << mm(ppf) << " | <= 2 mm | |\n";
+  std::cout << "| rotation error (symmetry-aware) median / p95 | " << deg(ours) << " | " << deg(ppf) << " | <= 1 deg | |\n";
+  std::cout << "| time per scan median / p95 | " << F(Median(total)) << " / " << F(bench::Quantile(total, 0.95)) << " ms | "
+            << F(Median(ppf_ms)) << " / " << F(bench::Quantile(ppf_ms, 0.95)) << " ms (+ our preprocessing; training "
+            << F(ppf_training_ms / 1000, 1) << " s) | <= 300 ms | 5 s |\n\n";
+  std::cout << "| stage (ours) | median (ms) | p95 (ms) |\n|---|---|---|\n";
   const std::pair<const char*, std::vector<double>*> stages[] = {{"preprocess", &preprocess}, {"primitives", &primitives},
                                                                  {"graph", &graph},           {"matching", &matching},
                                                                  {"verification", &verification}, {"icp", &icp},
                                                                  {"total", &total}};
   for (const auto& [name, v] : stages)
-    std::cout << "| " << name << " | " << F(bench::Quantile(*v, 0.5)) << " | " << F(bench::Quantile(*v, 0.95)) << " |\n";
-  std::cout << "\nRecall by visible fraction:\n\n| visible | objects | found |\n|---|---|---|\n";
-  for (int b = 0; b < 5; ++b) {
-    int n = 0, f = 0;
-    for (const auto& [v, found] : score.by_visibility)
-      if (v >= 0.2 * b && (v < 0.2 * (b + 1) || (b == 4 && v <= 1.0))) {
-        ++n;
-        f += found;
-      }
-    std::cout << "| " << F(20.0 * b, 0) << "-" << F(20.0 * (b + 1), 0) << " % | " << n << " | "
-              << (n ? F(100.0 * f / n) + " %" : std::string("-")) << " |\n";
-  }
+    std::cout << "| " << name << " | " << F(Median(*v)) << " | " << F(bench::Quantile(*v, 0.95)) << " |\n";
+  PrintRecallByVisibility({{"ours", &ours}, {"PPF", &ppf}});
   std::cout << "\nPrimitive stage, same scenes and preprocessing:\n\n| detector | time median (ms) | primitives | spurious | "
                "radius error median (mm) |\n|---|---|---|---|---|\n";
-  for (const auto& [name, s] : {std::pair<const char*, PrimitiveStats*>{"Efficient RANSAC + predetermined radii (ours)", &ours},
+  for (const auto& [name, s] : {std::pair<const char*, PrimitiveStats*>{"Efficient RANSAC + predetermined radii (ours)", &our_primitives},
                                 {"CGAL Efficient RANSAC, free radii 10-100 mm", &free_radii}})
-    std::cout << "| " << name << " | " << F(bench::Quantile(s->ms, 0.5)) << " | " << s->found << " | " << s->spurious << " ("
+    std::cout << "| " << name << " | " << F(Median(s->ms)) << " | " << s->found << " | " << s->spurious << " ("
               << F(100.0 * s->spurious / std::max(1, s->found)) << " %) | " << F(1000 * bench::Quantile(s->radius_error, 0.5), 2)
               << " |\n";
-  return 0;
+  return nondeterministic ? 1 : 0;
 }

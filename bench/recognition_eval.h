@@ -1,5 +1,5 @@
 // Shared by the recognition benchmarks: simulated scenes with ground truth
-// and how detections are scored against it (ADD-S, symmetry-aware rotation
+// and how detections are scored against it (ADD minimised over the symmetries, symmetry-aware rotation
 // error, recall by visibility).
 #pragma once
 
@@ -64,38 +64,82 @@ inline EvalScene MakeScene(uint64_t seed, sim::ModelLibrary* library, double dro
   return e;
 }
 
-// Mean distance from each model sample at X_est to the nearest sample at
-// X_true (ADD-S): symmetric objects score 0 at any of their symmetric poses.
-inline double AddS(const schema::ArtifactView& model, const Eigen::Isometry3d& X_est, const Eigen::Isometry3d& X_true) {
-  std::vector<Eigen::Vector3d> truth;
-  for (size_t i = 0; i < model.surface.size(); i += 2) truth.push_back(X_true * model.surface[i].position.cast<double>());
-  double sum = 0;
-  size_t n = 0;
-  for (size_t i = 0; i < model.surface.size(); i += 2) {
-    const Eigen::Vector3d p = X_est * model.surface[i].position.cast<double>();
-    double best = INFINITY;
-    for (const auto& q : truth) best = std::min(best, (p - q).squaredNorm());
-    sum += std::sqrt(best);
-    ++n;
+// The model's symmetry group as object-frame transforms X_OO': the closure
+// of its discrete symmetries (identity included). Continuous axes are
+// returned apart, as (point, axis) pairs.
+inline std::vector<Eigen::Isometry3d> DiscreteGroup(const schema::ArtifactView& model,
+                                                    std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>* axes) {
+  std::vector<Eigen::Isometry3d> group = {Eigen::Isometry3d::Identity()};
+  auto known = [&](const Eigen::Isometry3d& X) {
+    for (const auto& g : group)
+      if ((g.matrix() - X.matrix()).cwiseAbs().maxCoeff() < 1e-6) return true;
+    return false;
+  };
+  std::vector<Eigen::Isometry3d> generators;
+  for (const Symmetry& s : model.symmetries) {
+    if (s.kind == SymmetryKind::kContinuousRotation) axes->emplace_back(s.point, s.axis.normalized());
+    else generators.push_back(s.Transform());
   }
-  return n ? sum / double(n) : INFINITY;
+  // Close under composition; the groups of rigid objects are small, the cap
+  // only guards against a malformed artifact.
+  for (size_t i = 0; i < group.size() && group.size() < 64; ++i)
+    for (const auto& g : generators) {
+      const Eigen::Isometry3d X = group[i] * g;
+      if (!known(X)) group.push_back(X);
+    }
+  return group;
+}
+
+// Pose error as the mean distance between corresponding model samples at
+// X_est and X_true (ADD), minimised over the model's symmetries: over every
+// element of its discrete group and, for a continuous axis, over the angle
+// about it (in closed form: the squared distance is a + b cos(t) + c sin(t)).
+// Unlike ADD-S with nearest-sample matching, this has no floor from the
+// sample spacing: a pose that differs only by a symmetry scores 0.
+inline double SymmetricAdd(const schema::ArtifactView& model, const Eigen::Isometry3d& X_est, const Eigen::Isometry3d& X_true) {
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> axes;
+  const std::vector<Eigen::Isometry3d> group = DiscreteGroup(model, &axes);
+  if (axes.size() >= 2)  // a sphere: only its centre is defined
+    return (X_est * axes[0].first - X_true * axes[0].first).norm();
+  double best = INFINITY;
+  for (const Eigen::Isometry3d& S : group) {
+    Eigen::Isometry3d X = X_est * S;
+    if (axes.size() == 1) {
+      const auto& [c, a] = axes[0];
+      double alpha = 0, beta = 0;
+      for (size_t i = 0; i < model.surface.size(); ++i) {
+        const Eigen::Vector3d y = model.surface[i].position.cast<double>() - c;
+        const Eigen::Vector3d perp = y - a * a.dot(y);
+        const Eigen::Vector3d d = X * (c + a * a.dot(y)) - X_true * model.surface[i].position.cast<double>();
+        alpha += d.dot(X.linear() * perp);
+        beta += d.dot(X.linear() * a.cross(perp));
+      }
+      Eigen::Isometry3d R = Eigen::Isometry3d::Identity();
+      R.linear() = Eigen::AngleAxisd(std::atan2(-beta, -alpha), a).toRotationMatrix();
+      R.translation() = c - R.linear() * c;
+      X = X * R;
+    }
+    double sum = 0;
+    for (size_t i = 0; i < model.surface.size(); ++i) {
+      const Eigen::Vector3d p = model.surface[i].position.cast<double>();
+      sum += (X * p - X_true * p).norm();
+    }
+    best = std::min(best, sum / double(std::max<size_t>(1, model.surface.size())));
+  }
+  return best;
 }
 
 // Rotation error (rad), the minimum over the model's symmetries; rotation
 // about a continuous symmetry axis is no error.
 inline double RotationError(const schema::ArtifactView& model, const Eigen::Isometry3d& X_est, const Eigen::Isometry3d& X_true) {
-  std::vector<Eigen::Matrix3d> group = {Eigen::Matrix3d::Identity()};
-  std::vector<Eigen::Vector3d> axes;
-  for (const Symmetry& s : model.symmetries) {
-    if (s.kind == SymmetryKind::kContinuousRotation) axes.push_back(s.axis);
-    else group.push_back(s.Transform().linear());
-  }
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> axes;
+  const std::vector<Eigen::Isometry3d> group = DiscreteGroup(model, &axes);
   if (axes.size() >= 2) return 0.0;
   double best = INFINITY;
-  for (const Eigen::Matrix3d& S : group) {
-    const Eigen::Matrix3d Q = X_true.linear().transpose() * X_est.linear() * S;
+  for (const Eigen::Isometry3d& S : group) {
+    const Eigen::Matrix3d Q = X_true.linear().transpose() * X_est.linear() * S.linear();
     const double e = axes.empty() ? Eigen::AngleAxisd(Q).angle()
-                                  : std::acos(std::clamp((Q * axes[0]).dot(axes[0]), -1.0, 1.0));
+                                  : std::acos(std::clamp((Q * axes[0].second).dot(axes[0].second), -1.0, 1.0));
     best = std::min(best, e);
   }
   return best;
@@ -125,11 +169,11 @@ struct Score {
   int found_visible = 0;    // of those, found correctly
   int truth_all = 0, found_all = 0;
   int detections = 0, correct = 0;
-  std::vector<double> adds, rotation;  // of correct detections
+  std::vector<double> add, rotation;  // of correct detections
   std::vector<std::pair<double, bool>> by_visibility;  // (visible fraction, found)
 };
 
-// A detection is correct when ADD-S is within 10 % of the object's diameter
+// A detection is correct when its symmetric ADD is within 10 % of the object's diameter
 // (the BOP convention); each true object matches at most one detection.
 inline void ScoreScene(const EvalScene& e, const std::vector<Detection>& detections,
                        const std::vector<const runtime::Database*>& databases, Score* score) {
@@ -151,7 +195,7 @@ inline void ScoreScene(const EvalScene& e, const std::vector<Detection>& detecti
       // flipped pose (equally right) has it at the other.
       const Eigen::Vector3d c = Centroid(db->artifact());
       if ((e.scan.truth[i].X_WO * c - d.X_WO * c).norm() > 0.05) continue;
-      const double a = AddS(db->artifact(), d.X_WO, e.scan.truth[i].X_WO);
+      const double a = SymmetricAdd(db->artifact(), d.X_WO, e.scan.truth[i].X_WO);
       if (a < best) {
         best = a;
         best_i = i;
@@ -160,7 +204,7 @@ inline void ScoreScene(const EvalScene& e, const std::vector<Detection>& detecti
     if (best <= 0.1 * Diameter(db->artifact())) {
       matched[best_i] = true;
       ++score->correct;
-      score->adds.push_back(best);
+      score->add.push_back(best);
       score->rotation.push_back(RotationError(db->artifact(), d.X_WO, e.scan.truth[best_i].X_WO));
     }
   }

@@ -10,6 +10,7 @@ packages=(
   nlohmann-json3-dev                  # gripper and config files
   libmujoco-dev libpng-dev            # simulator: physics, images
   libssl-dev                          # SHA-256 of compiler inputs
+  libopencv-contrib-dev               # benchmark peer: surface_matching (PPF)
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   python3 binutils                    # test scripts (JSON checks, readelf)
 )
