@@ -26,8 +26,10 @@ target_link_libraries(grasprt PRIVATE graspdb::runtime nlohmann_json::nlohmann_j
 graspdb_target_defaults(grasprt)
 
 # PCL's ICP instantiates Eigen::umeyama on float matrices, where g++ 12 warns
-# about a vector load it cannot prove in bounds (a known false positive).
-set_source_files_properties(src/icp_refinement.cc PROPERTIES COMPILE_OPTIONS -Wno-array-bounds)
+# about a vector load it cannot prove in bounds, and Eigen's
+# Levenberg-Marquardt, where it sees a use after free that is not there
+# (both known false positives).
+set_source_files_properties(src/icp_refinement.cc PROPERTIES COMPILE_OPTIONS "-Wno-array-bounds;-Wno-use-after-free")
 
 # The files that run PCL's k-d tree searches instantiate PCL's templates
 # themselves, on point types of their own, without OpenMP (src/pcl_points.h).

@@ -4,6 +4,7 @@
 
 #include <pcl/point_cloud.h>
 #include <pcl/registration/icp.h>
+#include <pcl/registration/transformation_estimation_point_to_plane.h>
 
 #include "pcl_points.h"
 
@@ -12,54 +13,45 @@ namespace {
 
 using Cloud = pcl::PointCloud<PointWithNormal>;
 
-void ToCloud(const OrientedPoints& points, Cloud* out) {
-  out->clear();
+Cloud::Ptr ToCloud(const OrientedPoints& points) {
+  Cloud::Ptr out(new Cloud);
   out->reserve(points.size());
   for (size_t i = 0; i < points.size(); ++i) out->push_back(PointWithNormal(points.positions[i], points.normals[i]));
-}
-
-template <typename Icp>
-void Run(Icp* icp, const Cloud::Ptr& source, const Cloud::Ptr& target, int iterations, double max_distance,
-         Eigen::Isometry3d* X_WO) {
-  icp->setInputSource(source);
-  icp->setInputTarget(target);
-  icp->setMaximumIterations(iterations);
-  icp->setMaxCorrespondenceDistance(max_distance);
-  // Stop on the iteration count, not on PCL's relative criteria, which end
-  // a slow slide along a cylinder too early.
-  icp->setTransformationEpsilon(1e-10);
-  icp->setEuclideanFitnessEpsilon(1e-10);
-  Cloud aligned;
-  icp->align(aligned);
-  if (!icp->hasConverged()) return;
-  Eigen::Isometry3d D = Eigen::Isometry3d::Identity();
-  D.matrix() = icp->getFinalTransformation().template cast<double>();
-  *X_WO = D * *X_WO;
-  // The increment was computed in float: re-orthonormalise.
-  X_WO->linear() = Eigen::Quaterniond(X_WO->linear()).normalized().toRotationMatrix();
+  return out;
 }
 
 }  // namespace
 
-Eigen::Isometry3d RefineWithIcp(const VisibleSamples& visible_samples, const OrientedPoints& target_W,
+Eigen::Isometry3d RefineWithIcp(const OrientedPoints& model_samples_W, const OrientedPoints& scan_points_W,
                                 const Eigen::Isometry3d& X_WO, const IcpOptions& options) {
-  Cloud::Ptr source(new Cloud), target(new Cloud);
-  ToCloud(target_W, target.get());
-  OrientedPoints samples;
-  visible_samples(X_WO, &samples);
-  if (samples.size() < 10 || target->size() < 10) return X_WO;
-  ToCloud(samples, source.get());
-  Eigen::Isometry3d X = X_WO;
-  pcl::IterativeClosestPointWithNormals<PointWithNormal, PointWithNormal> point_to_plane;
-  Run(&point_to_plane, source, target, options.iterations, options.max_distance, &X);
-
-  visible_samples(X, &samples);
-  if (samples.size() < 10) return X;
-  ToCloud(samples, source.get());
-  // Tighter: by now the surfaces are close, and boundary points of a
-  // neighbour within 8 mm would pull sideways.
-  pcl::IterativeClosestPoint<PointWithNormal, PointWithNormal> point_to_point;
-  Run(&point_to_point, source, target, options.iterations, 0.75 * options.max_distance, &X);
+  // PCL would run one iteration even when asked for none. A few dozen scan
+  // points cannot fix six degrees of freedom against noise, and with fewer
+  // than three correspondences PCL stops with an error on stderr.
+  if (options.iterations <= 0 || model_samples_W.size() < 30 || scan_points_W.size() < 30) return X_WO;
+  pcl::IterativeClosestPointWithNormals<PointWithNormal, PointWithNormal> icp;
+  icp.setInputSource(ToCloud(scan_points_W));
+  icp.setInputTarget(ToCloud(model_samples_W));
+  // Levenberg-Marquardt, not PCL's default linear least squares: along a
+  // cylinder's axis or across a face the point-to-plane system is nearly
+  // singular, and its undamped solution there is noise, amplified (a lying
+  // can slid 6 mm per refinement in a noisy scan).
+  icp.setTransformationEstimation(
+      pcl::make_shared<pcl::registration::TransformationEstimationPointToPlane<PointWithNormal, PointWithNormal>>());
+  icp.setMaximumIterations(options.iterations);
+  icp.setMaxCorrespondenceDistance(options.max_distance);
+  // Stop on the iteration count, not on PCL's relative criteria, which end
+  // a slow slide along a cylinder too early.
+  icp.setTransformationEpsilon(1e-10);
+  icp.setEuclideanFitnessEpsilon(1e-10);
+  Cloud aligned;
+  icp.align(aligned);
+  if (!icp.hasConverged()) return X_WO;
+  // T moves the scan onto the model; the model moves by its inverse.
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.matrix() = icp.getFinalTransformation().cast<double>();
+  Eigen::Isometry3d X = T.inverse() * X_WO;
+  // The increment was computed in float: re-orthonormalise.
+  X.linear() = Eigen::Quaterniond(X.linear()).normalized().toRotationMatrix();
   return X;
 }
 

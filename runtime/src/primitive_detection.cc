@@ -223,6 +223,30 @@ double FitQualityWithRadius(const OrientedPoints& points, const std::vector<int>
   return quality;
 }
 
+// The primitive refit with each other predetermined radius near its own
+// that explains its neighbourhood nearly as well, best first.
+std::vector<Primitive> AlternativeRadii(const OrientedPoints& points, const detail::PointIndex& index, const DetectedPrimitive& d,
+                                        const DetectionOptions& o) {
+  const Primitive& p = d.primitive;
+  const std::vector<double>& radii = p.type == PrimitiveType::kCylinder ? o.cylinder_radii : o.sphere_radii;
+  const std::vector<int> near = Neighbourhood(points, index, d.support, p, o);
+  Primitive unused;
+  const double own = FitQualityWithRadius(points, near, p, p.radius, o, &unused);
+  std::vector<std::pair<double, Primitive>> found;
+  for (double r : radii) {
+    if (std::abs(r - p.radius) < 1e-4 || std::abs(r - p.radius) > 2 * o.radius_tolerance) continue;
+    Primitive fitted;
+    const double value = FitQualityWithRadius(points, near, p, r, o, &fitted);
+    if (value < o.alternative_radius_share * own) continue;
+    ComputeExtent(points, d.support, o.area_per_point, &fitted);
+    found.emplace_back(value, fitted);
+  }
+  std::stable_sort(found.begin(), found.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::vector<Primitive> out;
+  for (auto& [value, q] : found) out.push_back(q);
+  return out;
+}
+
 struct Candidate {
   Primitive primitive;
   std::vector<int> support;
@@ -272,6 +296,8 @@ bool DetectionOptions::IsValid(std::string* error) const {
   if (!(probability > 0 && probability < 1))
     return fail("probability must be in (0, 1), got " + std::to_string(probability));
   if (min_points < 3) return fail("min_points must be >= 3");
+  if (!(alternative_radius_share >= 0 && alternative_radius_share <= 1))
+    return fail("alternative_radius_share must be in [0, 1]");
   if (!planes && !cylinders && !spheres) return fail("no primitive type enabled");
   if (!(min_radius >= 0 && max_radius > min_radius))
     return fail("radius range must satisfy 0 <= min_radius < max_radius");
@@ -452,7 +478,9 @@ DetectionResult DetectPrimitives(const OrientedPoints& points, const DetectionOp
     }
     ComputeExtent(points, c.support, o.area_per_point, &c.primitive);
     assigned += c.support.size();
-    result.primitives.push_back(DetectedPrimitive{std::move(c.primitive), std::move(c.support)});
+    DetectedPrimitive d{std::move(c.primitive), std::move(c.support), {}};
+    if (c.fixed_radius) d.alternatives = AlternativeRadii(points, *index, d, o);
+    result.primitives.push_back(std::move(d));
   }
   result.unassigned_points = points.size() - assigned;
 

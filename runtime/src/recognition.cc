@@ -63,6 +63,19 @@ struct Verification {
   double Score() const { return overlap * (1.0 - free_space); }
 };
 
+// True when every valid pixel within 1 px of (u, v) measures beyond `depth`.
+bool SeenThroughAround(const DepthView& view, int u, int v, double depth) {
+  constexpr int kRadius = 1;
+  for (int dv = -kRadius; dv <= kRadius; ++dv)
+    for (int du = -kRadius; du <= kRadius; ++du) {
+      const int x = u + du, y = v + dv;
+      if (x < 0 || y < 0 || x >= view.K.width || y >= view.K.height) continue;
+      const float m = view.At(x, y);
+      if (std::isfinite(m) && m <= depth) return false;
+    }
+  return true;
+}
+
 // Places the model's surface samples with X_WO and compares each sample
 // that faces the sensor with the depth measured along its ray.
 Verification Verify(const schema::ArtifactView& model, const Eigen::Isometry3d& X_WO, const Eigen::Isometry3d& X_CW,
@@ -83,7 +96,11 @@ Verification Verify(const schema::ArtifactView& model, const Eigen::Isometry3d& 
     }
     const double tau = 3 * Sigma(p.z()) + tau_extra;
     if (measured > p.z() + tau) {
-      ++r.violated;  // the sensor saw through where the model is solid
+      // The sensor saw through where the model is solid, unless a pixel
+      // nearby did not: Kinect's lateral noise moves silhouettes by a pixel
+      // or so, and a model's rim samples then land on the background.
+      if (SeenThroughAround(view, u, v, p.z() + tau)) ++r.violated;
+      else ++r.unknown;
     } else if (measured < p.z() - tau) {
       ++r.occluded;  // something in front: no evidence against the pose
     } else {
@@ -97,6 +114,32 @@ Verification Verify(const schema::ArtifactView& model, const Eigen::Isometry3d& 
   return r;
 }
 
+// How well the placed model's sensor-facing samples agree with the
+// measured depth: the mean of min(r^2, 9) over samples, r the depth
+// difference in units of the sensor noise, samples behind something else
+// left out. Finer than Verify's in-or-out count: it tells two nearly right
+// poses apart (one slid by 2 mm along a can, one turned by 2 degrees).
+double DepthResidual(const schema::ArtifactView& model, const Eigen::Isometry3d& X_WO, const Eigen::Isometry3d& X_CW,
+                     const DepthView& view) {
+  const Eigen::Isometry3d X_CO = X_CW * X_WO;
+  double cost = 0;
+  size_t n = 0;
+  for (size_t i = 0; i < model.surface.size(); ++i) {
+    const SurfaceSample s = model.surface[i];
+    const Eigen::Vector3d p = X_CO * s.position.cast<double>();
+    const Eigen::Vector3d nrm = X_CO.linear() * s.normal.cast<double>();
+    if (nrm.dot(-p) <= 0.1 * p.norm()) continue;
+    int u, v;
+    if (!view.K.Project(p, &u, &v)) continue;
+    const double measured = view.At(u, v);
+    const double r = std::isfinite(measured) ? (measured - p.z()) / Sigma(p.z()) : 3.0;
+    if (r < -3) continue;  // occluded
+    cost += std::min(r * r, 9.0);
+    ++n;
+  }
+  return n ? cost / double(n) : 9.0;
+}
+
 double InsideShare(const schema::ArtifactView& model, const Eigen::Isometry3d& X_WO, const OrientedPoints& points,
                    const std::vector<int>& indices, double tau) {
   if (indices.empty()) return 0.0;
@@ -107,47 +150,44 @@ double InsideShare(const schema::ArtifactView& model, const Eigen::Isometry3d& X
   return double(inside) / double(indices.size());
 }
 
-// ICP of the model's visible samples onto the prepared scan points near the
-// object (icp_refinement.h). Samples hidden behind other objects are left
-// out: they would be pulled onto the occluder.
-Eigen::Isometry3d RefineIcp(const schema::ArtifactView& model, const Eigen::Isometry3d& X_WO, const Eigen::Isometry3d& X_CW,
-                            const DepthView& view, const OrientedPoints& scene, double radius,
-                            const RecognitionOptions& o) {
-  const Eigen::Vector3d camera_W = X_CW.inverse().translation();
-  auto visible_samples = [&](const Eigen::Isometry3d& X, OrientedPoints* out) {
-    out->positions.clear();
-    out->normals.clear();
-    const Eigen::Isometry3d X_CO = X_CW * X;
-    for (size_t i = 0; i < model.surface.size(); i += 2) {
-      const SurfaceSample s = model.surface[i];
-      const Eigen::Vector3d p = X * s.position.cast<double>(), n = X.linear() * s.normal.cast<double>();
-      if (n.dot(camera_W - p) <= 0) continue;
-      const Eigen::Vector3d p_C = X_CO * s.position.cast<double>();
-      int u, v;
-      if (view.K.Project(p_C, &u, &v)) {
-        const double measured = view.At(u, v);
-        if (std::isfinite(measured) && measured < p_C.z() - (3 * Sigma(p_C.z()) + o.tau_extra)) continue;  // occluded
-      }
-      out->positions.push_back(p.cast<float>());
-      out->normals.push_back(n.cast<float>());
-    }
-  };
-  // The target: scan points near the placed model's surface. Neighbours in
-  // contact would otherwise drag the model towards them.
-  OrientedPoints target;
+// Outward surface normal of the model at p_O: the distance grid's gradient.
+Eigen::Vector3d GridNormal(const DistanceGridView& grid, const Eigen::Vector3d& p_O) {
+  const double h = grid.voxel;
+  Eigen::Vector3d g;
+  for (int a = 0; a < 3; ++a) {
+    const Eigen::Vector3d e = Eigen::Vector3d::Unit(a) * h;
+    g[a] = grid.SignedDistance(p_O + e) - grid.SignedDistance(p_O - e);
+  }
+  return g.normalized();
+}
+
+// ICP (icp_refinement.h) of the scan points on the placed model's surface
+// onto its samples. Only scan points near the surface and facing as it
+// does take part: a neighbour in contact would drag the model towards it.
+Eigen::Isometry3d RefineIcp(const schema::ArtifactView& model, const Eigen::Isometry3d& X_WO, const OrientedPoints& scene,
+                            double radius, const RecognitionOptions& o) {
+  OrientedPoints samples, target;
+  for (size_t i = 0; i < model.surface.size(); ++i) {
+    const SurfaceSample s = model.surface[i];
+    samples.positions.push_back((X_WO * s.position.cast<double>()).cast<float>());
+    samples.normals.push_back((X_WO.linear() * s.normal.cast<double>()).cast<float>());
+  }
   const Eigen::Vector3d centre = X_WO.translation();
   const Eigen::Isometry3d X_OW = X_WO.inverse();
+  const double cos_tol = std::cos(90.0 * M_PI / 180.0);
   for (size_t i = 0; i < scene.size(); ++i) {
-    const Eigen::Vector3f& p = scene.positions[i];
-    if ((p.cast<double>() - centre).norm() > radius) continue;
-    if (std::abs(model.distance_grid.SignedDistance(X_OW * p.cast<double>())) > 1.5 * o.icp_max_distance) continue;
-    target.positions.push_back(p);
+    const Eigen::Vector3d p = scene.positions[i].cast<double>();
+    if ((p - centre).norm() > radius) continue;
+    const Eigen::Vector3d p_O = X_OW * p;
+    if (std::abs(model.distance_grid.SignedDistance(p_O)) > 1.5 * o.icp_max_distance) continue;
+    if ((X_WO.linear() * GridNormal(model.distance_grid, p_O)).dot(scene.normals[i].cast<double>()) < cos_tol) continue;
+    target.positions.push_back(scene.positions[i]);
     target.normals.push_back(scene.normals[i]);
   }
   detail::IcpOptions icp;
   icp.iterations = o.icp_iterations;
   icp.max_distance = o.icp_max_distance;
-  return detail::RefineWithIcp(visible_samples, target, X_WO, icp);
+  return detail::RefineWithIcp(samples, target, X_WO, icp);
 }
 
 std::vector<double> UniqueRadii(const std::vector<const Database*>& databases, PrimitiveType type) {
@@ -348,12 +388,34 @@ RecognitionResult Recognize(const RecognitionRequest& req, RecognitionWorkspace*
   mo.distance_sigma = o.distance_sigma;
   for (size_t d = 0; d < req.databases.size(); ++d) {
     const schema::ArtifactView& model = req.databases[d]->artifact();
-    const std::vector<detail::MatchHypothesis> hyps = detail::MatchModel(model.primitives, model.edges, scene, result.scene_edges, mo);
+    // The scene as this model sees it: a primitive whose radius none of the
+    // model's fits, but one of its alternatives does, takes that
+    // alternative (and the edges are rebuilt).
+    std::vector<Primitive> scene_for_model = scene;
+    bool substituted = false;
+    for (size_t k = 0; k < scene.size(); ++k) {
+      auto fits = [&](const Primitive& s) {
+        for (const Primitive& m : model.primitives)
+          if (m.type == s.type && std::abs(m.radius - s.radius) < 5e-4) return true;
+        return false;
+      };
+      if (scene[k].type == PrimitiveType::kPlane || fits(scene[k])) continue;
+      for (const Primitive& alt : detected.primitives[k].alternatives)
+        if (fits(alt)) {
+          scene_for_model[k] = alt;
+          substituted = true;
+          break;
+        }
+    }
+    const std::vector<PrimitiveEdge> edges_for_model =
+        substituted ? BuildPrimitiveGraph(scene_for_model, supports, prepared.points_W, graph) : result.scene_edges;
+    const std::vector<detail::MatchHypothesis> hyps =
+        detail::MatchModel(model.primitives, model.edges, scene_for_model, edges_for_model, mo);
     for (const detail::MatchHypothesis& h : hyps) {
       if (late()) return fail(RecognitionStatus::kTimeout, "deadline passed while matching");
       const auto v0 = Clock::now();
       const std::vector<Eigen::Isometry3d> poses =
-          detail::PosesFromCorrespondences(model.primitives, scene, h.pairs, model.symmetries);
+          detail::PosesFromCorrespondences(model.primitives, scene_for_model, h.pairs, model.symmetries);
       double area = 0;
       for (const Primitive& p : model.primitives) area += p.area;
       Candidate best{d, Eigen::Isometry3d::Identity(), {}, {}, h.score, area / double(std::max<size_t>(1, model.surface.size()))};
@@ -395,30 +457,74 @@ RecognitionResult Recognize(const RecognitionRequest& req, RecognitionWorkspace*
   double icp_ms = 0.0;
   for (Candidate& c : candidates) {
     if (late()) return fail(RecognitionStatus::kTimeout, "deadline passed while verifying");
+    CandidateReport report;
+    report.database = c.database;
+    report.X_WO_matched = report.X_WO = c.X_WO;
+    report.overlap = c.check.overlap;
+    report.free_space = c.check.free_space;
+    report.supported = c.check.supported;
+    report.primitives = c.scene_primitives.size();
+    auto done = [&](const char* outcome) {
+      if (!o.report_candidates) return;
+      report.outcome = outcome;
+      result.candidates.push_back(report);
+    };
     // Only candidates close to acceptance are worth an ICP run.
-    if (c.check.overlap < 0.8 * o.min_overlap || c.check.free_space > 1.5 * o.max_free_space) continue;
+    if (c.check.overlap < 0.8 * o.min_overlap || c.check.free_space > 1.5 * o.max_free_space) {
+      done("too far from acceptance to refine");
+      continue;
+    }
     size_t taken = 0;
     for (int px : c.check.pixels) taken += owned(px);
-    if (taken > 0.3 * c.check.pixels.size()) continue;
+    if (taken > 0.3 * c.check.pixels.size()) {
+      done("its points belong to an accepted object");
+      continue;
+    }
     const schema::ArtifactView& model = req.databases[c.database]->artifact();
     const auto i0 = Clock::now();
     const double radius = BoundingRadius(model);
-    Eigen::Isometry3d X = RefineIcp(model, c.X_WO, X_CW, view, prepared.points_W, radius + 0.01, o);
+    Eigen::Isometry3d X = RefineIcp(model, c.X_WO, prepared.points_W, radius + 0.01, o);
     icp_ms += Ms(i0);
     Verification v = Verify(model, X, X_CW, view, o.tau_extra);
-    if (v.Score() < c.check.Score() - 0.02) {  // ICP went astray: keep the matched pose
+    // ICP fits the scan points but knows nothing of the free space around
+    // them; the matched pose comes from primitives fitted to hundreds of
+    // points. Keep whichever agrees better with the measured depth.
+    if (v.Score() < c.check.Score() - 0.02 ||
+        DepthResidual(model, X, X_CW, view) > DepthResidual(model, c.X_WO, X_CW, view)) {
       X = c.X_WO;
       v = c.check;
     }
     std::vector<int> claimed_support;
     for (uint32_t sp : c.scene_primitives) claimed_support.insert(claimed_support.end(), supports[sp].begin(), supports[sp].end());
     const double inside = InsideShare(model, X, prepared.points_W, claimed_support, 3 * Sigma(1.0) + o.tau_extra);
-    if (v.overlap < o.min_overlap || v.free_space > o.max_free_space || inside > o.max_inside ||
-        v.supported < o.min_supported_samples)
+    report.X_WO = X;
+    report.overlap = v.overlap;
+    report.free_space = v.free_space;
+    report.supported = v.supported;
+    report.inside = inside;
+    if (v.overlap < o.min_overlap) {
+      done("overlap too low after ICP");
       continue;
+    }
+    if (v.free_space > o.max_free_space) {
+      done("the sensor sees through it");
+      continue;
+    }
+    if (inside > o.max_inside) {
+      done("scan points inside it");
+      continue;
+    }
+    if (v.supported < o.min_supported_samples) {
+      done("too few confirmed samples");
+      continue;
+    }
     taken = 0;
     for (int px : v.pixels) taken += owned(px);
-    if (taken > 0.3 * v.pixels.size()) continue;
+    if (taken > 0.3 * v.pixels.size()) {
+      done("after ICP, its points belong to an accepted object");
+      continue;
+    }
+    done("accepted");
     // Its support at full resolution: scan points on the placed surface.
     RecognizedObject obj;
     obj.model = model.Meta("name");

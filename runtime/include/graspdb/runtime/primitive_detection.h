@@ -42,6 +42,11 @@ struct DetectionOptions {
   std::vector<double> cylinder_radii;
   std::vector<double> sphere_radii;
   double radius_tolerance = 0.004;
+  // A surface seen as a narrow strip cannot tell close radii apart (a
+  // 15 mm bar and a 20 mm pipe differ by 1 mm of sagitta across 20 mm):
+  // other predetermined radii whose fit explains at least this share of
+  // what the best one does are kept as alternatives.
+  double alternative_radius_share = 0.7;
   // Fragments whose parameters agree within these tolerances and whose
   // supports touch (within 2 cluster_epsilon) are merged and refit.
   double merge_distance = -1.0;  // m; default 3 epsilon
@@ -60,6 +65,9 @@ struct DetectionOptions {
 struct DetectedPrimitive {
   Primitive primitive;       // in the frame of the input points
   std::vector<int> support;  // indices into the input, ascending
+  // The same surface refit with other predetermined radii that fit it
+  // nearly as well (DetectionOptions::alternative_radius_share), best first.
+  std::vector<Primitive> alternatives;
 };
 
 struct DetectionResult {

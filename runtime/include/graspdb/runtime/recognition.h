@@ -40,6 +40,7 @@ struct RecognitionOptions {
   int icp_iterations = 10;
   double icp_max_distance = 0.008;  // m
   uint32_t seed = 1;
+  bool report_candidates = false;  // fill RecognitionResult::candidates (for diagnosis)
 
   [[nodiscard]] bool IsValid(std::string* error) const;
 };
@@ -66,6 +67,17 @@ struct RecognizedObject {
   std::vector<int> support; // indices into the scan
 };
 
+// What became of one verified hypothesis (RecognitionOptions::report_candidates).
+struct CandidateReport {
+  std::size_t database = 0;
+  Eigen::Isometry3d X_WO_matched = Eigen::Isometry3d::Identity();  // from the primitive correspondences, in W
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();          // after ICP (if it got that far), in W
+  double overlap = 0, free_space = 0, inside = 0;
+  int supported = 0;
+  std::size_t primitives = 0;  // matched scene primitives
+  std::string outcome;  // "accepted", or why not
+};
+
 enum class RecognitionStatus { kOk, kTimeout, kInvalidRequest, kNoPoints };
 const char* RecognitionStatusToString(RecognitionStatus status);
 
@@ -81,6 +93,7 @@ struct RecognitionResult {
   std::vector<DetectedPrimitive> scene_primitives;  // in W; supports index the scan
   std::vector<PrimitiveEdge> scene_edges;
   std::size_t hypotheses = 0;             // poses verified
+  std::vector<CandidateReport> candidates;  // best pose of each hypothesis, if asked for
   RecognitionTimings timings;
   explicit operator bool() const { return status == RecognitionStatus::kOk; }
 };
