@@ -26,6 +26,7 @@ struct Args {
   int scenes = 50;
   uint64_t first = 1;
   double drop_area = 0.2;
+  Eigen::Vector2d box{0.6, 0.4};  // inner size (m)
   int repeats = 3;
   int ppf_scenes = -1;  // all
   bench::PpfParams ppf;
@@ -46,6 +47,12 @@ bool Parse(int argc, char** argv, Args* a) {
     } else if (!std::strcmp(f, "--scenes")) a->scenes = std::atoi(v);
     else if (!std::strcmp(f, "--first-seed")) a->first = uint64_t(std::atoll(v));
     else if (!std::strcmp(f, "--drop-area")) a->drop_area = std::atof(v);
+    else if (!std::strcmp(f, "--box")) {
+      if (std::sscanf(v, "%lfx%lf", &a->box.x(), &a->box.y()) != 2) {
+        std::cerr << "recognition_bench: --box expects WxD in metres, e.g. 0.4x0.3\n";
+        return false;
+      }
+    }
     else if (!std::strcmp(f, "--repeats")) a->repeats = std::max(1, std::atoi(v));
     else if (!std::strcmp(f, "--ppf-scenes")) a->ppf_scenes = std::atoi(v);
     else if (!std::strcmp(f, "--ppf-sampling")) a->ppf.model_sampling = std::atof(v);
@@ -169,7 +176,7 @@ int main(int argc, char** argv) {
   const auto g0 = Clock::now();
   for (uint64_t seed = args.first; seed < args.first + uint64_t(args.scenes); ++seed) {
     try {
-      scenes.push_back(bench::MakeScene(seed, &library, args.drop_area, args.noise));
+      scenes.push_back(bench::MakeScene(seed, &library, args.drop_area, args.noise, args.box));
     } catch (const sim::SimError& err) {
       std::cerr << "seed " << seed << ": " << err.what() << " (skipped)\n";
       ++skipped;
@@ -232,11 +239,8 @@ int main(int argc, char** argv) {
       runtime::PrimitivesRequest pr;
       pr.scan = &e.cloud;
       pr.options = options;
-      const auto t0 = Clock::now();
-      const runtime::PreparedCloud prepared = runtime::Preprocess(e.cloud, options.preprocess);
-      const double preprocess_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
       const runtime::PrimitivesResult p = runtime::DetectScanPrimitives(pr);
-      ScorePrimitives(e, p.primitives, dbs, p.milliseconds - preprocess_ms, &free_radii);
+      ScorePrimitives(e, p.primitives, dbs, p.detection_milliseconds, &free_radii);
     }
     if (args.verbose)
       std::cout << "seed " << e.seed << ": " << e.scan.truth.size() << " objects, " << detections.size() << " detections, "

@@ -30,7 +30,8 @@ struct EvalScene {
   runtime::ScanCloud cloud;
 };
 
-inline EvalScene MakeScene(uint64_t seed, sim::ModelLibrary* library, double drop_area, bool noise = true) {
+inline EvalScene MakeScene(uint64_t seed, sim::ModelLibrary* library, double drop_area, bool noise = true,
+                           Eigen::Vector2d box_inner = sim::TransportBox().inner_size) {
   std::mt19937_64 rng(seed * 104729 + 7);
   const int count = 5 + int(rng() % 6);
   std::vector<int> per_model(ModelNames().size(), 0);
@@ -40,6 +41,7 @@ inline EvalScene MakeScene(uint64_t seed, sim::ModelLibrary* library, double dro
   r.catalog = library->catalog();
   r.seed = seed;
   r.drop_area = drop_area;
+  r.box.inner_size = box_inner;
   for (size_t m = 0; m < per_model.size(); ++m)
     if (per_model[m] > 0) r.objects.emplace_back(ModelNames()[m], per_model[m]);
   EvalScene e;

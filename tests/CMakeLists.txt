@@ -59,6 +59,14 @@ if(NOT GRASPDB_SCHEMA_ONLY)
     target_compile_definitions(compiler_test PRIVATE GRASPDB_HAVE_SHARED_DATA=1)
   endif()
 
+  # Recognition end to end: simulated scans (graspdb::sim) of the shipped
+  # artifacts, scored with the benchmark's own symmetric ADD.
+  graspdb_add_test(recognition_test
+    SOURCES runtime/recognition_test.cc
+    LIBRARIES graspdb::runtime graspdb::sim
+    LABELS core)
+  target_include_directories(recognition_test PRIVATE ${PROJECT_SOURCE_DIR}/bench)
+
   graspdb_add_test(sim_test
     SOURCES sim/sim_test.cc compiler/test_meshes.cc
     LIBRARIES graspdb::sim

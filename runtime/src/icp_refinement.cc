@@ -7,6 +7,7 @@
 #include <pcl/registration/transformation_estimation_point_to_plane.h>
 
 #include "pcl_points.h"
+#include "pcl_quiet.h"
 
 namespace graspdb::runtime::detail {
 namespace {
@@ -44,7 +45,12 @@ Eigen::Isometry3d RefineWithIcp(const OrientedPoints& model_samples_W, const Ori
   icp.setTransformationEpsilon(1e-10);
   icp.setEuclideanFitnessEpsilon(1e-10);
   Cloud aligned;
-  icp.align(aligned);
+  {
+    // A wrong hypothesis can slide off the scan ("not enough
+    // correspondences"): the unrefined pose is kept and verification judges it.
+    const ScopedPclQuiet quiet;
+    icp.align(aligned);
+  }
   if (!icp.hasConverged()) return X_WO;
   // T moves the scan onto the model; the model moves by its inverse.
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();

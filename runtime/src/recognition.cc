@@ -294,12 +294,28 @@ const char* RecognitionStatusToString(RecognitionStatus s) {
 
 bool RecognitionOptions::IsValid(std::string* error) const {
   if (!preprocess.IsValid(error)) return false;
-  if (!(normal_angle > 0 && normal_angle < M_PI / 2) || !(cluster_epsilon > 0) || min_points < 10 ||
-      !(radius_tolerance > 0) || !(angle_sigma > 0) || !(distance_sigma > 0) || !(min_overlap > 0 && min_overlap <= 1) ||
-      !(max_free_space >= 0 && max_free_space < 1) || icp_iterations < 0 || !(icp_max_distance > 0)) {
-    *error = "recognition options out of range";
-    return false;
-  }
+  // The first rule broken is named, with the range it must be in.
+  const std::pair<bool, const char*> rules[] = {
+      {normal_angle > 0 && normal_angle < M_PI / 2, "normal_angle must be in (0, pi/2) rad"},
+      {std::isfinite(epsilon), "epsilon must be finite (<= 0 for the noise model's)"},
+      {cluster_epsilon > 0, "cluster_epsilon must be > 0 m"},
+      {min_points >= 10, "min_points must be >= 10"},
+      {radius_tolerance > 0, "radius_tolerance must be > 0 m"},
+      {angle_sigma > 0, "angle_sigma must be > 0 rad"},
+      {distance_sigma > 0, "distance_sigma must be > 0 m"},
+      {tau_extra >= 0, "tau_extra must be >= 0 m"},
+      {min_overlap > 0 && min_overlap <= 1, "min_overlap must be in (0, 1]"},
+      {max_free_space >= 0 && max_free_space < 1, "max_free_space must be in [0, 1)"},
+      {max_inside >= 0 && max_inside < 1, "max_inside must be in [0, 1)"},
+      {min_supported_samples >= 0, "min_supported_samples must be >= 0"},
+      {icp_iterations >= 0, "icp_iterations must be >= 0"},
+      {icp_max_distance > 0, "icp_max_distance must be > 0 m"},
+  };
+  for (const auto& [ok, rule] : rules)
+    if (!ok) {
+      *error = std::string("recognition options: ") + rule;
+      return false;
+    }
   return true;
 }
 
@@ -592,7 +608,9 @@ PrimitivesResult DetectScanPrimitives(const PrimitivesRequest& req) {
     det.min_radius = req.min_radius;
     det.max_radius = req.max_radius;
   }
+  const auto detection_start = Clock::now();
   DetectionResult detected = DetectRoundFirst(prepared.points_W, det);
+  result.detection_milliseconds = Ms(detection_start);
   for (DetectedPrimitive& d : detected.primitives) {
     for (int& i : d.support) i = prepared.source[size_t(i)];
     result.primitives.push_back(std::move(d));

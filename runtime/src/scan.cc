@@ -1,6 +1,7 @@
 // Scan clouds: PCD input/output (PCL io, a private dependency) and intrinsics.
 #include "graspdb/runtime/scan.h"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -14,6 +15,7 @@
 #include <pcl/point_types.h>
 
 #include "graspdb/schema/file_io.h"
+#include "pcl_quiet.h"
 
 namespace graspdb::runtime {
 
@@ -88,6 +90,8 @@ ScanLoadResult LoadScanPcd(const std::string& path, ScanCloud* scan, const ScanL
   Eigen::Quaternionf orientation;
   int version = 0, data_type = 0;
   unsigned int data_idx = 0;
+  // PCL's own complaints go to stderr; ours say the same in one line.
+  const detail::ScopedPclQuiet quiet;
   if (reader.readHeader(path, header, origin, orientation, version, data_type, data_idx) != 0)
     return fail(ScanStatus::kCannotRead, "not a readable PCD file");
   const uint64_t points = uint64_t(header.width) * header.height;
@@ -99,8 +103,17 @@ ScanLoadResult LoadScanPcd(const std::string& path, ScanCloud* scan, const ScanL
   for (const auto& f : header.fields)
     for (int k = 0; k < 3; ++k) has_xyz[k] = has_xyz[k] || f.name == std::string(1, char('x' + k));
   if (!has_xyz[0] || !has_xyz[1] || !has_xyz[2]) return fail(ScanStatus::kCannotRead, "the cloud has no x y z fields");
+  if (data_type == 1) {  // binary: the size is known from the header
+    struct stat st {};
+    const uint64_t need = uint64_t(data_idx) + points * header.point_step;
+    if (::stat(path.c_str(), &st) == 0 && uint64_t(st.st_size) < need)
+      return fail(ScanStatus::kCannotRead, "truncated: the header announces " + std::to_string(points) + " points (" +
+                                               std::to_string(need) + " bytes), the file has " +
+                                               std::to_string(st.st_size) + " bytes");
+  }
   pcl::PointCloud<pcl::PointXYZ> cloud;
-  if (reader.read(path, cloud) != 0 || cloud.size() != points) return fail(ScanStatus::kCannotRead, "PCL could not read the points");
+  if (reader.read(path, cloud) != 0 || cloud.size() != points)
+    return fail(ScanStatus::kCannotRead, "PCL could not read the points (corrupt or truncated data)");
   scan->width = int(cloud.width);
   scan->height = int(cloud.height);
   scan->points_C.resize(cloud.size());

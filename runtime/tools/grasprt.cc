@@ -140,11 +140,8 @@ int Detect(const Args& a) {
 int Primitives(const Args& a) {
   const std::vector<Database> dbs = LoadDatabases(a.dbs);
   if (!dbs.empty() && !a.radius_range.empty()) throw Failure{"give --db or --radius-range, not both"};
-  const graspdb::runtime::ScanCloud scan = LoadScan(a.scan);
   graspdb::runtime::PrimitivesRequest req;
-  for (const Database& d : dbs) req.databases.push_back(&d);
-  req.scan = &scan;
-  req.options.preprocess.crop = Crop(a, scan);
+  // Options are checked before the scan is read.
   if (!a.radius_range.empty()) {
     const size_t colon = a.radius_range.find(':');
     if (colon == std::string::npos) throw Failure{"--radius-range expects MIN:MAX in metres, got '" + a.radius_range + "'"};
@@ -152,6 +149,10 @@ int Primitives(const Args& a) {
     req.max_radius = Number("--radius-range", a.radius_range.substr(colon + 1));
     if (!(req.min_radius >= 0 && req.max_radius > req.min_radius)) throw Failure{"--radius-range needs 0 <= MIN < MAX"};
   }
+  const graspdb::runtime::ScanCloud scan = LoadScan(a.scan);
+  for (const Database& d : dbs) req.databases.push_back(&d);
+  req.scan = &scan;
+  req.options.preprocess.crop = Crop(a, scan);
   const graspdb::runtime::PrimitivesResult r = graspdb::runtime::DetectScanPrimitives(req);
   if (!r.ok) throw Failure{r.message};
   if (!r.message.empty()) std::cerr << "grasprt: warning: " << r.message << "\n";

@@ -1,4 +1,4 @@
-# Command-line behaviour of graspc: exit codes, one-line errors, no partial output.
+# Command-line behaviour of graspc, graspsim and grasprt: exit codes, one-line errors, no partial output.
 set(cases
   compile_ok dump_stable dump_json verify_ok verify_corrupt diff_same diff_changed diff_error
   missing_mesh empty_mesh garbage_mesh wrong_units malformed_gripper no_primitive open_mesh
@@ -18,4 +18,15 @@ foreach(case ${sim_cases})
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/graspsim_cli_test.sh ${case}
             $<TARGET_FILE:graspsim> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sim_${case})
   set_tests_properties(graspsim_cli.${case} PROPERTIES LABELS tools TIMEOUT 300)
+endforeach()
+
+# grasprt: result and primitive files, bad scans and artifacts, slimness.
+set(rt_cases detect_contract deterministic primitives_db primitives_free_radii no_viewpoint unorganized
+             empty_cloud all_nan too_large truncated_scan bad_artifacts keeps_old_output unwritable_output
+             bad_option slim)
+foreach(case ${rt_cases})
+  add_test(NAME grasprt_cli.${case}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/grasprt_cli_test.sh ${case}
+            $<TARGET_FILE:grasprt> $<TARGET_FILE:graspsim> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/rt_${case})
+  set_tests_properties(grasprt_cli.${case} PROPERTIES LABELS tools TIMEOUT 120)
 endforeach()

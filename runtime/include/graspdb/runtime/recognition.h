@@ -120,7 +120,8 @@ struct PrimitivesResult {
   std::vector<DetectedPrimitive> primitives;  // in W; supports index the scan
   std::string message;
   bool ok = true;
-  double milliseconds = 0;
+  double milliseconds = 0;            // in all
+  double detection_milliseconds = 0;  // the detection alone, without preprocessing
 };
 PrimitivesResult DetectScanPrimitives(const PrimitivesRequest& request);
 

@@ -1,0 +1,193 @@
+#!/usr/bin/env bash
+# One case of grasprt's command-line contract:
+#   grasprt_cli_test.sh CASE GRASPRT GRASPSIM SOURCE_DIR WORK_DIR
+set -u
+case_name=$1 grasprt=$2 graspsim=$3 src=$4 work=$5
+rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
+
+tool=grasprt
+source "$(dirname "${BASH_SOURCE[0]}")/cli_lib.sh"
+db=$src/databases
+# A small simulated pile (organized 640x480 PCD with VIEWPOINT) and its truth.
+scene() { "$graspsim" scene --objects dumbbell:2,pipe_tee:1 --seed 5 -o s >/dev/null || fail "graspsim failed"; }
+detect_args=(detect --db "$db/dumbbell.graspdb" --db "$db/pipe_tee.graspdb")
+
+case $case_name in
+detect_contract)
+  scene
+  run 0 "$grasprt" "${detect_args[@]}" --scan s/scan.pcd -o r.json --background bg.pcd
+  grep -q "^detect: 3 objects" out.txt || fail "summary line: $(cat out.txt)"
+  [[ -s err.txt ]] && fail "stderr not empty: $(cat err.txt)"
+  python3 - r.json s/truth.json bg.pcd <<'PY' || fail "result.json contract"
+import json, math, sys
+r, t = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+assert set(r) == {"objects", "background_points", "timings_ms"}, r.keys()
+assert set(r["timings_ms"]) == {"preprocess", "primitives", "graph", "matching", "verification", "icp", "total"}
+assert [o["rank"] for o in r["objects"]] == list(range(1, len(r["objects"]) + 1))
+for o in r["objects"]:
+    X = o["X_WO"]
+    assert len(X) == 4 and all(len(row) == 4 for row in X) and X[3] == [0, 0, 0, 1]
+    for i in range(3):  # orthonormal rotation
+        for j in range(3):
+            d = sum(X[k][i] * X[k][j] for k in range(3))
+            assert abs(d - (i == j)) < 1e-6, (i, j, d)
+    assert 0 < o["score"] <= 1 and o["visible_points"] > 0
+    # Both shipped models have their origin at the centre: compare positions.
+    near = [math.dist([X[i][3] for i in range(3)], [T["X_WO"][i][3] for i in range(3)])
+            for T in t["objects"] if T["model"] == o["model"]]
+    assert min(near) < 0.01, (o["model"], near)
+header = open(sys.argv[3], "rb").read(400).split(b"DATA")[0].decode()
+assert f"POINTS {r['background_points']}\n" in header, header
+PY
+  ;;
+deterministic)
+  scene
+  run 0 "$grasprt" "${detect_args[@]}" --scan s/scan.pcd -o a.json
+  run 0 "$grasprt" "${detect_args[@]}" --scan s/scan.pcd -o b.json
+  python3 -c "
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:])
+assert a['objects'] == b['objects'] and a['background_points'] == b['background_points']" a.json b.json \
+    || fail "two runs on the same scan gave different objects"
+  ;;
+primitives_db)
+  scene
+  run 0 "$grasprt" primitives --db "$db/dumbbell.graspdb" --scan s/scan.pcd -o p.json
+  python3 - p.json "$db/dumbbell.graspdb.txt" <<'PY' || fail "prims.json contract"
+import json, sys
+p = json.load(open(sys.argv[1]))["primitives"]
+assert p, "no primitives"
+kinds = {q["type"] for q in p}
+assert kinds <= {"cylinder", "sphere", "plane"}, kinds
+assert "cylinder" in kinds and "sphere" in kinds, kinds
+for q in p:
+    assert q["support"] and all(0 <= i < 640 * 480 for i in q["support"])
+    if q["type"] == "sphere":
+        assert abs(q["radius"] - 0.025) < 1e-3, q["radius"]  # the dumbbell's heads
+    if q["type"] == "plane":
+        assert len(q["normal"]) == 3 and len(q["point"]) == 3
+PY
+  ;;
+primitives_free_radii)
+  scene
+  run 0 "$grasprt" primitives --radius-range 0.01:0.05 --scan s/scan.pcd -o p.json
+  python3 -c "
+import json, sys
+p = json.load(open(sys.argv[1]))['primitives']
+r = [q['radius'] for q in p if q['type'] != 'plane']
+assert r and all(0.01 <= x <= 0.05 for x in r), r" p.json || fail "free radii outside the range"
+  ;;
+no_viewpoint)
+  scene
+  python3 - s/scan.pcd nv.pcd <<'PY'
+import sys
+data = open(sys.argv[1], "rb").read()
+head, body = data.split(b"DATA binary\n", 1)
+head = b"".join(l + b"\n" for l in head.split(b"\n") if l and not l.startswith(b"VIEWPOINT"))
+open(sys.argv[2], "wb").write(head + b"DATA binary\n" + body)
+PY
+  run 0 "$grasprt" "${detect_args[@]}" --scan nv.pcd -o r.json
+  one_line_error "no VIEWPOINT"
+  grep -q "assumed to be the identity" err.txt || fail "the warning does not say what is assumed: $(cat err.txt)"
+  [[ -s r.json ]] || fail "no result written"
+  ;;
+unorganized)
+  scene
+  # The valid points only, as an ASCII cloud of height 1.
+  python3 - s/scan.pcd flat.pcd <<'PY'
+import math, struct, sys
+data = open(sys.argv[1], "rb").read()
+head, body = data.split(b"DATA binary\n", 1)
+pts = [p for p in struct.iter_unpack("<fff", body) if all(math.isfinite(c) for c in p)]
+viewpoint = [l for l in head.decode().split("\n") if l.startswith("VIEWPOINT")][0]
+with open(sys.argv[2], "w") as f:
+    f.write("VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n")
+    f.write(f"WIDTH {len(pts)}\nHEIGHT 1\n{viewpoint}\nPOINTS {len(pts)}\nDATA ascii\n")
+    f.writelines("%.6f %.6f %.6f\n" % p for p in pts)
+PY
+  run 0 "$grasprt" "${detect_args[@]}" --scan flat.pcd -o r.json
+  python3 -c "
+import json, sys
+n = len(json.load(open(sys.argv[1]))['objects'])
+assert n >= 2, n" r.json || fail "an unorganized cloud of the scene gave too few objects: $(cat out.txt)"
+  ;;
+empty_cloud)
+  printf 'VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 0\nHEIGHT 1\nPOINTS 0\nDATA ascii\n' >empty.pcd
+  run 2 "$grasprt" "${detect_args[@]}" --scan empty.pcd -o r.json
+  one_line_error "no points"
+  [[ -e r.json ]] && fail "wrote a result for an empty cloud"
+  ;;
+all_nan)
+  { printf 'VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 4\nHEIGHT 2\nPOINTS 8\nDATA ascii\n'
+    for i in 1 2 3 4 5 6 7 8; do echo "nan nan nan"; done; } >nan.pcd
+  run 2 "$grasprt" "${detect_args[@]}" --scan nan.pcd -o r.json
+  one_line_error "NaN"
+  run 2 "$grasprt" primitives --scan nan.pcd -o p.json
+  one_line_error "NaN"
+  ;;
+too_large)
+  # 5 million points (60 MB of zeros after the header): refused, not processed.
+  { printf 'VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 5000000\nHEIGHT 1\nPOINTS 5000000\nDATA binary\n'
+    head -c 60000000 /dev/zero; } >big.pcd
+  run 2 "$grasprt" "${detect_args[@]}" --scan big.pcd -o r.json
+  one_line_error "5000000 points"
+  rm -f big.pcd
+  ;;
+truncated_scan)
+  scene
+  head -c 100000 s/scan.pcd >cut.pcd
+  run 2 "$grasprt" "${detect_args[@]}" --scan cut.pcd -o r.json
+  one_line_error "cut.pcd"
+  echo "not a point cloud" >junk.pcd
+  run 2 "$grasprt" "${detect_args[@]}" --scan junk.pcd -o r.json
+  one_line_error "junk.pcd"
+  run 2 "$grasprt" "${detect_args[@]}" --scan missing.pcd -o r.json
+  one_line_error "missing.pcd"
+  ;;
+bad_artifacts)
+  scene
+  for f in future_major bitflip truncated empty bad_magic; do
+    run 2 "$grasprt" detect --db "$src/tests/conformance/$f.graspdb" --scan s/scan.pcd -o r.json
+    one_line_error "$f.graspdb"
+  done
+  grep -q "version" <("$grasprt" detect --db "$src/tests/conformance/future_major.graspdb" --scan s/scan.pcd -o r.json 2>&1) \
+    || fail "a future major version is not named as such"
+  [[ -e r.json ]] && fail "wrote a result with a bad artifact"
+  ;;
+keeps_old_output)
+  echo '{"old": true}' >r.json
+  run 2 "$grasprt" "${detect_args[@]}" --scan missing.pcd -o r.json
+  grep -q '"old"' r.json || fail "a failed run replaced the old result"
+  ;;
+unwritable_output)
+  scene
+  run 2 "$grasprt" "${detect_args[@]}" --scan s/scan.pcd -o /proc/graspdb_not_here/r.json
+  one_line_error "/proc/graspdb_not_here"
+  ;;
+bad_option)
+  run 2 "$grasprt" detect --scan x.pcd -o r.json
+  one_line_error "--db"
+  run 2 "$grasprt" detect --db "$db/can.graspdb" --scan x.pcd -o r.json --frobnicate 1
+  one_line_error "--frobnicate"
+  run 2 "$grasprt" primitives --scan x.pcd -o p.json --radius-range 0.1
+  one_line_error "MIN:MAX"
+  run 2 "$grasprt" primitives --scan x.pcd -o p.json --radius-range 0.1:0.05
+  one_line_error "MIN < MAX"
+  run 2 "$grasprt" detect --db "$db/can.graspdb" --scan x.pcd
+  one_line_error "-o"
+  run 2 "$grasprt" teleport
+  grep -q "unknown command" err.txt || fail "unknown command: $(cat err.txt)"
+  run 0 "$grasprt" --help
+  grep -q "detect" out.txt || fail "--help does not list detect"
+  ;;
+slim)
+  # The robot-side tool links neither assimp nor the compiler nor the simulator.
+  deps=$(ldd "$grasprt") || fail "ldd failed"
+  for lib in assimp graspdb_compiler graspdb_sim mujoco; do
+    grep -q "$lib" <<<"$deps" && fail "grasprt links $lib: $(grep "$lib" <<<"$deps")"
+  done
+  grep -q graspdb_runtime <<<"$deps" || fail "grasprt does not link the runtime?"
+  ;;
+*) fail "unknown case" ;;
+esac
+echo "ok [$case_name]"
