@@ -29,9 +29,30 @@ using NormalMap = CGAL::Nth_of_tuple_property_map<1, PointNormalIndex>;
 using Traits =
     CGAL::Shape_detection::Efficient_RANSAC_traits<Kernel, std::vector<PointNormalIndex>, PointMap, NormalMap>;
 using Ransac = CGAL::Shape_detection::Efficient_RANSAC<Traits>;
+// CGAL 5.5's stock cylinder and sphere cluster their inliers on a bitmap of
+// their (u, v) parameters. A degenerate shape (a zero axis from three
+// nearly coincident samples) gives NaN parameters; the bitmap size is then
+// undefined and CGAL writes out of bounds (seen as a crash in
+// Shape_base::connected_component on a dense simulated pile). Such shapes
+// are clustered with CGAL's k-d tree instead. Costs one extra parameter
+// pass per clustering, on the free-radius path only.
+template <class Shape>
+class FiniteParameterShape : public Shape {
+ protected:
+  std::size_t connected_component(std::vector<std::size_t>& indices, typename Shape::FT cluster_epsilon) override {
+    if (indices.empty()) return 0;
+    typename Shape::FT min[] = {0, 0}, max[] = {0, 0}, eps = cluster_epsilon;
+    const std::vector<std::size_t>& assigned = this->indices_of_assigned_points();
+    std::vector<std::pair<typename Shape::FT, typename Shape::FT>> uv(std::max(indices.size(), assigned.size()));
+    this->parameters(assigned, uv, eps, min, max);
+    const double cells = std::ceil((max[0] - min[0]) / cluster_epsilon) * std::ceil((max[1] - min[1]) / cluster_epsilon);
+    if (!std::isfinite(cells) || cells > 1e8) return this->connected_component_kdTree(indices, cluster_epsilon);
+    return Shape::connected_component(indices, cluster_epsilon);
+  }
+};
 using RansacPlane = CGAL::Shape_detection::Plane<Traits>;
-using RansacCylinder = CGAL::Shape_detection::Cylinder<Traits>;
-using RansacSphere = CGAL::Shape_detection::Sphere<Traits>;
+using RansacCylinder = FiniteParameterShape<CGAL::Shape_detection::Cylinder<Traits>>;
+using RansacSphere = FiniteParameterShape<CGAL::Shape_detection::Sphere<Traits>>;
 using KnownCylinder = detail::KnownRadiusCylinder<Traits>;
 using KnownSphere = detail::KnownRadiusSphere<Traits>;
 
