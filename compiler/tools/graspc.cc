@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <iostream>
 #include <map>
 #include <string>
@@ -157,8 +158,10 @@ int Build(int argc, char** argv) {
   if (args.positional.size() != 1) throw CompileError("build takes one catalogue file");
   const std::string dir = args.Get("-o");
   if (dir.empty()) throw CompileError("build needs -o DIR");
-  if (::mkdir(dir.c_str(), 0755) != 0 && errno != EEXIST)
-    throw CompileError(dir + ": cannot create: " + std::strerror(errno));
+  // Like mkdir -p: a fresh checkout has no out/ yet.
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir)) throw CompileError(dir + ": cannot create: " + (ec ? ec.message() : "not a directory"));
   const graspdb::compiler::Catalog catalog = graspdb::compiler::LoadCatalog(args.positional[0]);
   int failures = 0;
   for (const auto& m : catalog.models) {

@@ -118,12 +118,45 @@ Eigen::Vector3d PolygonAxis(const Primitive& p) {
   return (d.x() * p.reference + d.y() * p.PlaneV()).normalized();
 }
 
+// A plane polygon's extent along its principal axis and across it (m),
+// and the interval [lo, hi] along each of the two, in the polygon frame
+// rotated onto those axes.
+struct FaceExtent {
+  Eigen::Vector3d axis_major = Eigen::Vector3d::Zero(), axis_minor = Eigen::Vector3d::Zero();
+  double lo[2] = {0, 0}, hi[2] = {0, 0};
+  double Size(int k) const { return hi[k] - lo[k]; }
+};
+
+FaceExtent ExtentOf(const Primitive& p, const Eigen::Vector3d& major) {
+  FaceExtent e;
+  e.axis_major = major;
+  e.axis_minor = p.direction.cross(major).normalized();
+  bool first = true;
+  for (const Eigen::Vector2d& q : p.polygon) {
+    const Eigen::Vector3d x = q.x() * p.reference + q.y() * p.PlaneV();  // relative to the centroid
+    const double c[2] = {x.dot(e.axis_major), x.dot(e.axis_minor)};
+    for (int k = 0; k < 2; ++k) {
+      e.lo[k] = first ? c[k] : std::min(e.lo[k], c[k]);
+      e.hi[k] = first ? c[k] : std::max(e.hi[k], c[k]);
+    }
+    first = false;
+  }
+  return e;
+}
+
 }  // namespace
 
 bool Compatible(const Primitive& m, const Primitive& s, const MatchOptions& o) {
   if (m.type != s.type) return false;
   if (m.type != T::kPlane && std::abs(m.radius - s.radius) > o.radius_tolerance) return false;
   if (m.type == T::kCylinder && s.half_length > m.half_length + o.length_slack) return false;
+  // A face seen larger than the model's face (either way round) is another face.
+  if (m.type == T::kPlane && m.polygon.size() >= 3 && s.polygon.size() >= 3) {
+    const FaceExtent em = ExtentOf(m, PolygonAxis(m)), es = ExtentOf(s, PolygonAxis(s));
+    const double m_long = std::max(em.Size(0), em.Size(1)), m_short = std::min(em.Size(0), em.Size(1));
+    const double s_long = std::max(es.Size(0), es.Size(1)), s_short = std::min(es.Size(0), es.Size(1));
+    if (s_long > m_long + o.length_slack || s_short > m_short + o.length_slack) return false;
+  }
   return true;
 }
 
@@ -156,6 +189,27 @@ std::vector<MatchHypothesis> MatchModel(const std::vector<Primitive>& model, con
     double& best = found[key];
     best = std::max(best, score);
   }
+  // Two spheres of one model are rarely neighbours (the dumbbell's are
+  // joined by its bar), so no edge links them; when the bar is missed or
+  // misfitted, a scene sphere pair at the model's centre distance still is
+  // a seed.
+  for (uint32_t i = 0; i < model.size(); ++i)
+    for (uint32_t j = i + 1; j < model.size(); ++j) {
+      if (model[i].type != T::kSphere || model[j].type != T::kSphere || mg.Find(i, j)) continue;
+      const double dm = (model[i].position - model[j].position).norm();
+      for (uint32_t s = 0; s < scene.size(); ++s)
+        for (uint32_t t = 0; t < scene.size(); ++t) {
+          if (s == t || !Compatible(model[i], scene[s], o) || !Compatible(model[j], scene[t], o)) continue;
+          const double dd = std::abs((scene[s].position - scene[t].position).norm() - dm) / o.distance_sigma;
+          if (dd > 3) continue;
+          std::map<uint32_t, uint32_t> match = {{i, s}, {j, t}};
+          double score = std::exp(-0.5 * dd * dd);
+          Expand(model, mg, scene, sg, o, &match, &score);
+          std::vector<std::pair<uint32_t, uint32_t>> key(match.begin(), match.end());
+          double& best = found[key];
+          best = std::max(best, score);
+        }
+    }
   // Single primitives: an object seen as one cylinder, sphere or face.
   for (uint32_t j = 0; j < scene.size(); ++j)
     for (uint32_t i = 0; i < model.size(); ++i)
@@ -258,6 +312,36 @@ std::vector<Eigen::Isometry3d> PosesFromCorrespondences(const std::vector<Primit
         const Eigen::Vector3d am = PolygonAxis(pm), as = (flip ? -1.0 : 1.0) * PolygonAxis(ps);
         rotations.push_back(Kabsch({pm.direction, am}, {ps.direction, as}));
       }
+      // A partly hidden face: its visible part's centroid is not the face's.
+      // Besides the centroids, align the visible part's edge with the face's
+      // edge, on either end of either axis where the scene face is shorter.
+      std::vector<Eigen::Isometry3d> poses;
+      const FaceExtent es = ExtentOf(ps, PolygonAxis(ps));
+      for (const Eigen::Matrix3d& R : rotations) {
+        Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+        X.linear() = R;
+        const Eigen::Vector3d normal_offset = ps.direction * ps.direction.dot(ps.position - R * pm.position);
+        const Eigen::Vector3d in_plane = (ps.position - R * pm.position) - normal_offset;
+        X.translation() = normal_offset + in_plane;  // centroids together
+        poses.push_back(X);
+        // The model face's extent along the scene face's axes.
+        Primitive placed = pm;
+        placed.direction = R * pm.direction;
+        placed.reference = R * pm.reference;
+        const FaceExtent em = ExtentOf(placed, es.axis_major);
+        const Eigen::Vector3d axes[2] = {es.axis_major, es.axis_minor};
+        for (int k = 0; k < 2; ++k) {
+          if (em.Size(k) - es.Size(k) < 0.01) continue;
+          for (int end = 0; end < 2; ++end) {
+            // Shift so the scene's lo (hi) edge meets the model's lo (hi) edge.
+            const double shift = end == 0 ? es.lo[k] - em.lo[k] : es.hi[k] - em.hi[k];
+            Eigen::Isometry3d Y = X;
+            Y.translation() += axes[k] * shift;
+            poses.push_back(Y);
+          }
+        }
+      }
+      return poses;
     }
   } else {
     // Spheres only: a lone sphere's rotation is free (it is symmetric).

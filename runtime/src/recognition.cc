@@ -190,6 +190,24 @@ Eigen::Isometry3d RefineIcp(const schema::ArtifactView& model, const Eigen::Isom
   return detail::RefineWithIcp(samples, target, X_WO, icp);
 }
 
+// The share of the placed model's surface samples that lie more than 3 mm
+// inside an accepted object (its distance grid).
+double PenetratesAccepted(const schema::ArtifactView& model, const Eigen::Isometry3d& X_WO, double radius,
+                          const std::vector<RecognizedObject>& accepted, const std::vector<const Database*>& databases,
+                          const std::vector<double>& accepted_radii) {
+  if (model.surface.size() == 0) return 0.0;
+  size_t inside = 0;
+  for (size_t k = 0; k < accepted.size(); ++k) {
+    const RecognizedObject& other = accepted[k];
+    if ((other.X_WO.translation() - X_WO.translation()).norm() > radius + accepted_radii[k]) continue;
+    const schema::ArtifactView& a = databases[other.database]->artifact();
+    const Eigen::Isometry3d X_AO = other.X_WO.inverse() * X_WO;
+    for (size_t i = 0; i < model.surface.size(); ++i)
+      inside += a.distance_grid.SignedDistance(X_AO * model.surface[i].position.cast<double>()) < -0.003;
+  }
+  return double(inside) / double(model.surface.size());
+}
+
 std::vector<double> UniqueRadii(const std::vector<const Database*>& databases, PrimitiveType type) {
   std::vector<double> radii;
   for (const Database* db : databases)
@@ -308,6 +326,7 @@ bool RecognitionOptions::IsValid(std::string* error) const {
       {max_free_space >= 0 && max_free_space < 1, "max_free_space must be in [0, 1)"},
       {max_inside >= 0 && max_inside < 1, "max_inside must be in [0, 1)"},
       {min_supported_samples >= 0, "min_supported_samples must be >= 0"},
+      {max_penetration >= 0 && max_penetration <= 1, "max_penetration must be in [0, 1]"},
       {icp_iterations >= 0, "icp_iterations must be >= 0"},
       {icp_max_distance > 0, "icp_max_distance must be > 0 m"},
   };
@@ -397,7 +416,7 @@ RecognitionResult Recognize(const RecognitionRequest& req, RecognitionWorkspace*
     double Value() const { return check.supported * area_per_sample * check.Score(); }
   };
   std::vector<Candidate> candidates;
-  double verify_ms = 0.0;
+  double verify_ms = 0.0, rescue_ms = 0.0;  // rescue: ICP on poses that sank into the floor (counted as icp)
   t0 = Clock::now();
   detail::MatchOptions mo;
   mo.angle_sigma = o.angle_sigma;
@@ -436,9 +455,19 @@ RecognitionResult Recognize(const RecognitionRequest& req, RecognitionWorkspace*
       for (const Primitive& p : model.primitives) area += p.area;
       Candidate best{d, Eigen::Isometry3d::Identity(), {}, {}, h.score, area / double(std::max<size_t>(1, model.surface.size()))};
       bool any = false;
-      for (const Eigen::Isometry3d& X : poses) {
-        // With a world frame, nothing rests in the floor or the walls.
-        if (o.preprocess.crop && OutsideWorkspace(model, X, o.preprocess.workspace_W, 0.008) > 0.01) continue;
+      for (Eigen::Isometry3d X : poses) {
+        // With a world frame, nothing rests in the floor or the walls. A
+        // pose of several matched primitives that does may only carry a
+        // poorly fitted axis (a short cylinder strip tilts by degrees and
+        // sinks the far end of the object): ICP gets one chance to fix it.
+        const double outside = o.preprocess.crop ? OutsideWorkspace(model, X, o.preprocess.workspace_W, 0.008) : 0.0;
+        if (outside > 0.01) {
+          if (h.pairs.size() < 2 || outside > 0.1) continue;  // far off: not a tilt
+          const auto i0 = Clock::now();
+          X = RefineIcp(model, X, prepared.points_W, BoundingRadius(model) + 0.01, o);
+          rescue_ms += Ms(i0);
+          if (OutsideWorkspace(model, X, o.preprocess.workspace_W, 0.008) > 0.01) continue;
+        }
         Verification v = Verify(model, X, X_CW, view, o.tau_extra);
         ++result.hypotheses;
         if (v.supported < o.min_supported_samples) continue;
@@ -454,7 +483,7 @@ RecognitionResult Recognize(const RecognitionRequest& req, RecognitionWorkspace*
       candidates.push_back(std::move(best));
     }
   }
-  result.timings.verification = verify_ms;
+  result.timings.verification = verify_ms - rescue_ms;
   result.timings.matching = Ms(t0) - verify_ms;
 
   // Refine the promising ones, then accept greedily: best first, not
@@ -471,6 +500,7 @@ RecognitionResult Recognize(const RecognitionRequest& req, RecognitionWorkspace*
     return point >= 0 && owner[size_t(point)] >= 0;
   };
   double icp_ms = 0.0;
+  std::vector<double> accepted_radii;  // bounding radius of each accepted object
   for (Candidate& c : candidates) {
     if (late()) return fail(RecognitionStatus::kTimeout, "deadline passed while verifying");
     CandidateReport report;
@@ -540,6 +570,13 @@ RecognitionResult Recognize(const RecognitionRequest& req, RecognitionWorkspace*
       done("after ICP, its points belong to an accepted object");
       continue;
     }
+    // Solid objects do not interpenetrate. A pose from one primitive can
+    // hide its unseen part behind a neighbour in front, where the depth
+    // image cannot object to it, but not inside an accepted neighbour.
+    if (PenetratesAccepted(model, X, radius, result.objects, req.databases, accepted_radii) > o.max_penetration) {
+      done("it passes through an accepted object");
+      continue;
+    }
     done("accepted");
     // Its support at full resolution: scan points on the placed surface.
     RecognizedObject obj;
@@ -561,8 +598,9 @@ RecognitionResult Recognize(const RecognitionRequest& req, RecognitionWorkspace*
     }
     obj.visible_points = int(obj.support.size());
     result.objects.push_back(std::move(obj));
+    accepted_radii.push_back(radius);
   }
-  result.timings.icp = icp_ms;
+  result.timings.icp = icp_ms + rescue_ms;
   result.timings.verification += Ms(t0) - icp_ms;
 
   std::stable_sort(result.objects.begin(), result.objects.end(),

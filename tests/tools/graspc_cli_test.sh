@@ -165,11 +165,12 @@ bad_option)
   grep -q "unknown command" err.txt || fail "$(cat err.txt)"
   ;;
 build_catalog)
-  run 0 "$graspc" build "$models/catalog.json" -o dbs --dumps
+  # The output directory and its parents are created (a fresh checkout has no out/).
+  run 0 "$graspc" build "$models/catalog.json" -o new/dbs --dumps
   [[ $(wc -l <out.txt) == 5 ]] || fail "expected one summary line per model: $(cat out.txt)"
   for m in dumbbell pipe_tee pipe_elbow can box; do
     grep -q "^$m: primitives" out.txt || fail "no line for $m"
-    [[ -s dbs/$m.graspdb && -s dbs/$m.graspdb.txt ]] || fail "missing outputs for $m"
+    [[ -s new/dbs/$m.graspdb && -s new/dbs/$m.graspdb.txt ]] || fail "missing outputs for $m"
   done
   ;;
 *) fail "unknown case" ;;

@@ -36,6 +36,7 @@ struct RecognitionOptions {
   double max_free_space = 0.12;       // share where the scan sees through the model
   double max_inside = 0.05;           // share of supporting scan points inside the model
   int min_supported_samples = 25;     // confirmed samples, absolute
+  double max_penetration = 0.03;      // share of model samples inside an accepted object
   // ICP (PCL point-to-plane) on the supporting points.
   int icp_iterations = 10;
   double icp_max_distance = 0.008;  // m
