@@ -74,7 +74,8 @@ std::vector<Detection> Detect(const std::vector<Model>& models, const PpfScene& 
 //   T <ms>                       training done
 //   S <ms> <n>                   a scene done, then n lines
 //   D <model> <12 numbers>       a detection, X_WO's top 3x4, row-major
-void Child(int fd, const std::vector<const runtime::Database*>& dbs, const std::vector<PpfScene>& scenes, const PpfParams& p) {
+void Child(int fd, const std::vector<const runtime::Database*>& dbs, const std::vector<PpfScene>& scenes,
+           const PpfParams& p) {
   FILE* out = fdopen(fd, "w");
   auto t0 = Clock::now();
   std::vector<Model> models;
@@ -114,7 +115,8 @@ void Child(int fd, const std::vector<const runtime::Database*>& dbs, const std::
 
 }  // namespace
 
-PpfRun RunPpf(const std::vector<const runtime::Database*>& models, const std::vector<PpfScene>& scenes, const PpfParams& params) {
+PpfRun RunPpf(const std::vector<const runtime::Database*>& models, const std::vector<PpfScene>& scenes,
+              const PpfParams& params) {
   PpfRun run;
   int fds[2];
   if (pipe(fds) != 0) {
@@ -143,8 +145,10 @@ PpfRun RunPpf(const std::vector<const runtime::Database*>& models, const std::ve
     if (poll(&pfd, 1, int(std::min<long long>(left, 1000))) <= 0) continue;
     char chunk[4096];
     const ssize_t n = read(fds[0], chunk, sizeof chunk);
-    if (n <= 0) eof = true;
-    else buffer.append(chunk, size_t(n));
+    if (n <= 0)
+      eof = true;
+    else
+      buffer.append(chunk, size_t(n));
   }
   if (!eof) kill(pid, SIGKILL);
   int status = 0;

@@ -19,30 +19,30 @@
 namespace graspdb::bench {
 
 struct PpfParams {
-  double model_sampling = 0.07;     // model sampling step, relative to its diameter
-  double scene_sample_step = 0.2;   // share of scene points used as references (OpenCV: 1/5)
-  double scene_distance = 0.04;     // scene sampling step, relative to the model's diameter
+  double model_sampling = 0.07;    // model sampling step, relative to its diameter
+  double scene_sample_step = 0.2;  // share of scene points used as references (OpenCV: 1/5)
+  double scene_distance = 0.04;    // scene sampling step, relative to the model's diameter
   // Pose clustering (setSearchParams): OpenCV's defaults average flipped
   // poses into one ~40 mm off, so both are set tight.
-  double cluster_position = 0.05;   // relative to the model's diameter
+  double cluster_position = 0.05;                 // relative to the model's diameter
   double cluster_rotation = 10.0 * M_PI / 180.0;  // rad
   int icp_iterations = 100;
-  int candidates = 12;              // top-voted poses per model refined by ICP
-  double time_limit_s = 600;        // for training and all scenes together
+  int candidates = 12;        // top-voted poses per model refined by ICP
+  double time_limit_s = 600;  // for training and all scenes together
 };
 
 struct PpfScene {
-  runtime::OrientedPoints points_W;         // the preprocessed scan
-  std::map<std::string, int> instances;     // how many of each model it holds
+  runtime::OrientedPoints points_W;      // the preprocessed scan
+  std::map<std::string, int> instances;  // how many of each model it holds
 };
 
 struct PpfRun {
-  bool trained = false;        // training finished within the limit
+  bool trained = false;  // training finished within the limit
   double training_ms = 0;
-  int finished_scenes = 0;     // scenes[0 .. finished_scenes) have results
+  int finished_scenes = 0;                         // scenes[0 .. finished_scenes) have results
   std::vector<std::vector<Detection>> detections;  // per finished scene
   std::vector<double> milliseconds;                // per finished scene
-  std::string error;           // set when the child failed
+  std::string error;                               // set when the child failed
 };
 
 // PPF has no verification of its own: it is told how many instances of

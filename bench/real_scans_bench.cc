@@ -63,7 +63,8 @@ bool LoadXyz(const std::string& path, runtime::ScanCloud* scan) {
 int main(int argc, char** argv) {
   std::string data = std::string(GRASPDB_SOURCE_DIR) + "/../shared/data/scans";
   for (int i = 1; i < argc; ++i)
-    if (!std::strcmp(argv[i], "--data") && i + 1 < argc) data = argv[++i];
+    if (!std::strcmp(argv[i], "--data") && i + 1 < argc)
+      data = argv[++i];
     else {
       std::cerr << "usage: real_scans_bench [--data DIR]\n";
       return 2;
@@ -121,9 +122,10 @@ int main(int argc, char** argv) {
         std::printf("| %s | %d: %s | %d | **no** | | | |\n", s.file, e.object, e.what, n);
     }
   }
-  std::printf("\nmOSD: %d of %d cylindrical objects found as cylinders; %d of %d with >= 2000 visible points "
-              "(target: all). Detection time per scan (preprocessing included): ",
-              found, expected, found_2000, expected_2000);
+  std::printf(
+      "\nmOSD: %d of %d cylindrical objects found as cylinders; %d of %d with >= 2000 visible points "
+      "(target: all). Detection time per scan (preprocessing included): ",
+      found, expected, found_2000, expected_2000);
   for (double m : ms) std::printf("%.0f ms ", m);
   std::printf("\n\n");
 
@@ -137,7 +139,9 @@ int main(int argc, char** argv) {
     std::cerr << "real_scans_bench: " << mug << ": " << r.message << "\n";
     return 1;
   }
-  std::printf("| table_scene_mug_stereo_textured: cylinder | radius (mm) | support | centre in the camera frame (m) | axis |\n");
+  std::printf(
+      "| table_scene_mug_stereo_textured: cylinder | radius (mm) | support | centre in the camera frame (m) | axis "
+      "|\n");
   std::printf("|---|---|---|---|---|\n");
   std::vector<const runtime::DetectedPrimitive*> round;
   for (const auto& d : r.primitives)

@@ -39,26 +39,36 @@ bool Parse(int argc, char** argv, Args* a) {
     auto value = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
     const char* f = argv[i];
     const char* v = nullptr;
-    if (!std::strcmp(f, "--noise-off")) a->noise = false;
-    else if (!std::strcmp(f, "--verbose")) a->verbose = true;
+    if (!std::strcmp(f, "--noise-off"))
+      a->noise = false;
+    else if (!std::strcmp(f, "--verbose"))
+      a->verbose = true;
     else if (!(v = value())) {
       std::cerr << "recognition_bench: " << f << " needs a value\n";
       return false;
-    } else if (!std::strcmp(f, "--scenes")) a->scenes = std::atoi(v);
-    else if (!std::strcmp(f, "--first-seed")) a->first = uint64_t(std::atoll(v));
-    else if (!std::strcmp(f, "--drop-area")) a->drop_area = std::atof(v);
+    } else if (!std::strcmp(f, "--scenes"))
+      a->scenes = std::atoi(v);
+    else if (!std::strcmp(f, "--first-seed"))
+      a->first = uint64_t(std::atoll(v));
+    else if (!std::strcmp(f, "--drop-area"))
+      a->drop_area = std::atof(v);
     else if (!std::strcmp(f, "--box")) {
       if (std::sscanf(v, "%lfx%lf", &a->box.x(), &a->box.y()) != 2) {
         std::cerr << "recognition_bench: --box expects WxD in metres, e.g. 0.4x0.3\n";
         return false;
       }
-    }
-    else if (!std::strcmp(f, "--repeats")) a->repeats = std::max(1, std::atoi(v));
-    else if (!std::strcmp(f, "--ppf-scenes")) a->ppf_scenes = std::atoi(v);
-    else if (!std::strcmp(f, "--ppf-sampling")) a->ppf.model_sampling = std::atof(v);
-    else if (!std::strcmp(f, "--ppf-scene-step")) a->ppf.scene_sample_step = std::atof(v);
-    else if (!std::strcmp(f, "--ppf-time-limit")) a->ppf.time_limit_s = std::atof(v);
-    else if (!std::strcmp(f, "--stride")) a->stride = std::atoi(v);
+    } else if (!std::strcmp(f, "--repeats"))
+      a->repeats = std::max(1, std::atoi(v));
+    else if (!std::strcmp(f, "--ppf-scenes"))
+      a->ppf_scenes = std::atoi(v);
+    else if (!std::strcmp(f, "--ppf-sampling"))
+      a->ppf.model_sampling = std::atof(v);
+    else if (!std::strcmp(f, "--ppf-scene-step"))
+      a->ppf.scene_sample_step = std::atof(v);
+    else if (!std::strcmp(f, "--ppf-time-limit"))
+      a->ppf.time_limit_s = std::atof(v);
+    else if (!std::strcmp(f, "--stride"))
+      a->stride = std::atoi(v);
     else {
       std::cerr << "recognition_bench: unknown flag " << f << "\n";
       return false;
@@ -113,7 +123,9 @@ std::string F(double v, int decimals = 1) {
   return buf;
 }
 
-std::string Percent(int n, int of) { return F(100.0 * n / std::max(1, of)) + " % (" + std::to_string(n) + "/" + std::to_string(of) + ")"; }
+std::string Percent(int n, int of) {
+  return F(100.0 * n / std::max(1, of)) + " % (" + std::to_string(n) + "/" + std::to_string(of) + ")";
+}
 
 double Median(std::vector<double> v) { return bench::Quantile(std::move(v), 0.5); }
 
@@ -243,8 +255,9 @@ int main(int argc, char** argv) {
       ScorePrimitives(e, p.primitives, dbs, p.detection_milliseconds, &free_radii);
     }
     if (args.verbose)
-      std::cout << "seed " << e.seed << ": " << e.scan.truth.size() << " objects, " << detections.size() << " detections, "
-                << ours.correct - before << " correct, visible>=50%: " << ours.found_visible - found_before << "/"
+      std::cout << "seed " << e.seed << ": " << e.scan.truth.size() << " objects, " << detections.size()
+                << " detections, " << ours.correct - before
+                << " correct, visible>=50%: " << ours.found_visible - found_before << "/"
                 << ours.truth_visible - truth_before << ", " << F(total.back()) << " ms\n";
   }
 
@@ -264,58 +277,66 @@ int main(int argc, char** argv) {
     if (!ppf_run.error.empty()) std::cerr << "PPF: " << ppf_run.error << "\n";
     for (int s = 0; s < ppf_run.finished_scenes; ++s) {
       bench::ScoreScene(scenes[size_t(s)], ppf_run.detections[size_t(s)], dbs, &ppf);
-      if (args.verbose) std::cout << "seed " << scenes[size_t(s)].seed << " PPF: " << F(ppf_run.milliseconds[size_t(s)]) << " ms\n";
+      if (args.verbose)
+        std::cout << "seed " << scenes[size_t(s)].seed << " PPF: " << F(ppf_run.milliseconds[size_t(s)]) << " ms\n";
     }
   }
   const std::vector<double>& ppf_ms = ppf_run.milliseconds;
   const std::string ppf_status =
-      ppf_scenes == 0 ? "not run"
-      : !ppf_run.trained
-          ? "training did not finish in " + F(args.ppf.time_limit_s, 0) + " s"
-          : std::to_string(ppf_run.finished_scenes) + " of " + std::to_string(ppf_scenes) + " scenes in " +
-                F(args.ppf.time_limit_s, 0) + " s; sampling " + F(args.ppf.model_sampling, 3) + ", scene step " +
-                F(args.ppf.scene_sample_step, 3);
+      ppf_scenes == 0    ? "not run"
+      : !ppf_run.trained ? "training did not finish in " + F(args.ppf.time_limit_s, 0) + " s"
+                         : std::to_string(ppf_run.finished_scenes) + " of " + std::to_string(ppf_scenes) +
+                               " scenes in " + F(args.ppf.time_limit_s, 0) + " s; sampling " +
+                               F(args.ppf.model_sampling, 3) + ", scene step " + F(args.ppf.scene_sample_step, 3);
   const double ppf_training_ms = ppf_run.training_ms;
 
-  std::cout << "\n" << scenes.size() << " scenes (seeds " << args.first << ".." << args.first + uint64_t(args.scenes) - 1 << ", "
-            << skipped << " skipped; generated in " << F(generation_s) << " s), " << objects << " objects, drop area "
-            << args.drop_area << " of the floor, noise " << (args.noise ? "on" : "off") << "; " << partly << " objects ("
-            << F(100.0 * partly / std::max(1, objects)) << " %) 20-80 % visible. Times: median over scenes of the median of "
-            << args.repeats << " runs each; every run gave " << (nondeterministic ? "DIFFERENT" : "identical")
-            << " results.\n\n";
+  std::cout << "\n"
+            << scenes.size() << " scenes (seeds " << args.first << ".." << args.first + uint64_t(args.scenes) - 1
+            << ", " << skipped << " skipped; generated in " << F(generation_s) << " s), " << objects
+            << " objects, drop area " << args.drop_area << " of the floor, noise " << (args.noise ? "on" : "off")
+            << "; " << partly << " objects (" << F(100.0 * partly / std::max(1, objects))
+            << " %) 20-80 % visible. Times: median over scenes of the median of " << args.repeats
+            << " runs each; every run gave " << (nondeterministic ? "DIFFERENT" : "identical") << " results.\n\n";
   std::cout << "| metric | ours | OpenCV PPF + ICP (" << ppf_status << ") | target | paper |\n|---|---|---|---|---|\n";
   std::cout << "| recall, objects >= 50 % visible | " << Percent(ours.found_visible, ours.truth_visible) << " | "
             << Percent(ppf.found_visible, ppf.truth_visible) << " | >= 95 % | 76 % |\n";
   std::cout << "| recall, all objects present | " << Percent(ours.found_all, ours.truth_all) << " | "
             << Percent(ppf.found_all, ppf.truth_all) << " | | |\n";
-  std::cout << "| precision | " << Percent(ours.correct, ours.detections) << " | " << Percent(ppf.correct, ppf.detections)
-            << " (told the instance counts) | >= 98 % | |\n";
+  std::cout << "| precision | " << Percent(ours.correct, ours.detections) << " | "
+            << Percent(ppf.correct, ppf.detections) << " (told the instance counts) | >= 98 % | |\n";
   auto mm = [](const bench::Score& s) {
     return F(1000 * bench::Quantile(s.add, 0.5), 2) + " / " + F(1000 * bench::Quantile(s.add, 0.95), 2) + " mm";
   };
   auto deg = [](const bench::Score& s) {
-    return F(bench::Quantile(s.rotation, 0.5) * 180 / M_PI, 2) + " / " + F(bench::Quantile(s.rotation, 0.95) * 180 / M_PI, 2) +
-           " deg";
+    return F(bench::Quantile(s.rotation, 0.5) * 180 / M_PI, 2) + " / " +
+           F(bench::Quantile(s.rotation, 0.95) * 180 / M_PI, 2) + " deg";
   };
-  std::cout << "| pose error (ADD, min over symmetries) median / p95 | " << mm(ours) << " | " << mm(ppf) << " | <= 2 mm | |\n";
-  std::cout << "| rotation error (symmetry-aware) median / p95 | " << deg(ours) << " | " << deg(ppf) << " | <= 1 deg | |\n";
-  std::cout << "| time per scan median / p95 | " << F(Median(total)) << " / " << F(bench::Quantile(total, 0.95)) << " ms | "
-            << F(Median(ppf_ms)) << " / " << F(bench::Quantile(ppf_ms, 0.95)) << " ms (+ our preprocessing; training "
-            << F(ppf_training_ms / 1000, 1) << " s) | <= 300 ms | 5 s |\n\n";
+  std::cout << "| pose error (ADD, min over symmetries) median / p95 | " << mm(ours) << " | " << mm(ppf)
+            << " | <= 2 mm | |\n";
+  std::cout << "| rotation error (symmetry-aware) median / p95 | " << deg(ours) << " | " << deg(ppf)
+            << " | <= 1 deg | |\n";
+  std::cout << "| time per scan median / p95 | " << F(Median(total)) << " / " << F(bench::Quantile(total, 0.95))
+            << " ms | " << F(Median(ppf_ms)) << " / " << F(bench::Quantile(ppf_ms, 0.95))
+            << " ms (+ our preprocessing; training " << F(ppf_training_ms / 1000, 1) << " s) | <= 300 ms | 5 s |\n\n";
   std::cout << "| stage (ours) | median (ms) | p95 (ms) |\n|---|---|---|\n";
-  const std::pair<const char*, std::vector<double>*> stages[] = {{"preprocess", &preprocess}, {"primitives", &primitives},
-                                                                 {"graph", &graph},           {"matching", &matching},
-                                                                 {"verification", &verification}, {"icp", &icp},
+  const std::pair<const char*, std::vector<double>*> stages[] = {{"preprocess", &preprocess},
+                                                                 {"primitives", &primitives},
+                                                                 {"graph", &graph},
+                                                                 {"matching", &matching},
+                                                                 {"verification", &verification},
+                                                                 {"icp", &icp},
                                                                  {"total", &total}};
   for (const auto& [name, v] : stages)
     std::cout << "| " << name << " | " << F(Median(*v)) << " | " << F(bench::Quantile(*v, 0.95)) << " |\n";
   PrintRecallByVisibility({{"ours", &ours}, {"PPF", &ppf}});
-  std::cout << "\nPrimitive stage, same scenes and preprocessing:\n\n| detector | time median (ms) | primitives | spurious | "
-               "radius error median (mm) |\n|---|---|---|---|---|\n";
-  for (const auto& [name, s] : {std::pair<const char*, PrimitiveStats*>{"Efficient RANSAC + predetermined radii (ours)", &our_primitives},
-                                {"CGAL Efficient RANSAC, free radii 10-100 mm", &free_radii}})
+  std::cout
+      << "\nPrimitive stage, same scenes and preprocessing:\n\n| detector | time median (ms) | primitives | spurious | "
+         "radius error median (mm) |\n|---|---|---|---|---|\n";
+  for (const auto& [name, s] :
+       {std::pair<const char*, PrimitiveStats*>{"Efficient RANSAC + predetermined radii (ours)", &our_primitives},
+        {"CGAL Efficient RANSAC, free radii 10-100 mm", &free_radii}})
     std::cout << "| " << name << " | " << F(Median(s->ms)) << " | " << s->found << " | " << s->spurious << " ("
-              << F(100.0 * s->spurious / std::max(1, s->found)) << " %) | " << F(1000 * bench::Quantile(s->radius_error, 0.5), 2)
-              << " |\n";
+              << F(100.0 * s->spurious / std::max(1, s->found)) << " %) | "
+              << F(1000 * bench::Quantile(s->radius_error, 0.5), 2) << " |\n";
   return nondeterministic ? 1 : 0;
 }

@@ -60,8 +60,9 @@ inline EvalScene MakeScene(uint64_t seed, sim::ModelLibrary* library, double dro
     for (int u = 0; u < c.width; ++u) {
       const size_t i = size_t(v) * c.width + u;
       const float z = e.scan.depth[i];
-      e.cloud.points_C[i] = std::isfinite(z) ? Eigen::Vector3f(float((u - c.cx) * z / c.fx), float((v - c.cy) * z / c.fy), z)
-                                             : Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
+      e.cloud.points_C[i] = std::isfinite(z)
+                                ? Eigen::Vector3f(float((u - c.cx) * z / c.fx), float((v - c.cy) * z / c.fy), z)
+                                : Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
     }
   return e;
 }
@@ -79,8 +80,10 @@ inline std::vector<Eigen::Isometry3d> DiscreteGroup(const schema::ArtifactView& 
   };
   std::vector<Eigen::Isometry3d> generators;
   for (const Symmetry& s : model.symmetries) {
-    if (s.kind == SymmetryKind::kContinuousRotation) axes->emplace_back(s.point, s.axis.normalized());
-    else generators.push_back(s.Transform());
+    if (s.kind == SymmetryKind::kContinuousRotation)
+      axes->emplace_back(s.point, s.axis.normalized());
+    else
+      generators.push_back(s.Transform());
   }
   // Close under composition; the groups of rigid objects are small, the cap
   // only guards against a malformed artifact.
@@ -98,7 +101,8 @@ inline std::vector<Eigen::Isometry3d> DiscreteGroup(const schema::ArtifactView& 
 // about it (in closed form: the squared distance is a + b cos(t) + c sin(t)).
 // Unlike ADD-S with nearest-sample matching, this has no floor from the
 // sample spacing: a pose that differs only by a symmetry scores 0.
-inline double SymmetricAdd(const schema::ArtifactView& model, const Eigen::Isometry3d& X_est, const Eigen::Isometry3d& X_true) {
+inline double SymmetricAdd(const schema::ArtifactView& model, const Eigen::Isometry3d& X_est,
+                           const Eigen::Isometry3d& X_true) {
   std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> axes;
   const std::vector<Eigen::Isometry3d> group = DiscreteGroup(model, &axes);
   if (axes.size() >= 2)  // a sphere: only its centre is defined
@@ -133,7 +137,8 @@ inline double SymmetricAdd(const schema::ArtifactView& model, const Eigen::Isome
 
 // Rotation error (rad), the minimum over the model's symmetries; rotation
 // about a continuous symmetry axis is no error.
-inline double RotationError(const schema::ArtifactView& model, const Eigen::Isometry3d& X_est, const Eigen::Isometry3d& X_true) {
+inline double RotationError(const schema::ArtifactView& model, const Eigen::Isometry3d& X_est,
+                            const Eigen::Isometry3d& X_true) {
   std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> axes;
   const std::vector<Eigen::Isometry3d> group = DiscreteGroup(model, &axes);
   if (axes.size() >= 2) return 0.0;
@@ -167,11 +172,11 @@ struct Detection {
 };
 
 struct Score {
-  int truth_visible = 0;    // objects >= 50 % visible
-  int found_visible = 0;    // of those, found correctly
+  int truth_visible = 0;  // objects >= 50 % visible
+  int found_visible = 0;  // of those, found correctly
   int truth_all = 0, found_all = 0;
   int detections = 0, correct = 0;
-  std::vector<double> add, rotation;  // of correct detections
+  std::vector<double> add, rotation;                   // of correct detections
   std::vector<std::pair<double, bool>> by_visibility;  // (visible fraction, found)
 };
 

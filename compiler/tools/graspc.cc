@@ -140,10 +140,10 @@ graspdb::compiler::CompileOptions OptionsFrom(const Args& args) {
 }
 
 int Compile(int argc, char** argv) {
-  const Args args(
-      argc, argv, 2,
-      {"--gripper", "-o", "--name", "--units", "--scale", "--samples", "--seed", "--standoff", "--dump", "--mesh-kind", "--surface-samples"},
-      {"--quiet"});
+  const Args args(argc, argv, 2,
+                  {"--gripper", "-o", "--name", "--units", "--scale", "--samples", "--seed", "--standoff", "--dump",
+                   "--mesh-kind", "--surface-samples"},
+                  {"--quiet"});
   if (args.positional.size() != 1) throw CompileError("compile takes one mesh file (see graspc --help)");
   if (args.Get("--gripper").empty()) throw CompileError("compile needs --gripper FILE");
   if (args.Get("-o").empty()) throw CompileError("compile needs -o OUT.graspdb");
@@ -161,7 +161,8 @@ int Build(int argc, char** argv) {
   // Like mkdir -p: a fresh checkout has no out/ yet.
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir)) throw CompileError(dir + ": cannot create: " + (ec ? ec.message() : "not a directory"));
+  if (ec || !std::filesystem::is_directory(dir))
+    throw CompileError(dir + ": cannot create: " + (ec ? ec.message() : "not a directory"));
   const graspdb::compiler::Catalog catalog = graspdb::compiler::LoadCatalog(args.positional[0]);
   int failures = 0;
   for (const auto& m : catalog.models) {

@@ -160,9 +160,10 @@ bool Compatible(const Primitive& m, const Primitive& s, const MatchOptions& o) {
   return true;
 }
 
-std::vector<MatchHypothesis> MatchModel(const std::vector<Primitive>& model, const std::vector<PrimitiveEdge>& model_edges,
-                                        const std::vector<Primitive>& scene, const std::vector<PrimitiveEdge>& scene_edges,
-                                        const MatchOptions& o) {
+std::vector<MatchHypothesis> MatchModel(const std::vector<Primitive>& model,
+                                        const std::vector<PrimitiveEdge>& model_edges,
+                                        const std::vector<Primitive>& scene,
+                                        const std::vector<PrimitiveEdge>& scene_edges, const MatchOptions& o) {
   const Graph mg(model.size(), model_edges), sg(scene.size(), scene_edges);
   struct Seed {
     double score;
@@ -358,9 +359,12 @@ std::vector<Eigen::Isometry3d> PosesFromCorrespondences(const std::vector<Primit
     for (const Correspondence& c : pairs) {
       const Primitive &pm = model[c.model], &ps = scene[c.scene];
       Eigen::Matrix3d P;
-      if (pm.type == T::kSphere) P = Eigen::Matrix3d::Identity();
-      else if (pm.type == T::kCylinder) P = Eigen::Matrix3d::Identity() - ps.direction * ps.direction.transpose();
-      else P = ps.direction * ps.direction.transpose();
+      if (pm.type == T::kSphere)
+        P = Eigen::Matrix3d::Identity();
+      else if (pm.type == T::kCylinder)
+        P = Eigen::Matrix3d::Identity() - ps.direction * ps.direction.transpose();
+      else
+        P = ps.direction * ps.direction.transpose();
       H += P;
       g += P * (ps.position - R * pm.position);
     }
@@ -369,8 +373,10 @@ std::vector<Eigen::Isometry3d> PosesFromCorrespondences(const std::vector<Primit
     std::vector<Eigen::Vector3d> null_space;
     for (int k = 0; k < 3; ++k) {
       const Eigen::Vector3d e = eig.eigenvectors().col(k);
-      if (eig.eigenvalues()[k] > 1e-6) t += e * (e.dot(g) / eig.eigenvalues()[k]);
-      else null_space.push_back(e);
+      if (eig.eigenvalues()[k] > 1e-6)
+        t += e * (e.dot(g) / eig.eigenvalues()[k]);
+      else
+        null_space.push_back(e);
     }
     // Free translation: from the primitives' extents. Along a cylinder axis,
     // the visible segment's middle, start or end may be the model's.

@@ -15,9 +15,9 @@
 #error "compile this file with PCL_NO_PRECOMPILE (see runtime/CMakeLists.txt)"
 #endif
 
-#include <Eigen/Core>
 #include <pcl/point_types.h>
 #include <pcl/register_point_struct.h>
+#include <Eigen/Core>
 
 namespace graspdb::runtime::detail {
 

@@ -11,7 +11,9 @@ namespace graspdb::runtime::detail {
 
 class ScopedPclQuiet {
  public:
-  ScopedPclQuiet() : saved_(pcl::console::getVerbosityLevel()) { pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS); }
+  ScopedPclQuiet() : saved_(pcl::console::getVerbosityLevel()) {
+    pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+  }
   ~ScopedPclQuiet() { pcl::console::setVerbosityLevel(saved_); }
   ScopedPclQuiet(const ScopedPclQuiet&) = delete;
   ScopedPclQuiet& operator=(const ScopedPclQuiet&) = delete;

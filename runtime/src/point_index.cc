@@ -41,8 +41,7 @@ double PointIndex::NearestDistance(const Eigen::Vector3f& q) const {
   if (empty()) return std::numeric_limits<double>::infinity();
   std::vector<int> idx(1);
   std::vector<float> d2(1);
-  if (impl_->tree.nearestKSearch(Point(q), 1, idx, d2) < 1)
-    return std::numeric_limits<double>::infinity();
+  if (impl_->tree.nearestKSearch(Point(q), 1, idx, d2) < 1) return std::numeric_limits<double>::infinity();
   return std::sqrt(double(d2[0]));
 }
 

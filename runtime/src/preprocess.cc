@@ -73,7 +73,9 @@ PreprocessWorkspace::~PreprocessWorkspace() = default;
 bool PreprocessOptions::IsValid(std::string* error) const {
   if (stride < 1 || stride > 16 || !(voxel > 0 && voxel < 0.1) || !(normal_smoothing >= 1) || normal_neighbours < 3 ||
       outlier_neighbours < 0 || !(outlier_stddev > 0) || (crop && workspace_W.isEmpty())) {
-    *error = "preprocess: stride in [1, 16], voxel in (0, 0.1) m, smoothing >= 1 px, >= 3 normal neighbours and a non-empty workspace";
+    *error =
+        "preprocess: stride in [1, 16], voxel in (0, 0.1) m, smoothing >= 1 px, >= 3 normal neighbours and a non-empty "
+        "workspace";
     return false;
   }
   return true;
@@ -108,7 +110,8 @@ PreparedCloud Preprocess(const ScanCloud& scan, const PreprocessOptions& o, Prep
       const Eigen::Vector3f& p = scan.points_C[i];
       if (!in_workspace(p)) continue;
       const Eigen::Vector3d q = (R * p + t).cast<double>() / o.voxel;
-      voxels.emplace(std::make_tuple(long(std::floor(q.x())), long(std::floor(q.y())), long(std::floor(q.z()))), int(i));
+      voxels.emplace(std::make_tuple(long(std::floor(q.x())), long(std::floor(q.y())), long(std::floor(q.z()))),
+                     int(i));
     }
     for (const auto& [key, i] : voxels) candidates.push_back(i);
     std::sort(candidates.begin(), candidates.end());

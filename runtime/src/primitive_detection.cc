@@ -45,7 +45,8 @@ class FiniteParameterShape : public Shape {
     const std::vector<std::size_t>& assigned = this->indices_of_assigned_points();
     std::vector<std::pair<typename Shape::FT, typename Shape::FT>> uv(std::max(indices.size(), assigned.size()));
     this->parameters(assigned, uv, eps, min, max);
-    const double cells = std::ceil((max[0] - min[0]) / cluster_epsilon) * std::ceil((max[1] - min[1]) / cluster_epsilon);
+    const double cells =
+        std::ceil((max[0] - min[0]) / cluster_epsilon) * std::ceil((max[1] - min[1]) / cluster_epsilon);
     if (!std::isfinite(cells) || cells > 1e8) return this->connected_component_kdTree(indices, cluster_epsilon);
     return Shape::connected_component(indices, cluster_epsilon);
   }
@@ -188,7 +189,8 @@ bool NormalsTurn(const OrientedPoints& points, const std::vector<int>& support, 
   for (int i : support) mean += points.normals[size_t(i)].cast<double>();
   if (mean.norm() < 1e-9) return true;
   mean.normalize();
-  for (int i : support) angles.push_back(std::acos(std::clamp(points.normals[size_t(i)].cast<double>().dot(mean), -1.0, 1.0)));
+  for (int i : support)
+    angles.push_back(std::acos(std::clamp(points.normals[size_t(i)].cast<double>().dot(mean), -1.0, 1.0)));
   std::sort(angles.begin(), angles.end());
   return 2 * angles[size_t(0.8 * (angles.size() - 1))] >= 30.0 * M_PI / 180.0;
 }
@@ -197,8 +199,8 @@ bool NormalsTurn(const OrientedPoints& points, const std::vector<int>& support, 
 // twice epsilon of it, normals within twice the threshold. A wrong-radius
 // shape keeps only a strip of the true surface as its support; this wider
 // set still holds the flanks, where the radii part.
-std::vector<int> Neighbourhood(const OrientedPoints& points, const detail::PointIndex& index, const std::vector<int>& support,
-                               const Primitive& p, const DetectionOptions& o) {
+std::vector<int> Neighbourhood(const OrientedPoints& points, const detail::PointIndex& index,
+                               const std::vector<int>& support, const Primitive& p, const DetectionOptions& o) {
   Eigen::Vector3f centre = Eigen::Vector3f::Zero();
   for (int i : support) centre += points.positions[size_t(i)];
   centre /= float(support.size());
@@ -246,8 +248,8 @@ double FitQualityWithRadius(const OrientedPoints& points, const std::vector<int>
 
 // The primitive refit with each other predetermined radius near its own
 // that explains its neighbourhood nearly as well, best first.
-std::vector<Primitive> AlternativeRadii(const OrientedPoints& points, const detail::PointIndex& index, const DetectedPrimitive& d,
-                                        const DetectionOptions& o) {
+std::vector<Primitive> AlternativeRadii(const OrientedPoints& points, const detail::PointIndex& index,
+                                        const DetectedPrimitive& d, const DetectionOptions& o) {
   const Primitive& p = d.primitive;
   const std::vector<double>& radii = p.type == PrimitiveType::kCylinder ? o.cylinder_radii : o.sphere_radii;
   const std::vector<int> near = Neighbourhood(points, index, d.support, p, o);

@@ -99,8 +99,10 @@ Verification Verify(const schema::ArtifactView& model, const Eigen::Isometry3d& 
       // The sensor saw through where the model is solid, unless a pixel
       // nearby did not: Kinect's lateral noise moves silhouettes by a pixel
       // or so, and a model's rim samples then land on the background.
-      if (SeenThroughAround(view, u, v, p.z() + tau)) ++r.violated;
-      else ++r.unknown;
+      if (SeenThroughAround(view, u, v, p.z() + tau))
+        ++r.violated;
+      else
+        ++r.unknown;
     } else if (measured < p.z() - tau) {
       ++r.occluded;  // something in front: no evidence against the pose
     } else {
@@ -164,8 +166,8 @@ Eigen::Vector3d GridNormal(const DistanceGridView& grid, const Eigen::Vector3d& 
 // ICP (icp_refinement.h) of the scan points on the placed model's surface
 // onto its samples. Only scan points near the surface and facing as it
 // does take part: a neighbour in contact would drag the model towards it.
-Eigen::Isometry3d RefineIcp(const schema::ArtifactView& model, const Eigen::Isometry3d& X_WO, const OrientedPoints& scene,
-                            double radius, const RecognitionOptions& o) {
+Eigen::Isometry3d RefineIcp(const schema::ArtifactView& model, const Eigen::Isometry3d& X_WO,
+                            const OrientedPoints& scene, double radius, const RecognitionOptions& o) {
   OrientedPoints samples, target;
   for (size_t i = 0; i < model.surface.size(); ++i) {
     const SurfaceSample s = model.surface[i];
@@ -227,7 +229,8 @@ double BoundingRadius(const schema::ArtifactView& a) {
   return r;
 }
 
-DetectionOptions SceneDetectionOptions(const RecognitionOptions& o, const OrientedPoints& points, const Eigen::Isometry3d& X_WC) {
+DetectionOptions SceneDetectionOptions(const RecognitionOptions& o, const OrientedPoints& points,
+                                       const Eigen::Isometry3d& X_WC) {
   DetectionOptions d;
   double eps = o.epsilon;
   if (eps <= 0) {
@@ -286,8 +289,8 @@ DetectionResult DetectRoundFirst(const OrientedPoints& points, const DetectionOp
 
 // Share of the model's surface samples that a pose puts through the box's
 // floor or walls (more than `slack` outside the workspace's sides and floor).
-double OutsideWorkspace(const schema::ArtifactView& model, const Eigen::Isometry3d& X_WO, const Eigen::AlignedBox3d& box,
-                        double slack) {
+double OutsideWorkspace(const schema::ArtifactView& model, const Eigen::Isometry3d& X_WO,
+                        const Eigen::AlignedBox3d& box, double slack) {
   if (model.surface.size() == 0) return 0.0;
   size_t outside = 0;
   for (size_t i = 0; i < model.surface.size(); ++i) {
@@ -302,10 +305,14 @@ double OutsideWorkspace(const schema::ArtifactView& model, const Eigen::Isometry
 
 const char* RecognitionStatusToString(RecognitionStatus s) {
   switch (s) {
-    case RecognitionStatus::kOk: return "ok";
-    case RecognitionStatus::kTimeout: return "timeout";
-    case RecognitionStatus::kInvalidRequest: return "invalid request";
-    case RecognitionStatus::kNoPoints: return "no points";
+    case RecognitionStatus::kOk:
+      return "ok";
+    case RecognitionStatus::kTimeout:
+      return "timeout";
+    case RecognitionStatus::kInvalidRequest:
+      return "invalid request";
+    case RecognitionStatus::kNoPoints:
+      return "no points";
   }
   return "unknown";
 }
@@ -361,7 +368,8 @@ RecognitionResult Recognize(const RecognitionRequest& req, RecognitionWorkspace*
 
   DepthView view;
   view.depth = &ws->depth;
-  if (req.intrinsics) view.K = *req.intrinsics;
+  if (req.intrinsics)
+    view.K = *req.intrinsics;
   else if (!EstimateIntrinsics(scan, &view.K) && scan.organized() && req.log)
     req.log("intrinsics could not be estimated from the cloud; assuming Kinect v1");
   BuildDepthView(scan, &view);
@@ -453,7 +461,8 @@ RecognitionResult Recognize(const RecognitionRequest& req, RecognitionWorkspace*
           detail::PosesFromCorrespondences(model.primitives, scene_for_model, h.pairs, model.symmetries);
       double area = 0;
       for (const Primitive& p : model.primitives) area += p.area;
-      Candidate best{d, Eigen::Isometry3d::Identity(), {}, {}, h.score, area / double(std::max<size_t>(1, model.surface.size()))};
+      Candidate best{
+          d, Eigen::Isometry3d::Identity(), {}, {}, h.score, area / double(std::max<size_t>(1, model.surface.size()))};
       bool any = false;
       for (Eigen::Isometry3d X : poses) {
         // With a world frame, nothing rests in the floor or the walls. A
@@ -489,7 +498,8 @@ RecognitionResult Recognize(const RecognitionRequest& req, RecognitionWorkspace*
   // Refine the promising ones, then accept greedily: best first, not
   // claiming what an accepted object already explains.
   t0 = Clock::now();
-  std::stable_sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) { return a.Value() > b.Value(); });
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const Candidate& a, const Candidate& b) { return a.Value() > b.Value(); });
   // A scan point belongs to the first accepted object whose placed surface
   // it lies on; a candidate whose confirmed samples fall on points already
   // owned is a duplicate (or a rival) of an accepted object.
@@ -541,7 +551,8 @@ RecognitionResult Recognize(const RecognitionRequest& req, RecognitionWorkspace*
       v = c.check;
     }
     std::vector<int> claimed_support;
-    for (uint32_t sp : c.scene_primitives) claimed_support.insert(claimed_support.end(), supports[sp].begin(), supports[sp].end());
+    for (uint32_t sp : c.scene_primitives)
+      claimed_support.insert(claimed_support.end(), supports[sp].begin(), supports[sp].end());
     const double inside = InsideShare(model, X, prepared.points_W, claimed_support, 3 * Sigma(1.0) + o.tau_extra);
     report.X_WO = X;
     report.overlap = v.overlap;
@@ -603,8 +614,9 @@ RecognitionResult Recognize(const RecognitionRequest& req, RecognitionWorkspace*
   result.timings.icp = icp_ms + rescue_ms;
   result.timings.verification += Ms(t0) - icp_ms;
 
-  std::stable_sort(result.objects.begin(), result.objects.end(),
-                   [](const RecognizedObject& a, const RecognizedObject& b) { return a.visible_points > b.visible_points; });
+  std::stable_sort(
+      result.objects.begin(), result.objects.end(),
+      [](const RecognizedObject& a, const RecognizedObject& b) { return a.visible_points > b.visible_points; });
   for (size_t k = 0; k < result.objects.size(); ++k) result.objects[k].rank = int(k + 1);
   for (size_t i = 0; i < scan.size(); ++i)
     if (owner[i] < 0 && scan.points_C[i].allFinite()) result.background.push_back(int(i));

@@ -9,10 +9,10 @@
 #include <fstream>
 #include <sstream>
 
-#include <Eigen/Dense>
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
+#include <Eigen/Dense>
 
 #include "graspdb/schema/file_io.h"
 #include "pcl_quiet.h"
@@ -66,12 +66,18 @@ bool EstimateIntrinsics(const ScanCloud& scan, CameraIntrinsics* K) {
 
 const char* ScanStatusToString(ScanStatus s) {
   switch (s) {
-    case ScanStatus::kOk: return "ok";
-    case ScanStatus::kCannotRead: return "cannot read";
-    case ScanStatus::kEmpty: return "empty cloud";
-    case ScanStatus::kNoValidPoints: return "no valid points";
-    case ScanStatus::kTooLarge: return "too large";
-    case ScanStatus::kBadValues: return "bad values";
+    case ScanStatus::kOk:
+      return "ok";
+    case ScanStatus::kCannotRead:
+      return "cannot read";
+    case ScanStatus::kEmpty:
+      return "empty cloud";
+    case ScanStatus::kNoValidPoints:
+      return "no valid points";
+    case ScanStatus::kTooLarge:
+      return "too large";
+    case ScanStatus::kBadValues:
+      return "bad values";
   }
   return "unknown";
 }
@@ -83,7 +89,8 @@ ScanLoadResult LoadScanPcd(const std::string& path, ScanCloud* scan, const ScanL
     r.message = path + ": " + m;
     return r;
   };
-  if (::access(path.c_str(), R_OK) != 0) return fail(ScanStatus::kCannotRead, std::string("cannot open: ") + std::strerror(errno));
+  if (::access(path.c_str(), R_OK) != 0)
+    return fail(ScanStatus::kCannotRead, std::string("cannot open: ") + std::strerror(errno));
   pcl::PCDReader reader;
   pcl::PCLPointCloud2 header;
   Eigen::Vector4f origin;
@@ -121,7 +128,8 @@ ScanLoadResult LoadScanPcd(const std::string& path, ScanCloud* scan, const ScanL
     const auto& p = cloud[i];
     Eigen::Vector3f q(p.x, p.y, p.z);
     // Infinities and absurd coordinates are no measurement.
-    if (!q.allFinite() || q.cwiseAbs().maxCoeff() > 1e4f) q = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
+    if (!q.allFinite() || q.cwiseAbs().maxCoeff() > 1e4f)
+      q = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
     scan->points_C[i] = q;
   }
   if (scan->CountValid() == 0) return fail(ScanStatus::kNoValidPoints, "every point is NaN");
@@ -138,12 +146,14 @@ ScanLoadResult LoadScanPcd(const std::string& path, ScanCloud* scan, const ScanL
     scan->X_WC.translation() = origin.head<3>().cast<double>();
     scan->X_WC.linear() = orientation.cast<double>().normalized().toRotationMatrix();
   } else {
-    r.warning = path + ": no VIEWPOINT in the header: the camera pose is assumed to be the identity (world = camera frame)";
+    r.warning =
+        path + ": no VIEWPOINT in the header: the camera pose is assumed to be the identity (world = camera frame)";
   }
   return r;
 }
 
-bool WritePointsPcd(const std::string& path, const ScanCloud& scan, const std::vector<int>& indices, std::string* error) {
+bool WritePointsPcd(const std::string& path, const ScanCloud& scan, const std::vector<int>& indices,
+                    std::string* error) {
   pcl::PointCloud<pcl::PointXYZ> cloud;
   cloud.reserve(indices.size());
   for (int i : indices) {

@@ -50,17 +50,25 @@ Args Parse(int argc, char** argv) {
     const std::string f = argv[i];
     if (i + 1 >= argc) throw Failure{"option " + f + " needs a value (see grasprt --help)"};
     const std::string v = argv[++i];
-    if (f == "--db") a.dbs.push_back(v);
-    else if (f == "--scan") a.scan = v;
-    else if (f == "-o") a.out = v;
-    else if (f == "--background") a.background = v;
-    else if (f == "--radius-range") a.radius_range = v;
+    if (f == "--db")
+      a.dbs.push_back(v);
+    else if (f == "--scan")
+      a.scan = v;
+    else if (f == "-o")
+      a.out = v;
+    else if (f == "--background")
+      a.background = v;
+    else if (f == "--radius-range")
+      a.radius_range = v;
     else if (f == "--crop") {
       if (v != "on" && v != "off") throw Failure{"--crop expects on or off, got '" + v + "'"};
       a.crop = v;
-    } else if (f == "--deadline-ms") a.deadline_ms = Number(f, v);
-    else if (f == "--seed") a.seed = uint32_t(Number(f, v));
-    else throw Failure{"unknown option " + f + " (see grasprt --help)"};
+    } else if (f == "--deadline-ms")
+      a.deadline_ms = Number(f, v);
+    else if (f == "--seed")
+      a.seed = uint32_t(Number(f, v));
+    else
+      throw Failure{"unknown option " + f + " (see grasprt --help)"};
   }
   if (a.scan.empty()) throw Failure{"--scan SCAN.pcd is required"};
   if (a.out.empty()) throw Failure{"-o OUT.json is required"};
@@ -120,13 +128,22 @@ int Detect(const Args& a) {
   if (!r) throw Failure{std::string(graspdb::runtime::RecognitionStatusToString(r.status)) + ": " + r.message};
   json objects = json::array();
   for (const auto& o : r.objects)
-    objects.push_back({{"model", o.model}, {"X_WO", Matrix4(o.X_WO)}, {"score", o.score},
-                       {"visible_points", o.visible_points}, {"rank", o.rank}});
+    objects.push_back({{"model", o.model},
+                       {"X_WO", Matrix4(o.X_WO)},
+                       {"score", o.score},
+                       {"visible_points", o.visible_points},
+                       {"rank", o.rank}});
   const auto& t = r.timings;
   json out = {{"objects", objects},
               {"background_points", r.background.size()},
-              {"timings_ms", {{"preprocess", t.preprocess}, {"primitives", t.primitives}, {"graph", t.graph},
-                              {"matching", t.matching}, {"verification", t.verification}, {"icp", t.icp}, {"total", t.total}}}};
+              {"timings_ms",
+               {{"preprocess", t.preprocess},
+                {"primitives", t.primitives},
+                {"graph", t.graph},
+                {"matching", t.matching},
+                {"verification", t.verification},
+                {"icp", t.icp},
+                {"total", t.total}}}};
   Write(a.out, out);
   if (!a.background.empty()) {
     std::string error;
@@ -144,7 +161,8 @@ int Primitives(const Args& a) {
   // Options are checked before the scan is read.
   if (!a.radius_range.empty()) {
     const size_t colon = a.radius_range.find(':');
-    if (colon == std::string::npos) throw Failure{"--radius-range expects MIN:MAX in metres, got '" + a.radius_range + "'"};
+    if (colon == std::string::npos)
+      throw Failure{"--radius-range expects MIN:MAX in metres, got '" + a.radius_range + "'"};
     req.min_radius = Number("--radius-range", a.radius_range.substr(0, colon));
     req.max_radius = Number("--radius-range", a.radius_range.substr(colon + 1));
     if (!(req.min_radius >= 0 && req.max_radius > req.min_radius)) throw Failure{"--radius-range needs 0 <= MIN < MAX"};

@@ -18,8 +18,8 @@ class RecognitionTest : public ::testing::Test {
     library_ = new sim::ModelLibrary(std::string(GRASPDB_SOURCE_DIR) + "/models/objects/catalog.json");
     databases_ = new std::vector<Database>(bench::ModelNames().size());
     for (size_t i = 0; i < databases_->size(); ++i) {
-      const auto r = Database::Load(std::string(GRASPDB_SOURCE_DIR) + "/databases/" + bench::ModelNames()[i] + ".graspdb",
-                                    &(*databases_)[i]);
+      const auto r = Database::Load(
+          std::string(GRASPDB_SOURCE_DIR) + "/databases/" + bench::ModelNames()[i] + ".graspdb", &(*databases_)[i]);
       ASSERT_TRUE(r) << r.message;
     }
   }

@@ -19,8 +19,8 @@ struct PreprocessOptions {
   // box's inner volume, 4 mm off its floor and walls).
   bool crop = true;
   Eigen::AlignedBox3d workspace_W{Eigen::Vector3d(-0.296, -0.196, 0.004), Eigen::Vector3d(0.296, 0.196, 0.40)};
-  int stride = 2;           // organized clouds: every stride-th pixel of every stride-th row
-  double voxel = 0.004;     // unorganized clouds: one point per voxel (m)
+  int stride = 2;                     // organized clouds: every stride-th pixel of every stride-th row
+  double voxel = 0.004;               // unorganized clouds: one point per voxel (m)
   double normal_depth_change = 0.02;  // integral images: neighbours further apart in depth are not averaged (relative)
   double normal_smoothing = 10.0;     // integral images: smoothing window (px)
   int normal_neighbours = 20;         // unorganized: k nearest neighbours for a normal
@@ -54,6 +54,7 @@ class PreprocessWorkspace {
   std::unique_ptr<Impl> impl_;
 };
 
-PreparedCloud Preprocess(const ScanCloud& scan, const PreprocessOptions& options, PreprocessWorkspace* workspace = nullptr);
+PreparedCloud Preprocess(const ScanCloud& scan, const PreprocessOptions& options,
+                         PreprocessWorkspace* workspace = nullptr);
 
 }  // namespace graspdb::runtime

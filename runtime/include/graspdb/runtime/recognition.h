@@ -31,12 +31,12 @@ struct RecognitionOptions {
   double distance_sigma = 0.006;  // m
   // Verification: depth agreement of a model surface sample with the scan
   // (tau = 3 sigma(z) + tau_extra), and what a confirmed pose needs.
-  double tau_extra = 0.004;           // m
-  double min_overlap = 0.55;          // share of visible model samples the scan confirms
-  double max_free_space = 0.12;       // share where the scan sees through the model
-  double max_inside = 0.05;           // share of supporting scan points inside the model
-  int min_supported_samples = 25;     // confirmed samples, absolute
-  double max_penetration = 0.03;      // share of model samples inside an accepted object
+  double tau_extra = 0.004;        // m
+  double min_overlap = 0.55;       // share of visible model samples the scan confirms
+  double max_free_space = 0.12;    // share where the scan sees through the model
+  double max_inside = 0.05;        // share of supporting scan points inside the model
+  int min_supported_samples = 25;  // confirmed samples, absolute
+  double max_penetration = 0.03;   // share of model samples inside an accepted object
   // ICP (PCL point-to-plane) on the supporting points.
   int icp_iterations = 10;
   double icp_max_distance = 0.008;  // m
@@ -59,13 +59,13 @@ struct RecognitionRequest {
 };
 
 struct RecognizedObject {
-  std::string model;  // the artifact's meta.name
-  std::size_t database = 0;  // index into RecognitionRequest::databases
+  std::string model;                                       // the artifact's meta.name
+  std::size_t database = 0;                                // index into RecognitionRequest::databases
   Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();  // object frame in the world
-  double score = 0.0;       // share of the visible model surface the scan confirms, 0..1
-  int visible_points = 0;   // scan points on the placed model's surface
-  int rank = 0;             // 1 = most visible points
-  std::vector<int> support; // indices into the scan
+  double score = 0.0;                                      // share of the visible model surface the scan confirms, 0..1
+  int visible_points = 0;                                  // scan points on the placed model's surface
+  int rank = 0;                                            // 1 = most visible points
+  std::vector<int> support;                                // indices into the scan
 };
 
 // What became of one verified hypothesis (RecognitionOptions::report_candidates).
@@ -76,7 +76,7 @@ struct CandidateReport {
   double overlap = 0, free_space = 0, inside = 0;
   int supported = 0;
   std::size_t primitives = 0;  // matched scene primitives
-  std::string outcome;  // "accepted", or why not
+  std::string outcome;         // "accepted", or why not
 };
 
 enum class RecognitionStatus { kOk, kTimeout, kInvalidRequest, kNoPoints };
@@ -88,12 +88,12 @@ struct RecognitionTimings {
 
 struct RecognitionResult {
   RecognitionStatus status = RecognitionStatus::kOk;
-  std::string message;  // why, unless kOk
-  std::vector<RecognizedObject> objects;  // by rank
-  std::vector<int> background;            // scan points (valid) that support no object
+  std::string message;                              // why, unless kOk
+  std::vector<RecognizedObject> objects;            // by rank
+  std::vector<int> background;                      // scan points (valid) that support no object
   std::vector<DetectedPrimitive> scene_primitives;  // in W; supports index the scan
   std::vector<PrimitiveEdge> scene_edges;
-  std::size_t hypotheses = 0;             // poses verified
+  std::size_t hypotheses = 0;               // poses verified
   std::vector<CandidateReport> candidates;  // best pose of each hypothesis, if asked for
   RecognitionTimings timings;
   explicit operator bool() const { return status == RecognitionStatus::kOk; }
