@@ -36,3 +36,9 @@ target_link_libraries(real_scans_bench PRIVATE graspdb::runtime ${PCL_LIBRARIES}
 target_include_directories(real_scans_bench SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(real_scans_bench PRIVATE GRASPDB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 graspdb_target_defaults(real_scans_bench)
+
+# Recognition time against catalogue size (variants compiled at run time).
+add_executable(catalog_bench catalog_bench.cc)
+target_link_libraries(catalog_bench PRIVATE graspdb::sim graspdb::compiler graspdb::runtime)
+target_compile_definitions(catalog_bench PRIVATE GRASPDB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+graspdb_target_defaults(catalog_bench)

@@ -421,7 +421,13 @@ RecognitionResult Recognize(const RecognitionRequest& req, RecognitionWorkspace*
     // Confirmed surface area, discounted by disagreement: where two models
     // fit the same points (an elbow inside a tee), the one explaining more
     // of the scan wins.
-    double Value() const { return check.supported * area_per_sample * check.Score(); }
+    // Each visible sample the scan does not confirm costs four confirmed
+    // ones: a large model laid over two small neighbours confirms more
+    // area than either, but leaves a tenth of itself unexplained.
+    double Value() const {
+      const double unexplained = check.overlap > 0 ? check.supported * (1.0 / check.overlap - 1.0) : 0.0;
+      return (check.supported - 4.0 * unexplained) * area_per_sample * (1.0 - check.free_space);
+    }
   };
   std::vector<Candidate> candidates;
   double verify_ms = 0.0, rescue_ms = 0.0;  // rescue: ICP on poses that sank into the floor (counted as icp)
@@ -503,11 +509,26 @@ RecognitionResult Recognize(const RecognitionRequest& req, RecognitionWorkspace*
   // A scan point belongs to the first accepted object whose placed surface
   // it lies on; a candidate whose confirmed samples fall on points already
   // owned is a duplicate (or a rival) of an accepted object.
+  // A point near the contact of two objects lies within tau of both
+  // surfaces: it counts as taken unless the candidate's surface is clearly
+  // (2 mm) nearer to it than the accepted owner's. A duplicate of an
+  // accepted object is as near as the owner, so its points stay taken.
   std::vector<int>& owner = ws->owner;
+  std::vector<float>& owner_distance = ws->owner_distance;
   owner.assign(scan.size(), -1);
-  auto owned = [&](int pixel) {
-    const int point = view.organized ? pixel : view.pixel_to_point[size_t(pixel)];
-    return point >= 0 && owner[size_t(point)] >= 0;
+  owner_distance.assign(scan.size(), INFINITY);
+  auto taken_share = [&](const std::vector<int>& pixels, const schema::ArtifactView& model,
+                         const Eigen::Isometry3d& X_WO) {
+    const Eigen::Isometry3d X_OC = X_WO.inverse() * scan.X_WC;
+    size_t taken = 0;
+    for (int pixel : pixels) {
+      const int point = view.organized ? pixel : view.pixel_to_point[size_t(pixel)];
+      if (point < 0 || owner[size_t(point)] < 0) continue;
+      const double own =
+          std::abs(model.distance_grid.SignedDistance(X_OC * scan.points_C[size_t(point)].cast<double>()));
+      taken += own + 0.002 >= owner_distance[size_t(point)];  // clearly nearer, or a duplicate
+    }
+    return pixels.empty() ? 0.0 : double(taken) / double(pixels.size());
   };
   double icp_ms = 0.0;
   std::vector<double> accepted_radii;  // bounding radius of each accepted object
@@ -530,13 +551,11 @@ RecognitionResult Recognize(const RecognitionRequest& req, RecognitionWorkspace*
       done("too far from acceptance to refine");
       continue;
     }
-    size_t taken = 0;
-    for (int px : c.check.pixels) taken += owned(px);
-    if (taken > 0.3 * c.check.pixels.size()) {
+    const schema::ArtifactView& model = req.databases[c.database]->artifact();
+    if (taken_share(c.check.pixels, model, c.X_WO) > 0.3) {
       done("its points belong to an accepted object");
       continue;
     }
-    const schema::ArtifactView& model = req.databases[c.database]->artifact();
     const auto i0 = Clock::now();
     const double radius = BoundingRadius(model);
     Eigen::Isometry3d X = RefineIcp(model, c.X_WO, prepared.points_W, radius + 0.01, o);
@@ -575,9 +594,7 @@ RecognitionResult Recognize(const RecognitionRequest& req, RecognitionWorkspace*
       done("too few confirmed samples");
       continue;
     }
-    taken = 0;
-    for (int px : v.pixels) taken += owned(px);
-    if (taken > 0.3 * v.pixels.size()) {
+    if (taken_share(v.pixels, model, X) > 0.3) {
       done("after ICP, its points belong to an accepted object");
       continue;
     }
@@ -602,8 +619,10 @@ RecognitionResult Recognize(const RecognitionRequest& req, RecognitionWorkspace*
       const Eigen::Vector3f& p = scan.points_C[i];
       if (!p.allFinite() || owner[i] >= 0 || (p.cast<double>() - c_C).norm() > radius + 0.01) continue;
       const double tau = 3 * Sigma(p.z()) + o.tau_extra;
-      if (std::abs(model.distance_grid.SignedDistance(X_OC * p.cast<double>())) <= tau) {
+      const double d = std::abs(model.distance_grid.SignedDistance(X_OC * p.cast<double>()));
+      if (d <= tau) {
         owner[i] = id;
+        owner_distance[i] = float(d);
         obj.support.push_back(int(i));
       }
     }

@@ -103,8 +103,9 @@ struct RecognitionResult {
 // when given the same workspace again.
 struct RecognitionWorkspace {
   PreprocessWorkspace preprocess;
-  std::vector<float> depth;  // the scan's depth image for verification
-  std::vector<int> owner;    // per scan point: the object it supports, or -1
+  std::vector<float> depth;           // the scan's depth image for verification
+  std::vector<int> owner;             // per scan point: the object it supports, or -1
+  std::vector<float> owner_distance;  // per scan point: its distance to that object's surface (m)
 };
 
 RecognitionResult Recognize(const RecognitionRequest& request, RecognitionWorkspace* workspace);
