@@ -180,16 +180,6 @@ std::vector<MatchHypothesis> MatchModel(const std::vector<Primitive>& model,
           seeds.push_back({score, em.a, s, em.b, t});
       }
     }
-  std::stable_sort(seeds.begin(), seeds.end(), [](const Seed& x, const Seed& y) { return x.score > y.score; });
-  std::map<std::vector<std::pair<uint32_t, uint32_t>>, double> found;
-  for (const Seed& seed : seeds) {
-    std::map<uint32_t, uint32_t> match = {{seed.a, seed.s}, {seed.b, seed.t}};
-    double score = seed.score;
-    Expand(model, mg, scene, sg, o, &match, &score);
-    std::vector<std::pair<uint32_t, uint32_t>> key(match.begin(), match.end());
-    double& best = found[key];
-    best = std::max(best, score);
-  }
   // Two spheres of one model are rarely neighbours (the dumbbell's are
   // joined by its bar), so no edge links them; when the bar is missed or
   // misfitted, a scene sphere pair at the model's centre distance still is
@@ -202,15 +192,19 @@ std::vector<MatchHypothesis> MatchModel(const std::vector<Primitive>& model,
         for (uint32_t t = 0; t < scene.size(); ++t) {
           if (s == t || !Compatible(model[i], scene[s], o) || !Compatible(model[j], scene[t], o)) continue;
           const double dd = std::abs((scene[s].position - scene[t].position).norm() - dm) / o.distance_sigma;
-          if (dd > 3) continue;
-          std::map<uint32_t, uint32_t> match = {{i, s}, {j, t}};
-          double score = std::exp(-0.5 * dd * dd);
-          Expand(model, mg, scene, sg, o, &match, &score);
-          std::vector<std::pair<uint32_t, uint32_t>> key(match.begin(), match.end());
-          double& best = found[key];
-          best = std::max(best, score);
+          if (dd <= 3) seeds.push_back({std::exp(-0.5 * dd * dd), i, s, j, t});
         }
     }
+  std::stable_sort(seeds.begin(), seeds.end(), [](const Seed& x, const Seed& y) { return x.score > y.score; });
+  std::map<std::vector<std::pair<uint32_t, uint32_t>>, double> found;
+  for (const Seed& seed : seeds) {
+    std::map<uint32_t, uint32_t> match = {{seed.a, seed.s}, {seed.b, seed.t}};
+    double score = seed.score;
+    Expand(model, mg, scene, sg, o, &match, &score);
+    std::vector<std::pair<uint32_t, uint32_t>> key(match.begin(), match.end());
+    double& best = found[key];
+    best = std::max(best, score);
+  }
   // Single primitives: an object seen as one cylinder, sphere or face.
   for (uint32_t j = 0; j < scene.size(); ++j)
     for (uint32_t i = 0; i < model.size(); ++i)

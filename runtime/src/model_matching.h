@@ -17,7 +17,7 @@ struct MatchOptions {
   double angle_sigma = 0.14;      // rad
   double distance_sigma = 0.006;  // m
   double radius_tolerance = 0.002;
-  double length_slack = 0.015;    // a scene cylinder may look this much longer than the model's (m)
+  double length_slack = 0.015;  // a scene cylinder may look this much longer than the model's (m)
 };
 
 struct Correspondence {
@@ -33,11 +33,13 @@ struct MatchHypothesis {
 
 // All partial matches of one model: from every model edge as start edge,
 // every similar scene edge, best first, expanded along adjacent edges of
-// both graphs simultaneously; plus single-primitive hypotheses for objects
-// seen as one primitive. Duplicates (equal correspondence sets) are merged.
-std::vector<MatchHypothesis> MatchModel(const std::vector<Primitive>& model, const std::vector<PrimitiveEdge>& model_edges,
-                                        const std::vector<Primitive>& scene, const std::vector<PrimitiveEdge>& scene_edges,
-                                        const MatchOptions& options);
+// both graphs simultaneously (also from pairs of scene spheres at the
+// distance of two model spheres no edge links); plus single-primitive
+// hypotheses for objects seen as one primitive. Duplicates (equal correspondence sets) are merged.
+std::vector<MatchHypothesis> MatchModel(const std::vector<Primitive>& model,
+                                        const std::vector<PrimitiveEdge>& model_edges,
+                                        const std::vector<Primitive>& scene,
+                                        const std::vector<PrimitiveEdge>& scene_edges, const MatchOptions& options);
 
 // Candidate poses X_WO (scene frame W, model frame O) that map the matched
 // model primitives onto the scene primitives. Where the correspondences

@@ -20,9 +20,8 @@ using Clock = std::chrono::steady_clock;
 
 double Ms(Clock::time_point since) { return std::chrono::duration<double, std::milli>(Clock::now() - since).count(); }
 
-// Kinect axial noise (Nguyen, Izadi, Lovell 2012), the scale of every
-// depth tolerance below.
-double Sigma(double z) { return 0.0012 + 0.0019 * (z - 0.4) * (z - 0.4); }
+// Kinect axial noise, the scale of every depth tolerance below.
+double Sigma(double z) { return KinectAxialSigma(z); }
 
 // The scan as a depth image in C, and for each pixel the scan point there.
 struct DepthView {
@@ -76,12 +75,12 @@ bool SeenThroughAround(const DepthView& view, int u, int v, double depth) {
   return true;
 }
 
-// Places the model's surface samples with X_WO and compares each sample
-// that faces the sensor with the depth measured along its ray.
-Verification Verify(const schema::ArtifactView& model, const Eigen::Isometry3d& X_WO, const Eigen::Isometry3d& X_CW,
-                    const DepthView& view, double tau_extra) {
-  Verification r;
-  const Eigen::Isometry3d X_CO = X_CW * X_WO;
+// Calls visit(p_C, u, v, measured) for each of the placed model's surface
+// samples that faces the sensor (not grazing) and projects into the image;
+// `measured` is the scan's depth at that pixel (NaN: no return).
+template <class Visit>
+void ForEachFacingSample(const schema::ArtifactView& model, const Eigen::Isometry3d& X_CO, const DepthView& view,
+                         Visit&& visit) {
   for (size_t i = 0; i < model.surface.size(); ++i) {
     const SurfaceSample s = model.surface[i];
     const Eigen::Vector3d p = X_CO * s.position.cast<double>();
@@ -89,10 +88,19 @@ Verification Verify(const schema::ArtifactView& model, const Eigen::Isometry3d& 
     if (n.dot(-p) <= 0.1 * p.norm()) continue;  // faces away (or grazing): no evidence either way
     int u, v;
     if (!view.K.Project(p, &u, &v)) continue;
-    const double measured = view.At(u, v);
+    visit(p, u, v, double(view.At(u, v)));
+  }
+}
+
+// Places the model's surface samples with X_WO and compares each sample
+// that faces the sensor with the depth measured along its ray.
+Verification Verify(const schema::ArtifactView& model, const Eigen::Isometry3d& X_WO, const Eigen::Isometry3d& X_CW,
+                    const DepthView& view, double tau_extra) {
+  Verification r;
+  ForEachFacingSample(model, X_CW * X_WO, view, [&](const Eigen::Vector3d& p, int u, int v, double measured) {
     if (!std::isfinite(measured)) {
       ++r.unknown;
-      continue;
+      return;
     }
     const double tau = 3 * Sigma(p.z()) + tau_extra;
     if (measured > p.z() + tau) {
@@ -109,7 +117,7 @@ Verification Verify(const schema::ArtifactView& model, const Eigen::Isometry3d& 
       ++r.supported;
       r.pixels.push_back(v * view.K.width + u);
     }
-  }
+  });
   const int seen = r.supported + r.violated;
   r.overlap = seen ? double(r.supported) / double(seen) : 0.0;
   r.free_space = seen ? double(r.violated) / double(seen) : 1.0;
@@ -123,22 +131,14 @@ Verification Verify(const schema::ArtifactView& model, const Eigen::Isometry3d& 
 // poses apart (one slid by 2 mm along a can, one turned by 2 degrees).
 double DepthResidual(const schema::ArtifactView& model, const Eigen::Isometry3d& X_WO, const Eigen::Isometry3d& X_CW,
                      const DepthView& view) {
-  const Eigen::Isometry3d X_CO = X_CW * X_WO;
   double cost = 0;
   size_t n = 0;
-  for (size_t i = 0; i < model.surface.size(); ++i) {
-    const SurfaceSample s = model.surface[i];
-    const Eigen::Vector3d p = X_CO * s.position.cast<double>();
-    const Eigen::Vector3d nrm = X_CO.linear() * s.normal.cast<double>();
-    if (nrm.dot(-p) <= 0.1 * p.norm()) continue;
-    int u, v;
-    if (!view.K.Project(p, &u, &v)) continue;
-    const double measured = view.At(u, v);
+  ForEachFacingSample(model, X_CW * X_WO, view, [&](const Eigen::Vector3d& p, int, int, double measured) {
     const double r = std::isfinite(measured) ? (measured - p.z()) / Sigma(p.z()) : 3.0;
-    if (r < -3) continue;  // occluded
+    if (r < -3) return;  // occluded
     cost += std::min(r * r, 9.0);
     ++n;
-  }
+  });
   return n ? cost / double(n) : 9.0;
 }
 
@@ -176,13 +176,13 @@ Eigen::Isometry3d RefineIcp(const schema::ArtifactView& model, const Eigen::Isom
   }
   const Eigen::Vector3d centre = X_WO.translation();
   const Eigen::Isometry3d X_OW = X_WO.inverse();
-  const double cos_tol = std::cos(90.0 * M_PI / 180.0);
   for (size_t i = 0; i < scene.size(); ++i) {
     const Eigen::Vector3d p = scene.positions[i].cast<double>();
     if ((p - centre).norm() > radius) continue;
     const Eigen::Vector3d p_O = X_OW * p;
     if (std::abs(model.distance_grid.SignedDistance(p_O)) > 1.5 * o.icp_max_distance) continue;
-    if ((X_WO.linear() * GridNormal(model.distance_grid, p_O)).dot(scene.normals[i].cast<double>()) < cos_tol) continue;
+    // Facing the other way: the back of a thin wall, or a neighbour's side.
+    if ((X_WO.linear() * GridNormal(model.distance_grid, p_O)).dot(scene.normals[i].cast<double>()) < 0) continue;
     target.positions.push_back(scene.positions[i]);
     target.normals.push_back(scene.normals[i]);
   }
@@ -196,12 +196,12 @@ Eigen::Isometry3d RefineIcp(const schema::ArtifactView& model, const Eigen::Isom
 // inside an accepted object (its distance grid).
 double PenetratesAccepted(const schema::ArtifactView& model, const Eigen::Isometry3d& X_WO, double radius,
                           const std::vector<RecognizedObject>& accepted, const std::vector<const Database*>& databases,
-                          const std::vector<double>& accepted_radii) {
+                          const std::vector<double>& bounding_radii) {
   if (model.surface.size() == 0) return 0.0;
   size_t inside = 0;
   for (size_t k = 0; k < accepted.size(); ++k) {
     const RecognizedObject& other = accepted[k];
-    if ((other.X_WO.translation() - X_WO.translation()).norm() > radius + accepted_radii[k]) continue;
+    if ((other.X_WO.translation() - X_WO.translation()).norm() > radius + bounding_radii[other.database]) continue;
     const schema::ArtifactView& a = databases[other.database]->artifact();
     const Eigen::Isometry3d X_AO = other.X_WO.inverse() * X_WO;
     for (size_t i = 0; i < model.surface.size(); ++i)
@@ -210,17 +210,36 @@ double PenetratesAccepted(const schema::ArtifactView& model, const Eigen::Isomet
   return double(inside) / double(model.surface.size());
 }
 
+// Two artifacts' radii within half a millimetre are one radius to detect.
+bool SameRadius(double a, double b) { return std::abs(a - b) < 5e-4; }
+
 std::vector<double> UniqueRadii(const std::vector<const Database*>& databases, PrimitiveType type) {
   std::vector<double> radii;
   for (const Database* db : databases)
     for (const Primitive& p : db->artifact().primitives)
       if (p.type == type) {
         bool seen = false;
-        for (double r : radii) seen = seen || std::abs(r - p.radius) < 5e-4;
+        for (double r : radii) seen = seen || SameRadius(r, p.radius);
         if (!seen) radii.push_back(p.radius);
       }
   std::sort(radii.begin(), radii.end());
   return radii;
+}
+
+// Detect cylinders and spheres with the radii the models have, and only
+// the kinds some model has.
+void UseModelRadii(const std::vector<const Database*>& databases, DetectionOptions* det) {
+  det->cylinder_radii = UniqueRadii(databases, PrimitiveType::kCylinder);
+  det->sphere_radii = UniqueRadii(databases, PrimitiveType::kSphere);
+  det->cylinders = !det->cylinder_radii.empty();
+  det->spheres = !det->sphere_radii.empty();
+}
+
+// A detected primitive with its support as indices into the scan, not into
+// the prepared points.
+DetectedPrimitive InScanIndices(DetectedPrimitive d, const PreparedCloud& prepared) {
+  for (int& i : d.support) i = prepared.source[size_t(i)];
+  return d;
 }
 
 double BoundingRadius(const schema::ArtifactView& a) {
@@ -389,10 +408,7 @@ RecognitionResult Recognize(const RecognitionRequest& req, RecognitionWorkspace*
 
   t0 = Clock::now();
   DetectionOptions det = SceneDetectionOptions(o, prepared.points_W, scan.X_WC);
-  det.cylinder_radii = UniqueRadii(req.databases, PrimitiveType::kCylinder);
-  det.sphere_radii = UniqueRadii(req.databases, PrimitiveType::kSphere);
-  det.cylinders = !det.cylinder_radii.empty();
-  det.spheres = !det.sphere_radii.empty();
+  UseModelRadii(req.databases, &det);
   const DetectionResult detected = DetectRoundFirst(prepared.points_W, det);
   result.timings.primitives = Ms(t0);
   if (late()) return fail(RecognitionStatus::kTimeout, "deadline passed after primitive detection");
@@ -416,19 +432,27 @@ RecognitionResult Recognize(const RecognitionRequest& req, RecognitionWorkspace*
     Eigen::Isometry3d X_WO;
     Verification check;
     std::vector<uint32_t> scene_primitives;
-    double match_score;
     double area_per_sample;  // m^2 of model surface each sample stands for
     // Confirmed surface area, discounted by disagreement: where two models
-    // fit the same points (an elbow inside a tee), the one explaining more
-    // of the scan wins.
+    // fit the same points (an elbow inside a tee, a tee laid over a
+    // dumbbell and an elbow), the one explaining more of the scan wins.
     // Each visible sample the scan does not confirm costs four confirmed
-    // ones: a large model laid over two small neighbours confirms more
-    // area than either, but leaves a tenth of itself unexplained.
+    // ones.
     double Value() const {
       const double unexplained = check.overlap > 0 ? check.supported * (1.0 / check.overlap - 1.0) : 0.0;
       return (check.supported - 4.0 * unexplained) * area_per_sample * (1.0 - check.free_space);
     }
   };
+  // Per model: the bounding radius about its origin and the surface area
+  // each of its samples stands for.
+  std::vector<double> bounding_radius, area_per_sample;
+  for (const Database* db : req.databases) {
+    const schema::ArtifactView& a = db->artifact();
+    double area = 0;
+    for (const Primitive& p : a.primitives) area += p.area;
+    bounding_radius.push_back(BoundingRadius(a));
+    area_per_sample.push_back(area / double(std::max<size_t>(1, a.surface.size())));
+  }
   std::vector<Candidate> candidates;
   double verify_ms = 0.0, rescue_ms = 0.0;  // rescue: ICP on poses that sank into the floor (counted as icp)
   t0 = Clock::now();
@@ -445,7 +469,7 @@ RecognitionResult Recognize(const RecognitionRequest& req, RecognitionWorkspace*
     for (size_t k = 0; k < scene.size(); ++k) {
       auto fits = [&](const Primitive& s) {
         for (const Primitive& m : model.primitives)
-          if (m.type == s.type && std::abs(m.radius - s.radius) < 5e-4) return true;
+          if (m.type == s.type && SameRadius(m.radius, s.radius)) return true;
         return false;
       };
       if (scene[k].type == PrimitiveType::kPlane || fits(scene[k])) continue;
@@ -465,10 +489,7 @@ RecognitionResult Recognize(const RecognitionRequest& req, RecognitionWorkspace*
       const auto v0 = Clock::now();
       const std::vector<Eigen::Isometry3d> poses =
           detail::PosesFromCorrespondences(model.primitives, scene_for_model, h.pairs, model.symmetries);
-      double area = 0;
-      for (const Primitive& p : model.primitives) area += p.area;
-      Candidate best{
-          d, Eigen::Isometry3d::Identity(), {}, {}, h.score, area / double(std::max<size_t>(1, model.surface.size()))};
+      Candidate best{d, Eigen::Isometry3d::Identity(), {}, {}, area_per_sample[d]};
       bool any = false;
       for (Eigen::Isometry3d X : poses) {
         // With a world frame, nothing rests in the floor or the walls. A
@@ -479,7 +500,7 @@ RecognitionResult Recognize(const RecognitionRequest& req, RecognitionWorkspace*
         if (outside > 0.01) {
           if (h.pairs.size() < 2 || outside > 0.1) continue;  // far off: not a tilt
           const auto i0 = Clock::now();
-          X = RefineIcp(model, X, prepared.points_W, BoundingRadius(model) + 0.01, o);
+          X = RefineIcp(model, X, prepared.points_W, bounding_radius[d] + 0.01, o);
           rescue_ms += Ms(i0);
           if (OutsideWorkspace(model, X, o.preprocess.workspace_W, 0.008) > 0.01) continue;
         }
@@ -531,7 +552,6 @@ RecognitionResult Recognize(const RecognitionRequest& req, RecognitionWorkspace*
     return pixels.empty() ? 0.0 : double(taken) / double(pixels.size());
   };
   double icp_ms = 0.0;
-  std::vector<double> accepted_radii;  // bounding radius of each accepted object
   for (Candidate& c : candidates) {
     if (late()) return fail(RecognitionStatus::kTimeout, "deadline passed while verifying");
     CandidateReport report;
@@ -557,7 +577,7 @@ RecognitionResult Recognize(const RecognitionRequest& req, RecognitionWorkspace*
       continue;
     }
     const auto i0 = Clock::now();
-    const double radius = BoundingRadius(model);
+    const double radius = bounding_radius[c.database];
     Eigen::Isometry3d X = RefineIcp(model, c.X_WO, prepared.points_W, radius + 0.01, o);
     icp_ms += Ms(i0);
     Verification v = Verify(model, X, X_CW, view, o.tau_extra);
@@ -601,7 +621,7 @@ RecognitionResult Recognize(const RecognitionRequest& req, RecognitionWorkspace*
     // Solid objects do not interpenetrate. A pose from one primitive can
     // hide its unseen part behind a neighbour in front, where the depth
     // image cannot object to it, but not inside an accepted neighbour.
-    if (PenetratesAccepted(model, X, radius, result.objects, req.databases, accepted_radii) > o.max_penetration) {
+    if (PenetratesAccepted(model, X, radius, result.objects, req.databases, bounding_radius) > o.max_penetration) {
       done("it passes through an accepted object");
       continue;
     }
@@ -628,7 +648,6 @@ RecognitionResult Recognize(const RecognitionRequest& req, RecognitionWorkspace*
     }
     obj.visible_points = int(obj.support.size());
     result.objects.push_back(std::move(obj));
-    accepted_radii.push_back(radius);
   }
   result.timings.icp = icp_ms + rescue_ms;
   result.timings.verification += Ms(t0) - icp_ms;
@@ -639,11 +658,7 @@ RecognitionResult Recognize(const RecognitionRequest& req, RecognitionWorkspace*
   for (size_t k = 0; k < result.objects.size(); ++k) result.objects[k].rank = int(k + 1);
   for (size_t i = 0; i < scan.size(); ++i)
     if (owner[i] < 0 && scan.points_C[i].allFinite()) result.background.push_back(int(i));
-  for (const DetectedPrimitive& d : detected.primitives) {
-    DetectedPrimitive out = d;
-    for (int& i : out.support) i = prepared.source[size_t(i)];
-    result.scene_primitives.push_back(std::move(out));
-  }
+  for (const DetectedPrimitive& d : detected.primitives) result.scene_primitives.push_back(InScanIndices(d, prepared));
   result.timings.total = Ms(start);
   return result;
 }
@@ -669,10 +684,7 @@ PrimitivesResult DetectScanPrimitives(const PrimitivesRequest& req) {
   }
   DetectionOptions det = SceneDetectionOptions(req.options, prepared.points_W, req.scan->X_WC);
   if (!req.databases.empty()) {
-    det.cylinder_radii = UniqueRadii(req.databases, PrimitiveType::kCylinder);
-    det.sphere_radii = UniqueRadii(req.databases, PrimitiveType::kSphere);
-    det.cylinders = !det.cylinder_radii.empty();
-    det.spheres = !det.sphere_radii.empty();
+    UseModelRadii(req.databases, &det);
   } else {
     det.min_radius = req.min_radius;
     det.max_radius = req.max_radius;
@@ -680,10 +692,7 @@ PrimitivesResult DetectScanPrimitives(const PrimitivesRequest& req) {
   const auto detection_start = Clock::now();
   DetectionResult detected = DetectRoundFirst(prepared.points_W, det);
   result.detection_milliseconds = Ms(detection_start);
-  for (DetectedPrimitive& d : detected.primitives) {
-    for (int& i : d.support) i = prepared.source[size_t(i)];
-    result.primitives.push_back(std::move(d));
-  }
+  for (const DetectedPrimitive& d : detected.primitives) result.primitives.push_back(InScanIndices(d, prepared));
   result.milliseconds = Ms(start);
   return result;
 }

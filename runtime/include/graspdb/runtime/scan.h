@@ -12,8 +12,8 @@
 namespace graspdb::runtime {
 
 struct ScanCloud {
-  int width = 0;   // points per row
-  int height = 0;  // rows; 1 for an unorganized cloud
+  int width = 0;                          // points per row
+  int height = 0;                         // rows; 1 for an unorganized cloud
   std::vector<Eigen::Vector3f> points_C;  // row-major; NaN where the sensor saw nothing
   Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
   bool has_viewpoint = false;  // false: X_WC was not given and is assumed identity
@@ -37,13 +37,18 @@ struct CameraIntrinsics {
 // there are too few points or they do not fit a pinhole camera.
 bool EstimateIntrinsics(const ScanCloud& scan, CameraIntrinsics* intrinsics);
 
+// Kinect v1 axial depth noise, sigma(z) = 0.0012 + 0.0019 (z - 0.4)^2 m
+// (Nguyen, Izadi, Lovell 2012): the scale of recognition's depth tolerances,
+// and what the simulator's sensor adds.
+inline double KinectAxialSigma(double z) { return 0.0012 + 0.0019 * (z - 0.4) * (z - 0.4); }
+
 enum class ScanStatus { kOk, kCannotRead, kEmpty, kNoValidPoints, kTooLarge, kBadValues };
 const char* ScanStatusToString(ScanStatus status);
 
 struct [[nodiscard]] ScanLoadResult {
   ScanStatus status = ScanStatus::kOk;
-  std::string message;   // one line naming the file and the problem
-  std::string warning;   // e.g. no VIEWPOINT: identity assumed
+  std::string message;  // one line naming the file and the problem
+  std::string warning;  // e.g. no VIEWPOINT: identity assumed
   explicit operator bool() const { return status == ScanStatus::kOk; }
 };
 
@@ -57,6 +62,7 @@ ScanLoadResult LoadScanPcd(const std::string& path, ScanCloud* scan, const ScanL
 
 // Writes points (in C) as an unorganized binary PCD with the scan's
 // VIEWPOINT, atomically. False with `error` on failure.
-bool WritePointsPcd(const std::string& path, const ScanCloud& scan, const std::vector<int>& indices, std::string* error);
+bool WritePointsPcd(const std::string& path, const ScanCloud& scan, const std::vector<int>& indices,
+                    std::string* error);
 
 }  // namespace graspdb::runtime

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "graspdb/runtime/scan.h"
 #include "graspdb/sim/depth_render.h"
 
 namespace graspdb::sim {
@@ -35,7 +36,7 @@ struct KinectNoise {
   // Outside this range the sensor reports nothing (m).
   double min_range = 0.4, max_range = 4.0;
 
-  static double AxialSigma(double z) { return 0.0012 + 0.0019 * (z - 0.4) * (z - 0.4); }
+  static double AxialSigma(double z) { return runtime::KinectAxialSigma(z); }  // the runtime's model
   // The depth step of one quantum of disparity at depth z.
   double QuantizationStep(double z, double fx) const { return z * z * subpixel / (baseline * fx); }
 };
