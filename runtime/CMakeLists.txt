@@ -39,3 +39,23 @@ set_source_files_properties(src/point_index.cc src/preprocess.cc src/icp_refinem
 # Our calls bind to our own OpenMP-free instantiations of FLANN's search
 # functions (src/pcl_points.h), even in a program that loads PCL first.
 target_link_options(graspdb_runtime PRIVATE -Wl,-Bsymbolic-functions)
+
+# Grasping: robot descriptions (urdfdom), reach planning (OMPL 1.5, which has
+# no imported target, so it is wrapped here).
+find_package(urdfdom REQUIRED)
+find_package(ompl REQUIRED)
+if(NOT TARGET graspdb_ompl)
+  add_library(graspdb_ompl INTERFACE)
+  target_include_directories(graspdb_ompl SYSTEM INTERFACE ${OMPL_INCLUDE_DIRS})
+  target_link_libraries(graspdb_ompl INTERFACE ${OMPL_LIBRARIES})
+endif()
+target_sources(graspdb_runtime PRIVATE
+  src/collision_world.cc
+  src/height_map.cc
+  src/inverse_kinematics.cc
+  src/pick.cc
+  src/pick_world.cc
+  src/reach_planning.cc
+  src/robot_model.cc
+)
+target_link_libraries(graspdb_runtime PRIVATE graspdb_ompl urdfdom::urdfdom_model nlohmann_json::nlohmann_json)

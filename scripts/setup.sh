@@ -7,6 +7,8 @@ packages=(
   build-essential cmake ninja-build ccache pkg-config git
   clang libclang-rt-14-dev            # libFuzzer target and sanitizers
   libeigen3-dev libpcl-dev libcgal-dev libfcl-dev libompl-dev libassimp-dev
+  liburdfdom-dev                      # robot descriptions (URDF parser)
+  liborocos-kdl-dev                   # benchmark peer: KDL ChainIkSolverPos_LMA
   nlohmann-json3-dev                  # gripper and config files
   libmujoco-dev libpng-dev            # simulator: physics, images
   libssl-dev                          # SHA-256 of compiler inputs

@@ -2,12 +2,15 @@
 # transport box (MuJoCo), a simulated Kinect (own CPU z-buffer), ground truth.
 find_package(mujoco REQUIRED)
 find_package(PNG REQUIRED)
+find_package(fcl REQUIRED)
 find_package(PCL 1.10 REQUIRED COMPONENTS common io)
 find_package(nlohmann_json 3 REQUIRED)
 
 graspdb_add_library(graspdb_sim EXPORT_NAME sim SOURCES
   src/depth_render.cc
+  src/box_clearing.cc
   src/kinect_noise.cc
+  src/motion_check.cc
   src/object_model.cc
   src/physics.cc
   src/scan_io.cc
@@ -16,7 +19,7 @@ graspdb_add_library(graspdb_sim EXPORT_NAME sim SOURCES
 )
 target_link_libraries(graspdb_sim
   PUBLIC graspdb::compiler graspdb::runtime graspdb::schema
-  PRIVATE mujoco::mujoco PNG::PNG ${PCL_LIBRARIES} nlohmann_json::nlohmann_json)
+  PRIVATE mujoco::mujoco PNG::PNG ${PCL_LIBRARIES} nlohmann_json::nlohmann_json fcl)
 target_include_directories(graspdb_sim SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 
 add_executable(graspsim tools/graspsim.cc)

@@ -67,6 +67,22 @@ if(NOT GRASPDB_SCHEMA_ONLY)
     LABELS core)
   target_include_directories(recognition_test PRIVATE ${PROJECT_SOURCE_DIR}/bench)
 
+  # Grasping: height map, robot model, IK, collision, planning and the pick.
+  graspdb_add_test(grasping_test
+    SOURCES runtime/height_map_test.cc runtime/robot_model_test.cc
+    LIBRARIES graspdb::runtime
+    LABELS core)
+  target_compile_definitions(grasping_test PRIVATE GRASPDB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(have_shared_data)
+    target_compile_definitions(grasping_test PRIVATE GRASPDB_HAVE_SHARED_DATA=1)
+  endif()
+
+  graspdb_add_test(pick_test
+    SOURCES runtime/pick_test.cc
+    LIBRARIES graspdb::runtime graspdb::sim
+    LABELS core)
+  target_compile_definitions(pick_test PRIVATE GRASPDB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
   graspdb_add_test(sim_test
     SOURCES sim/sim_test.cc compiler/test_meshes.cc
     LIBRARIES graspdb::sim

@@ -2,15 +2,19 @@
 // the compiler, and it never reads a mesh.
 //   grasprt detect --db A.graspdb [--db ...] --scan scan.pcd -o result.json [--background bg.pcd]
 //   grasprt primitives --scan scan.pcd [--db ... | --radius-range 0.01:0.10] -o prims.json
+//   grasprt pick --db A.graspdb [--db ...] --scan scan.pcd --robot ARM.urdf [--world W.json] -o pick.json
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
 #include <iostream>
+#include <iterator>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "graspdb/runtime/database.h"
+#include "graspdb/runtime/pick.h"
 #include "graspdb/runtime/recognition.h"
 #include "graspdb/runtime/scan.h"
 #include "graspdb/schema/file_io.h"
@@ -28,11 +32,14 @@ const char kUsage[] =
     "usage: grasprt <command> [options]\n"
     "  detect --db A.graspdb [--db ...] --scan SCAN.pcd -o RESULT.json [--background BG.pcd]\n"
     "         [--crop on|off] [--deadline-ms N] [--seed N]\n"
-    "  primitives --scan SCAN.pcd [--db A.graspdb ... | --radius-range MIN:MAX] -o PRIMS.json [--crop on|off]\n";
+    "  primitives --scan SCAN.pcd [--db A.graspdb ... | --radius-range MIN:MAX] -o PRIMS.json [--crop on|off]\n"
+    "  pick --db A.graspdb [--db ...] --scan SCAN.pcd --robot ARM.urdf [--world WORLD.json] -o PICK.json\n"
+    "       [--planner lbkpiece|rrtconnect] [--deadline-ms N] [--seed N]\n"
+    "       exit status: 0 a plan, 1 no feasible pick (status and reason in PICK.json), 2 an error\n";
 
 struct Args {
   std::vector<std::string> dbs;
-  std::string scan, out, background, radius_range, crop = "auto";
+  std::string scan, out, background, radius_range, crop = "auto", robot, world, planner = "lbkpiece";
   double deadline_ms = 0;
   uint32_t seed = 1;
 };
@@ -63,7 +70,13 @@ Args Parse(int argc, char** argv) {
     else if (f == "--crop") {
       if (v != "on" && v != "off") throw Failure{"--crop expects on or off, got '" + v + "'"};
       a.crop = v;
-    } else if (f == "--deadline-ms")
+    } else if (f == "--robot")
+      a.robot = v;
+    else if (f == "--world")
+      a.world = v;
+    else if (f == "--planner")
+      a.planner = v;
+    else if (f == "--deadline-ms")
       a.deadline_ms = Number(f, v);
     else if (f == "--seed")
       a.seed = uint32_t(Number(f, v));
@@ -196,6 +209,108 @@ int Primitives(const Args& a) {
   return 0;
 }
 
+json JointsJson(const graspdb::runtime::JointVector& q) {
+  json j = json::array();
+  for (int k = 0; k < q.size(); ++k) j.push_back(q[k]);
+  return j;
+}
+
+int Pick(const Args& a) {
+  namespace rt = graspdb::runtime;
+  const auto start = std::chrono::steady_clock::now();
+  if (a.dbs.empty()) throw Failure{"pick needs at least one --db"};
+  if (a.robot.empty()) throw Failure{"pick needs --robot ARM.urdf"};
+  rt::PlanningOptions planning;
+  if (!rt::StringToPlannerKind(a.planner, &planning.planner))
+    throw Failure{"--planner expects lbkpiece or rrtconnect, got '" + a.planner + "'"};
+  rt::RobotModel robot;
+  std::string error;
+  if (!rt::RobotModel::LoadUrdf(a.robot, {}, &robot, &error)) throw Failure{error};
+  for (const std::string& w : robot.warnings()) std::cerr << "grasprt: warning: " << w << "\n";
+  rt::PickWorld world = rt::DefaultPickWorld(robot.dof());
+  if (!a.world.empty()) {
+    std::ifstream in(a.world, std::ios::binary);
+    if (!in) throw Failure{"cannot read world file " + a.world};
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (!rt::ParsePickWorld(text, robot.dof(), &world, &error)) throw Failure{a.world + ": " + error};
+  } else if (robot.dof() != 7) {
+    throw Failure{"the default world is for a 7-joint arm; give --world for this " + std::to_string(robot.dof()) +
+                  "-joint robot"};
+  }
+  const std::vector<Database> dbs = LoadDatabases(a.dbs);
+  const rt::ScanCloud scan = LoadScan(a.scan);
+  if (!scan.has_viewpoint) throw Failure{"the scan has no VIEWPOINT (camera pose X_WC): picking needs the world frame"};
+  const auto deadline = a.deadline_ms > 0 ? start + std::chrono::microseconds(long(a.deadline_ms * 1000))
+                                          : std::chrono::steady_clock::time_point::max();
+  rt::RecognitionRequest rreq;
+  for (const Database& d : dbs) rreq.databases.push_back(&d);
+  rreq.scan = &scan;
+  rreq.options.seed = a.seed;
+  rreq.options.preprocess.crop = Crop(a, scan);
+  rreq.deadline = deadline;
+  rreq.log = [](const std::string& m) { std::cerr << "grasprt: " << m << "\n"; };
+  rt::RecognitionWorkspace ws;
+  const rt::RecognitionResult rec = rt::Recognize(rreq, &ws);
+  if (!rec) throw Failure{std::string(rt::RecognitionStatusToString(rec.status)) + ": " + rec.message};
+
+  rt::PickRequest req;
+  req.databases = rreq.databases;
+  req.scan = &scan;
+  req.recognition = &rec;
+  req.robot = &robot;
+  req.world = world;
+  req.options.planning = planning;
+  req.options.seed = a.seed;
+  req.options.ik.seed = a.seed;
+  req.deadline = deadline;
+  const rt::PickResult r = rt::Pick(req);
+  if (r.status == rt::PickStatus::kInvalidRequest) throw Failure{r.reason};
+
+  json out = {{"status", rt::PickStatusToString(r.status)}, {"reason", r.reason}};
+  out["object"] = nullptr;
+  out["grasp"] = nullptr;
+  if (r) {
+    const rt::RecognizedObject& o = rec.objects[r.object];
+    out["object"] = {{"model", o.model}, {"rank", o.rank}, {"score", o.score}, {"X_WO", Matrix4(o.X_WO)}};
+    out["grasp"] = {{"key", r.grasp.key},
+                    {"X_WG", Matrix4(r.grasp.X_WG)},
+                    {"X_WPre", Matrix4(r.grasp.X_WPre)},
+                    {"width", r.grasp.width},
+                    {"score", r.grasp.score}};
+  }
+  json segments = json::array();
+  for (const rt::TimedPath& p : r.segments) {
+    json joints = json::array();
+    for (const auto& q : p.joints) joints.push_back(JointsJson(q));
+    segments.push_back({{"name", p.name}, {"joints", joints}, {"t", p.times}});
+  }
+  out["segments"] = segments;
+  out["joint_names"] = robot.joint_names();
+  out["planner"] = a.planner;
+  out["planning_order"] = r.planning_order;
+  const auto& c = r.candidates;
+  out["candidates"] = {{"total", c.total}, {"from_below", c.from_below}, {"height_map", c.height_map},
+                       {"ik", c.ik},       {"planning", c.planning},     {"not_evaluated", c.not_evaluated}};
+  const double total = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  out["timings_ms"] = {{"recognition", rec.timings.total},
+                       {"selection", r.timings.selection},
+                       {"ik", r.timings.ik},
+                       {"planning", r.timings.planning},
+                       {"total", total}};
+  Write(a.out, out);
+  std::cout << "pick: " << rt::PickStatusToString(r.status);
+  if (r)
+    std::cout << ", " << rec.objects[r.object].model << " (rank " << rec.objects[r.object].rank << ") by "
+              << r.grasp.key;
+  else
+    std::cout << ": " << r.reason;
+  std::cout << "; candidates " << c.total << ", from below " << c.from_below << ", height map " << c.height_map
+            << ", ik " << c.ik << ", planning " << c.planning << "; " << rec.objects.size() << " objects in "
+            << rec.timings.total << " ms, selection " << r.timings.selection << " ms, planning " << r.timings.planning
+            << " ms\n";
+  return r ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -207,6 +322,7 @@ int main(int argc, char** argv) {
   try {
     if (command == "detect") return Detect(Parse(argc, argv));
     if (command == "primitives") return Primitives(Parse(argc, argv));
+    if (command == "pick") return Pick(Parse(argc, argv));
     if (command == "--help" || command == "help" || command == "-h") {
       std::cout << kUsage;
       return 0;

@@ -1,13 +1,20 @@
 // graspsim: simulated transport-box scenes with ground truth.
 //   graspsim scene --objects dumbbell:6,pipe_tee:4 --seed 7 -o out/
 //            [--scale S] [--camera-height METRES] [--noise on|off] [--catalog FILE]
+//   graspsim clear --objects pipe_tee:10 --runs 10 --seed 3 -o clear/
+//            [--robot ARM.urdf] [--world WORLD.json] [--db A.graspdb ...] [--planner lbkpiece|rrtconnect]
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <iostream>
+#include <iterator>
+#include <map>
 #include <string>
 #include <vector>
 
+#include "graspdb/schema/file_io.h"
+#include "graspdb/sim/box_clearing.h"
 #include "graspdb/sim/scan_io.h"
 #include "graspdb/sim/scene.h"
 
@@ -23,7 +30,12 @@ const char kUsage[] =
     "usage: graspsim scene --objects MODEL:COUNT[,MODEL:COUNT...] -o DIR [--seed N] [--scale S]\n"
     "                      [--camera-height METRES] [--noise on|off] [--catalog FILE]\n"
     "  MODEL is a model of the catalogue (default models/objects/catalog.json) or a mesh file.\n"
-    "  Writes DIR/scan.pcd, DIR/truth.json, DIR/depth.png, DIR/labels.png.\n";
+    "  Writes DIR/scan.pcd, DIR/truth.json, DIR/depth.png, DIR/labels.png.\n"
+    "       graspsim clear --objects MODEL:COUNT[,...] -o DIR [--runs N] [--seed N] [--robot ARM.urdf]\n"
+    "                      [--world WORLD.json] [--db A.graspdb ...] [--planner lbkpiece|rrtconnect] [--catalog FILE]\n"
+    "  The box-clearing experiment: scan, recognise, pick, check the plan against the true geometry, remove\n"
+    "  the picked object and re-settle, until the box is empty or nothing can be picked. Writes\n"
+    "  DIR/table.md and DIR/table.json. Defaults: the shipped arm, world and databases.\n";
 
 double Number(const std::string& flag, const std::string& text) {
   char* end = nullptr;
@@ -84,6 +96,86 @@ int Scene(int argc, char** argv) {
   return 0;
 }
 
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw SimError("cannot read " + path);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+int Clear(int argc, char** argv) {
+  namespace rt = graspdb::runtime;
+  const std::string source = GRASPDB_SOURCE_DIR;
+  graspdb::sim::ClearRequest request;
+  request.catalog = source + "/models/objects/catalog.json";
+  std::string out, objects, robot_path = source + "/models/robots/iiwa14_graspdb.urdf", world_path,
+                            planner = "lbkpiece";
+  std::vector<std::string> db_paths;
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (i + 1 >= argc) throw SimError("option " + a + " needs a value (see graspsim --help)");
+    const std::string v = argv[++i];
+    if (a == "--objects")
+      objects = v;
+    else if (a == "-o")
+      out = v;
+    else if (a == "--runs") {
+      const double n = Number(a, v);
+      if (n < 1 || n > 1000 || n != std::floor(n))
+        throw SimError("--runs expects a whole number in [1, 1000], got '" + v + "'");
+      request.runs = int(n);
+    } else if (a == "--seed") {
+      const double s = Number(a, v);
+      if (s < 0 || s != std::floor(s) || s > 1e12) throw SimError("--seed expects a whole number, got '" + v + "'");
+      request.seed = uint64_t(s);
+    } else if (a == "--robot")
+      robot_path = v;
+    else if (a == "--world")
+      world_path = v;
+    else if (a == "--db")
+      db_paths.push_back(v);
+    else if (a == "--planner")
+      planner = v;
+    else if (a == "--catalog")
+      request.catalog = v;
+    else
+      throw SimError("unknown option " + a + " (see graspsim --help)");
+  }
+  if (objects.empty()) throw SimError("clear needs --objects MODEL:COUNT,...");
+  if (out.empty()) throw SimError("clear needs -o DIR");
+  request.objects = graspdb::sim::ParseObjectList(objects);
+  if (!rt::StringToPlannerKind(planner, &request.pick.planning.planner))
+    throw SimError("--planner expects lbkpiece or rrtconnect, got '" + planner + "'");
+  rt::RobotModel robot;
+  std::string error;
+  if (!rt::RobotModel::LoadUrdf(robot_path, {}, &robot, &error)) throw SimError(error);
+  request.robot = &robot;
+  request.world = rt::DefaultPickWorld(robot.dof());
+  if (!world_path.empty() && !rt::ParsePickWorld(ReadText(world_path), robot.dof(), &request.world, &error))
+    throw SimError(world_path + ": " + error);
+  // Databases: the ones given, else the shipped ones of the listed models.
+  std::vector<std::unique_ptr<rt::Database>> dbs;
+  if (db_paths.empty())
+    for (const auto& [model, count] : request.objects) db_paths.push_back(source + "/databases/" + model + ".graspdb");
+  for (const std::string& path : db_paths) {
+    auto db = std::make_unique<rt::Database>();
+    const auto r = rt::Database::Load(path, db.get());
+    if (!r) throw SimError(r.message);
+    request.databases[db->name()] = db.get();
+    dbs.push_back(std::move(db));
+  }
+  graspdb::sim::PrepareOutputDirectory(out);
+  graspdb::sim::ModelLibrary library(request.catalog);
+  request.library = &library;
+  request.log = [](const std::string& m) { std::cerr << "graspsim: " << m << "\n"; };
+  const graspdb::sim::ClearReport report = graspdb::sim::ClearBoxes(request);
+  const std::string md = graspdb::sim::ClearTableMarkdown(report);
+  if (!graspdb::schema::WriteFilesAtomically(
+          {{out + "/table.md", md}, {out + "/table.json", graspdb::sim::ClearTableJson(report)}}, &error))
+    throw SimError(error);
+  std::cout << md;
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -94,6 +186,7 @@ int main(int argc, char** argv) {
   const std::string command = argv[1];
   try {
     if (command == "scene") return Scene(argc, argv);
+    if (command == "clear") return Clear(argc, argv);
     if (command == "--help" || command == "help" || command == "-h") {
       std::cout << kUsage;
       return 0;

@@ -1,0 +1,72 @@
+// What the arm must not touch while it reaches for one target object: the
+// height map of everything else in the box, the box and table as exact
+// solids, the target itself (its artifact's signed-distance grid), and the
+// arm's own links. All poses are in the world frame W unless named otherwise.
+#pragma once
+
+#include <vector>
+
+#include "graspdb/runtime/height_map.h"
+#include "graspdb/runtime/robot_model.h"
+#include "graspdb/schema/types.h"
+
+namespace graspdb::runtime {
+
+// The transport box as the runtime knows it (DESIGN.md §3): floor top at
+// z = 0 in W, centred on the origin.
+struct BoxGeometry {
+  Eigen::Vector2d inner_size = Eigen::Vector2d(0.6, 0.4);
+  double wall_height = 0.2, wall_thickness = 0.01, floor_thickness = 0.01;
+  // Floor, four walls and the table top below them, as boxes in W.
+  std::vector<OrientedBox> Solids() const;
+  Eigen::AlignedBox2d InnerXY() const;
+  [[nodiscard]] bool IsValid(std::string* error) const;
+};
+
+// Exact tests between oriented boxes and spheres (grown by `margin`).
+bool BoxesOverlap(const OrientedBox& a, const OrientedBox& b, double margin);
+bool SphereOverlapsBox(const Eigen::Vector3d& center, double radius, const OrientedBox& box, double margin);
+
+struct CollisionCounters {
+  long robot_checks = 0, gripper_checks = 0;
+};
+
+class CollisionWorld {
+ public:
+  // `robot` has its gripper attached; `X_WB` is its base in W. The map, the
+  // target's grid and the robot must outlive this object.
+  CollisionWorld(const RobotModel* robot, const Eigen::Isometry3d& X_WB, const HeightMap* map,
+                 std::vector<OrientedBox> solids_W, double margin);
+  // The target: its signed-distance grid at X_WO.
+  void SetTarget(const DistanceGridView& grid, const Eigen::Isometry3d& X_WO);
+
+  // The whole arm at q: links and gripper against the map, the solids and
+  // the target, and links against each other. With `allow_gripper_target`
+  // the gripper may touch the target (the last, straight segment: its
+  // grasps were checked against the object offline).
+  bool RobotCollides(const JointVector& q, bool allow_gripper_target) const;
+  // The gripper alone at X_WG with its jaws `opening` apart.
+  bool GripperCollides(const Eigen::Isometry3d& X_WG, double opening, bool check_target) const;
+
+  const RobotModel& robot() const { return *robot_; }
+  const Eigen::Isometry3d& X_WB() const { return X_WB_; }
+  double margin() const { return margin_; }
+  const CollisionCounters& counters() const { return counters_; }
+
+ private:
+  bool BoxHitsEnvironment(const OrientedBox& box_W, bool check_target) const;
+  bool SphereHitsEnvironment(const Eigen::Vector3d& c_W, double r, bool check_target) const;
+
+  const RobotModel* robot_;
+  Eigen::Isometry3d X_WB_;
+  const HeightMap* map_;
+  std::vector<OrientedBox> solids_W_;
+  double margin_;
+  bool has_target_ = false;
+  DistanceGridView target_grid_;
+  Eigen::Isometry3d X_OW_ = Eigen::Isometry3d::Identity();
+  mutable CollisionCounters counters_;
+  mutable std::vector<Eigen::Isometry3d> X_BL_;  // scratch
+};
+
+}  // namespace graspdb::runtime

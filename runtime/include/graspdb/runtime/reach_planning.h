@@ -1,0 +1,103 @@
+// Reaching motions (DESIGN.md §1, §4 Planning): joint-space segments planned
+// with OMPL (LBKPIECE1 with a workspace projection, or RRTConnect), the
+// straight grasp segment as IK along the Cartesian line, path
+// simplification, and time parameterisation under the arm's limits.
+#pragma once
+
+#include <chrono>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "graspdb/runtime/collision_world.h"
+#include "graspdb/runtime/inverse_kinematics.h"
+
+namespace graspdb::runtime {
+
+enum class PlannerKind { kLbkpiece, kRrtConnect };
+const char* PlannerKindToString(PlannerKind kind);
+bool StringToPlannerKind(const std::string& text, PlannerKind* kind);
+
+struct PlanningOptions {
+  PlannerKind planner = PlannerKind::kLbkpiece;
+  double segment_time_limit = 2.0;   // s per joint-space segment
+  unsigned max_iterations = 200000;  // per segment; with the time limit, whichever comes first
+  double max_link_step = 0.01;       // m: no collision point moves more between two checked states
+  double projection_cell = 0.05;     // m: LBKPIECE's grid on the projected (wrist) position
+  double line_step = 0.005;          // m along the straight grasp segment
+  double max_joint_jump = 0.15;      // rad between neighbouring line points
+  bool simplify = true;
+  // Try the straight joint-space move before the planner (a planner would
+  // only add detours to a free straight move); off to compare planners.
+  bool straight_first = true;
+  [[nodiscard]] bool IsValid(std::string* error) const;
+};
+
+// A joint path with the time (s, from the segment's start) of each waypoint.
+struct TimedPath {
+  std::string name;
+  std::vector<JointVector> joints;
+  std::vector<double> times;
+  double duration() const { return times.empty() ? 0.0 : times.back(); }
+};
+
+// Stops at every waypoint; between two, each joint follows a trapezoidal
+// (or triangular) velocity profile stretched to the slowest joint's time.
+void TimeParameterize(const RobotModel& robot, TimedPath* path);
+
+// Seeds OMPL's random numbers once per process, before any planner exists
+// (DESIGN.md §4); later calls with another seed are ignored and say so.
+bool SeedOmplOnce(uint32_t seed);
+
+// The failure probability of each segment kind: a Beta prior updated by the
+// outcomes seen so far (what a caller keeps between picks).
+class SegmentFailureModel {
+ public:
+  SegmentFailureModel();
+  double Probability(const std::string& segment) const;
+  void Record(const std::string& segment, bool failed);
+  // Segment names, most likely to fail first (ties by name).
+  std::vector<std::string> Order(std::vector<std::string> segments) const;
+
+ private:
+  struct Counts {
+    double prior = 0.1, weight = 4.0;
+    int trials = 0, failures = 0;
+  };
+  std::map<std::string, Counts> counts_;
+};
+
+struct SegmentOutcome {
+  bool ok = false;
+  std::string reason;
+  double milliseconds = 0;
+  TimedPath path;
+};
+
+// Plans segments in one collision world (one target, one gripper opening).
+class ReachPlanner {
+ public:
+  ReachPlanner(const CollisionWorld* world, const PlanningOptions& options);
+  ~ReachPlanner();
+  // Joint space, from q_from to q_to, with the whole arm checked (the
+  // gripper may not touch the target).
+  SegmentOutcome PlanJoint(const std::string& name, const JointVector& q_from, const JointVector& q_to,
+                           std::chrono::steady_clock::time_point deadline);
+  // The TCP on the straight line from its pose at q_from to X_BG_to (base
+  // frame B), the gripper allowed to touch the target.
+  SegmentOutcome PlanLine(const std::string& name, const JointVector& q_from, const Eigen::Isometry3d& X_BG_to,
+                          const IkOptions& ik);
+  // Dense check of a joint path: each step moves no collision point more
+  // than options.max_link_step.
+  bool PathValid(const std::vector<JointVector>& joints, bool allow_gripper_target) const;
+  long states_checked() const;
+
+ private:
+  struct Ompl;
+  const CollisionWorld* world_;
+  PlanningOptions options_;
+  std::unique_ptr<Ompl> ompl_;
+};
+
+}  // namespace graspdb::runtime

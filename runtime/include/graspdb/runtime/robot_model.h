@@ -1,0 +1,117 @@
+// A serial arm read from a URDF (urdfdom): the chain of joints from the
+// root link to a tip link, forward kinematics, the TCP Jacobian, limits and
+// collision geometry. The gripper is mounted on the tip (the flange) from the
+// artifact's gripper description, which is the one its grasps were made for.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "graspdb/schema/types.h"
+
+namespace graspdb::runtime {
+
+using JointVector = Eigen::Matrix<double, Eigen::Dynamic, 1>;
+
+// A URDF collision shape of a link, in the link frame L.
+struct CollisionShape {
+  enum class Type { kSphere, kCylinder, kBox };
+  Type type = Type::kSphere;
+  Eigen::Isometry3d X_LS = Eigen::Isometry3d::Identity();  // shape frame (cylinder axis = z)
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();          // sphere (r), cylinder (r, length), box (x, y, z full)
+};
+
+// A sphere of the planner's conservative cover of a link's shapes, in L.
+struct CollisionSphere {
+  Eigen::Vector3d center_L = Eigen::Vector3d::Zero();
+  double radius = 0.0;
+};
+
+// A body moved by the chain: one URDF link (with its fixed children merged)
+// or the gripper's palm and fingers.
+struct RobotBody {
+  std::string name;
+  int joint = -1;  // the actuated joint that moves it (index into dof), -1 = base
+  Eigen::Isometry3d X_JL = Eigen::Isometry3d::Identity();  // body frame in the joint's frame
+  std::vector<CollisionShape> shapes;
+  std::vector<CollisionSphere> spheres;
+};
+
+struct RobotModelOptions {
+  std::string tip_link;  // empty: the end of the longest chain of actuated joints
+  // Spacing of the spheres that cover cylinders and boxes (m); smaller is
+  // tighter and slower.
+  double sphere_spacing = 0.04;
+};
+
+class RobotModel {
+ public:
+  // Reads the URDF at `path` (or the XML text). Fails, with a one-line
+  // reason, on parse errors, a tree without actuated joints, a continuous,
+  // prismatic or floating joint in the chain, or missing limits. Mesh
+  // collision geometry is skipped and listed in `warnings`.
+  [[nodiscard]] static bool LoadUrdf(const std::string& path, const RobotModelOptions& options, RobotModel* robot,
+                                     std::string* error);
+  [[nodiscard]] static bool ParseUrdf(const std::string& xml, const RobotModelOptions& options, RobotModel* robot,
+                                      std::string* error);
+
+  // Mounts the gripper on the tip link: its TCP at X_FG (flange frame F =
+  // the tip link's frame) and its palm and finger boxes as bodies.
+  void AttachGripper(const Gripper& gripper, double opening);
+
+  const std::string& name() const { return name_; }
+  int dof() const { return int(joint_names_.size()); }
+  const std::vector<std::string>& joint_names() const { return joint_names_; }
+  const JointVector& lower() const { return lower_; }
+  const JointVector& upper() const { return upper_; }
+  const JointVector& max_velocity() const { return velocity_; }
+  const JointVector& max_acceleration() const { return acceleration_; }
+  const std::vector<RobotBody>& bodies() const { return bodies_; }
+  const std::vector<std::string>& warnings() const { return warnings_; }
+  bool has_gripper() const { return gripper_bodies_ > 0; }
+  // Bodies from this index on are the gripper's (palm, fingers).
+  int gripper_body_begin() const { return int(bodies_.size()) - gripper_bodies_; }
+  const Gripper& gripper() const { return gripper_; }
+  // Bodies i, j whose collision is not checked (adjacent in the chain).
+  bool SkipPair(int i, int j) const;
+  // For joint k, a bound on how far any collision point beyond it lies from
+  // its axis (m): a step of |dq_k| moves such points at most |dq_k| * lever.
+  const JointVector& lever() const { return lever_; }
+
+  bool WithinLimits(const JointVector& q) const;
+  // Frames of the actuated joints (after their rotation by q), in the robot base frame B.
+  void JointFrames(const JointVector& q, std::vector<Eigen::Isometry3d>* X_BJ) const;
+  // Pose of every body in B.
+  void BodyPoses(const JointVector& q, std::vector<Eigen::Isometry3d>* X_BL) const;
+  Eigen::Isometry3d FlangePose(const JointVector& q) const;  // X_BF
+  Eigen::Isometry3d TcpPose(const JointVector& q) const;     // X_BG (flange without a gripper)
+  // Geometric Jacobian of the TCP in B (rows: linear velocity, angular velocity).
+  Eigen::Matrix<double, 6, Eigen::Dynamic> TcpJacobian(const JointVector& q) const;
+
+ private:
+  void UpdateLevers();
+
+  std::string name_;
+  std::vector<std::string> joint_names_;
+  // Joint k's frame in joint k-1's frame (k = 0: in B) at q = 0, and its axis in its own frame.
+  std::vector<Eigen::Isometry3d> X_PJ_;
+  std::vector<Eigen::Vector3d> axis_;
+  Eigen::Isometry3d X_JF_ = Eigen::Isometry3d::Identity();  // flange in the last joint's frame
+  Eigen::Isometry3d X_FG_ = Eigen::Isometry3d::Identity();
+  JointVector lower_, upper_, velocity_, acceleration_, lever_;
+  std::vector<RobotBody> bodies_;
+  int gripper_bodies_ = 0;
+  Gripper gripper_;
+  std::vector<std::string> warnings_;
+  RobotModelOptions options_;
+};
+
+// Covers a shape with spheres (conservatively: every point of the shape is
+// inside one), at most `spacing` apart along its long axis.
+std::vector<CollisionSphere> CoverWithSpheres(const CollisionShape& shape, double spacing);
+
+}  // namespace graspdb::runtime

@@ -1,0 +1,162 @@
+#include "graspdb/runtime/collision_world.h"
+
+#include <cmath>
+
+namespace graspdb::runtime {
+namespace {
+
+OrientedBox MakeBox(const Eigen::Vector3d& center, const Eigen::Vector3d& size) {
+  OrientedBox b;
+  b.X_WB.translation() = center;
+  b.half_extents = 0.5 * size;
+  return b;
+}
+
+}  // namespace
+
+std::vector<OrientedBox> BoxGeometry::Solids() const {
+  const double x = 0.5 * inner_size.x(), y = 0.5 * inner_size.y(), t = wall_thickness, h = wall_height;
+  const double f = floor_thickness;
+  return {
+      MakeBox({0, 0, -0.5 * f}, {2 * (x + t), 2 * (y + t), f}),
+      MakeBox({-(x + 0.5 * t), 0, 0.5 * h}, {t, 2 * (y + t), h}),
+      MakeBox({+(x + 0.5 * t), 0, 0.5 * h}, {t, 2 * (y + t), h}),
+      MakeBox({0, -(y + 0.5 * t), 0.5 * h}, {2 * x, t, h}),
+      MakeBox({0, +(y + 0.5 * t), 0.5 * h}, {2 * x, t, h}),
+      // The table the box stands on: 3 x 3 m, 5 cm thick.
+      MakeBox({0, 0, -f - 0.025}, {3.0, 3.0, 0.05}),
+  };
+}
+
+Eigen::AlignedBox2d BoxGeometry::InnerXY() const { return {-0.5 * inner_size, 0.5 * inner_size}; }
+
+bool BoxGeometry::IsValid(std::string* error) const {
+  if (!(inner_size.minCoeff() > 0.05 && inner_size.maxCoeff() < 5.0 && wall_height > 0 && wall_height < 2.0 &&
+        wall_thickness > 0 && floor_thickness > 0)) {
+    *error = "box needs inner size in (0.05, 5) m and positive wall height and thicknesses";
+    return false;
+  }
+  return true;
+}
+
+bool BoxesOverlap(const OrientedBox& a, const OrientedBox& b, double margin) {
+  // Separating-axis test: 3 + 3 face normals and 9 edge cross products.
+  const Eigen::Matrix3d& A = a.X_WB.linear();
+  const Eigen::Matrix3d& B = b.X_WB.linear();
+  const Eigen::Vector3d ha = a.half_extents + Eigen::Vector3d::Constant(margin), hb = b.half_extents;
+  const Eigen::Matrix3d R = A.transpose() * B;
+  const Eigen::Matrix3d absR = R.cwiseAbs() + Eigen::Matrix3d::Constant(1e-9);
+  const Eigen::Vector3d t = A.transpose() * (b.X_WB.translation() - a.X_WB.translation());
+  for (int i = 0; i < 3; ++i)
+    if (std::abs(t[i]) > ha[i] + absR.row(i).dot(hb)) return false;
+  for (int j = 0; j < 3; ++j)
+    if (std::abs(t.dot(R.col(j))) > absR.col(j).dot(ha) + hb[j]) return false;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      const int i1 = (i + 1) % 3, i2 = (i + 2) % 3, j1 = (j + 1) % 3, j2 = (j + 2) % 3;
+      const double ra = ha[i1] * absR(i2, j) + ha[i2] * absR(i1, j);
+      const double rb = hb[j1] * absR(i, j2) + hb[j2] * absR(i, j1);
+      if (std::abs(t[i2] * R(i1, j) - t[i1] * R(i2, j)) > ra + rb) return false;
+    }
+  return true;
+}
+
+bool SphereOverlapsBox(const Eigen::Vector3d& center, double radius, const OrientedBox& box, double margin) {
+  const Eigen::Vector3d p = box.X_WB.inverse() * center;
+  const Eigen::Vector3d closest = p.cwiseMax(-box.half_extents).cwiseMin(box.half_extents);
+  const double r = radius + margin;
+  return (p - closest).squaredNorm() <= r * r;
+}
+
+CollisionWorld::CollisionWorld(const RobotModel* robot, const Eigen::Isometry3d& X_WB, const HeightMap* map,
+                               std::vector<OrientedBox> solids_W, double margin)
+    : robot_(robot), X_WB_(X_WB), map_(map), solids_W_(std::move(solids_W)), margin_(margin) {}
+
+void CollisionWorld::SetTarget(const DistanceGridView& grid, const Eigen::Isometry3d& X_WO) {
+  has_target_ = grid.values != nullptr && grid.dims.minCoeff() > 0;
+  target_grid_ = grid;
+  X_OW_ = X_WO.inverse();
+}
+
+bool CollisionWorld::SphereHitsEnvironment(const Eigen::Vector3d& c_W, double r, bool check_target) const {
+  if (map_ && map_->CollidesSphere(c_W, r, margin_)) return true;
+  for (const OrientedBox& s : solids_W_)
+    if (SphereOverlapsBox(c_W, r, s, margin_)) return true;
+  return check_target && has_target_ && target_grid_.SignedDistance(X_OW_ * c_W) < r + margin_;
+}
+
+bool CollisionWorld::BoxHitsEnvironment(const OrientedBox& box_W, bool check_target) const {
+  if (map_ && map_->Collides(box_W, margin_)) return true;
+  for (const OrientedBox& s : solids_W_)
+    if (BoxesOverlap(box_W, s, margin_)) return true;
+  if (!check_target || !has_target_) return false;
+  // The grid's distance is a lower bound outside it, so a box whose centre
+  // is farther than its half diagonal cannot touch the target.
+  const Eigen::Vector3d c_O = X_OW_ * box_W.X_WB.translation();
+  if (target_grid_.SignedDistance(c_O) > box_W.half_extents.norm() + margin_) return false;
+  // Otherwise sample the box's faces at most 5 mm apart.
+  const Eigen::Isometry3d X_OB = X_OW_ * box_W.X_WB;
+  const Eigen::Vector3d& h = box_W.half_extents;
+  for (int axis = 0; axis < 3; ++axis) {
+    const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+    const int nu = std::max(1, int(std::ceil(2 * h[u] / 0.005))), nv = std::max(1, int(std::ceil(2 * h[v] / 0.005)));
+    for (int side = -1; side <= 1; side += 2)
+      for (int i = 0; i <= nu; ++i)
+        for (int j = 0; j <= nv; ++j) {
+          Eigen::Vector3d p;
+          p[axis] = side * h[axis];
+          p[u] = -h[u] + 2 * h[u] * i / nu;
+          p[v] = -h[v] + 2 * h[v] * j / nv;
+          if (target_grid_.SignedDistance(X_OB * p) < margin_) return true;
+        }
+  }
+  return false;
+}
+
+bool CollisionWorld::GripperCollides(const Eigen::Isometry3d& X_WG, double opening, bool check_target) const {
+  ++counters_.gripper_checks;
+  for (const GripperBox& g : robot_->gripper().CollisionBoxes(opening)) {
+    OrientedBox b;
+    b.X_WB = X_WG * Eigen::Translation3d(g.center_G);
+    b.half_extents = g.half_extents;
+    if (BoxHitsEnvironment(b, check_target)) return true;
+  }
+  return false;
+}
+
+bool CollisionWorld::RobotCollides(const JointVector& q, bool allow_gripper_target) const {
+  ++counters_.robot_checks;
+  robot_->BodyPoses(q, &X_BL_);
+  const std::vector<RobotBody>& bodies = robot_->bodies();
+  const int gripper_begin = robot_->gripper_body_begin();
+  for (size_t i = 0; i < bodies.size(); ++i) {
+    const Eigen::Isometry3d X_WL = X_WB_ * X_BL_[i];
+    if (int(i) >= gripper_begin) {
+      for (const CollisionShape& s : bodies[i].shapes) {
+        OrientedBox b;
+        b.X_WB = X_WL * s.X_LS;
+        b.half_extents = 0.5 * s.size;
+        if (BoxHitsEnvironment(b, !allow_gripper_target)) return true;
+      }
+      continue;
+    }
+    if (bodies[i].joint < 0) continue;  // the base stands where it stands
+    for (const CollisionSphere& s : bodies[i].spheres)
+      if (SphereHitsEnvironment(X_WL * s.center_L, s.radius, true)) return true;
+  }
+  // Self-collision between the spheres of non-adjacent bodies.
+  for (size_t i = 0; i < bodies.size(); ++i)
+    for (size_t j = i + 1; j < bodies.size(); ++j) {
+      if (robot_->SkipPair(int(i), int(j))) continue;
+      for (const CollisionSphere& a : bodies[i].spheres) {
+        const Eigen::Vector3d pa = X_BL_[i] * a.center_L;
+        for (const CollisionSphere& b : bodies[j].spheres) {
+          const double r = a.radius + b.radius;
+          if ((pa - X_BL_[j] * b.center_L).squaredNorm() < r * r) return true;
+        }
+      }
+    }
+  return false;
+}
+
+}  // namespace graspdb::runtime

@@ -1,0 +1,349 @@
+#include "graspdb/runtime/pick.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <memory>
+
+namespace graspdb::runtime {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Ms(Clock::time_point since) { return std::chrono::duration<double, std::milli>(Clock::now() - since).count(); }
+
+// X_OO' of the copies of a grasp that the artifact's symmetries allow: each
+// discrete symmetry once, and quarter turns about each continuous axis.
+std::vector<Eigen::Isometry3d> SymmetricVariants(const schema::ArtifactView& model) {
+  std::vector<Eigen::Isometry3d> variants = {Eigen::Isometry3d::Identity()};
+  for (const Symmetry& s : model.symmetries) {
+    if (s.kind == SymmetryKind::kDiscreteRotation) {
+      for (uint32_t k = 1; k < std::max<uint32_t>(s.order, 2); ++k) variants.push_back(s.Transform(k * s.angle));
+    } else {
+      for (int k = 1; k < 4; ++k) variants.push_back(s.Transform(k * M_PI / 2));
+    }
+  }
+  return variants;
+}
+
+}  // namespace
+
+const char* PickStatusToString(PickStatus status) {
+  switch (status) {
+    case PickStatus::kOk:
+      return "ok";
+    case PickStatus::kNoObjects:
+      return "no_objects";
+    case PickStatus::kNoFeasibleGrasp:
+      return "no_feasible_grasp";
+    case PickStatus::kTimeout:
+      return "timeout";
+    case PickStatus::kInvalidRequest:
+      return "invalid_request";
+  }
+  return "unknown";
+}
+
+bool PickWorld::IsValid(const RobotModel& robot, std::string* error) const {
+  if (!box.IsValid(error)) return false;
+  if (q_start.size() != robot.dof()) {
+    *error = "start configuration has " + std::to_string(q_start.size()) + " joints, the robot " +
+             std::to_string(robot.dof());
+    return false;
+  }
+  if (!robot.WithinLimits(q_start)) {
+    *error = "start configuration is outside the robot's joint limits";
+    return false;
+  }
+  if (!X_WB.matrix().allFinite() || !(over_box_height > box.wall_height)) {
+    *error = "world needs a finite robot base pose and over_box_height above the walls";
+    return false;
+  }
+  return true;
+}
+
+PickWorld DefaultPickWorld(int dof) {
+  PickWorld w;
+  // Beside the middle of the box's long side, the base's +x facing the box.
+  w.X_WB.translation() = Eigen::Vector3d(0.0, -0.62, 0.0);
+  w.X_WB.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  w.q_start = JointVector::Zero(dof);
+  if (dof == 7) w.q_start << 0.0, -0.2, 0.0, -1.6, 0.0, 1.3, 0.0;
+  return w;
+}
+
+bool PickOptions::IsValid(std::string* error) const {
+  if (!height_map.IsValid(error) || !ik.IsValid(error) || !planning.IsValid(error)) return false;
+  if (!(max_approach_angle > 0 && max_approach_angle <= M_PI) || !(collision_margin >= 0 && collision_margin < 0.1) ||
+      !(own_point_distance >= 0 && own_point_distance < 0.1) || !(max_grasp_retreat >= 0 && max_grasp_retreat < 0.1) ||
+      max_planned < 1) {
+    *error =
+        "pick options need max_approach_angle in (0, pi], collision_margin and own_point_distance in [0, 0.1) m, "
+        "max_planned >= 1";
+    return false;
+  }
+  return true;
+}
+
+void WorldPoints(const ScanCloud& scan, std::vector<Eigen::Vector3f>* points_W) {
+  points_W->resize(scan.points_C.size());
+  const Eigen::Isometry3f X_WC = scan.X_WC.cast<float>();
+  for (size_t i = 0; i < scan.points_C.size(); ++i) {
+    const Eigen::Vector3f& p = scan.points_C[i];
+    (*points_W)[i] = p.allFinite() ? Eigen::Vector3f(X_WC * p) : p;
+  }
+}
+
+PickResult Pick(const PickRequest& request) {
+  const Clock::time_point start = Clock::now();
+  PickResult result;
+  auto fail = [&](PickStatus status, std::string reason) {
+    result.status = status;
+    result.reason = std::move(reason);
+    result.timings.total = Ms(start);
+    return result;
+  };
+  std::string error;
+  if (!request.scan || !request.recognition || !request.robot)
+    return fail(PickStatus::kInvalidRequest, "a pick needs a scan, a recognition result and a robot");
+  if (!request.options.IsValid(&error) || !request.world.IsValid(*request.robot, &error))
+    return fail(PickStatus::kInvalidRequest, error);
+  if (!request.scan->has_viewpoint)
+    return fail(PickStatus::kInvalidRequest, "the scan has no VIEWPOINT (camera pose): grasping needs the world frame");
+  const RecognitionResult& recognition = *request.recognition;
+  for (const RecognizedObject& o : recognition.objects)
+    if (o.database >= request.databases.size() || !request.databases[o.database])
+      return fail(PickStatus::kInvalidRequest, "a recognised object refers to a database the request lacks");
+  if (recognition.objects.empty()) return fail(PickStatus::kNoObjects, "no object was recognised in the scan");
+  const PickOptions& options = request.options;
+  const PickWorld& world = request.world;
+  SeedOmplOnce(options.seed);
+  SegmentFailureModel local_failures;
+  SegmentFailureModel& failures = request.failure_model ? *request.failure_model : local_failures;
+  const Eigen::Isometry3d X_BW = world.X_WB.inverse();
+  PickWorkspace local_workspace;
+  PickWorkspace& workspace = request.workspace ? *request.workspace : local_workspace;
+  WorldPoints(*request.scan, &workspace.points_W);
+  const std::vector<Eigen::Vector3f>& points_W = workspace.points_W;
+  const std::vector<OrientedBox> solids = world.box.Solids();
+
+  // Stage 1: every grasp of every object, placed; those from below dropped.
+  std::vector<GraspCandidate>& candidates = result.all_candidates;
+  for (size_t o = 0; o < recognition.objects.size(); ++o) {
+    const RecognizedObject& object = recognition.objects[o];
+    const schema::ArtifactView& model = request.databases[object.database]->artifact();
+    const std::vector<Eigen::Isometry3d> variants = SymmetricVariants(model);
+    for (size_t g = 0; g < model.grasps.size(); ++g)
+      for (size_t v = 0; v < variants.size(); ++v) {
+        GraspCandidate c;
+        c.object = o;
+        c.grasp = g;
+        c.variant = int(v);
+        c.X_WG = object.X_WO * variants[v] * model.grasps[g].X_OG;
+        c.X_WPre = object.X_WO * variants[v] * model.grasps[g].X_OPre;
+        c.width = model.grasps[g].width;
+        c.score = model.grasps[g].score;
+        c.object_rank = object.rank;
+        const double down = -c.X_WG.linear().col(2).z();  // cosine between approach and -z
+        if (down < std::cos(options.max_approach_angle)) c.removed_by = "from_below";
+        candidates.push_back(c);
+      }
+  }
+  result.candidates.total = int(candidates.size());
+
+  // Stage 2: gripper at grasp and pre-grasp against the target's height map
+  // (everything but the target) and the box.
+  std::map<size_t, HeightMap> maps;
+  auto map_for = [&](size_t o) -> const HeightMap& {
+    auto it = maps.find(o);
+    if (it != maps.end()) return it->second;
+    const RecognizedObject& object = recognition.objects[o];
+    // The target's own points: its support, and every point within
+    // options.own_point_distance of its placed surface (edge pixels and
+    // noise that recognition did not assign to it).
+    const DistanceGridView& grid = request.databases[object.database]->artifact().distance_grid;
+    const Eigen::Isometry3d X_OW = object.X_WO.inverse();
+    std::vector<char>& own = workspace.own;
+    own.assign(points_W.size(), 0);
+    for (int i : object.support)
+      if (i >= 0 && size_t(i) < own.size()) own[i] = 1;
+    const Eigen::AlignedBox3d near_grid(grid.origin - Eigen::Vector3d::Constant(options.own_point_distance),
+                                        grid.origin +
+                                            grid.voxel * (grid.dims - Eigen::Vector3i::Ones()).cast<double>() +
+                                            Eigen::Vector3d::Constant(options.own_point_distance));
+    for (size_t i = 0; i < points_W.size(); ++i) {
+      if (own[i] || !points_W[i].allFinite()) continue;
+      const Eigen::Vector3d p_O = X_OW * points_W[i].cast<double>();
+      if (near_grid.contains(p_O) && grid.SignedDistance(p_O) < options.own_point_distance) own[i] = 1;
+    }
+    return maps
+        .emplace(o, HeightMap::Build(points_W, own, object.X_WO.translation().head<2>(), world.box.InnerXY(),
+                                     options.height_map))
+        .first->second;
+  };
+  std::map<size_t, std::unique_ptr<RobotModel>> robots;  // per opening, keyed by object+grasp width in 0.1 mm
+  auto robot_for = [&](const GraspCandidate& c) -> const RobotModel& {
+    const schema::ArtifactView& model = request.databases[recognition.objects[c.object].database]->artifact();
+    const double opening = std::min(model.gripper.max_opening, c.width + model.gripper.clearance);
+    const size_t key = c.object * 1000000 + size_t(std::lround(opening * 1e4));
+    auto& slot = robots[key];
+    if (!slot) {
+      slot = std::make_unique<RobotModel>(*request.robot);
+      slot->AttachGripper(model.gripper, opening);
+    }
+    return *slot;
+  };
+  for (const GraspCandidate& c : candidates)
+    if (!c.removed_by.empty()) ++result.candidates.from_below;
+  // Objects are pruned lazily, in rank order: a pick that succeeds on the
+  // first object never builds the others' height maps.
+  std::vector<char> pruned(recognition.objects.size(), 0);
+  auto prune_object = [&](size_t object) {
+    if (pruned[object]) return;
+    pruned[object] = 1;
+    for (GraspCandidate& c : candidates) {
+      if (c.object != object || !c.removed_by.empty()) continue;
+      const HeightMap& map = map_for(c.object);
+      const RobotModel& robot = robot_for(c);
+      const CollisionWorld check(&robot, world.X_WB, &map, solids, options.collision_margin);
+      const double opening = std::min(robot.gripper().max_opening, c.width + robot.gripper().clearance);
+      // The stored depth centres the pads on the object; when the fingertips
+      // would touch what lies under it, a shallower grasp (backed off along
+      // the approach, the contact still on the pads) is the same grasp.
+      const double max_retreat =
+          std::max(0.0, std::min(options.max_grasp_retreat, 0.5 * robot.gripper().pad_length - 0.005));
+      bool free = false;
+      for (double retreat = 0.0; retreat <= max_retreat + 1e-9 && !free; retreat += 0.004) {
+        const Eigen::Isometry3d X_WG = c.X_WG * Eigen::Translation3d(0, 0, -retreat);
+        const Eigen::Isometry3d X_WPre = c.X_WPre * Eigen::Translation3d(0, 0, -retreat);
+        if (!check.GripperCollides(X_WG, opening, false) && !check.GripperCollides(X_WPre, opening, false)) {
+          c.X_WG = X_WG;
+          c.X_WPre = X_WPre;
+          c.retreat = retreat;
+          free = true;
+        }
+      }
+      if (!free) {
+        c.removed_by = "height_map";
+        ++result.candidates.height_map;
+      }
+    }
+  };
+
+  // Ranked: object rank, then grasp score, then the artifact's order.
+  std::vector<size_t> order;
+  for (size_t i = 0; i < candidates.size(); ++i)
+    if (candidates[i].removed_by != "from_below") order.push_back(i);
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    const GraspCandidate &x = candidates[a], &y = candidates[b];
+    if (x.object_rank != y.object_rank) return x.object_rank < y.object_rank;
+    if (x.score != y.score) return x.score > y.score;
+    return std::make_pair(x.grasp, x.variant) < std::make_pair(y.grasp, y.variant);
+  });
+
+  // The over-the-box configuration: seeded from the start.
+  Eigen::Isometry3d X_WOver = Eigen::Isometry3d::Identity();
+  X_WOver.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();  // approach = -z of W
+  X_WOver.translation() = Eigen::Vector3d(0, 0, world.over_box_height);
+
+  int planned = 0;
+  bool first_through_ik = false;
+  std::string last_reason;
+  JointVector q_over;
+  bool have_over = false;
+  for (size_t rank = 0; rank < order.size(); ++rank) {
+    if (Clock::now() > request.deadline)
+      return fail(PickStatus::kTimeout, "the deadline passed during grasp selection");
+    GraspCandidate& c = candidates[order[rank]];
+    if (planned >= options.max_planned) break;
+    prune_object(c.object);
+    if (!c.removed_by.empty()) continue;
+    const RecognizedObject& object = recognition.objects[c.object];
+    const schema::ArtifactView& model = request.databases[object.database]->artifact();
+    const RobotModel& robot = robot_for(c);
+    const HeightMap& map = map_for(c.object);
+    CollisionWorld check(&robot, world.X_WB, &map, solids, options.collision_margin);
+    check.SetTarget(model.distance_grid, object.X_WO);
+
+    // Stage 3: collision-free IK for the pre-grasp, then the grasp from it.
+    const Clock::time_point ik_start = Clock::now();
+    if (!have_over) {
+      const IkResult over = SolveIkFromSeeds(robot, X_BW * X_WOver, {world.q_start}, options.ik,
+                                             [&](const JointVector& q) { return !check.RobotCollides(q, false); });
+      if (!over) return fail(PickStatus::kNoFeasibleGrasp, "the arm cannot reach its waypoint over the box");
+      q_over = over.q;
+      have_over = true;
+    }
+    const IkResult pre = SolveIkFromSeeds(robot, X_BW * c.X_WPre, {q_over, world.q_start}, options.ik,
+                                          [&](const JointVector& q) { return !check.RobotCollides(q, false); });
+    IkResult grasp;
+    if (pre) {
+      grasp = SolveIk(robot, X_BW * c.X_WG, pre.q, options.ik);
+      grasp.ok = grasp.ok && robot.WithinLimits(grasp.q) && !check.RobotCollides(grasp.q, true);
+    }
+    result.timings.ik += Ms(ik_start);
+    if (!pre || !grasp) {
+      c.removed_by = "ik";
+      ++result.candidates.ik;
+      last_reason = "no collision-free IK for the pre-grasp or grasp";
+      continue;
+    }
+    if (!first_through_ik) {
+      first_through_ik = true;
+      result.timings.selection = Ms(start);
+    }
+
+    // Stage 4: the segments, the one most likely to fail first.
+    const Clock::time_point plan_start = Clock::now();
+    ++planned;
+    ReachPlanner planner(&check, options.planning);
+    const std::vector<std::string> path_order = {"over_box", "to_pregrasp", "approach"};
+    result.planning_order = options.fixed_segment_order ? path_order : failures.Order(path_order);
+    std::map<std::string, SegmentOutcome> outcomes;
+    bool all_ok = true;
+    for (const std::string& name : result.planning_order) {
+      SegmentOutcome s;
+      if (name == "over_box")
+        s = planner.PlanJoint(name, world.q_start, q_over, request.deadline);
+      else if (name == "to_pregrasp")
+        s = planner.PlanJoint(name, q_over, pre.q, request.deadline);
+      else
+        s = planner.PlanLine(name, pre.q, X_BW * c.X_WG, options.ik);
+      failures.Record(name, !s.ok);
+      if (!s.ok) {
+        all_ok = false;
+        last_reason = name + ": " + s.reason;
+        break;
+      }
+      outcomes[name] = std::move(s);
+    }
+    result.timings.planning += Ms(plan_start);
+    if (!all_ok) {
+      c.removed_by = "planning";
+      ++result.candidates.planning;
+      continue;
+    }
+    c.key = model.grasps[c.grasp].Key() + (c.variant ? "/sym" + std::to_string(c.variant) : "");
+    result.object = int(c.object);
+    result.grasp = c;
+    result.q_pregrasp = pre.q;
+    result.q_grasp = outcomes["approach"].path.joints.back();
+    for (const std::string& name : path_order) result.segments.push_back(std::move(outcomes[name].path));
+    for (const GraspCandidate& other : candidates)
+      if (other.removed_by.empty() && !pruned[other.object]) ++result.candidates.not_evaluated;
+    result.timings.total = Ms(start);
+    return result;
+  }
+  if (!first_through_ik) result.timings.selection = Ms(start);
+  for (const GraspCandidate& other : candidates)
+    if (other.removed_by.empty() && !pruned[other.object]) ++result.candidates.not_evaluated;
+  const CandidateCounts& n = result.candidates;
+  last_reason = "of " + std::to_string(n.total) + " candidates on " + std::to_string(recognition.objects.size()) +
+                " objects, " + std::to_string(n.from_below) + " approach from below, " + std::to_string(n.height_map) +
+                " hit the height map or box, " + std::to_string(n.ik) + " have no collision-free IK, " +
+                std::to_string(n.planning) + " no plan" + (n.planning ? " (last: " + last_reason + ")" : "") +
+                (planned >= options.max_planned ? "; stopped after " + std::to_string(planned) + " planned" : "");
+  return fail(PickStatus::kNoFeasibleGrasp, last_reason);
+}
+
+}  // namespace graspdb::runtime

@@ -1,0 +1,292 @@
+#include "graspdb/runtime/reach_planning.h"
+
+#include <cmath>
+#include <mutex>
+
+#include <ompl/base/MotionValidator.h>
+#include <ompl/base/ProjectionEvaluator.h>
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/base/terminationconditions/IterationTerminationCondition.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/PathSimplifier.h>
+#include <ompl/geometric/planners/kpiece/LBKPIECE1.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
+namespace graspdb::runtime {
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+const char* PlannerKindToString(PlannerKind kind) { return kind == PlannerKind::kLbkpiece ? "lbkpiece" : "rrtconnect"; }
+
+bool StringToPlannerKind(const std::string& text, PlannerKind* kind) {
+  if (text == "lbkpiece")
+    *kind = PlannerKind::kLbkpiece;
+  else if (text == "rrtconnect")
+    *kind = PlannerKind::kRrtConnect;
+  else
+    return false;
+  return true;
+}
+
+bool PlanningOptions::IsValid(std::string* error) const {
+  if (!(segment_time_limit > 0 && segment_time_limit <= 600) || max_iterations < 1 || !(max_link_step > 1e-4) ||
+      !(projection_cell > 1e-3) || !(line_step > 1e-4) || !(max_joint_jump > 0)) {
+    *error = "planning options need segment_time_limit in (0, 600] s, max_iterations >= 1 and positive steps";
+    return false;
+  }
+  return true;
+}
+
+bool SeedOmplOnce(uint32_t seed) {
+  static std::once_flag once;
+  static uint32_t used = 0;
+  std::call_once(once, [&] {
+    // OMPL prints every planner's start and end at INFO; graspdb reports its own outcome.
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    ompl::RNG::setSeed(seed);
+    used = seed;
+  });
+  return used == seed;
+}
+
+void TimeParameterize(const RobotModel& robot, TimedPath* path) {
+  path->times.assign(path->joints.size(), 0.0);
+  for (size_t i = 1; i < path->joints.size(); ++i) {
+    double slowest = 0.0;
+    for (int k = 0; k < robot.dof(); ++k) {
+      const double d = std::abs(path->joints[i][k] - path->joints[i - 1][k]);
+      const double v = robot.max_velocity()[k], a = robot.max_acceleration()[k];
+      slowest = std::max(slowest, d >= v * v / a ? d / v + v / a : 2.0 * std::sqrt(d / a));
+    }
+    path->times[i] = path->times[i - 1] + slowest;
+  }
+}
+
+SegmentFailureModel::SegmentFailureModel() {
+  // Priors from what fails most in a pile: the straight grasp line runs
+  // between neighbours, the pre-grasp sits over the pile, the transfer over
+  // the box is almost always free.
+  counts_["approach"].prior = 0.30;
+  counts_["to_pregrasp"].prior = 0.20;
+  counts_["over_box"].prior = 0.05;
+}
+
+double SegmentFailureModel::Probability(const std::string& segment) const {
+  const auto it = counts_.find(segment);
+  const Counts c = it == counts_.end() ? Counts() : it->second;
+  return (c.failures + c.prior * c.weight) / (c.trials + c.weight);
+}
+
+void SegmentFailureModel::Record(const std::string& segment, bool failed) {
+  Counts& c = counts_[segment];
+  ++c.trials;
+  if (failed) ++c.failures;
+}
+
+std::vector<std::string> SegmentFailureModel::Order(std::vector<std::string> segments) const {
+  std::stable_sort(segments.begin(), segments.end(),
+                   [&](const std::string& a, const std::string& b) { return Probability(a) > Probability(b); });
+  return segments;
+}
+
+namespace {
+
+JointVector FromState(const ob::State* s, int dof) {
+  const auto* v = s->as<ob::RealVectorStateSpace::StateType>();
+  return Eigen::Map<const JointVector>(v->values, dof);
+}
+
+// The wrist centre's position: a projection that spreads the arm's reachable
+// configurations over a 3-D grid of cells (OMPL's default projection for a
+// 7-D real vector space keeps only two joint angles, ompl issue 247).
+class WristProjection : public ob::ProjectionEvaluator {
+ public:
+  WristProjection(const ob::StateSpacePtr& space, const RobotModel* robot, double cell)
+      : ob::ProjectionEvaluator(space), robot_(robot), cell_(cell) {}
+  unsigned int getDimension() const override { return 3; }
+  void defaultCellSizes() override { cellSizes_.assign(3, cell_); }
+  void project(const ob::State* state, Eigen::Ref<Eigen::VectorXd> projection) const override {
+    robot_->JointFrames(FromState(state, robot_->dof()), &frames_);
+    projection = frames_[std::max(0, robot_->dof() - 2)].translation();
+  }
+
+ private:
+  const RobotModel* robot_;
+  double cell_;
+  mutable std::vector<Eigen::Isometry3d> frames_;
+};
+
+// Steps so that no collision point moves more than max_step between checks
+// (DESIGN.md §4: bound the displacement of every link point, not joint steps).
+int DenseSteps(const RobotModel& robot, const JointVector& a, const JointVector& b, double max_step) {
+  const double travel = (b - a).cwiseAbs().dot(robot.lever());
+  return std::max(1, int(std::ceil(travel / max_step)));
+}
+
+class DenseMotionValidator : public ob::MotionValidator {
+ public:
+  DenseMotionValidator(const ob::SpaceInformationPtr& si, const CollisionWorld* world, double max_step)
+      : ob::MotionValidator(si), world_(world), max_step_(max_step) {}
+  bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
+    std::pair<ob::State*, double> unused{nullptr, 0.0};
+    return checkMotion(s1, s2, unused);
+  }
+  bool checkMotion(const ob::State* s1, const ob::State* s2, std::pair<ob::State*, double>& last_valid) const override {
+    const int dof = world_->robot().dof();
+    const JointVector a = FromState(s1, dof), b = FromState(s2, dof);
+    const int n = DenseSteps(world_->robot(), a, b, max_step_);
+    for (int i = 1; i <= n; ++i) {
+      const double t = double(i) / n;
+      if (world_->RobotCollides(a + t * (b - a), false)) {
+        const double valid_t = double(i - 1) / n;
+        if (last_valid.first) si_->getStateSpace()->interpolate(s1, s2, valid_t, last_valid.first);
+        last_valid.second = valid_t;
+        ++invalid_;
+        return false;
+      }
+    }
+    ++valid_;
+    return true;
+  }
+
+ private:
+  const CollisionWorld* world_;
+  double max_step_;
+};
+
+}  // namespace
+
+struct ReachPlanner::Ompl {
+  std::shared_ptr<ob::RealVectorStateSpace> space;
+  ob::SpaceInformationPtr si;
+};
+
+ReachPlanner::ReachPlanner(const CollisionWorld* world, const PlanningOptions& options)
+    : world_(world), options_(options), ompl_(std::make_unique<Ompl>()) {
+  const RobotModel& robot = world->robot();
+  ompl_->space = std::make_shared<ob::RealVectorStateSpace>(robot.dof());
+  ob::RealVectorBounds bounds(robot.dof());
+  for (int k = 0; k < robot.dof(); ++k) bounds.setLow(k, robot.lower()[k]), bounds.setHigh(k, robot.upper()[k]);
+  ompl_->space->setBounds(bounds);
+  ompl_->space->registerDefaultProjection(
+      std::make_shared<WristProjection>(ompl_->space, &robot, options.projection_cell));
+  ompl_->si = std::make_shared<ob::SpaceInformation>(ompl_->space);
+  ompl_->si->setStateValidityChecker(
+      [world](const ob::State* s) { return !world->RobotCollides(FromState(s, world->robot().dof()), false); });
+  ompl_->si->setMotionValidator(std::make_shared<DenseMotionValidator>(ompl_->si, world, options.max_link_step));
+  ompl_->si->setup();
+}
+
+ReachPlanner::~ReachPlanner() = default;
+
+long ReachPlanner::states_checked() const { return world_->counters().robot_checks; }
+
+bool ReachPlanner::PathValid(const std::vector<JointVector>& joints, bool allow_gripper_target) const {
+  for (size_t i = 0; i < joints.size(); ++i) {
+    if (i == 0) {
+      if (world_->RobotCollides(joints[0], allow_gripper_target)) return false;
+      continue;
+    }
+    const int n = DenseSteps(world_->robot(), joints[i - 1], joints[i], options_.max_link_step);
+    for (int s = 1; s <= n; ++s)
+      if (world_->RobotCollides(joints[i - 1] + (double(s) / n) * (joints[i] - joints[i - 1]), allow_gripper_target))
+        return false;
+  }
+  return true;
+}
+
+SegmentOutcome ReachPlanner::PlanJoint(const std::string& name, const JointVector& q_from, const JointVector& q_to,
+                                       std::chrono::steady_clock::time_point deadline) {
+  const auto start = std::chrono::steady_clock::now();
+  SegmentOutcome out;
+  out.path.name = name;
+  auto finish = [&](bool ok, std::string reason) {
+    out.ok = ok;
+    out.reason = std::move(reason);
+    out.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    if (ok) TimeParameterize(world_->robot(), &out.path);
+    return out;
+  };
+  const RobotModel& robot = world_->robot();
+  if (world_->RobotCollides(q_from, false)) return finish(false, "the segment's start is in collision");
+  if (world_->RobotCollides(q_to, false)) return finish(false, "the segment's goal is in collision");
+  // The straight joint-space move first: a planner would only add detours.
+  if (options_.straight_first && PathValid({q_from, q_to}, false)) {
+    out.path.joints = {q_from, q_to};
+    return finish(true, "");
+  }
+  ob::ScopedState<ob::RealVectorStateSpace> from(ompl_->space), to(ompl_->space);
+  for (int k = 0; k < robot.dof(); ++k) from[k] = q_from[k], to[k] = q_to[k];
+  auto pdef = std::make_shared<ob::ProblemDefinition>(ompl_->si);
+  pdef->setStartAndGoalStates(from, to);
+  ob::PlannerPtr planner;
+  if (options_.planner == PlannerKind::kLbkpiece)
+    planner = std::make_shared<og::LBKPIECE1>(ompl_->si);
+  else
+    planner = std::make_shared<og::RRTConnect>(ompl_->si);
+  planner->setProblemDefinition(pdef);
+  planner->setup();
+  const double seconds =
+      std::min(options_.segment_time_limit, std::max(0.0, std::chrono::duration<double>(deadline - start).count()));
+  ob::IterationTerminationCondition iterations(options_.max_iterations);
+  const ob::PlannerStatus status =
+      planner->solve(ob::plannerOrTerminationCondition(ob::timedPlannerTerminationCondition(seconds), iterations));
+  if (status != ob::PlannerStatus::EXACT_SOLUTION)
+    return finish(false,
+                  std::string(PlannerKindToString(options_.planner)) + " found no path (" + status.asString() + ")");
+  og::PathGeometric path = *pdef->getSolutionPath()->as<og::PathGeometric>();
+  if (options_.simplify) {
+    og::PathSimplifier simplifier(ompl_->si);
+    simplifier.reduceVertices(path);
+    simplifier.shortcutPath(path);
+    simplifier.reduceVertices(path);
+  }
+  for (std::size_t i = 0; i < path.getStateCount(); ++i)
+    out.path.joints.push_back(FromState(path.getState(i), robot.dof()));
+  out.path.joints.front() = q_from;
+  out.path.joints.back() = q_to;
+  return finish(true, "");
+}
+
+SegmentOutcome ReachPlanner::PlanLine(const std::string& name, const JointVector& q_from,
+                                      const Eigen::Isometry3d& X_BG_to, const IkOptions& ik) {
+  const auto start = std::chrono::steady_clock::now();
+  SegmentOutcome out;
+  out.path.name = name;
+  auto finish = [&](bool ok, std::string reason) {
+    out.ok = ok;
+    out.reason = std::move(reason);
+    out.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    if (ok) TimeParameterize(world_->robot(), &out.path);
+    return out;
+  };
+  const RobotModel& robot = world_->robot();
+  const Eigen::Isometry3d X_BG_from = robot.TcpPose(q_from);
+  const Eigen::Quaterniond r0(X_BG_from.linear()), r1(X_BG_to.linear());
+  const double angle = r0.angularDistance(r1);
+  // A rotation moves points 10 cm from the TCP by angle * 0.1 m.
+  const double length = (X_BG_to.translation() - X_BG_from.translation()).norm() + 0.1 * angle;
+  const int n = std::max(1, int(std::ceil(length / options_.line_step)));
+  out.path.joints.push_back(q_from);
+  JointVector q = q_from;
+  for (int i = 1; i <= n; ++i) {
+    const double t = double(i) / n;
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.linear() = r0.slerp(t, r1).toRotationMatrix();
+    X.translation() = (1 - t) * X_BG_from.translation() + t * X_BG_to.translation();
+    const IkResult r = SolveIk(robot, X, q, ik);
+    if (!r.ok || !robot.WithinLimits(r.q)) return finish(false, "the straight line leaves the arm's reach");
+    if ((r.q - q).cwiseAbs().maxCoeff() > options_.max_joint_jump)
+      return finish(false, "the straight line needs a joint jump");
+    q = r.q;
+    out.path.joints.push_back(q);
+  }
+  if (!PathValid(out.path.joints, true)) return finish(false, "the straight line is in collision");
+  return finish(true, "");
+}
+
+}  // namespace graspdb::runtime

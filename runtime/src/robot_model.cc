@@ -1,0 +1,321 @@
+#include "graspdb/runtime/robot_model.h"
+
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <sstream>
+
+#include <urdf_parser/urdf_parser.h>
+
+namespace graspdb::runtime {
+namespace {
+
+Eigen::Isometry3d ToIsometry(const urdf::Pose& pose) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = Eigen::Quaterniond(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z)
+                   .normalized()
+                   .toRotationMatrix();
+  X.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
+  return X;
+}
+
+bool IsActuated(const urdf::Joint& joint) {
+  return joint.type == urdf::Joint::REVOLUTE || joint.type == urdf::Joint::CONTINUOUS ||
+         joint.type == urdf::Joint::PRISMATIC || joint.type == urdf::Joint::FLOATING ||
+         joint.type == urdf::Joint::PLANAR;
+}
+
+// Actuated joints on the deepest path below `link`, and that path's leaf.
+std::pair<int, int> Depth(const urdf::Link& link) {
+  int best_joints = 0, best_links = 0;
+  for (const auto& child : link.child_links) {
+    auto [joints, links] = Depth(*child);
+    joints += IsActuated(*child->parent_joint) ? 1 : 0;
+    if (joints > best_joints || (joints == best_joints && links + 1 > best_links))
+      best_joints = joints, best_links = links + 1;
+  }
+  return {best_joints, best_links};
+}
+
+}  // namespace
+
+std::vector<CollisionSphere> CoverWithSpheres(const CollisionShape& shape, double spacing) {
+  std::vector<CollisionSphere> spheres;
+  auto add = [&](const Eigen::Vector3d& p_S, double r) { spheres.push_back({shape.X_LS * p_S, r}); };
+  switch (shape.type) {
+    case CollisionShape::Type::kSphere:
+      add(Eigen::Vector3d::Zero(), shape.size.x());
+      break;
+    case CollisionShape::Type::kCylinder: {
+      const double r = shape.size.x(), length = shape.size.y();
+      const int n = std::max(1, int(std::ceil(length / spacing)));
+      const double piece = length / n;
+      // A sphere through the rim of its piece's two end circles.
+      for (int i = 0; i < n; ++i)
+        add(Eigen::Vector3d(0, 0, -0.5 * length + (i + 0.5) * piece), std::hypot(r, 0.5 * piece));
+      break;
+    }
+    case CollisionShape::Type::kBox: {
+      Eigen::Vector3i n;
+      for (int a = 0; a < 3; ++a) n[a] = std::max(1, int(std::ceil(shape.size[a] / spacing)));
+      const Eigen::Vector3d cell = shape.size.cwiseQuotient(n.cast<double>());
+      for (int i = 0; i < n.x(); ++i)
+        for (int j = 0; j < n.y(); ++j)
+          for (int k = 0; k < n.z(); ++k)
+            add(-0.5 * shape.size + cell.cwiseProduct(Eigen::Vector3d(i + 0.5, j + 0.5, k + 0.5)), 0.5 * cell.norm());
+      break;
+    }
+  }
+  return spheres;
+}
+
+bool RobotModel::LoadUrdf(const std::string& path, const RobotModelOptions& options, RobotModel* robot,
+                          std::string* error) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    *error = "cannot read robot description " + path;
+    return false;
+  }
+  std::stringstream text;
+  text << in.rdbuf();
+  if (!ParseUrdf(text.str(), options, robot, error)) {
+    *error = path + ": " + *error;
+    return false;
+  }
+  return true;
+}
+
+bool RobotModel::ParseUrdf(const std::string& xml, const RobotModelOptions& options, RobotModel* robot,
+                           std::string* error) {
+  // urdfdom reports its parse errors on the console; ours is the one-line error below.
+  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(xml);
+  if (!model || !model->getRoot()) {
+    *error = "not a valid URDF (urdfdom could not parse it)";
+    return false;
+  }
+  RobotModel r;
+  r.name_ = model->getName();
+  r.options_ = options;
+
+  // The chain: from the root down to the tip link.
+  std::vector<urdf::LinkConstSharedPtr> path;
+  if (!options.tip_link.empty()) {
+    urdf::LinkConstSharedPtr tip = model->getLink(options.tip_link);
+    if (!tip) {
+      *error = "no link named '" + options.tip_link + "'";
+      return false;
+    }
+    for (; tip; tip = tip->getParent()) path.insert(path.begin(), tip);
+  } else {
+    for (urdf::LinkConstSharedPtr link = model->getRoot(); link;) {
+      path.push_back(link);
+      urdf::LinkConstSharedPtr next;
+      std::pair<int, int> best{-1, -1};
+      for (const auto& child : link->child_links) {
+        auto d = Depth(*child);
+        d.first += IsActuated(*child->parent_joint) ? 1 : 0;
+        if (d > best) best = d, next = child;
+      }
+      link = next;
+    }
+  }
+
+  // Walk the chain: fixed transforms accumulate into the next joint's origin.
+  std::map<std::string, std::pair<int, Eigen::Isometry3d>> link_frame;  // link -> (joint, X_JL)
+  Eigen::Isometry3d X_JL = Eigen::Isometry3d::Identity();
+  int joint_index = -1;
+  link_frame[path[0]->name] = {-1, X_JL};
+  for (size_t i = 1; i < path.size(); ++i) {
+    const urdf::Joint& joint = *path[i]->parent_joint;
+    const Eigen::Isometry3d X_PJ = ToIsometry(joint.parent_to_joint_origin_transform);
+    if (joint.type == urdf::Joint::FIXED) {
+      X_JL = X_JL * X_PJ;
+    } else if (joint.type == urdf::Joint::REVOLUTE) {
+      if (!joint.limits || !(joint.limits->lower < joint.limits->upper) || !(joint.limits->velocity > 0)) {
+        *error = "joint '" + joint.name + "' needs position limits (lower < upper) and a positive velocity limit";
+        return false;
+      }
+      const Eigen::Vector3d axis(joint.axis.x, joint.axis.y, joint.axis.z);
+      if (!(axis.norm() > 0.5)) {
+        *error = "joint '" + joint.name + "' has no axis";
+        return false;
+      }
+      r.joint_names_.push_back(joint.name);
+      r.X_PJ_.push_back(X_JL * X_PJ);
+      r.axis_.push_back(axis.normalized());
+      r.lower_.conservativeResize(r.dof());
+      r.upper_.conservativeResize(r.dof());
+      r.velocity_.conservativeResize(r.dof());
+      r.lower_[r.dof() - 1] = joint.limits->lower;
+      r.upper_[r.dof() - 1] = joint.limits->upper;
+      r.velocity_[r.dof() - 1] = joint.limits->velocity;
+      X_JL = Eigen::Isometry3d::Identity();
+      ++joint_index;
+    } else {
+      *error = "joint '" + joint.name + "' in the chain is not revolute or fixed (only those are supported)";
+      return false;
+    }
+    link_frame[path[i]->name] = {joint_index, X_JL};
+  }
+  if (r.dof() == 0) {
+    *error = "the chain from '" + path[0]->name + "' has no actuated joint";
+    return false;
+  }
+  r.X_JF_ = X_JL;
+  // URDF has no acceleration limits; assume full speed within 0.25 s.
+  r.acceleration_ = 4.0 * r.velocity_;
+
+  // Every link of the tree becomes a body of the nearest chain joint above
+  // it, as long as only fixed joints lie between.
+  std::function<void(const urdf::Link&, int, const Eigen::Isometry3d&)> visit = [&](const urdf::Link& link, int joint,
+                                                                                    const Eigen::Isometry3d& X_J) {
+    RobotBody body;
+    body.name = link.name;
+    body.joint = joint;
+    body.X_JL = X_J;
+    for (const auto& c : link.collision_array) {
+      if (!c || !c->geometry) continue;
+      CollisionShape s;
+      s.X_LS = ToIsometry(c->origin);
+      switch (c->geometry->type) {
+        case urdf::Geometry::SPHERE:
+          s.type = CollisionShape::Type::kSphere;
+          s.size.x() = static_cast<const urdf::Sphere&>(*c->geometry).radius;
+          break;
+        case urdf::Geometry::CYLINDER: {
+          const auto& cyl = static_cast<const urdf::Cylinder&>(*c->geometry);
+          s.type = CollisionShape::Type::kCylinder;
+          s.size = Eigen::Vector3d(cyl.radius, cyl.length, 0);
+          break;
+        }
+        case urdf::Geometry::BOX: {
+          const auto& box = static_cast<const urdf::Box&>(*c->geometry);
+          s.type = CollisionShape::Type::kBox;
+          s.size = Eigen::Vector3d(box.dim.x, box.dim.y, box.dim.z);
+          break;
+        }
+        default:
+          r.warnings_.push_back("link '" + link.name +
+                                "': mesh collision geometry is not checked (describe it with primitives)");
+          continue;
+      }
+      body.shapes.push_back(s);
+      for (const auto& sphere : CoverWithSpheres(s, options.sphere_spacing)) body.spheres.push_back(sphere);
+    }
+    if (!body.shapes.empty()) r.bodies_.push_back(std::move(body));
+    for (const auto& child : link.child_links) {
+      const auto it = link_frame.find(child->name);
+      if (it != link_frame.end()) {
+        visit(*child, it->second.first, it->second.second);
+      } else if (child->parent_joint->type == urdf::Joint::FIXED) {
+        visit(*child, joint, X_J * ToIsometry(child->parent_joint->parent_to_joint_origin_transform));
+      } else {
+        r.warnings_.push_back("link '" + child->name + "' is off the chain behind an actuated joint: ignored");
+      }
+    }
+  };
+  visit(*path[0], -1, Eigen::Isometry3d::Identity());
+  r.UpdateLevers();
+  *robot = std::move(r);
+  return true;
+}
+
+void RobotModel::AttachGripper(const Gripper& gripper, double opening) {
+  bodies_.resize(bodies_.size() - gripper_bodies_);
+  gripper_ = gripper;
+  X_FG_ = gripper.X_FG;
+  const char* names[] = {"gripper_palm", "gripper_finger_left", "gripper_finger_right"};
+  const std::vector<GripperBox> boxes = gripper.CollisionBoxes(opening);
+  for (size_t i = 0; i < boxes.size(); ++i) {
+    RobotBody body;
+    body.name = i < 3 ? names[i] : "gripper_box";
+    body.joint = dof() - 1;
+    body.X_JL = X_JF_ * X_FG_;
+    CollisionShape s;
+    s.type = CollisionShape::Type::kBox;
+    s.X_LS.translation() = boxes[i].center_G;
+    s.size = 2.0 * boxes[i].half_extents;
+    body.shapes.push_back(s);
+    body.spheres = CoverWithSpheres(s, options_.sphere_spacing);
+    bodies_.push_back(std::move(body));
+  }
+  gripper_bodies_ = int(boxes.size());
+  UpdateLevers();
+}
+
+bool RobotModel::SkipPair(int i, int j) const {
+  const RobotBody &a = bodies_[i], &b = bodies_[j];
+  // Bodies on one joint, or on neighbouring joints, touch by construction;
+  // the gripper sits on the wrist, which moves it next to the last two links.
+  if (std::abs(a.joint - b.joint) <= 1) return true;
+  const int first_gripper = int(bodies_.size()) - gripper_bodies_;
+  const bool a_gripper = i >= first_gripper, b_gripper = j >= first_gripper;
+  if (a_gripper != b_gripper) return std::abs(a.joint - b.joint) <= 2;
+  return false;
+}
+
+void RobotModel::UpdateLevers() {
+  lever_ = JointVector::Zero(dof());
+  for (int k = 0; k < dof(); ++k) {
+    for (const RobotBody& body : bodies_) {
+      if (body.joint < k) continue;
+      double chain = 0.0;  // joint k's origin to the body's joint origin, along the chain
+      for (int m = k + 1; m <= body.joint; ++m) chain += X_PJ_[m].translation().norm();
+      for (const CollisionSphere& s : body.spheres)
+        lever_[k] = std::max(lever_[k], chain + (body.X_JL * s.center_L).norm() + s.radius);
+    }
+    // The TCP moves too, even without a gripper body.
+    double chain = 0.0;
+    for (int m = k + 1; m < dof(); ++m) chain += X_PJ_[m].translation().norm();
+    lever_[k] = std::max(lever_[k], chain + (X_JF_ * X_FG_).translation().norm());
+  }
+}
+
+bool RobotModel::WithinLimits(const JointVector& q) const {
+  if (q.size() != dof()) return false;
+  for (int k = 0; k < dof(); ++k)
+    if (!(q[k] >= lower_[k] && q[k] <= upper_[k])) return false;
+  return true;
+}
+
+void RobotModel::JointFrames(const JointVector& q, std::vector<Eigen::Isometry3d>* X_BJ) const {
+  X_BJ->resize(dof());
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  for (int k = 0; k < dof(); ++k) {
+    X = X * X_PJ_[k];
+    X.linear() = X.linear() * Eigen::AngleAxisd(q[k], axis_[k]).toRotationMatrix();
+    (*X_BJ)[k] = X;
+  }
+}
+
+void RobotModel::BodyPoses(const JointVector& q, std::vector<Eigen::Isometry3d>* X_BL) const {
+  std::vector<Eigen::Isometry3d> X_BJ;
+  JointFrames(q, &X_BJ);
+  X_BL->resize(bodies_.size());
+  for (size_t i = 0; i < bodies_.size(); ++i)
+    (*X_BL)[i] = bodies_[i].joint < 0 ? bodies_[i].X_JL : X_BJ[bodies_[i].joint] * bodies_[i].X_JL;
+}
+
+Eigen::Isometry3d RobotModel::FlangePose(const JointVector& q) const {
+  std::vector<Eigen::Isometry3d> X_BJ;
+  JointFrames(q, &X_BJ);
+  return X_BJ.back() * X_JF_;
+}
+
+Eigen::Isometry3d RobotModel::TcpPose(const JointVector& q) const { return FlangePose(q) * X_FG_; }
+
+Eigen::Matrix<double, 6, Eigen::Dynamic> RobotModel::TcpJacobian(const JointVector& q) const {
+  std::vector<Eigen::Isometry3d> X_BJ;
+  JointFrames(q, &X_BJ);
+  const Eigen::Vector3d p_tcp = (X_BJ.back() * X_JF_ * X_FG_).translation();
+  Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, dof());
+  for (int k = 0; k < dof(); ++k) {
+    const Eigen::Vector3d w = X_BJ[k].linear() * axis_[k];
+    J.block<3, 1>(0, k) = w.cross(p_tcp - X_BJ[k].translation());
+    J.block<3, 1>(3, k) = w;
+  }
+  return J;
+}
+
+}  // namespace graspdb::runtime

@@ -1,0 +1,29 @@
+// The independent check of a planned motion: the arm's and gripper's own
+// URDF shapes (not the planner's spheres) swept densely against the true
+// simulated geometry (object meshes and the box, not the height map), with
+// FCL. It shares nothing with the planner's collision model but the robot's
+// kinematics.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "graspdb/runtime/reach_planning.h"
+#include "graspdb/sim/scene.h"
+
+namespace graspdb::sim {
+
+struct MotionCheckResult {
+  bool colliding = false;
+  std::string contact;  // "segment: body vs what", for the first contact
+  int states = 0;       // configurations tested
+};
+
+// Tests every segment at steps that move no collision point more than
+// `max_step` (m). The fingers may touch object `target` in the segment named
+// "approach" (DESIGN.md §4); nothing else may touch anything.
+MotionCheckResult CheckMotion(const Scene& scene, int target, const runtime::RobotModel& robot,
+                              const Eigen::Isometry3d& X_WB, const std::vector<runtime::TimedPath>& segments,
+                              double max_step = 0.01);
+
+}  // namespace graspdb::sim

@@ -1,0 +1,296 @@
+#include "graspdb/sim/box_clearing.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "graspdb/sim/motion_check.h"
+
+namespace graspdb::sim {
+namespace {
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// The present object of `model` whose origin is nearest to X_WO, if within `distance`.
+int MatchTruth(const Scene& scene, const std::string& model, const Eigen::Isometry3d& X_WO, double distance) {
+  int best = -1;
+  double best_d = distance;
+  for (size_t i = 0; i < scene.objects().size(); ++i) {
+    const SceneObject& o = scene.objects()[i];
+    if (!o.present || o.model->name != model) continue;
+    const double d = (o.X_WO.translation() - X_WO.translation()).norm();
+    if (d < best_d) best_d = d, best = int(i);
+  }
+  return best;
+}
+
+int Present(const Scene& scene) {
+  return int(
+      std::count_if(scene.objects().begin(), scene.objects().end(), [](const SceneObject& o) { return o.present; }));
+}
+
+}  // namespace
+
+runtime::ScanCloud ToScanCloud(const Scan& scan) {
+  const Camera& c = scan.camera;
+  runtime::ScanCloud cloud;
+  cloud.width = c.width;
+  cloud.height = c.height;
+  cloud.X_WC = c.X_WC;
+  cloud.has_viewpoint = true;
+  cloud.points_C.resize(scan.depth.size());
+  for (int v = 0; v < c.height; ++v)
+    for (int u = 0; u < c.width; ++u) {
+      const size_t i = size_t(v) * c.width + u;
+      const float z = scan.depth[i];
+      cloud.points_C[i] = std::isfinite(z)
+                              ? Eigen::Vector3f(float((u - c.cx) * z / c.fx), float((v - c.cy) * z / c.fy), z)
+                              : Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
+    }
+  return cloud;
+}
+
+ClearReport ClearBoxes(const ClearRequest& request) {
+  if (!request.robot) throw SimError("box clearing needs a robot");
+  if (request.runs < 1 || request.runs > 1000)
+    throw SimError("runs must be in [1, 1000], got " + std::to_string(request.runs));
+  std::vector<const runtime::Database*> databases;
+  std::map<std::string, size_t> database_index;
+  for (const auto& [model, count] : request.objects) {
+    const auto it = request.databases.find(model);
+    if (it == request.databases.end() || !it->second) throw SimError("no database for model '" + model + "'");
+    if (!database_index.count(model)) {
+      database_index[model] = databases.size();
+      databases.push_back(it->second);
+    }
+    (void)count;
+  }
+  ClearReport report;
+  for (const auto& [model, count] : request.objects)
+    report.objects += (report.objects.empty() ? "" : ",") + model + ":" + std::to_string(count);
+  runtime::SegmentFailureModel failures;  // learnt over the whole experiment, as a robot would
+  runtime::PickWorkspace pick_workspace;
+  runtime::RecognitionWorkspace recognition_workspace;
+  for (int run = 1; run <= request.runs; ++run) {
+    SceneRequest scene_request;
+    scene_request.objects = request.objects;
+    scene_request.seed = request.seed * 1000 + uint64_t(run);
+    scene_request.catalog = request.catalog;
+    scene_request.library = request.library;
+    scene_request.box.inner_size = request.world.box.inner_size;
+    scene_request.box.wall_height = request.world.box.wall_height;
+    std::unique_ptr<Scene> scene = Scene::Create(scene_request);
+    ClearRun r;
+    r.run = run;
+    r.objects = Present(*scene);
+    int trials = 0, attempts = 0;
+    const int max_attempts = 2 * r.objects + 5;
+    while (Present(*scene) > 0) {
+      if (++attempts > max_attempts) {
+        r.stop_reason = "gave up after " + std::to_string(max_attempts) + " attempts";
+        break;
+      }
+      KinectNoise noise;
+      const Scan scan = RenderScan(*scene, request.camera, noise, scene_request.seed * 7919 + uint64_t(attempts));
+      const runtime::ScanCloud cloud = ToScanCloud(scan);
+      runtime::RecognitionRequest rr;
+      rr.databases = databases;
+      rr.scan = &cloud;
+      rr.options = request.recognition;
+      const runtime::RecognitionResult recognition = runtime::Recognize(rr, &recognition_workspace);
+      int detections = 0;
+      for (const runtime::RecognizedObject& o : recognition.objects)
+        if (MatchTruth(*scene, o.model, o.X_WO, request.match_distance) >= 0) ++detections;
+      runtime::PickRequest pr;
+      pr.databases = databases;
+      pr.scan = &cloud;
+      pr.recognition = &recognition;
+      pr.robot = request.robot;
+      pr.world = request.world;
+      pr.options = request.pick;
+      pr.failure_model = &failures;
+      pr.workspace = &pick_workspace;
+      const runtime::PickResult pick = runtime::Pick(pr);
+      if (!pick) {
+        r.stop_reason = std::string(runtime::PickStatusToString(pick.status)) + ": " + pick.reason;
+        if (request.log)
+          for (const SceneObject& o : scene->objects())
+            if (o.present) {
+              std::ostringstream where;
+              where.precision(3);
+              where << o.X_WO.translation().transpose() << ", axis z " << o.X_WO.linear().col(2).transpose();
+              request.log("run " + std::to_string(run) + ": left in the box: " + o.model->name + " at " + where.str());
+            }
+        break;
+      }
+      ++trials;
+      const runtime::RecognizedObject& picked = recognition.objects[pick.object];
+      const int target = MatchTruth(*scene, picked.model, picked.X_WO, request.match_distance);
+      if (target < 0) {
+        ++r.wrong_objects;
+        if (request.log)
+          request.log("run " + std::to_string(run) + ": picked a " + picked.model + " that is not there");
+        continue;
+      }
+      // The independent check, with the gripper opened as the pick opened it.
+      runtime::RobotModel robot = *request.robot;
+      const Gripper& gripper = databases[picked.database]->artifact().gripper;
+      robot.AttachGripper(gripper, std::min(gripper.max_opening, pick.grasp.width + gripper.clearance));
+      const MotionCheckResult check = CheckMotion(*scene, target, robot, request.world.X_WB, pick.segments);
+      if (check.colliding) {
+        ++r.colliding_plans;
+        if (request.log) request.log("run " + std::to_string(run) + ": colliding plan (" + check.contact + ")");
+        continue;
+      }
+      ClearPick p;
+      p.model = picked.model;
+      p.detections = detections;
+      p.present = Present(*scene);
+      p.selection_s = pick.timings.selection / 1000.0;
+      p.planning_s = pick.timings.planning / 1000.0;
+      p.trials = trials;
+      r.picks.push_back(p);
+      trials = 0;
+      scene->Remove(size_t(target));
+      scene->Settle();
+    }
+    r.cleared = Present(*scene) == 0;
+    std::vector<double> selection, planning;
+    double trial_sum = 0;
+    for (const ClearPick& p : r.picks) {
+      selection.push_back(p.selection_s);
+      planning.push_back(p.planning_s);
+      trial_sum += p.trials;
+    }
+    // Failed attempts after the last success count against the run too.
+    r.trials_per_object = r.picks.empty() ? 0.0 : (trial_sum + trials) / double(r.picks.size());
+    r.selection_s = Median(selection);
+    r.planning_s = Median(planning);
+    if (request.log)
+      request.log("run " + std::to_string(run) + "/" + std::to_string(request.runs) + ": " +
+                  std::to_string(r.picks.size()) + " of " + std::to_string(r.objects) + " picked" +
+                  (r.cleared ? "" : " (" + r.stop_reason + ")"));
+    report.runs.push_back(std::move(r));
+  }
+  return report;
+}
+
+namespace {
+
+struct Summary {
+  int runs = 0, cleared = 0, objects = 0, picked = 0, colliding = 0, wrong = 0, trials = 0;
+  double detected = 0;  // detections / present, over all scans that led to a pick
+  double selection_s = 0, planning_s = 0;
+};
+
+Summary Summarise(const ClearReport& report) {
+  Summary s;
+  std::vector<double> selection, planning;
+  int detections = 0, present = 0;
+  for (const ClearRun& r : report.runs) {
+    ++s.runs;
+    s.cleared += r.cleared;
+    s.objects += r.objects;
+    s.picked += int(r.picks.size());
+    s.colliding += r.colliding_plans;
+    s.wrong += r.wrong_objects;
+    for (const ClearPick& p : r.picks) {
+      selection.push_back(p.selection_s);
+      planning.push_back(p.planning_s);
+      detections += p.detections;
+      present += p.present;
+      s.trials += p.trials;
+    }
+    s.trials += 0;
+  }
+  s.detected = present ? double(detections) / present : 0.0;
+  s.selection_s = Median(selection);
+  s.planning_s = Median(planning);
+  return s;
+}
+
+std::string Fixed(double v, int digits) {
+  std::ostringstream o;
+  o.setf(std::ios::fixed);
+  o.precision(digits);
+  o << v;
+  return o.str();
+}
+
+}  // namespace
+
+std::string ClearTableMarkdown(const ClearReport& report) {
+  std::ostringstream md;
+  md << "# Box clearing: " << report.objects << " (execution: " << report.execute << ")\n\n";
+  md << "| run | objects | cleared | detected / present per scan | grasp selection (s, median) | planning (s, median) "
+        "| "
+        "trials per object | colliding plans |\n";
+  md << "|---|---|---|---|---|---|---|---|\n";
+  for (const ClearRun& r : report.runs) {
+    std::string detected;
+    for (const ClearPick& p : r.picks)
+      detected += (detected.empty() ? "" : " ") + std::to_string(p.detections) + "/" + std::to_string(p.present);
+    md << "| " << r.run << " | " << r.objects << " | " << (r.cleared ? "yes" : "no: " + r.stop_reason) << " | "
+       << detected << " | " << Fixed(r.selection_s, 3) << " | " << Fixed(r.planning_s, 3) << " | "
+       << Fixed(r.trials_per_object, 2) << " | " << r.colliding_plans << " |\n";
+  }
+  const Summary s = Summarise(report);
+  md << "\n"
+     << s.cleared << " of " << s.runs << " boxes cleared; " << s.picked << " of " << s.objects << " objects picked in "
+     << s.trials << " trials (" << Fixed(s.picked ? double(s.trials) / s.picked : 0.0, 3) << " per object); "
+     << Fixed(100.0 * s.detected, 1) << " % of present objects detected per scan; grasp selection "
+     << Fixed(s.selection_s, 3) << " s and planning " << Fixed(s.planning_s, 3) << " s (medians); " << s.colliding
+     << " colliding plans; " << s.wrong << " picks of objects that were not there.\n";
+  return md.str();
+}
+
+std::string ClearTableJson(const ClearReport& report) {
+  using nlohmann::json;
+  json runs = json::array();
+  for (const ClearRun& r : report.runs) {
+    json picks = json::array();
+    for (const ClearPick& p : r.picks)
+      picks.push_back({{"model", p.model},
+                       {"detections", p.detections},
+                       {"present", p.present},
+                       {"selection_s", p.selection_s},
+                       {"planning_s", p.planning_s},
+                       {"trials", p.trials}});
+    runs.push_back({{"run", r.run},
+                    {"objects", r.objects},
+                    {"cleared", r.cleared},
+                    {"picks", picks},
+                    {"trials_per_object", r.trials_per_object},
+                    {"selection_s", r.selection_s},
+                    {"planning_s", r.planning_s},
+                    {"colliding_plans", r.colliding_plans},
+                    {"wrong_objects", r.wrong_objects},
+                    {"stop_reason", r.stop_reason}});
+  }
+  const Summary s = Summarise(report);
+  json summary = {{"runs", s.runs},
+                  {"cleared", s.cleared},
+                  {"objects", s.objects},
+                  {"picked", s.picked},
+                  {"trials", s.trials},
+                  {"trials_per_object", s.picked ? double(s.trials) / s.picked : 0.0},
+                  {"detected_per_scan", s.detected},
+                  {"selection_s_median", s.selection_s},
+                  {"planning_s_median", s.planning_s},
+                  {"colliding_plans", s.colliding},
+                  {"wrong_objects", s.wrong}};
+  return json({{"objects", report.objects}, {"execute", report.execute}, {"runs", runs}, {"summary", summary}})
+             .dump(1) +
+         "\n";
+}
+
+}  // namespace graspdb::sim

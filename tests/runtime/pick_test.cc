@@ -1,0 +1,191 @@
+// A whole pick on simulated scans: candidates, IK, segments, the
+// independent check against the true geometry, determinism and bad requests.
+#include "graspdb/runtime/pick.h"
+
+#include <fstream>
+#include <iterator>
+
+#include <gtest/gtest.h>
+
+#include "graspdb/sim/box_clearing.h"
+#include "graspdb/sim/motion_check.h"
+
+namespace graspdb {
+namespace {
+
+const std::string kSource = GRASPDB_SOURCE_DIR;
+
+struct Fixture {
+  runtime::Database db;
+  runtime::RobotModel robot;
+  std::unique_ptr<sim::Scene> scene;
+  runtime::ScanCloud cloud;
+  runtime::RecognitionResult recognition;
+};
+
+std::unique_ptr<Fixture> MakeFixture(uint64_t seed, int count) {
+  auto f = std::make_unique<Fixture>();
+  EXPECT_TRUE(runtime::Database::Load(kSource + "/databases/pipe_tee.graspdb", &f->db));
+  std::string error;
+  EXPECT_TRUE(runtime::RobotModel::LoadUrdf(kSource + "/models/robots/iiwa14_graspdb.urdf", {}, &f->robot, &error))
+      << error;
+  sim::SceneRequest r;
+  r.objects = {{"pipe_tee", count}};
+  r.seed = seed;
+  r.catalog = kSource + "/models/objects/catalog.json";
+  f->scene = sim::Scene::Create(r);
+  f->cloud =
+      sim::ToScanCloud(sim::RenderScan(*f->scene, sim::Camera::KinectLookingDown(1.0), sim::KinectNoise(), seed));
+  runtime::RecognitionRequest rr;
+  rr.databases = {&f->db};
+  rr.scan = &f->cloud;
+  runtime::RecognitionWorkspace ws;
+  f->recognition = runtime::Recognize(rr, &ws);
+  return f;
+}
+
+runtime::PickRequest Request(const Fixture& f) {
+  runtime::PickRequest r;
+  r.databases = {&f.db};
+  r.scan = &f.cloud;
+  r.recognition = &f.recognition;
+  r.robot = &f.robot;
+  r.world = runtime::DefaultPickWorld(7);
+  return r;
+}
+
+TEST(PickTest, PlansAPickThatTheIndependentCheckConfirms) {
+  const auto f = MakeFixture(4, 3);
+  ASSERT_FALSE(f->recognition.objects.empty());
+  const runtime::PickRequest request = Request(*f);
+  const runtime::PickResult r = runtime::Pick(request);
+  ASSERT_TRUE(r) << r.reason;
+  const runtime::CandidateCounts& c = r.candidates;
+  EXPECT_GT(c.total, 0);
+  EXPECT_LE(c.from_below + c.height_map + c.ik + c.planning + c.not_evaluated, c.total - 1);
+  ASSERT_EQ(r.segments.size(), 3u);
+  EXPECT_EQ(r.segments[0].name, "over_box");
+  EXPECT_EQ(r.segments[2].name, "approach");
+  EXPECT_TRUE(r.segments[0].joints.front().isApprox(request.world.q_start));
+  for (size_t i = 1; i < r.segments.size(); ++i)
+    EXPECT_TRUE(r.segments[i].joints.front().isApprox(r.segments[i - 1].joints.back()));
+  for (const runtime::TimedPath& p : r.segments) {
+    ASSERT_EQ(p.times.size(), p.joints.size());
+    for (size_t i = 1; i < p.times.size(); ++i) EXPECT_GT(p.times[i], p.times[i - 1]);
+    for (const auto& q : p.joints) EXPECT_TRUE(f->robot.WithinLimits(q));
+  }
+  // The arm ends at the grasp, with the gripper mounted as the artifact says.
+  runtime::RobotModel arm = f->robot;
+  const Gripper& gripper = f->db.artifact().gripper;
+  arm.AttachGripper(gripper, std::min(gripper.max_opening, r.grasp.width + gripper.clearance));
+  const Eigen::Isometry3d X_WG = request.world.X_WB * arm.TcpPose(r.segments[2].joints.back());
+  EXPECT_LT((X_WG.translation() - r.grasp.X_WG.translation()).norm(), 1e-3);
+  EXPECT_GT(-r.grasp.X_WG.linear().col(2).z(), std::cos(request.options.max_approach_angle));
+  // The picked object is one that is really there, and the motion is free
+  // against the true meshes.
+  const runtime::RecognizedObject& o = f->recognition.objects[r.object];
+  int target = -1;
+  for (size_t i = 0; i < f->scene->objects().size(); ++i)
+    if ((f->scene->objects()[i].X_WO.translation() - o.X_WO.translation()).norm() < 0.02) target = int(i);
+  ASSERT_GE(target, 0);
+  const sim::MotionCheckResult check = sim::CheckMotion(*f->scene, target, arm, request.world.X_WB, r.segments);
+  EXPECT_FALSE(check.colliding) << check.contact;
+  EXPECT_GT(check.states, 20);
+}
+
+TEST(PickTest, TheSameInputsGiveTheSamePlan) {
+  const auto f = MakeFixture(4, 3);
+  const runtime::PickResult a = runtime::Pick(Request(*f));
+  const runtime::PickResult b = runtime::Pick(Request(*f));
+  ASSERT_TRUE(a && b);
+  EXPECT_EQ(a.grasp.key, b.grasp.key);
+  ASSERT_EQ(a.segments.size(), b.segments.size());
+  for (size_t s = 0; s < a.segments.size(); ++s) {
+    ASSERT_EQ(a.segments[s].joints.size(), b.segments[s].joints.size());
+    for (size_t i = 0; i < a.segments[s].joints.size(); ++i)
+      EXPECT_EQ(a.segments[s].joints[i], b.segments[s].joints[i]);
+  }
+}
+
+TEST(PickTest, TheIndependentCheckSeesACollidingMotion) {
+  const auto f = MakeFixture(4, 3);
+  runtime::RobotModel arm = f->robot;
+  arm.AttachGripper(f->db.artifact().gripper, 0.05);
+  // From the start to the palm inside the first object.
+  const runtime::PickWorld world = runtime::DefaultPickWorld(7);
+  Eigen::Isometry3d X_WG = Eigen::Isometry3d::Identity();
+  X_WG.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  X_WG.translation() = f->scene->objects()[0].X_WO.translation() - Eigen::Vector3d(0, 0, 0.03);
+  const runtime::IkResult ik =
+      runtime::SolveIkFromSeeds(arm, world.X_WB.inverse() * X_WG, {world.q_start}, runtime::IkOptions(), nullptr);
+  ASSERT_TRUE(ik);
+  runtime::TimedPath down;
+  down.name = "over_box";
+  down.joints = {world.q_start, ik.q};
+  const sim::MotionCheckResult check = sim::CheckMotion(*f->scene, -1, arm, world.X_WB, {down});
+  EXPECT_TRUE(check.colliding);
+  EXPECT_NE(check.contact.find("over_box"), std::string::npos) << check.contact;
+}
+
+TEST(PickTest, NoFeasibleGraspIsAnOutcomeWithAReason) {
+  const auto f = MakeFixture(4, 3);
+  runtime::PickRequest request = Request(*f);
+  request.world.X_WB.translation() = Eigen::Vector3d(0, -3.0, 0);  // far out of reach
+  const runtime::PickResult r = runtime::Pick(request);
+  EXPECT_EQ(r.status, runtime::PickStatus::kNoFeasibleGrasp);
+  EXPECT_FALSE(r.reason.empty());
+
+  runtime::RecognitionResult none;
+  request = Request(*f);
+  request.recognition = &none;
+  EXPECT_EQ(runtime::Pick(request).status, runtime::PickStatus::kNoObjects);
+}
+
+TEST(PickTest, BadRequestsAreRejected) {
+  const auto f = MakeFixture(4, 1);
+  runtime::PickRequest request = Request(*f);
+  runtime::ScanCloud no_viewpoint = f->cloud;
+  no_viewpoint.has_viewpoint = false;
+  request.scan = &no_viewpoint;
+  runtime::PickResult r = runtime::Pick(request);
+  EXPECT_EQ(r.status, runtime::PickStatus::kInvalidRequest);
+  EXPECT_NE(r.reason.find("VIEWPOINT"), std::string::npos) << r.reason;
+  request = Request(*f);
+  request.world.q_start = runtime::JointVector::Constant(7, 10.0);
+  EXPECT_EQ(runtime::Pick(request).status, runtime::PickStatus::kInvalidRequest);
+  request = Request(*f);
+  request.options.height_map.cells = 7;
+  EXPECT_EQ(runtime::Pick(request).status, runtime::PickStatus::kInvalidRequest);
+  request = Request(*f);
+  request.robot = nullptr;
+  EXPECT_EQ(runtime::Pick(request).status, runtime::PickStatus::kInvalidRequest);
+}
+
+TEST(PickWorldTest, ParsesWorldFilesAndRejectsBadOnes) {
+  runtime::PickWorld w;
+  std::string error;
+  ASSERT_TRUE(runtime::ParsePickWorld(
+      R"({"format": "graspdb-world/1", "robot_base": {"xyz": [0.1, -0.7, 0.05]}, "q_start": [0,0,0,-1,0,1,0]})", 7, &w,
+      &error))
+      << error;
+  EXPECT_DOUBLE_EQ(w.X_WB.translation().y(), -0.7);
+  EXPECT_DOUBLE_EQ(w.q_start[3], -1.0);
+  EXPECT_FALSE(runtime::ParsePickWorld(R"({"format": "graspdb-world/2"})", 7, &w, &error));
+  EXPECT_FALSE(runtime::ParsePickWorld(R"({"format": "graspdb-world/1", "q_start": [0, 0]})", 7, &w, &error));
+  EXPECT_NE(error.find("7 joint values"), std::string::npos) << error;
+  EXPECT_FALSE(runtime::ParsePickWorld(R"({"format": "graspdb-world/1", "units": "mm"})", 7, &w, &error));
+  EXPECT_FALSE(runtime::ParsePickWorld(R"({"format": "graspdb-world/1", "robot": 1})", 7, &w, &error));
+  EXPECT_NE(error.find("unknown key"), std::string::npos) << error;
+  EXPECT_FALSE(runtime::ParsePickWorld("{not json", 7, &w, &error));
+  // The shipped world file is the default world.
+  std::ifstream in(kSource + "/models/worlds/box_side.json");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_TRUE(runtime::ParsePickWorld(text, 7, &w, &error)) << error;
+  const runtime::PickWorld d = runtime::DefaultPickWorld(7);
+  EXPECT_TRUE(w.X_WB.isApprox(d.X_WB, 1e-12));
+  EXPECT_TRUE(w.q_start.isApprox(d.q_start));
+  EXPECT_DOUBLE_EQ(w.over_box_height, d.over_box_height);
+}
+
+}  // namespace
+}  // namespace graspdb

@@ -1,0 +1,172 @@
+// The robot model (urdfdom), forward kinematics, the Jacobian and IK.
+#include "graspdb/runtime/robot_model.h"
+#include "graspdb/runtime/inverse_kinematics.h"
+
+#include <random>
+
+#include <gtest/gtest.h>
+
+namespace graspdb::runtime {
+namespace {
+
+const std::string kOwnArm = std::string(GRASPDB_SOURCE_DIR) + "/models/robots/iiwa14_graspdb.urdf";
+
+RobotModel Load(const std::string& path) {
+  RobotModel robot;
+  std::string error;
+  EXPECT_TRUE(RobotModel::LoadUrdf(path, {}, &robot, &error)) << error;
+  return robot;
+}
+
+JointVector RandomWithin(const RobotModel& robot, std::mt19937* rng, double shrink = 1.0) {
+  JointVector q(robot.dof());
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int k = 0; k < robot.dof(); ++k) {
+    const double mid = 0.5 * (robot.lower()[k] + robot.upper()[k]), half = 0.5 * (robot.upper()[k] - robot.lower()[k]);
+    q[k] = mid + shrink * half * (2 * u(*rng) - 1);
+  }
+  return q;
+}
+
+TEST(RobotModelTest, OwnArmHasTheIiwa14sKinematicsAndLimits) {
+  const RobotModel robot = Load(kOwnArm);
+  ASSERT_EQ(robot.dof(), 7);
+  EXPECT_TRUE(robot.warnings().empty());
+  // Straight up at q = 0: 0.36 + 0.42 + 0.40 + 0.126 m to the flange.
+  EXPECT_NEAR(robot.FlangePose(JointVector::Zero(7)).translation().z(), 1.306, 1e-9);
+  const double deg = M_PI / 180;
+  const double limits[7] = {170, 120, 170, 120, 170, 120, 175};
+  for (int k = 0; k < 7; ++k) {
+    EXPECT_NEAR(robot.upper()[k], limits[k] * deg, 1e-5);
+    EXPECT_NEAR(robot.lower()[k], -limits[k] * deg, 1e-5);
+  }
+  EXPECT_NEAR(robot.max_velocity()[3], 75 * deg, 1e-5);
+  for (const RobotBody& b : robot.bodies()) EXPECT_FALSE(b.spheres.empty()) << b.name;
+}
+
+TEST(RobotModelTest, JacobianMatchesFiniteDifferences) {
+  RobotModel robot = Load(kOwnArm);
+  Gripper gripper;
+  gripper.X_FG.translation() = Eigen::Vector3d(0, 0, 0.13);
+  gripper.finger_size = Eigen::Vector3d(0.02, 0.01, 0.05);
+  gripper.palm_size = Eigen::Vector3d(0.07, 0.12, 0.08);
+  gripper.max_opening = 0.085;
+  robot.AttachGripper(gripper, 0.05);
+  std::mt19937 rng(3);
+  for (int trial = 0; trial < 5; ++trial) {
+    const JointVector q = RandomWithin(robot, &rng, 0.8);
+    const Eigen::Matrix<double, 6, Eigen::Dynamic> J = robot.TcpJacobian(q);
+    const Eigen::Isometry3d X0 = robot.TcpPose(q);
+    for (int k = 0; k < 7; ++k) {
+      JointVector dq = q;
+      dq[k] += 1e-7;
+      const Eigen::Isometry3d X1 = robot.TcpPose(dq);
+      const Eigen::Vector3d v = (X1.translation() - X0.translation()) / 1e-7;
+      const Eigen::AngleAxisd w(X1.linear() * X0.linear().transpose());
+      EXPECT_LT((v - J.block<3, 1>(0, k)).norm(), 1e-5);
+      EXPECT_LT((w.angle() * w.axis() / 1e-7 - J.block<3, 1>(3, k)).norm(), 1e-5);
+    }
+  }
+}
+
+TEST(RobotModelTest, IkReachesPosesOfRandomConfigurationsWithinLimits) {
+  const RobotModel robot = Load(kOwnArm);
+  std::mt19937 rng(11);
+  IkOptions options;
+  int solved = 0;
+  const int trials = 100;
+  for (int t = 0; t < trials; ++t) {
+    const Eigen::Isometry3d target = robot.TcpPose(RandomWithin(robot, &rng, 0.9));
+    const IkResult r = SolveIkFromSeeds(robot, target, {JointVector::Zero(7)}, options, nullptr);
+    if (!r) continue;
+    ++solved;
+    EXPECT_TRUE(robot.WithinLimits(r.q));
+    EXPECT_LT((robot.TcpPose(r.q).translation() - target.translation()).norm(), 2e-4);
+  }
+  EXPECT_GE(solved, 97) << "of " << trials;
+}
+
+TEST(RobotModelTest, IkHonoursTheAcceptTest) {
+  const RobotModel robot = Load(kOwnArm);
+  JointVector q(7);
+  q << 0.3, 0.5, 0.2, -1.2, 0.1, 0.9, 0.4;
+  const Eigen::Isometry3d target = robot.TcpPose(q);
+  // Only a solution with the first joint turned the other way is accepted.
+  const IkResult r = SolveIkFromSeeds(robot, target, {JointVector::Zero(7)}, IkOptions(),
+                                      [](const JointVector& s) { return s[0] < 0; });
+  if (r) {
+    EXPECT_LT(r.q[0], 0);
+  }
+  const IkResult none = SolveIkFromSeeds(robot, target, {}, IkOptions(), [](const JointVector&) { return false; });
+  EXPECT_FALSE(none);
+  EXPECT_EQ(none.attempts, IkOptions().random_seeds);
+}
+
+#ifdef GRASPDB_HAVE_SHARED_DATA
+TEST(RobotModelTest, LoadsTheSharedIiwaAndPandaDescriptions) {
+  const std::string robots = std::string(GRASPDB_SHARED_DATA) + "/robots/";
+  const RobotModel iiwa = Load(robots + "iiwa_description/urdf/iiwa14_spheres_collision.urdf");
+  EXPECT_EQ(iiwa.dof(), 7);
+  EXPECT_NEAR(iiwa.FlangePose(JointVector::Zero(7)).translation().z(), 1.306, 1e-6);
+  const RobotModel panda = Load(robots + "franka_description/urdf/panda_arm.urdf");
+  EXPECT_EQ(panda.dof(), 7);
+  int spheres = 0;
+  for (const RobotBody& b : panda.bodies()) spheres += int(b.spheres.size());
+  EXPECT_EQ(spheres, 58);
+  EXPECT_NEAR(panda.upper()[3], -0.0698, 1e-4);
+  // Mesh collision geometry is skipped, and said so.
+  const RobotModel primitive = Load(robots + "iiwa_description/urdf/iiwa14_primitive_collision.urdf");
+  EXPECT_EQ(primitive.warnings().size(), 2u);
+}
+#endif
+
+TEST(RobotModelTest, BadDescriptionsFailWithAReason) {
+  RobotModel robot;
+  std::string error;
+  EXPECT_FALSE(RobotModel::LoadUrdf("/nonexistent/arm.urdf", {}, &robot, &error));
+  EXPECT_NE(error.find("cannot read"), std::string::npos) << error;
+  EXPECT_FALSE(RobotModel::ParseUrdf("<robot name='x'><link name='a'/>", {}, &robot, &error));
+  EXPECT_NE(error.find("not a valid URDF"), std::string::npos) << error;
+  EXPECT_FALSE(RobotModel::ParseUrdf("<robot name='x'><link name='a'/></robot>", {}, &robot, &error));
+  EXPECT_NE(error.find("no actuated joint"), std::string::npos) << error;
+  const char* no_limits =
+      "<robot name='x'><link name='a'/><link name='b'/>"
+      "<joint name='j' type='revolute'><parent link='a'/><child link='b'/><axis xyz='0 0 1'/></joint></robot>";
+  EXPECT_FALSE(RobotModel::ParseUrdf(no_limits, {}, &robot, &error));
+  EXPECT_FALSE(error.empty());
+  const char* prismatic =
+      "<robot name='x'><link name='a'/><link name='b'/>"
+      "<joint name='j' type='prismatic'><parent link='a'/><child link='b'/><axis xyz='0 0 1'/>"
+      "<limit lower='0' upper='1' velocity='1' effort='1'/></joint></robot>";
+  EXPECT_FALSE(RobotModel::ParseUrdf(prismatic, {}, &robot, &error));
+  EXPECT_NE(error.find("not revolute or fixed"), std::string::npos) << error;
+}
+
+TEST(CoverWithSpheresTest, EveryPointOfTheShapeIsCovered) {
+  CollisionShape cyl;
+  cyl.type = CollisionShape::Type::kCylinder;
+  cyl.size = Eigen::Vector3d(0.05, 0.3, 0);
+  CollisionShape box;
+  box.type = CollisionShape::Type::kBox;
+  box.size = Eigen::Vector3d(0.07, 0.125, 0.08);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (const CollisionShape& s : {cyl, box}) {
+    const std::vector<CollisionSphere> spheres = CoverWithSpheres(s, 0.04);
+    for (int i = 0; i < 2000; ++i) {
+      Eigen::Vector3d p;
+      if (s.type == CollisionShape::Type::kBox) {
+        p = 0.5 * s.size.cwiseProduct(Eigen::Vector3d(u(rng), u(rng), u(rng)));
+      } else {
+        const double a = M_PI * u(rng);
+        p = Eigen::Vector3d(s.size.x() * std::cos(a), s.size.x() * std::sin(a), 0.5 * s.size.y() * u(rng));
+      }
+      bool covered = false;
+      for (const CollisionSphere& c : spheres) covered = covered || (p - c.center_L).norm() <= c.radius + 1e-12;
+      EXPECT_TRUE(covered) << p.transpose();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace graspdb::runtime
