@@ -42,3 +42,12 @@ add_executable(catalog_bench catalog_bench.cc)
 target_link_libraries(catalog_bench PRIVATE graspdb::sim graspdb::compiler graspdb::runtime)
 target_compile_definitions(catalog_bench PRIVATE GRASPDB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 graspdb_target_defaults(catalog_bench)
+
+# Grasp selection, reach planning (LBKPIECE1 beside RRTConnect) and IK beside
+# KDL's ChainIkSolverPos_LMA (liborocos-kdl-dev).
+find_package(orocos_kdl REQUIRED)
+add_executable(grasp_bench grasp_bench.cc)
+target_link_libraries(grasp_bench PRIVATE graspdb::sim graspdb::runtime ${orocos_kdl_LIBRARIES})
+target_include_directories(grasp_bench SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+target_compile_definitions(grasp_bench PRIVATE GRASPDB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+graspdb_target_defaults(grasp_bench)

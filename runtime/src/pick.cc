@@ -94,6 +94,28 @@ void WorldPoints(const ScanCloud& scan, std::vector<Eigen::Vector3f>* points_W) 
   }
 }
 
+HeightMap TargetHeightMap(const std::vector<Eigen::Vector3f>& points_W, const RecognizedObject& object,
+                          const Database& database, const PickWorld& world, const PickOptions& options,
+                          std::vector<char>* own_scratch) {
+  const DistanceGridView& grid = database.artifact().distance_grid;
+  const Eigen::Isometry3d X_OW = object.X_WO.inverse();
+  std::vector<char>& own = *own_scratch;
+  own.assign(points_W.size(), 0);
+  for (int i : object.support)
+    if (i >= 0 && size_t(i) < own.size()) own[i] = 1;
+  // Edge pixels and noise that recognition did not assign to the object are
+  // still its own; only points near its grid need the distance test.
+  const Eigen::Vector3d pad = Eigen::Vector3d::Constant(options.own_point_distance);
+  const Eigen::AlignedBox3d near_grid(
+      grid.origin - pad, grid.origin + grid.voxel * (grid.dims - Eigen::Vector3i::Ones()).cast<double>() + pad);
+  for (size_t i = 0; i < points_W.size(); ++i) {
+    if (own[i] || !points_W[i].allFinite()) continue;
+    const Eigen::Vector3d p_O = X_OW * points_W[i].cast<double>();
+    if (near_grid.contains(p_O) && grid.SignedDistance(p_O) < options.own_point_distance) own[i] = 1;
+  }
+  return HeightMap::Build(points_W, own, object.X_WO.translation().head<2>(), world.box.InnerXY(), options.height_map);
+}
+
 PickResult Pick(const PickRequest& request) {
   const Clock::time_point start = Clock::now();
   PickResult result;
@@ -158,27 +180,9 @@ PickResult Pick(const PickRequest& request) {
     auto it = maps.find(o);
     if (it != maps.end()) return it->second;
     const RecognizedObject& object = recognition.objects[o];
-    // The target's own points: its support, and every point within
-    // options.own_point_distance of its placed surface (edge pixels and
-    // noise that recognition did not assign to it).
-    const DistanceGridView& grid = request.databases[object.database]->artifact().distance_grid;
-    const Eigen::Isometry3d X_OW = object.X_WO.inverse();
-    std::vector<char>& own = workspace.own;
-    own.assign(points_W.size(), 0);
-    for (int i : object.support)
-      if (i >= 0 && size_t(i) < own.size()) own[i] = 1;
-    const Eigen::AlignedBox3d near_grid(grid.origin - Eigen::Vector3d::Constant(options.own_point_distance),
-                                        grid.origin +
-                                            grid.voxel * (grid.dims - Eigen::Vector3i::Ones()).cast<double>() +
-                                            Eigen::Vector3d::Constant(options.own_point_distance));
-    for (size_t i = 0; i < points_W.size(); ++i) {
-      if (own[i] || !points_W[i].allFinite()) continue;
-      const Eigen::Vector3d p_O = X_OW * points_W[i].cast<double>();
-      if (near_grid.contains(p_O) && grid.SignedDistance(p_O) < options.own_point_distance) own[i] = 1;
-    }
     return maps
-        .emplace(o, HeightMap::Build(points_W, own, object.X_WO.translation().head<2>(), world.box.InnerXY(),
-                                     options.height_map))
+        .emplace(o,
+                 TargetHeightMap(points_W, object, *request.databases[object.database], world, options, &workspace.own))
         .first->second;
   };
   std::map<size_t, std::unique_ptr<RobotModel>> robots;  // per opening, keyed by object+grasp width in 0.1 mm
@@ -326,6 +330,7 @@ PickResult Pick(const PickRequest& request) {
     c.key = model.grasps[c.grasp].Key() + (c.variant ? "/sym" + std::to_string(c.variant) : "");
     result.object = int(c.object);
     result.grasp = c;
+    result.q_over = q_over;
     result.q_pregrasp = pre.q;
     result.q_grasp = outcomes["approach"].path.joints.back();
     for (const std::string& name : path_order) result.segments.push_back(std::move(outcomes[name].path));

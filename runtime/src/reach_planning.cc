@@ -1,6 +1,9 @@
 #include "graspdb/runtime/reach_planning.h"
 
+#include <pthread.h>
+
 #include <cmath>
+#include <functional>
 #include <mutex>
 
 #include <ompl/base/MotionValidator.h>
@@ -34,7 +37,7 @@ bool StringToPlannerKind(const std::string& text, PlannerKind* kind) {
 
 bool PlanningOptions::IsValid(std::string* error) const {
   if (!(segment_time_limit > 0 && segment_time_limit <= 600) || max_iterations < 1 || !(max_link_step > 1e-4) ||
-      !(projection_cell > 1e-3) || !(line_step > 1e-4) || !(max_joint_jump > 0)) {
+      !(projection_cell > 1e-3) || !(range >= 0) || !(line_step > 1e-4) || !(max_joint_jump > 0)) {
     *error = "planning options need segment_time_limit in (0, 600] s, max_iterations >= 1 and positive steps";
     return false;
   }
@@ -158,10 +161,33 @@ class DenseMotionValidator : public ob::MotionValidator {
   double max_step_;
 };
 
+// Runs `f` on a thread with a 512 MiB stack (only touched pages cost
+// memory). OMPL 1.5's LBKPIECE1 removes invalid subtrees recursively, one
+// stack frame per motion, and overflows an 8 MiB stack on long searches.
+void RunOnLargeStack(const std::function<void()>& f) {
+  pthread_attr_t attr;
+  pthread_attr_init(&attr);
+  pthread_attr_setstacksize(&attr, size_t(512) << 20);
+  pthread_t thread;
+  auto call = [](void* arg) -> void* {
+    (*static_cast<const std::function<void()>*>(arg))();
+    return nullptr;
+  };
+  if (pthread_create(&thread, &attr, call, const_cast<std::function<void()>*>(&f)) != 0) {
+    f();  // no thread to be had: run here
+  } else {
+    pthread_join(thread, nullptr);
+  }
+  pthread_attr_destroy(&attr);
+}
+
 }  // namespace
 
 struct ReachPlanner::Ompl {
   std::shared_ptr<ob::RealVectorStateSpace> space;
+  // Given to the planner itself: the space's default projection is replaced
+  // by OMPL's random linear one whenever the space is set up.
+  ob::ProjectionEvaluatorPtr projection;
   ob::SpaceInformationPtr si;
 };
 
@@ -172,8 +198,7 @@ ReachPlanner::ReachPlanner(const CollisionWorld* world, const PlanningOptions& o
   ob::RealVectorBounds bounds(robot.dof());
   for (int k = 0; k < robot.dof(); ++k) bounds.setLow(k, robot.lower()[k]), bounds.setHigh(k, robot.upper()[k]);
   ompl_->space->setBounds(bounds);
-  ompl_->space->registerDefaultProjection(
-      std::make_shared<WristProjection>(ompl_->space, &robot, options.projection_cell));
+  ompl_->projection = std::make_shared<WristProjection>(ompl_->space, &robot, options.projection_cell);
   ompl_->si = std::make_shared<ob::SpaceInformation>(ompl_->space);
   ompl_->si->setStateValidityChecker(
       [world](const ob::State* s) { return !world->RobotCollides(FromState(s, world->robot().dof()), false); });
@@ -224,17 +249,26 @@ SegmentOutcome ReachPlanner::PlanJoint(const std::string& name, const JointVecto
   auto pdef = std::make_shared<ob::ProblemDefinition>(ompl_->si);
   pdef->setStartAndGoalStates(from, to);
   ob::PlannerPtr planner;
-  if (options_.planner == PlannerKind::kLbkpiece)
-    planner = std::make_shared<og::LBKPIECE1>(ompl_->si);
-  else
-    planner = std::make_shared<og::RRTConnect>(ompl_->si);
+  if (options_.planner == PlannerKind::kLbkpiece) {
+    auto lbkpiece = std::make_shared<og::LBKPIECE1>(ompl_->si);
+    if (options_.wrist_projection) lbkpiece->setProjectionEvaluator(ompl_->projection);
+    if (options_.range > 0) lbkpiece->setRange(options_.range);
+    planner = lbkpiece;
+  } else {
+    auto rrt = std::make_shared<og::RRTConnect>(ompl_->si);
+    if (options_.range > 0) rrt->setRange(options_.range);
+    planner = rrt;
+  }
   planner->setProblemDefinition(pdef);
   planner->setup();
   const double seconds =
       std::min(options_.segment_time_limit, std::max(0.0, std::chrono::duration<double>(deadline - start).count()));
   ob::IterationTerminationCondition iterations(options_.max_iterations);
-  const ob::PlannerStatus status =
-      planner->solve(ob::plannerOrTerminationCondition(ob::timedPlannerTerminationCondition(seconds), iterations));
+  ob::PlannerStatus status;
+  RunOnLargeStack([&] {
+    status = planner->solve(
+        ob::plannerOrTerminationCondition(ob::timedPlannerTerminationCondition(seconds), iterations));
+  });
   if (status != ob::PlannerStatus::EXACT_SOLUTION)
     return finish(false,
                   std::string(PlannerKindToString(options_.planner)) + " found no path (" + status.asString() + ")");

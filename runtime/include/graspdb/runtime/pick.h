@@ -106,7 +106,7 @@ struct PickResult {
   std::string reason;
   int object = -1;  // index into RecognitionResult::objects
   GraspCandidate grasp;
-  JointVector q_pregrasp, q_grasp;
+  JointVector q_over, q_pregrasp, q_grasp;  // the over-the-box waypoint, pre-grasp and grasp configurations
   std::vector<TimedPath> segments;  // over_box, to_pregrasp, approach (in path order)
   std::vector<std::string> planning_order;
   CandidateCounts candidates;
@@ -116,6 +116,13 @@ struct PickResult {
 };
 
 PickResult Pick(const PickRequest& request);
+
+// The height map a pick of `object` uses: centred on it, over the box's
+// inside, from every scan point (W) but the object's own (its support and
+// every point within options.own_point_distance of its placed surface).
+HeightMap TargetHeightMap(const std::vector<Eigen::Vector3f>& points_W, const RecognizedObject& object,
+                          const Database& database, const PickWorld& world, const PickOptions& options,
+                          std::vector<char>* own_scratch);
 
 // The scan's points in W (NaN stays NaN), into `points_W`.
 void WorldPoints(const ScanCloud& scan, std::vector<Eigen::Vector3f>* points_W);

@@ -82,6 +82,14 @@ class RobotModel {
   // its axis (m): a step of |dq_k| moves such points at most |dq_k| * lever.
   const JointVector& lever() const { return lever_; }
 
+  // The kinematic chain as loaded (for other solvers, e.g. a KDL chain):
+  // joint k's frame in joint k-1's frame at q = 0 (k = 0: in B), its axis,
+  // the flange in the last joint's frame and the TCP in the flange frame.
+  const std::vector<Eigen::Isometry3d>& joint_origins() const { return X_PJ_; }
+  const std::vector<Eigen::Vector3d>& joint_axes() const { return axis_; }
+  const Eigen::Isometry3d& X_JF() const { return X_JF_; }
+  const Eigen::Isometry3d& X_FG() const { return X_FG_; }
+
   bool WithinLimits(const JointVector& q) const;
   // Frames of the actuated joints (after their rotation by q), in the robot base frame B.
   void JointFrames(const JointVector& q, std::vector<Eigen::Isometry3d>* X_BJ) const;

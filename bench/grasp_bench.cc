@@ -1,0 +1,219 @@
+// Grasp selection and reach planning on simulated piles (issue 5's targets):
+//  - grasp selection time (to the first candidate through the height map and IK);
+//  - reach planning, all segments together, and LBKPIECE1 beside RRTConnect on
+//    the same joint-space queries (without the straight-move shortcut);
+//  - our IK beside KDL's ChainIkSolverPos_LMA on the same pre-grasp targets;
+//  - the failure-probability segment order against the fixed path order.
+// Usage: grasp_bench [--scenes N] [--first-seed S]
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <kdl/chain.hpp>
+#include <kdl/chainiksolverpos_lma.hpp>
+
+#include "graspdb/runtime/pick.h"
+#include "recognition_eval.h"
+
+namespace {
+
+using namespace graspdb;
+using Clock = std::chrono::steady_clock;
+
+double Ms(Clock::time_point since) { return std::chrono::duration<double, std::milli>(Clock::now() - since).count(); }
+
+double Quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double pos = q * (v.size() - 1);
+  const size_t i = size_t(pos);
+  return i + 1 < v.size() ? v[i] + (pos - i) * (v[i + 1] - v[i]) : v[i];
+}
+
+KDL::Frame ToKdl(const Eigen::Isometry3d& X) {
+  KDL::Rotation R(X(0, 0), X(0, 1), X(0, 2), X(1, 0), X(1, 1), X(1, 2), X(2, 0), X(2, 1), X(2, 2));
+  return KDL::Frame(R, KDL::Vector(X(0, 3), X(1, 3), X(2, 3)));
+}
+
+// The same chain in KDL: a fixed segment to each joint, the joint, and the
+// flange and TCP offsets at the end.
+KDL::Chain ToKdlChain(const runtime::RobotModel& robot) {
+  KDL::Chain chain;
+  for (int k = 0; k < robot.dof(); ++k) {
+    chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::None), ToKdl(robot.joint_origins()[k])));
+    const Eigen::Vector3d& a = robot.joint_axes()[k];
+    chain.addSegment(KDL::Segment(KDL::Joint(KDL::Vector::Zero(), KDL::Vector(a.x(), a.y(), a.z()), KDL::Joint::RotAxis),
+                                  KDL::Frame::Identity()));
+  }
+  chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::None), ToKdl(robot.X_JF() * robot.X_FG())));
+  return chain;
+}
+
+struct Row {
+  explicit Row(std::string n) : name(std::move(n)) {}
+  std::string name;
+  std::vector<double> ms;
+  int solved = 0, total = 0;
+};
+
+void Print(const Row& r) {
+  std::printf("| %-42s | %5d | %6.1f %% | %9.2f | %9.2f | %9.2f |\n", r.name.c_str(), r.total,
+              r.total ? 100.0 * r.solved / r.total : 0.0, Quantile(r.ms, 0.5), Quantile(r.ms, 0.95), Quantile(r.ms, 0.99));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int scenes = 30;
+  uint64_t first_seed = 1;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string f = argv[i];
+    if (f == "--scenes") scenes = std::atoi(argv[i + 1]);
+    else if (f == "--first-seed") first_seed = std::strtoull(argv[i + 1], nullptr, 10);
+    else {
+      std::fprintf(stderr, "usage: grasp_bench [--scenes N] [--first-seed S]\n");
+      return 2;
+    }
+  }
+  const std::string source = GRASPDB_SOURCE_DIR;
+  sim::ModelLibrary library(source + "/models/objects/catalog.json");
+  std::vector<runtime::Database> dbs(bench::ModelNames().size());
+  std::vector<const runtime::Database*> db_ptrs;
+  for (size_t i = 0; i < dbs.size(); ++i) {
+    if (!runtime::Database::Load(source + "/databases/" + bench::ModelNames()[i] + ".graspdb", &dbs[i])) return 1;
+    db_ptrs.push_back(&dbs[i]);
+  }
+  runtime::RobotModel arm;
+  std::string error;
+  if (!runtime::RobotModel::LoadUrdf(source + "/models/robots/iiwa14_graspdb.urdf", {}, &arm, &error)) {
+    std::fprintf(stderr, "%s\n", error.c_str());
+    return 1;
+  }
+  const runtime::PickWorld world = runtime::DefaultPickWorld(arm.dof());
+  const KDL::Chain chain = ToKdlChain(arm);
+  KDL::ChainIkSolverPos_LMA kdl(chain);
+
+  Row selection("grasp selection (ms)"), planning("reach planning, all segments (ms)");
+  Row planning_fixed("  same, fixed segment order (ms)"), pick_total("pick, recognition excluded (ms)");
+  Row lbkpiece("LBKPIECE1 + wrist projection (ms)"), rrt("RRTConnect (ms)");
+  Row lbkpiece_default("LBKPIECE1 + OMPL's default projection (ms)");
+  Row ik_ours("IK: ours, DLS + 12 restarts (ms)"), ik_kdl("IK: KDL ChainIkSolverPos_LMA (ms)");
+  int picked = 0, no_pick = 0;
+  runtime::RecognitionWorkspace rws;
+  runtime::PickWorkspace pws;
+  runtime::SegmentFailureModel failures, failures_fixed;
+  for (int s = 0; s < scenes; ++s) {
+    const uint64_t seed = first_seed + uint64_t(s);
+    bench::EvalScene scene = bench::MakeScene(seed, &library, 1.0);
+    runtime::RecognitionRequest rr;
+    rr.databases = db_ptrs;
+    rr.scan = &scene.cloud;
+    const runtime::RecognitionResult rec = runtime::Recognize(rr, &rws);
+    runtime::PickRequest pr;
+    pr.databases = db_ptrs;
+    pr.scan = &scene.cloud;
+    pr.recognition = &rec;
+    pr.robot = &arm;
+    pr.world = world;
+    pr.failure_model = &failures;
+    pr.workspace = &pws;
+    const runtime::PickResult pick = runtime::Pick(pr);
+    runtime::PickRequest fixed = pr;
+    fixed.options.fixed_segment_order = true;
+    fixed.failure_model = &failures_fixed;
+    const runtime::PickResult pick_fixed = runtime::Pick(fixed);
+    selection.ms.push_back(pick.timings.selection);
+    ++selection.total;
+    if (!pick) {
+      ++no_pick;
+      std::fprintf(stderr, "seed %llu: %s\n", (unsigned long long)seed, pick.reason.c_str());
+      continue;
+    }
+    ++picked;
+    ++selection.solved;
+    planning.ms.push_back(pick.timings.planning);
+    planning.total = ++planning.solved;
+    pick_total.ms.push_back(pick.timings.total);
+    pick_total.total = ++pick_total.solved;
+    if (pick_fixed) {
+      planning_fixed.ms.push_back(pick_fixed.timings.planning);
+      ++planning_fixed.solved;
+    }
+    ++planning_fixed.total;
+
+    // The same collision world as the pick's, for the peers.
+    const runtime::RecognizedObject& object = rec.objects[pick.object];
+    const runtime::Database& db = *db_ptrs[object.database];
+    std::vector<Eigen::Vector3f> points;
+    runtime::WorldPoints(scene.cloud, &points);
+    std::vector<char> own;
+    const runtime::HeightMap map = runtime::TargetHeightMap(points, object, db, world, pr.options, &own);
+    runtime::RobotModel robot = arm;
+    const Gripper& g = db.artifact().gripper;
+    robot.AttachGripper(g, std::min(g.max_opening, pick.grasp.width + g.clearance));
+    runtime::CollisionWorld check(&robot, world.X_WB, &map, world.box.Solids(), pr.options.collision_margin);
+    check.SetTarget(db.artifact().distance_grid, object.X_WO);
+    const std::vector<std::pair<runtime::JointVector, runtime::JointVector>> queries = {
+        {world.q_start, pick.q_over}, {pick.q_over, pick.q_pregrasp}, {world.q_start, pick.q_pregrasp}};
+    for (int variant = 0; variant < 3; ++variant) {
+      runtime::PlanningOptions po;
+      po.planner = variant == 2 ? runtime::PlannerKind::kRrtConnect : runtime::PlannerKind::kLbkpiece;
+      po.wrist_projection = variant != 1;
+      po.straight_first = false;
+      runtime::ReachPlanner planner(&check, po);
+      Row& row = variant == 0 ? lbkpiece : variant == 1 ? lbkpiece_default : rrt;
+      for (const auto& [from, to] : queries) {
+        const runtime::SegmentOutcome o = planner.PlanJoint("query", from, to, Clock::now() + std::chrono::seconds(2));
+        if (!o.ok && getenv("WHY")) std::fprintf(stderr, "%s\n", o.reason.c_str());
+        ++row.total;
+        row.ms.push_back(o.milliseconds);
+        if (o.ok && o.milliseconds <= 2000) ++row.solved;
+      }
+    }
+    // IK on the pre-grasp targets of the candidates that passed the height map.
+    int targets = 0;
+    std::mt19937 rng(static_cast<unsigned>(seed));
+    for (const runtime::GraspCandidate& c : pick.all_candidates) {
+      if (c.object != size_t(pick.object) || c.removed_by == "from_below" || c.removed_by == "height_map") continue;
+      if (++targets > 40) break;
+      const Eigen::Isometry3d X_BPre = world.X_WB.inverse() * c.X_WPre;
+      runtime::IkOptions io;
+      Clock::time_point t0 = Clock::now();
+      const runtime::IkResult ours = runtime::SolveIkFromSeeds(robot, X_BPre, {pick.q_over}, io, nullptr);
+      ik_ours.ms.push_back(Ms(t0));
+      ++ik_ours.total;
+      ik_ours.solved += ours.ok;
+      // KDL from the same seeds: q_over, then 12 random ones within the limits.
+      t0 = Clock::now();
+      bool ok = false;
+      for (int a = 0; a <= io.random_seeds && !ok; ++a) {
+        KDL::JntArray seed_q(7);
+        KDL::JntArray out(7);
+        for (int k = 0; k < 7; ++k)
+          seed_q(k) = a == 0 ? pick.q_over[k]
+                             : robot.lower()[k] + (robot.upper()[k] - robot.lower()[k]) * (double(rng()) / rng.max());
+        if (kdl.CartToJnt(seed_q, ToKdl(X_BPre), out) >= 0) {
+          runtime::JointVector q(7);
+          for (int k = 0; k < 7; ++k) q[k] = out(k);
+          ok = robot.WithinLimits(q);
+        }
+      }
+      ik_kdl.ms.push_back(Ms(t0));
+      ++ik_kdl.total;
+      ik_kdl.solved += ok;
+    }
+    std::fprintf(stderr, "\rscene %d/%d", s + 1, scenes);
+  }
+  std::fprintf(stderr, "\n");
+  std::printf("grasp_bench: %d mixed piles (seeds %llu-%llu, 5-10 objects), shipped arm and world; %d picked, %d without a pick\n\n",
+              scenes, (unsigned long long)first_seed, (unsigned long long)(first_seed + scenes - 1), picked, no_pick);
+  std::printf("| measure | n | solved | median | p95 | p99 |\n|---|---|---|---|---|---|\n");
+  for (const Row* r : {&selection, &planning, &planning_fixed, &pick_total, &lbkpiece, &lbkpiece_default, &rrt, &ik_ours, &ik_kdl}) Print(*r);
+  std::printf("\nsolved: selection = a candidate passed IK; planners = within 2 s (range 0.3 rad for both, straight-move\n"
+              "shortcut off, 3 queries per pick: start-over box, over box-pre-grasp, start-pre-grasp); IK = converged\n"
+              "within the joint limits, from the over-box configuration and then the same 12 random seeds.\n");
+  return 0;
+}
