@@ -45,8 +45,9 @@ KDL::Chain ToKdlChain(const runtime::RobotModel& robot) {
   for (int k = 0; k < robot.dof(); ++k) {
     chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::None), ToKdl(robot.joint_origins()[k])));
     const Eigen::Vector3d& a = robot.joint_axes()[k];
-    chain.addSegment(KDL::Segment(KDL::Joint(KDL::Vector::Zero(), KDL::Vector(a.x(), a.y(), a.z()), KDL::Joint::RotAxis),
-                                  KDL::Frame::Identity()));
+    chain.addSegment(
+        KDL::Segment(KDL::Joint(KDL::Vector::Zero(), KDL::Vector(a.x(), a.y(), a.z()), KDL::Joint::RotAxis),
+                     KDL::Frame::Identity()));
   }
   chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::None), ToKdl(robot.X_JF() * robot.X_FG())));
   return chain;
@@ -61,7 +62,8 @@ struct Row {
 
 void Print(const Row& r) {
   std::printf("| %-42s | %5d | %6.1f %% | %9.2f | %9.2f | %9.2f |\n", r.name.c_str(), r.total,
-              r.total ? 100.0 * r.solved / r.total : 0.0, Quantile(r.ms, 0.5), Quantile(r.ms, 0.95), Quantile(r.ms, 0.99));
+              r.total ? 100.0 * r.solved / r.total : 0.0, Quantile(r.ms, 0.5), Quantile(r.ms, 0.95),
+              Quantile(r.ms, 0.99));
 }
 
 }  // namespace
@@ -71,8 +73,10 @@ int main(int argc, char** argv) {
   uint64_t first_seed = 1;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string f = argv[i];
-    if (f == "--scenes") scenes = std::atoi(argv[i + 1]);
-    else if (f == "--first-seed") first_seed = std::strtoull(argv[i + 1], nullptr, 10);
+    if (f == "--scenes")
+      scenes = std::atoi(argv[i + 1]);
+    else if (f == "--first-seed")
+      first_seed = std::strtoull(argv[i + 1], nullptr, 10);
     else {
       std::fprintf(stderr, "usage: grasp_bench [--scenes N] [--first-seed S]\n");
       return 2;
@@ -208,12 +212,17 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "\rscene %d/%d", s + 1, scenes);
   }
   std::fprintf(stderr, "\n");
-  std::printf("grasp_bench: %d mixed piles (seeds %llu-%llu, 5-10 objects), shipped arm and world; %d picked, %d without a pick\n\n",
-              scenes, (unsigned long long)first_seed, (unsigned long long)(first_seed + scenes - 1), picked, no_pick);
+  std::printf(
+      "grasp_bench: %d mixed piles (seeds %llu-%llu, 5-10 objects), shipped arm and world; %d picked, %d without a "
+      "pick\n\n",
+      scenes, (unsigned long long)first_seed, (unsigned long long)(first_seed + scenes - 1), picked, no_pick);
   std::printf("| measure | n | solved | median | p95 | p99 |\n|---|---|---|---|---|---|\n");
-  for (const Row* r : {&selection, &planning, &planning_fixed, &pick_total, &lbkpiece, &lbkpiece_default, &rrt, &ik_ours, &ik_kdl}) Print(*r);
-  std::printf("\nsolved: selection = a candidate passed IK; planners = within 2 s (range 0.3 rad for both, straight-move\n"
-              "shortcut off, 3 queries per pick: start-over box, over box-pre-grasp, start-pre-grasp); IK = converged\n"
-              "within the joint limits, from the over-box configuration and then the same 12 random seeds.\n");
+  for (const Row* r :
+       {&selection, &planning, &planning_fixed, &pick_total, &lbkpiece, &lbkpiece_default, &rrt, &ik_ours, &ik_kdl})
+    Print(*r);
+  std::printf(
+      "\nsolved: selection = a candidate passed IK; planners = within 2 s (range 0.3 rad for both, straight-move\n"
+      "shortcut off, 3 queries per pick: start-over box, over box-pre-grasp, start-pre-grasp); IK = converged\n"
+      "within the joint limits, from the over-box configuration and then the same 12 random seeds.\n");
   return 0;
 }

@@ -58,4 +58,7 @@ target_sources(graspdb_runtime PRIVATE
   src/reach_planning.cc
   src/robot_model.cc
 )
-target_link_libraries(graspdb_runtime PRIVATE graspdb_ompl urdfdom::urdfdom_model nlohmann_json::nlohmann_json)
+# urdfdom reports through console_bridge, which has no CMake package on Debian.
+find_library(CONSOLE_BRIDGE_LIBRARY console_bridge REQUIRED)
+target_link_libraries(graspdb_runtime PRIVATE graspdb_ompl urdfdom::urdfdom_model ${CONSOLE_BRIDGE_LIBRARY}
+                                              nlohmann_json::nlohmann_json)

@@ -107,14 +107,21 @@ HeightMap HeightMap::Build(const std::vector<Eigen::Vector3f>& points_W, const s
         float& h = map.heights_[map.Index(l, i, j)];
         if (!std::isnan(h)) continue;
         double around = kFree;
+        bool known_around = false;
         for (int dj = -k; dj <= k; ++dj)
           for (int di = -k; di <= k; ++di) {
             const int a = i + di, b = j + dj;
             if (a < 0 || b < 0 || a >= M || b >= M) continue;
             const float n = binned[map.Index(l, a, b)];
-            if (std::isfinite(n) && n != kKnownFree) around = std::max(around, double(n));
+            if (n == kKnownFree) known_around = true;
+            if (std::isfinite(n) && n != kKnownFree) around = std::max(around, double(n)), known_around = true;
           }
-        h = float(std::isfinite(around) ? around : (std::isfinite(highest) ? highest : 0.0));
+        if (std::isfinite(around))
+          h = float(around);
+        else if (known_around)
+          h = kKnownFree;  // only the target's or the box's surfaces around it
+        else
+          h = float(std::isfinite(highest) ? highest : 0.0);
       }
   const double q = options.quantum;
   for (float& h : map.heights_) {

@@ -75,7 +75,8 @@ PickWorld DefaultPickWorld(int dof) {
 bool PickOptions::IsValid(std::string* error) const {
   if (!height_map.IsValid(error) || !ik.IsValid(error) || !planning.IsValid(error)) return false;
   if (!(max_approach_angle > 0 && max_approach_angle <= M_PI) || !(collision_margin >= 0 && collision_margin < 0.1) ||
-      !(own_point_distance >= 0 && own_point_distance < 0.1) || !(max_grasp_retreat >= 0 && max_grasp_retreat < 0.1) ||
+      !(own_point_distance >= 0 && own_point_distance < 0.1) ||
+      !(box_point_distance >= 0 && box_point_distance < 0.05) || !(max_grasp_retreat >= 0 && max_grasp_retreat < 0.1) ||
       max_planned < 1) {
     *error =
         "pick options need max_approach_angle in (0, pi], collision_margin and own_point_distance in [0, 0.1) m, "
@@ -113,7 +114,26 @@ HeightMap TargetHeightMap(const std::vector<Eigen::Vector3f>& points_W, const Re
     const Eigen::Vector3d p_O = X_OW * points_W[i].cast<double>();
     if (near_grid.contains(p_O) && grid.SignedDistance(p_O) < options.own_point_distance) own[i] = 1;
   }
-  return HeightMap::Build(points_W, own, object.X_WO.translation().head<2>(), world.box.InnerXY(), options.height_map);
+  // Points on the box (its floor, walls and rim, seen with sensor noise) are
+  // the box's: it is checked as exact geometry. Without this the Kinect's
+  // shadows along the rim would be filled to the walls' height.
+  const Eigen::AlignedBox2d inner = world.box.InnerXY();
+  const double band = options.box_point_distance;
+  std::vector<Eigen::AlignedBox3d> box_zones;  // the box's solids (axis-aligned) grown by the band
+  for (const OrientedBox& s : world.box.Solids()) {
+    const Eigen::Vector3d reach = s.X_WB.linear().cwiseAbs() * s.half_extents + Eigen::Vector3d::Constant(band);
+    box_zones.emplace_back(s.X_WB.translation() - reach, s.X_WB.translation() + reach);
+  }
+  for (size_t i = 0; i < points_W.size(); ++i) {
+    if (own[i] || !points_W[i].allFinite()) continue;
+    const Eigen::Vector3d p = points_W[i].cast<double>();
+    for (const Eigen::AlignedBox3d& zone : box_zones)
+      if (zone.contains(p)) {
+        own[i] = 1;
+        break;
+      }
+  }
+  return HeightMap::Build(points_W, own, object.X_WO.translation().head<2>(), inner, options.height_map);
 }
 
 PickResult Pick(const PickRequest& request) {

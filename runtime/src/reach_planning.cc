@@ -266,8 +266,8 @@ SegmentOutcome ReachPlanner::PlanJoint(const std::string& name, const JointVecto
   ob::IterationTerminationCondition iterations(options_.max_iterations);
   ob::PlannerStatus status;
   RunOnLargeStack([&] {
-    status = planner->solve(
-        ob::plannerOrTerminationCondition(ob::timedPlannerTerminationCondition(seconds), iterations));
+    status =
+        planner->solve(ob::plannerOrTerminationCondition(ob::timedPlannerTerminationCondition(seconds), iterations));
   });
   if (status != ob::PlannerStatus::EXACT_SOLUTION)
     return finish(false,

@@ -6,6 +6,7 @@
 #include <map>
 #include <sstream>
 
+#include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
 namespace graspdb::runtime {
@@ -88,8 +89,12 @@ bool RobotModel::LoadUrdf(const std::string& path, const RobotModelOptions& opti
 
 bool RobotModel::ParseUrdf(const std::string& xml, const RobotModelOptions& options, RobotModel* robot,
                            std::string* error) {
-  // urdfdom reports its parse errors on the console; ours is the one-line error below.
+  // urdfdom reports its parse errors on the console (console_bridge); ours is
+  // the one-line error below. The level is process-wide, so it is restored.
+  const console_bridge::LogLevel level = console_bridge::getLogLevel();
+  console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE);
   const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(xml);
+  console_bridge::setLogLevel(level);
   if (!model || !model->getRoot()) {
     *error = "not a valid URDF (urdfdom could not parse it)";
     return false;

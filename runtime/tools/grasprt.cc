@@ -105,11 +105,13 @@ std::vector<Database> LoadDatabases(const std::vector<std::string>& paths) {
   return dbs;
 }
 
-graspdb::runtime::ScanCloud LoadScan(const std::string& path) {
+// `warn`: print the loader's warnings (pick refuses a scan without
+// VIEWPOINT itself, so the warning would only repeat its error).
+graspdb::runtime::ScanCloud LoadScan(const std::string& path, bool warn = true) {
   graspdb::runtime::ScanCloud scan;
   const auto r = graspdb::runtime::LoadScanPcd(path, &scan);
   if (!r) throw Failure{r.message};
-  if (!r.warning.empty()) std::cerr << "grasprt: warning: " << r.warning << "\n";
+  if (warn && !r.warning.empty()) std::cerr << "grasprt: warning: " << r.warning << "\n";
   return scan;
 }
 
@@ -238,7 +240,7 @@ int Pick(const Args& a) {
                   "-joint robot"};
   }
   const std::vector<Database> dbs = LoadDatabases(a.dbs);
-  const rt::ScanCloud scan = LoadScan(a.scan);
+  const rt::ScanCloud scan = LoadScan(a.scan, false);
   if (!scan.has_viewpoint) throw Failure{"the scan has no VIEWPOINT (camera pose X_WC): picking needs the world frame"};
   const auto deadline = a.deadline_ms > 0 ? start + std::chrono::microseconds(long(a.deadline_ms * 1000))
                                           : std::chrono::steady_clock::time_point::max();

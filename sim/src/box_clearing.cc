@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "graspdb/sim/motion_check.h"
+#include "graspdb/sim/scan_io.h"
 
 namespace graspdb::sim {
 namespace {
@@ -122,6 +123,10 @@ ClearReport ClearBoxes(const ClearRequest& request) {
       const runtime::PickResult pick = runtime::Pick(pr);
       if (!pick) {
         r.stop_reason = std::string(runtime::PickStatusToString(pick.status)) + ": " + pick.reason;
+        if (!request.failure_dir.empty()) {
+          PrepareOutputDirectory(request.failure_dir);
+          WriteScanFiles(request.failure_dir + "/run_" + std::to_string(run), scan);
+        }
         if (request.log)
           for (const SceneObject& o : scene->objects())
             if (o.present) {

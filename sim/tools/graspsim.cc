@@ -33,6 +33,7 @@ const char kUsage[] =
     "  Writes DIR/scan.pcd, DIR/truth.json, DIR/depth.png, DIR/labels.png.\n"
     "       graspsim clear --objects MODEL:COUNT[,...] -o DIR [--runs N] [--seed N] [--robot ARM.urdf]\n"
     "                      [--world WORLD.json] [--db A.graspdb ...] [--planner lbkpiece|rrtconnect] [--catalog FILE]\n"
+    "                      [--keep-failures DIR]\n"
     "  The box-clearing experiment: scan, recognise, pick, check the plan against the true geometry, remove\n"
     "  the picked object and re-settle, until the box is empty or nothing can be picked. Writes\n"
     "  DIR/table.md and DIR/table.json. Defaults: the shipped arm, world and databases.\n";
@@ -137,6 +138,8 @@ int Clear(int argc, char** argv) {
       planner = v;
     else if (a == "--catalog")
       request.catalog = v;
+    else if (a == "--keep-failures")
+      request.failure_dir = v;
     else
       throw SimError("unknown option " + a + " (see graspsim --help)");
   }

@@ -76,6 +76,17 @@ TEST(HeightMapTest, UnknownCellsAreOccupiedAndTargetCellsAreNot) {
   const HeightMap wide_map = HeightMap::Build(obstacles, target, Eigen::Vector2d(0, 0), kEverywhere, wide);
   EXPECT_FLOAT_EQ(wide_map.HeightAt({0.055, 0.0}), 0.04f) << "the post is within 8 cells";
   EXPECT_EQ(map.HeightAt({0.025, 0.0}), HeightMap::kFree) << "the target hides only itself";
+  // A shadow inside the target, with only the target around it, is the target's.
+  std::vector<Eigen::Vector3f> ring = Patch(-0.3, -0.1001, -0.3, 0.3, 0.0), inner_target;
+  for (const auto& p : Patch(-0.1, 0.1, -0.3, 0.3, 0.02))
+    if (p.x() < 0.0295f || p.x() >= 0.0405f) inner_target.push_back(p);
+  const HeightMap holed = HeightMap::Build(ring, inner_target, Eigen::Vector2d(0, 0), kEverywhere, Small());
+  EXPECT_EQ(holed.HeightAt({0.035, 0.0}), HeightMap::kFree);
+  // Nothing known anywhere near: as high as the highest thing seen.
+  std::vector<Eigen::Vector3f> far = Patch(-0.3, -0.2, -0.3, 0.3, 0.04);
+  const HeightMap far_map =
+      HeightMap::Build(far, std::vector<Eigen::Vector3f>{}, Eigen::Vector2d(0, 0), kEverywhere, Small());
+  EXPECT_FLOAT_EQ(far_map.HeightAt({0.0, 0.0}), 0.04f);
   EXPECT_FLOAT_EQ(map.HeightAt({0.0, 0.0}), 0.0f);
 }
 

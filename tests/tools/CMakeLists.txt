@@ -12,7 +12,7 @@ endforeach()
 
 # graspsim: scene files, determinism, bad input.
 set(sim_cases scene_files deterministic mesh_path unknown_model unreadable_mesh bad_counts too_many
-              unwritable_output bad_option)
+              unwritable_output bad_option clear_tables clear_bad_options)
 foreach(case ${sim_cases})
   add_test(NAME graspsim_cli.${case}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/graspsim_cli_test.sh ${case}
@@ -23,7 +23,7 @@ endforeach()
 # grasprt: result and primitive files, bad scans and artifacts, slimness.
 set(rt_cases detect_contract deterministic primitives_db primitives_free_radii no_viewpoint unorganized
              empty_cloud all_nan too_large truncated_scan bad_artifacts keeps_old_output unwritable_output
-             bad_option slim)
+             bad_option slim pick_contract pick_deterministic pick_no_grasp pick_bad_inputs)
 foreach(case ${rt_cases})
   add_test(NAME grasprt_cli.${case}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/grasprt_cli_test.sh ${case}

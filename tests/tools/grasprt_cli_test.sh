@@ -180,6 +180,82 @@ bad_option)
   run 0 "$grasprt" --help
   grep -q "detect" out.txt || fail "--help does not list detect"
   ;;
+pick_contract)
+  scene
+  run 0 "$grasprt" pick --db "$db/dumbbell.graspdb" --db "$db/pipe_tee.graspdb" --scan s/scan.pcd \
+    --robot "$src/models/robots/iiwa14_graspdb.urdf" --world "$src/models/worlds/box_side.json" -o p.json
+  grep -q "^pick: ok" out.txt || fail "summary line: $(cat out.txt)"
+  python3 - p.json <<'PY' || fail "pick.json contract"
+import json, sys
+p = json.load(open(sys.argv[1]))
+for k in ("status", "reason", "object", "grasp", "segments", "candidates", "timings_ms"):
+    assert k in p, k
+assert p["status"] == "ok" and p["reason"] == ""
+assert set(p["grasp"]) >= {"X_WG", "X_WPre", "width", "score"}
+assert set(p["candidates"]) >= {"total", "from_below", "height_map", "ik", "planning"}
+assert set(p["timings_ms"]) == {"recognition", "selection", "ik", "planning", "total"}
+assert [s["name"] for s in p["segments"]] == ["over_box", "to_pregrasp", "approach"]
+for s in p["segments"]:
+    assert all(len(q) == 7 for q in s["joints"]) and len(s["t"]) == len(s["joints"])
+    assert s["t"] == sorted(s["t"])
+# Segments join up.
+for a, b in zip(p["segments"], p["segments"][1:]):
+    assert max(abs(x - y) for x, y in zip(a["joints"][-1], b["joints"][0])) < 1e-9
+assert -p["grasp"]["X_WG"][2][2] > 0.3, "approach from above"
+PY
+  ;;
+pick_deterministic)
+  scene
+  for f in a b; do
+    run 0 "$grasprt" pick --db "$db/pipe_tee.graspdb" --scan s/scan.pcd --robot "$src/models/robots/iiwa14_graspdb.urdf" -o $f.json
+  done
+  python3 -c "
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:])
+assert a['grasp'] == b['grasp'] and a['segments'] == b['segments'] and a['candidates'] == b['candidates']" a.json b.json \
+    || fail "two picks on the same scan differ"
+  ;;
+pick_no_grasp)
+  scene
+  # A world with the robot 3 m away: nothing is reachable, which is an outcome, not an error.
+  echo '{"format": "graspdb-world/1", "robot_base": {"xyz": [0, -3.0, 0]}}' > far.json
+  run 1 "$grasprt" pick --db "$db/pipe_tee.graspdb" --scan s/scan.pcd --robot "$src/models/robots/iiwa14_graspdb.urdf" \
+    --world far.json -o p.json
+  python3 -c "
+import json, sys
+p = json.load(open(sys.argv[1]))
+assert p['status'] == 'no_feasible_grasp' and p['reason'] and p['segments'] == [] and p['grasp'] is None" p.json \
+    || fail "no-grasp result: $(cat p.json)"
+  ;;
+pick_bad_inputs)
+  scene
+  args=(pick --db "$db/pipe_tee.graspdb" --scan s/scan.pcd -o p.json)
+  run 2 "$grasprt" "${args[@]}"
+  one_line_error "needs --robot"
+  echo '<robot name="x"><link name="a"/>' > bad.urdf
+  run 2 "$grasprt" "${args[@]}" --robot bad.urdf
+  one_line_error "not a valid URDF"
+  run 2 "$grasprt" "${args[@]}" --robot missing.urdf
+  one_line_error "cannot read robot description"
+  echo '{"format": "graspdb-world/1", "q_start": [0, 0]}' > w.json
+  run 2 "$grasprt" "${args[@]}" --robot "$src/models/robots/iiwa14_graspdb.urdf" --world w.json
+  one_line_error "7 joint values"
+  echo '{"format": "graspdb-world/1", "units": "mm"}' > mm.json
+  run 2 "$grasprt" "${args[@]}" --robot "$src/models/robots/iiwa14_graspdb.urdf" --world mm.json
+  one_line_error "units"
+  run 2 "$grasprt" "${args[@]}" --robot "$src/models/robots/iiwa14_graspdb.urdf" --planner prm
+  one_line_error "--planner expects"
+  python3 - s/scan.pcd nv.pcd <<'PY'
+import sys
+data = open(sys.argv[1], "rb").read()
+head, body = data.split(b"DATA binary\n", 1)
+lines = [l for l in head.split(b"\n") if not l.startswith(b"VIEWPOINT")]
+open(sys.argv[2], "wb").write(b"\n".join(lines) + b"DATA binary\n" + body)
+PY
+  run 2 "$grasprt" pick --db "$db/pipe_tee.graspdb" --scan nv.pcd --robot "$src/models/robots/iiwa14_graspdb.urdf" -o p.json
+  one_line_error "VIEWPOINT"
+  [[ -e p.json ]] && fail "an error left an output file"
+  ;;
 slim)
   # The robot-side tool links neither assimp nor the compiler nor the simulator.
   deps=$(ldd "$grasprt") || fail "ldd failed"

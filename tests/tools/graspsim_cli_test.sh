@@ -58,6 +58,32 @@ unwritable_output)
   run 2 "$graspsim" scene --objects can:1 -o /proc/graspdb_not_here
   one_line_error "/proc/graspdb_not_here"
   ;;
+clear_tables)
+  run 0 "$graspsim" clear --objects pipe_tee:2 --runs 1 --seed 3 -o c
+  [[ -s c/table.md && -s c/table.json ]] || fail "no tables"
+  grep -q "^| 1 | 2 |" c/table.md || fail "table.md row: $(cat c/table.md)"
+  python3 - c/table.json <<'PY' || fail "table.json contract: $(cat c/table.json)"
+import json, sys
+t = json.load(open(sys.argv[1]))
+r = t["runs"][0]
+assert set(r) >= {"run", "objects", "cleared", "picks", "trials_per_object", "selection_s", "planning_s", "colliding_plans"}
+assert r["objects"] == 2 and r["colliding_plans"] == 0, r
+for p in r["picks"]:
+    assert set(p) >= {"detections", "present", "selection_s", "planning_s", "trials"} and p["trials"] >= 1
+    assert 0 <= p["detections"] <= p["present"]
+assert "summary" in t and t["summary"]["runs"] == 1
+PY
+  ;;
+clear_bad_options)
+  run 2 "$graspsim" clear --objects pipe_tee:2 --runs 0 -o c
+  one_line_error "--runs"
+  run 2 "$graspsim" clear --objects pipe_tee:2 -o c --robot missing.urdf
+  one_line_error "cannot read robot description"
+  run 2 "$graspsim" clear --objects pipe_tee:2 -o c --db missing.graspdb
+  one_line_error "missing.graspdb"
+  run 2 "$graspsim" clear --objects pipe_tee:2 -o c --planner prm
+  one_line_error "--planner"
+  ;;
 bad_option)
   run 2 "$graspsim" scene --objects can:1 -o x --noise maybe
   one_line_error "--noise expects on or off"

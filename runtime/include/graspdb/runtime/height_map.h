@@ -23,6 +23,7 @@ struct HeightMapOptions {
   double quantum = 0.001;      // heights are rounded up to a multiple of this (m)
   // An unknown cell takes the highest obstacle within this many cells of it.
   int unknown_neighbourhood = 2;
+
   [[nodiscard]] bool IsValid(std::string* error) const;
 };
 
@@ -41,7 +42,9 @@ class HeightMap {
   // cells outside it stay free and are left to exact geometry. A mapped cell
   // that got no point is unknown (a Kinect shadow, or behind something) and
   // is occupied up to the highest obstacle within
-  // options.unknown_neighbourhood cells, or the highest anywhere if none.
+  // options.unknown_neighbourhood cells; free when only the target's own
+  // (known) cells are around it; as high as anything seen when nothing
+  // around it is known.
   // The target's own points (is_target) make a cell known without raising
   // it: the space the target hides is the target's.
   static HeightMap Build(const std::vector<Eigen::Vector3f>& points_W, const std::vector<char>& is_target,

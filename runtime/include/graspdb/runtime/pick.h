@@ -44,6 +44,10 @@ struct PickOptions {
   // Scan points closer than this to the recognised target's surface are its
   // own, not obstacles (m).
   double own_point_distance = 0.01;
+  // Scan points this close to the box (floor, walls, rim) are the box's (m):
+  // about 3 sigma of the Kinect's depth noise at 1 m. The box itself is
+  // checked as exact geometry.
+  double box_point_distance = 0.007;
   // A grasp may be backed off along its approach by up to this (m, and at
   // most half the pad length less 5 mm) when its fingertips would touch
   // what lies under the object.
@@ -107,7 +111,7 @@ struct PickResult {
   int object = -1;  // index into RecognitionResult::objects
   GraspCandidate grasp;
   JointVector q_over, q_pregrasp, q_grasp;  // the over-the-box waypoint, pre-grasp and grasp configurations
-  std::vector<TimedPath> segments;  // over_box, to_pregrasp, approach (in path order)
+  std::vector<TimedPath> segments;          // over_box, to_pregrasp, approach (in path order)
   std::vector<std::string> planning_order;
   CandidateCounts candidates;
   std::vector<GraspCandidate> all_candidates;  // every candidate with its fate
@@ -119,7 +123,8 @@ PickResult Pick(const PickRequest& request);
 
 // The height map a pick of `object` uses: centred on it, over the box's
 // inside, from every scan point (W) but the object's own (its support and
-// every point within options.own_point_distance of its placed surface).
+// every point within options.own_point_distance of its placed surface) and
+// the box's (within options.box_point_distance of its solids).
 HeightMap TargetHeightMap(const std::vector<Eigen::Vector3f>& points_W, const RecognizedObject& object,
                           const Database& database, const PickWorld& world, const PickOptions& options,
                           std::vector<char>* own_scratch);

@@ -21,19 +21,19 @@ bool StringToPlannerKind(const std::string& text, PlannerKind* kind);
 
 struct PlanningOptions {
   PlannerKind planner = PlannerKind::kLbkpiece;
-  double segment_time_limit = 2.0;   // s per joint-space segment
+  double segment_time_limit = 2.0;  // s per joint-space segment
   // Planner iterations per segment (termination-condition checks); with the
   // time limit, whichever comes first. A segment solved before either is
   // reproducible from the OMPL seed.
   unsigned max_iterations = 5000000;
-  double max_link_step = 0.01;       // m: no collision point moves more between two checked states
-  double projection_cell = 0.2;      // m: LBKPIECE's grid on the projected (wrist) position
-  bool wrist_projection = true;      // false: OMPL's default projection (for the comparison only)
+  double max_link_step = 0.01;   // m: no collision point moves more between two checked states
+  double projection_cell = 0.2;  // m: LBKPIECE's grid on the projected (wrist) position
+  bool wrist_projection = true;  // false: OMPL's default projection (for the comparison only)
   // rad: the planners' largest step (0 = OMPL's default, a fifth of the
   // space's extent, about 3 rad here, which makes LBKPIECE1 ten times slower).
   double range = 0.3;
-  double line_step = 0.005;          // m along the straight grasp segment
-  double max_joint_jump = 0.15;      // rad between neighbouring line points
+  double line_step = 0.005;      // m along the straight grasp segment
+  double max_joint_jump = 0.15;  // rad between neighbouring line points
   bool simplify = true;
   // Try the straight joint-space move before the planner (a planner would
   // only add detours to a free straight move); off to compare planners.

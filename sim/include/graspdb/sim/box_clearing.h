@@ -28,6 +28,8 @@ struct ClearRequest {
   runtime::PickOptions pick;
   runtime::RecognitionOptions recognition;
   Camera camera = Camera::KinectLookingDown(1.0);
+  // If set, the scan of each run's last, failed pick goes to DIR/run_N/.
+  std::string failure_dir;
   double match_distance = 0.02;  // m: a detection or pick is of a true object this close (same model)
   std::function<void(const std::string&)> log;
 };
