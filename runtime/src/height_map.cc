@@ -73,15 +73,18 @@ HeightMap HeightMap::Build(const std::vector<Eigen::Vector3f>& points_W, const s
   };
   // Each point goes into the finest mapped cell that holds it; coarser
   // cells then take the maximum of the four finer cells they cover.
+  std::vector<Eigen::Vector2d> origins(options.levels);
+  std::vector<double> inverse_width(options.levels);
+  for (int l = 0; l < options.levels; ++l) origins[l] = map.Origin(l), inverse_width[l] = 1.0 / map.CellWidth(l);
   for (size_t p = 0; p < points_W.size(); ++p) {
     const Eigen::Vector3f& point = points_W[p];
     if (!point.allFinite()) continue;
     const float value = p < is_target.size() && is_target[p] ? kKnownFree : point.z();
+    const Eigen::Vector2d xy = point.head<2>().cast<double>();
     for (int l = 0; l < options.levels; ++l) {
-      const Eigen::Vector2d local = (point.head<2>().cast<double>() - map.Origin(l)) / map.CellWidth(l);
-      const int i = int(std::floor(local.x())), j = int(std::floor(local.y()));
-      if (i < 0 || j < 0 || i >= M || j >= M) continue;
-      float& h = map.heights_[map.Index(l, i, j)];
+      const Eigen::Vector2d local = (xy - origins[l]) * inverse_width[l];
+      if (!(local.x() >= 0 && local.y() >= 0 && local.x() < M && local.y() < M)) continue;
+      float& h = map.heights_[map.Index(l, int(local.x()), int(local.y()))];
       if (h == kFree) continue;  // not mapped here; perhaps in a coarser grid
       merge(h, value);
       break;

@@ -21,14 +21,17 @@ double Median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-// The present object of `model` whose origin is nearest to X_WO, if within `distance`.
+// The present object of `model` whose centre is nearest to the one X_WO
+// places, if within `distance`. The bounding-box centre, not the origin: a
+// symmetry of the model (a can's end-over-end flip) maps the centre onto
+// itself but may move the origin.
 int MatchTruth(const Scene& scene, const std::string& model, const Eigen::Isometry3d& X_WO, double distance) {
   int best = -1;
   double best_d = distance;
   for (size_t i = 0; i < scene.objects().size(); ++i) {
     const SceneObject& o = scene.objects()[i];
     if (!o.present || o.model->name != model) continue;
-    const double d = (o.X_WO.translation() - X_WO.translation()).norm();
+    const double d = (o.X_WO * o.model->center_O - X_WO * o.model->center_O).norm();
     if (d < best_d) best_d = d, best = int(i);
   }
   return best;
