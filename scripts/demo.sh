@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job on the shipped default: install what is missing, build,
 # compile every shipped model into out/databases/ (one summary line each),
-# then simulate a pile in the transport box and recognise it with grasprt.
+# then simulate a pile in the transport box, recognise it and plan a pick
+# with grasprt (the shipped arm beside the box).
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 echo "Building graspc (first time: a few minutes)..."
 configure "$repo/build"
@@ -26,4 +27,29 @@ for o in result["objects"]:
 seen = sum(1 for o in truth["objects"] if o["visible_fraction"] >= 0.5)
 print(f"{len(result['objects'])} recognised; the truth has {len(truth['objects'])} objects, {seen} of them >= 50 % visible"
       f"; {result['timings_ms']['total']:.0f} ms. Poses are X_WO in the world frame (out/scene/result.json).")
+PY
+echo
+echo "A pick on the same scan (models/robots/iiwa14_graspdb.urdf, models/worlds/box_side.json):"
+pick_status=0
+"$repo/build/runtime/grasprt" pick "${dbs[@]}" --scan "$repo/out/scene/scan.pcd" \
+  --robot "$repo/models/robots/iiwa14_graspdb.urdf" --world "$repo/models/worlds/box_side.json" \
+  -o "$repo/out/scene/pick.json" >/dev/null || pick_status=$?
+((pick_status <= 1)) || exit "$pick_status"
+python3 - "$repo/out/scene/pick.json" <<'PY'
+import json, sys
+p = json.load(open(sys.argv[1]))
+c, t = p["candidates"], p["timings_ms"]
+if p["status"] != "ok":
+    print(f"no pick: {p['status']}: {p['reason']}")
+else:
+    o, g = p["object"], p["grasp"]
+    at = [round(row[3], 3) for row in o["X_WO"][:3]]
+    print(f"picks the {o['model']} of rank {o['rank']} at {at} (m, world) with grasp {g['key']}, "
+          f"jaws closing to {1000 * g['width']:.0f} mm")
+    for s in p["segments"]:
+        print(f"  segment {s['name']:<12} {len(s['joints']):>3} waypoints, {s['t'][-1]:.2f} s")
+print(f"candidates: {c['total']} in all; removed: {c['from_below']} from below, {c['height_map']} by the height map "
+      f"and box, {c['ik']} by IK, {c['planning']} by planning; {c['not_evaluated']} on lower-ranked objects not needed")
+print(f"time: recognition {t['recognition']:.0f} ms, grasp selection {t['selection']:.0f} ms, "
+      f"planning {t['planning']:.0f} ms, total {t['total']:.0f} ms (out/scene/pick.json)")
 PY

@@ -10,7 +10,7 @@ build "$repo/build"
 echo "test.sh: main suite passed after $((SECONDS - start)) s; now the core tests under ASan + UBSan"
 
 configure "$repo/build-asan" -DGRASPDB_WERROR=ON -DGRASPDB_SANITIZE=ON -DGRASPDB_BUILD_BENCHMARKS=OFF
-build "$repo/build-asan" schema_test runtime_test compiler_test sim_test recognition_test
+build "$repo/build-asan" schema_test runtime_test compiler_test sim_test recognition_test grasping_test
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 (cd "$repo/build-asan" && ctest -j "$(nproc)" --output-on-failure -L core --timeout 900)
