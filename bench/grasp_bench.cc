@@ -179,7 +179,6 @@ int main(int argc, char** argv) {
     }
     // IK on the pre-grasp targets of the candidates that passed the height map.
     int targets = 0;
-    std::mt19937 rng(static_cast<unsigned>(seed));
     for (const runtime::GraspCandidate& c : pick.all_candidates) {
       if (c.object != size_t(pick.object) || c.removed_by == "from_below" || c.removed_by == "height_map") continue;
       if (++targets > 40) break;
@@ -193,12 +192,14 @@ int main(int argc, char** argv) {
       // KDL from the same seeds: q_over, then 12 random ones within the limits.
       t0 = Clock::now();
       bool ok = false;
+      std::mt19937 same_seeds(io.seed);  // the random seeds SolveIkFromSeeds draws, in its order
       for (int a = 0; a <= io.random_seeds && !ok; ++a) {
         KDL::JntArray seed_q(7);
         KDL::JntArray out(7);
         for (int k = 0; k < 7; ++k)
           seed_q(k) = a == 0 ? pick.q_over[k]
-                             : robot.lower()[k] + (robot.upper()[k] - robot.lower()[k]) * (double(rng()) / rng.max());
+                             : robot.lower()[k] + (robot.upper()[k] - robot.lower()[k]) *
+                                                      (double(same_seeds()) / double(same_seeds.max()));
         if (kdl.CartToJnt(seed_q, ToKdl(X_BPre), out) >= 0) {
           runtime::JointVector q(7);
           for (int k = 0; k < 7; ++k) q[k] = out(k);
@@ -221,7 +222,7 @@ int main(int argc, char** argv) {
        {&selection, &planning, &planning_fixed, &pick_total, &lbkpiece, &lbkpiece_default, &rrt, &ik_ours, &ik_kdl})
     Print(*r);
   std::printf(
-      "\nsolved: selection = a candidate passed IK; planners = within 2 s (range 0.3 rad for both, straight-move\n"
+      "\nsolved: selection = the pick found a plan; planners = within 2 s (range 0.3 rad for both, straight-move\n"
       "shortcut off, 3 queries per pick: start-over box, over box-pre-grasp, start-pre-grasp); IK = converged\n"
       "within the joint limits, from the over-box configuration and then the same 12 random seeds.\n");
   return 0;

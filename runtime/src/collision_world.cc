@@ -82,7 +82,23 @@ bool CollisionWorld::SphereHitsEnvironment(const Eigen::Vector3d& c_W, double r,
   if (map_ && map_->CollidesSphere(c_W, r, margin_)) return true;
   for (const OrientedBox& s : solids_W_)
     if (SphereOverlapsBox(c_W, r, s, margin_)) return true;
-  return check_target && has_target_ && target_grid_.SignedDistance(X_OW_ * c_W) < r + margin_;
+  return check_target && has_target_ && TargetDistanceLowerBound(X_OW_ * c_W) < r + margin_;
+}
+
+double CollisionWorld::TargetDistanceLowerBound(const Eigen::Vector3d& p_O) const {
+  // Inside the grid: its interpolated distance. Outside it, with b the
+  // nearest point of the grid's box: the object lies inside the box, behind
+  // the face through b, so for every object point o, |p - o|^2 >=
+  // |p - b|^2 + |b - o|^2, and the distance is at least
+  // sqrt(|p - b|^2 + d(b)^2). (The grid's own extrapolation, d(b) + |p - b|,
+  // is an upper bound, not a lower one.)
+  const DistanceGridView& g = target_grid_;
+  const Eigen::Vector3d lo = g.origin, hi = g.origin + g.voxel * (g.dims - Eigen::Vector3i::Ones()).cast<double>();
+  const Eigen::Vector3d b = p_O.cwiseMax(lo).cwiseMin(hi);
+  const double outside = (p_O - b).norm();
+  if (outside == 0.0) return g.SignedDistance(p_O);
+  const double border = g.SignedDistance(b);
+  return border >= 0 ? std::hypot(outside, border) : outside;
 }
 
 bool CollisionWorld::BoxHitsEnvironment(const OrientedBox& box_W, bool check_target) const {
@@ -93,13 +109,16 @@ bool CollisionWorld::BoxHitsEnvironment(const OrientedBox& box_W, bool check_tar
   // The grid's distance is a lower bound outside it, so a box whose centre
   // is farther than its half diagonal cannot touch the target.
   const Eigen::Vector3d c_O = X_OW_ * box_W.X_WB.translation();
-  if (target_grid_.SignedDistance(c_O) > box_W.half_extents.norm() + margin_) return false;
-  // Otherwise sample the box's faces at most 5 mm apart.
+  if (TargetDistanceLowerBound(c_O) > box_W.half_extents.norm() + margin_) return false;
+  // Otherwise sample the box's faces at most 5 mm apart; a face point is
+  // then within half a sample diagonal of a sample, which the test adds.
+  const double spacing = 0.005, slack = 0.5 * std::sqrt(2.0) * spacing;
   const Eigen::Isometry3d X_OB = X_OW_ * box_W.X_WB;
   const Eigen::Vector3d& h = box_W.half_extents;
   for (int axis = 0; axis < 3; ++axis) {
     const int u = (axis + 1) % 3, v = (axis + 2) % 3;
-    const int nu = std::max(1, int(std::ceil(2 * h[u] / 0.005))), nv = std::max(1, int(std::ceil(2 * h[v] / 0.005)));
+    const int nu = std::max(1, int(std::ceil(2 * h[u] / spacing))),
+              nv = std::max(1, int(std::ceil(2 * h[v] / spacing)));
     for (int side = -1; side <= 1; side += 2)
       for (int i = 0; i <= nu; ++i)
         for (int j = 0; j <= nv; ++j) {
@@ -107,7 +126,7 @@ bool CollisionWorld::BoxHitsEnvironment(const OrientedBox& box_W, bool check_tar
           p[axis] = side * h[axis];
           p[u] = -h[u] + 2 * h[u] * i / nu;
           p[v] = -h[v] + 2 * h[v] * j / nv;
-          if (target_grid_.SignedDistance(X_OB * p) < margin_) return true;
+          if (TargetDistanceLowerBound(X_OB * p) < margin_ + slack) return true;
         }
   }
   return false;
@@ -132,11 +151,14 @@ bool CollisionWorld::RobotCollides(const JointVector& q, bool allow_gripper_targ
   for (size_t i = 0; i < bodies.size(); ++i) {
     const Eigen::Isometry3d X_WL = X_WB_ * X_BL_[i];
     if (int(i) >= gripper_begin) {
+      // Only the fingers may touch the target, and only when allowed: the
+      // palm never (as the independent check demands).
+      const bool finger = int(i) > gripper_begin;
       for (const CollisionShape& s : bodies[i].shapes) {
         OrientedBox b;
         b.X_WB = X_WL * s.X_LS;
         b.half_extents = 0.5 * s.size;
-        if (BoxHitsEnvironment(b, !allow_gripper_target)) return true;
+        if (BoxHitsEnvironment(b, !(allow_gripper_target && finger))) return true;
       }
       continue;
     }
@@ -144,14 +166,16 @@ bool CollisionWorld::RobotCollides(const JointVector& q, bool allow_gripper_targ
     for (const CollisionSphere& s : bodies[i].spheres)
       if (SphereHitsEnvironment(X_WL * s.center_L, s.radius, true)) return true;
   }
-  // Self-collision between the spheres of non-adjacent bodies.
+  // Self-collision between the spheres of non-adjacent bodies. Both bodies
+  // move, so they close by up to twice what one moves between two checked
+  // states: twice the margin.
   for (size_t i = 0; i < bodies.size(); ++i)
     for (size_t j = i + 1; j < bodies.size(); ++j) {
       if (robot_->SkipPair(int(i), int(j))) continue;
       for (const CollisionSphere& a : bodies[i].spheres) {
         const Eigen::Vector3d pa = X_BL_[i] * a.center_L;
         for (const CollisionSphere& b : bodies[j].spheres) {
-          const double r = a.radius + b.radius;
+          const double r = a.radius + b.radius + 2 * margin_;
           if ((pa - X_BL_[j] * b.center_L).squaredNorm() < r * r) return true;
         }
       }

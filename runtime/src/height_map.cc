@@ -61,7 +61,10 @@ HeightMap HeightMap::Build(const std::vector<Eigen::Vector3f>& points_W, const s
     const double w = map.CellWidth(l);
     for (int j = 0; j < M; ++j)
       for (int i = 0; i < M; ++i)
-        if (include_xy.contains(origin + w * Eigen::Vector2d(i + 0.5, j + 0.5)))
+        // Every cell that overlaps the region: a cell on its border still
+        // holds points inside it.
+        if (include_xy.intersects(
+                Eigen::AlignedBox2d(origin + w * Eigen::Vector2d(i, j), origin + w * Eigen::Vector2d(i + 1, j + 1))))
           map.heights_[map.Index(l, i, j)] = kUnknown;
   }
   auto merge = [&](float& h, float value) {

@@ -45,6 +45,7 @@ bool ParsePickWorld(const std::string& json_text, int dof, PickWorld* world, std
     PickWorld w = DefaultPickWorld(dof);
     if (j.contains("robot_base")) {
       const json& b = j["robot_base"];
+      if (!b.is_object()) throw std::runtime_error("robot_base must be an object {\"xyz\", \"rpy\"}");
       OnlyKeys(b, {"xyz", "rpy"}, "robot_base");
       if (b.contains("xyz")) w.X_WB.translation() = Vector3(b["xyz"], "robot_base.xyz");
       if (b.contains("rpy")) {
@@ -57,6 +58,7 @@ bool ParsePickWorld(const std::string& json_text, int dof, PickWorld* world, std
     }
     if (j.contains("box")) {
       const json& b = j["box"];
+      if (!b.is_object()) throw std::runtime_error("box must be an object");
       OnlyKeys(b, {"inner_size", "wall_height", "wall_thickness", "floor_thickness"}, "box");
       if (b.contains("inner_size")) {
         if (!b["inner_size"].is_array() || b["inner_size"].size() != 2 || !b["inner_size"][0].is_number() ||

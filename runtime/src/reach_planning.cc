@@ -3,6 +3,7 @@
 #include <pthread.h>
 
 #include <cmath>
+#include <exception>
 #include <functional>
 #include <mutex>
 
@@ -165,20 +166,31 @@ class DenseMotionValidator : public ob::MotionValidator {
 // memory). OMPL 1.5's LBKPIECE1 removes invalid subtrees recursively, one
 // stack frame per motion, and overflows an 8 MiB stack on long searches.
 void RunOnLargeStack(const std::function<void()>& f) {
+  struct Call {
+    const std::function<void()>* f;
+    std::exception_ptr error;
+  } call{&f, nullptr};
   pthread_attr_t attr;
   pthread_attr_init(&attr);
   pthread_attr_setstacksize(&attr, size_t(512) << 20);
   pthread_t thread;
-  auto call = [](void* arg) -> void* {
-    (*static_cast<const std::function<void()>*>(arg))();
+  auto run = [](void* arg) -> void* {
+    Call* c = static_cast<Call*>(arg);
+    try {
+      (*c->f)();
+    } catch (...) {
+      c->error = std::current_exception();  // rethrown on the caller's thread
+    }
     return nullptr;
   };
-  if (pthread_create(&thread, &attr, call, const_cast<std::function<void()>*>(&f)) != 0) {
-    f();  // no thread to be had: run here
-  } else {
-    pthread_join(thread, nullptr);
-  }
+  const bool started = pthread_create(&thread, &attr, run, &call) == 0;
   pthread_attr_destroy(&attr);
+  if (!started) {
+    f();  // no thread to be had: run here, on the caller's stack
+    return;
+  }
+  pthread_join(thread, nullptr);
+  if (call.error) std::rethrow_exception(call.error);
 }
 
 }  // namespace

@@ -1,9 +1,11 @@
 #include "graspdb/runtime/robot_model.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <functional>
 #include <map>
+#include <random>
 #include <sstream>
 
 #include <console_bridge/console.h>
@@ -97,6 +99,10 @@ bool RobotModel::ParseUrdf(const std::string& xml, const RobotModelOptions& opti
   console_bridge::setLogLevel(level);
   if (!model || !model->getRoot()) {
     *error = "not a valid URDF (urdfdom could not parse it)";
+    return false;
+  }
+  if (!(options.sphere_spacing >= 0.005 && options.sphere_spacing <= 1.0)) {
+    *error = "sphere_spacing must be in [0.005, 1] m, got " + std::to_string(options.sphere_spacing);
     return false;
   }
   RobotModel r;
@@ -222,6 +228,7 @@ bool RobotModel::ParseUrdf(const std::string& xml, const RobotModelOptions& opti
   };
   visit(*path[0], -1, Eigen::Isometry3d::Identity());
   r.UpdateLevers();
+  r.FindAlwaysClosePairs();
   *robot = std::move(r);
   return true;
 }
@@ -250,14 +257,42 @@ void RobotModel::AttachGripper(const Gripper& gripper, double opening) {
 }
 
 bool RobotModel::SkipPair(int i, int j) const {
-  const RobotBody &a = bodies_[i], &b = bodies_[j];
-  // Bodies on one joint, or on neighbouring joints, touch by construction;
-  // the gripper sits on the wrist, which moves it next to the last two links.
-  if (std::abs(a.joint - b.joint) <= 1) return true;
-  const int first_gripper = int(bodies_.size()) - gripper_bodies_;
-  const bool a_gripper = i >= first_gripper, b_gripper = j >= first_gripper;
-  if (a_gripper != b_gripper) return std::abs(a.joint - b.joint) <= 2;
-  return false;
+  // Bodies on one joint, or on neighbouring joints, touch by construction.
+  // The gripper's bodies sit on the last joint, so this skips them against
+  // the last two links only.
+  if (std::abs(bodies_[i].joint - bodies_[j].joint) <= 1) return true;
+  return std::binary_search(always_close_.begin(), always_close_.end(), std::make_pair(std::min(i, j), std::max(i, j)));
+}
+
+void RobotModel::FindAlwaysClosePairs() {
+  // As a robot's SRDF would: link pairs that are within 2 cm of each other
+  // in every one of 500 random configurations (and at zero) are built that
+  // way (the base and the shoulder), and checking them would only reject
+  // every configuration.
+  always_close_.clear();
+  const int n = int(bodies_.size());
+  std::vector<std::pair<int, int>> candidates;
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j)
+      if (std::abs(bodies_[i].joint - bodies_[j].joint) > 1) candidates.emplace_back(i, j);
+  std::mt19937 rng(7);
+  std::vector<Eigen::Isometry3d> X;
+  for (int sample = 0; sample <= 500 && !candidates.empty(); ++sample) {
+    JointVector q = JointVector::Zero(dof());
+    if (sample > 0)
+      for (int k = 0; k < dof(); ++k) q[k] = lower_[k] + (upper_[k] - lower_[k]) * (double(rng()) / double(rng.max()));
+    BodyPoses(q, &X);
+    std::vector<std::pair<int, int>> still_close;
+    for (const auto& [i, j] : candidates) {
+      bool close = false;
+      for (const CollisionSphere& a : bodies_[i].spheres)
+        for (const CollisionSphere& b : bodies_[j].spheres)
+          close = close || (X[i] * a.center_L - X[j] * b.center_L).norm() < a.radius + b.radius + 0.02;
+      if (close) still_close.emplace_back(i, j);
+    }
+    candidates.swap(still_close);
+  }
+  always_close_ = candidates;  // sorted, as generated
 }
 
 void RobotModel::UpdateLevers() {

@@ -76,11 +76,16 @@ Args Parse(int argc, char** argv) {
       a.world = v;
     else if (f == "--planner")
       a.planner = v;
-    else if (f == "--deadline-ms")
+    else if (f == "--deadline-ms") {
       a.deadline_ms = Number(f, v);
-    else if (f == "--seed")
-      a.seed = uint32_t(Number(f, v));
-    else
+      if (!(a.deadline_ms > 0 && a.deadline_ms <= 3.6e6))
+        throw Failure{"--deadline-ms expects a number in (0, 3600000], got '" + v + "'"};
+    } else if (f == "--seed") {
+      const double seed = Number(f, v);
+      if (seed < 0 || seed > 4294967295.0 || seed != std::floor(seed))
+        throw Failure{"--seed expects a whole number in [0, 4294967295], got '" + v + "'"};
+      a.seed = uint32_t(seed);
+    } else
       throw Failure{"unknown option " + f + " (see grasprt --help)"};
   }
   if (a.scan.empty()) throw Failure{"--scan SCAN.pcd is required"};

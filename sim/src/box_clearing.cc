@@ -92,6 +92,8 @@ ClearReport ClearBoxes(const ClearRequest& request) {
     scene_request.library = request.library;
     scene_request.box.inner_size = request.world.box.inner_size;
     scene_request.box.wall_height = request.world.box.wall_height;
+    scene_request.box.wall_thickness = request.world.box.wall_thickness;
+    scene_request.box.floor_thickness = request.world.box.floor_thickness;
     std::unique_ptr<Scene> scene = Scene::Create(scene_request);
     ClearRun r;
     r.run = run;
@@ -180,6 +182,7 @@ ClearReport ClearBoxes(const ClearRequest& request) {
       trial_sum += p.trials;
     }
     // Failed attempts after the last success count against the run too.
+    r.failed_trials_at_end = trials;
     r.trials_per_object = r.picks.empty() ? 0.0 : (trial_sum + trials) / double(r.picks.size());
     r.selection_s = Median(selection);
     r.planning_s = Median(planning);
@@ -218,7 +221,7 @@ Summary Summarise(const ClearReport& report) {
       present += p.present;
       s.trials += p.trials;
     }
-    s.trials += 0;
+    s.trials += r.failed_trials_at_end;
   }
   s.detected = present ? double(detections) / present : 0.0;
   s.selection_s = Median(selection);

@@ -96,6 +96,12 @@ TEST(HeightMapTest, OnlyTheIncludedRegionIsMapped) {
                                          Eigen::Vector2d(0, 0), inside, Small());
   EXPECT_FLOAT_EQ(map.HeightAt({0.0, 0.0}), 0.1f);
   EXPECT_EQ(map.HeightAt({0.2, 0.0}), HeightMap::kFree);
+  // A cell on the border (its centre outside) still holds the points inside.
+  const Eigen::AlignedBox2d odd(Eigen::Vector2d(-0.043, -0.043), Eigen::Vector2d(0.043, 0.043));
+  std::vector<Eigen::Vector3f> edge = Patch(-0.3, 0.3, -0.3, 0.3, 0.0);
+  edge.emplace_back(0.042f, 0.0f, 0.08f);
+  const HeightMap border = HeightMap::Build(edge, std::vector<Eigen::Vector3f>{}, Eigen::Vector2d(0, 0), odd, Small());
+  EXPECT_FLOAT_EQ(border.HeightAt({0.042, 0.0}), 0.08f);
 }
 
 TEST(HeightMapTest, BoxQueriesSeeObstaclesWithALevelDependentMargin) {

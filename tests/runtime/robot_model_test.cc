@@ -42,6 +42,11 @@ TEST(RobotModelTest, OwnArmHasTheIiwa14sKinematicsAndLimits) {
   }
   EXPECT_NEAR(robot.max_velocity()[3], 75 * deg, 1e-5);
   for (const RobotBody& b : robot.bodies()) EXPECT_FALSE(b.spheres.empty()) << b.name;
+  // The base and the shoulder sphere are 7 mm apart in every configuration:
+  // the only pair left unchecked beyond the adjacent ones.
+  ASSERT_EQ(robot.always_close_pairs().size(), 1u);
+  EXPECT_EQ(robot.bodies()[robot.always_close_pairs()[0].first].name, "link_0");
+  EXPECT_EQ(robot.bodies()[robot.always_close_pairs()[0].second].name, "link_2");
 }
 
 TEST(RobotModelTest, JacobianMatchesFiniteDifferences) {
@@ -91,12 +96,18 @@ TEST(RobotModelTest, IkHonoursTheAcceptTest) {
   JointVector q(7);
   q << 0.3, 0.5, 0.2, -1.2, 0.1, 0.9, 0.4;
   const Eigen::Isometry3d target = robot.TcpPose(q);
-  // Only a solution with the first joint turned the other way is accepted.
-  const IkResult r = SolveIkFromSeeds(robot, target, {JointVector::Zero(7)}, IkOptions(),
-                                      [](const JointVector& s) { return s[0] < 0; });
-  if (r) {
-    EXPECT_LT(r.q[0], 0);
-  }
+  // The redundant arm reaches the pose with the elbow either way; a test
+  // that accepts only the other branch still finds one.
+  int accepted = 0;
+  const IkResult r = SolveIkFromSeeds(robot, target, {q}, IkOptions(), [&](const JointVector& s) {
+    const bool other = s[3] * q[3] < 0 || std::abs(s[2] - q[2]) > 0.5;
+    accepted += other;
+    return other;
+  });
+  ASSERT_TRUE(r);
+  EXPECT_GE(accepted, 1);
+  EXPECT_GT(r.attempts, 1) << "the first seed is q itself, which the test rejects";
+  EXPECT_LT((robot.TcpPose(r.q).translation() - target.translation()).norm(), 2e-4);
   const IkResult none = SolveIkFromSeeds(robot, target, {}, IkOptions(), [](const JointVector&) { return false; });
   EXPECT_FALSE(none);
   EXPECT_EQ(none.attempts, IkOptions().random_seeds);
@@ -132,8 +143,13 @@ TEST(RobotModelTest, BadDescriptionsFailWithAReason) {
   const char* no_limits =
       "<robot name='x'><link name='a'/><link name='b'/>"
       "<joint name='j' type='revolute'><parent link='a'/><child link='b'/><axis xyz='0 0 1'/></joint></robot>";
+  error.clear();
   EXPECT_FALSE(RobotModel::ParseUrdf(no_limits, {}, &robot, &error));
-  EXPECT_FALSE(error.empty());
+  EXPECT_FALSE(error.empty()) << "urdfdom or our loader must say why";
+  RobotModelOptions bad_spacing;
+  bad_spacing.sphere_spacing = 0.0;
+  EXPECT_FALSE(RobotModel::LoadUrdf(kOwnArm, bad_spacing, &robot, &error));
+  EXPECT_NE(error.find("sphere_spacing"), std::string::npos) << error;
   const char* prismatic =
       "<robot name='x'><link name='a'/><link name='b'/>"
       "<joint name='j' type='prismatic'><parent link='a'/><child link='b'/><axis xyz='0 0 1'/>"

@@ -245,6 +245,11 @@ pick_bad_inputs)
   one_line_error "units"
   run 2 "$grasprt" "${args[@]}" --robot "$src/models/robots/iiwa14_graspdb.urdf" --planner prm
   one_line_error "--planner expects"
+  run 2 "$grasprt" "${args[@]}" --robot "$src/models/robots/iiwa14_graspdb.urdf" --seed -4
+  one_line_error "--seed expects"
+  echo '{"format": "graspdb-world/1", "box": 3}' > nb.json
+  run 2 "$grasprt" "${args[@]}" --robot "$src/models/robots/iiwa14_graspdb.urdf" --world nb.json
+  one_line_error "box must be an object"
   python3 - s/scan.pcd nv.pcd <<'PY'
 import sys
 data = open(sys.argv[1], "rb").read()

@@ -67,7 +67,7 @@ import json, sys
 t = json.load(open(sys.argv[1]))
 r = t["runs"][0]
 assert set(r) >= {"run", "objects", "cleared", "picks", "trials_per_object", "selection_s", "planning_s", "colliding_plans"}
-assert r["objects"] == 2 and r["colliding_plans"] == 0, r
+assert r["objects"] == 2 and r["picks"] and r["colliding_plans"] == 0, r
 for p in r["picks"]:
     assert set(p) >= {"detections", "present", "selection_s", "planning_s", "trials"} and p["trials"] >= 1
     assert 0 <= p["detections"] <= p["present"]

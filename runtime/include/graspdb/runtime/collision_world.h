@@ -42,8 +42,8 @@ class CollisionWorld {
 
   // The whole arm at q: links and gripper against the map, the solids and
   // the target, and links against each other. With `allow_gripper_target`
-  // the gripper may touch the target (the last, straight segment: its
-  // grasps were checked against the object offline).
+  // the fingers may touch the target (the last, straight segment: its
+  // grasps were checked against the object offline); the palm never may.
   bool RobotCollides(const JointVector& q, bool allow_gripper_target) const;
   // The gripper alone at X_WG with its jaws `opening` apart.
   bool GripperCollides(const Eigen::Isometry3d& X_WG, double opening, bool check_target) const;
@@ -56,6 +56,9 @@ class CollisionWorld {
  private:
   bool BoxHitsEnvironment(const OrientedBox& box_W, bool check_target) const;
   bool SphereHitsEnvironment(const Eigen::Vector3d& c_W, double r, bool check_target) const;
+  // A lower bound on the distance from p_O to the target's surface
+  // (negative inside), valid outside its grid too.
+  double TargetDistanceLowerBound(const Eigen::Vector3d& p_O) const;
 
   const RobotModel* robot_;
   Eigen::Isometry3d X_WB_;

@@ -17,7 +17,7 @@
 namespace graspdb::runtime {
 
 struct HeightMapOptions {
-  int cells = 64;              // M, even and >= 8
+  int cells = 64;              // M, a multiple of 4 and >= 8
   int levels = 4;              // grids; the coarsest covers cells * finest_cell * 2^(levels-1)
   double finest_cell = 0.004;  // cell width of grid 0 (m)
   double quantum = 0.001;      // heights are rounded up to a multiple of this (m)
@@ -38,8 +38,8 @@ class HeightMap {
   static constexpr float kFree = -std::numeric_limits<float>::infinity();  // nothing measured, or not mapped
 
   // Bins the world points (m, frame W) into the grids centred on centre_W
-  // (x, y). `include_xy` limits the mapped region (e.g. the box's inside);
-  // cells outside it stay free and are left to exact geometry. A mapped cell
+  // (x, y). `include_xy` limits the mapped region (e.g. the box's inside):
+  // cells that do not overlap it stay free and are left to exact geometry. A mapped cell
   // that got no point is unknown (a Kinect shadow, or behind something) and
   // is occupied up to the highest obstacle within
   // options.unknown_neighbourhood cells; free when only the target's own

@@ -76,8 +76,11 @@ class RobotModel {
   // Bodies from this index on are the gripper's (palm, fingers).
   int gripper_body_begin() const { return int(bodies_.size()) - gripper_bodies_; }
   const Gripper& gripper() const { return gripper_; }
-  // Bodies i, j whose collision is not checked (adjacent in the chain).
+  // Bodies i, j whose collision is not checked: adjacent in the chain, or
+  // links that are close in every configuration (found at load, as an SRDF
+  // would list them).
   bool SkipPair(int i, int j) const;
+  const std::vector<std::pair<int, int>>& always_close_pairs() const { return always_close_; }
   // For joint k, a bound on how far any collision point beyond it lies from
   // its axis (m): a step of |dq_k| moves such points at most |dq_k| * lever.
   const JointVector& lever() const { return lever_; }
@@ -102,6 +105,7 @@ class RobotModel {
 
  private:
   void UpdateLevers();
+  void FindAlwaysClosePairs();
 
   std::string name_;
   std::vector<std::string> joint_names_;
@@ -113,6 +117,7 @@ class RobotModel {
   JointVector lower_, upper_, velocity_, acceleration_, lever_;
   std::vector<RobotBody> bodies_;
   int gripper_bodies_ = 0;
+  std::vector<std::pair<int, int>> always_close_;  // (i < j), sorted
   Gripper gripper_;
   std::vector<std::string> warnings_;
   RobotModelOptions options_;

@@ -49,7 +49,8 @@ struct ClearRun {
   double trials_per_object = 0, selection_s = 0, planning_s = 0;  // medians of the picks (trials: mean)
   int colliding_plans = 0;                                        // plans the independent check found in collision
   int wrong_objects = 0;                                          // picks of a detection that matched no true object
-  std::string stop_reason;                                        // empty when cleared
+  int failed_trials_at_end = 0;  // executed attempts after the last object that left the box
+  std::string stop_reason;       // empty when cleared
 };
 
 struct ClearReport {
