@@ -79,7 +79,8 @@ if(NOT GRASPDB_SCHEMA_ONLY)
 
   # Not under ASan (scripts/test.sh): there ASan reports a bad free inside
   # OMPL 1.5's own RealVectorRandomLinearProjectionEvaluator destructor, which
-  # a minimal OMPL program under ASan does not show; valgrind finds nothing.
+  # a minimal OMPL program under ASan does not show; valgrind finds no error
+  # in its main case (PickTest.PlansAPickThatTheIndependentCheckConfirms).
   graspdb_add_test(pick_test
     SOURCES runtime/pick_test.cc
     LIBRARIES graspdb::runtime graspdb::sim
