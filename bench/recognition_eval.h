@@ -50,20 +50,7 @@ inline EvalScene MakeScene(uint64_t seed, sim::ModelLibrary* library, double dro
   sim::KinectNoise kinect;
   kinect.enabled = noise;
   e.scan = sim::RenderScan(*e.scene, sim::Camera::KinectLookingDown(1.0), kinect, seed * 7919 + 1);
-  const sim::Camera& c = e.scan.camera;
-  e.cloud.width = c.width;
-  e.cloud.height = c.height;
-  e.cloud.X_WC = c.X_WC;
-  e.cloud.has_viewpoint = true;
-  e.cloud.points_C.resize(e.scan.depth.size());
-  for (int v = 0; v < c.height; ++v)
-    for (int u = 0; u < c.width; ++u) {
-      const size_t i = size_t(v) * c.width + u;
-      const float z = e.scan.depth[i];
-      e.cloud.points_C[i] = std::isfinite(z)
-                                ? Eigen::Vector3f(float((u - c.cx) * z / c.fx), float((v - c.cy) * z / c.fy), z)
-                                : Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
-    }
+  e.cloud = sim::ToScanCloud(e.scan);
   return e;
 }
 

@@ -27,7 +27,7 @@ std::vector<Grasp> PruneGrasps(const std::vector<Grasp>& candidates, const Trian
   report->sampled = candidates.size();
   std::vector<Grasp> kept;
   for (const Grasp& g : candidates) {
-    const double opening = g.width + gripper.clearance;
+    const double opening = gripper.ApproachOpening(g.width);
     if (opening > gripper.max_opening) {
       ++report->too_wide;
       continue;

@@ -132,14 +132,17 @@ bool CollisionWorld::BoxHitsEnvironment(const OrientedBox& box_W, bool check_tar
   return false;
 }
 
-bool CollisionWorld::GripperCollides(const Eigen::Isometry3d& X_WG, double opening, bool check_target) const {
+bool CollisionWorld::GripperCollides(const Eigen::Isometry3d& X_WG, bool check_target) const {
   ++counters_.gripper_checks;
-  for (const GripperBox& g : robot_->gripper().CollisionBoxes(opening)) {
-    OrientedBox b;
-    b.X_WB = X_WG * Eigen::Translation3d(g.center_G);
-    b.half_extents = g.half_extents;
-    if (BoxHitsEnvironment(b, check_target)) return true;
-  }
+  // The mounted gripper's bodies are in the TCP frame G, jaws as attached.
+  const std::vector<RobotBody>& bodies = robot_->bodies();
+  for (size_t i = robot_->gripper_body_begin(); i < bodies.size(); ++i)
+    for (const CollisionShape& s : bodies[i].shapes) {
+      OrientedBox b;
+      b.X_WB = X_WG * s.X_LS;
+      b.half_extents = 0.5 * s.size;
+      if (BoxHitsEnvironment(b, check_target)) return true;
+    }
   return false;
 }
 

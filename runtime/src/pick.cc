@@ -205,12 +205,12 @@ PickResult Pick(const PickRequest& request) {
                  TargetHeightMap(points_W, object, *request.databases[object.database], world, options, &workspace.own))
         .first->second;
   };
-  std::map<size_t, std::unique_ptr<RobotModel>> robots;  // per opening, keyed by object+grasp width in 0.1 mm
+  // The arm with the object's gripper open to a candidate's approach opening.
+  std::map<std::pair<size_t, double>, std::unique_ptr<RobotModel>> robots;
   auto robot_for = [&](const GraspCandidate& c) -> const RobotModel& {
     const schema::ArtifactView& model = request.databases[recognition.objects[c.object].database]->artifact();
-    const double opening = std::min(model.gripper.max_opening, c.width + model.gripper.clearance);
-    const size_t key = c.object * 1000000 + size_t(std::lround(opening * 1e4));
-    auto& slot = robots[key];
+    const double opening = model.gripper.ApproachOpening(c.width);
+    auto& slot = robots[{c.object, opening}];
     if (!slot) {
       slot = std::make_unique<RobotModel>(*request.robot);
       slot->AttachGripper(model.gripper, opening);
@@ -230,7 +230,6 @@ PickResult Pick(const PickRequest& request) {
       const HeightMap& map = map_for(c.object);
       const RobotModel& robot = robot_for(c);
       const CollisionWorld check(&robot, world.X_WB, &map, solids, options.collision_margin);
-      const double opening = std::min(robot.gripper().max_opening, c.width + robot.gripper().clearance);
       // The stored depth centres the pads on the object; when the fingertips
       // would touch what lies under it, a shallower grasp (backed off along
       // the approach, the contact still on the pads) is the same grasp.
@@ -240,7 +239,7 @@ PickResult Pick(const PickRequest& request) {
       for (double retreat = 0.0; retreat <= max_retreat + 1e-9 && !free; retreat += 0.004) {
         const Eigen::Isometry3d X_WG = c.X_WG * Eigen::Translation3d(0, 0, -retreat);
         const Eigen::Isometry3d X_WPre = c.X_WPre * Eigen::Translation3d(0, 0, -retreat);
-        if (!check.GripperCollides(X_WG, opening, false) && !check.GripperCollides(X_WPre, opening, false)) {
+        if (!check.GripperCollides(X_WG, false) && !check.GripperCollides(X_WPre, false)) {
           c.X_WG = X_WG;
           c.X_WPre = X_WPre;
           c.retreat = retreat;

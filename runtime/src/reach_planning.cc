@@ -124,11 +124,25 @@ class WristProjection : public ob::ProjectionEvaluator {
   mutable std::vector<Eigen::Isometry3d> frames_;
 };
 
-// Steps so that no collision point moves more than max_step between checks
-// (DESIGN.md §4: bound the displacement of every link point, not joint steps).
-int DenseSteps(const RobotModel& robot, const JointVector& a, const JointVector& b, double max_step) {
-  const double travel = (b - a).cwiseAbs().dot(robot.lever());
-  return std::max(1, int(std::ceil(travel / max_step)));
+// The first of the dense steps from a to b (DESIGN.md §4: bounding the
+// displacement of every link point, not joint steps) that collides, in
+// 1..steps, or 0 when the motion is free; a itself is not tested.
+int FirstCollidingStep(const CollisionWorld& world, const JointVector& a, const JointVector& b, double max_step,
+                       bool allow_gripper_target, int* steps) {
+  *steps = world.robot().DenseSteps(a, b, max_step);
+  for (int i = 1; i <= *steps; ++i)
+    if (world.RobotCollides(a + (double(i) / *steps) * (b - a), allow_gripper_target)) return i;
+  return 0;
+}
+
+// Fills the outcome's result and time; a successful path gets its times.
+SegmentOutcome& Finish(SegmentOutcome& out, const RobotModel& robot, std::chrono::steady_clock::time_point start,
+                       bool ok, std::string reason) {
+  out.ok = ok;
+  out.reason = std::move(reason);
+  out.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  if (ok) TimeParameterize(robot, &out.path);
+  return out;
 }
 
 class DenseMotionValidator : public ob::MotionValidator {
@@ -142,16 +156,14 @@ class DenseMotionValidator : public ob::MotionValidator {
   bool checkMotion(const ob::State* s1, const ob::State* s2, std::pair<ob::State*, double>& last_valid) const override {
     const int dof = world_->robot().dof();
     const JointVector a = FromState(s1, dof), b = FromState(s2, dof);
-    const int n = DenseSteps(world_->robot(), a, b, max_step_);
-    for (int i = 1; i <= n; ++i) {
-      const double t = double(i) / n;
-      if (world_->RobotCollides(a + t * (b - a), false)) {
-        const double valid_t = double(i - 1) / n;
-        if (last_valid.first) si_->getStateSpace()->interpolate(s1, s2, valid_t, last_valid.first);
-        last_valid.second = valid_t;
-        ++invalid_;
-        return false;
-      }
+    int n = 0;
+    const int hit = FirstCollidingStep(*world_, a, b, max_step_, false, &n);
+    if (hit > 0) {
+      const double valid_t = double(hit - 1) / n;
+      if (last_valid.first) si_->getStateSpace()->interpolate(s1, s2, valid_t, last_valid.first);
+      last_valid.second = valid_t;
+      ++invalid_;
+      return false;
     }
     ++valid_;
     return true;
@@ -223,16 +235,12 @@ ReachPlanner::~ReachPlanner() = default;
 long ReachPlanner::states_checked() const { return world_->counters().robot_checks; }
 
 bool ReachPlanner::PathValid(const std::vector<JointVector>& joints, bool allow_gripper_target) const {
-  for (size_t i = 0; i < joints.size(); ++i) {
-    if (i == 0) {
-      if (world_->RobotCollides(joints[0], allow_gripper_target)) return false;
-      continue;
-    }
-    const int n = DenseSteps(world_->robot(), joints[i - 1], joints[i], options_.max_link_step);
-    for (int s = 1; s <= n; ++s)
-      if (world_->RobotCollides(joints[i - 1] + (double(s) / n) * (joints[i] - joints[i - 1]), allow_gripper_target))
-        return false;
-  }
+  if (joints.empty()) return true;
+  if (world_->RobotCollides(joints[0], allow_gripper_target)) return false;
+  int steps = 0;
+  for (size_t i = 1; i < joints.size(); ++i)
+    if (FirstCollidingStep(*world_, joints[i - 1], joints[i], options_.max_link_step, allow_gripper_target, &steps) > 0)
+      return false;
   return true;
 }
 
@@ -241,13 +249,7 @@ SegmentOutcome ReachPlanner::PlanJoint(const std::string& name, const JointVecto
   const auto start = std::chrono::steady_clock::now();
   SegmentOutcome out;
   out.path.name = name;
-  auto finish = [&](bool ok, std::string reason) {
-    out.ok = ok;
-    out.reason = std::move(reason);
-    out.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    if (ok) TimeParameterize(world_->robot(), &out.path);
-    return out;
-  };
+  auto finish = [&](bool ok, std::string reason) { return Finish(out, world_->robot(), start, ok, std::move(reason)); };
   const RobotModel& robot = world_->robot();
   if (world_->RobotCollides(q_from, false)) return finish(false, "the segment's start is in collision");
   if (world_->RobotCollides(q_to, false)) return finish(false, "the segment's goal is in collision");
@@ -303,13 +305,7 @@ SegmentOutcome ReachPlanner::PlanLine(const std::string& name, const JointVector
   const auto start = std::chrono::steady_clock::now();
   SegmentOutcome out;
   out.path.name = name;
-  auto finish = [&](bool ok, std::string reason) {
-    out.ok = ok;
-    out.reason = std::move(reason);
-    out.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    if (ok) TimeParameterize(world_->robot(), &out.path);
-    return out;
-  };
+  auto finish = [&](bool ok, std::string reason) { return Finish(out, world_->robot(), start, ok, std::move(reason)); };
   const RobotModel& robot = world_->robot();
   const Eigen::Isometry3d X_BG_from = robot.TcpPose(q_from);
   const Eigen::Quaterniond r0(X_BG_from.linear()), r1(X_BG_to.linear());

@@ -312,6 +312,10 @@ void RobotModel::UpdateLevers() {
   }
 }
 
+int RobotModel::DenseSteps(const JointVector& a, const JointVector& b, double max_step) const {
+  return std::max(1, int(std::ceil((b - a).cwiseAbs().dot(lever_) / max_step)));
+}
+
 bool RobotModel::WithinLimits(const JointVector& q) const {
   if (q.size() != dof()) return false;
   for (int k = 0; k < dof(); ++k)

@@ -44,25 +44,6 @@ int Present(const Scene& scene) {
 
 }  // namespace
 
-runtime::ScanCloud ToScanCloud(const Scan& scan) {
-  const Camera& c = scan.camera;
-  runtime::ScanCloud cloud;
-  cloud.width = c.width;
-  cloud.height = c.height;
-  cloud.X_WC = c.X_WC;
-  cloud.has_viewpoint = true;
-  cloud.points_C.resize(scan.depth.size());
-  for (int v = 0; v < c.height; ++v)
-    for (int u = 0; u < c.width; ++u) {
-      const size_t i = size_t(v) * c.width + u;
-      const float z = scan.depth[i];
-      cloud.points_C[i] = std::isfinite(z)
-                              ? Eigen::Vector3f(float((u - c.cx) * z / c.fx), float((v - c.cy) * z / c.fy), z)
-                              : Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
-    }
-  return cloud;
-}
-
 ClearReport ClearBoxes(const ClearRequest& request) {
   if (!request.robot) throw SimError("box clearing needs a robot");
   if (request.runs < 1 || request.runs > 1000)
@@ -154,7 +135,7 @@ ClearReport ClearBoxes(const ClearRequest& request) {
       // The independent check, with the gripper opened as the pick opened it.
       runtime::RobotModel robot = *request.robot;
       const Gripper& gripper = databases[picked.database]->artifact().gripper;
-      robot.AttachGripper(gripper, std::min(gripper.max_opening, pick.grasp.width + gripper.clearance));
+      robot.AttachGripper(gripper, gripper.ApproachOpening(pick.grasp.width));
       const MotionCheckResult check = CheckMotion(*scene, target, robot, request.world.X_WB, pick.segments);
       if (check.colliding) {
         ++r.colliding_plans;

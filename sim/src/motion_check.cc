@@ -97,7 +97,7 @@ MotionCheckResult CheckMotion(const Scene& scene, int target, const runtime::Rob
       }
       const runtime::JointVector& a = segment.joints[i - 1];
       const runtime::JointVector& b = segment.joints[i];
-      const int n = std::max(1, int(std::ceil((b - a).cwiseAbs().dot(robot.lever()) / max_step)));
+      const int n = robot.DenseSteps(a, b, max_step);
       for (int s = 1; s <= n; ++s)
         if (collides(a + (double(s) / n) * (b - a), segment.name)) return result.colliding = true, result;
     }

@@ -118,7 +118,8 @@ std::unique_ptr<Scene> Scene::Create(const SceneRequest& request) {
   // Spawn in layers of grid cells above the walls, so no two overlap.
   const double cell = largest + 0.01;
   const double side = std::sqrt(request.drop_area);
-  const int nx = std::max(1, int(side * box.inner_size.x() / cell)), ny = std::max(1, int(side * box.inner_size.y() / cell));
+  const int nx = std::max(1, int(side * box.inner_size.x() / cell)),
+            ny = std::max(1, int(side * box.inner_size.y() / cell));
   std::vector<Eigen::Isometry3d> X_WO;
   for (size_t i = 0; i < list.size(); ++i) {
     const int layer = int(i) / (nx * ny), slot = int(i) % (nx * ny);
@@ -234,6 +235,25 @@ Scan RenderScan(const Scene& scene, const Camera& camera, const KinectNoise& noi
   }
   scan.truth_seconds = Seconds(truth_start);
   return scan;
+}
+
+runtime::ScanCloud ToScanCloud(const Scan& scan) {
+  const Camera& c = scan.camera;
+  runtime::ScanCloud cloud;
+  cloud.width = c.width;
+  cloud.height = c.height;
+  cloud.X_WC = c.X_WC;
+  cloud.has_viewpoint = true;
+  cloud.points_C.resize(scan.depth.size());
+  for (int v = 0; v < c.height; ++v)
+    for (int u = 0; u < c.width; ++u) {
+      const size_t i = size_t(v) * c.width + u;
+      const float z = scan.depth[i];
+      cloud.points_C[i] = std::isfinite(z)
+                              ? Eigen::Vector3f(float((u - c.cx) * z / c.fx), float((v - c.cy) * z / c.fy), z)
+                              : Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
+    }
+  return cloud;
 }
 
 }  // namespace graspdb::sim

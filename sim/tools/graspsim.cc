@@ -45,6 +45,15 @@ double Number(const std::string& flag, const std::string& text) {
   return v;
 }
 
+// A whole number in [lo, hi] for `flag`.
+double WholeNumber(const std::string& flag, const std::string& text, double lo, double hi) {
+  const double v = Number(flag, text);
+  if (v < lo || v > hi || v != std::floor(v))
+    throw SimError(flag + " expects a whole number in [" + std::to_string(uint64_t(lo)) + ", " +
+                   std::to_string(uint64_t(hi)) + "], got '" + text + "'");
+  return v;
+}
+
 int Scene(int argc, char** argv) {
   graspdb::sim::SceneRequest request;
   request.catalog = std::string(GRASPDB_SOURCE_DIR) + "/models/objects/catalog.json";
@@ -59,11 +68,9 @@ int Scene(int argc, char** argv) {
       objects = v;
     else if (a == "-o")
       out = v;
-    else if (a == "--seed") {
-      const double s = Number(a, v);
-      if (s < 0 || s != std::floor(s) || s > 1e15) throw SimError("--seed expects a whole number, got '" + v + "'");
-      request.seed = uint64_t(s);
-    } else if (a == "--scale")
+    else if (a == "--seed")
+      request.seed = uint64_t(WholeNumber(a, v, 0, 1e15));
+    else if (a == "--scale")
       request.scale = Number(a, v);
     else if (a == "--camera-height")
       height = Number(a, v);
@@ -119,16 +126,11 @@ int Clear(int argc, char** argv) {
       objects = v;
     else if (a == "-o")
       out = v;
-    else if (a == "--runs") {
-      const double n = Number(a, v);
-      if (n < 1 || n > 1000 || n != std::floor(n))
-        throw SimError("--runs expects a whole number in [1, 1000], got '" + v + "'");
-      request.runs = int(n);
-    } else if (a == "--seed") {
-      const double s = Number(a, v);
-      if (s < 0 || s != std::floor(s) || s > 1e12) throw SimError("--seed expects a whole number, got '" + v + "'");
-      request.seed = uint64_t(s);
-    } else if (a == "--robot")
+    else if (a == "--runs")
+      request.runs = int(WholeNumber(a, v, 1, 1000));
+    else if (a == "--seed")
+      request.seed = uint64_t(WholeNumber(a, v, 0, 1e12));
+    else if (a == "--robot")
       robot_path = v;
     else if (a == "--world")
       world_path = v;

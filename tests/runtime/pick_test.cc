@@ -77,7 +77,7 @@ TEST(PickTest, PlansAPickThatTheIndependentCheckConfirms) {
   // The arm ends at the grasp, with the gripper mounted as the artifact says.
   runtime::RobotModel arm = f->robot;
   const Gripper& gripper = f->db.artifact().gripper;
-  arm.AttachGripper(gripper, std::min(gripper.max_opening, r.grasp.width + gripper.clearance));
+  arm.AttachGripper(gripper, gripper.ApproachOpening(r.grasp.width));
   const Eigen::Isometry3d X_WG = request.world.X_WB * arm.TcpPose(r.segments[2].joints.back());
   EXPECT_LT((X_WG.translation() - r.grasp.X_WG.translation()).norm(), 1e-3);
   EXPECT_GT(-r.grasp.X_WG.linear().col(2).z(), std::cos(request.options.max_approach_angle));

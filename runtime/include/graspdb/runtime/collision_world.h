@@ -45,8 +45,8 @@ class CollisionWorld {
   // the fingers may touch the target (the last, straight segment: its
   // grasps were checked against the object offline); the palm never may.
   bool RobotCollides(const JointVector& q, bool allow_gripper_target) const;
-  // The gripper alone at X_WG with its jaws `opening` apart.
-  bool GripperCollides(const Eigen::Isometry3d& X_WG, double opening, bool check_target) const;
+  // The robot's mounted gripper alone at X_WG, jaws as attached.
+  bool GripperCollides(const Eigen::Isometry3d& X_WG, bool check_target) const;
 
   const RobotModel& robot() const { return *robot_; }
   const Eigen::Isometry3d& X_WB() const { return X_WB_; }

@@ -84,6 +84,9 @@ class RobotModel {
   // For joint k, a bound on how far any collision point beyond it lies from
   // its axis (m): a step of |dq_k| moves such points at most |dq_k| * lever.
   const JointVector& lever() const { return lever_; }
+  // Steps from a to b (at least 1) that move no collision point more than
+  // max_step (m): sum_k |b_k - a_k| * lever_k / max_step, rounded up.
+  int DenseSteps(const JointVector& a, const JointVector& b, double max_step) const;
 
   // The kinematic chain as loaded (for other solvers, e.g. a KDL chain):
   // joint k's frame in joint k-1's frame at q = 0 (k = 0: in B), its axis,

@@ -123,6 +123,9 @@ struct Gripper {
   Eigen::Vector3d palm_size = Eigen::Vector3d::Zero();     // x, y, z; behind the fingers
   Eigen::Isometry3d X_FG = Eigen::Isometry3d::Identity();  // TCP in the robot flange frame
 
+  // The jaws' opening on the approach to a grasp of `width`: width plus the
+  // clearance. The compiler keeps only grasps where this fits max_opening.
+  double ApproachOpening(double width) const { return width + clearance; }
   // Collision boxes with the jaws `opening` apart: palm, left finger (-y), right finger (+y).
   std::vector<GripperBox> CollisionBoxes(double opening) const;
 };

@@ -66,7 +66,4 @@ ClearReport ClearBoxes(const ClearRequest& request);
 std::string ClearTableMarkdown(const ClearReport& report);
 std::string ClearTableJson(const ClearReport& report);
 
-// The rendered scan as the runtime's cloud (organized, X_WC known).
-runtime::ScanCloud ToScanCloud(const Scan& scan);
-
 }  // namespace graspdb::sim

@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "graspdb/runtime/scan.h"
 #include "graspdb/sim/depth_render.h"
 #include "graspdb/sim/kinect_noise.h"
 #include "graspdb/sim/object_model.h"
@@ -100,5 +101,8 @@ struct Scan {
 };
 
 Scan RenderScan(const Scene& scene, const Camera& camera, const KinectNoise& noise, uint64_t seed);
+
+// The rendered scan as the runtime's cloud (organized, in C, X_WC known).
+runtime::ScanCloud ToScanCloud(const Scan& scan);
 
 }  // namespace graspdb::sim
