@@ -292,6 +292,20 @@ std::vector<Symmetry> FindSymmetries(const MeshQuery& surface, const runtime::Or
                      };
                      return key(x) < key(y);
                    });
+  // What is stored goes through sin, cos and sums whose last bits depend on
+  // the machine's libm (glibc picks FMA code paths by CPU): rounded to a
+  // grid far below any tolerance (1e-9 m, 1e-12 per axis component), then
+  // renormalised with IEEE-exact operations, the artifact is byte-identical
+  // on every machine.
+  auto round = [](double v, double step) { return std::round(v / step) * step; };
+  for (Symmetry& s : result) {
+    for (int k = 0; k < 3; ++k) {
+      s.point[k] = round(s.point[k], 1e-9);
+      s.axis[k] = round(s.axis[k], 1e-12);
+    }
+    s.axis.normalize();
+    s.residual = round(s.residual, 1e-9);
+  }
   return result;
 }
 
