@@ -156,7 +156,7 @@ bool CollisionWorld::RobotCollides(const JointVector& q, bool allow_gripper_targ
     if (int(i) >= gripper_begin) {
       // Only the fingers may touch the target, and only when allowed: the
       // palm never (as the independent check demands).
-      const bool finger = int(i) > gripper_begin;
+      const bool finger = bodies[i].name.rfind("gripper_finger", 0) == 0;
       for (const CollisionShape& s : bodies[i].shapes) {
         OrientedBox b;
         b.X_WB = X_WL * s.X_LS;

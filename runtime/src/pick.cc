@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <memory>
 
@@ -24,6 +25,122 @@ std::vector<Eigen::Isometry3d> SymmetricVariants(const schema::ArtifactView& mod
     }
   }
   return variants;
+}
+
+// The held object, seen from the gripper: the bounding box of its surface
+// samples in G (grown by `margin`), and the lowest point of object and box in W.
+struct HeldObject {
+  double lowest_z_W = 0;
+  GripperBox box_G;
+};
+
+HeldObject DescribeHeld(const schema::ArtifactView& model, const Eigen::Isometry3d& X_WO,
+                        const Eigen::Isometry3d& X_WG, double margin) {
+  HeldObject held;
+  held.lowest_z_W = std::numeric_limits<double>::infinity();
+  const Eigen::Isometry3d X_GO = X_WG.inverse() * X_WO;
+  Eigen::AlignedBox3d bounds_G;
+  for (std::size_t i = 0; i < model.surface.size(); ++i) {
+    const Eigen::Vector3d p_O = model.surface[i].position.cast<double>();
+    held.lowest_z_W = std::min(held.lowest_z_W, (X_WO * p_O).z());
+    bounds_G.extend(X_GO * p_O);
+  }
+  held.box_G.center_G = bounds_G.center();
+  held.box_G.half_extents = bounds_G.sizes() / 2 + Eigen::Vector3d::Constant(margin);
+  // The planner checks the box, not the samples: its lowest corner is what
+  // must clear the rim and the table (lower than the object when the grasp
+  // is tilted).
+  for (int corner = 0; corner < 8; ++corner) {
+    Eigen::Vector3d p_G = held.box_G.center_G;
+    for (int k = 0; k < 3; ++k) p_G[k] += (corner >> k & 1 ? 1 : -1) * held.box_G.half_extents[k];
+    held.lowest_z_W = std::min(held.lowest_z_W, (X_WG * p_G).z());
+  }
+  return held;
+}
+
+// Lift, hold and carry: straight up out of the pile, then a joint-space
+// move to the place, with the held object's box checked against the walls,
+// the height map and the table. Fills `result`'s lift and retreat.
+struct CarryOutcome {
+  bool ok = false;
+  std::string reason;
+  TimedPath lift, retreat;
+  JointVector q_lift, q_place;
+};
+
+CarryOutcome PlanCarry(const RobotModel& arm, const Gripper& gripper, const GraspCandidate& c,
+                       const RecognizedObject& object, const schema::ArtifactView& model, const JointVector& q_grasp,
+                       const HeightMap& map, const PickWorld& world, const PickOptions& options,
+                       Clock::time_point deadline) {
+  CarryOutcome out;
+  const Eigen::Isometry3d X_BW = world.X_WB.inverse();
+  const std::vector<OrientedBox> solids = world.box.Solids();
+  const HeldObject held = DescribeHeld(model, object.X_WO, c.X_WG, options.collision_margin);
+  // High enough that the object's lowest point clears the rim and the pile.
+  const double top = std::max(world.box.wall_height, map.max_height());
+  const double lift = std::max(options.lift_height, top + options.carry_clearance - held.lowest_z_W);
+  const Eigen::Isometry3d X_WLift = Eigen::Translation3d(0, 0, lift) * c.X_WG;
+
+  // The lift: the jaws closed on the object, which is not in the map.
+  RobotModel closed = arm;
+  closed.AttachGripper(gripper, c.width);
+  const CollisionWorld lift_world(&closed, world.X_WB, &map, solids, options.collision_margin);
+  ReachPlanner lift_planner(&lift_world, options.planning);
+  SegmentOutcome lift_outcome = lift_planner.PlanLine("lift", q_grasp, X_BW * X_WLift, options.ik);
+  if (!lift_outcome.ok) return out.reason = "lift: " + lift_outcome.reason, out;
+  out.lift = std::move(lift_outcome.path);
+  out.q_lift = out.lift.joints.back();
+
+  // The carry: the object's box rides in the jaws.
+  RobotModel carrying = arm;
+  carrying.AttachGripper(gripper, c.width, {held.box_G});
+  const CollisionWorld carry_world(&carrying, world.X_WB, &map, solids, options.collision_margin);
+  if (carry_world.RobotCollides(out.q_lift, false)) return out.reason = "the lifted object touches something", out;
+  Eigen::Isometry3d X_WPlace = X_WLift;
+  // The box's lowest corner place_clearance above the table, beyond the margin.
+  X_WPlace.translation() = world.place_W + Eigen::Vector3d(0, 0, c.X_WG.translation().z() - held.lowest_z_W +
+                                                                      options.place_clearance +
+                                                                      options.collision_margin);
+  // Carried at the lift's height to above the place, then straight down:
+  // a joint-space move that stays high, and a short line onto the table.
+  Eigen::Isometry3d X_WAbove = X_WPlace;
+  X_WAbove.translation().z() = std::max(X_WPlace.translation().z(), X_WLift.translation().z());
+  auto free = [&](const JointVector& q) { return !carry_world.RobotCollides(q, false); };
+  const IkResult above = SolveIkFromSeeds(carrying, X_BW * X_WAbove, {out.q_lift, world.q_start}, options.ik, free);
+  if (!above) return out.reason = "retreat: no collision-free IK above the place", out;
+  ReachPlanner carry_planner(&carry_world, options.planning);
+  SegmentOutcome carry = carry_planner.PlanJoint("retreat", out.q_lift, above.q, deadline);
+  if (!carry.ok) return out.reason = "retreat: " + carry.reason, out;
+  SegmentOutcome down = carry_planner.PlanLine("retreat", above.q, X_BW * X_WPlace, options.ik);
+  if (!down.ok) return out.reason = "retreat, down onto the table: " + down.reason, out;
+  out.retreat.name = "retreat";
+  out.retreat.joints = carry.path.joints;
+  out.retreat.joints.insert(out.retreat.joints.end(), down.path.joints.begin() + 1, down.path.joints.end());
+  TimeParameterize(carrying, &out.retreat);
+  out.q_place = out.retreat.joints.back();
+  out.ok = true;
+  return out;
+}
+
+// Puts the segments on one clock with the gripper's commands between them:
+// open on the way in, close at the grasp, wait, lift, hold, carry, let go.
+void ScheduleGripper(const Gripper& gripper, const GraspCandidate& c, const PickOptions& options,
+                     std::vector<TimedPath>* segments, std::vector<GripperEvent>* events) {
+  double t = 0;
+  events->push_back({0.0, "open", gripper.ApproachOpening(c.width)});
+  for (TimedPath& s : *segments) {
+    if (s.name == "lift") t += options.gripper_dwell;  // the jaws close and the force builds
+    if (s.name == "retreat") {
+      // Hold at the top until the object has been held min_hold_time by the
+      // time it is let go.
+      const double lift_end = t;
+      t = std::max(t, lift_end + options.min_hold_time - s.duration());
+    }
+    s.start = t;
+    t += s.duration();
+    if (s.name == "approach") events->push_back({t, "close", c.width});
+  }
+  events->push_back({t, "open", gripper.ApproachOpening(c.width)});
 }
 
 }  // namespace
@@ -59,6 +176,19 @@ bool PickWorld::IsValid(const RobotModel& robot, std::string* error) const {
     *error = "world needs a finite robot base pose and over_box_height above the walls";
     return false;
   }
+  const Eigen::AlignedBox2d outer(box.InnerXY().min() - Eigen::Vector2d::Constant(box.wall_thickness),
+                                  box.InnerXY().max() + Eigen::Vector2d::Constant(box.wall_thickness));
+  if (!place_W.allFinite() || outer.contains(place_W.head<2>())) {
+    *error = "the place (where picked objects are put down) must lie outside the box";
+    return false;
+  }
+  if (second_arm) {
+    if (second_arm->q_start.size() != robot.dof() || !robot.WithinLimits(second_arm->q_start) ||
+        !second_arm->X_WB.matrix().allFinite()) {
+      *error = "the second arm needs a finite base pose and a start configuration within the robot's limits";
+      return false;
+    }
+  }
   return true;
 }
 
@@ -69,6 +199,8 @@ PickWorld DefaultPickWorld(int dof) {
   w.X_WB.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   w.q_start = JointVector::Zero(dof);
   if (dof == 7) w.q_start << 0.0, -0.2, 0.0, -1.6, 0.0, 1.3, 0.0;
+  // On the table beside the box's +x end, within the arm's reach.
+  w.place_W = Eigen::Vector3d(0.5, -0.35, -w.box.floor_thickness);
   return w;
 }
 
@@ -77,10 +209,12 @@ bool PickOptions::IsValid(std::string* error) const {
   if (!(max_approach_angle > 0 && max_approach_angle <= M_PI) || !(collision_margin >= 0 && collision_margin < 0.1) ||
       !(own_point_distance >= 0 && own_point_distance < 0.1) ||
       !(box_point_distance >= 0 && box_point_distance < 0.05) || !(max_grasp_retreat >= 0 && max_grasp_retreat < 0.1) ||
-      max_planned < 1) {
+      max_planned < 1 || !(lift_height >= 0.1 && lift_height < 1.0) ||
+      !(carry_clearance >= 0 && carry_clearance < 0.5) || !(place_clearance >= 0 && place_clearance < 0.2) ||
+      !(gripper_dwell >= 0 && gripper_dwell < 10) || !(min_hold_time >= 0 && min_hold_time < 60)) {
     *error =
         "pick options need max_approach_angle in (0, pi], collision_margin and own_point_distance in [0, 0.1) m, "
-        "max_planned >= 1";
+        "max_planned >= 1, lift_height in [0.1, 1) m, gripper_dwell and min_hold_time >= 0 s";
     return false;
   }
   return true;
@@ -136,7 +270,10 @@ HeightMap TargetHeightMap(const std::vector<Eigen::Vector3f>& points_W, const Re
   return HeightMap::Build(points_W, own, object.X_WO.translation().head<2>(), inner, options.height_map);
 }
 
-PickResult Pick(const PickRequest& request) {
+namespace {
+
+// One arm's pick: `world` is the request's, with that arm's base and start.
+PickResult PickWithArm(const PickRequest& request, const PickWorld& world) {
   const Clock::time_point start = Clock::now();
   PickResult result;
   auto fail = [&](PickStatus status, std::string reason) {
@@ -145,20 +282,8 @@ PickResult Pick(const PickRequest& request) {
     result.timings.total = Ms(start);
     return result;
   };
-  std::string error;
-  if (!request.scan || !request.recognition || !request.robot)
-    return fail(PickStatus::kInvalidRequest, "a pick needs a scan, a recognition result and a robot");
-  if (!request.options.IsValid(&error) || !request.world.IsValid(*request.robot, &error))
-    return fail(PickStatus::kInvalidRequest, error);
-  if (!request.scan->has_viewpoint)
-    return fail(PickStatus::kInvalidRequest, "the scan has no VIEWPOINT (camera pose): grasping needs the world frame");
   const RecognitionResult& recognition = *request.recognition;
-  for (const RecognizedObject& o : recognition.objects)
-    if (o.database >= request.databases.size() || !request.databases[o.database])
-      return fail(PickStatus::kInvalidRequest, "a recognised object refers to a database the request lacks");
-  if (recognition.objects.empty()) return fail(PickStatus::kNoObjects, "no object was recognised in the scan");
   const PickOptions& options = request.options;
-  const PickWorld& world = request.world;
   SeedOmplOnce(options.seed);
   SegmentFailureModel local_failures;
   SegmentFailureModel& failures = request.failure_model ? *request.failure_model : local_failures;
@@ -270,7 +395,7 @@ PickResult Pick(const PickRequest& request) {
   X_WOver.translation() = Eigen::Vector3d(0, 0, world.over_box_height);
 
   int planned = 0;
-  bool first_through_ik = false;
+  bool first_through_ik = false, first_collision_free = false;
   std::string last_reason;
   JointVector q_over;
   bool have_over = false;
@@ -281,6 +406,10 @@ PickResult Pick(const PickRequest& request) {
     if (planned >= options.max_planned) break;
     prune_object(c.object);
     if (!c.removed_by.empty()) continue;
+    if (!first_collision_free) {
+      first_collision_free = true;
+      result.timings.collision_free = Ms(start);
+    }
     const RecognizedObject& object = recognition.objects[c.object];
     const schema::ArtifactView& model = request.databases[object.database]->artifact();
     const RobotModel& robot = robot_for(c);
@@ -346,13 +475,33 @@ PickResult Pick(const PickRequest& request) {
       ++result.candidates.planning;
       continue;
     }
+
+    // Stage 5: lift, hold and carry out; a candidate that cannot is a
+    // planning failure like the others.
+    const Clock::time_point carry_start = Clock::now();
+    const JointVector q_grasp = outcomes["approach"].path.joints.back();
+    CarryOutcome carry = PlanCarry(*request.robot, model.gripper, c, object, model, q_grasp, map, world, options,
+                                   request.deadline);
+    failures.Record("carry", !carry.ok);
+    result.timings.planning += Ms(carry_start);
+    if (!carry.ok) {
+      c.removed_by = "planning";
+      ++result.candidates.planning;
+      last_reason = carry.reason;
+      continue;
+    }
     c.key = model.grasps[c.grasp].Key() + (c.variant ? "/sym" + std::to_string(c.variant) : "");
     result.object = int(c.object);
     result.grasp = c;
     result.q_over = q_over;
     result.q_pregrasp = pre.q;
-    result.q_grasp = outcomes["approach"].path.joints.back();
+    result.q_grasp = q_grasp;
+    result.q_lift = carry.q_lift;
+    result.q_place = carry.q_place;
     for (const std::string& name : path_order) result.segments.push_back(std::move(outcomes[name].path));
+    result.segments.push_back(std::move(carry.lift));
+    result.segments.push_back(std::move(carry.retreat));
+    ScheduleGripper(model.gripper, c, options, &result.segments, &result.gripper);
     for (const GraspCandidate& other : candidates)
       if (other.removed_by.empty() && !pruned[other.object]) ++result.candidates.not_evaluated;
     result.timings.total = Ms(start);
@@ -368,6 +517,74 @@ PickResult Pick(const PickRequest& request) {
                 std::to_string(n.planning) + " no plan" + (n.planning ? " (last: " + last_reason + ")" : "") +
                 (planned >= options.max_planned ? "; stopped after " + std::to_string(planned) + " planned" : "");
   return fail(PickStatus::kNoFeasibleGrasp, last_reason);
+}
+
+}  // namespace
+
+PickResult Pick(const PickRequest& request) {
+  const Clock::time_point start = Clock::now();
+  PickResult invalid;
+  auto fail = [&](PickStatus status, std::string reason) {
+    invalid.status = status;
+    invalid.reason = std::move(reason);
+    invalid.timings.total = Ms(start);
+    return invalid;
+  };
+  std::string error;
+  if (!request.scan || !request.robot) return fail(PickStatus::kInvalidRequest, "a pick needs a scan and a robot");
+  if (!request.options.IsValid(&error) || !request.world.IsValid(*request.robot, &error))
+    return fail(PickStatus::kInvalidRequest, error);
+  if (!request.scan->has_viewpoint)
+    return fail(PickStatus::kInvalidRequest, "the scan has no VIEWPOINT (camera pose): grasping needs the world frame");
+  if (!request.recognition) {
+    // Detect first, then pick from what was found.
+    RecognitionRequest rr;
+    rr.databases = request.databases;
+    rr.scan = request.scan;
+    rr.options = request.recognition_options;
+    rr.deadline = request.deadline;
+    rr.log = request.log;
+    RecognitionWorkspace local;
+    RecognitionResult recognition =
+        Recognize(rr, request.recognition_workspace ? request.recognition_workspace : &local);
+    const double recognition_ms = Ms(start);
+    if (!recognition) {
+      const PickStatus status = recognition.status == RecognitionStatus::kTimeout    ? PickStatus::kTimeout
+                                : recognition.status == RecognitionStatus::kNoPoints ? PickStatus::kNoObjects
+                                                                                     : PickStatus::kInvalidRequest;
+      PickResult failed = fail(status, std::string("recognition: ") + recognition.message);
+      failed.recognition_ms = recognition_ms;
+      return failed;
+    }
+    PickRequest with = request;
+    with.recognition = &recognition;
+    with.deadline = request.deadline;
+    PickResult result = Pick(with);
+    result.recognition = std::move(recognition);
+    result.recognition_ms = recognition_ms;
+    result.timings.total = Ms(start);
+    return result;
+  }
+  for (const RecognizedObject& o : request.recognition->objects)
+    if (o.database >= request.databases.size() || !request.databases[o.database])
+      return fail(PickStatus::kInvalidRequest, "a recognised object refers to a database the request lacks");
+  if (request.recognition->objects.empty())
+    return fail(PickStatus::kNoObjects, "no object was recognised in the scan");
+  PickResult first = PickWithArm(request, request.world);
+  if (first.status != PickStatus::kNoFeasibleGrasp || !request.world.second_arm) return first;
+  // The other arm, from its own base and start.
+  PickWorld other = request.world;
+  other.X_WB = request.world.second_arm->X_WB;
+  other.q_start = request.world.second_arm->q_start;
+  PickResult second = PickWithArm(request, other);
+  second.arm = 1;
+  second.timings.collision_free += first.timings.total;
+  second.timings.selection += first.timings.total;
+  second.timings.ik += first.timings.ik;
+  second.timings.planning += first.timings.planning;
+  second.timings.total = Ms(start);
+  if (!second) second.reason = "first arm: " + first.reason + "; second arm: " + second.reason;
+  return second;
 }
 
 }  // namespace graspdb::runtime

@@ -32,30 +32,42 @@ void OnlyKeys(const json& j, std::initializer_list<const char*> keys, const std:
   }
 }
 
+// {"xyz", "rpy"} (m, rad; roll about x, then pitch about y, then yaw about z); absent keys keep `pose`'s.
+Eigen::Isometry3d Pose(const json& b, Eigen::Isometry3d pose, const std::string& what) {
+  if (!b.is_object()) throw std::runtime_error(what + " must be an object {\"xyz\", \"rpy\"}");
+  OnlyKeys(b, {"xyz", "rpy"}, what);
+  if (b.contains("xyz")) pose.translation() = Vector3(b["xyz"], what + ".xyz");
+  if (b.contains("rpy")) {
+    const Eigen::Vector3d rpy = Vector3(b["rpy"], what + ".rpy");
+    pose.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
+                     Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+                     Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+                        .toRotationMatrix();
+  }
+  return pose;
+}
+
+JointVector Joints(const json& q, int dof, const std::string& what) {
+  if (!q.is_array() || int(q.size()) != dof)
+    throw std::runtime_error(what + " must have " + std::to_string(dof) + " joint values (rad)");
+  JointVector v(dof);
+  for (int k = 0; k < dof; ++k) v[k] = Number(q[k], what + "[" + std::to_string(k) + "]");
+  return v;
+}
+
 }  // namespace
 
 bool ParsePickWorld(const std::string& json_text, int dof, PickWorld* world, std::string* error) {
   try {
     const json j = json::parse(json_text);
     if (!j.is_object()) throw std::runtime_error("a world file is a JSON object");
-    OnlyKeys(j, {"format", "comment", "units", "robot_base", "box", "q_start", "over_box_height"}, "the world");
+    OnlyKeys(j, {"format", "comment", "units", "robot_base", "box", "q_start", "over_box_height", "place", "second_arm"},
+             "the world");
     if (j.value("format", "") != "graspdb-world/1")
       throw std::runtime_error("format must be \"graspdb-world/1\", got \"" + j.value("format", "") + "\"");
     if (j.contains("units") && j["units"] != "m") throw std::runtime_error("units must be \"m\" (metres, radians)");
     PickWorld w = DefaultPickWorld(dof);
-    if (j.contains("robot_base")) {
-      const json& b = j["robot_base"];
-      if (!b.is_object()) throw std::runtime_error("robot_base must be an object {\"xyz\", \"rpy\"}");
-      OnlyKeys(b, {"xyz", "rpy"}, "robot_base");
-      if (b.contains("xyz")) w.X_WB.translation() = Vector3(b["xyz"], "robot_base.xyz");
-      if (b.contains("rpy")) {
-        const Eigen::Vector3d rpy = Vector3(b["rpy"], "robot_base.rpy");
-        w.X_WB.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
-                           Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
-                           Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
-                              .toRotationMatrix();
-      }
-    }
+    if (j.contains("robot_base")) w.X_WB = Pose(j["robot_base"], w.X_WB, "robot_base");
     if (j.contains("box")) {
       const json& b = j["box"];
       if (!b.is_object()) throw std::runtime_error("box must be an object");
@@ -70,13 +82,27 @@ bool ParsePickWorld(const std::string& json_text, int dof, PickWorld* world, std
       if (b.contains("wall_thickness")) w.box.wall_thickness = Number(b["wall_thickness"], "box.wall_thickness");
       if (b.contains("floor_thickness")) w.box.floor_thickness = Number(b["floor_thickness"], "box.floor_thickness");
     }
-    if (j.contains("q_start")) {
-      const json& q = j["q_start"];
-      if (!q.is_array() || int(q.size()) != dof)
-        throw std::runtime_error("q_start must have " + std::to_string(dof) + " joint values (rad)");
-      for (int k = 0; k < dof; ++k) w.q_start[k] = Number(q[k], "q_start[" + std::to_string(k) + "]");
-    }
+    if (j.contains("q_start")) w.q_start = Joints(j["q_start"], dof, "q_start");
     if (j.contains("over_box_height")) w.over_box_height = Number(j["over_box_height"], "over_box_height");
+    if (j.contains("place")) {
+      const json& p = j["place"];
+      if (!p.is_object()) throw std::runtime_error("place must be an object {\"xyz\"}");
+      OnlyKeys(p, {"xyz", "comment"}, "place");
+      if (p.contains("xyz")) w.place_W = Vector3(p["xyz"], "place.xyz");
+    } else if (j.contains("box")) {
+      w.place_W.z() = -w.box.floor_thickness;  // on the table the box stands on
+    }
+    if (j.contains("second_arm")) {
+      const json& a = j["second_arm"];
+      if (!a.is_object()) throw std::runtime_error("second_arm must be an object {\"robot_base\", \"q_start\"}");
+      OnlyKeys(a, {"robot_base", "q_start", "comment"}, "second_arm");
+      if (!a.contains("robot_base") || !a.contains("q_start"))
+        throw std::runtime_error("second_arm needs robot_base and q_start");
+      PickWorld::Arm arm;
+      arm.X_WB = Pose(a["robot_base"], Eigen::Isometry3d::Identity(), "second_arm.robot_base");
+      arm.q_start = Joints(a["q_start"], dof, "second_arm.q_start");
+      w.second_arm = arm;
+    }
     *world = w;
     return true;
   } catch (const std::exception& e) {

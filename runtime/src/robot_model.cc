@@ -233,15 +233,17 @@ bool RobotModel::ParseUrdf(const std::string& xml, const RobotModelOptions& opti
   return true;
 }
 
-void RobotModel::AttachGripper(const Gripper& gripper, double opening) {
+void RobotModel::AttachGripper(const Gripper& gripper, double opening, const std::vector<GripperBox>& held_G) {
   bodies_.resize(bodies_.size() - gripper_bodies_);
   gripper_ = gripper;
   X_FG_ = gripper.X_FG;
   const char* names[] = {"gripper_palm", "gripper_finger_left", "gripper_finger_right"};
-  const std::vector<GripperBox> boxes = gripper.CollisionBoxes(opening);
+  std::vector<GripperBox> boxes = gripper.CollisionBoxes(opening);
+  const size_t own = boxes.size();
+  boxes.insert(boxes.end(), held_G.begin(), held_G.end());
   for (size_t i = 0; i < boxes.size(); ++i) {
     RobotBody body;
-    body.name = i < 3 ? names[i] : "gripper_box";
+    body.name = i >= own ? "held_object" : i < 3 ? names[i] : "gripper_box";
     body.joint = dof() - 1;
     body.X_JL = X_JF_ * X_FG_;
     CollisionShape s;

@@ -289,9 +289,14 @@ int Pick(const Args& a) {
   for (const rt::TimedPath& p : r.segments) {
     json joints = json::array();
     for (const auto& q : p.joints) joints.push_back(JointsJson(q));
-    segments.push_back({{"name", p.name}, {"joints", joints}, {"t", p.times}});
+    segments.push_back({{"name", p.name}, {"start", p.start}, {"joints", joints}, {"t", p.times}});
   }
   out["segments"] = segments;
+  json gripper = json::array();
+  for (const rt::GripperEvent& e : r.gripper)
+    gripper.push_back({{"t", e.t}, {"command", e.command}, {"width", e.width}});
+  out["gripper"] = gripper;
+  out["arm"] = r.arm;
   out["joint_names"] = robot.joint_names();
   out["planner"] = a.planner;
   out["planning_order"] = r.planning_order;

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs graspdb into a scratch prefix, builds tests/cmake_export against
-# it, runs the consumer, and checks that graspdb_add_model rebuilds exactly
+# it, runs the consumer (load, then detect and pick on a simulated scan in one
+# library call), and checks that graspdb_add_model rebuilds exactly
 # when the mesh, the gripper or the options change.
 #   cmake_export_test.sh BUILD_DIR SOURCE_DIR WORK_DIR CXX
 set -euo pipefail
@@ -20,8 +21,11 @@ mtime() { stat -c %.9Y "$work/consumer/dumbbell.graspdb"; }
 
 configure -DCONSUMER_SAMPLES=20000
 build
-"$work/consumer/robot_app" | tee "$work/run.log"
+# A scan of a simulated pile of dumbbells, made by this build's simulator.
+"$build/sim/graspsim" scene --objects dumbbell:3 --seed 4 -o "$work/scene" >"$work/scene.log"
+"$work/consumer/robot_app" "$work/scene/scan.pcd" "$src/models/robots/iiwa14_graspdb.urdf" | tee "$work/run.log"
 grep -q "^loaded dumbbell: 3 primitives" "$work/run.log"
+grep -Eq "^detected [1-9][0-9]* objects; pick: ok dumbbell by .*, 5 segments, 3 gripper commands" "$work/run.log"
 
 t0=$(mtime); build; [[ $(mtime) == "$t0" ]] || { echo "rebuilt with nothing changed"; exit 1; }
 sleep 1; touch "$work/inputs/parallel_jaw.json"; build

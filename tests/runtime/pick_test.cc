@@ -63,9 +63,9 @@ TEST(PickTest, PlansAPickThatTheIndependentCheckConfirms) {
   const runtime::CandidateCounts& c = r.candidates;
   EXPECT_GT(c.total, 0);
   EXPECT_LE(c.from_below + c.height_map + c.ik + c.planning + c.not_evaluated, c.total - 1);
-  ASSERT_EQ(r.segments.size(), 3u);
-  EXPECT_EQ(r.segments[0].name, "over_box");
-  EXPECT_EQ(r.segments[2].name, "approach");
+  ASSERT_EQ(r.segments.size(), 5u);
+  const char* names[] = {"over_box", "to_pregrasp", "approach", "lift", "retreat"};
+  for (size_t i = 0; i < 5; ++i) EXPECT_EQ(r.segments[i].name, names[i]);
   EXPECT_TRUE(r.segments[0].joints.front().isApprox(request.world.q_start));
   for (size_t i = 1; i < r.segments.size(); ++i)
     EXPECT_TRUE(r.segments[i].joints.front().isApprox(r.segments[i - 1].joints.back()));
@@ -91,6 +91,67 @@ TEST(PickTest, PlansAPickThatTheIndependentCheckConfirms) {
   const sim::MotionCheckResult check = sim::CheckMotion(*f->scene, target, arm, request.world.X_WB, r.segments);
   EXPECT_FALSE(check.colliding) << check.contact;
   EXPECT_GT(check.states, 20);
+}
+
+TEST(PickTest, LiftsHoldsAndCarriesTheObjectOutWithGripperCommands) {
+  const auto f = MakeFixture(4, 3);
+  const runtime::PickRequest request = Request(*f);
+  const runtime::PickResult r = runtime::Pick(request);
+  ASSERT_TRUE(r) << r.reason;
+  ASSERT_EQ(r.segments.size(), 5u);
+  // One clock: segments in order, never overlapping.
+  for (size_t i = 1; i < r.segments.size(); ++i)
+    EXPECT_GE(r.segments[i].start, r.segments[i - 1].start + r.segments[i - 1].duration() - 1e-9);
+  const runtime::TimedPath &approach = r.segments[2], &lift = r.segments[3], &retreat = r.segments[4];
+  // Open on the way in, close at the grasp, open at the place.
+  ASSERT_EQ(r.gripper.size(), 3u);
+  EXPECT_EQ(r.gripper[0].command, "open");
+  EXPECT_EQ(r.gripper[1].command, "close");
+  EXPECT_EQ(r.gripper[2].command, "open");
+  EXPECT_NEAR(r.gripper[1].t, approach.start + approach.duration(), 1e-9);
+  EXPECT_DOUBLE_EQ(r.gripper[1].width, r.grasp.width);
+  EXPECT_GE(lift.start, r.gripper[1].t + request.options.gripper_dwell - 1e-9);
+  EXPECT_NEAR(r.gripper[2].t, retreat.start + retreat.duration(), 1e-9);
+  EXPECT_GE(r.gripper[2].t - (lift.start + lift.duration()), request.options.min_hold_time - 1e-9);
+  // The lift goes straight up by at least 10 cm; the retreat ends over the place.
+  runtime::RobotModel arm = f->robot;
+  arm.AttachGripper(f->db.artifact().gripper, r.grasp.width);
+  const Eigen::Isometry3d X_WG0 = request.world.X_WB * arm.TcpPose(lift.joints.front());
+  const Eigen::Isometry3d X_WG1 = request.world.X_WB * arm.TcpPose(lift.joints.back());
+  EXPECT_GE(X_WG1.translation().z() - X_WG0.translation().z(), 0.10 - 1e-3);
+  EXPECT_LT((X_WG1.translation() - X_WG0.translation()).head<2>().norm(), 2e-3);
+  const Eigen::Isometry3d X_WPlace = request.world.X_WB * arm.TcpPose(retreat.joints.back());
+  EXPECT_LT((X_WPlace.translation() - request.world.place_W).head<2>().norm(), 2e-3);
+  EXPECT_GT(X_WPlace.translation().z(), request.world.place_W.z());
+  EXPECT_TRUE(r.q_place.isApprox(retreat.joints.back()));
+}
+
+TEST(PickTest, DetectsAndPicksInOneCall) {
+  const auto f = MakeFixture(4, 3);
+  runtime::PickRequest request = Request(*f);
+  request.recognition = nullptr;  // Pick recognises first
+  const runtime::PickResult r = runtime::Pick(request);
+  ASSERT_TRUE(r) << r.reason;
+  ASSERT_EQ(r.recognition.objects.size(), f->recognition.objects.size());
+  EXPECT_GT(r.recognition_ms, 0.0);
+  const runtime::PickResult given = runtime::Pick(Request(*f));
+  EXPECT_EQ(r.grasp.key, given.grasp.key);
+  EXPECT_TRUE(r.recognition.objects[size_t(r.object)].X_WO.isApprox(f->recognition.objects[size_t(given.object)].X_WO));
+}
+
+TEST(PickTest, TheSecondArmPicksWhenTheFirstCannotReach) {
+  const auto f = MakeFixture(4, 3);
+  runtime::PickRequest request = Request(*f);
+  const runtime::PickWorld standard = runtime::DefaultPickWorld(7);
+  request.world.X_WB.translation() = Eigen::Vector3d(0, -3.0, 0);  // far out of reach
+  request.world.second_arm = runtime::PickWorld::Arm{standard.X_WB, standard.q_start};
+  const runtime::PickResult r = runtime::Pick(request);
+  ASSERT_TRUE(r) << r.reason;
+  EXPECT_EQ(r.arm, 1);
+  EXPECT_TRUE(r.segments.front().joints.front().isApprox(standard.q_start));
+  // With the reachable arm first, the first arm picks.
+  request.world.X_WB = standard.X_WB;
+  EXPECT_EQ(runtime::Pick(request).arm, 0);
 }
 
 TEST(PickTest, TheSameInputsGiveTheSamePlan) {
@@ -177,11 +238,32 @@ TEST(PickWorldTest, ParsesWorldFilesAndRejectsBadOnes) {
   EXPECT_FALSE(runtime::ParsePickWorld(R"({"format": "graspdb-world/1", "robot": 1})", 7, &w, &error));
   EXPECT_NE(error.find("unknown key"), std::string::npos) << error;
   EXPECT_FALSE(runtime::ParsePickWorld("{not json", 7, &w, &error));
+  // A place and a second arm.
+  ASSERT_TRUE(runtime::ParsePickWorld(
+      R"({"format": "graspdb-world/1", "place": {"xyz": [-0.5, 0.3, -0.01]},
+          "second_arm": {"robot_base": {"xyz": [0, 0.62, 0], "rpy": [0, 0, -1.5707963]}, "q_start": [0,0,0,-1,0,1,0]}})",
+      7, &w, &error))
+      << error;
+  EXPECT_DOUBLE_EQ(w.place_W.x(), -0.5);
+  ASSERT_TRUE(w.second_arm);
+  EXPECT_DOUBLE_EQ(w.second_arm->X_WB.translation().y(), 0.62);
+  EXPECT_FALSE(runtime::ParsePickWorld(R"({"format": "graspdb-world/1", "second_arm": {"q_start": [0,0,0,0,0,0,0]}})",
+                                       7, &w, &error));
+  EXPECT_NE(error.find("robot_base"), std::string::npos) << error;
+  // A place inside the box is refused when the world is checked.
+  runtime::RobotModel robot;
+  ASSERT_TRUE(runtime::RobotModel::LoadUrdf(kSource + "/models/robots/iiwa14_graspdb.urdf", {}, &robot, &error));
+  runtime::PickWorld inside = runtime::DefaultPickWorld(7);
+  inside.place_W = Eigen::Vector3d(0.1, 0.0, 0.0);
+  EXPECT_FALSE(inside.IsValid(robot, &error));
+  EXPECT_NE(error.find("outside the box"), std::string::npos) << error;
   // The shipped world file is the default world.
   std::ifstream in(kSource + "/models/worlds/box_side.json");
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   ASSERT_TRUE(runtime::ParsePickWorld(text, 7, &w, &error)) << error;
   const runtime::PickWorld d = runtime::DefaultPickWorld(7);
+  EXPECT_TRUE(w.place_W.isApprox(d.place_W));
+  EXPECT_FALSE(w.second_arm);
   EXPECT_TRUE(w.X_WB.isApprox(d.X_WB, 1e-12));
   EXPECT_TRUE(w.q_start.isApprox(d.q_start));
   EXPECT_DOUBLE_EQ(w.over_box_height, d.over_box_height);

@@ -188,16 +188,24 @@ pick_contract)
   python3 - p.json <<'PY' || fail "pick.json contract"
 import json, sys
 p = json.load(open(sys.argv[1]))
-for k in ("status", "reason", "object", "grasp", "segments", "candidates", "timings_ms"):
+for k in ("status", "reason", "object", "grasp", "segments", "gripper", "arm", "candidates", "timings_ms"):
     assert k in p, k
 assert p["status"] == "ok" and p["reason"] == ""
 assert set(p["grasp"]) >= {"X_WG", "X_WPre", "width", "score"}
 assert set(p["candidates"]) >= {"total", "from_below", "height_map", "ik", "planning"}
 assert set(p["timings_ms"]) == {"recognition", "selection", "ik", "planning", "total"}
-assert [s["name"] for s in p["segments"]] == ["over_box", "to_pregrasp", "approach"]
+assert [s["name"] for s in p["segments"]] == ["over_box", "to_pregrasp", "approach", "lift", "retreat"]
 for s in p["segments"]:
     assert all(len(q) == 7 for q in s["joints"]) and len(s["t"]) == len(s["joints"])
     assert s["t"] == sorted(s["t"])
+# One clock: segments back to back or later, the gripper closing at the grasp.
+for a, b in zip(p["segments"], p["segments"][1:]):
+    assert b["start"] >= a["start"] + a["t"][-1] - 1e-9
+assert [e["command"] for e in p["gripper"]] == ["open", "close", "open"]
+approach = p["segments"][2]
+assert abs(p["gripper"][1]["t"] - (approach["start"] + approach["t"][-1])) < 1e-9
+assert abs(p["gripper"][1]["width"] - p["grasp"]["width"]) < 1e-12
+assert p["arm"] == 0
 # Segments join up.
 for a, b in zip(p["segments"], p["segments"][1:]):
     assert max(abs(x - y) for x, y in zip(a["joints"][-1], b["joints"][0])) < 1e-9

@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,16 @@ struct PickWorld {
   // The "over the box" waypoint: the TCP this high above the box floor's
   // centre (m), pointing down.
   double over_box_height = 0.45;
+  // Where a picked object is put down: a point on the table outside the box
+  // (W); the object's lowest point goes just above it.
+  Eigen::Vector3d place_W = Eigen::Vector3d(0.5, -0.35, -0.01);
+  // An optional second arm (the same model at another base): planned for
+  // when the first finds no feasible reach (the paper's run 5).
+  struct Arm {
+    Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();  // its base in W
+    JointVector q_start;
+  };
+  std::optional<Arm> second_arm;
   [[nodiscard]] bool IsValid(const RobotModel& robot, std::string* error) const;
 };
 
@@ -53,6 +64,17 @@ struct PickOptions {
   // what lies under the object.
   double max_grasp_retreat = 0.012;
   int max_planned = 12;              // candidates tried by the planner before giving up
+  // After the grasp: the object is lifted straight up by at least this (m),
+  // and further until its lowest point clears the walls and everything the
+  // height map holds by carry_clearance; then carried to the place and put
+  // down from place_clearance above the table.
+  double lift_height = 0.10;
+  double carry_clearance = 0.03;
+  double place_clearance = 0.01;
+  // The plan waits this long after each gripper command (s), and holds the
+  // lifted object at least min_hold_time (s) before it lets go.
+  double gripper_dwell = 0.5;
+  double min_hold_time = 2.5;  // the simulator judges 2 s: half a second to spare
   bool fixed_segment_order = false;  // ablation: plan in path order, not by failure probability
   uint32_t seed = 1;
   [[nodiscard]] bool IsValid(std::string* error) const;
@@ -65,10 +87,17 @@ struct PickWorkspace {
   std::vector<char> own;                  // per point: the target's own?
 };
 
+// The whole pick in one call: the scan (in C, with X_WC), the databases,
+// the robot and its world (base, box, q_start, place, optional second arm),
+// a deadline. Without a recognition result Pick recognises the objects
+// first (with recognition_options) and returns them in
+// PickResult::recognition.
 struct PickRequest {
   std::vector<const Database*> databases;  // as given to recognition (indices match)
-  const ScanCloud* scan = nullptr;
-  const RecognitionResult* recognition = nullptr;
+  const ScanCloud* scan = nullptr;         // the cloud in C and its VIEWPOINT X_WC
+  const RecognitionResult* recognition = nullptr;  // optional: objects already recognised in `scan`
+  RecognitionOptions recognition_options;          // when Pick recognises them itself
+  RecognitionWorkspace* recognition_workspace = nullptr;  // optional
   const RobotModel* robot = nullptr;  // the arm; Pick mounts the artifact's gripper
   PickWorld world;
   PickOptions options;
@@ -98,24 +127,44 @@ struct CandidateCounts {
   int total = 0, from_below = 0, height_map = 0, ik = 0, planning = 0, not_evaluated = 0;
 };
 
+// A gripper command on the plan's clock: "open" to `width` (m between the
+// jaws), or "close" on an object `width` wide (the jaws press on until the
+// gripper's force limit).
+struct GripperEvent {
+  double t = 0;  // s from the plan's start
+  std::string command;
+  double width = 0;
+};
+
 enum class PickStatus { kOk, kNoObjects, kNoFeasibleGrasp, kTimeout, kInvalidRequest };
 const char* PickStatusToString(PickStatus status);
 
+// ms. collision_free: to the first candidate (in rank order) clear of the
+// height map and the box; selection: to the first through IK as well.
 struct PickTimings {
-  double selection = 0, ik = 0, planning = 0, total = 0;  // ms; selection: to the first candidate through IK
+  double collision_free = 0, selection = 0, ik = 0, planning = 0, total = 0;
 };
 
 struct PickResult {
   PickStatus status = PickStatus::kOk;
   std::string reason;
   int object = -1;  // index into RecognitionResult::objects
+  int arm = 0;      // 0: the world's arm; 1: its second_arm
   GraspCandidate grasp;
-  JointVector q_over, q_pregrasp, q_grasp;  // the over-the-box waypoint, pre-grasp and grasp configurations
-  std::vector<TimedPath> segments;          // over_box, to_pregrasp, approach (in path order)
+  // The over-the-box waypoint, pre-grasp, grasp, lifted and put-down configurations.
+  JointVector q_over, q_pregrasp, q_grasp, q_lift, q_place;
+  // over_box, to_pregrasp, approach, lift, retreat (in path order), each
+  // with its start on the plan's clock; the gripper commands between them.
+  std::vector<TimedPath> segments;
+  std::vector<GripperEvent> gripper;
   std::vector<std::string> planning_order;
   CandidateCounts candidates;
   std::vector<GraspCandidate> all_candidates;  // every candidate with its fate
   PickTimings timings;
+  // The recognition Pick ran itself (when the request brought none):
+  // `object` indexes its objects.
+  RecognitionResult recognition;
+  double recognition_ms = 0;
   explicit operator bool() const { return status == PickStatus::kOk; }
 };
 
@@ -138,7 +187,8 @@ namespace graspdb::runtime {
 
 // Reads a world file (JSON, "graspdb-world/1"): {"robot_base": {"xyz", "rpy"},
 // "box": {"inner_size", "wall_height", "wall_thickness", "floor_thickness"},
-// "q_start": [...], "over_box_height"}; absent keys keep the defaults of
+// "q_start": [...], "over_box_height", "place": {"xyz"}, "second_arm":
+// {"robot_base", "q_start"}}; absent keys keep the defaults of
 // DefaultPickWorld(dof). Unknown keys and wrong types are errors.
 [[nodiscard]] bool ParsePickWorld(const std::string& json_text, int dof, PickWorld* world, std::string* error);
 

@@ -46,6 +46,7 @@ struct TimedPath {
   std::string name;
   std::vector<JointVector> joints;
   std::vector<double> times;
+  double start = 0;  // s: when the segment begins on its plan's clock
   double duration() const { return times.empty() ? 0.0 : times.back(); }
 };
 

@@ -60,8 +60,9 @@ class RobotModel {
                                       std::string* error);
 
   // Mounts the gripper on the tip link: its TCP at X_FG (flange frame F =
-  // the tip link's frame) and its palm and finger boxes as bodies.
-  void AttachGripper(const Gripper& gripper, double opening);
+  // the tip link's frame) and its palm and finger boxes as bodies; `held_G`
+  // are boxes (in G) of an object it holds, a body "held_object" each.
+  void AttachGripper(const Gripper& gripper, double opening, const std::vector<GripperBox>& held_G = {});
 
   const std::string& name() const { return name_; }
   int dof() const { return int(joint_names_.size()); }
