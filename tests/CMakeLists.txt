@@ -82,7 +82,7 @@ if(NOT GRASPDB_SCHEMA_ONLY)
   # a minimal OMPL program under ASan does not show; valgrind finds no error
   # in its main case (PickTest.PlansAPickThatTheIndependentCheckConfirms).
   graspdb_add_test(pick_test
-    SOURCES runtime/pick_test.cc
+    SOURCES runtime/pick_test.cc sim/pick_execution_test.cc
     LIBRARIES graspdb::runtime graspdb::sim
     LABELS grasping)
   target_compile_definitions(pick_test PRIVATE GRASPDB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <random>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -37,12 +38,39 @@ int MatchTruth(const Scene& scene, const std::string& model, const Eigen::Isomet
   return best;
 }
 
+// `X` moved by exactly e.metres in a random direction and turned by exactly
+// e.radians about a random axis (the change applied in W).
+Eigen::Isometry3d Perturb(const Eigen::Isometry3d& X, const PoseError& e, std::mt19937_64& rng) {
+  auto direction = [&]() {
+    std::normal_distribution<double> n(0.0, 1.0);
+    Eigen::Vector3d d;
+    do d = Eigen::Vector3d(n(rng), n(rng), n(rng));
+    while (d.norm() < 1e-6);
+    return d.normalized();
+  };
+  const Eigen::Vector3d shift = e.metres * direction();
+  const Eigen::AngleAxisd turn(e.radians, direction());
+  Eigen::Isometry3d out = X;
+  // Turned about its own origin, then shifted.
+  out.linear() = turn.toRotationMatrix() * X.linear();
+  out.translation() += shift;
+  return out;
+}
+
 int Present(const Scene& scene) {
   return int(
       std::count_if(scene.objects().begin(), scene.objects().end(), [](const SceneObject& o) { return o.present; }));
 }
 
 }  // namespace
+
+const char* ExecuteModeToString(ExecuteMode mode) { return mode == ExecuteMode::kPhysics ? "physics" : "teleport"; }
+
+bool StringToExecuteMode(const std::string& text, ExecuteMode* mode) {
+  if (text == "physics") return *mode = ExecuteMode::kPhysics, true;
+  if (text == "teleport") return *mode = ExecuteMode::kTeleport, true;
+  return false;
+}
 
 ClearReport ClearBoxes(const ClearRequest& request) {
   if (!request.robot) throw SimError("box clearing needs a robot");
@@ -59,7 +87,25 @@ ClearReport ClearBoxes(const ClearRequest& request) {
     }
     (void)count;
   }
+  std::string error;
+  if (!request.execution.IsValid(&error)) throw SimError(error);
+  const bool physics = request.execute == ExecuteMode::kPhysics;
+  // One gripper for the whole experiment: the physics world holds one.
+  const Gripper& gripper = databases.front()->artifact().gripper;
+  for (const runtime::Database* d : databases)
+    if (d->artifact().gripper.name != gripper.name)
+      throw SimError("the databases were compiled for different grippers ('" + gripper.name + "', '" +
+                     d->artifact().gripper.name + "'); one box-clearing run uses one");
   ClearReport report;
+  report.execute = ExecuteModeToString(request.execute);
+  auto describe = [](const char* what, const PoseError& e) {
+    return e.any() ? std::string(what) + " off by " + std::to_string(e.metres * 1000).substr(0, 4) + " mm / " +
+                         std::to_string(e.radians * 180 / M_PI).substr(0, 4) + " deg"
+                   : std::string();
+  };
+  report.errors = describe("object poses", request.object_pose_error);
+  const std::string camera_error = describe("camera pose", request.camera_pose_error);
+  if (!camera_error.empty()) report.errors += (report.errors.empty() ? "" : ", ") + camera_error;
   for (const auto& [model, count] : request.objects)
     report.objects += (report.objects.empty() ? "" : ",") + model + ":" + std::to_string(count);
   runtime::SegmentFailureModel failures;  // learnt over the whole experiment, as a robot would
@@ -75,6 +121,11 @@ ClearReport ClearBoxes(const ClearRequest& request) {
     scene_request.box.wall_height = request.world.box.wall_height;
     scene_request.box.wall_thickness = request.world.box.wall_thickness;
     scene_request.box.floor_thickness = request.world.box.floor_thickness;
+    if (physics) {
+      scene_request.gripper = gripper;
+      scene_request.finger_force = request.finger_force;
+    }
+    std::mt19937_64 error_rng(scene_request.seed * 31 + 17);
     std::unique_ptr<Scene> scene = Scene::Create(scene_request);
     ClearRun r;
     r.run = run;
@@ -88,12 +139,17 @@ ClearReport ClearBoxes(const ClearRequest& request) {
       }
       KinectNoise noise;
       const Scan scan = RenderScan(*scene, request.camera, noise, scene_request.seed * 7919 + uint64_t(attempts));
-      const runtime::ScanCloud cloud = ToScanCloud(scan);
+      runtime::ScanCloud cloud = ToScanCloud(scan);
+      // A camera calibrated wrongly: the runtime is told this X_WC.
+      if (request.camera_pose_error.any()) cloud.X_WC = Perturb(cloud.X_WC, request.camera_pose_error, error_rng);
       runtime::RecognitionRequest rr;
       rr.databases = databases;
       rr.scan = &cloud;
       rr.options = request.recognition;
-      const runtime::RecognitionResult recognition = runtime::Recognize(rr, &recognition_workspace);
+      runtime::RecognitionResult recognition = runtime::Recognize(rr, &recognition_workspace);
+      if (request.object_pose_error.any())
+        for (runtime::RecognizedObject& o : recognition.objects)
+          o.X_WO = Perturb(o.X_WO, request.object_pose_error, error_rng);
       int detections = 0;
       for (const runtime::RecognizedObject& o : recognition.objects)
         if (MatchTruth(*scene, o.model, o.X_WO, request.match_distance) >= 0) ++detections;
@@ -134,9 +190,9 @@ ClearReport ClearBoxes(const ClearRequest& request) {
       }
       // The independent check, with the gripper opened as the pick opened it.
       runtime::RobotModel robot = *request.robot;
-      const Gripper& gripper = databases[picked.database]->artifact().gripper;
       robot.AttachGripper(gripper, gripper.ApproachOpening(pick.grasp.width));
-      const MotionCheckResult check = CheckMotion(*scene, target, robot, request.world.X_WB, pick.segments);
+      const Eigen::Isometry3d X_WB = pick.arm == 1 ? request.world.second_arm->X_WB : request.world.X_WB;
+      const MotionCheckResult check = CheckMotion(*scene, target, robot, X_WB, pick.segments);
       if (check.colliding) {
         ++r.colliding_plans;
         if (request.log) request.log("run " + std::to_string(run) + ": colliding plan (" + check.contact + ")");
@@ -148,11 +204,29 @@ ClearReport ClearBoxes(const ClearRequest& request) {
       p.present = Present(*scene);
       p.selection_s = pick.timings.selection / 1000.0;
       p.planning_s = pick.timings.planning / 1000.0;
+      p.arm = pick.arm;
+      if (physics) {
+        const int before = Present(*scene);
+        const ExecutionResult done = ExecutePick(scene.get(), target, robot, X_WB, pick, request.execution);
+        ++r.executed;
+        p.disturbed = int(done.disturbed.size());
+        r.disturbances += p.disturbed;
+        const int left = before - Present(*scene);
+        r.lost += left - (done.success ? 1 : 0);
+        if (!done.success) {
+          if (request.log)
+            request.log("run " + std::to_string(run) + ": grasp of " + picked.model + "#" + std::to_string(target) +
+                        " failed: " + done.failure);
+          continue;
+        }
+        ++r.grasp_successes;
+      } else {
+        scene->Remove(size_t(target));
+        scene->Settle();
+      }
       p.trials = trials;
       r.picks.push_back(p);
       trials = 0;
-      scene->Remove(size_t(target));
-      scene->Settle();
     }
     r.cleared = Present(*scene) == 0;
     std::vector<double> selection, planning;
@@ -180,6 +254,7 @@ namespace {
 
 struct Summary {
   int runs = 0, cleared = 0, objects = 0, picked = 0, colliding = 0, wrong = 0, trials = 0;
+  int executed = 0, successes = 0, disturbances = 0, lost = 0, second_arm = 0;
   double detected = 0;  // detections / present, over all scans that led to a pick
   double selection_s = 0, planning_s = 0;
 };
@@ -195,7 +270,12 @@ Summary Summarise(const ClearReport& report) {
     s.picked += int(r.picks.size());
     s.colliding += r.colliding_plans;
     s.wrong += r.wrong_objects;
+    s.executed += r.executed;
+    s.successes += r.grasp_successes;
+    s.disturbances += r.disturbances;
+    s.lost += r.lost;
     for (const ClearPick& p : r.picks) {
+      s.second_arm += p.arm == 1;
       selection.push_back(p.selection_s);
       planning.push_back(p.planning_s);
       detections += p.detections;
@@ -221,19 +301,24 @@ std::string Fixed(double v, int digits) {
 }  // namespace
 
 std::string ClearTableMarkdown(const ClearReport& report) {
+  const bool physics = report.execute == "physics";
   std::ostringstream md;
-  md << "# Box clearing: " << report.objects << " (execution: " << report.execute << ")\n\n";
+  md << "# Box clearing: " << report.objects << " (execution: " << report.execute
+     << (report.errors.empty() ? "" : "; injected errors: " + report.errors) << ")\n\n";
   md << "| run | objects | cleared | detected / present per scan | grasp selection (s, median) | planning (s, median) "
-        "| "
-        "trials per object | colliding plans |\n";
-  md << "|---|---|---|---|---|---|---|---|\n";
+        "| trials per object | colliding plans |"
+     << (physics ? " grasps succeeded / executed | disturbances | lost |" : "") << "\n";
+  md << "|---|---|---|---|---|---|---|---|" << (physics ? "---|---|---|" : "") << "\n";
   for (const ClearRun& r : report.runs) {
     std::string detected;
     for (const ClearPick& p : r.picks)
       detected += (detected.empty() ? "" : " ") + std::to_string(p.detections) + "/" + std::to_string(p.present);
     md << "| " << r.run << " | " << r.objects << " | " << (r.cleared ? "yes" : "no: " + r.stop_reason) << " | "
        << detected << " | " << Fixed(r.selection_s, 3) << " | " << Fixed(r.planning_s, 3) << " | "
-       << Fixed(r.trials_per_object, 2) << " | " << r.colliding_plans << " |\n";
+       << Fixed(r.trials_per_object, 2) << " | " << r.colliding_plans << " |";
+    if (physics)
+      md << " " << r.grasp_successes << " / " << r.executed << " | " << r.disturbances << " | " << r.lost << " |";
+    md << "\n";
   }
   const Summary s = Summarise(report);
   md << "\n"
@@ -241,7 +326,12 @@ std::string ClearTableMarkdown(const ClearReport& report) {
      << s.trials << " trials (" << Fixed(s.picked ? double(s.trials) / s.picked : 0.0, 3) << " per object); "
      << Fixed(100.0 * s.detected, 1) << " % of present objects detected per scan; grasp selection "
      << Fixed(s.selection_s, 3) << " s and planning " << Fixed(s.planning_s, 3) << " s (medians); " << s.colliding
-     << " colliding plans; " << s.wrong << " picks of objects that were not there.\n";
+     << " colliding plans; " << s.wrong << " picks of objects that were not there";
+  if (physics)
+    md << "; " << s.successes << " of " << s.executed << " executed grasps succeeded ("
+       << Fixed(s.executed ? 100.0 * s.successes / s.executed : 0.0, 1) << " %), " << s.disturbances
+       << " disturbances, " << s.lost << " objects lost, " << s.second_arm << " picks by the second arm";
+  md << ".\n";
   return md.str();
 }
 
@@ -256,7 +346,9 @@ std::string ClearTableJson(const ClearReport& report) {
                        {"present", p.present},
                        {"selection_s", p.selection_s},
                        {"planning_s", p.planning_s},
-                       {"trials", p.trials}});
+                       {"trials", p.trials},
+                       {"arm", p.arm},
+                       {"disturbed", p.disturbed}});
     runs.push_back({{"run", r.run},
                     {"objects", r.objects},
                     {"cleared", r.cleared},
@@ -266,6 +358,10 @@ std::string ClearTableJson(const ClearReport& report) {
                     {"planning_s", r.planning_s},
                     {"colliding_plans", r.colliding_plans},
                     {"wrong_objects", r.wrong_objects},
+                    {"executed", r.executed},
+                    {"grasp_successes", r.grasp_successes},
+                    {"disturbances", r.disturbances},
+                    {"lost", r.lost},
                     {"stop_reason", r.stop_reason}});
   }
   const Summary s = Summarise(report);
@@ -279,8 +375,18 @@ std::string ClearTableJson(const ClearReport& report) {
                   {"selection_s_median", s.selection_s},
                   {"planning_s_median", s.planning_s},
                   {"colliding_plans", s.colliding},
-                  {"wrong_objects", s.wrong}};
-  return json({{"objects", report.objects}, {"execute", report.execute}, {"runs", runs}, {"summary", summary}})
+                  {"wrong_objects", s.wrong},
+                  {"executed", s.executed},
+                  {"grasp_successes", s.successes},
+                  {"grasp_success_rate", s.executed ? double(s.successes) / s.executed : 0.0},
+                  {"disturbances", s.disturbances},
+                  {"lost", s.lost},
+                  {"second_arm_picks", s.second_arm}};
+  return json({{"objects", report.objects},
+               {"execute", report.execute},
+               {"errors", report.errors},
+               {"runs", runs},
+               {"summary", summary}})
              .dump(1) +
          "\n";
 }

@@ -34,7 +34,67 @@ std::shared_ptr<fcl::CollisionGeometryd> Shape(const runtime::CollisionShape& s)
   return nullptr;
 }
 
+bool Touch(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b) {
+  fcl::CollisionRequestd request;
+  fcl::CollisionResultd contact;
+  return fcl::collide(&a, &b, request, contact) > 0;
+}
+
 }  // namespace
+
+struct ArmContactCheck::Impl {
+  const Scene* scene;
+  const runtime::RobotModel* robot;
+  Eigen::Isometry3d X_WB;
+  std::unique_ptr<fcl::CollisionObjectd> box;
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;  // per scene object
+  struct Part {
+    int body;
+    Eigen::Isometry3d X_LS;
+    std::unique_ptr<fcl::CollisionObjectd> object;
+  };
+  std::vector<Part> parts;
+  std::vector<Eigen::Isometry3d> X_BL;
+};
+
+ArmContactCheck::ArmContactCheck(const Scene& scene, const runtime::RobotModel& robot, const Eigen::Isometry3d& X_WB)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->scene = &scene;
+  impl_->robot = &robot;
+  impl_->X_WB = X_WB;
+  impl_->box = std::make_unique<fcl::CollisionObjectd>(MeshModel(scene.box().Mesh()));
+  for (const SceneObject& o : scene.objects())
+    impl_->objects.push_back(std::make_unique<fcl::CollisionObjectd>(MeshModel(o.model->mesh)));
+  const std::vector<runtime::RobotBody>& bodies = robot.bodies();
+  for (int b = 0; b < robot.gripper_body_begin(); ++b) {
+    if (bodies[size_t(b)].joint < 0) continue;  // the base stands on the table
+    for (const runtime::CollisionShape& s : bodies[size_t(b)].shapes)
+      impl_->parts.push_back({b, s.X_LS, std::make_unique<fcl::CollisionObjectd>(Shape(s))});
+  }
+}
+
+ArmContactCheck::~ArmContactCheck() = default;
+
+std::string ArmContactCheck::Contact(const runtime::JointVector& q) {
+  Impl& m = *impl_;
+  const std::vector<SceneObject>& objects = m.scene->objects();
+  for (size_t i = 0; i < objects.size(); ++i)
+    if (objects[i].present) {
+      m.objects[i]->setTransform(objects[i].X_WO);
+      m.objects[i]->computeAABB();
+    }
+  m.robot->BodyPoses(q, &m.X_BL);
+  for (Impl::Part& p : m.parts) {
+    p.object->setTransform(m.X_WB * m.X_BL[size_t(p.body)] * p.X_LS);
+    p.object->computeAABB();
+    const std::string& name = m.robot->bodies()[size_t(p.body)].name;
+    if (Touch(*p.object, *m.box)) return name + " vs box";
+    for (size_t i = 0; i < objects.size(); ++i)
+      if (objects[i].present && Touch(*p.object, *m.objects[i]))
+        return name + " vs " + objects[i].model->name + "#" + std::to_string(i);
+  }
+  return "";
+}
 
 MotionCheckResult CheckMotion(const Scene& scene, int target, const runtime::RobotModel& robot,
                               const Eigen::Isometry3d& X_WB, const std::vector<runtime::TimedPath>& segments,
@@ -67,18 +127,50 @@ MotionCheckResult CheckMotion(const Scene& scene, int target, const runtime::Rob
     for (const runtime::CollisionShape& s : bodies[b].shapes)
       parts.push_back({int(b), s.X_LS, std::make_unique<fcl::CollisionObjectd>(Shape(s))});
   }
+  // After the approach the target rides in the jaws: in "lift" and
+  // "retreat" it moves with the TCP as it was grasped (X_GO at the end of
+  // the approach); the gripper may touch it, the arm may not. Lifting it off
+  // the pile it may touch what it rested on; carried, it may touch nothing.
+  int target_obstacle = -1;
+  for (size_t k = 0; k < obstacles.size(); ++k)
+    if (obstacles[k].is_target) target_obstacle = int(k);
+  Eigen::Isometry3d X_GO = Eigen::Isometry3d::Identity();
+  bool can_attach = false;
+  for (const runtime::TimedPath& segment : segments)
+    if (segment.name == "approach" && !segment.joints.empty() && target_obstacle >= 0) {
+      X_GO = (X_WB * robot.TcpPose(segment.joints.back())).inverse() * scene.objects()[size_t(target)].X_WO;
+      can_attach = true;
+    }
   std::vector<Eigen::Isometry3d> X_BL;
   auto collides = [&](const runtime::JointVector& q, const std::string& segment) {
     ++result.states;
     robot.BodyPoses(q, &X_BL);
-    const bool fingers_may_touch = segment == "approach";
+    const bool held = can_attach && (segment == "lift" || segment == "retreat");
+    const bool fingers_may_touch = segment == "approach" || held;
+    if (held) {
+      fcl::CollisionObjectd& t = *obstacles[size_t(target_obstacle)].object;
+      t.setTransform(X_WB * robot.TcpPose(q) * X_GO);
+      t.computeAABB();
+      if (segment == "retreat")
+        for (const Obstacle& o : obstacles) {
+          if (o.is_target) continue;
+          fcl::CollisionRequestd request;
+          fcl::CollisionResultd contact;
+          if (fcl::collide(&t, o.object.get(), request, contact) > 0) {
+            result.contact = segment + ": the held " + obstacles[size_t(target_obstacle)].name + " vs " + o.name;
+            return true;
+          }
+        }
+    }
     for (Part& p : parts) {
+      const std::string& name = bodies[p.body].name;
+      if (name == "held_object") continue;  // the planner's stand-in; the mesh itself is checked
       p.object->setTransform(X_WB * X_BL[p.body] * p.X_LS);
       p.object->computeAABB();
-      const std::string& name = bodies[p.body].name;
       const bool finger = name.rfind("gripper_finger", 0) == 0;
+      const bool gripper = name.rfind("gripper_", 0) == 0;
       for (const Obstacle& o : obstacles) {
-        if (o.is_target && finger && fingers_may_touch) continue;
+        if (o.is_target && ((finger && fingers_may_touch) || (gripper && held))) continue;
         fcl::CollisionRequestd request;
         fcl::CollisionResultd contact;
         if (fcl::collide(p.object.get(), o.object.get(), request, contact) > 0) {

@@ -30,8 +30,51 @@ std::string StaticBox(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
   return "    <geom type=\"box\" pos=\"" + Vec((lo + hi) / 2) + "\" size=\"" + Vec((hi - lo) / 2) + "\"/>\n";
 }
 
+// The gripper's parking place: far above the box, touching nothing.
+const Eigen::Vector3d kGripperPark(0.0, 0.0, 3.0);
+
+std::string GripperXml(const PhysicsGripper& g) {
+  const Gripper& s = g.gripper;
+  const double length = s.finger_size.z(), half_stroke = s.max_opening / 2;
+  // Where the arm puts the TCP: a mocap body (moved kinematically, no
+  // geometry). The gripper itself is a free body welded to it, so it has a
+  // real velocity and friction on the fingers can carry what they hold (a
+  // mocap body's contacts see no slip).
+  std::string x = "    <body name=\"gripper_target\" mocap=\"true\" pos=\"" + Vec(kGripperPark) + "\"/>\n";
+  x += "    <body name=\"gripper\" pos=\"" + Vec(kGripperPark) + "\">\n      <freejoint name=\"gripper\"/>\n";
+  x += "      <geom name=\"gripper_palm\" type=\"box\" pos=\"" + Vec({0, 0, -length - s.palm_size.z() / 2}) +
+       "\" size=\"" + Vec(s.palm_size / 2) + "\"/>\n";
+  // Finger k slides along -y (left) or +y (right); its joint value is half
+  // the jaws' opening, so its inner face sits at y = -+q.
+  for (int k = 0; k < 2; ++k) {
+    const double sign = k == 0 ? -1.0 : 1.0;
+    const std::string name = k == 0 ? "finger_left" : "finger_right";
+    x += "      <body name=\"" + name + "\" pos=\"" + Vec({0, 0, -length / 2}) + "\">\n";
+    x += "        <joint name=\"" + name + "\" type=\"slide\" axis=\"" + Vec({0, sign, 0}) +
+         "\" limited=\"true\" range=\"0 " + Num(half_stroke) + "\" damping=\"" + Num(g.finger_damping) + "\"/>\n";
+    x += "        <geom name=\"" + name + "\" type=\"box\" mass=\"" + Num(g.finger_mass) + "\" pos=\"" +
+         Vec({0, sign * s.finger_size.y() / 2, 0}) + "\" size=\"" + Vec(s.finger_size / 2) + "\"/>\n";
+    x += "      </body>\n";
+  }
+  x += "    </body>\n";
+  return x;
+}
+
+std::string ActuatorXml(const PhysicsGripper& g) {
+  // A stiff weld: the gripper follows the TCP within a fraction of a millimetre.
+  std::string x = "  <equality>\n    <weld body1=\"gripper_target\" body2=\"gripper\" solref=\"" +
+                  Num(g.weld_timeconst) + " 1\" solimp=\"0.99 0.999 0.001 0.5 2\"/>\n  </equality>\n";
+  x += "  <actuator>\n";
+  for (const char* name : {"finger_left", "finger_right"})
+    x += std::string("    <position joint=\"") + name + "\" kp=\"" + Num(g.finger_gain) +
+         "\" ctrllimited=\"true\" ctrlrange=\"0 " + Num(g.gripper.max_opening / 2) +
+         "\" forcelimited=\"true\" forcerange=\"" + Num(-g.finger_force) + " " + Num(g.finger_force) + "\"/>\n";
+  return x + "  </actuator>\n";
+}
+
 std::string SceneXml(const TransportBox& box, const std::vector<const ObjectModel*>& objects,
-                     const std::vector<Eigen::Isometry3d>& X_WO, const PhysicsOptions& o) {
+                     const std::vector<Eigen::Isometry3d>& X_WO, const PhysicsOptions& o,
+                     const PhysicsGripper* gripper) {
   std::string x = "<mujoco model=\"graspdb_box\">\n  <compiler angle=\"radian\" inertiafromgeom=\"true\"/>\n";
   x += "  <option timestep=\"" + Num(o.timestep) + "\" gravity=\"0 0 -9.81\" cone=\"elliptic\">\n";
   // Several contact points between convex shapes, or cylinders on a floor rock.
@@ -54,6 +97,8 @@ std::string SceneXml(const TransportBox& box, const std::vector<const ObjectMode
   x += StaticBox({hx, -hy - t, 0.0}, {hx + t, hy + t, h});
   x += StaticBox({-hx, -hy - t, 0.0}, {hx, -hy, h});
   x += StaticBox({-hx, hy, 0.0}, {hx, hy + t, h});
+  // The table the box stands on, where picked objects are put down.
+  x += StaticBox({-1.5, -1.5, -box.floor_thickness - 0.05}, {1.5, 1.5, -box.floor_thickness});
   for (size_t i = 0; i < objects.size(); ++i) {
     x += "    <body name=\"o" + std::to_string(i) + "\" pos=\"" + Vec(X_WO[i].translation()) + "\" quat=\"" +
          Quat(X_WO[i].linear()) + "\">\n      <freejoint/>\n";
@@ -74,16 +119,19 @@ std::string SceneXml(const TransportBox& box, const std::vector<const ObjectMode
     }
     x += "    </body>\n";
   }
-  x += "  </worldbody>\n</mujoco>\n";
-  return x;
+  if (gripper) x += GripperXml(*gripper);
+  x += "  </worldbody>\n";
+  if (gripper) x += ActuatorXml(*gripper);
+  return x + "</mujoco>\n";
 }
 
 }  // namespace
 
 Physics::Physics(const TransportBox& box, const std::vector<const ObjectModel*>& objects,
-                 const std::vector<Eigen::Isometry3d>& X_WO, const PhysicsOptions& options)
+                 const std::vector<Eigen::Isometry3d>& X_WO, const PhysicsOptions& options,
+                 const PhysicsGripper* gripper)
     : count_(objects.size()), options_(options) {
-  const std::string xml = SceneXml(box, objects, X_WO, options);
+  const std::string xml = SceneXml(box, objects, X_WO, options, gripper);
   // MuJoCo loads from files only; its virtual file system holds the text.
   auto vfs = std::make_unique<mjVFS>();
   mj_defaultVFS(vfs.get());
@@ -97,7 +145,91 @@ Physics::Physics(const TransportBox& box, const std::vector<const ObjectModel*>&
   mj_deleteVFS(vfs.get());
   if (model_ == nullptr) throw SimError(std::string("MuJoCo could not build the scene: ") + error);
   data_ = mj_makeData(model_);
+  if (gripper) {
+    gripper_body_ = mj_name2id(model_, mjOBJ_BODY, "gripper");
+    const int target = mj_name2id(model_, mjOBJ_BODY, "gripper_target");
+    mocap_ = target < 0 ? -1 : model_->body_mocapid[target];
+    const int free = mj_name2id(model_, mjOBJ_JOINT, "gripper");
+    gripper_qpos_ = model_->jnt_qposadr[free];
+    gripper_dof_ = model_->jnt_dofadr[free];
+    const char* fingers[] = {"finger_left", "finger_right"};
+    for (int k = 0; k < 2; ++k) {
+      finger_body_[k] = mj_name2id(model_, mjOBJ_BODY, fingers[k]);
+      const int joint = mj_name2id(model_, mjOBJ_JOINT, fingers[k]);
+      finger_qpos_[k] = model_->jnt_qposadr[joint];
+      finger_dof_[k] = model_->jnt_dofadr[joint];
+    }
+    if (gripper_body_ < 0 || mocap_ < 0 || finger_body_[0] < 0 || finger_body_[1] < 0)
+      throw SimError("MuJoCo: the gripper did not build");
+    finger_speed_ = gripper->finger_speed;
+    SetGripperOpening(gripper->gripper.max_opening, true);
+  }
   mj_forward(model_, data_);
+}
+
+void Physics::SetGripperPose(const Eigen::Isometry3d& X_WG, bool teleport) {
+  const Eigen::Quaterniond q(X_WG.linear());
+  for (int k = 0; k < 3; ++k) data_->mocap_pos[3 * mocap_ + k] = X_WG.translation()[k];
+  data_->mocap_quat[4 * mocap_ + 0] = q.w();
+  data_->mocap_quat[4 * mocap_ + 1] = q.x();
+  data_->mocap_quat[4 * mocap_ + 2] = q.y();
+  data_->mocap_quat[4 * mocap_ + 3] = q.z();
+  if (!teleport) return;
+  // The body too, at rest: the weld would otherwise fling it there.
+  mjtNum* qpos = data_->qpos + gripper_qpos_;
+  for (int k = 0; k < 3; ++k) qpos[k] = X_WG.translation()[k];
+  qpos[3] = q.w(), qpos[4] = q.x(), qpos[5] = q.y(), qpos[6] = q.z();
+  for (int k = 0; k < 6; ++k) data_->qvel[gripper_dof_ + k] = 0;
+  mj_forward(model_, data_);
+}
+
+void Physics::ParkGripper() {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = kGripperPark;
+  SetGripperPose(X, true);
+}
+
+void Physics::SetGripperOpening(double opening, bool snap) {
+  const double half = std::clamp(opening / 2, 0.0, model_->actuator_ctrlrange[1]);
+  opening_goal_ = 2 * half;
+  if (!snap) return;
+  for (int k = 0; k < 2; ++k) {
+    data_->ctrl[k] = half;
+    data_->qpos[finger_qpos_[k]] = half;
+    data_->qvel[finger_dof_[k]] = 0.0;
+  }
+  mj_forward(model_, data_);
+}
+
+double Physics::GripperOpening() const { return data_->qpos[finger_qpos_[0]] + data_->qpos[finger_qpos_[1]]; }
+
+std::pair<bool, bool> Physics::FingerContacts(size_t i) const {
+  const int object = int(i) + 1;
+  bool touch[2] = {false, false};
+  for (int c = 0; c < data_->ncon; ++c) {
+    const int a = model_->geom_bodyid[data_->contact[c].geom1], b = model_->geom_bodyid[data_->contact[c].geom2];
+    for (int k = 0; k < 2; ++k)
+      if ((a == finger_body_[k] && b == object) || (b == finger_body_[k] && a == object)) touch[k] = true;
+  }
+  return {touch[0], touch[1]};
+}
+
+double Physics::timestep() const { return model_->opt.timestep; }
+
+void Physics::Step(double seconds) {
+  const double dt = model_->opt.timestep;
+  const int steps = std::max(0, int(std::lround(seconds / dt)));
+  for (int s = 0; s < steps; ++s) {
+    if (has_gripper()) {
+      // The servo target walks toward the goal at the gripper's speed.
+      const double step = 0.5 * finger_speed_ * dt;  // per jaw
+      for (int k = 0; k < 2; ++k) {
+        const double goal = opening_goal_ / 2;
+        data_->ctrl[k] += std::clamp(goal - data_->ctrl[k], -step, step);
+      }
+    }
+    mj_step(model_, data_);
+  }
 }
 
 Physics::~Physics() {

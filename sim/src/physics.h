@@ -3,10 +3,12 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Geometry>
 
+#include "graspdb/schema/types.h"
 #include "graspdb/sim/object_model.h"
 #include "graspdb/sim/world.h"
 
@@ -31,11 +33,27 @@ struct PhysicsOptions {
   double time_limit = 8.0;  // simulated seconds per settle
 };
 
+// The parallel-jaw gripper as a physical body: the palm is a mocap body
+// (moved kinematically, as a stiff arm moves it), the fingers slide along
+// its y axis, each driven by a position servo whose force saturates at
+// `finger_force`: they close until the contact force reaches the limit.
+struct PhysicsGripper {
+  Gripper gripper;             // geometry in G (+z approach, +y closing)
+  double finger_force = 40.0;  // N per finger (a Robotiq 2F-85 grips with 20-235 N)
+  double finger_gain = 2000.0;   // N/m of the finger servo
+  double finger_mass = 0.05;     // kg per finger
+  double finger_damping = 20.0;  // N s/m on each finger's slide
+  double finger_speed = 0.1;     // m/s: the servo target moves no faster (a real gripper's closing speed)
+  double weld_timeconst = 0.005;  // s: how stiffly the gripper body follows the commanded TCP
+};
+
 class Physics {
  public:
-  // One free body per object, at its initial pose X_WO.
+  // One free body per object, at its initial pose X_WO; with `gripper`, also
+  // the gripper, parked far above the box.
   Physics(const TransportBox& box, const std::vector<const ObjectModel*>& objects,
-          const std::vector<Eigen::Isometry3d>& X_WO, const PhysicsOptions& options);
+          const std::vector<Eigen::Isometry3d>& X_WO, const PhysicsOptions& options,
+          const PhysicsGripper* gripper = nullptr);
   ~Physics();
   Physics(const Physics&) = delete;
   Physics& operator=(const Physics&) = delete;
@@ -48,11 +66,30 @@ class Physics {
   void Remove(size_t i);
   size_t size() const { return count_; }
 
+  // The gripper (only when built with one). Commands its TCP frame G to
+  // X_WG (in W): the gripper body follows through a stiff weld, or is put
+  // there at rest (`teleport`). The fingers follow their servo.
+  bool has_gripper() const { return gripper_body_ >= 0; }
+  void SetGripperPose(const Eigen::Isometry3d& X_WG, bool teleport);
+  void ParkGripper();  // far above the box, touching nothing
+  // The servo target: jaws `opening` apart (m); `snap` also puts the fingers there at once.
+  void SetGripperOpening(double opening, bool snap);
+  double GripperOpening() const;  // the jaws' distance now (m)
+  // Which fingers (left -y, right +y) touch object i now.
+  std::pair<bool, bool> FingerContacts(size_t i) const;
+  // Steps the world for `seconds` (rounded to whole time steps).
+  void Step(double seconds);
+  double timestep() const;
+
  private:
   mjModel_* model_ = nullptr;
   mjData_* data_ = nullptr;
   size_t count_ = 0;
   PhysicsOptions options_;
+  int gripper_body_ = -1, finger_body_[2] = {-1, -1}, finger_qpos_[2] = {-1, -1}, finger_dof_[2] = {-1, -1};
+  int mocap_ = -1, gripper_qpos_ = -1, gripper_dof_ = -1;
+  double opening_goal_ = 0.0;
+  double finger_speed_ = 0.1;  // where the servo target is heading (m between the jaws)
 };
 
 }  // namespace graspdb::sim::detail

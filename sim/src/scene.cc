@@ -70,6 +70,10 @@ bool SceneRequest::IsValid(std::string* error) const {
     *error = "drop_area must be in (0.05, 1]";
     return false;
   }
+  if (gripper && !(finger_force > 0 && finger_force <= 1000 && gripper->max_opening > 0)) {
+    *error = "the gripper needs a finger force in (0, 1000] N and a positive opening";
+    return false;
+  }
   if (!(scale > 0 && std::isfinite(scale))) {
     *error = "scale must be a positive number";
     return false;
@@ -134,7 +138,14 @@ std::unique_ptr<Scene> Scene::Create(const SceneRequest& request) {
   }
   std::vector<const ObjectModel*> raw;
   for (const auto& m : list) raw.push_back(m.get());
-  scene->physics_ = std::make_unique<detail::Physics>(box, raw, X_WO, detail::PhysicsOptions{});
+  std::optional<detail::PhysicsGripper> gripper;
+  if (request.gripper) {
+    gripper.emplace();
+    gripper->gripper = *request.gripper;
+    gripper->finger_force = request.finger_force;
+  }
+  scene->physics_ = std::make_unique<detail::Physics>(box, raw, X_WO, detail::PhysicsOptions{},
+                                                      gripper ? &*gripper : nullptr);
   for (size_t i = 0; i < list.size(); ++i) scene->objects_.push_back(SceneObject{list[i], X_WO[i], true});
   scene->Settle();
   for (size_t i = 0; i < scene->objects_.size(); ++i) {
@@ -164,6 +175,36 @@ const SettleReport& Scene::Settle() {
   last_settle_.wall_seconds = Seconds(start);
   return last_settle_;
 }
+
+bool Scene::has_gripper() const { return physics_->has_gripper(); }
+
+void Scene::MoveGripper(const Eigen::Isometry3d& X_WG, bool teleport) {
+  if (!has_gripper()) throw SimError("this scene has no gripper");
+  physics_->SetGripperPose(X_WG, teleport);
+}
+
+void Scene::CommandGripper(double opening, bool snap) {
+  if (!has_gripper()) throw SimError("this scene has no gripper");
+  physics_->SetGripperOpening(opening, snap);
+}
+
+void Scene::ParkGripper() {
+  if (has_gripper()) physics_->ParkGripper();
+}
+
+double Scene::GripperOpening() const { return has_gripper() ? physics_->GripperOpening() : 0.0; }
+
+std::pair<bool, bool> Scene::FingerContacts(size_t i) const {
+  return has_gripper() ? physics_->FingerContacts(i) : std::make_pair(false, false);
+}
+
+void Scene::Step(double seconds) {
+  physics_->Step(seconds);
+  for (size_t i = 0; i < objects_.size(); ++i)
+    if (objects_[i].present) objects_[i].X_WO = physics_->Pose(i);
+}
+
+double Scene::timestep() const { return physics_->timestep(); }
 
 void Scene::Remove(size_t i) {
   if (i >= objects_.size() || !objects_[i].present) throw SimError("no object " + std::to_string(i) + " to remove");

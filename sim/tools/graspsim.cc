@@ -33,10 +33,14 @@ const char kUsage[] =
     "  Writes DIR/scan.pcd, DIR/truth.json, DIR/depth.png, DIR/labels.png.\n"
     "       graspsim clear --objects MODEL:COUNT[,...] -o DIR [--runs N] [--seed N] [--robot ARM.urdf]\n"
     "                      [--world WORLD.json] [--db A.graspdb ...] [--planner lbkpiece|rrtconnect] [--catalog FILE]\n"
-    "                      [--keep-failures DIR]\n"
-    "  The box-clearing experiment: scan, recognise, pick, check the plan against the true geometry, remove\n"
-    "  the picked object and re-settle, until the box is empty or nothing can be picked. Writes\n"
-    "  DIR/table.md and DIR/table.json. Defaults: the shipped arm, world and databases.\n";
+    "                      [--keep-failures DIR] [--execute physics|teleport] [--finger-force N]\n"
+    "                      [--object-error MM,DEG] [--camera-error MM,DEG]\n"
+    "  The box-clearing experiment: scan, recognise, pick, check the plan against the true geometry, execute\n"
+    "  it in physics (the gripper closes on the object, lifts it and carries it out; only what is carried\n"
+    "  out leaves the box) or, with --execute teleport, remove the picked object by fiat; re-settle, until\n"
+    "  the box is empty or nothing can be picked. --object-error and --camera-error tell the runtime\n"
+    "  object poses or a camera pose that are off by exactly MM millimetres and DEG degrees. Writes\n"
+    "  DIR/table.md and DIR/table.json. Defaults: the shipped arm, world and databases; 40 N per finger.\n";
 
 double Number(const std::string& flag, const std::string& text) {
   char* end = nullptr;
@@ -110,6 +114,18 @@ std::string ReadText(const std::string& path) {
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
+// "MM,DEG" as metres and radians.
+graspdb::sim::PoseError ParsePoseError(const std::string& flag, const std::string& text) {
+  const size_t comma = text.find(',');
+  if (comma == std::string::npos) throw SimError(flag + " expects MM,DEG (e.g. 3,2), got '" + text + "'");
+  graspdb::sim::PoseError e;
+  e.metres = Number(flag, text.substr(0, comma)) / 1000.0;
+  e.radians = Number(flag, text.substr(comma + 1)) * M_PI / 180.0;
+  if (e.metres < 0 || e.metres > 0.1 || e.radians < 0 || e.radians > M_PI / 4)
+    throw SimError(flag + ": the error must be in [0, 100] mm and [0, 45] degrees");
+  return e;
+}
+
 int Clear(int argc, char** argv) {
   namespace rt = graspdb::runtime;
   const std::string source = GRASPDB_SOURCE_DIR;
@@ -142,6 +158,17 @@ int Clear(int argc, char** argv) {
       request.catalog = v;
     else if (a == "--keep-failures")
       request.failure_dir = v;
+    else if (a == "--execute") {
+      if (!graspdb::sim::StringToExecuteMode(v, &request.execute))
+        throw SimError("--execute expects physics or teleport, got '" + v + "'");
+    } else if (a == "--finger-force") {
+      request.finger_force = Number(a, v);
+      if (!(request.finger_force > 0 && request.finger_force <= 500))
+        throw SimError("--finger-force must be in (0, 500] N");
+    } else if (a == "--object-error")
+      request.object_pose_error = ParsePoseError(a, v);
+    else if (a == "--camera-error")
+      request.camera_pose_error = ParsePoseError(a, v);
     else
       throw SimError("unknown option " + a + " (see graspsim --help)");
   }

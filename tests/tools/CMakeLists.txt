@@ -12,7 +12,7 @@ endforeach()
 
 # graspsim: scene files, determinism, bad input.
 set(sim_cases scene_files deterministic mesh_path unknown_model unreadable_mesh bad_counts too_many
-              unwritable_output bad_option clear_tables clear_bad_options)
+              unwritable_output bad_option clear_tables clear_teleport_and_errors clear_bad_options)
 foreach(case ${sim_cases})
   add_test(NAME graspsim_cli.${case}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/graspsim_cli_test.sh ${case}

@@ -72,7 +72,22 @@ for p in r["picks"]:
     assert set(p) >= {"detections", "present", "selection_s", "planning_s", "trials"} and p["trials"] >= 1
     assert 0 <= p["detections"] <= p["present"]
 assert "summary" in t and t["summary"]["runs"] == 1
+# Executed in physics by default: every pick counted is an executed grasp that held.
+assert t["execute"] == "physics" and r["executed"] >= len(r["picks"]) and r["grasp_successes"] == len(r["picks"])
+assert {"disturbances", "lost"} <= set(r) and t["summary"]["executed"] == r["executed"]
 PY
+  grep -q "execution: physics" c/table.md || fail "table.md title: $(head -1 c/table.md)"
+  ;;
+clear_teleport_and_errors)
+  run 0 "$graspsim" clear --objects pipe_tee:2 --runs 1 --seed 3 --execute teleport --object-error 3,2 -o c
+  grep -q "execution: teleport; injected errors: object poses off by 3.00 mm / 2.00 deg" c/table.md ||
+    fail "table.md title: $(head -1 c/table.md)"
+  python3 -c "
+import json, sys
+t = json.load(open('c/table.json'))
+assert t['execute'] == 'teleport' and t['summary']['executed'] == 0, t['summary']
+assert 'object poses' in t['errors']
+" || fail "table.json in teleport mode: $(cat c/table.json)"
   ;;
 clear_bad_options)
   run 2 "$graspsim" clear --objects pipe_tee:2 --runs 0 -o c
@@ -83,6 +98,14 @@ clear_bad_options)
   one_line_error "missing.graspdb"
   run 2 "$graspsim" clear --objects pipe_tee:2 -o c --planner prm
   one_line_error "--planner"
+  run 2 "$graspsim" clear --objects pipe_tee:2 -o c --execute fiat
+  one_line_error "--execute expects physics or teleport"
+  run 2 "$graspsim" clear --objects pipe_tee:2 -o c --object-error 3
+  one_line_error "--object-error expects MM,DEG"
+  run 2 "$graspsim" clear --objects pipe_tee:2 -o c --camera-error 3,90
+  one_line_error "--camera-error"
+  run 2 "$graspsim" clear --objects pipe_tee:2 -o c --finger-force 0
+  one_line_error "--finger-force"
   ;;
 bad_option)
   run 2 "$graspsim" scene --objects can:1 -o x --noise maybe

@@ -1,8 +1,9 @@
 // The paper's box-clearing experiment: scan, recognise, pick, execute,
-// rescan, until the box is empty or no pick is possible. Execution here
-// removes the picked object from the box (when the pick was of a real object
-// and its plan passes the independent check against the true geometry) and
-// lets physics re-settle the rest.
+// rescan, until the box is empty or no pick is possible. A pick of a real
+// object whose plan passes the independent check against the true geometry
+// is executed in physics (pick_execution.h: only what is really carried out
+// leaves the box), or, with ExecuteMode::kTeleport, the object is removed
+// by fiat; the rest re-settles either way.
 #pragma once
 
 #include <functional>
@@ -12,9 +13,23 @@
 #include <vector>
 
 #include "graspdb/runtime/pick.h"
+#include "graspdb/sim/pick_execution.h"
 #include "graspdb/sim/scene.h"
 
 namespace graspdb::sim {
+
+enum class ExecuteMode { kPhysics, kTeleport };
+const char* ExecuteModeToString(ExecuteMode mode);
+bool StringToExecuteMode(const std::string& text, ExecuteMode* mode);
+
+// Errors injected between the truth and what the runtime is told: each
+// recognised object's pose, or the camera pose X_WC of the scan, is moved
+// by exactly `metres` in a random direction and turned by exactly
+// `radians` about a random axis (deterministic in the run's seed).
+struct PoseError {
+  double metres = 0, radians = 0;
+  bool any() const { return metres > 0 || radians > 0; }
+};
 
 struct ClearRequest {
   std::vector<std::pair<std::string, int>> objects;  // per run, e.g. {{"pipe_tee", 10}}
@@ -31,6 +46,10 @@ struct ClearRequest {
   // If set, the scan of each run's last, failed pick goes to DIR/run_N/.
   std::string failure_dir;
   double match_distance = 0.02;  // m: a detection or pick is of a true object this close (same model)
+  ExecuteMode execute = ExecuteMode::kPhysics;
+  ExecutionOptions execution;
+  double finger_force = 40.0;  // N per finger, in physics
+  PoseError object_pose_error, camera_pose_error;
   std::function<void(const std::string&)> log;
 };
 
@@ -38,7 +57,9 @@ struct ClearPick {
   std::string model;
   int detections = 0, present = 0;  // correct detections in the scan that led to the pick / objects in the box
   double selection_s = 0, planning_s = 0;
-  int trials = 0;  // executed attempts until this object left the box
+  int trials = 0;     // executed attempts until this object left the box
+  int arm = 0;        // which arm picked it
+  int disturbed = 0;  // neighbours moved more than 2 cm by its execution
 };
 
 struct ClearRun {
@@ -50,13 +71,18 @@ struct ClearRun {
   int colliding_plans = 0;                                        // plans the independent check found in collision
   int wrong_objects = 0;                                          // picks of a detection that matched no true object
   int failed_trials_at_end = 0;  // executed attempts after the last object that left the box
+  int executed = 0;              // grasps executed in physics
+  int grasp_successes = 0;       // of those, the target carried out as required
+  int disturbances = 0;          // neighbours moved more than 2 cm, over all executions
+  int lost = 0;                  // objects that left the box without being carried out (dropped, knocked out)
   std::string stop_reason;       // empty when cleared
 };
 
 struct ClearReport {
   std::vector<ClearRun> runs;
   std::string objects;  // as given
-  std::string execute = "teleport";
+  std::string execute = "physics";
+  std::string errors;  // the injected errors, or empty
 };
 
 // Throws SimError on bad requests (no robot, unknown models, no database).

@@ -5,6 +5,7 @@
 // kinematics.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -21,9 +22,27 @@ struct MotionCheckResult {
 
 // Tests every segment at steps that move no collision point more than
 // `max_step` (m). The fingers may touch object `target` in the segment named
-// "approach" (DESIGN.md §4); nothing else may touch anything.
+// "approach" (DESIGN.md §4). In "lift" and "retreat" the target moves with
+// the gripper as grasped at the end of the approach: the gripper may touch
+// it, the arm may not; lifted off the pile it may touch what it rested on,
+// carried ("retreat") it may touch nothing. Nothing else may touch anything.
 MotionCheckResult CheckMotion(const Scene& scene, int target, const runtime::RobotModel& robot,
                               const Eigen::Isometry3d& X_WB, const std::vector<runtime::TimedPath>& segments,
                               double max_step = 0.01);
+
+// The arm's links (not the gripper, which the physics simulates) against
+// the scene's true geometry where it is at the time of the call: what pick
+// execution checks at every step. The scene and robot must outlive it.
+class ArmContactCheck {
+ public:
+  ArmContactCheck(const Scene& scene, const runtime::RobotModel& robot, const Eigen::Isometry3d& X_WB);
+  ~ArmContactCheck();
+  // "link vs what" for the first contact at q, or "".
+  std::string Contact(const runtime::JointVector& q);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace graspdb::sim

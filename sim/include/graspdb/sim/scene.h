@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -32,6 +33,11 @@ struct SceneRequest {
   // Objects are dropped over this share of the box's floor (centred); a
   // smaller area piles them onto each other.
   double drop_area = 1.0;
+  // With a gripper, the world also holds it as a physical body (parked far
+  // above the box) that pick execution drives; `finger_force` limits each
+  // finger's force (N).
+  std::optional<Gripper> gripper;
+  double finger_force = 40.0;
 
   [[nodiscard]] bool IsValid(std::string* error) const;
 };
@@ -66,6 +72,21 @@ class Scene {
   // Takes object i out of the box; call Settle() to let the rest move.
   void Remove(size_t i);
   const SettleReport& Settle();
+
+  // The physical gripper (only with SceneRequest::gripper). Its TCP frame G
+  // is commanded to X_WG (in W), and the gripper follows as a stiff arm
+  // would carry it, or is put there at rest (`teleport`); the jaws head for
+  // `opening` (m) at the gripper's speed, or are put there (`snap`).
+  bool has_gripper() const;
+  void MoveGripper(const Eigen::Isometry3d& X_WG, bool teleport = false);
+  void CommandGripper(double opening, bool snap = false);
+  void ParkGripper();
+  double GripperOpening() const;
+  // Whether the left (-y) and right (+y) fingers touch object i.
+  std::pair<bool, bool> FingerContacts(size_t i) const;
+  // Advances the physics by `seconds` and updates the objects' poses.
+  void Step(double seconds);
+  double timestep() const;
 
   // Meshes to render: the box (label 0) and every present object (label i + 1).
   std::vector<RenderInstance> RenderInstances() const;

@@ -1,0 +1,175 @@
+// Pick execution in MuJoCo: the plan's TCP path drives the gripper body, the
+// arm is checked kinematically, the truth judges the result.
+#include "graspdb/sim/pick_execution.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "graspdb/sim/motion_check.h"
+
+namespace graspdb::sim {
+namespace {
+
+// The joints the plan commands at time t (s on the plan's clock): linear
+// between waypoints, standing at the last waypoint between segments.
+runtime::JointVector JointsAt(const std::vector<runtime::TimedPath>& segments, double t) {
+  const runtime::TimedPath* current = &segments.front();
+  for (const runtime::TimedPath& s : segments)
+    if (s.start <= t) current = &s;
+  const runtime::TimedPath& s = *current;
+  const double local = t - s.start;
+  if (local <= 0) return s.joints.front();
+  if (local >= s.duration()) return s.joints.back();
+  const size_t k = size_t(std::upper_bound(s.times.begin(), s.times.end(), local) - s.times.begin());
+  const double span = s.times[k] - s.times[k - 1];
+  const double a = span > 0 ? (local - s.times[k - 1]) / span : 1.0;
+  return s.joints[k - 1] + a * (s.joints[k] - s.joints[k - 1]);
+}
+
+const runtime::TimedPath* Find(const std::vector<runtime::TimedPath>& segments, const std::string& name) {
+  for (const runtime::TimedPath& s : segments)
+    if (s.name == name) return &s;
+  return nullptr;
+}
+
+Eigen::Vector3d Centre(const SceneObject& o) { return o.X_WO * o.model->center_O; }
+
+// Is a sphere of `radius` about p_W 2 cm clear of every present object's bounding sphere?
+bool Clear(const Scene& scene, const Eigen::Vector3d& p_W, double radius) {
+  for (const SceneObject& o : scene.objects())
+    if (o.present && (Centre(o) - p_W).norm() < radius + o.model->bounding_radius + 0.02) return false;
+  return true;
+}
+
+}  // namespace
+
+bool ExecutionOptions::IsValid(std::string* error) const {
+  if (!(lift_required > 0 && hold_required >= 0 && disturbance > 0 && squeeze >= 0 && squeeze < 0.05 &&
+        release_settle >= 0 && arm_check_step > 0 && contact_gap >= 0)) {
+    *error = "execution options: lift, disturbance and arm check step must be positive, squeeze in [0, 0.05) m";
+    return false;
+  }
+  return true;
+}
+
+ExecutionResult ExecutePick(Scene* scene, int target, const runtime::RobotModel& robot,
+                            const Eigen::Isometry3d& X_WB, const runtime::PickResult& pick,
+                            const ExecutionOptions& options) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  std::string error;
+  if (!options.IsValid(&error)) throw SimError(error);
+  if (!scene->has_gripper()) throw SimError("pick execution needs a scene with a gripper");
+  if (target < 0 || size_t(target) >= scene->objects().size() || !scene->objects()[size_t(target)].present)
+    throw SimError("pick execution: no object " + std::to_string(target) + " in the box");
+  const runtime::TimedPath* lift = Find(pick.segments, "lift");
+  const runtime::TimedPath* retreat = Find(pick.segments, "retreat");
+  if (!lift || !retreat || pick.gripper.size() < 3 || pick.gripper.back().command != "open")
+    throw SimError("pick execution needs a plan with lift and retreat segments and open/close/open commands");
+  for (const runtime::TimedPath& s : pick.segments)
+    if (s.joints.empty() || s.times.size() != s.joints.size()) throw SimError("a plan segment has no waypoints");
+
+  ExecutionResult result;
+  const double dt = scene->timestep();
+  const double lift_end = lift->start + lift->duration();
+  const double release = pick.gripper.back().t;
+  const double end = release + options.release_settle;
+  double close = release;
+  for (const runtime::GripperEvent& e : pick.gripper)
+    if (e.command == "close") close = std::min(close, e.t);
+  // A sphere about the TCP that holds the whole gripper, jaws wide open.
+  double gripper_radius = 0;
+  for (const GripperBox& b : robot.gripper().CollisionBoxes(robot.gripper().max_opening))
+    gripper_radius = std::max(gripper_radius, (b.center_G.cwiseAbs() + b.half_extents).norm());
+  std::vector<Eigen::Vector3d> start_centre;
+  for (const SceneObject& o : scene->objects()) start_centre.push_back(Centre(o));
+  const size_t t_index = size_t(target);
+  const double start_z = Centre(scene->objects()[t_index]).z();
+
+  ArmContactCheck arm(*scene, robot, X_WB);
+  const runtime::JointVector q0 = pick.segments.front().joints.front();
+  scene->MoveGripper(X_WB * robot.TcpPose(q0), true);
+  scene->CommandGripper(pick.gripper.front().width, true);
+  size_t next_event = 1;
+  Eigen::Vector3d last_checked_tcp = (X_WB * robot.TcpPose(q0)).translation();
+  double held_since = -1, last_held = -1;
+  bool lift_measured = false;
+  for (double t = 0; t < end; t += dt) {
+    const runtime::JointVector q = JointsAt(pick.segments, std::min(t, release));
+    const Eigen::Isometry3d X_WG = X_WB * robot.TcpPose(q);
+    for (; next_event < pick.gripper.size() && pick.gripper[next_event].t <= t; ++next_event) {
+      const runtime::GripperEvent& e = pick.gripper[next_event];
+      scene->CommandGripper(e.command == "close" ? std::max(0.0, e.width - 2 * options.squeeze) : e.width);
+    }
+    // On the way in, while the gripper is clear of every object, nothing
+    // but the gripper moves: the settled pile is not stepped (a third of
+    // the simulated time, about).
+    if (t < close && Clear(*scene, X_WG.translation(), gripper_radius)) {
+      scene->MoveGripper(X_WG, true);
+    } else {
+      scene->MoveGripper(X_WG);
+      scene->Step(dt);
+    }
+    // The arm (not simulated) against the true geometry, every arm_check_step of TCP travel.
+    if ((X_WG.translation() - last_checked_tcp).norm() >= options.arm_check_step) {
+      last_checked_tcp = X_WG.translation();
+      result.arm_contact = arm.Contact(q);
+      if (!result.arm_contact.empty()) {
+        result.failure = "the arm touched the scene (" + result.arm_contact + ") at t = " + std::to_string(t) + " s";
+        break;
+      }
+    }
+    if (t >= lift_end - dt / 2 && !lift_measured) {
+      lift_measured = true;
+      result.lifted = Centre(scene->objects()[t_index]).z() - start_z;
+    }
+    if (t >= lift_end && t < release) {
+      // Held while both fingers touch it; MuJoCo's contact set flickers for
+      // single steps on curved surfaces, so a gap shorter than
+      // options.contact_gap does not count as letting go.
+      const auto [left, right] = scene->FingerContacts(t_index);
+      if (left && right) {
+        if (held_since < 0) held_since = t;
+        last_held = t;
+        result.held_s = std::max(result.held_s, t + dt - held_since);
+      } else if (t - last_held > options.contact_gap) {
+        held_since = -1;
+      }
+    }
+    result.simulated_s = t + dt;
+  }
+  scene->CommandGripper(pick.gripper.back().width);
+  scene->ParkGripper();
+  scene->Settle();
+  result.simulated_s += scene->last_settle().simulated_seconds;
+
+  // What the truth says: what is outside the box leaves the scene.
+  const TransportBox& box = scene->box();
+  for (size_t i = 0; i < scene->objects().size(); ++i) {
+    const SceneObject& o = scene->objects()[i];
+    if (!o.present) continue;
+    const Eigen::Vector3d c = Centre(o);
+    if (std::abs(c.x()) > box.inner_size.x() / 2 || std::abs(c.y()) > box.inner_size.y() / 2 || c.z() < 0) {
+      result.removed.push_back(i);
+      if (i == t_index) result.carried_out = true;
+    } else if (i != t_index && (c - start_centre[i]).norm() > options.disturbance) {
+      result.disturbed.push_back(i);
+    }
+  }
+  for (size_t i : result.removed) scene->Remove(i);
+  if (result.failure.empty()) {
+    if (result.lifted < options.lift_required - 1e-3)
+      result.failure = "the object rose " + std::to_string(result.lifted) + " m, not " +
+                       std::to_string(options.lift_required) + " m";
+    else if (result.held_s < options.hold_required - 2 * dt)
+      result.failure = "the object was held " + std::to_string(result.held_s) + " s, not " +
+                       std::to_string(options.hold_required) + " s";
+    else if (!result.carried_out)
+      result.failure = "the object did not end outside the box";
+  }
+  result.success = result.failure.empty();
+  result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return result;
+}
+
+}  // namespace graspdb::sim

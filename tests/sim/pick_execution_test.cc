@@ -1,0 +1,107 @@
+// Picks executed in physics: the gripper body closes on the object with a
+// force limit, lifts and carries it out; the truth judges the result.
+#include "graspdb/sim/pick_execution.h"
+
+#include <gtest/gtest.h>
+
+#include "graspdb/runtime/pick.h"
+
+namespace graspdb {
+namespace {
+
+const std::string kSource = GRASPDB_SOURCE_DIR;
+
+struct PhysicalPick {
+  runtime::Database db;
+  runtime::RobotModel robot;  // with the gripper at the pick's approach opening
+  std::unique_ptr<sim::Scene> scene;
+  runtime::PickResult pick;
+  int target = -1;
+};
+
+// A pile of pipe tees with a physical gripper of `finger_force`, and the
+// runtime's pick of it (recognised on a rendered scan).
+std::unique_ptr<PhysicalPick> Plan(uint64_t seed, int count, double finger_force) {
+  auto p = std::make_unique<PhysicalPick>();
+  EXPECT_TRUE(runtime::Database::Load(kSource + "/databases/pipe_tee.graspdb", &p->db));
+  std::string error;
+  EXPECT_TRUE(runtime::RobotModel::LoadUrdf(kSource + "/models/robots/iiwa14_graspdb.urdf", {}, &p->robot, &error));
+  sim::SceneRequest r;
+  r.objects = {{"pipe_tee", count}};
+  r.seed = seed;
+  r.catalog = kSource + "/models/objects/catalog.json";
+  r.gripper = p->db.artifact().gripper;
+  r.finger_force = finger_force;
+  p->scene = sim::Scene::Create(r);
+  const runtime::ScanCloud cloud =
+      sim::ToScanCloud(sim::RenderScan(*p->scene, sim::Camera::KinectLookingDown(1.0), sim::KinectNoise(), seed));
+  runtime::PickRequest request;
+  request.databases = {&p->db};
+  request.scan = &cloud;
+  request.robot = &p->robot;
+  request.world = runtime::DefaultPickWorld(7);
+  p->pick = runtime::Pick(request);
+  EXPECT_TRUE(p->pick) << p->pick.reason;
+  if (!p->pick) return p;
+  const Gripper& gripper = p->db.artifact().gripper;
+  p->robot.AttachGripper(gripper, gripper.ApproachOpening(p->pick.grasp.width));
+  const Eigen::Isometry3d& X_WO = p->pick.recognition.objects[size_t(p->pick.object)].X_WO;
+  for (size_t i = 0; i < p->scene->objects().size(); ++i)
+    if ((p->scene->objects()[i].X_WO.translation() - X_WO.translation()).norm() < 0.02) p->target = int(i);
+  EXPECT_GE(p->target, 0);
+  return p;
+}
+
+TEST(PickExecutionTest, ThePlannedGraspLiftsHoldsAndCarriesTheObjectOut) {
+  const auto p = Plan(4, 3, 40.0);
+  ASSERT_GE(p->target, 0);
+  const Eigen::Isometry3d X_WB = runtime::DefaultPickWorld(7).X_WB;
+  const sim::ExecutionResult r = sim::ExecutePick(p->scene.get(), p->target, p->robot, X_WB, p->pick);
+  EXPECT_TRUE(r.success) << r.failure;
+  EXPECT_GE(r.lifted, 0.10 - 1e-3);
+  EXPECT_GE(r.held_s, 2.0 - 0.01);
+  EXPECT_TRUE(r.carried_out);
+  EXPECT_TRUE(r.arm_contact.empty()) << r.arm_contact;
+  // Only the target left the box.
+  EXPECT_FALSE(p->scene->objects()[size_t(p->target)].present);
+  int present = 0;
+  for (const sim::SceneObject& o : p->scene->objects()) present += o.present;
+  EXPECT_EQ(present, 2);
+  EXPECT_EQ(r.removed, std::vector<size_t>{size_t(p->target)});
+}
+
+TEST(PickExecutionTest, FingersTooWeakToHoldTheObjectFailTheGrasp) {
+  // The same plan, but the fingers press with 0.2 N: friction cannot carry
+  // the pipe's weight, so it stays behind (and in the box).
+  const auto p = Plan(4, 3, 0.2);
+  ASSERT_GE(p->target, 0);
+  const Eigen::Isometry3d X_WB = runtime::DefaultPickWorld(7).X_WB;
+  const sim::ExecutionResult r = sim::ExecutePick(p->scene.get(), p->target, p->robot, X_WB, p->pick);
+  EXPECT_FALSE(r.success);
+  EXPECT_LT(r.lifted, 0.10);
+  EXPECT_FALSE(r.carried_out);
+  EXPECT_FALSE(r.failure.empty());
+  EXPECT_TRUE(p->scene->objects()[size_t(p->target)].present);
+}
+
+TEST(PickExecutionTest, APlanWithoutLiftOrGripperCommandsIsRefused) {
+  const auto p = Plan(4, 1, 40.0);
+  ASSERT_GE(p->target, 0);
+  runtime::PickResult partial = p->pick;
+  partial.segments.resize(3);  // no lift, no retreat
+  EXPECT_THROW(sim::ExecutePick(p->scene.get(), p->target, p->robot, runtime::DefaultPickWorld(7).X_WB, partial),
+               sim::SimError);
+  partial = p->pick;
+  partial.gripper.clear();
+  EXPECT_THROW(sim::ExecutePick(p->scene.get(), p->target, p->robot, runtime::DefaultPickWorld(7).X_WB, partial),
+               sim::SimError);
+  // A scene without a gripper cannot execute anything.
+  sim::SceneRequest r;
+  r.objects = {{"pipe_tee", 1}};
+  r.catalog = kSource + "/models/objects/catalog.json";
+  const auto bare = sim::Scene::Create(r);
+  EXPECT_THROW(sim::ExecutePick(bare.get(), 0, p->robot, runtime::DefaultPickWorld(7).X_WB, p->pick), sim::SimError);
+}
+
+}  // namespace
+}  // namespace graspdb
