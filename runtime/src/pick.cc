@@ -103,16 +103,30 @@ CarryOutcome PlanCarry(const RobotModel& arm, const Gripper& gripper, const Gras
                                                                       options.collision_margin);
   // Carried at the lift's height to above the place, then straight down:
   // a joint-space move that stays high, and a short line onto the table.
-  Eigen::Isometry3d X_WAbove = X_WPlace;
-  X_WAbove.translation().z() = std::max(X_WPlace.translation().z(), X_WLift.translation().z());
+  // Any turn about the vertical puts the object down as well, so several
+  // are tried when the first has no collision-free IK or plan.
   auto free = [&](const JointVector& q) { return !carry_world.RobotCollides(q, false); };
-  const IkResult above = SolveIkFromSeeds(carrying, X_BW * X_WAbove, {out.q_lift, world.q_start}, options.ik, free);
-  if (!above) return out.reason = "retreat: no collision-free IK above the place", out;
   ReachPlanner carry_planner(&carry_world, options.planning);
-  SegmentOutcome carry = carry_planner.PlanJoint("retreat", out.q_lift, above.q, deadline);
-  if (!carry.ok) return out.reason = "retreat: " + carry.reason, out;
-  SegmentOutcome down = carry_planner.PlanLine("retreat", above.q, X_BW * X_WPlace, options.ik);
-  if (!down.ok) return out.reason = "retreat, down onto the table: " + down.reason, out;
+  SegmentOutcome carry, down;
+  std::string reason = "retreat: no collision-free IK above the place";
+  for (const double yaw : {0.0, M_PI / 2, -M_PI / 2, M_PI, M_PI / 4, -M_PI / 4, 3 * M_PI / 4, -3 * M_PI / 4}) {
+    Eigen::Isometry3d X_WTurned = X_WPlace;
+    X_WTurned.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * X_WPlace.linear();
+    Eigen::Isometry3d X_WAbove = X_WTurned;
+    X_WAbove.translation().z() = std::max(X_WPlace.translation().z(), X_WLift.translation().z());
+    const IkResult above =
+        SolveIkFromSeeds(carrying, X_BW * X_WAbove, {out.q_lift, world.q_start}, options.ik, free);
+    if (!above) continue;
+    carry = carry_planner.PlanJoint("retreat", out.q_lift, above.q, deadline);
+    if (!carry.ok) {
+      reason = "retreat: " + carry.reason;
+      continue;
+    }
+    down = carry_planner.PlanLine("retreat", above.q, X_BW * X_WTurned, options.ik);
+    if (down.ok) break;
+    reason = "retreat, down onto the table: " + down.reason;
+  }
+  if (!carry.ok || !down.ok) return out.reason = reason, out;
   out.retreat.name = "retreat";
   out.retreat.joints = carry.path.joints;
   out.retreat.joints.insert(out.retreat.joints.end(), down.path.joints.begin() + 1, down.path.joints.end());
