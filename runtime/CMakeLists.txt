@@ -60,5 +60,7 @@ target_sources(graspdb_runtime PRIVATE
 )
 # urdfdom reports through console_bridge, which has no CMake package on Debian.
 find_library(CONSOLE_BRIDGE_LIBRARY console_bridge REQUIRED)
+# FCL: exact primitive distances where the robot's bounding spheres meet.
+find_package(fcl REQUIRED)
 target_link_libraries(graspdb_runtime PRIVATE graspdb_ompl urdfdom::urdfdom_model ${CONSOLE_BRIDGE_LIBRARY}
-                                              nlohmann_json::nlohmann_json)
+                                              nlohmann_json::nlohmann_json fcl)

@@ -1,5 +1,10 @@
 #include "graspdb/runtime/collision_world.h"
 
+#include <memory>
+
+#include <fcl/narrowphase/collision_object.h>
+#include <fcl/narrowphase/distance.h>
+
 #include <cmath>
 
 namespace graspdb::runtime {
@@ -10,6 +15,31 @@ OrientedBox MakeBox(const Eigen::Vector3d& center, const Eigen::Vector3d& size) 
   b.X_WB.translation() = center;
   b.half_extents = 0.5 * size;
   return b;
+}
+
+std::shared_ptr<fcl::CollisionGeometryd> FclShape(const CollisionShape& s) {
+  switch (s.type) {
+    case CollisionShape::Type::kSphere:
+      return std::make_shared<fcl::Sphered>(s.size.x());
+    case CollisionShape::Type::kCylinder:
+      return std::make_shared<fcl::Cylinderd>(s.size.x(), s.size.y());
+    case CollisionShape::Type::kBox:
+      return std::make_shared<fcl::Boxd>(s.size);
+  }
+  return nullptr;
+}
+
+// Are two bodies' primitive shapes (FCL, exact) closer than `distance`?
+bool ShapesWithin(const RobotBody& a, const Eigen::Isometry3d& X_Ba, const RobotBody& b,
+                  const Eigen::Isometry3d& X_Bb, double distance) {
+  for (const CollisionShape& sa : a.shapes)
+    for (const CollisionShape& sb : b.shapes) {
+      const fcl::CollisionObjectd oa(FclShape(sa), X_Ba * sa.X_LS), ob(FclShape(sb), X_Bb * sb.X_LS);
+      fcl::DistanceRequestd request;
+      fcl::DistanceResultd result;
+      if (fcl::distance(&oa, &ob, request, result) < distance) return true;
+    }
+  return false;
 }
 
 }  // namespace
@@ -172,16 +202,23 @@ bool CollisionWorld::RobotCollides(const JointVector& q, bool allow_gripper_targ
   // Self-collision between the spheres of non-adjacent bodies. Both bodies
   // move, so they close by up to twice what one moves between two checked
   // states: twice the margin.
+  // The spheres only bound the shapes (a fat cylinder's end spheres bulge
+  // past its cap by centimetres, which blocked the iiwa's wrist beyond 90
+  // degrees): a pair whose spheres meet is confirmed on its exact shapes.
+  auto spheres_meet = [&](size_t i, size_t j) {
+    for (const CollisionSphere& a : bodies[i].spheres) {
+      const Eigen::Vector3d pa = X_BL_[i] * a.center_L;
+      for (const CollisionSphere& b : bodies[j].spheres) {
+        const double r = a.radius + b.radius + 2 * margin_;
+        if ((pa - X_BL_[j] * b.center_L).squaredNorm() < r * r) return true;
+      }
+    }
+    return false;
+  };
   for (size_t i = 0; i < bodies.size(); ++i)
     for (size_t j = i + 1; j < bodies.size(); ++j) {
       if (robot_->SkipPair(int(i), int(j))) continue;
-      for (const CollisionSphere& a : bodies[i].spheres) {
-        const Eigen::Vector3d pa = X_BL_[i] * a.center_L;
-        for (const CollisionSphere& b : bodies[j].spheres) {
-          const double r = a.radius + b.radius + 2 * margin_;
-          if ((pa - X_BL_[j] * b.center_L).squaredNorm() < r * r) return true;
-        }
-      }
+      if (spheres_meet(i, j) && ShapesWithin(bodies[i], X_BL_[i], bodies[j], X_BL_[j], 2 * margin_)) return true;
     }
   return false;
 }

@@ -79,16 +79,31 @@ CarryOutcome PlanCarry(const RobotModel& arm, const Gripper& gripper, const Gras
   // High enough that the object's lowest point clears the rim and the pile.
   const double top = std::max(world.box.wall_height, map.max_height());
   const double lift = std::max(options.lift_height, top + options.carry_clearance - held.lowest_z_W);
-  const Eigen::Isometry3d X_WLift = Eigen::Translation3d(0, 0, lift) * c.X_WG;
+  Eigen::Isometry3d X_WLift = Eigen::Translation3d(0, 0, lift) * c.X_WG;
 
   // The lift: the jaws closed on the object, which is not in the map.
+  // Straight up; or, when a tilted gripper would scrape a neighbour that
+  // way, first back out along the approach (the way it came in) to the
+  // pre-grasp, then up, by the same total rise.
   RobotModel closed = arm;
   closed.AttachGripper(gripper, c.width);
   const CollisionWorld lift_world(&closed, world.X_WB, &map, solids, options.collision_margin);
   ReachPlanner lift_planner(&lift_world, options.planning);
   SegmentOutcome lift_outcome = lift_planner.PlanLine("lift", q_grasp, X_BW * X_WLift, options.ik);
-  if (!lift_outcome.ok) return out.reason = "lift: " + lift_outcome.reason, out;
-  out.lift = std::move(lift_outcome.path);
+  if (lift_outcome.ok) {
+    out.lift = std::move(lift_outcome.path);
+  } else {
+    const SegmentOutcome back = lift_planner.PlanLine("lift", q_grasp, X_BW * c.X_WPre, options.ik);
+    if (!back.ok) return out.reason = "lift: " + lift_outcome.reason + "; backing out: " + back.reason, out;
+    const double rest = lift - (c.X_WPre.translation().z() - c.X_WG.translation().z());
+    X_WLift = Eigen::Translation3d(0, 0, std::max(0.0, rest)) * c.X_WPre;
+    const SegmentOutcome up = lift_planner.PlanLine("lift", back.path.joints.back(), X_BW * X_WLift, options.ik);
+    if (!up.ok) return out.reason = "lift: " + lift_outcome.reason + "; up from the pre-grasp: " + up.reason, out;
+    out.lift.name = "lift";
+    out.lift.joints = back.path.joints;
+    out.lift.joints.insert(out.lift.joints.end(), up.path.joints.begin() + 1, up.path.joints.end());
+    TimeParameterize(closed, &out.lift);
+  }
   out.q_lift = out.lift.joints.back();
 
   // The carry: the object's box rides in the jaws.

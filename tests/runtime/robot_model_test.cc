@@ -1,5 +1,6 @@
 // The robot model (urdfdom), forward kinematics, the Jacobian and IK.
 #include "graspdb/runtime/robot_model.h"
+#include "graspdb/runtime/collision_world.h"
 #include "graspdb/runtime/inverse_kinematics.h"
 
 #include <random>
@@ -156,6 +157,22 @@ TEST(RobotModelTest, BadDescriptionsFailWithAReason) {
       "<limit lower='0' upper='1' velocity='1' effort='1'/></joint></robot>";
   EXPECT_FALSE(RobotModel::ParseUrdf(prismatic, {}, &robot, &error));
   EXPECT_NE(error.find("not revolute or fixed"), std::string::npos) << error;
+}
+
+TEST(RobotModelTest, SelfCollisionIsDecidedOnTheShapesNotTheirBoundingSpheres) {
+  // The wrist bent 100 degrees keeps link 7's cylinder 1 cm or more from
+  // link 5's (their bounding spheres overlap from 90 degrees on); bent to
+  // the joint limit the shapes themselves come within the margin.
+  const RobotModel robot = Load(kOwnArm);
+  const CollisionWorld world(&robot, Eigen::Isometry3d::Identity(), nullptr, {}, 0.005);
+  JointVector q = JointVector::Zero(7);
+  q[3] = -1.0;
+  q[5] = 100.0 * M_PI / 180.0;
+  EXPECT_FALSE(world.RobotCollides(q, false));
+  q[5] = robot.upper()[5];
+  EXPECT_TRUE(world.RobotCollides(q, false));
+  q[5] = 0.0;
+  EXPECT_FALSE(world.RobotCollides(q, false));
 }
 
 TEST(CoverWithSpheresTest, EveryPointOfTheShapeIsCovered) {
