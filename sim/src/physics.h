@@ -40,7 +40,10 @@ struct PhysicsOptions {
 struct PhysicsGripper {
   Gripper gripper;             // geometry in G (+z approach, +y closing)
   double finger_force = 40.0;  // N per finger (a Robotiq 2F-85 grips with 20-235 N)
-  double finger_gain = 2000.0;   // N/m of the finger servo
+  // N/m of the finger servo: stiff enough that the close command (1 cm
+  // inside the object per jaw) asks for more than the limit, so the jaws
+  // press at the limit.
+  double finger_gain = 5000.0;
   double finger_mass = 0.05;     // kg per finger
   double finger_damping = 20.0;  // N s/m on each finger's slide
   double finger_speed = 0.1;     // m/s: the servo target moves no faster (a real gripper's closing speed)
