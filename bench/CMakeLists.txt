@@ -51,3 +51,8 @@ target_link_libraries(grasp_bench PRIVATE graspdb::sim graspdb::runtime ${orocos
 target_include_directories(grasp_bench SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 target_compile_definitions(grasp_bench PRIVATE GRASPDB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 graspdb_target_defaults(grasp_bench)
+
+add_executable(pick_physics_bench pick_physics_bench.cc)
+target_link_libraries(pick_physics_bench PRIVATE graspdb::sim graspdb::runtime)
+target_compile_definitions(pick_physics_bench PRIVATE GRASPDB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+graspdb_target_defaults(pick_physics_bench)

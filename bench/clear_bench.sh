@@ -1,13 +1,32 @@
 #!/usr/bin/env bash
-# The box-clearing benchmark (issue 5): 10 runs of 10 pipe connectors and 10
-# runs of mixed piles, with the shipped arm, world and databases; each pick's
-# plan is re-checked against the true meshes. Tables go to OUT/{tees,mixed}/.
-#   bench/clear_bench.sh [BUILD_DIR] [OUT_DIR]
+# The box-clearing benchmark (issues 5 and 7): 10 runs of 10 pipe connectors
+# and 10 runs of mixed piles, every pick executed in physics with the
+# shipped arm, world and databases (each plan re-checked against the true
+# meshes first); then the same piles with injected errors: object poses off
+# by 3 mm / 2 deg, and the camera pose X_WC off by 5 mm / 0.5 deg. The tees
+# and the mixed piles run side by side (two cores). Tables go to
+# OUT/<case>/table.{md,json}, a summary line per case to stdout.
+#   bench/clear_bench.sh [BUILD_DIR] [OUT_DIR] [RUNS] [ERROR_RUNS]
 set -euo pipefail
 build=${1:-build}
 out=${2:-out/clear}
+runs=${3:-10}
+error_runs=${4:-$runs}
 sim=$build/sim/graspsim
 mkdir -p "$out"
-"$sim" clear --objects pipe_tee:10 --runs 10 --seed 3 -o "$out/tees" 2>"$out.tees.log" || { cat "$out.tees.log"; exit 1; }
-"$sim" clear --objects dumbbell:2,pipe_tee:2,pipe_elbow:2,can:2,box:2 --runs 10 --seed 5 -o "$out/mixed" \
-  2>"$out.mixed.log" || { cat "$out.mixed.log"; exit 1; }
+clear() {  # clear NAME OBJECTS SEED RUNS [options...]
+  local name=$1 objects=$2 seed=$3 n=$4; shift 4
+  local start=$SECONDS
+  "$sim" clear --objects "$objects" --runs "$n" --seed "$seed" -o "$out/$name" "$@" 2>"$out/$name.log" ||
+    { tail -5 "$out/$name.log"; return 1; }
+  echo "$name: $((SECONDS - start)) s: $(tail -1 "$out/$name/table.md")"
+}
+stream() {  # stream NAME OBJECTS SEED
+  clear "$1" "$2" "$3" "$runs"
+  clear "$1_object_error" "$2" "$3" "$error_runs" --object-error 3,2
+  clear "$1_camera_error" "$2" "$3" "$error_runs" --camera-error 5,0.5
+}
+stream tees pipe_tee:10 3 &
+tees=$!
+stream mixed dumbbell:2,pipe_tee:2,pipe_elbow:2,can:2,box:2 5
+wait "$tees"

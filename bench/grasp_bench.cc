@@ -157,7 +157,7 @@ int main(int argc, char** argv) {
     const runtime::HeightMap map = runtime::TargetHeightMap(points, object, db, world, pr.options, &own);
     runtime::RobotModel robot = arm;
     const Gripper& g = db.artifact().gripper;
-    robot.AttachGripper(g, g.ApproachOpening(pick.grasp.width));
+    robot.AttachGripper(g, pick.grasp.opening);
     runtime::CollisionWorld check(&robot, world.X_WB, &map, world.box.Solids(), pr.options.collision_margin);
     check.SetTarget(db.artifact().distance_grid, object.X_WO);
     const std::vector<std::pair<runtime::JointVector, runtime::JointVector>> queries = {

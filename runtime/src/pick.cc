@@ -153,10 +153,10 @@ CarryOutcome PlanCarry(const RobotModel& arm, const Gripper& gripper, const Gras
 
 // Puts the segments on one clock with the gripper's commands between them:
 // open on the way in, close at the grasp, wait, lift, hold, carry, let go.
-void ScheduleGripper(const Gripper& gripper, const GraspCandidate& c, const PickOptions& options,
+void ScheduleGripper(const GraspCandidate& c, const PickOptions& options,
                      std::vector<TimedPath>* segments, std::vector<GripperEvent>* events) {
   double t = 0;
-  events->push_back({0.0, "open", gripper.ApproachOpening(c.width)});
+  events->push_back({0.0, "open", c.opening});
   for (TimedPath& s : *segments) {
     if (s.name == "lift") t += options.gripper_dwell;  // the jaws close and the force builds
     if (s.name == "retreat") {
@@ -169,7 +169,7 @@ void ScheduleGripper(const Gripper& gripper, const GraspCandidate& c, const Pick
     t += s.duration();
     if (s.name == "approach") events->push_back({t, "close", c.width});
   }
-  events->push_back({t, "open", gripper.ApproachOpening(c.width)});
+  events->push_back({t, "open", c.opening});
 }
 
 }  // namespace
@@ -359,18 +359,18 @@ PickResult PickWithArm(const PickRequest& request, const PickWorld& world) {
                  TargetHeightMap(points_W, object, *request.databases[object.database], world, options, &workspace.own))
         .first->second;
   };
-  // The arm with the object's gripper open to a candidate's approach opening.
+  // The arm with the object's gripper open to `opening`.
   std::map<std::pair<size_t, double>, std::unique_ptr<RobotModel>> robots;
-  auto robot_for = [&](const GraspCandidate& c) -> const RobotModel& {
-    const schema::ArtifactView& model = request.databases[recognition.objects[c.object].database]->artifact();
-    const double opening = model.gripper.ApproachOpening(c.width);
-    auto& slot = robots[{c.object, opening}];
+  auto robot_at = [&](size_t object, double opening) -> const RobotModel& {
+    const schema::ArtifactView& model = request.databases[recognition.objects[object].database]->artifact();
+    auto& slot = robots[{object, opening}];
     if (!slot) {
       slot = std::make_unique<RobotModel>(*request.robot);
       slot->AttachGripper(model.gripper, opening);
     }
     return *slot;
   };
+  auto robot_for = [&](const GraspCandidate& c) -> const RobotModel& { return robot_at(c.object, c.opening); };
   for (const GraspCandidate& c : candidates)
     if (!c.removed_by.empty()) ++result.candidates.from_below;
   // Objects are pruned lazily, in rank order: a pick that succeeds on the
@@ -382,23 +382,34 @@ PickResult PickWithArm(const PickRequest& request, const PickWorld& world) {
     for (GraspCandidate& c : candidates) {
       if (c.object != object || !c.removed_by.empty()) continue;
       const HeightMap& map = map_for(c.object);
-      const RobotModel& robot = robot_for(c);
-      const CollisionWorld check(&robot, world.X_WB, &map, solids, options.collision_margin);
+      const Gripper& gripper = request.databases[recognition.objects[c.object].database]->artifact().gripper;
+      // The jaws open as wide as the clutter allows: a pose error of more
+      // than the clearance (5 mm a side) would put a fingertip on the
+      // object; wide open there is room for more. Else the grasp width
+      // plus the clearance, as the compiler kept it.
+      std::vector<double> openings = {gripper.ApproachOpening(c.width)};
+      if (options.open_wide && gripper.max_opening > openings.front() + 1e-9)
+        openings.insert(openings.begin(), gripper.max_opening);
       // The stored depth centres the pads on the object; when the fingertips
       // would touch what lies under it, a shallower grasp (backed off along
       // the approach, the contact still on the pads) is the same grasp.
       const double max_retreat =
-          std::max(0.0, std::min(options.max_grasp_retreat, 0.5 * robot.gripper().pad_length - 0.005));
+          std::max(0.0, std::min(options.max_grasp_retreat, 0.5 * gripper.pad_length - 0.005));
       bool free = false;
-      for (double retreat = 0.0; retreat <= max_retreat + 1e-9 && !free; retreat += 0.004) {
-        const Eigen::Isometry3d X_WG = c.X_WG * Eigen::Translation3d(0, 0, -retreat);
-        const Eigen::Isometry3d X_WPre = c.X_WPre * Eigen::Translation3d(0, 0, -retreat);
-        if (!check.GripperCollides(X_WG, false) && !check.GripperCollides(X_WPre, false)) {
-          c.X_WG = X_WG;
-          c.X_WPre = X_WPre;
-          c.retreat = retreat;
-          free = true;
+      for (const double opening : openings) {
+        const CollisionWorld check(&robot_at(c.object, opening), world.X_WB, &map, solids, options.collision_margin);
+        for (double retreat = 0.0; retreat <= max_retreat + 1e-9 && !free; retreat += 0.004) {
+          const Eigen::Isometry3d X_WG = c.X_WG * Eigen::Translation3d(0, 0, -retreat);
+          const Eigen::Isometry3d X_WPre = c.X_WPre * Eigen::Translation3d(0, 0, -retreat);
+          if (!check.GripperCollides(X_WG, false) && !check.GripperCollides(X_WPre, false)) {
+            c.X_WG = X_WG;
+            c.X_WPre = X_WPre;
+            c.retreat = retreat;
+            c.opening = opening;
+            free = true;
+          }
         }
+        if (free) break;
       }
       if (!free) {
         c.removed_by = "height_map";
@@ -530,7 +541,7 @@ PickResult PickWithArm(const PickRequest& request, const PickWorld& world) {
     for (const std::string& name : path_order) result.segments.push_back(std::move(outcomes[name].path));
     result.segments.push_back(std::move(carry.lift));
     result.segments.push_back(std::move(carry.retreat));
-    ScheduleGripper(model.gripper, c, options, &result.segments, &result.gripper);
+    ScheduleGripper(c, options, &result.segments, &result.gripper);
     for (const GraspCandidate& other : candidates)
       if (other.removed_by.empty() && !pruned[other.object]) ++result.candidates.not_evaluated;
     result.timings.total = Ms(start);

@@ -283,6 +283,7 @@ int Pick(const Args& a) {
                     {"X_WG", Matrix4(r.grasp.X_WG)},
                     {"X_WPre", Matrix4(r.grasp.X_WPre)},
                     {"width", r.grasp.width},
+                    {"opening", r.grasp.opening},
                     {"score", r.grasp.score}};
   }
   json segments = json::array();

@@ -190,7 +190,7 @@ ClearReport ClearBoxes(const ClearRequest& request) {
       }
       // The independent check, with the gripper opened as the pick opened it.
       runtime::RobotModel robot = *request.robot;
-      robot.AttachGripper(gripper, gripper.ApproachOpening(pick.grasp.width));
+      robot.AttachGripper(gripper, pick.grasp.opening);
       const Eigen::Isometry3d X_WB = pick.arm == 1 ? request.world.second_arm->X_WB : request.world.X_WB;
       const MotionCheckResult check = CheckMotion(*scene, target, robot, X_WB, pick.segments);
       if (check.colliding) {

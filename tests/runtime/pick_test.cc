@@ -77,7 +77,7 @@ TEST(PickTest, PlansAPickThatTheIndependentCheckConfirms) {
   // The arm ends at the grasp, with the gripper mounted as the artifact says.
   runtime::RobotModel arm = f->robot;
   const Gripper& gripper = f->db.artifact().gripper;
-  arm.AttachGripper(gripper, gripper.ApproachOpening(r.grasp.width));
+  arm.AttachGripper(gripper, r.grasp.opening);
   const Eigen::Isometry3d X_WG = request.world.X_WB * arm.TcpPose(r.segments[2].joints.back());
   EXPECT_LT((X_WG.translation() - r.grasp.X_WG.translation()).norm(), 1e-3);
   EXPECT_GT(-r.grasp.X_WG.linear().col(2).z(), std::cos(request.options.max_approach_angle));
@@ -110,6 +110,11 @@ TEST(PickTest, LiftsHoldsAndCarriesTheObjectOutWithGripperCommands) {
   EXPECT_EQ(r.gripper[2].command, "open");
   EXPECT_NEAR(r.gripper[1].t, approach.start + approach.duration(), 1e-9);
   EXPECT_DOUBLE_EQ(r.gripper[1].width, r.grasp.width);
+  // The jaws approach at least the compiler's opening apart, at most the stroke.
+  const Gripper& gripper = f->db.artifact().gripper;
+  EXPECT_DOUBLE_EQ(r.gripper[0].width, r.grasp.opening);
+  EXPECT_GE(r.grasp.opening, gripper.ApproachOpening(r.grasp.width) - 1e-12);
+  EXPECT_LE(r.grasp.opening, gripper.max_opening + 1e-12);
   EXPECT_GE(lift.start, r.gripper[1].t + request.options.gripper_dwell - 1e-9);
   EXPECT_NEAR(r.gripper[2].t, retreat.start + retreat.duration(), 1e-9);
   EXPECT_GE(r.gripper[2].t - (lift.start + lift.duration()), request.options.min_hold_time - 1e-9);

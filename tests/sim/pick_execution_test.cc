@@ -44,7 +44,7 @@ std::unique_ptr<PhysicalPick> Plan(uint64_t seed, int count, double finger_force
   EXPECT_TRUE(p->pick) << p->pick.reason;
   if (!p->pick) return p;
   const Gripper& gripper = p->db.artifact().gripper;
-  p->robot.AttachGripper(gripper, gripper.ApproachOpening(p->pick.grasp.width));
+  p->robot.AttachGripper(gripper, p->pick.grasp.opening);
   const Eigen::Isometry3d& X_WO = p->pick.recognition.objects[size_t(p->pick.object)].X_WO;
   for (size_t i = 0; i < p->scene->objects().size(); ++i)
     if ((p->scene->objects()[i].X_WO.translation() - X_WO.translation()).norm() < 0.02) p->target = int(i);

@@ -64,6 +64,9 @@ struct PickOptions {
   // what lies under the object.
   double max_grasp_retreat = 0.012;
   int max_planned = 12;              // candidates tried by the planner before giving up
+  // Approach with the jaws wide open where the height map allows it (else
+  // grasp width + the gripper's clearance).
+  bool open_wide = true;
   // After the grasp: the object is lifted straight up by at least this (m),
   // and further until its lowest point clears the walls and everything the
   // height map holds by carry_clearance; then carried to the place and put
@@ -115,6 +118,7 @@ struct GraspCandidate {
   Eigen::Isometry3d X_WG = Eigen::Isometry3d::Identity();    // grasp pose of the TCP, in W
   Eigen::Isometry3d X_WPre = Eigen::Isometry3d::Identity();  // pre-grasp pose, in W
   double width = 0, score = 0;
+  double opening = 0;  // m between the jaws on the approach (set by the height-map stage)
   double retreat = 0;  // m backed off along the approach from the stored grasp
   int object_rank = 0;
   // "", or the stage that removed it: from_below, height_map, ik, planning.

@@ -1,0 +1,188 @@
+// Physical picks beyond box clearing (issue 7's remaining targets):
+//  - coverage: the share of settled object poses (piles of 10, true poses)
+//    that have at least one feasible grasp (through the height map, IK and
+//    every planned segment, lift and carry included);
+//  - the paper's single-object experiment: one object at a random settled
+//    pose, recognised, picked and executed in physics; time to the first
+//    collision-free grasp, to the first reachable one (IK), per successful
+//    reach plan, and the success rate.
+// Usage: pick_physics_bench [--piles N] [--singles N]
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "graspdb/runtime/pick.h"
+#include "graspdb/sim/pick_execution.h"
+#include "graspdb/sim/scene.h"
+
+namespace {
+
+using namespace graspdb;
+
+const std::string kSource = GRASPDB_SOURCE_DIR;
+const char* kModels[] = {"dumbbell", "pipe_tee", "pipe_elbow", "can", "box"};
+
+double Quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double pos = q * double(v.size() - 1);
+  const size_t i = size_t(pos);
+  return i + 1 < v.size() ? v[i] + (pos - double(i)) * (v[i + 1] - v[i]) : v[i];
+}
+
+struct Setup {
+  std::vector<std::unique_ptr<runtime::Database>> dbs;
+  std::vector<const runtime::Database*> list;
+  runtime::RobotModel robot;
+  sim::ModelLibrary library{kSource + "/models/objects/catalog.json"};
+  size_t Index(const std::string& model) const {
+    for (size_t i = 0; i < list.size(); ++i)
+      if (list[i]->name() == model) return i;
+    return list.size();
+  }
+};
+
+sim::SceneRequest SceneFor(Setup& s, std::vector<std::pair<std::string, int>> objects, uint64_t seed) {
+  sim::SceneRequest r;
+  r.objects = std::move(objects);
+  r.seed = seed;
+  r.catalog = kSource + "/models/objects/catalog.json";
+  r.library = &s.library;
+  r.gripper = s.list.front()->artifact().gripper;
+  return r;
+}
+
+// Coverage on `piles` piles of each kind: every present object at its true
+// pose, its own pixels as support, picked alone.
+void Coverage(Setup& s, int piles) {
+  std::printf("\nCoverage: settled objects (true poses) with at least one feasible grasp\n");
+  std::printf("%-28s %8s %9s %9s\n", "piles", "objects", "feasible", "share");
+  const std::vector<std::pair<std::string, std::vector<std::pair<std::string, int>>>> kinds = {
+      {"10 pipe tees", {{"pipe_tee", 10}}},
+      {"mixed (2 of each model)", {{"dumbbell", 2}, {"pipe_tee", 2}, {"pipe_elbow", 2}, {"can", 2}, {"box", 2}}}};
+  for (const auto& [name, objects] : kinds) {
+    int total = 0, feasible = 0;
+    std::map<std::string, std::pair<int, int>> per_model;
+    for (int p = 0; p < piles; ++p) {
+      const auto scene = sim::Scene::Create(SceneFor(s, objects, 9100 + uint64_t(p)));
+      const sim::Scan scan = sim::RenderScan(*scene, sim::Camera::KinectLookingDown(1.0), sim::KinectNoise(), 11);
+      const runtime::ScanCloud cloud = sim::ToScanCloud(scan);
+      for (const sim::Scan::Truth& t : scan.truth) {
+        runtime::RecognitionResult one;
+        runtime::RecognizedObject o;
+        o.model = t.model;
+        o.database = s.Index(t.model);
+        o.X_WO = t.X_WO;
+        o.score = 1.0;
+        o.rank = 1;
+        for (size_t px = 0; px < scan.clean.label.size(); ++px)
+          if (scan.clean.label[px] == uint16_t(t.index + 1)) o.support.push_back(int(px));
+        one.objects.push_back(o);
+        runtime::PickRequest request;
+        request.databases = s.list;
+        request.scan = &cloud;
+        request.recognition = &one;
+        request.robot = &s.robot;
+        request.world = runtime::DefaultPickWorld(s.robot.dof());
+        const bool ok = bool(runtime::Pick(request));
+        ++total;
+        feasible += ok;
+        per_model[t.model].first += 1;
+        per_model[t.model].second += ok;
+      }
+    }
+    std::printf("%-28s %8d %9d %8.1f %%\n", name.c_str(), total, feasible, 100.0 * feasible / std::max(1, total));
+    for (const auto& [model, counts] : per_model)
+      std::printf("  %-26s %8d %9d %8.1f %%\n", model.c_str(), counts.first, counts.second,
+                  100.0 * counts.second / std::max(1, counts.first));
+  }
+}
+
+void SingleObject(Setup& s, int runs) {
+  std::printf("\nSingle object at a random settled pose: recognise, pick, execute in physics (%d runs)\n", runs);
+  std::vector<double> collision_free, reachable, per_plan;
+  int picked_ok = 0, executed_ok = 0;
+  std::vector<std::string> failures;
+  for (int run = 0; run < runs; ++run) {
+    const std::string model = kModels[run % 5];
+    const auto scene = sim::Scene::Create(SceneFor(s, {{model, 1}}, 7000 + uint64_t(run)));
+    const runtime::ScanCloud cloud = sim::ToScanCloud(
+        sim::RenderScan(*scene, sim::Camera::KinectLookingDown(1.0), sim::KinectNoise(), 100 + uint64_t(run)));
+    runtime::PickRequest request;
+    request.databases = s.list;
+    request.scan = &cloud;
+    request.robot = &s.robot;
+    request.world = runtime::DefaultPickWorld(s.robot.dof());
+    const runtime::PickResult pick = runtime::Pick(request);
+    if (!pick) {
+      failures.push_back(model + " (run " + std::to_string(run) + "): " + pick.reason);
+      continue;
+    }
+    ++picked_ok;
+    collision_free.push_back(pick.timings.collision_free);
+    reachable.push_back(pick.timings.selection);
+    per_plan.push_back(pick.timings.planning / double(pick.candidates.planning + 1));
+    runtime::RobotModel arm = s.robot;
+    const Gripper& gripper = s.list.front()->artifact().gripper;
+    arm.AttachGripper(gripper, pick.grasp.opening);
+    const sim::ExecutionResult done =
+        sim::ExecutePick(scene.get(), 0, arm, request.world.X_WB, pick, sim::ExecutionOptions());
+    executed_ok += done.success;
+    if (!done.success) failures.push_back(model + " (run " + std::to_string(run) + "): " + done.failure);
+  }
+  std::printf("%-44s %10s %10s %10s %10s\n", "time (ms, from the start of the pick)", "median", "p95", "max",
+              "paper");
+  auto row = [](const char* name, const std::vector<double>& v, const char* paper) {
+    std::printf("%-44s %10.1f %10.1f %10.1f %10s\n", name, Quantile(v, 0.5), Quantile(v, 0.95), Quantile(v, 1.0),
+                paper);
+  };
+  row("to a collision-free grasp (height map, box)", collision_free, "14900");
+  row("to a reachable grasp (IK)", reachable, "2450");
+  row("per successful reach plan (all segments)", per_plan, "450");
+  std::printf("planned %d of %d; executed successfully %d of %d (%.1f %%)\n", picked_ok, runs, executed_ok, runs,
+              100.0 * executed_ok / std::max(1, runs));
+  for (const std::string& f : failures) std::printf("  failed: %s\n", f.c_str());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int piles = 10, singles = 25;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string a = argv[i];
+    if (a == "--piles")
+      piles = std::atoi(argv[i + 1]);
+    else if (a == "--singles")
+      singles = std::atoi(argv[i + 1]);
+    else {
+      std::fprintf(stderr, "usage: pick_physics_bench [--piles N] [--singles N]\n");
+      return 2;
+    }
+  }
+  if (piles < 1 || singles < 1) {
+    std::fprintf(stderr, "pick_physics_bench: --piles and --singles must be at least 1\n");
+    return 2;
+  }
+  Setup s;
+  std::string error;
+  if (!runtime::RobotModel::LoadUrdf(kSource + "/models/robots/iiwa14_graspdb.urdf", {}, &s.robot, &error)) {
+    std::fprintf(stderr, "pick_physics_bench: %s\n", error.c_str());
+    return 1;
+  }
+  for (const char* m : kModels) {
+    auto db = std::make_unique<runtime::Database>();
+    const auto r = runtime::Database::Load(kSource + "/databases/" + m + ".graspdb", db.get());
+    if (!r) {
+      std::fprintf(stderr, "pick_physics_bench: %s\n", r.message.c_str());
+      return 1;
+    }
+    s.list.push_back(db.get());
+    s.dbs.push_back(std::move(db));
+  }
+  SingleObject(s, singles);
+  Coverage(s, piles);
+  return 0;
+}
