@@ -2,7 +2,8 @@
 # The main job on the shipped default: install what is missing, build,
 # compile every shipped model into out/databases/ (one summary line each),
 # then simulate a pile in the transport box, recognise it and plan a pick
-# with grasprt (the shipped arm beside the box).
+# with grasprt (the shipped arm beside the box), and finally clear a box,
+# every pick executed in physics.
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 echo "Building graspc (first time: a few minutes)..."
 configure "$repo/build"
@@ -47,9 +48,17 @@ else:
     print(f"picks the {o['model']} of rank {o['rank']} at {at} (m, world) with grasp {g['key']}, "
           f"jaws closing to {1000 * g['width']:.0f} mm")
     for s in p["segments"]:
-        print(f"  segment {s['name']:<12} {len(s['joints']):>3} waypoints, {s['t'][-1]:.2f} s")
+        print(f"  {s['start']:5.2f} s  segment {s['name']:<12} {len(s['joints']):>3} waypoints, {s['t'][-1]:.2f} s")
+    for e in p["gripper"]:
+        print(f"  {e['t']:5.2f} s  gripper {e['command']:<5} to {1000 * e['width']:.0f} mm")
 print(f"candidates: {c['total']} in all; removed: {c['from_below']} from below, {c['height_map']} by the height map "
       f"and box, {c['ik']} by IK, {c['planning']} by planning; {c['not_evaluated']} on lower-ranked objects not needed")
 print(f"time: recognition {t['recognition']:.0f} ms, grasp selection {t['selection']:.0f} ms, "
       f"planning {t['planning']:.0f} ms, total {t['total']:.0f} ms (out/scene/pick.json)")
 PY
+echo
+echo "Clearing a box of the same mix, every pick executed in MuJoCo (the gripper closes on the object,"
+echo "lifts it and carries it out; only what is carried out leaves the box):"
+"$repo/build/sim/graspsim" clear --objects dumbbell:2,pipe_tee:2,pipe_elbow:2,can:2,box:2 --runs 1 --seed 7 \
+  "${dbs[@]}" -o "$repo/out/box_clearing" 2>"$repo/out/box_clearing.log" | tail -n 4
+echo "(out/box_clearing/table.md and table.json; the log of each attempt in out/box_clearing.log)"
