@@ -17,7 +17,7 @@ mkdir -p "$out"
 clear() {  # clear NAME OBJECTS SEED RUNS [options...]
   local name=$1 objects=$2 seed=$3 n=$4; shift 4
   local start=$SECONDS
-  "$sim" clear --objects "$objects" --runs "$n" --seed "$seed" -o "$out/$name" "$@" 2>"$out/$name.log" ||
+  "$sim" clear --objects "$objects" --runs "$n" --seed "$seed" -o "$out/$name" "$@" >/dev/null 2>"$out/$name.log" ||
     { tail -5 "$out/$name.log"; return 1; }
   echo "$name: $((SECONDS - start)) s: $(tail -1 "$out/$name/table.md")"
 }

@@ -60,5 +60,5 @@ echo
 echo "Clearing a box of the same mix, every pick executed in MuJoCo (the gripper closes on the object,"
 echo "lifts it and carries it out; only what is carried out leaves the box):"
 "$repo/build/sim/graspsim" clear --objects dumbbell:2,pipe_tee:2,pipe_elbow:2,can:2,box:2 --runs 1 --seed 7 \
-  "${dbs[@]}" -o "$repo/out/box_clearing" 2>"$repo/out/box_clearing.log" | tail -n 4
+  "${dbs[@]}" -o "$repo/out/box_clearing" 2>"$repo/out/box_clearing.log" | tail -n 1
 echo "(out/box_clearing/table.md and table.json; the log of each attempt in out/box_clearing.log)"
