@@ -217,6 +217,11 @@ bool PickWorld::IsValid(const RobotModel& robot, std::string* error) const {
       *error = "the second arm needs a finite base pose and a start configuration within the robot's limits";
       return false;
     }
+    if (second_arm->place_W &&
+        (!second_arm->place_W->allFinite() || outer.contains(second_arm->place_W->head<2>()))) {
+      *error = "the second arm's place must lie outside the box";
+      return false;
+    }
   }
   return true;
 }
@@ -616,6 +621,7 @@ PickResult Pick(const PickRequest& request) {
   PickWorld other = request.world;
   other.X_WB = request.world.second_arm->X_WB;
   other.q_start = request.world.second_arm->q_start;
+  other.place_W = request.world.second_arm->place_W.value_or(request.world.place_W);
   PickResult second = PickWithArm(request, other);
   second.arm = 1;
   second.timings.collision_free += first.timings.total;

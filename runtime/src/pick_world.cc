@@ -95,12 +95,18 @@ bool ParsePickWorld(const std::string& json_text, int dof, PickWorld* world, std
     if (j.contains("second_arm")) {
       const json& a = j["second_arm"];
       if (!a.is_object()) throw std::runtime_error("second_arm must be an object {\"robot_base\", \"q_start\"}");
-      OnlyKeys(a, {"robot_base", "q_start", "comment"}, "second_arm");
+      OnlyKeys(a, {"robot_base", "q_start", "place", "comment"}, "second_arm");
       if (!a.contains("robot_base") || !a.contains("q_start"))
         throw std::runtime_error("second_arm needs robot_base and q_start");
       PickWorld::Arm arm;
       arm.X_WB = Pose(a["robot_base"], Eigen::Isometry3d::Identity(), "second_arm.robot_base");
       arm.q_start = Joints(a["q_start"], dof, "second_arm.q_start");
+      if (a.contains("place")) {
+        const json& p = a["place"];
+        if (!p.is_object() || !p.contains("xyz")) throw std::runtime_error("second_arm.place must be {\"xyz\": [x, y, z]}");
+        OnlyKeys(p, {"xyz", "comment"}, "second_arm.place");
+        arm.place_W = Vector3(p["xyz"], "second_arm.place.xyz");
+      }
       w.second_arm = arm;
     }
     *world = w;

@@ -149,7 +149,7 @@ TEST(PickTest, TheSecondArmPicksWhenTheFirstCannotReach) {
   runtime::PickRequest request = Request(*f);
   const runtime::PickWorld standard = runtime::DefaultPickWorld(7);
   request.world.X_WB.translation() = Eigen::Vector3d(0, -3.0, 0);  // far out of reach
-  request.world.second_arm = runtime::PickWorld::Arm{standard.X_WB, standard.q_start};
+  request.world.second_arm = runtime::PickWorld::Arm{standard.X_WB, standard.q_start, std::nullopt};
   const runtime::PickResult r = runtime::Pick(request);
   ASSERT_TRUE(r) << r.reason;
   EXPECT_EQ(r.arm, 1);
@@ -252,6 +252,14 @@ TEST(PickWorldTest, ParsesWorldFilesAndRejectsBadOnes) {
   EXPECT_DOUBLE_EQ(w.place_W.x(), -0.5);
   ASSERT_TRUE(w.second_arm);
   EXPECT_DOUBLE_EQ(w.second_arm->X_WB.translation().y(), 0.62);
+  EXPECT_FALSE(w.second_arm->place_W);
+  // The shipped two-arm world: the second arm puts down on its own side.
+  std::ifstream two(kSource + "/models/worlds/two_arms.json");
+  ASSERT_TRUE(runtime::ParsePickWorld(
+      std::string((std::istreambuf_iterator<char>(two)), std::istreambuf_iterator<char>()), 7, &w, &error))
+      << error;
+  ASSERT_TRUE(w.second_arm && w.second_arm->place_W);
+  EXPECT_DOUBLE_EQ(w.second_arm->place_W->y(), 0.35);
   EXPECT_FALSE(runtime::ParsePickWorld(R"({"format": "graspdb-world/1", "second_arm": {"q_start": [0,0,0,0,0,0,0]}})",
                                        7, &w, &error));
   EXPECT_NE(error.find("robot_base"), std::string::npos) << error;

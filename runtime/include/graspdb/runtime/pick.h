@@ -35,6 +35,7 @@ struct PickWorld {
   struct Arm {
     Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();  // its base in W
     JointVector q_start;
+    std::optional<Eigen::Vector3d> place_W;  // its own place (W); absent: the world's
   };
   std::optional<Arm> second_arm;
   [[nodiscard]] bool IsValid(const RobotModel& robot, std::string* error) const;
@@ -192,7 +193,7 @@ namespace graspdb::runtime {
 // Reads a world file (JSON, "graspdb-world/1"): {"robot_base": {"xyz", "rpy"},
 // "box": {"inner_size", "wall_height", "wall_thickness", "floor_thickness"},
 // "q_start": [...], "over_box_height", "place": {"xyz"}, "second_arm":
-// {"robot_base", "q_start"}}; absent keys keep the defaults of
+// {"robot_base", "q_start", "place"}}; absent keys keep the defaults of
 // DefaultPickWorld(dof). Unknown keys and wrong types are errors.
 [[nodiscard]] bool ParsePickWorld(const std::string& json_text, int dof, PickWorld* world, std::string* error);
 
