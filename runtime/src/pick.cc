@@ -306,16 +306,19 @@ HeightMap TargetHeightMap(const std::vector<Eigen::Vector3f>& points_W, const Re
 
 namespace {
 
+// `result` with a failure status and reason, its total time since `start`.
+PickResult Failed(PickResult* result, PickStatus status, std::string reason, Clock::time_point start) {
+  result->status = status;
+  result->reason = std::move(reason);
+  result->timings.total = Ms(start);
+  return *result;
+}
+
 // One arm's pick: `world` is the request's, with that arm's base and start.
 PickResult PickWithArm(const PickRequest& request, const PickWorld& world) {
   const Clock::time_point start = Clock::now();
   PickResult result;
-  auto fail = [&](PickStatus status, std::string reason) {
-    result.status = status;
-    result.reason = std::move(reason);
-    result.timings.total = Ms(start);
-    return result;
-  };
+  auto fail = [&](PickStatus status, std::string reason) { return Failed(&result, status, std::move(reason), start); };
   const RecognitionResult& recognition = *request.recognition;
   const PickOptions& options = request.options;
   SeedOmplOnce(options.seed);
@@ -569,12 +572,7 @@ PickResult PickWithArm(const PickRequest& request, const PickWorld& world) {
 PickResult Pick(const PickRequest& request) {
   const Clock::time_point start = Clock::now();
   PickResult invalid;
-  auto fail = [&](PickStatus status, std::string reason) {
-    invalid.status = status;
-    invalid.reason = std::move(reason);
-    invalid.timings.total = Ms(start);
-    return invalid;
-  };
+  auto fail = [&](PickStatus status, std::string reason) { return Failed(&invalid, status, std::move(reason), start); };
   std::string error;
   if (!request.scan || !request.robot) return fail(PickStatus::kInvalidRequest, "a pick needs a scan and a robot");
   if (!request.options.IsValid(&error) || !request.world.IsValid(*request.robot, &error))

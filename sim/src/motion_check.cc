@@ -154,9 +154,7 @@ MotionCheckResult CheckMotion(const Scene& scene, int target, const runtime::Rob
       if (segment == "retreat")
         for (const Obstacle& o : obstacles) {
           if (o.is_target) continue;
-          fcl::CollisionRequestd request;
-          fcl::CollisionResultd contact;
-          if (fcl::collide(&t, o.object.get(), request, contact) > 0) {
+          if (Touch(t, *o.object)) {
             result.contact = segment + ": the held " + obstacles[size_t(target_obstacle)].name + " vs " + o.name;
             return true;
           }
@@ -171,9 +169,7 @@ MotionCheckResult CheckMotion(const Scene& scene, int target, const runtime::Rob
       const bool gripper = name.rfind("gripper_", 0) == 0;
       for (const Obstacle& o : obstacles) {
         if (o.is_target && ((finger && fingers_may_touch) || (gripper && held))) continue;
-        fcl::CollisionRequestd request;
-        fcl::CollisionResultd contact;
-        if (fcl::collide(p.object.get(), o.object.get(), request, contact) > 0) {
+        if (Touch(*p.object, *o.object)) {
           result.contact = segment + ": " + name + " vs " + o.name;
           return true;
         }
