@@ -1,15 +1,15 @@
 # Installation and the exported package: find_package(graspdb) gives
-# graspdb::schema, graspdb::runtime, graspdb::compiler, graspdb::graspc and
+# graspdb::schema, graspdb::runtime, graspdb::report, graspdb::compiler, graspdb::sim, graspdb::graspc and
 # graspdb_add_model().
 include(CMakePackageConfigHelpers)
 
-install(TARGETS graspdb_schema graspdb_runtime graspdb_compiler graspdb_sim graspc grasprt graspsim
+install(TARGETS graspdb_schema graspdb_runtime graspdb_report graspdb_compiler graspdb_sim graspc grasprt graspsim
   EXPORT graspdbTargets
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY schema/include/ runtime/include/ compiler/include/ sim/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY schema/include/ runtime/include/ report/include/ compiler/include/ sim/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES schema/FORMAT.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 set(GRASPDB_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/graspdb)

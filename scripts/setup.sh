@@ -15,7 +15,12 @@ packages=(
   libopencv-contrib-dev               # benchmark peer: surface_matching (PPF)
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   python3 binutils                    # test scripts (JSON checks, readelf)
+  chromium fonts-dejavu-core          # the browser test of the HTML reports (headless)
 )
+# The report viewer bundles three.js from the npm registry at build time; it
+# needs Node.js and npm (a machine with NodeSource's nodejs has npm in it).
+command -v node >/dev/null || packages+=(nodejs)
+command -v npm >/dev/null || packages+=(npm)
 
 missing=()
 for p in "${packages[@]}"; do
@@ -33,3 +38,12 @@ if ((${#missing[@]})); then
   "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
 echo "setup: all ${#packages[@]} packages present"
+
+# npm packages of the report viewer, pinned by its package-lock.json; only
+# when the lock changed since the last install.
+viewer="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/report/viewer"
+if ! cmp -s "$viewer/package-lock.json" "$viewer/node_modules/.package-lock.json.installed" 2>/dev/null; then
+  echo "setup: installing the report viewer's npm packages (three.js, esbuild)"
+  (cd "$viewer" && npm ci --no-audit --no-fund --loglevel=error >/dev/null)
+  cp "$viewer/package-lock.json" "$viewer/node_modules/.package-lock.json.installed"
+fi
