@@ -25,6 +25,6 @@ target_compile_definitions(graspdb_compiler PRIVATE GRASPDB_VERSION="${PROJECT_V
 
 add_executable(graspc tools/graspc.cc)
 add_executable(graspdb::graspc ALIAS graspc)
-target_link_libraries(graspc PRIVATE graspdb::compiler)
+target_link_libraries(graspc PRIVATE graspdb::compiler graspdb::report)
 target_compile_definitions(graspc PRIVATE GRASPDB_VERSION="${PROJECT_VERSION}")
 graspdb_target_defaults(graspc)

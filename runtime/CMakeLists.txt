@@ -22,7 +22,8 @@ target_link_libraries(graspdb_runtime
 target_include_directories(graspdb_runtime SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 
 add_executable(grasprt tools/grasprt.cc)
-target_link_libraries(grasprt PRIVATE graspdb::runtime nlohmann_json::nlohmann_json)
+# graspdb_report is defined later (report/), so by its target name, not its alias.
+target_link_libraries(grasprt PRIVATE graspdb::runtime graspdb_report nlohmann_json::nlohmann_json)
 graspdb_target_defaults(grasprt)
 
 # PCL's ICP instantiates Eigen::umeyama on float matrices, where g++ 12 warns

@@ -4,6 +4,7 @@
 //   graspc dump [--json] [--full] FILE
 //   graspc diff [--tolerance T] BEFORE AFTER     exit 0 same, 1 different, 2 error
 //   graspc verify FILE                           exit 0 valid, 2 invalid
+//   graspc report FILE -o OUT.html               the model in a browser
 #include <sys/stat.h>
 
 #include <cerrno>
@@ -20,6 +21,8 @@
 #include "graspdb/compiler/catalog.h"
 #include "graspdb/compiler/compile.h"
 #include "graspdb/compiler/error.h"
+#include "graspdb/report/model_report.h"
+#include "graspdb/report/progress.h"
 #include "graspdb/schema/dump.h"
 #include "graspdb/schema/file_io.h"
 #include "graspdb/schema/reader.h"
@@ -35,10 +38,12 @@ const char kUsage[] =
     "  compile MESH --gripper FILE -o OUT.graspdb [--name NAME] [--units m|cm|mm|in] [--scale S]\n"
     "          [--samples N] [--seed N] [--standoff METRES] [--mesh-kind cad|scan] [--surface-samples N]\n"
     "          [--dump OUT.txt] [--quiet]\n"
-    "  build CATALOG.json -o DIR [--dumps]    compile every model of a catalogue\n"
+    "  build CATALOG.json -o DIR [--dumps] [--quiet]\n"
+    "                                         compile every model of a catalogue (progress on a terminal)\n"
     "  dump [--json] [--full] FILE.graspdb    stable text (or JSON) rendering\n"
     "  diff [--tolerance T] BEFORE AFTER      semantic diff; exit 0 same, 1 different, 2 error\n"
     "  verify FILE.graspdb                    full validation; exit 0 valid, 2 invalid\n"
+    "  report FILE.graspdb -o OUT.html        self-contained HTML: primitives, graph, symmetries, grasps\n"
     "  --version\n";
 
 // Minimal option parser: flags in `valued` take the next argument.
@@ -165,7 +170,10 @@ int Build(int argc, char** argv) {
     throw CompileError(dir + ": cannot create: " + (ec ? ec.message() : "not a directory"));
   const graspdb::compiler::Catalog catalog = graspdb::compiler::LoadCatalog(args.positional[0]);
   int failures = 0;
-  for (const auto& m : catalog.models) {
+  graspdb::report::Progress progress("graspc build", double(catalog.models.size()), args.Has("--quiet"));
+  for (std::size_t i = 0; i < catalog.models.size(); ++i) {
+    const auto& m = catalog.models[i];
+    progress.Update(double(i), m.name);
     graspdb::compiler::CompileOptions o;
     o.name = m.name;
     graspdb::compiler::UnitScale(m.units, &o.mesh.scale);
@@ -174,12 +182,16 @@ int Build(int argc, char** argv) {
     try {
       const std::string line =
           CompileOne(m.mesh_path, catalog.gripper_path, out, o, args.Has("--dumps") ? out + ".txt" : "");
+      progress.Clear();
       if (!args.Has("--quiet")) std::cout << line << "\n" << std::flush;
     } catch (const CompileError& e) {
+      progress.Clear();
       std::cerr << "graspc: " << e.what() << "\n";
       ++failures;
     }
   }
+  progress.Update(double(catalog.models.size()));
+  progress.Clear();
   return failures ? kExitError : 0;
 }
 
@@ -228,6 +240,21 @@ int Verify(int argc, char** argv) {
   return 0;
 }
 
+int Report(int argc, char** argv) {
+  const Args args(argc, argv, 2, {"-o"}, {"--quiet"});
+  if (args.positional.size() != 1) throw CompileError("report takes one artifact");
+  const std::string out = args.Get("-o");
+  if (out.empty()) throw CompileError("report needs -o OUT.html");
+  std::shared_ptr<const graspdb::schema::MappedArtifact> mapped;
+  const auto r = graspdb::schema::MappedArtifact::Open(args.positional[0], {}, &mapped);
+  if (!r) throw CompileError(r.message);
+  std::string error;
+  if (!graspdb::report::WriteHtml(graspdb::report::ModelReport(mapped->view(), args.positional[0]), out, &error))
+    throw CompileError(error);
+  if (!args.Has("--quiet")) std::cout << out << ": model report of '" << mapped->view().Meta("name") << "'\n";
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -242,6 +269,7 @@ int main(int argc, char** argv) {
     if (command == "dump") return Dump(argc, argv);
     if (command == "diff") return Diff(argc, argv);
     if (command == "verify") return Verify(argc, argv);
+    if (command == "report") return Report(argc, argv);
     if (command == "--version") {
       std::cout << "graspc " << GRASPDB_VERSION << " (algorithm " << graspdb::compiler::kAlgorithmVersion
                 << ", format 1.0)\n";

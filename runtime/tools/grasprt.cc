@@ -13,6 +13,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "graspdb/report/pick_report.h"
+
 #include "graspdb/runtime/database.h"
 #include "graspdb/runtime/pick.h"
 #include "graspdb/runtime/recognition.h"
@@ -34,12 +36,12 @@ const char kUsage[] =
     "         [--crop on|off] [--deadline-ms N] [--seed N]\n"
     "  primitives --scan SCAN.pcd [--db A.graspdb ... | --radius-range MIN:MAX] -o PRIMS.json [--crop on|off]\n"
     "  pick --db A.graspdb [--db ...] --scan SCAN.pcd --robot ARM.urdf [--world WORLD.json] -o PICK.json\n"
-    "       [--planner lbkpiece|rrtconnect] [--deadline-ms N] [--seed N]\n"
+    "       [--planner lbkpiece|rrtconnect] [--deadline-ms N] [--seed N] [--report PICK.html]\n"
     "       exit status: 0 a plan, 1 no feasible pick (status and reason in PICK.json), 2 an error\n";
 
 struct Args {
   std::vector<std::string> dbs;
-  std::string scan, out, background, radius_range, crop = "auto", robot, world, planner = "lbkpiece";
+  std::string scan, out, background, radius_range, crop = "auto", robot, world, planner = "lbkpiece", report;
   double deadline_ms = 0;
   uint32_t seed = 1;
 };
@@ -76,6 +78,8 @@ Args Parse(int argc, char** argv) {
       a.world = v;
     else if (f == "--planner")
       a.planner = v;
+    else if (f == "--report")
+      a.report = v;
     else if (f == "--deadline-ms") {
       a.deadline_ms = Number(f, v);
       if (!(a.deadline_ms > 0 && a.deadline_ms <= 3.6e6))
@@ -311,6 +315,19 @@ int Pick(const Args& a) {
                        {"planning", r.timings.planning},
                        {"total", total}};
   Write(a.out, out);
+  if (!a.report.empty()) {
+    graspdb::report::PickReportInput input;
+    input.scan = &scan;
+    input.recognition = &rec;
+    input.databases = req.databases;
+    input.robot = &robot;
+    input.world = world;
+    input.options = req.options;
+    input.pick = &r;
+    input.recognition_ms = rec.timings.total;
+    if (!graspdb::report::WriteHtml(graspdb::report::PickReport(input, a.scan), a.report, &error))
+      throw Failure{error};
+  }
   std::cout << "pick: " << rt::PickStatusToString(r.status);
   if (r)
     std::cout << ", " << rec.objects[r.object].model << " (rank " << rec.objects[r.object].rank << ") by "
