@@ -9,6 +9,7 @@ find_package(nlohmann_json 3 REQUIRED)
 graspdb_add_library(graspdb_sim EXPORT_NAME sim SOURCES
   src/depth_render.cc
   src/box_clearing.cc
+  src/clear_report.cc
   src/kinect_noise.cc
   src/motion_check.cc
   src/object_model.cc
@@ -19,7 +20,7 @@ graspdb_add_library(graspdb_sim EXPORT_NAME sim SOURCES
   src/world.cc
 )
 target_link_libraries(graspdb_sim
-  PUBLIC graspdb::compiler graspdb::runtime graspdb::schema
+  PUBLIC graspdb::compiler graspdb::report graspdb::runtime graspdb::schema
   PRIVATE mujoco::mujoco PNG::PNG ${PCL_LIBRARIES} nlohmann_json::nlohmann_json fcl)
 target_include_directories(graspdb_sim SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 

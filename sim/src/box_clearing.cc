@@ -163,7 +163,22 @@ ClearReport ClearBoxes(const ClearRequest& request) {
       pr.failure_model = &failures;
       pr.workspace = &pick_workspace;
       const runtime::PickResult pick = runtime::Pick(pr);
+      auto attempt_done = [&](const std::string& outcome) {
+        if (!request.on_attempt) return;
+        ClearAttempt a;
+        a.run = run;
+        a.attempt = attempts;
+        a.objects = r.objects;
+        a.present_after = Present(*scene);
+        a.outcome = outcome;
+        a.scan = &cloud;
+        a.recognition = &recognition;
+        a.pick = &pick;
+        a.databases = databases;
+        request.on_attempt(a);
+      };
       if (!pick) {
+        attempt_done(std::string("no pick: ") + runtime::PickStatusToString(pick.status) + ": " + pick.reason);
         r.stop_reason = std::string(runtime::PickStatusToString(pick.status)) + ": " + pick.reason;
         if (!request.failure_dir.empty()) {
           PrepareOutputDirectory(request.failure_dir);
@@ -186,6 +201,7 @@ ClearReport ClearBoxes(const ClearRequest& request) {
         ++r.wrong_objects;
         if (request.log)
           request.log("run " + std::to_string(run) + ": picked a " + picked.model + " that is not there");
+        attempt_done("picked a " + picked.model + " that is not there");
         continue;
       }
       // The independent check, with the gripper opened as the pick opened it.
@@ -196,6 +212,7 @@ ClearReport ClearBoxes(const ClearRequest& request) {
       if (check.colliding) {
         ++r.colliding_plans;
         if (request.log) request.log("run " + std::to_string(run) + ": colliding plan (" + check.contact + ")");
+        attempt_done("colliding plan (" + check.contact + ")");
         continue;
       }
       ClearPick p;
@@ -217,12 +234,15 @@ ClearReport ClearBoxes(const ClearRequest& request) {
           if (request.log)
             request.log("run " + std::to_string(run) + ": grasp of " + picked.model + "#" + std::to_string(target) +
                         " failed: " + done.failure);
+          attempt_done("grasp failed: " + done.failure);
           continue;
         }
         ++r.grasp_successes;
+        attempt_done("held and carried out");
       } else {
         scene->Remove(size_t(target));
         scene->Settle();
+        attempt_done("removed (teleport)");
       }
       p.trials = trials;
       r.picks.push_back(p);
@@ -300,38 +320,57 @@ std::string Fixed(double v, int digits) {
 
 }  // namespace
 
-std::string ClearTableMarkdown(const ClearReport& report) {
+ClearTable MakeClearTable(const ClearReport& report) {
   const bool physics = report.execute == "physics";
-  std::ostringstream md;
-  md << "# Box clearing: " << report.objects << " (execution: " << report.execute
-     << (report.errors.empty() ? "" : "; injected errors: " + report.errors) << ")\n\n";
-  md << "| run | objects | cleared | detected / present per scan | grasp selection (s, median) | planning (s, median) "
-        "| trials per object | colliding plans |"
-     << (physics ? " grasps succeeded / executed | disturbances | lost |" : "") << "\n";
-  md << "|---|---|---|---|---|---|---|---|" << (physics ? "---|---|---|" : "") << "\n";
+  ClearTable table;
+  table.title = "Box clearing: " + report.objects + " (execution: " + report.execute +
+                (report.errors.empty() ? "" : "; injected errors: " + report.errors) + ")";
+  table.columns = {"run", "objects", "cleared", "detected / present per scan", "grasp selection (s, median)",
+                   "planning (s, median)", "trials per object", "colliding plans"};
+  if (physics) table.columns.insert(table.columns.end(), {"grasps succeeded / executed", "disturbances", "lost"});
   for (const ClearRun& r : report.runs) {
     std::string detected;
     for (const ClearPick& p : r.picks)
       detected += (detected.empty() ? "" : " ") + std::to_string(p.detections) + "/" + std::to_string(p.present);
-    md << "| " << r.run << " | " << r.objects << " | " << (r.cleared ? "yes" : "no: " + r.stop_reason) << " | "
-       << detected << " | " << Fixed(r.selection_s, 3) << " | " << Fixed(r.planning_s, 3) << " | "
-       << Fixed(r.trials_per_object, 2) << " | " << r.colliding_plans << " |";
+    std::vector<std::string> row = {std::to_string(r.run), std::to_string(r.objects),
+                                    r.cleared ? "yes" : "no: " + r.stop_reason, detected, Fixed(r.selection_s, 3),
+                                    Fixed(r.planning_s, 3), Fixed(r.trials_per_object, 2),
+                                    std::to_string(r.colliding_plans)};
     if (physics)
-      md << " " << r.grasp_successes << " / " << r.executed << " | " << r.disturbances << " | " << r.lost << " |";
-    md << "\n";
+      row.insert(row.end(), {std::to_string(r.grasp_successes) + " / " + std::to_string(r.executed),
+                             std::to_string(r.disturbances), std::to_string(r.lost)});
+    table.rows.push_back(std::move(row));
   }
   const Summary s = Summarise(report);
-  md << "\n"
-     << s.cleared << " of " << s.runs << " boxes cleared; " << s.picked << " of " << s.objects << " objects picked in "
-     << s.trials << " trials (" << Fixed(s.picked ? double(s.trials) / s.picked : 0.0, 3) << " per object); "
-     << Fixed(100.0 * s.detected, 1) << " % of present objects detected per scan; grasp selection "
-     << Fixed(s.selection_s, 3) << " s and planning " << Fixed(s.planning_s, 3) << " s (medians); " << s.colliding
-     << " colliding plans; " << s.wrong << " picks of objects that were not there";
+  std::ostringstream line;
+  line << s.cleared << " of " << s.runs << " boxes cleared; " << s.picked << " of " << s.objects
+       << " objects picked in " << s.trials << " trials (" << Fixed(s.picked ? double(s.trials) / s.picked : 0.0, 3)
+       << " per object); " << Fixed(100.0 * s.detected, 1) << " % of present objects detected per scan; grasp selection "
+       << Fixed(s.selection_s, 3) << " s and planning " << Fixed(s.planning_s, 3) << " s (medians); " << s.colliding
+       << " colliding plans; " << s.wrong << " picks of objects that were not there";
   if (physics)
-    md << "; " << s.successes << " of " << s.executed << " executed grasps succeeded ("
-       << Fixed(s.executed ? 100.0 * s.successes / s.executed : 0.0, 1) << " %), " << s.disturbances
-       << " disturbances, " << s.lost << " objects lost, " << s.second_arm << " picks by the second arm";
-  md << ".\n";
+    line << "; " << s.successes << " of " << s.executed << " executed grasps succeeded ("
+         << Fixed(s.executed ? 100.0 * s.successes / s.executed : 0.0, 1) << " %), " << s.disturbances
+         << " disturbances, " << s.lost << " objects lost, " << s.second_arm << " picks by the second arm";
+  line << ".";
+  table.summary = line.str();
+  return table;
+}
+
+std::string ClearTableMarkdown(const ClearReport& report) {
+  const ClearTable table = MakeClearTable(report);
+  std::ostringstream md;
+  md << "# " << table.title << "\n\n|";
+  for (const std::string& c : table.columns) md << " " << c << " |";
+  md << "\n|";
+  for (std::size_t i = 0; i < table.columns.size(); ++i) md << "---|";
+  md << "\n";
+  for (const auto& row : table.rows) {
+    md << "|";
+    for (const std::string& cell : row) md << " " << cell << " |";
+    md << "\n";
+  }
+  md << "\n" << table.summary << "\n";
   return md.str();
 }
 

@@ -10,11 +10,14 @@
 #include <iostream>
 #include <iterator>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "graspdb/report/progress.h"
 #include "graspdb/schema/file_io.h"
 #include "graspdb/sim/box_clearing.h"
+#include "graspdb/sim/clear_report.h"
 #include "graspdb/sim/scan_io.h"
 #include "graspdb/sim/scene.h"
 
@@ -34,7 +37,7 @@ const char kUsage[] =
     "       graspsim clear --objects MODEL:COUNT[,...] -o DIR [--runs N] [--seed N] [--robot ARM.urdf]\n"
     "                      [--world WORLD.json] [--db A.graspdb ...] [--planner lbkpiece|rrtconnect] [--catalog FILE]\n"
     "                      [--keep-failures DIR] [--execute physics|teleport] [--finger-force N]\n"
-    "                      [--object-error MM,DEG] [--camera-error MM,DEG]\n"
+    "                      [--object-error MM,DEG] [--camera-error MM,DEG] [--report CLEAR.html] [--quiet]\n"
     "  The box-clearing experiment: scan, recognise, pick, check the plan against the true geometry, execute\n"
     "  it in physics (the gripper closes on the object, lifts it and carries it out; only what is carried\n"
     "  out leaves the box) or, with --execute teleport, remove the picked object by fiat; re-settle, until\n"
@@ -134,8 +137,14 @@ int Clear(int argc, char** argv) {
   std::string out, objects, robot_path = source + "/models/robots/iiwa14_graspdb.urdf", world_path,
                             planner = "lbkpiece";
   std::vector<std::string> db_paths;
+  std::string report_path;
+  bool quiet = false;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
+    if (a == "--quiet") {
+      quiet = true;
+      continue;
+    }
     if (i + 1 >= argc) throw SimError("option " + a + " needs a value (see graspsim --help)");
     const std::string v = argv[++i];
     if (a == "--objects")
@@ -158,6 +167,8 @@ int Clear(int argc, char** argv) {
       request.catalog = v;
     else if (a == "--keep-failures")
       request.failure_dir = v;
+    else if (a == "--report")
+      report_path = v;
     else if (a == "--execute") {
       if (!graspdb::sim::StringToExecuteMode(v, &request.execute))
         throw SimError("--execute expects physics or teleport, got '" + v + "'");
@@ -198,12 +209,27 @@ int Clear(int argc, char** argv) {
   graspdb::sim::PrepareOutputDirectory(out);
   graspdb::sim::ModelLibrary library(request.catalog);
   request.library = &library;
-  request.log = [](const std::string& m) { std::cerr << "graspsim: " << m << "\n"; };
+  // Progress in runs, the current one counted by the share of its objects out of the box.
+  graspdb::report::Progress progress("graspsim clear", request.runs, quiet);
+  request.log = [&](const std::string& m) {
+    progress.Clear();
+    if (!quiet) std::cerr << "graspsim: " << m << "\n";
+  };
+  std::optional<graspdb::sim::ClearReportBuilder> views;
+  if (!report_path.empty()) views.emplace(request);
+  request.on_attempt = [&](const graspdb::sim::ClearAttempt& a) {
+    if (views) views->Add(a);
+    const double in_run = a.objects ? double(a.objects - a.present_after) / a.objects : 1.0;
+    progress.Update(a.run - 1 + in_run, "run " + std::to_string(a.run) + ", attempt " + std::to_string(a.attempt) +
+                                            ", " + std::to_string(a.present_after) + " left");
+  };
   const graspdb::sim::ClearReport report = graspdb::sim::ClearBoxes(request);
+  progress.Clear();
   const std::string md = graspdb::sim::ClearTableMarkdown(report);
   if (!graspdb::schema::WriteFilesAtomically(
           {{out + "/table.md", md}, {out + "/table.json", graspdb::sim::ClearTableJson(report)}}, &error))
     throw SimError(error);
+  if (views && !graspdb::report::WriteHtml(views->Finish(report), report_path, &error)) throw SimError(error);
   std::cout << md;
   return 0;
 }

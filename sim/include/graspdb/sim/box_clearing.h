@@ -31,6 +31,20 @@ struct PoseError {
   bool any() const { return metres > 0 || radians > 0; }
 };
 
+// One attempt of a run, as it ended: what was scanned and recognised, the
+// pick, and what came of it. Handed to ClearRequest::on_attempt; the
+// pointers live only during the call.
+struct ClearAttempt {
+  int run = 0, attempt = 0;               // both from 1
+  int objects = 0;                        // in the box when the run began
+  int present_after = 0;                  // in the box after this attempt
+  std::string outcome;                    // "held", "teleported", "grasp failed: ...", "colliding plan", ...
+  const runtime::ScanCloud* scan = nullptr;
+  const runtime::RecognitionResult* recognition = nullptr;
+  const runtime::PickResult* pick = nullptr;
+  std::vector<const runtime::Database*> databases;  // indexed as the recognition's objects
+};
+
 struct ClearRequest {
   std::vector<std::pair<std::string, int>> objects;  // per run, e.g. {{"pipe_tee", 10}}
   int runs = 10;
@@ -51,6 +65,7 @@ struct ClearRequest {
   double finger_force = 40.0;  // N per finger, in physics
   PoseError object_pose_error, camera_pose_error;
   std::function<void(const std::string&)> log;
+  std::function<void(const ClearAttempt&)> on_attempt;  // optional: after every attempt (reports, progress)
 };
 
 struct ClearPick {
@@ -89,6 +104,16 @@ struct ClearReport {
 ClearReport ClearBoxes(const ClearRequest& request);
 
 // The Table-1-style table, and the JSON of every run with a summary.
+// The Table-1-style rows, one per run, and the summary sentence under them:
+// what ClearTableMarkdown prints and the HTML report shows.
+struct ClearTable {
+  std::string title;
+  std::vector<std::string> columns;
+  std::vector<std::vector<std::string>> rows;
+  std::string summary;
+};
+ClearTable MakeClearTable(const ClearReport& report);
+
 std::string ClearTableMarkdown(const ClearReport& report);
 std::string ClearTableJson(const ClearReport& report);
 
