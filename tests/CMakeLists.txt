@@ -92,6 +92,11 @@ if(NOT GRASPDB_SCHEMA_ONLY)
     LIBRARIES graspdb::sim
     LABELS core)
 
+  graspdb_add_test(report_test
+    SOURCES report/report_test.cc
+    LIBRARIES graspdb::report
+    LABELS core)
+
   add_subdirectory(tools)
   add_subdirectory(integration)
 endif()

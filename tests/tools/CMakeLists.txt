@@ -30,3 +30,14 @@ foreach(case ${rt_cases})
             $<TARGET_FILE:grasprt> $<TARGET_FILE:graspsim> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/rt_${case})
   set_tests_properties(grasprt_cli.${case} PROPERTIES LABELS tools TIMEOUT 120)
 endforeach()
+
+# The HTML reports: opened in headless Chromium (skipped, exit 77, only where
+# it is not installed), deterministic, bad input, progress only on a terminal.
+set(report_cases model_in_browser pick_in_browser clear_in_browser deterministic bad_artifact unwritable
+                 progress_on_terminal_only)
+foreach(case ${report_cases})
+  add_test(NAME report.${case}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report_test.sh ${case} $<TARGET_FILE:graspc> $<TARGET_FILE:grasprt>
+            $<TARGET_FILE:graspsim> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/report_${case})
+  set_tests_properties(report.${case} PROPERTIES LABELS tools TIMEOUT 600 SKIP_RETURN_CODE 77)
+endforeach()
