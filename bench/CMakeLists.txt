@@ -18,7 +18,7 @@ target_compile_definitions(scene_bench PRIVATE GRASPDB_SOURCE_DIR="${PROJECT_SOU
 graspdb_target_defaults(scene_bench)
 
 add_executable(recognition_bench recognition_bench.cc ppf_peer.cc)
-target_link_libraries(recognition_bench PRIVATE graspdb::sim graspdb::runtime)
+target_link_libraries(recognition_bench PRIVATE graspdb::report graspdb::sim graspdb::runtime)
 target_compile_definitions(recognition_bench PRIVATE GRASPDB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 graspdb_target_defaults(recognition_bench)
 # The peer, OpenCV's surface_matching (libopencv-contrib-dev). Debian ships
@@ -47,7 +47,7 @@ graspdb_target_defaults(catalog_bench)
 # KDL's ChainIkSolverPos_LMA (liborocos-kdl-dev).
 find_package(orocos_kdl REQUIRED)
 add_executable(grasp_bench grasp_bench.cc)
-target_link_libraries(grasp_bench PRIVATE graspdb::sim graspdb::runtime ${orocos_kdl_LIBRARIES})
+target_link_libraries(grasp_bench PRIVATE graspdb::report graspdb::sim graspdb::runtime ${orocos_kdl_LIBRARIES})
 target_include_directories(grasp_bench SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 target_compile_definitions(grasp_bench PRIVATE GRASPDB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 graspdb_target_defaults(grasp_bench)

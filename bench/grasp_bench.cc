@@ -15,6 +15,8 @@
 #include <kdl/chain.hpp>
 #include <kdl/chainiksolverpos_lma.hpp>
 
+#include "bench_cli.h"
+#include "graspdb/report/progress.h"
 #include "graspdb/runtime/pick.h"
 #include "recognition_eval.h"
 
@@ -69,6 +71,7 @@ void Print(const Row& r) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  const bool quiet = bench::TakeFlag(&argc, argv, "--quiet");
   int scenes = 30;
   uint64_t first_seed = 1;
   for (int i = 1; i + 1 < argc; i += 2) {
@@ -78,7 +81,7 @@ int main(int argc, char** argv) {
     else if (f == "--first-seed")
       first_seed = std::strtoull(argv[i + 1], nullptr, 10);
     else {
-      std::fprintf(stderr, "usage: grasp_bench [--scenes N] [--first-seed S]\n");
+      std::fprintf(stderr, "usage: grasp_bench [--scenes N] [--first-seed S] [--quiet]\n");
       return 2;
     }
   }
@@ -109,7 +112,9 @@ int main(int argc, char** argv) {
   runtime::RecognitionWorkspace rws;
   runtime::PickWorkspace pws;
   runtime::SegmentFailureModel failures, failures_fixed;
+  report::Progress progress("grasp_bench scenes", scenes, quiet);
   for (int s = 0; s < scenes; ++s) {
+    progress.Update(s, "seed " + std::to_string(first_seed + uint64_t(s)));
     const uint64_t seed = first_seed + uint64_t(s);
     bench::EvalScene scene = bench::MakeScene(seed, &library, 1.0);
     runtime::RecognitionRequest rr;
@@ -210,9 +215,8 @@ int main(int argc, char** argv) {
       ++ik_kdl.total;
       ik_kdl.solved += ok;
     }
-    std::fprintf(stderr, "\rscene %d/%d", s + 1, scenes);
   }
-  std::fprintf(stderr, "\n");
+  progress.Clear();
   std::printf(
       "grasp_bench: %d mixed piles (seeds %llu-%llu, 5-10 objects), shipped arm and world; %d picked, %d without a "
       "pick\n\n",

@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "bench_cli.h"
+#include "graspdb/report/progress.h"
 #include "graspdb/runtime/pick.h"
 #include "graspdb/sim/pick_execution.h"
 #include "graspdb/sim/scene.h"
@@ -37,6 +39,7 @@ struct Setup {
   std::vector<std::unique_ptr<runtime::Database>> dbs;
   std::vector<const runtime::Database*> list;
   runtime::RobotModel robot;
+  bool quiet = false;  // no progress line
   sim::ModelLibrary library{kSource + "/models/objects/catalog.json"};
   size_t Index(const std::string& model) const {
     for (size_t i = 0; i < list.size(); ++i)
@@ -66,7 +69,9 @@ void Coverage(Setup& s, int piles) {
   for (const auto& [name, objects] : kinds) {
     int total = 0, feasible = 0;
     std::map<std::string, std::pair<int, int>> per_model;
+    report::Progress progress("coverage: " + name, piles, s.quiet);
     for (int p = 0; p < piles; ++p) {
+      progress.Update(p);
       const auto scene = sim::Scene::Create(SceneFor(s, objects, 9100 + uint64_t(p)));
       const sim::Scan scan = sim::RenderScan(*scene, sim::Camera::KinectLookingDown(1.0), sim::KinectNoise(), 11);
       const runtime::ScanCloud cloud = sim::ToScanCloud(scan);
@@ -94,6 +99,7 @@ void Coverage(Setup& s, int piles) {
         per_model[t.model].second += ok;
       }
     }
+    progress.Clear();
     std::printf("%-28s %8d %9d %8.1f %%\n", name.c_str(), total, feasible, 100.0 * feasible / std::max(1, total));
     for (const auto& [model, counts] : per_model)
       std::printf("  %-26s %8d %9d %8.1f %%\n", model.c_str(), counts.first, counts.second,
@@ -106,7 +112,9 @@ void SingleObject(Setup& s, int runs) {
   std::vector<double> collision_free, reachable, per_plan;
   int picked_ok = 0, executed_ok = 0;
   std::vector<std::string> failures;
+  report::Progress progress("single-object picks", runs, s.quiet);
   for (int run = 0; run < runs; ++run) {
+    progress.Update(run, kModels[run % 5]);
     const std::string model = kModels[run % 5];
     const auto scene = sim::Scene::Create(SceneFor(s, {{model, 1}}, 7000 + uint64_t(run)));
     const runtime::ScanCloud cloud = sim::ToScanCloud(
@@ -133,6 +141,7 @@ void SingleObject(Setup& s, int runs) {
     executed_ok += done.success;
     if (!done.success) failures.push_back(model + " (run " + std::to_string(run) + "): " + done.failure);
   }
+  progress.Clear();
   std::printf("%-44s %10s %10s %10s %10s\n", "time (ms, from the start of the pick)", "median", "p95", "max",
               "paper");
   auto row = [](const char* name, const std::vector<double>& v, const char* paper) {
@@ -150,6 +159,7 @@ void SingleObject(Setup& s, int runs) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  const bool quiet = bench::TakeFlag(&argc, argv, "--quiet");
   int piles = 10, singles = 25;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
@@ -158,7 +168,7 @@ int main(int argc, char** argv) {
     else if (a == "--singles")
       singles = std::atoi(argv[i + 1]);
     else {
-      std::fprintf(stderr, "usage: pick_physics_bench [--piles N] [--singles N]\n");
+      std::fprintf(stderr, "usage: pick_physics_bench [--piles N] [--singles N] [--quiet]\n");
       return 2;
     }
   }
@@ -167,6 +177,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   Setup s;
+  s.quiet = quiet;
   std::string error;
   if (!runtime::RobotModel::LoadUrdf(kSource + "/models/robots/iiwa14_graspdb.urdf", {}, &s.robot, &error)) {
     std::fprintf(stderr, "pick_physics_bench: %s\n", error.c_str());

@@ -13,6 +13,8 @@
 #include <map>
 
 #include "graspdb/runtime/preprocess.h"
+#include "bench_cli.h"
+#include "graspdb/report/progress.h"
 #include "graspdb/runtime/recognition.h"
 #include "ppf_peer.h"
 #include "recognition_eval.h"
@@ -165,6 +167,7 @@ void PrintRecallByVisibility(const std::vector<std::pair<const char*, const benc
 }  // namespace
 
 int main(int argc, char** argv) {
+  const bool quiet = bench::TakeFlag(&argc, argv, "--quiet");
   Args args;
   if (!Parse(argc, argv, &args)) return 2;
   const std::string source = GRASPDB_SOURCE_DIR;
@@ -217,7 +220,9 @@ int main(int argc, char** argv) {
     req.options = options;
     (void)runtime::Recognize(req, &ws);
   }
+  report::Progress progress("recognition_bench scenes", double(scenes.size()), quiet);
   for (const bench::EvalScene& e : scenes) {
+    progress.Update(double(&e - scenes.data()), "seed " + std::to_string(e.seed));
     runtime::RecognitionRequest req;
     req.databases = dbs;
     req.scan = &e.cloud;
@@ -260,6 +265,7 @@ int main(int argc, char** argv) {
                 << " correct, visible>=50%: " << ours.found_visible - found_before << "/"
                 << ours.truth_visible - truth_before << ", " << F(total.back()) << " ms\n";
   }
+  progress.Clear();
 
   // OpenCV's PPF on the same scenes, from the same preprocessed points.
   bench::Score ppf;

@@ -34,7 +34,7 @@ echo "A pick on the same scan (models/robots/iiwa14_graspdb.urdf, models/worlds/
 pick_status=0
 "$repo/build/runtime/grasprt" pick "${dbs[@]}" --scan "$repo/out/scene/scan.pcd" \
   --robot "$repo/models/robots/iiwa14_graspdb.urdf" --world "$repo/models/worlds/box_side.json" \
-  -o "$repo/out/scene/pick.json" >/dev/null || pick_status=$?
+  -o "$repo/out/scene/pick.json" --report "$repo/out/scene/pick.html" >/dev/null || pick_status=$?
 ((pick_status <= 1)) || exit "$pick_status"
 python3 - "$repo/out/scene/pick.json" <<'PY'
 import json, sys
@@ -60,5 +60,11 @@ echo
 echo "Clearing a box of the same mix, every pick executed in MuJoCo (the gripper closes on the object,"
 echo "lifts it and carries it out; only what is carried out leaves the box):"
 "$repo/build/sim/graspsim" clear --objects dumbbell:2,pipe_tee:2,pipe_elbow:2,can:2,box:2 --runs 1 --seed 7 \
-  "${dbs[@]}" -o "$repo/out/box_clearing" 2>"$repo/out/box_clearing.log" | tail -n 1
+  "${dbs[@]}" -o "$repo/out/box_clearing" --report "$repo/out/box_clearing/clear.html" --log "$repo/out/box_clearing.log" | tail -n 1
 echo "(out/box_clearing/table.md and table.json; the log of each attempt in out/box_clearing.log)"
+"$repo/build/compiler/graspc" report "$repo/out/databases/pipe_tee.graspdb" -o "$repo/out/databases/pipe_tee.html" --quiet
+echo
+echo "Open these in a browser (self-contained, offline; drag to orbit, toggle layers on the left):"
+echo "  out/scene/pick.html             the pick: scan, objects, every candidate grasp, height map, the arm's motion"
+echo "  out/box_clearing/clear.html     the run table and a view of every attempt"
+echo "  out/databases/pipe_tee.html     a model: primitives, graph, symmetry axes, grasps by score"

@@ -37,7 +37,7 @@ const char kUsage[] =
     "       graspsim clear --objects MODEL:COUNT[,...] -o DIR [--runs N] [--seed N] [--robot ARM.urdf]\n"
     "                      [--world WORLD.json] [--db A.graspdb ...] [--planner lbkpiece|rrtconnect] [--catalog FILE]\n"
     "                      [--keep-failures DIR] [--execute physics|teleport] [--finger-force N]\n"
-    "                      [--object-error MM,DEG] [--camera-error MM,DEG] [--report CLEAR.html] [--quiet]\n"
+    "                      [--object-error MM,DEG] [--camera-error MM,DEG] [--report CLEAR.html] [--log FILE] [--quiet]\n"
     "  The box-clearing experiment: scan, recognise, pick, check the plan against the true geometry, execute\n"
     "  it in physics (the gripper closes on the object, lifts it and carries it out; only what is carried\n"
     "  out leaves the box) or, with --execute teleport, remove the picked object by fiat; re-settle, until\n"
@@ -137,7 +137,7 @@ int Clear(int argc, char** argv) {
   std::string out, objects, robot_path = source + "/models/robots/iiwa14_graspdb.urdf", world_path,
                             planner = "lbkpiece";
   std::vector<std::string> db_paths;
-  std::string report_path;
+  std::string report_path, log_path;
   bool quiet = false;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
@@ -169,6 +169,8 @@ int Clear(int argc, char** argv) {
       request.failure_dir = v;
     else if (a == "--report")
       report_path = v;
+    else if (a == "--log")
+      log_path = v;
     else if (a == "--execute") {
       if (!graspdb::sim::StringToExecuteMode(v, &request.execute))
         throw SimError("--execute expects physics or teleport, got '" + v + "'");
@@ -211,7 +213,17 @@ int Clear(int argc, char** argv) {
   request.library = &library;
   // Progress in runs, the current one counted by the share of its objects out of the box.
   graspdb::report::Progress progress("graspsim clear", request.runs, quiet);
+  // The attempts' log: to --log FILE, else stderr (under the progress line).
+  std::ofstream log_file;
+  if (!log_path.empty()) {
+    log_file.open(log_path);
+    if (!log_file) throw SimError("cannot write the log " + log_path);
+  }
   request.log = [&](const std::string& m) {
+    if (log_file.is_open()) {
+      log_file << m << "\n" << std::flush;
+      return;
+    }
     progress.Clear();
     if (!quiet) std::cerr << "graspsim: " << m << "\n";
   };
