@@ -4,6 +4,10 @@ set -euo pipefail
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 "$repo/scripts/setup.sh"
 
+# ccache keyed on paths relative to the checkout, so a fresh clone (CI) reuses
+# what another clone on the same machine compiled.
+export CCACHE_BASEDIR="$repo" CCACHE_NOHASHDIR=1
+
 # configure BUILD_DIR [cmake options...]: quiet unless it fails.
 configure() {
   local dir=$1; shift

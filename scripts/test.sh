@@ -9,8 +9,11 @@ build "$repo/build"
 (cd "$repo/build" && ctest -j "$(nproc)" --output-on-failure --timeout 900)
 echo "test.sh: main suite passed after $((SECONDS - start)) s; now the core tests under ASan + UBSan"
 
-configure "$repo/build-asan" -DGRASPDB_WERROR=ON -DGRASPDB_SANITIZE=ON -DGRASPDB_BUILD_BENCHMARKS=OFF
-build "$repo/build-asan" schema_test runtime_test compiler_test sim_test recognition_test grasping_test
+# -O1 -g1 (line tables only): sanitizer reports keep file and line, and the
+# build, most of the suite's time on a 2-core machine, is about a third shorter.
+configure "$repo/build-asan" -DGRASPDB_WERROR=ON -DGRASPDB_SANITIZE=ON -DGRASPDB_BUILD_BENCHMARKS=OFF \
+  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG"
+build "$repo/build-asan" schema_test runtime_test compiler_test sim_test recognition_test grasping_test report_test
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 (cd "$repo/build-asan" && ctest -j "$(nproc)" --output-on-failure -L core --timeout 900)

@@ -38,7 +38,7 @@ void AddGripperOutline(const Gripper& gripper, const Eigen::Isometry3d& X_WG, do
   const double w = opening / 2, L = gripper.finger_size.z();
   const Eigen::Vector3d points_G[] = {
       {0, -w, 0},  {0, -w, -L}, {0, w, 0},  {0, w, -L},                          // fingers
-      {0, -w, -L}, {0, w, -L},  {0, 0, -L}, {0, 0, -L - 0.6 * gripper.palm_size.z()},  // palm edge, stem
+      {0, -w, -L}, {0, w, -L},  {0, 0, -L}, {0, 0, -L - 0.25 * gripper.palm_size.z()},  // palm edge, stem
   };
   for (const Eigen::Vector3d& p_G : points_G) endpoints_W->push_back((X_WG * p_G).cast<float>());
 }
