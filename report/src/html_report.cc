@@ -92,17 +92,17 @@ json ShapeJson(const BodyShape& shape) {
   return j;
 }
 
-// The page must not end its data or code early: "</" becomes "<\/" in JSON.
+// Nothing in the data may look like markup to the HTML parser ("</script",
+// "<!--"): every '<' becomes \u003c, which JSON reads back as '<'. JSON has
+// '<' only inside strings, so this is always valid.
 std::string EscapeForScript(const std::string& text) {
   std::string out;
   out.reserve(text.size());
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    if (text[i] == '<' && i + 1 < text.size() && text[i + 1] == '/') {
-      out += "<\\/";
-      ++i;
-    } else {
-      out += text[i];
-    }
+  for (char c : text) {
+    if (c == '<')
+      out += "\\u003c";
+    else
+      out += c;
   }
   return out;
 }
@@ -351,18 +351,27 @@ std::string RenderHtml(const Document& document) {
   return html;
 }
 
+bool PrepareOutputPath(const std::string& path, std::string* error) {
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  std::error_code ec;
+  if (!parent.empty()) std::filesystem::create_directories(parent, ec);
+  if (ec || (!parent.empty() && !std::filesystem::is_directory(parent))) {
+    if (error) *error = path + ": cannot create " + parent.string() + ": " + (ec ? ec.message() : "not a directory");
+    return false;
+  }
+  if (std::filesystem::is_directory(path)) {
+    if (error) *error = path + ": is a directory";
+    return false;
+  }
+  return true;
+}
+
 bool WriteHtml(const Document& document, const std::string& path, std::string* error) {
   if (document.views.empty()) {
     if (error) *error = path + ": a report needs at least one view";
     return false;
   }
-  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
-  std::error_code ec;
-  if (!parent.empty()) std::filesystem::create_directories(parent, ec);
-  if (ec) {
-    if (error) *error = path + ": cannot create " + parent.string() + ": " + ec.message();
-    return false;
-  }
+  if (!PrepareOutputPath(path, error)) return false;
   return schema::WriteFileAtomically(path, RenderHtml(document), error);
 }
 

@@ -103,9 +103,18 @@ void AddArmMotion(const PickReportInput& input, const runtime::PickResult& pick,
     if (e.command == "close") t_close = e.t;
     if (e.command == "open" && e.t > 0) t_release = e.t;
   }
+  // The opening lives in the gripper shapes, not in the poses: the closed
+  // jaws are extra bodies shown while holding, the open ones otherwise.
   Animation animation;
   animation.bodies = ArmBodies(open);
   const int arm_bodies = int(animation.bodies.size());
+  const int gripper_begin = open.has_gripper() ? open.gripper_body_begin() : arm_bodies;
+  for (int b = gripper_begin; b < arm_bodies; ++b) animation.bodies[b].only_in_state = 0;
+  const std::vector<Animation::Body> closed_bodies = ArmBodies(closed);
+  for (int b = gripper_begin; b < arm_bodies; ++b) {
+    animation.bodies.push_back(closed_bodies[b]);
+    animation.bodies.back().only_in_state = 1;
+  }
   const Eigen::AlignedBox3d box_O = ObjectBox(db.artifact());
   Animation::Body held;
   held.colour = ModelColour(object.database);
@@ -138,6 +147,7 @@ void AddArmMotion(const PickReportInput& input, const runtime::PickResult& pick,
       arm.BodyPoses(q, &X_BL);
       std::vector<Eigen::Isometry3d> frame;
       for (int b = 0; b < arm_bodies; ++b) frame.push_back(X_WB * X_BL[b]);
+      for (int b = gripper_begin; b < arm_bodies; ++b) frame.push_back(X_WB * X_BL[b]);
       const Eigen::Isometry3d X_WG = X_WB * arm.TcpPose(q);
       frame.push_back(X_WG * X_GO);
       animation.times.push_back(t);
@@ -179,7 +189,8 @@ const std::vector<CandidateStage>& CandidateStages() {
       {"height_map", "removed: height map or box", "#f5a142"},
       {"ik", "removed: no collision-free IK", "#b58cf0"},
       {"planning", "removed: no plan", "#e85d75"},
-      {"", "feasible so far, not planned", "#5fd068"},
+      {"", "passed every stage tried, not planned", "#5fd068"},
+      {"not_evaluated", "not evaluated (objects not reached)", "#3d6b8a"},
   };
   return stages;
 }
@@ -264,13 +275,21 @@ View PickView(const PickReportInput& input, const std::string& name) {
   // Candidates, one layer per fate.
   std::vector<std::vector<Eigen::Vector3f>> by_stage(CandidateStages().size());
   std::vector<int> counts(CandidateStages().size(), 0);
+  // Pick prunes object by object and stops at the first plan, so an object
+  // none of whose candidates was removed was never evaluated (PickResult
+  // counts those as not_evaluated).
+  std::vector<bool> evaluated(recognition.objects.size(), false);
+  for (const runtime::GraspCandidate& c : pick.all_candidates)
+    if (c.object < evaluated.size() && !c.removed_by.empty()) evaluated[c.object] = true;
+  if (pick) evaluated[std::size_t(pick.object)] = true;
   for (const runtime::GraspCandidate& c : pick.all_candidates) {
     if (c.object >= recognition.objects.size()) continue;
+    const std::string fate = c.removed_by.empty() && !evaluated[c.object] ? "not_evaluated" : c.removed_by;
     const bool chosen = pick && c.object == std::size_t(pick.object) && c.grasp == pick.grasp.grasp &&
                         c.variant == pick.grasp.variant;
     if (chosen) continue;
     for (std::size_t s = 0; s < CandidateStages().size(); ++s)
-      if (c.removed_by == CandidateStages()[s].removed_by) {
+      if (fate == CandidateStages()[s].removed_by) {
         ++counts[s];
         if (s == 0 && !input.draw_from_below) continue;
         const Gripper& gripper = input.databases[recognition.objects[c.object].database]->artifact().gripper;

@@ -39,10 +39,21 @@ function placed(object, item) {
   return object;
 }
 
+// Colour bytes are sRGB (as the legend's swatches); three.js wants vertex colours linear.
+const srgbToLinear = new Float32Array(256).map((_, i) => {
+  const c = i / 255;
+  return c <= 0.04045 ? c / 12.92 : Math.pow((c + 0.055) / 1.055, 2.4);
+});
+
 function colouredGeometry(item) {
   const g = new THREE.BufferGeometry();
   g.setAttribute('position', new THREE.BufferAttribute(floats(item.p), 3));
-  if (item.c) g.setAttribute('color', new THREE.BufferAttribute(bytes(item.c), 3, true));
+  if (item.c) {
+    const raw = bytes(item.c);
+    const linear = new Float32Array(raw.length);
+    for (let i = 0; i < raw.length; ++i) linear[i] = srgbToLinear[raw[i]];
+    g.setAttribute('color', new THREE.BufferAttribute(linear, 3));
+  }
   return g;
 }
 
@@ -240,9 +251,19 @@ function animationControls(state) {
 }
 
 // ---- views ----------------------------------------------------------------------
+function dispose(object) {
+  object.traverse((o) => {
+    if (o.geometry) o.geometry.dispose();
+    if (o.material) o.material.dispose();
+  });
+}
+
 function showView(index) {
   viewIndex = index;
   const view = doc.views[index];
+  // The last view's labels are DOM elements of their own: remove them too.
+  if (scene) dispose(scene);
+  labels.domElement.replaceChildren();
   scene = new THREE.Scene();
   scene.add(new THREE.HemisphereLight('#ffffff', '#404050', 2.2));
   const sun = new THREE.DirectionalLight('#ffffff', 1.5);
@@ -326,6 +347,13 @@ function tick(now) {
   requestAnimationFrame(tick);
 }
 
-showView(0);
+// "#view=N" (from 0) or "#view=last" opens that view: links, and the browser test.
+const wanted = /view=(\d+|last)/.exec(location.hash);
+let first = 0;
+if (wanted) first = wanted[1] === 'last' ? doc.views.length - 1 : Math.min(doc.views.length - 1, parseInt(wanted[1], 10));
+const selector = document.getElementById('view-select');
+if (selector) selector.value = String(first);
+showView(first);
+document.documentElement.dataset.view = String(first);
 requestAnimationFrame(tick);
 document.documentElement.dataset.ready = '1';

@@ -314,7 +314,8 @@ int Pick(const Args& a) {
                        {"ik", r.timings.ik},
                        {"planning", r.timings.planning},
                        {"total", total}};
-  Write(a.out, out);
+  // pick.json and the report are written together, or neither.
+  std::vector<std::pair<std::string, std::string>> files = {{a.out, out.dump(1) + "\n"}};
   if (!a.report.empty()) {
     graspdb::report::PickReportInput input;
     input.scan = &scan;
@@ -325,9 +326,10 @@ int Pick(const Args& a) {
     input.options = req.options;
     input.pick = &r;
     input.recognition_ms = rec.timings.total;
-    if (!graspdb::report::WriteHtml(graspdb::report::PickReport(input, a.scan), a.report, &error))
-      throw Failure{error};
+    if (!graspdb::report::PrepareOutputPath(a.report, &error)) throw Failure{error};
+    files.emplace_back(a.report, graspdb::report::RenderHtml(graspdb::report::PickReport(input, a.scan)));
   }
+  if (!graspdb::schema::WriteFilesAtomically(files, &error)) throw Failure{error};
   std::cout << "pick: " << rt::PickStatusToString(r.status);
   if (r)
     std::cout << ", " << rec.objects[r.object].model << " (rank " << rec.objects[r.object].rank << ") by "

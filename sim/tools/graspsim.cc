@@ -209,6 +209,8 @@ int Clear(int argc, char** argv) {
     dbs.push_back(std::move(db));
   }
   graspdb::sim::PrepareOutputDirectory(out);
+  // A bad report path fails now, not after the experiment.
+  if (!report_path.empty() && !graspdb::report::PrepareOutputPath(report_path, &error)) throw SimError(error);
   graspdb::sim::ModelLibrary library(request.catalog);
   request.library = &library;
   // Progress in runs, the current one counted by the share of its objects out of the box.
@@ -238,10 +240,10 @@ int Clear(int argc, char** argv) {
   const graspdb::sim::ClearReport report = graspdb::sim::ClearBoxes(request);
   progress.Clear();
   const std::string md = graspdb::sim::ClearTableMarkdown(report);
-  if (!graspdb::schema::WriteFilesAtomically(
-          {{out + "/table.md", md}, {out + "/table.json", graspdb::sim::ClearTableJson(report)}}, &error))
-    throw SimError(error);
-  if (views && !graspdb::report::WriteHtml(views->Finish(report), report_path, &error)) throw SimError(error);
+  std::vector<std::pair<std::string, std::string>> files = {{out + "/table.md", md},
+                                                            {out + "/table.json", graspdb::sim::ClearTableJson(report)}};
+  if (views) files.emplace_back(report_path, graspdb::report::RenderHtml(views->Finish(report)));
+  if (!graspdb::schema::WriteFilesAtomically(files, &error)) throw SimError(error);
   std::cout << md;
   return 0;
 }

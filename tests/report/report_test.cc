@@ -66,6 +66,10 @@ TEST(HtmlReportTest, PageHasTheViewerTheDataAndNoEarlyScriptEnd) {
   EXPECT_EQ(page.find("<script src="), std::string::npos) << "a report must not load scripts at view time";
   const nlohmann::json data = PageData(page);
   EXPECT_EQ(data["views"][0]["layers"][1]["items"][0]["text"], "</script><b>not markup</b>");
+  // Nor can "<!--" in the data change how the parser reads the script.
+  Document odd = OneView();
+  odd.subtitle = "<!--<script>";
+  EXPECT_EQ(RenderHtml(odd).find("<!--"), std::string::npos);
 }
 
 TEST(HtmlReportTest, PointsTravelAsExactFloat32) {
@@ -93,8 +97,14 @@ TEST(HtmlReportTest, WriteIsAtomicAndFailsWithOneLine) {
   EXPECT_TRUE(std::filesystem::file_size(dir + "/nested/r.html") > 300000u);
   EXPECT_FALSE(WriteHtml(OneView(), "/proc/graspdb_no/r.html", &error));
   EXPECT_NE(error.find("/proc/graspdb_no"), std::string::npos);
+  // A directory where the file should go: refused before writing, and nothing left behind.
+  std::filesystem::create_directories(dir + "/nested/in_the_way/x");
+  EXPECT_FALSE(WriteHtml(OneView(), dir + "/nested/in_the_way", &error));
+  EXPECT_NE(error.find("is a directory"), std::string::npos) << error;
+  EXPECT_TRUE(std::filesystem::is_directory(dir + "/nested/in_the_way/x"));
   for (const auto& entry : std::filesystem::directory_iterator(dir + "/nested"))
-    EXPECT_EQ(entry.path().filename(), "r.html") << "a temporary file was left behind";
+    EXPECT_TRUE(entry.path().filename() == "r.html" || entry.path().filename() == "in_the_way")
+        << "left behind: " << entry.path();
 }
 
 TEST(HtmlReportTest, ColoursParseAndRamp) {
@@ -134,14 +144,12 @@ TEST(ProgressTest, SaysCountElapsedAndEstimate) {
   EXPECT_EQ(Progress::Format(10, 10, 30), "10/10  30 s elapsed");
 }
 
-TEST(ProgressTest, QuietWhereNobodyWatches) {
-  EXPECT_FALSE(Progress::Wanted(true));
-  setenv("CI", "true", 1);
-  EXPECT_FALSE(Progress::Wanted(false));
-  Progress silent("x", 3);
+// Whether a terminal shows it is tested under script(1) (report.progress_on_terminal_only).
+TEST(ProgressTest, QuietIsSilent) {
+  Progress silent("x", 3, /*quiet=*/true);
   EXPECT_FALSE(silent.enabled());
+  EXPECT_FALSE(Progress::Wanted(true));
   silent.Update(1);  // draws nothing, and must not crash
-  unsetenv("CI");
 }
 
 }  // namespace

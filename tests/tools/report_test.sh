@@ -16,14 +16,14 @@ need_chromium() {
   command -v chromium >/dev/null || { echo "SKIP: chromium is not installed (scripts/setup.sh installs it)"; exit 77; }
 }
 
-# browse PAGE.html SHOT.png: no console output or page errors, a 3D canvas
-# with both drawn and background pixels, and a screenshot of it.
+# browse PAGE.html SHOT.png [#FRAGMENT]: no console output or page errors, a
+# 3D canvas with both drawn and background pixels, and a screenshot of it.
 browse() {
-  local page=$1 shot=$2
+  local page=$1 shot=$2 fragment=${3:-}
   local flags=(--headless --no-sandbox --disable-gpu --use-angle=swiftshader --enable-unsafe-swiftshader
                --window-size=1400,900 --virtual-time-budget=15000 --user-data-dir="$work/profile"
                --enable-logging=stderr --v=0)
-  timeout 180 chromium "${flags[@]}" --dump-dom "file://$page" >dom.html 2>browser.log || fail "chromium --dump-dom failed"
+  timeout 180 chromium "${flags[@]}" --dump-dom "file://$page$fragment" >dom.html 2>browser.log || fail "chromium --dump-dom failed"
   # Every console line counts, except WebGL's own performance notes (the
   # readPixels of the render check stalls SwiftShader, and Chromium says so).
   grep ":CONSOLE" browser.log | grep -v "GL Driver Message (OpenGL, Performance" >console.txt
@@ -42,7 +42,7 @@ assert drawn > 0.02 * canvas, f"only {drawn} of {canvas} pixels drawn"
 assert background > 0.02 * canvas, f"only {background} of {canvas} pixels are background"
 print(f"{sys.argv[1]}: {drawn} of {canvas} canvas pixels drawn")
 PY
-  timeout 180 chromium "${flags[@]}" --screenshot="$shot" "file://$page" >/dev/null 2>>browser.log ||
+  timeout 180 chromium "${flags[@]}" --screenshot="$shot" "file://$page$fragment" >/dev/null 2>>browser.log ||
     fail "chromium --screenshot failed"
   python3 - "$shot" <<'PY' || fail "no screenshot"
 import struct, sys
@@ -68,12 +68,30 @@ pick_in_browser)
   run 0 "$grasprt" pick "${dbs[@]}" --scan s/scan.pcd --robot "$src/models/robots/iiwa14_graspdb.urdf" \
     --world "$src/models/worlds/box_side.json" -o pick.json --report "$work/pick.html"
   browse "$work/pick.html" "$work/pick.png"
-  # The report carries what the issue asks for: every layer and both tables.
-  for layer in "scan: background" "scan: object points" "recognised objects" "grasps removed: height map or box" \
-      "chosen grasp and pre-grasp" "height map around the target" "arm motion (animated)" "Stage timings (ms)" \
-      "Candidate grasps by the stage that removed them"; do
-    grep -qF "\"$layer" pick.html || grep -qF "\"title\":\"$layer" pick.html || fail "no '$layer' in the report"
-  done
+  # The report carries what the issue asks for: every layer, drawn, and both tables.
+  python3 - pick.html pick.json <<'PY' || fail "the report's layers and tables"
+import json, re, sys
+page = open(sys.argv[1], encoding="utf-8").read()
+data = json.loads(re.search(r'<script id="graspdb-data" type="application/json">(.*?)</script>', page, re.S).group(1))
+pick = json.load(open(sys.argv[2]))
+view = data["views"][0]
+layers = {l["name"]: l for l in view["layers"]}
+for name in ["scan: background", "scan: object points", "recognised objects", "object labels",
+             "grasps removed: height map or box", "chosen grasp and pre-grasp", "height map around the target",
+             "TCP path", "transport box"]:
+    assert layers[name]["items"], name + " is empty"
+anim = layers["arm motion (animated)"]["animation"]
+assert len(anim["frame_set"]) > 50 and 0 in anim["frame_set"] and 1 in anim["frame_set"], "no open and closed frames"
+assert [s["name"] for s in anim["segments"]] == [s["name"] for s in pick["segments"]]
+tables = {t["title"]: t for t in view["tables"]}
+counts = tables["Candidate grasps by the stage that removed them"]["rows"][0]
+c = pick["candidates"]
+assert counts == [str(c[k]) for k in ("total", "from_below", "height_map", "ik", "planning", "not_evaluated")], counts
+# Every candidate is in exactly one stage layer.
+stage_total = sum(l.get("count", 0) for n, l in layers.items() if n.startswith("grasps "))
+assert stage_total + 1 == c["total"], (stage_total, c["total"])
+assert "Stage timings (ms)" in tables
+PY
   ;;
 clear_in_browser)
   need_chromium
@@ -91,6 +109,9 @@ assert len(data["views"]) == len(attempts) >= 3, (len(data["views"]), len(attemp
 assert all(v["name"].startswith("run 1 · attempt ") for v in data["views"])
 PY
   browse "$work/clear.html" "$work/clear.png"
+  # Another view than the first, opened as a user switching to it would.
+  browse "$work/clear.html" "$work/clear_last.png" "#view=last"
+  grep -q 'data-view="[1-9]' dom.html || fail "#view=last did not open the last view"
   ;;
 deterministic)
   pile
@@ -119,11 +140,24 @@ bad_artifact)
 unwritable)
   run 2 "$graspc" report "$db/can.graspdb" -o /proc/graspdb/r.html
   one_line_error "/proc/graspdb"
-  # A failed write leaves the old report as it was (temporary file + rename).
+  # A failed run leaves an existing report as it was.
   echo keep >old.html
-  mkdir blocked && ln -s /proc/graspdb blocked/dir
-  run 2 "$graspc" report "$db/can.graspdb" -o blocked/dir/old.html
-  [[ $(cat old.html) == keep ]] || fail "an existing file changed"
+  head -c 3000 "$db/can.graspdb" >bad.graspdb
+  run 2 "$graspc" report bad.graspdb -o old.html
+  [[ $(cat old.html) == keep ]] || fail "a failed run changed the existing report"
+  # A directory in the way: refused, its contents kept, no temporary file left.
+  mkdir existing && echo x >existing/inside
+  run 2 "$graspc" report "$db/can.graspdb" -o existing
+  one_line_error "existing"
+  [[ $(cat existing/inside) == x ]] || fail "the directory's contents changed"
+  ls -A | grep -q "\.tmp\." && fail "temporary files left: $(ls -A)"
+  # grasprt: a bad --report path writes neither the report nor pick.json.
+  tool=grasprt
+  pile
+  run 2 "$grasprt" pick "${dbs[@]}" --scan s/scan.pcd --robot "$src/models/robots/iiwa14_graspdb.urdf" \
+    -o pick.json --report /proc/graspdb/pick.html
+  one_line_error "/proc/graspdb"
+  [[ -e pick.json ]] && fail "pick.json written although the report could not be"
   ;;
 progress_on_terminal_only)
   printf '{"format": "graspdb-catalog/1", "gripper": "%s", "models": [{"name": "can", "mesh": "%s", "units": "mm"}, {"name": "box", "mesh": "%s", "units": "m"}]}\n' \
@@ -132,10 +166,11 @@ progress_on_terminal_only)
   run 0 "$graspc" build catalog.json -o quiet_dir
   grep -q $'\r' err.txt && fail "progress written to a non-terminal: $(cat -v err.txt)"
   # A terminal (script(1) gives one): progress with count, elapsed and estimate.
-  script -qec "'$graspc' build catalog.json -o tty_dir" /dev/null >tty.txt 2>&1 || fail "build under script failed"
+  # (CI unset: the test runs inside CI, which usually sets it.)
+  env -u CI script -qec "'$graspc' build catalog.json -o tty_dir" /dev/null >tty.txt 2>&1 || fail "build under script failed"
   grep -qa "graspc build  1/2 .* elapsed, about .* left · box" tty.txt || fail "no progress on a terminal: $(cat -v tty.txt)"
   # --quiet and CI silence it even on a terminal.
-  script -qec "'$graspc' build catalog.json -o q_dir --quiet" /dev/null >q.txt 2>&1 || fail "--quiet build failed"
+  env -u CI script -qec "'$graspc' build catalog.json -o q_dir --quiet" /dev/null >q.txt 2>&1 || fail "--quiet build failed"
   grep -qa "elapsed" q.txt && fail "--quiet still shows progress: $(cat -v q.txt)"
   CI=true script -qec "'$graspc' build catalog.json -o ci_dir" /dev/null >ci.txt 2>&1 || fail "CI build failed"
   grep -qa "elapsed" ci.txt && fail "CI=true still shows progress: $(cat -v ci.txt)"

@@ -132,6 +132,10 @@ std::string RenderHtml(const Document& document);
 // creating missing parent directories. On failure, one line in `error`.
 [[nodiscard]] bool WriteHtml(const Document& document, const std::string& path, std::string* error);
 
+// Creates the missing parent directories of `path`, so a tool can find a bad
+// report path before its work rather than after. On failure, one line in `error`.
+[[nodiscard]] bool PrepareOutputPath(const std::string& path, std::string* error);
+
 // A formatted number for tables: `digits` after the point.
 std::string Fixed(double value, int digits);
 
