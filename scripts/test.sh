@@ -10,7 +10,8 @@ build "$repo/build"
 echo "test.sh: main suite passed after $((SECONDS - start)) s; now the core tests under ASan + UBSan"
 
 # -O1 -g1 (line tables only): sanitizer reports keep file and line, and the
-# build, most of the suite's time on a 2-core machine, is about a third shorter.
+# build, most of the suite's time on a 2-core machine, is shorter (one heavy
+# file, primitive_detection.cc: 286 s at -O2 -g, 123 s at -O1 -g1, on a busy machine).
 configure "$repo/build-asan" -DGRASPDB_WERROR=ON -DGRASPDB_SANITIZE=ON -DGRASPDB_BUILD_BENCHMARKS=OFF \
   "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG"
 build "$repo/build-asan" schema_test runtime_test compiler_test sim_test recognition_test grasping_test report_test
