@@ -13,19 +13,9 @@ using runtime::JointVector;
 
 const char* kChosen = "#ffffff";
 
-// Joints at time t of a path that stops at every waypoint (linear between
-// them: close enough to the trapezoidal profile for a picture).
-JointVector JointsAt(const runtime::TimedPath& path, double t) {
-  const auto& times = path.times;
-  if (times.empty()) return JointVector();
-  if (t <= times.front()) return path.joints.front();
-  for (std::size_t k = 1; k < times.size(); ++k)
-    if (t <= times[k]) {
-      const double span = times[k] - times[k - 1];
-      const double s = span > 0 ? (t - times[k - 1]) / span : 1.0;
-      return path.joints[k - 1] + s * (path.joints[k] - path.joints[k - 1]);
-    }
-  return path.joints.back();
+// The objects the pick chose from: the request's, or those it recognised itself.
+const runtime::RecognitionResult& RecognitionOf(const PickReportInput& input) {
+  return input.request->recognition ? *input.request->recognition : input.pick->recognition;
 }
 
 // The arm's bodies as report shapes.
@@ -88,29 +78,32 @@ void AddHeightMap(const runtime::HeightMap& map, double floor_z, Layer* layer) {
 
 void AddArmMotion(const PickReportInput& input, const runtime::PickResult& pick,
                   const runtime::RecognitionResult& recognition, View* view) {
-  if (pick.segments.empty() || !input.robot) return;
+  const runtime::PickRequest& request = *input.request;
+  if (pick.segments.empty() || !request.robot) return;
   const runtime::RecognizedObject& object = recognition.objects[std::size_t(pick.object)];
-  const runtime::Database& db = *input.databases[object.database];
+  const runtime::Database& db = *request.databases[object.database];
   const Gripper& gripper = db.artifact().gripper;
   // Two copies of the arm: jaws as opened for the approach, and closed on the object.
-  runtime::RobotModel open = *input.robot, closed = *input.robot;
+  runtime::RobotModel open = *request.robot, closed = *request.robot;
   open.AttachGripper(gripper, pick.grasp.opening);
   closed.AttachGripper(gripper, pick.grasp.width);
-  const Eigen::Isometry3d X_WB = pick.arm == 1 && input.world.second_arm ? input.world.second_arm->X_WB : input.world.X_WB;
+  const Eigen::Isometry3d X_WB = pick.arm == 1 && request.world.second_arm ? request.world.second_arm->X_WB : request.world.X_WB;
 
   double t_close = std::numeric_limits<double>::infinity(), t_release = t_close;
   for (const runtime::GripperEvent& e : pick.gripper) {
     if (e.command == "close") t_close = e.t;
     if (e.command == "open" && e.t > 0) t_release = e.t;
   }
-  // The opening lives in the gripper shapes, not in the poses: the closed
-  // jaws are extra bodies shown while holding, the open ones otherwise.
+  auto holding = [&](double t) { return t >= t_close && t < t_release; };
+  // The opening lives in the gripper shapes, not in the poses (both copies
+  // give the same BodyPoses): the closed jaws are extra bodies shown while
+  // holding, the open ones otherwise.
+  const std::vector<Animation::Body> open_bodies = ArmBodies(open), closed_bodies = ArmBodies(closed);
   Animation animation;
-  animation.bodies = ArmBodies(open);
+  animation.bodies = open_bodies;
   const int arm_bodies = int(animation.bodies.size());
   const int gripper_begin = open.has_gripper() ? open.gripper_body_begin() : arm_bodies;
   for (int b = gripper_begin; b < arm_bodies; ++b) animation.bodies[b].only_in_state = 0;
-  const std::vector<Animation::Body> closed_bodies = ArmBodies(closed);
   for (int b = gripper_begin; b < arm_bodies; ++b) {
     animation.bodies.push_back(closed_bodies[b]);
     animation.bodies.back().only_in_state = 1;
@@ -141,18 +134,16 @@ void AddArmMotion(const PickReportInput& input, const runtime::PickResult& pick,
     for (int k = 0; k <= steps; ++k) {
       const double local = duration * double(k) / steps;
       const double t = segment.start + local;
-      const JointVector q = JointsAt(segment, local);
-      const bool holding = t >= t_close && t < t_release;
-      const runtime::RobotModel& arm = holding ? closed : open;
-      arm.BodyPoses(q, &X_BL);
+      const JointVector q = runtime::JointsAt(segment, local);
+      open.BodyPoses(q, &X_BL);
       std::vector<Eigen::Isometry3d> frame;
       for (int b = 0; b < arm_bodies; ++b) frame.push_back(X_WB * X_BL[b]);
       for (int b = gripper_begin; b < arm_bodies; ++b) frame.push_back(X_WB * X_BL[b]);
-      const Eigen::Isometry3d X_WG = X_WB * arm.TcpPose(q);
+      const Eigen::Isometry3d X_WG = X_WB * open.TcpPose(q);
       frame.push_back(X_WG * X_GO);
       animation.times.push_back(t);
       animation.poses_W.push_back(std::move(frame));
-      animation.states.push_back(holding ? 1 : 0);
+      animation.states.push_back(holding(t) ? 1 : 0);
       const Eigen::Vector3f p = X_WG.translation().cast<float>();
       if (k > 0) {
         tcp_lines.insert(tcp_lines.end(), {previous, p});
@@ -161,11 +152,8 @@ void AddArmMotion(const PickReportInput& input, const runtime::PickResult& pick,
       previous = p;
     }
     // A ghost of the arm where the segment ends.
-    const JointVector q_end = segment.joints.back();
-    const double t_end = segment.start + duration;
-    const runtime::RobotModel& arm = t_end >= t_close && t_end < t_release ? closed : open;
-    arm.BodyPoses(q_end, &X_BL);
-    const std::vector<Animation::Body> bodies = ArmBodies(arm);
+    open.BodyPoses(segment.joints.back(), &X_BL);
+    const std::vector<Animation::Body>& bodies = holding(segment.start + duration) ? closed_bodies : open_bodies;
     for (std::size_t b = 0; b < bodies.size(); ++b)
       for (const BodyShape& shape : bodies[b].shapes) ghosts.AddShape(X_WB * X_BL[b], shape, colour, 0.22);
     ghosts.AddLegend(segment.name, colour);
@@ -200,20 +188,21 @@ bool IsValid(const PickReportInput& input, std::string* error) {
     if (error) *error = std::string("pick report: ") + what;
     return false;
   };
-  if (!input.scan) return fail("no scan");
+  if (!input.request || !input.request->scan) return fail("no request or no scan");
   if (!input.pick) return fail("no pick result");
-  if (!input.robot) return fail("no robot");
-  const runtime::RecognitionResult& recognition = input.recognition ? *input.recognition : input.pick->recognition;
+  if (!input.request->robot) return fail("no robot");
+  const runtime::RecognitionResult& recognition = RecognitionOf(input);
   for (const runtime::RecognizedObject& o : recognition.objects)
-    if (o.database >= input.databases.size() || !input.databases[o.database])
+    if (o.database >= input.request->databases.size() || !input.request->databases[o.database])
       return fail("a recognised object's database is missing");
   if (input.pick->object >= int(recognition.objects.size())) return fail("the picked object is not among the recognised");
   return true;
 }
 
 View PickView(const PickReportInput& input, const std::string& name) {
+  const runtime::PickRequest& request = *input.request;
   const runtime::PickResult& pick = *input.pick;
-  const runtime::RecognitionResult& recognition = input.recognition ? *input.recognition : pick.recognition;
+  const runtime::RecognitionResult& recognition = RecognitionOf(input);
   View view;
   view.name = name;
   view.description = pick ? "Picked rank " + std::to_string(pick.grasp.object_rank) + " (" +
@@ -223,12 +212,12 @@ View PickView(const PickReportInput& input, const std::string& name) {
   // W's origin is the box floor's centre: look into the box from above, from
   // the side away from the robot (the default world's arm stands at -y).
   const Eigen::Vector3d towards_camera =
-      input.world.X_WB.translation().y() <= 0 ? Eigen::Vector3d(0.35, 0.9, 1.5) : Eigen::Vector3d(0.35, -0.9, 1.5);
-  view.LookAt(Eigen::Vector3d(0, -0.1, 0.3 * input.world.box.wall_height), towards_camera, 1.45);
+      request.world.X_WB.translation().y() <= 0 ? Eigen::Vector3d(0.35, 0.9, 1.5) : Eigen::Vector3d(0.35, -0.9, 1.5);
+  view.LookAt(Eigen::Vector3d(0, -0.1, 0.3 * request.world.box.wall_height), towards_camera, 1.45);
 
   // The scan: points on recognised objects in their model's colour, the rest grey.
   std::vector<Eigen::Vector3f> points_W;
-  runtime::WorldPoints(*input.scan, &points_W);
+  runtime::WorldPoints(*request.scan, &points_W);
   std::vector<int> owner(points_W.size(), -1);
   for (std::size_t k = 0; k < recognition.objects.size(); ++k)
     for (int i : recognition.objects[k].support)
@@ -259,10 +248,10 @@ View PickView(const PickReportInput& input, const std::string& name) {
 
   Layer& objects = view.AddLayer("recognised objects");
   Layer& labels = view.AddLayer("object labels");
-  std::vector<bool> legend_done(input.databases.size(), false);
+  std::vector<bool> legend_done(request.databases.size(), false);
   for (std::size_t k = 0; k < recognition.objects.size(); ++k) {
     const runtime::RecognizedObject& o = recognition.objects[k];
-    const schema::ArtifactView& artifact = input.databases[o.database]->artifact();
+    const schema::ArtifactView& artifact = request.databases[o.database]->artifact();
     const Colour colour = ModelColour(o.database);
     detail::AddPrimitives(&objects, o.X_WO, artifact.primitives, colour, int(k) == pick.object ? 0.8 : 0.5);
     labels.AddLabel(o.X_WO.translation() + Eigen::Vector3d(0, 0, 0.04),
@@ -292,7 +281,7 @@ View PickView(const PickReportInput& input, const std::string& name) {
       if (fate == CandidateStages()[s].removed_by) {
         ++counts[s];
         if (s == 0 && !input.draw_from_below) continue;
-        const Gripper& gripper = input.databases[recognition.objects[c.object].database]->artifact().gripper;
+        const Gripper& gripper = request.databases[recognition.objects[c.object].database]->artifact().gripper;
         detail::AddGripperOutline(gripper, c.X_WG, c.opening > 0 ? c.opening : gripper.ApproachOpening(c.width),
                                   &by_stage[s]);
       }
@@ -308,7 +297,7 @@ View PickView(const PickReportInput& input, const std::string& name) {
 
   if (pick) {
     const runtime::RecognizedObject& object = recognition.objects[std::size_t(pick.object)];
-    const runtime::Database& db = *input.databases[object.database];
+    const runtime::Database& db = *request.databases[object.database];
     const Gripper& gripper = db.artifact().gripper;
     Layer& chosen = view.AddLayer("chosen grasp and pre-grasp");
     detail::AddGripperBoxes(&chosen, gripper, pick.grasp.X_WG, pick.grasp.opening, kChosen, 0.55);
@@ -322,7 +311,7 @@ View PickView(const PickReportInput& input, const std::string& name) {
 
     std::vector<char> scratch;
     const runtime::HeightMap map =
-        runtime::TargetHeightMap(points_W, object, db, input.world, input.options, &scratch);
+        runtime::TargetHeightMap(points_W, object, db, request.world, request.options, &scratch);
     Layer& height = view.AddLayer("height map around the target", false);
     AddHeightMap(map, 0.0, &height);  // z = 0: the box floor
     AddArmMotion(input, pick, recognition, &view);
@@ -330,7 +319,7 @@ View PickView(const PickReportInput& input, const std::string& name) {
 
   Layer& box = view.AddLayer("transport box");
   Layer& table = view.AddLayer("table", false);
-  const std::vector<runtime::OrientedBox> solids = input.world.box.Solids();
+  const std::vector<runtime::OrientedBox> solids = request.world.box.Solids();
   // Solids() ends with the table top, which would fill the view.
   for (std::size_t i = 0; i < solids.size(); ++i)
     (i + 1 < solids.size() ? box : table).AddBox(solids[i].X_WB, 2 * solids[i].half_extents, "#8a7358", 0.3);
@@ -338,14 +327,14 @@ View PickView(const PickReportInput& input, const std::string& name) {
   table.AddLegend("table top", "#8a7358");
   Layer& frame = view.AddLayer("world frame W", false);
   frame.AddAxes(Eigen::Isometry3d::Identity(), 0.2);
-  frame.AddAxes(input.world.X_WB, 0.15);
+  frame.AddAxes(request.world.X_WB, 0.15);
   frame.AddLegend("W and the robot base", "#ffffff");
 
   // Tables.
   Table& timing = view.tables.emplace_back();
   timing.title = "Stage timings (ms)";
   timing.columns = {"recognition", "collision-free grasps", "selection", "IK", "planning", "pick total"};
-  const double recognition_ms = input.recognition_ms > 0 ? input.recognition_ms : pick.recognition_ms;
+  const double recognition_ms = request.recognition ? recognition.timings.total : pick.recognition_ms;
   timing.rows.push_back({recognition_ms > 0 ? Fixed(recognition_ms, 1) : "-",
                          Fixed(pick.timings.collision_free, 1), Fixed(pick.timings.selection, 1),
                          Fixed(pick.timings.ik, 1), Fixed(pick.timings.planning, 1), Fixed(pick.timings.total, 1)});

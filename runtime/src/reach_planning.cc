@@ -57,6 +57,22 @@ bool SeedOmplOnce(uint32_t seed) {
   return used == seed;
 }
 
+JointVector JointsAt(const TimedPath& path, double t) {
+  if (t <= 0) return path.joints.front();
+  if (t >= path.duration()) return path.joints.back();
+  const size_t k = size_t(std::upper_bound(path.times.begin(), path.times.end(), t) - path.times.begin());
+  const double span = path.times[k] - path.times[k - 1];
+  const double a = span > 0 ? (t - path.times[k - 1]) / span : 1.0;
+  return path.joints[k - 1] + a * (path.joints[k] - path.joints[k - 1]);
+}
+
+JointVector JointsAt(const std::vector<TimedPath>& segments, double t) {
+  const TimedPath* current = &segments.front();
+  for (const TimedPath& s : segments)
+    if (s.start <= t) current = &s;
+  return JointsAt(*current, t - current->start);
+}
+
 void TimeParameterize(const RobotModel& robot, TimedPath* path) {
   path->times.assign(path->joints.size(), 0.0);
   for (size_t i = 1; i < path->joints.size(); ++i) {

@@ -318,14 +318,8 @@ int Pick(const Args& a) {
   std::vector<std::pair<std::string, std::string>> files = {{a.out, out.dump(1) + "\n"}};
   if (!a.report.empty()) {
     graspdb::report::PickReportInput input;
-    input.scan = &scan;
-    input.recognition = &rec;
-    input.databases = req.databases;
-    input.robot = &robot;
-    input.world = world;
-    input.options = req.options;
+    input.request = &req;
     input.pick = &r;
-    input.recognition_ms = rec.timings.total;
     if (!graspdb::report::PrepareOutputPath(a.report, &error)) throw Failure{error};
     files.emplace_back(a.report, graspdb::report::RenderHtml(graspdb::report::PickReport(input, a.scan)));
   }

@@ -163,7 +163,9 @@ ClearReport ClearBoxes(const ClearRequest& request) {
       pr.failure_model = &failures;
       pr.workspace = &pick_workspace;
       const runtime::PickResult pick = runtime::Pick(pr);
-      auto attempt_done = [&](const std::string& outcome) {
+      // `also_log`: the log says the same, "run R: " + outcome.
+      auto attempt_done = [&](const std::string& outcome, bool also_log = false) {
+        if (also_log && request.log) request.log("run " + std::to_string(run) + ": " + outcome);
         if (!request.on_attempt) return;
         ClearAttempt a;
         a.run = run;
@@ -171,10 +173,8 @@ ClearReport ClearBoxes(const ClearRequest& request) {
         a.objects = r.objects;
         a.present_after = Present(*scene);
         a.outcome = outcome;
-        a.scan = &cloud;
-        a.recognition = &recognition;
+        a.request = &pr;
         a.pick = &pick;
-        a.databases = databases;
         request.on_attempt(a);
       };
       if (!pick) {
@@ -199,9 +199,7 @@ ClearReport ClearBoxes(const ClearRequest& request) {
       const int target = MatchTruth(*scene, picked.model, picked.X_WO, request.match_distance);
       if (target < 0) {
         ++r.wrong_objects;
-        if (request.log)
-          request.log("run " + std::to_string(run) + ": picked a " + picked.model + " that is not there");
-        attempt_done("picked a " + picked.model + " that is not there");
+        attempt_done("picked a " + picked.model + " that is not there", /*also_log=*/true);
         continue;
       }
       // The independent check, with the gripper opened as the pick opened it.
@@ -211,8 +209,7 @@ ClearReport ClearBoxes(const ClearRequest& request) {
       const MotionCheckResult check = CheckMotion(*scene, target, robot, X_WB, pick.segments);
       if (check.colliding) {
         ++r.colliding_plans;
-        if (request.log) request.log("run " + std::to_string(run) + ": colliding plan (" + check.contact + ")");
-        attempt_done("colliding plan (" + check.contact + ")");
+        attempt_done("colliding plan (" + check.contact + ")", /*also_log=*/true);
         continue;
       }
       ClearPick p;
@@ -310,19 +307,14 @@ Summary Summarise(const ClearReport& report) {
   return s;
 }
 
-std::string Fixed(double v, int digits) {
-  std::ostringstream o;
-  o.setf(std::ios::fixed);
-  o.precision(digits);
-  o << v;
-  return o.str();
-}
+using report::Fixed;  // every value here is finite: medians of none are 0
 
 }  // namespace
 
 ClearTable MakeClearTable(const ClearReport& report) {
   const bool physics = report.execute == "physics";
-  ClearTable table;
+  ClearTable result;
+  report::Table& table = result.table;
   table.title = "Box clearing: " + report.objects + " (execution: " + report.execute +
                 (report.errors.empty() ? "" : "; injected errors: " + report.errors) + ")";
   table.columns = {"run", "objects", "cleared", "detected / present per scan", "grasp selection (s, median)",
@@ -353,12 +345,13 @@ ClearTable MakeClearTable(const ClearReport& report) {
          << Fixed(s.executed ? 100.0 * s.successes / s.executed : 0.0, 1) << " %), " << s.disturbances
          << " disturbances, " << s.lost << " objects lost, " << s.second_arm << " picks by the second arm";
   line << ".";
-  table.summary = line.str();
-  return table;
+  result.summary = line.str();
+  return result;
 }
 
 std::string ClearTableMarkdown(const ClearReport& report) {
-  const ClearTable table = MakeClearTable(report);
+  const ClearTable clear = MakeClearTable(report);
+  const report::Table& table = clear.table;
   std::ostringstream md;
   md << "# " << table.title << "\n\n|";
   for (const std::string& c : table.columns) md << " " << c << " |";
@@ -370,7 +363,7 @@ std::string ClearTableMarkdown(const ClearReport& report) {
     for (const std::string& cell : row) md << " " << cell << " |";
     md << "\n";
   }
-  md << "\n" << table.summary << "\n";
+  md << "\n" << clear.summary << "\n";
   return md.str();
 }
 

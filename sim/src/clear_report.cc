@@ -4,27 +4,21 @@
 
 namespace graspdb::sim {
 
-ClearReportBuilder::ClearReportBuilder(const ClearRequest& request, std::size_t max_points_per_view)
-    : request_(request), max_points_(max_points_per_view) {}
+ClearReportBuilder::ClearReportBuilder(std::size_t max_points_per_view) : max_points_(max_points_per_view) {}
 
 void ClearReportBuilder::Add(const ClearAttempt& attempt) {
-  if (!attempt.pick || !attempt.scan || !attempt.recognition) return;
+  if (!attempt.pick || !attempt.request || !attempt.request->recognition) return;
   const runtime::PickResult& pick = *attempt.pick;
+  const runtime::RecognitionResult& recognition = *attempt.request->recognition;
   report::PickReportInput input;
-  input.scan = attempt.scan;
-  input.recognition = attempt.recognition;
-  input.databases = attempt.databases;
-  input.robot = request_.robot;
-  input.world = request_.world;
-  input.options = request_.pick;
+  input.request = attempt.request;
   input.pick = &pick;
-  input.recognition_ms = attempt.recognition->timings.total;
   input.max_points = max_points_;
   input.frame_rate = 10;           // a hundred views: keep each small
   input.draw_from_below = false;  // most candidates, and off by default anyway
   std::string error;
   if (!report::IsValid(input, &error)) return;
-  const std::string model = pick ? attempt.recognition->objects[std::size_t(pick.object)].model : "-";
+  const std::string model = pick ? recognition.objects[std::size_t(pick.object)].model : "-";
   const std::string name = "run " + std::to_string(attempt.run) + " · attempt " + std::to_string(attempt.attempt) +
                            " · " + model + " · " + attempt.outcome;
   report::View view = report::PickView(input, name);
@@ -39,12 +33,10 @@ void ClearReportBuilder::Add(const ClearAttempt& attempt) {
 report::Document ClearReportBuilder::Finish(const ClearReport& clear) {
   report::Document doc;
   const ClearTable table = MakeClearTable(clear);
-  doc.title = "graspdb " + table.title;
+  doc.title = "graspdb " + table.table.title;
   doc.subtitle = table.summary;
-  report::Table& runs = doc.tables.emplace_back();
+  report::Table& runs = doc.tables.emplace_back(table.table);
   runs.title = "Runs (Table 1 of the paper)";
-  runs.columns = table.columns;
-  runs.rows = table.rows;
   report::Table& attempts = doc.tables.emplace_back();
   attempts.title = "Attempts (pick one in the view selector)";
   attempts.columns = {"run", "attempt", "model", "rank", "outcome", "left in the box", "selection ms", "planning ms"};

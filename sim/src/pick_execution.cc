@@ -11,22 +11,6 @@
 namespace graspdb::sim {
 namespace {
 
-// The joints the plan commands at time t (s on the plan's clock): linear
-// between waypoints, standing at the last waypoint between segments.
-runtime::JointVector JointsAt(const std::vector<runtime::TimedPath>& segments, double t) {
-  const runtime::TimedPath* current = &segments.front();
-  for (const runtime::TimedPath& s : segments)
-    if (s.start <= t) current = &s;
-  const runtime::TimedPath& s = *current;
-  const double local = t - s.start;
-  if (local <= 0) return s.joints.front();
-  if (local >= s.duration()) return s.joints.back();
-  const size_t k = size_t(std::upper_bound(s.times.begin(), s.times.end(), local) - s.times.begin());
-  const double span = s.times[k] - s.times[k - 1];
-  const double a = span > 0 ? (local - s.times[k - 1]) / span : 1.0;
-  return s.joints[k - 1] + a * (s.joints[k] - s.joints[k - 1]);
-}
-
 const runtime::TimedPath* Find(const std::vector<runtime::TimedPath>& segments, const std::string& name) {
   for (const runtime::TimedPath& s : segments)
     if (s.name == name) return &s;
@@ -95,7 +79,7 @@ ExecutionResult ExecutePick(Scene* scene, int target, const runtime::RobotModel&
   double held_since = -1, last_held = -1;
   bool lift_measured = false;
   for (double t = 0; t < end; t += dt) {
-    const runtime::JointVector q = JointsAt(pick.segments, std::min(t, release));
+    const runtime::JointVector q = runtime::JointsAt(pick.segments, std::min(t, release));
     const Eigen::Isometry3d X_WG = X_WB * robot.TcpPose(q);
     for (; next_event < pick.gripper.size() && pick.gripper[next_event].t <= t; ++next_event) {
       const runtime::GripperEvent& e = pick.gripper[next_event];

@@ -230,7 +230,7 @@ int Clear(int argc, char** argv) {
     if (!quiet) std::cerr << "graspsim: " << m << "\n";
   };
   std::optional<graspdb::sim::ClearReportBuilder> views;
-  if (!report_path.empty()) views.emplace(request);
+  if (!report_path.empty()) views.emplace();
   request.on_attempt = [&](const graspdb::sim::ClearAttempt& a) {
     if (views) views->Add(a);
     const double in_run = a.objects ? double(a.objects - a.present_after) / a.objects : 1.0;

@@ -13,15 +13,12 @@
 
 namespace graspdb::report {
 
+// The pick as it was asked for and what came of it: the report draws the
+// request's scan, databases, robot, world and options (its recognition, or
+// the pick's own when the pick recognised), and the result.
 struct PickReportInput {
-  const runtime::ScanCloud* scan = nullptr;                 // the cloud in C with its X_WC
-  const runtime::RecognitionResult* recognition = nullptr;  // the objects picked from; null: pick->recognition
-  std::vector<const runtime::Database*> databases;          // as given to the pick
-  const runtime::RobotModel* robot = nullptr;               // the arm as given to the pick (no gripper)
-  runtime::PickWorld world;
-  runtime::PickOptions options;
+  const runtime::PickRequest* request = nullptr;
   const runtime::PickResult* pick = nullptr;
-  double recognition_ms = 0;  // when recognition ran outside Pick; 0: Pick's own time, if it recognised
   std::size_t max_points = 60000;  // scan points drawn, thinned evenly beyond this
   double frame_rate = 25;          // animation frames per second of the plan
   bool draw_from_below = true;     // the candidates removed first (most of them; their layer starts hidden)

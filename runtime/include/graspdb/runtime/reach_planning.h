@@ -50,6 +50,13 @@ struct TimedPath {
   double duration() const { return times.empty() ? 0.0 : times.back(); }
 };
 
+// The joints a plan commands at time t: linear between waypoints (close to
+// the trapezoidal profile below for waypoints a few degrees apart). For one
+// path, t is from its own start; for a plan's segments, on the plan's clock,
+// standing at a segment's last waypoint until the next segment begins.
+JointVector JointsAt(const TimedPath& path, double t);
+JointVector JointsAt(const std::vector<TimedPath>& segments, double t);
+
 // Stops at every waypoint; between two, each joint follows a trapezoidal
 // (or triangular) velocity profile stretched to the slowest joint's time.
 void TimeParameterize(const RobotModel& robot, TimedPath* path);

@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "graspdb/report/html_report.h"
 #include "graspdb/runtime/pick.h"
 #include "graspdb/sim/pick_execution.h"
 #include "graspdb/sim/scene.h"
@@ -31,18 +32,16 @@ struct PoseError {
   bool any() const { return metres > 0 || radians > 0; }
 };
 
-// One attempt of a run, as it ended: what was scanned and recognised, the
-// pick, and what came of it. Handed to ClearRequest::on_attempt; the
-// pointers live only during the call.
+// One attempt of a run, as it ended: the pick as asked for (its scan and
+// recognition included), its result, and what came of it. Handed to
+// ClearRequest::on_attempt; the pointers live only during the call.
 struct ClearAttempt {
-  int run = 0, attempt = 0;               // both from 1
-  int objects = 0;                        // in the box when the run began
-  int present_after = 0;                  // in the box after this attempt
-  std::string outcome;                    // "held", "teleported", "grasp failed: ...", "colliding plan", ...
-  const runtime::ScanCloud* scan = nullptr;
-  const runtime::RecognitionResult* recognition = nullptr;
+  int run = 0, attempt = 0;  // both from 1
+  int objects = 0;           // in the box when the run began
+  int present_after = 0;     // in the box after this attempt
+  std::string outcome;       // "held and carried out", "grasp failed: ...", "colliding plan (...)", ...
+  const runtime::PickRequest* request = nullptr;
   const runtime::PickResult* pick = nullptr;
-  std::vector<const runtime::Database*> databases;  // indexed as the recognition's objects
 };
 
 struct ClearRequest {
@@ -103,17 +102,15 @@ struct ClearReport {
 // Throws SimError on bad requests (no robot, unknown models, no database).
 ClearReport ClearBoxes(const ClearRequest& request);
 
-// The Table-1-style table, and the JSON of every run with a summary.
 // The Table-1-style rows, one per run, and the summary sentence under them:
 // what ClearTableMarkdown prints and the HTML report shows.
 struct ClearTable {
-  std::string title;
-  std::vector<std::string> columns;
-  std::vector<std::vector<std::string>> rows;
+  report::Table table;
   std::string summary;
 };
 ClearTable MakeClearTable(const ClearReport& report);
 
+// The Table-1-style table, and the JSON of every run with a summary.
 std::string ClearTableMarkdown(const ClearReport& report);
 std::string ClearTableJson(const ClearReport& report);
 

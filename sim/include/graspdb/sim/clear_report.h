@@ -13,15 +13,13 @@ namespace graspdb::sim {
 
 class ClearReportBuilder {
  public:
-  // `request` must outlive the builder (its robot, world and options are used).
-  explicit ClearReportBuilder(const ClearRequest& request, std::size_t max_points_per_view = 12000);
+  explicit ClearReportBuilder(std::size_t max_points_per_view = 12000);
 
   void Add(const ClearAttempt& attempt);  // the attempt's view, named "run R · attempt A · model · outcome"
   std::size_t views() const { return views_.size(); }
   report::Document Finish(const ClearReport& report);
 
  private:
-  const ClearRequest& request_;
   std::size_t max_points_;
   std::vector<report::View> views_;
   std::vector<std::vector<std::string>> attempt_rows_;
