@@ -22,11 +22,7 @@ for name in dumbbell pipe_tee pipe_elbow can box; do dbs+=(--db "$repo/databases
     --robot "$repo/models/robots/iiwa14_graspdb.urdf" --world "$repo/models/worlds/box_side.json" \
     -o pick.json --report pick.html >/dev/null &&
   "$repo/build/compiler/graspc" report databases/pipe_tee.graspdb -o model.html >/dev/null)
-shoot() {
-  chromium --headless --no-sandbox --disable-gpu --use-angle=swiftshader --enable-unsafe-swiftshader \
-    --window-size=1400,900 --virtual-time-budget=15000 --user-data-dir="$tmp/profile" \
-    --screenshot="$2" "file://$1" >/dev/null 2>&1
-}
+shoot() { "$repo/scripts/headless_chromium.sh" --screenshot="$2" "file://$1" >/dev/null 2>&1; }
 shoot "$tmp/pick.html" "$repo/docs/images/pick_report.png"
 shoot "$tmp/model.html" "$repo/docs/images/model_report.png"
 echo "wrote docs/images/pile_depth.png, pile_labels.png, pick_report.png and model_report.png"

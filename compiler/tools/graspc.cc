@@ -190,7 +190,6 @@ int Build(int argc, char** argv) {
       ++failures;
     }
   }
-  progress.Update(double(catalog.models.size()));
   progress.Clear();
   return failures ? kExitError : 0;
 }

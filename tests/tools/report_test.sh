@@ -20,10 +20,9 @@ need_chromium() {
 # 3D canvas with both drawn and background pixels, and a screenshot of it.
 browse() {
   local page=$1 shot=$2 fragment=${3:-}
-  local flags=(--headless --no-sandbox --disable-gpu --use-angle=swiftshader --enable-unsafe-swiftshader
-               --window-size=1400,900 --virtual-time-budget=15000 --user-data-dir="$work/profile"
-               --enable-logging=stderr --v=0)
-  timeout 180 chromium "${flags[@]}" --dump-dom "file://$page$fragment" >dom.html 2>browser.log || fail "chromium --dump-dom failed"
+  local chromium=("$src/scripts/headless_chromium.sh" --enable-logging=stderr --v=0)
+  export GRASPDB_CHROMIUM_PROFILE=$work/profile
+  timeout 180 "${chromium[@]}" --dump-dom "file://$page$fragment" >dom.html 2>browser.log || fail "chromium --dump-dom failed"
   # Every console line counts, except WebGL's own performance notes (the
   # readPixels of the render check stalls SwiftShader, and Chromium says so).
   grep ":CONSOLE" browser.log | grep -v "GL Driver Message (OpenGL, Performance" >console.txt
@@ -42,7 +41,7 @@ assert drawn > 0.02 * canvas, f"only {drawn} of {canvas} pixels drawn"
 assert background > 0.02 * canvas, f"only {background} of {canvas} pixels are background"
 print(f"{sys.argv[1]}: {drawn} of {canvas} canvas pixels drawn")
 PY
-  timeout 180 chromium "${flags[@]}" --screenshot="$shot" "file://$page$fragment" >/dev/null 2>>browser.log ||
+  timeout 180 "${chromium[@]}" --screenshot="$shot" "file://$page$fragment" >/dev/null 2>>browser.log ||
     fail "chromium --screenshot failed"
   python3 - "$shot" <<'PY' || fail "no screenshot"
 import struct, sys
