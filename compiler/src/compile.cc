@@ -16,6 +16,7 @@
 #include "graspdb/compiler/surface_sampling.h"
 #include "graspdb/runtime/primitive_detection.h"
 #include "graspdb/runtime/primitive_graph.h"
+#include "graspdb/schema/writer.h"
 
 #ifndef GRASPDB_VERSION
 #error "GRASPDB_VERSION must be defined by the build"
@@ -299,10 +300,11 @@ Artifact CompileMesh(const TriangleMesh& mesh, const Gripper& gripper, const Com
   for (const auto& [k, v] : input_meta)
     if (k.size() > 7 && k.compare(k.size() - 7, 7, ".sha256") == 0) inputs += k + "=" + v + "\n";
   m.emplace_back("inputs.sha256", Sha256Hex(inputs));
-  m.emplace_back("detect.epsilon", Exact(det.epsilon));
-  m.emplace_back("detect.normal_angle", Exact(det.normal_angle));
-  m.emplace_back("detect.facet_sag", Exact(report->facet_sag));
-  m.emplace_back("detect.roughness", Exact(report->roughness));
+  // Derived from the mesh through libm: canonical like every stored value.
+  m.emplace_back("detect.epsilon", Exact(schema::CanonicalF64(det.epsilon)));
+  m.emplace_back("detect.normal_angle", Exact(schema::CanonicalF64(det.normal_angle)));
+  m.emplace_back("detect.facet_sag", Exact(schema::CanonicalF64(report->facet_sag)));
+  m.emplace_back("detect.roughness", Exact(schema::CanonicalF64(report->roughness)));
   m.emplace_back("stats.coverage", Fixed(report->coverage, 4));
   m.emplace_back("stats.grasps_colliding", std::to_string(report->grasps.colliding));
   m.emplace_back("stats.grasps_sampled", std::to_string(report->grasps.sampled));

@@ -2,7 +2,19 @@
 // in reader.cc because every decoded field is checked there.
 #include "codec.h"
 
+#include "graspdb/schema/writer.h"
+
 namespace graspdb::schema::codec {
+
+void Encoder::F32(float v) {
+  const float c = CanonicalF32(v);
+  Put(&c, 4);
+}
+
+void Encoder::F64(double v) {
+  const double c = CanonicalF64(v);
+  Put(&c, 8);
+}
 
 void Encoder::Pose(const Eigen::Isometry3d& X) {
   // The top three rows of the 4x4 matrix, row-major: exact in both

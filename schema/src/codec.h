@@ -15,8 +15,9 @@ class Encoder {
  public:
   explicit Encoder(std::vector<unsigned char>* out) : out_(out) {}
   void U32(uint32_t v) { Put(&v, 4); }
-  void F32(float v) { Put(&v, 4); }
-  void F64(double v) { Put(&v, 8); }
+  // Floating-point fields are stored canonical (CanonicalF32, CanonicalF64).
+  void F32(float v);
+  void F64(double v);
   void Vec3(const Eigen::Vector3d& v) {
     for (int i = 0; i < 3; ++i) F64(v[i]);
   }

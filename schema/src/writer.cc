@@ -2,6 +2,7 @@
 #include "graspdb/schema/writer.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "codec.h"
 #include "graspdb/schema/checksum.h"
@@ -29,6 +30,17 @@ Section FixedSection(uint32_t tag, uint32_t record_size, const std::vector<T>& i
 }
 
 }  // namespace
+
+double CanonicalF64(double value) {
+  // Below 1e5, value * 1e10 < 2^53: the product, its rounding to a whole
+  // number and the division are exact IEEE operations, the same on every
+  // machine, and applying them twice changes nothing.
+  constexpr double kScale = 1e10;
+  if (std::isfinite(value) && std::abs(value) < 1e5) value = std::round(value * kScale) / kScale;
+  return value == 0.0 ? 0.0 : value;
+}
+
+float CanonicalF32(float value) { return value == 0.0f ? 0.0f : value; }
 
 bool SerializeArtifact(const Artifact& artifact, std::vector<unsigned char>* bytes, std::string* error) {
   using namespace layout;

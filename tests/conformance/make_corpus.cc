@@ -1,6 +1,7 @@
 // Writes the conformance corpus of tests/conformance/ from code:
 //   make_conformance_corpus tests/conformance
-// Run it only when the format changes on purpose (and bump the version).
+// Run it only when the bytes the writer produces change on purpose (a change
+// of the layout also bumps the format version, FORMAT.md).
 #include <fstream>
 #include <iostream>
 

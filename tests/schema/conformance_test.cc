@@ -28,7 +28,7 @@ TEST(ConformanceTest, MinimalCaseBytesMatchTheCorpus) {
   ASSERT_FALSE(golden.empty()) << "missing " << kCorpus
                                << "minimal.graspdb (regenerate: build/tests/make_conformance_corpus tests/conformance)";
   EXPECT_EQ(std::string(bytes.begin(), bytes.end()), golden)
-      << "the encoding changed: if on purpose, bump the format version and regenerate the corpus";
+      << "the encoding changed: if on purpose, regenerate the corpus (and bump the format version if the layout changed)";
 }
 
 TEST(ConformanceTest, MinimalCaseDumpMatchesTheCorpus) {

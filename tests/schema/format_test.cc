@@ -43,7 +43,10 @@ TEST(FormatTest, DecodedValuesEqualTheOriginal) {
   ASSERT_EQ(b.primitives.size(), 2u);
   EXPECT_EQ(b.primitives[1].radius, 0.02);
   EXPECT_EQ(b.primitives[0].polygon.size(), 4u);
-  EXPECT_TRUE(b.grasps[1].X_OG.isApprox(a.grasps[1].X_OG, 0));
+  // Stored canonical (FORMAT.md): cos(pi/2) = 6e-17 comes back as 0.
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c)
+      EXPECT_EQ(b.grasps[1].X_OG.matrix()(r, c), CanonicalF64(a.grasps[1].X_OG.matrix()(r, c))) << r << "," << c;
   EXPECT_EQ(b.surface[3].normal, a.surface[3].normal);
   EXPECT_EQ(b.distance_grid.values, a.distance_grid.values);
   EXPECT_EQ(b.Meta("name"), "test_object");
@@ -69,6 +72,49 @@ TEST(FormatTest, MetaIsSortedWhateverTheInputOrder) {
   Artifact a = MakeMinimalArtifact();
   std::reverse(a.meta.begin(), a.meta.end());
   EXPECT_EQ(Serialize(a), Serialize(MakeMinimalArtifact()));
+}
+
+// The same artifact computed on two machines: one gives -0.0 where the
+// other gives +0.0, and values one unit in the last place apart (glibc's
+// FMA and non-FMA code paths of sin and cos). Both must store the same bytes.
+TEST(FormatTest, ValuesThatDifferOnlyInTheirLastBitsGiveTheSameBytes) {
+  Artifact a = MakeMinimalArtifact();
+  Artifact b = a;
+  auto next = [](double v) { return std::nextafter(v, 2 * v + 1); };
+  a.symmetries[0].axis = Eigen::Vector3d(0.0, 0.0, 1.0);
+  b.symmetries[0].axis = Eigen::Vector3d(-0.0, -0.0, next(1.0));
+  a.primitives[1].position.x() = 0.0;
+  b.primitives[1].position.x() = -0.0;
+  a.primitives[1].radius = 0.0123456789012345;
+  b.primitives[1].radius = next(a.primitives[1].radius);
+  a.grasps[0].width = 0.0412345678901234;
+  b.grasps[0].width = std::nextafter(a.grasps[0].width, 0.0);
+  a.edges[0].distance = 1e-17;  // a zero computed with round-off on one machine
+  b.edges[0].distance = -1e-17;
+  a.surface[0].position.x() = 0.0f;
+  b.surface[0].position.x() = -0.0f;
+  ASSERT_NE(std::signbit(b.symmetries[0].axis.x()), std::signbit(a.symmetries[0].axis.x()));
+  EXPECT_EQ(Serialize(a), Serialize(b));
+  // And the stored zero is +0.0: no byte of its f64 is set.
+  ArtifactView view;
+  const std::vector<unsigned char> bytes = Serialize(b);
+  ASSERT_TRUE(ParseArtifact(bytes.data(), bytes.size(), {}, &view));
+  EXPECT_FALSE(std::signbit(view.symmetries[0].axis.x()));
+  EXPECT_FALSE(std::signbit(view.primitives[1].position.x()));
+  EXPECT_FALSE(std::signbit(view.surface[0].position.x()));
+  EXPECT_EQ(view.edges[0].distance, 0.0);
+}
+
+TEST(FormatTest, CanonicalValuesKeepShortDecimalsAndAreStable) {
+  for (double v : {0.085, 0.01, -0.02, 1.0, 0.123456789, 250.5, 0.0})
+    EXPECT_EQ(CanonicalF64(v), v) << v;  // what a person typed is stored as typed
+  for (double v : {0.1234567890123456, -3.14159265358979, 1e-11, 7.77e4})
+    EXPECT_EQ(CanonicalF64(CanonicalF64(v)), CanonicalF64(v)) << v;
+  EXPECT_NEAR(CanonicalF64(M_PI), M_PI, 0.5e-10);
+  EXPECT_FALSE(std::signbit(CanonicalF64(-0.0)));
+  EXPECT_FALSE(std::signbit(CanonicalF64(-4e-11)));  // rounds to zero: +0.0
+  EXPECT_EQ(CanonicalF64(1e6 + 1e-9), 1e6 + 1e-9);     // beyond 1e5: kept as it is
+  EXPECT_FALSE(std::signbit(CanonicalF32(-0.0f)));
 }
 
 TEST(FormatTest, EmptyFileIsTruncated) {
