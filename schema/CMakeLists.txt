@@ -6,6 +6,7 @@ graspdb_add_library(graspdb_schema EXPORT_NAME schema SOURCES
   src/codec.cc
   src/diff.cc
   src/dump.cc
+  src/file_format.cc
   src/file_io.cc
   src/reader.cc
   src/types.cc

@@ -143,8 +143,10 @@ std::string DumpText(const Artifact& a, const DumpOptions& options) {
 
 std::string DumpJson(const Artifact& a) {
   std::string o = "{\n";
-  o += "  \"format\": \"" + std::to_string(layout::kMajorVersion) + "." + std::to_string(layout::kMinorVersion) +
-       "\",\n";
+  // The dump's own format (docs/FILES.md), then the artifact's.
+  o += "  \"format\": \"" + kArtifactDumpFormat.ToString() + "\",\n";
+  o += "  \"artifact_version\": \"" + std::to_string(layout::kMajorVersion) + "." +
+       std::to_string(layout::kMinorVersion) + "\",\n";
   MetaEntries meta = a.meta;
   std::sort(meta.begin(), meta.end());
   o += "  \"meta\": {";

@@ -9,6 +9,7 @@
 
 #include "codec.h"
 #include "graspdb/schema/checksum.h"
+#include "graspdb/schema/enum_names.h"
 #include "layout.h"
 
 namespace graspdb::schema {
@@ -100,8 +101,8 @@ bool IsUtf8(const std::string& s) {
 
 LoadResult DecodeMeta(const SectionRef& s, MetaEntries* meta) {
   if (s.record_size != 0)
-    return Fail(LoadStatus::kBadSection, "section META: record size " + std::to_string(s.record_size) +
-                                             ", expected 0 (variable-size entries)");
+    return Fail(LoadStatus::kBadSection,
+                "section META: record size " + std::to_string(s.record_size) + ", expected 0 (variable-size entries)");
   uint64_t pos = 0;
   meta->clear();
   for (uint32_t i = 0; i < s.record_count; ++i) {
@@ -236,7 +237,8 @@ LoadResult DecodePrimitives(const SectionRef& s, const SectionRef& poly, std::ve
         const Eigen::Vector2d& b = p.polygon[(v + 1) % polygon_count];
         const Eigen::Vector2d& c = p.polygon[(v + 2) % polygon_count];
         const Eigen::Vector2d e1 = b - a, e2 = c - b;
-        if (e1.x() * e2.y() - e1.y() * e2.x() < -1e-9 * e1.norm() * e2.norm()) return BadValue("primitive", i, "polygon is not convex and counter-clockwise");
+        if (e1.x() * e2.y() - e1.y() * e2.x() < -1e-9 * e1.norm() * e2.norm())
+          return BadValue("primitive", i, "polygon is not convex and counter-clockwise");
         twice_area += a.x() * b.y() - b.x() * a.y();
       }
       if (!(twice_area > 0)) return BadValue("primitive", i, "polygon has no area or runs clockwise");
@@ -251,8 +253,7 @@ LoadResult DecodePrimitives(const SectionRef& s, const SectionRef& poly, std::ve
   return {};
 }
 
-LoadResult DecodeEdges(const SectionRef& s, const std::vector<Primitive>& primitives,
-                       std::vector<PrimitiveEdge>* out) {
+LoadResult DecodeEdges(const SectionRef& s, const std::vector<Primitive>& primitives, std::vector<PrimitiveEdge>* out) {
   const size_t primitive_count = primitives.size();
   const PrimitiveEdge* previous = nullptr;
   return DecodeEach(
@@ -269,8 +270,8 @@ LoadResult DecodeEdges(const SectionRef& s, const std::vector<Primitive>& primit
                           "joins p" + std::to_string(e->a) + " and p" + std::to_string(e->b) + " of " +
                               std::to_string(primitive_count) + " primitives");
         if (primitives[e->a].type > primitives[e->b].type)
-      return BadValue("edge", i, "type of a must not exceed type of b");
-    if (previous && std::make_pair(previous->a, previous->b) >= std::make_pair(e->a, e->b))
+          return BadValue("edge", i, "type of a must not exceed type of b");
+        if (previous && std::make_pair(previous->a, previous->b) >= std::make_pair(e->a, e->b))
           return BadValue("edge", i, "edges are not sorted and unique by (a, b)");
         previous = e;
         if (!(e->angle >= 0 && e->angle <= M_PI + 1e-9) || !std::isfinite(e->distance) ||
@@ -337,10 +338,11 @@ LoadResult DecodeGrasps(const SectionRef& s, const std::vector<Primitive>& primi
     const PrimitiveType source = primitives[g->primitive].type;
     const bool type_ok = pair ? source == PrimitiveType::kPlane && g->secondary != g->primitive &&
                                     primitives[g->secondary].type == PrimitiveType::kPlane
-                        : g->kind == GraspKind::kSphere ? source == PrimitiveType::kSphere
-                                                        : source == PrimitiveType::kCylinder;
+                         : g->kind == GraspKind::kSphere ? source == PrimitiveType::kSphere
+                                                         : source == PrimitiveType::kCylinder;
     if (!type_ok)
-      return BadValue("grasp", i, std::string(GraspKindToString(g->kind)) + " grasp on a " + PrimitiveTypeToString(source));
+      return BadValue("grasp", i,
+                      std::string(GraspKindToString(g->kind)) + " grasp on a " + PrimitiveTypeToString(source));
     const Eigen::Isometry3d pre = g->X_OG * Eigen::Translation3d(0, 0, -gripper.pre_grasp_standoff);
     if ((pre.translation() - g->X_OPre.translation()).norm() > 1e-6 ||
         (pre.linear() - g->X_OPre.linear()).cwiseAbs().maxCoeff() > 1e-6)
@@ -399,31 +401,20 @@ LoadResult DecodeGrid(const SectionRef& h, const SectionRef& v, DistanceGridView
 }  // namespace
 
 const char* LoadStatusToString(LoadStatus status) {
-  switch (status) {
-    case LoadStatus::kOk:
-      return "ok";
-    case LoadStatus::kCannotOpen:
-      return "cannot open";
-    case LoadStatus::kTruncated:
-      return "truncated";
-    case LoadStatus::kBadMagic:
-      return "bad magic";
-    case LoadStatus::kUnsupportedVersion:
-      return "unsupported version";
-    case LoadStatus::kBadHeader:
-      return "bad header";
-    case LoadStatus::kBadDirectory:
-      return "bad section directory";
-    case LoadStatus::kChecksumMismatch:
-      return "checksum mismatch";
-    case LoadStatus::kMissingSection:
-      return "missing section";
-    case LoadStatus::kBadSection:
-      return "bad section";
-    case LoadStatus::kBadValue:
-      return "bad value";
-  }
-  return "unknown";
+  static const std::pair<LoadStatus, const char*> kNames[] = {
+      {LoadStatus::kOk, "ok"},
+      {LoadStatus::kCannotOpen, "cannot open"},
+      {LoadStatus::kTruncated, "truncated"},
+      {LoadStatus::kBadMagic, "bad magic"},
+      {LoadStatus::kUnsupportedVersion, "unsupported version"},
+      {LoadStatus::kBadHeader, "bad header"},
+      {LoadStatus::kBadDirectory, "bad section directory"},
+      {LoadStatus::kChecksumMismatch, "checksum mismatch"},
+      {LoadStatus::kMissingSection, "missing section"},
+      {LoadStatus::kBadSection, "bad section"},
+      {LoadStatus::kBadValue, "bad value"},
+  };
+  return EnumName(kNames, status);
 }
 
 std::string LoadResult::AsString() const {

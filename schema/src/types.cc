@@ -7,26 +7,10 @@
 #include <cstring>
 #include <limits>
 
+#include "graspdb/schema/enum_names.h"
+
 namespace graspdb {
 namespace {
-
-template <typename Enum, size_t N>
-bool LookUp(const std::pair<Enum, const char*> (&table)[N], std::string_view text, Enum* out) {
-  for (const auto& [value, name] : table) {
-    if (text == name) {
-      *out = value;
-      return true;
-    }
-  }
-  return false;
-}
-
-template <typename Enum, size_t N>
-const char* NameOf(const std::pair<Enum, const char*> (&table)[N], Enum value) {
-  for (const auto& [v, name] : table)
-    if (v == value) return name;
-  return "unknown";
-}
 
 const std::pair<PrimitiveType, const char*> kPrimitiveTypeNames[] = {
     {PrimitiveType::kPlane, "plane"},
@@ -61,14 +45,9 @@ constexpr double kRadToDeg = 180.0 / M_PI;
 
 }  // namespace
 
-const char* PrimitiveTypeToString(PrimitiveType type) { return NameOf(kPrimitiveTypeNames, type); }
-bool StringToPrimitiveType(std::string_view text, PrimitiveType* type) {
-  return LookUp(kPrimitiveTypeNames, text, type);
-}
-const char* SymmetryKindToString(SymmetryKind kind) { return NameOf(kSymmetryKindNames, kind); }
-bool StringToSymmetryKind(std::string_view text, SymmetryKind* kind) { return LookUp(kSymmetryKindNames, text, kind); }
-const char* GraspKindToString(GraspKind kind) { return NameOf(kGraspKindNames, kind); }
-bool StringToGraspKind(std::string_view text, GraspKind* kind) { return LookUp(kGraspKindNames, text, kind); }
+const char* PrimitiveTypeToString(PrimitiveType type) { return EnumName(kPrimitiveTypeNames, type); }
+const char* SymmetryKindToString(SymmetryKind kind) { return EnumName(kSymmetryKindNames, kind); }
+const char* GraspKindToString(GraspKind kind) { return EnumName(kGraspKindNames, kind); }
 
 Eigen::Isometry3d Symmetry::Transform(double theta) const {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "graspdb/schema/file_format.h"
 #include "graspdb/schema/types.h"
 
 namespace graspdb::schema {
@@ -18,8 +19,11 @@ struct DumpOptions {
 // for `git diff` through textconv. FORMAT.md "Text dump" defines the lines.
 std::string DumpText(const Artifact& artifact, const DumpOptions& options = {});
 
-// One JSON object: format, meta, gripper, primitives, edges, symmetries,
-// grasps (X_OG and X_OPre as 4x4 row-major arrays), surface, distance_grid.
+inline const FileFormat kArtifactDumpFormat{"artifact_dump", 1, 0};
+
+// One JSON object: format ("graspdb.artifact_dump/1.0"), artifact_version,
+// meta, gripper, primitives, edges, symmetries, grasps (X_OG and X_OPre as
+// 4x4 row-major arrays, in the object frame O), surface, distance_grid.
 std::string DumpJson(const Artifact& artifact);
 
 struct DiffOptions {

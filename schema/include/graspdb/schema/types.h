@@ -17,7 +17,6 @@ namespace graspdb {
 
 enum class PrimitiveType : uint32_t { kPlane = 1, kCylinder = 2, kSphere = 3 };
 const char* PrimitiveTypeToString(PrimitiveType type);
-bool StringToPrimitiveType(std::string_view text, PrimitiveType* type);
 
 // One shape primitive with exact parameters and its extent on the object.
 struct Primitive {
@@ -59,7 +58,6 @@ struct PrimitiveEdge {
 
 enum class SymmetryKind : uint32_t { kContinuousRotation = 1, kDiscreteRotation = 2 };
 const char* SymmetryKindToString(SymmetryKind kind);
-bool StringToSymmetryKind(std::string_view text, SymmetryKind* kind);
 
 // A rotation of the object onto itself about the line through `point` along
 // `axis`: by any angle (continuous) or by `angle` (discrete).
@@ -83,7 +81,6 @@ enum class GraspKind : uint32_t {
   kPlanePair = 4,     // close across two opposing parallel planes
 };
 const char* GraspKindToString(GraspKind kind);
-bool StringToGraspKind(std::string_view text, GraspKind* kind);
 
 inline constexpr uint32_t kNoPrimitive = 0xFFFFFFFFu;
 
