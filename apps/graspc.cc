@@ -4,96 +4,31 @@
 //   graspc dump [--json] [--full] FILE
 //   graspc diff [--tolerance T] BEFORE AFTER     exit 0 same, 1 different, 2 error
 //   graspc verify FILE                           exit 0 valid, 2 invalid
-//   graspc report FILE -o OUT.html               the model in a browser
-#include <sys/stat.h>
-
-#include <cerrno>
-#include <cmath>
-#include <cstdio>
-#include <cstdlib>
-#include <cstring>
+//   graspc report FILE -o OUT.html               the model in a browser (with graspdb::report)
 #include <filesystem>
 #include <iostream>
-#include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "cli.h"
 #include "graspdb/compiler/catalog.h"
 #include "graspdb/compiler/compile.h"
 #include "graspdb/compiler/error.h"
-#include "graspdb/report/model_report.h"
-#include "graspdb/report/progress.h"
 #include "graspdb/schema/dump.h"
 #include "graspdb/schema/file_io.h"
 #include "graspdb/schema/reader.h"
 #include "graspdb/schema/writer.h"
+#ifdef GRASPDB_HAVE_REPORT
+#include "graspdb/report/model_report.h"
+#include "graspdb/report/progress.h"
+#endif
 
 namespace {
 
+using graspdb::apps::Failure;
 using graspdb::compiler::CompileError;
-constexpr int kExitError = 2;
-
-const char kUsage[] =
-    "usage: graspc <command> [options]\n"
-    "  compile MESH --gripper FILE -o OUT.graspdb [--name NAME] [--units m|cm|mm|in] [--scale S]\n"
-    "          [--samples N] [--seed N] [--standoff METRES] [--mesh-kind cad|scan] [--surface-samples N]\n"
-    "          [--dump OUT.txt] [--quiet]\n"
-    "  build CATALOG.json -o DIR [--dumps] [--quiet]\n"
-    "                                         compile every model of a catalogue (progress on a terminal)\n"
-    "  dump [--json] [--full] FILE.graspdb    stable text (or JSON) rendering\n"
-    "  diff [--tolerance T] BEFORE AFTER      semantic diff; exit 0 same, 1 different, 2 error\n"
-    "  verify FILE.graspdb                    full validation; exit 0 valid, 2 invalid\n"
-    "  report FILE.graspdb -o OUT.html        self-contained HTML: primitives, graph, symmetries, grasps\n"
-    "  --version\n";
-
-// Minimal option parser: flags in `valued` take the next argument.
-struct Args {
-  std::vector<std::string> positional;
-  std::map<std::string, std::string> options;
-  std::vector<std::string> switches;
-
-  Args(int argc, char** argv, int first, const std::vector<std::string>& valued,
-       const std::vector<std::string>& flags) {
-    for (int i = first; i < argc; ++i) {
-      const std::string a = argv[i];
-      if (a.size() > 1 && a[0] == '-') {
-        if (std::find(valued.begin(), valued.end(), a) != valued.end()) {
-          if (i + 1 >= argc) throw CompileError("option " + a + " needs a value");
-          options[a] = argv[++i];
-        } else if (std::find(flags.begin(), flags.end(), a) != flags.end()) {
-          switches.push_back(a);
-        } else {
-          throw CompileError("unknown option " + a + " (see graspc --help)");
-        }
-      } else {
-        positional.push_back(a);
-      }
-    }
-  }
-  bool Has(const std::string& flag) const {
-    return std::find(switches.begin(), switches.end(), flag) != switches.end();
-  }
-  std::string Get(const std::string& key, const std::string& fallback = "") const {
-    auto it = options.find(key);
-    return it == options.end() ? fallback : it->second;
-  }
-};
-
-double ParseNumber(const std::string& flag, const std::string& text) {
-  char* end = nullptr;
-  errno = 0;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || errno != 0 || !std::isfinite(v))
-    throw CompileError("option " + flag + " expects a number, got '" + text + "'");
-  return v;
-}
-
-size_t ParseCount(const std::string& flag, const std::string& text) {
-  const double v = ParseNumber(flag, text);
-  if (v < 0 || v != std::floor(v) || v > 1e12)
-    throw CompileError("option " + flag + " expects a whole number, got '" + text + "'");
-  return size_t(v);
-}
+namespace apps = graspdb::apps;
 
 // Compiles one model and writes the artifact (and optionally its dump).
 // Returns the summary line.
@@ -103,187 +38,226 @@ std::string CompileOne(const std::string& mesh, const std::string& gripper, cons
   const graspdb::Artifact artifact = graspdb::compiler::CompileModel(mesh, gripper, options, &report);
   std::vector<unsigned char> bytes;
   std::string error;
-  if (!graspdb::schema::SerializeArtifact(artifact, &bytes, &error)) throw CompileError(out + ": " + error);
+  if (!graspdb::schema::SerializeArtifact(artifact, &bytes, &error)) throw Failure(out + ": " + error);
   // The artifact and its dump are one result: both land, or neither.
   std::vector<std::pair<std::string, std::string>> files = {{out, std::string(bytes.begin(), bytes.end())}};
   if (!dump_path.empty()) files.emplace_back(dump_path, graspdb::schema::DumpText(artifact));
-  if (!graspdb::schema::WriteFilesAtomically(files, &error)) throw CompileError(error);
+  if (!graspdb::schema::WriteFilesAtomically(files, &error)) throw Failure(error);
   for (const std::string& w : report.warnings) std::cerr << "graspc: warning: " << w << "\n";
   return report.BriefReport(artifact.Meta("name"), bytes.size());
-}
-
-graspdb::compiler::CompileOptions OptionsFrom(const Args& args) {
-  graspdb::compiler::CompileOptions o;
-  o.name = args.Get("--name");
-  if (args.options.count("--units") && args.options.count("--scale"))
-    throw CompileError("give either --units or --scale, not both");
-  if (args.options.count("--units")) {
-    if (!graspdb::compiler::UnitScale(args.Get("--units"), &o.mesh.scale))
-      throw CompileError("option --units expects m, cm, mm or in, got '" + args.Get("--units") + "'");
-  }
-  if (args.options.count("--scale")) {
-    o.mesh.scale = ParseNumber("--scale", args.Get("--scale"));
-    if (!(o.mesh.scale > 0)) throw CompileError("option --scale must be positive, got '" + args.Get("--scale") + "'");
-  }
-  if (args.options.count("--mesh-kind")) {
-    const std::string kind = args.Get("--mesh-kind");
-    if (kind != "cad" && kind != "scan")
-      throw CompileError("option --mesh-kind expects cad or scan, got '" + kind + "'");
-    o.mesh_kind = kind == "scan" ? graspdb::compiler::MeshKind::kScan : graspdb::compiler::MeshKind::kCad;
-  }
-  if (args.options.count("--samples")) o.samples = ParseCount("--samples", args.Get("--samples"));
-  if (args.options.count("--seed")) o.seed = ParseCount("--seed", args.Get("--seed"));
-  if (args.options.count("--surface-samples"))
-    o.surface_samples = ParseCount("--surface-samples", args.Get("--surface-samples"));
-  if (args.options.count("--standoff")) {
-    o.standoff_from_gripper = false;
-    o.grasps.pre_grasp_standoff = ParseNumber("--standoff", args.Get("--standoff"));
-  }
-  std::string error;
-  if (!o.IsValid(&error)) throw CompileError(error);
-  return o;
-}
-
-int Compile(int argc, char** argv) {
-  const Args args(argc, argv, 2,
-                  {"--gripper", "-o", "--name", "--units", "--scale", "--samples", "--seed", "--standoff", "--dump",
-                   "--mesh-kind", "--surface-samples"},
-                  {"--quiet"});
-  if (args.positional.size() != 1) throw CompileError("compile takes one mesh file (see graspc --help)");
-  if (args.Get("--gripper").empty()) throw CompileError("compile needs --gripper FILE");
-  if (args.Get("-o").empty()) throw CompileError("compile needs -o OUT.graspdb");
-  const std::string line =
-      CompileOne(args.positional[0], args.Get("--gripper"), args.Get("-o"), OptionsFrom(args), args.Get("--dump"));
-  if (!args.Has("--quiet")) std::cout << line << "\n";
-  return 0;
-}
-
-int Build(int argc, char** argv) {
-  const Args args(argc, argv, 2, {"-o"}, {"--dumps", "--quiet"});
-  if (args.positional.size() != 1) throw CompileError("build takes one catalogue file");
-  const std::string dir = args.Get("-o");
-  if (dir.empty()) throw CompileError("build needs -o DIR");
-  // Like mkdir -p: a fresh checkout has no out/ yet.
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir))
-    throw CompileError(dir + ": cannot create: " + (ec ? ec.message() : "not a directory"));
-  const graspdb::compiler::Catalog catalog = graspdb::compiler::LoadCatalog(args.positional[0]);
-  int failures = 0;
-  graspdb::report::Progress progress("graspc build", double(catalog.models.size()), args.Has("--quiet"));
-  for (std::size_t i = 0; i < catalog.models.size(); ++i) {
-    const auto& m = catalog.models[i];
-    progress.Update(double(i), m.name);
-    graspdb::compiler::CompileOptions o;
-    o.name = m.name;
-    graspdb::compiler::UnitScale(m.units, &o.mesh.scale);
-    if (m.scanned) o.mesh_kind = graspdb::compiler::MeshKind::kScan;
-    const std::string out = dir + "/" + m.name + ".graspdb";
-    try {
-      const std::string line =
-          CompileOne(m.mesh_path, catalog.gripper_path, out, o, args.Has("--dumps") ? out + ".txt" : "");
-      progress.Clear();
-      if (!args.Has("--quiet")) std::cout << line << "\n" << std::flush;
-    } catch (const CompileError& e) {
-      progress.Clear();
-      std::cerr << "graspc: " << e.what() << "\n";
-      ++failures;
-    }
-  }
-  progress.Clear();
-  return failures ? kExitError : 0;
 }
 
 graspdb::Artifact Read(const std::string& path) {
   graspdb::Artifact a;
   const graspdb::schema::LoadResult r = graspdb::schema::ReadArtifactFile(path, &a);
-  if (!r) throw CompileError(r.message);
+  if (!r) throw Failure(r.message);
   return a;
 }
 
-int Dump(int argc, char** argv) {
-  const Args args(argc, argv, 2, {}, {"--json", "--full"});
-  if (args.positional.size() != 1) throw CompileError("dump takes one artifact");
-  const graspdb::Artifact a = Read(args.positional[0]);
-  graspdb::schema::DumpOptions o;
-  o.full = args.Has("--full");
-  std::cout << (args.Has("--json") ? graspdb::schema::DumpJson(a) : graspdb::schema::DumpText(a, o));
-  return 0;
+// graspc compile
+struct CompileArgs {
+  std::string mesh, gripper, out, dump, name, units, mesh_kind = "cad";
+  double scale = 1.0, standoff = 0.0;
+  std::size_t samples = graspdb::compiler::CompileOptions().samples;
+  std::size_t surface_samples = graspdb::compiler::CompileOptions().surface_samples;
+  uint64_t seed = graspdb::compiler::CompileOptions().seed;
+  bool quiet = false;
+};
+
+void AddCompile(CLI::App* app, CompileArgs* a) {
+  CLI::App* c = app->add_subcommand("compile", "Compile a mesh and a gripper into a grasp database artifact");
+  c->add_option("MESH", a->mesh, "the object's mesh (STL, OBJ, PLY, ... through assimp)")->required();
+  c->add_option("--gripper", a->gripper, "the gripper description (JSON, docs/FILES.md)")->required();
+  c->add_option("-o,--output", a->out, "the artifact to write (atomically)")->required();
+  c->add_option("--name", a->name, "the model's name in the artifact (default: the mesh file's stem)");
+  auto* units = c->add_option("--units", a->units, "the mesh's units (converted to metres)")
+                    ->check(apps::OneOf({"m", "cm", "mm", "in"}));
+  c->add_option("--scale", a->scale, "metres per mesh unit, instead of --units")
+      ->check(apps::NumberIn(0, 1e6, "", /*lo_open=*/true))
+      ->excludes(units);
+  c->add_option("--mesh-kind", a->mesh_kind, "exact CAD tessellation, or a scanned mesh (docs/COMPILER.md)")
+      ->check(apps::OneOf({"cad", "scan"}));
+  c->add_option("--samples", a->samples, "surface samples for primitive detection")
+      ->check(apps::WholeNumberIn(1000, 5000000));
+  c->add_option("--surface-samples", a->surface_samples, "surface samples stored for verification")
+      ->check(apps::WholeNumberIn(16, 1000000));
+  c->add_option("--seed", a->seed, "seed of the surface sampling and RANSAC")->check(apps::WholeNumberIn(0, 1e12));
+  c->add_option("--standoff", a->standoff, "pre-grasp standoff, back along the approach")
+      ->check(apps::NumberIn(0, 1, "m"))
+      ->default_str("the gripper file's");
+  c->add_option("--dump", a->dump, "also write the text dump here (with the artifact, or neither)");
+  c->add_flag("--quiet", a->quiet, "print no summary line");
 }
 
-int Diff(int argc, char** argv) {
-  const Args args(argc, argv, 2, {"--tolerance"}, {});
-  if (args.positional.size() != 2) throw CompileError("diff takes two artifacts");
-  graspdb::schema::DiffOptions o;
-  if (args.options.count("--tolerance")) o.tolerance = ParseNumber("--tolerance", args.Get("--tolerance"));
-  if (!(o.tolerance >= 0)) throw CompileError("--tolerance must be >= 0");
-  const auto result = graspdb::schema::Diff(Read(args.positional[0]), Read(args.positional[1]), o);
-  for (const std::string& line : result.lines) std::cout << line << "\n";
-  return result.same() ? 0 : 1;
-}
-
-int Verify(int argc, char** argv) {
-  const Args args(argc, argv, 2, {}, {});
-  if (args.positional.size() != 1) throw CompileError("verify takes one artifact");
-  std::shared_ptr<const graspdb::schema::MappedArtifact> mapped;
-  const auto r = graspdb::schema::MappedArtifact::Open(args.positional[0], {}, &mapped);
-  if (!r) {
-    std::cerr << "graspc: " << r.message << "\n";
-    return kExitError;
+graspdb::compiler::CompileOptions OptionsFrom(const CLI::App& c, const CompileArgs& a) {
+  graspdb::compiler::CompileOptions o;
+  o.name = a.name;
+  if (!a.units.empty()) graspdb::compiler::UnitScale(a.units, &o.mesh.scale);
+  if (c.count("--scale")) o.mesh.scale = a.scale;
+  o.mesh_kind = a.mesh_kind == "scan" ? graspdb::compiler::MeshKind::kScan : graspdb::compiler::MeshKind::kCad;
+  o.samples = a.samples;
+  o.seed = a.seed;
+  o.surface_samples = a.surface_samples;
+  if (c.count("--standoff")) {
+    o.standoff_from_gripper = false;
+    o.grasps.pre_grasp_standoff = a.standoff;
   }
+  std::string error;
+  if (!o.IsValid(&error)) throw Failure(error);
+  return o;
+}
+
+int Compile(const CLI::App& c, const CompileArgs& a) {
+  const std::string line = CompileOne(a.mesh, a.gripper, a.out, OptionsFrom(c, a), a.dump);
+  if (!a.quiet) std::cout << line << "\n";
+  return apps::kExitOk;
+}
+
+// graspc build
+struct BuildArgs {
+  std::string catalog, dir;
+  bool dumps = false, quiet = false;
+};
+
+void AddBuild(CLI::App* app, BuildArgs* a) {
+  CLI::App* c = app->add_subcommand("build", "Compile every model of a catalogue (progress on a terminal)");
+  c->add_option("CATALOG", a->catalog, "the catalogue (JSON, docs/FILES.md)")->required();
+  c->add_option("-o,--output", a->dir, "the directory for the artifacts (created if missing)")->required();
+  c->add_flag("--dumps", a->dumps, "also write each artifact's text dump (NAME.graspdb.txt)");
+  c->add_flag("--quiet", a->quiet, "print no summary lines and no progress");
+}
+
+int Build(const BuildArgs& a) {
+  // Like mkdir -p: a fresh checkout has no out/ yet.
+  std::error_code ec;
+  std::filesystem::create_directories(a.dir, ec);
+  if (ec || !std::filesystem::is_directory(a.dir))
+    throw Failure(a.dir + ": cannot create: " + (ec ? ec.message() : "not a directory"));
+  const graspdb::compiler::Catalog catalog = graspdb::compiler::LoadCatalog(a.catalog);
+  int failures = 0;
+#ifdef GRASPDB_HAVE_REPORT
+  graspdb::report::Progress progress("graspc build", double(catalog.models.size()), a.quiet);
+#endif
+  for (std::size_t i = 0; i < catalog.models.size(); ++i) {
+    const auto& m = catalog.models[i];
+#ifdef GRASPDB_HAVE_REPORT
+    progress.Update(double(i), m.name);
+#endif
+    graspdb::compiler::CompileOptions o;
+    o.name = m.name;
+    graspdb::compiler::UnitScale(m.units, &o.mesh.scale);
+    if (m.scanned) o.mesh_kind = graspdb::compiler::MeshKind::kScan;
+    const std::string out = a.dir + "/" + m.name + ".graspdb";
+    std::string line;
+    try {
+      line = CompileOne(m.mesh_path, catalog.gripper_path, out, o, a.dumps ? out + ".txt" : "");
+    } catch (const std::runtime_error& e) {  // one model's failure; the others still compile
+      line.clear();
+      std::cerr << "graspc: " << e.what() << "\n";
+      ++failures;
+    }
+#ifdef GRASPDB_HAVE_REPORT
+    progress.Clear();
+#endif
+    if (!line.empty() && !a.quiet) std::cout << line << "\n" << std::flush;
+  }
+  return failures ? apps::kExitError : apps::kExitOk;
+}
+
+// graspc dump, diff, verify
+struct InspectArgs {
+  std::vector<std::string> files;
+  bool json = false, full = false, quiet = false;
+  double tolerance = graspdb::schema::DiffOptions().tolerance;
+  std::string out;
+};
+
+void AddInspect(CLI::App* app, InspectArgs* a) {
+  CLI::App* dump = app->add_subcommand("dump", "Print an artifact as stable text (one fact per line) or JSON");
+  dump->add_option("FILE", a->files, "the artifact")->required()->expected(1)->default_str("");
+  dump->add_flag("--json", a->json, "machine-readable JSON (docs/FILES.md) instead of text");
+  dump->add_flag("--full", a->full, "every surface sample and distance-grid value, not their checksums");
+  CLI::App* diff =
+      app->add_subcommand("diff", "Semantic diff of two artifacts; exit status 0 the same, 1 different, 2 an error");
+  diff->add_option("ARTIFACTS", a->files, "the two artifacts, BEFORE AFTER")->required()->expected(2)->default_str("");
+  diff->add_option("--tolerance", a->tolerance, "differences up to this are equal (m, rad or unitless)")
+      ->check(apps::NumberIn(0, 1, ""));
+  CLI::App* verify = app->add_subcommand("verify", "Validate an artifact fully; exit status 0 valid, 2 invalid");
+  verify->add_option("FILE", a->files, "the artifact")->required()->expected(1)->default_str("");
+#ifdef GRASPDB_HAVE_REPORT
+  CLI::App* report = app->add_subcommand("report", "Write a self-contained HTML report of an artifact");
+  report->add_option("FILE", a->files, "the artifact")->required()->expected(1)->default_str("");
+  report->add_option("-o,--output", a->out, "the HTML file to write")->required();
+  report->add_flag("--quiet", a->quiet, "print no summary line");
+#endif
+}
+
+int Dump(const InspectArgs& a) {
+  const graspdb::Artifact artifact = Read(a.files[0]);
+  graspdb::schema::DumpOptions o;
+  o.full = a.full;
+  std::cout << (a.json ? graspdb::schema::DumpJson(artifact) : graspdb::schema::DumpText(artifact, o));
+  return apps::kExitOk;
+}
+
+int Diff(const InspectArgs& a) {
+  graspdb::schema::DiffOptions o;
+  o.tolerance = a.tolerance;
+  const auto result = graspdb::schema::Diff(Read(a.files[0]), Read(a.files[1]), o);
+  for (const std::string& line : result.lines) std::cout << line << "\n";
+  return result.same() ? apps::kExitOk : apps::kExitNegative;
+}
+
+int Verify(const InspectArgs& a) {
+  std::shared_ptr<const graspdb::schema::MappedArtifact> mapped;
+  const auto r = graspdb::schema::MappedArtifact::Open(a.files[0], {}, &mapped);
+  if (!r) throw Failure(r.message);
   const auto& v = mapped->view();
-  std::cout << args.positional[0] << ": valid graspdb " << v.major_version << "." << v.minor_version << " artifact '"
+  std::cout << a.files[0] << ": valid graspdb " << v.major_version << "." << v.minor_version << " artifact '"
             << v.Meta("name") << "': " << v.primitives.size() << " primitives, " << v.edges.size() << " edges, "
             << v.symmetries.size() << " symmetries, " << v.grasps.size() << " grasps, " << v.surface.size()
             << " surface samples, " << mapped->size_bytes() << " bytes\n";
-  return 0;
+  return apps::kExitOk;
 }
 
-int Report(int argc, char** argv) {
-  const Args args(argc, argv, 2, {"-o"}, {"--quiet"});
-  if (args.positional.size() != 1) throw CompileError("report takes one artifact");
-  const std::string out = args.Get("-o");
-  if (out.empty()) throw CompileError("report needs -o OUT.html");
+#ifdef GRASPDB_HAVE_REPORT
+int Report(const InspectArgs& a) {
   std::shared_ptr<const graspdb::schema::MappedArtifact> mapped;
-  const auto r = graspdb::schema::MappedArtifact::Open(args.positional[0], {}, &mapped);
-  if (!r) throw CompileError(r.message);
+  const auto r = graspdb::schema::MappedArtifact::Open(a.files[0], {}, &mapped);
+  if (!r) throw Failure(r.message);
   std::string error;
-  if (!graspdb::report::WriteHtml(graspdb::report::ModelReport(mapped->view(), args.positional[0]), out, &error))
-    throw CompileError(error);
-  if (!args.Has("--quiet")) std::cout << out << ": model report of '" << mapped->view().Meta("name") << "'\n";
-  return 0;
+  if (!graspdb::report::WriteHtml(graspdb::report::ModelReport(mapped->view(), a.files[0]), a.out, &error))
+    throw Failure(error);
+  if (!a.quiet) std::cout << a.out << ": model report of '" << mapped->view().Meta("name") << "'\n";
+  return apps::kExitOk;
 }
+#endif
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2) {
-    std::cerr << kUsage;
-    return kExitError;
-  }
-  const std::string command = argv[1];
-  try {
-    if (command == "compile") return Compile(argc, argv);
-    if (command == "build") return Build(argc, argv);
-    if (command == "dump") return Dump(argc, argv);
-    if (command == "diff") return Diff(argc, argv);
-    if (command == "verify") return Verify(argc, argv);
-    if (command == "report") return Report(argc, argv);
-    if (command == "--version") {
-      std::cout << "graspc " << GRASPDB_VERSION << " (algorithm " << graspdb::compiler::kAlgorithmVersion
-                << ", format 1.0)\n";
-      return 0;
-    }
-    if (command == "--help" || command == "help" || command == "-h") {
-      std::cout << kUsage;
-      return 0;
-    }
-    std::cerr << "graspc: unknown command '" << command << "'\n" << kUsage;
-    return kExitError;
-  } catch (const CompileError& e) {
-    std::cerr << "graspc: " << e.what() << "\n";
-  } catch (const std::exception& e) {
-    std::cerr << "graspc: internal error: " << e.what() << "\n";
-  }
-  return kExitError;
+  CLI::App app{"graspc: compile object models into grasp databases (.graspdb), and inspect them", "graspc"};
+  apps::SetUpApp(&app,
+                 std::string("graspc ") + GRASPDB_VERSION + " (algorithm " +
+                     std::to_string(graspdb::compiler::kAlgorithmVersion) + ", artifact format 1.0)",
+                 "0 success (diff: the artifacts are the same), 1 diff: they differ, 2 an error (one line on "
+                 "stderr; a failed run leaves no partial output).");
+  CompileArgs compile;
+  BuildArgs build;
+  InspectArgs inspect;
+  AddCompile(&app, &compile);
+  AddBuild(&app, &build);
+  AddInspect(&app, &inspect);
+  return apps::RunTool<CompileError>(app, argc, argv, [&] {
+    const CLI::App* sub = app.get_subcommands().front();
+    const std::string name = sub->get_name();
+    if (name == "compile") return Compile(*sub, compile);
+    if (name == "build") return Build(build);
+    if (name == "dump") return Dump(inspect);
+    if (name == "diff") return Diff(inspect);
+#ifdef GRASPDB_HAVE_REPORT
+    if (name == "report") return Report(inspect);
+#endif
+    return Verify(inspect);
+  });
 }

@@ -1,273 +1,265 @@
-// graspsim: simulated transport-box scenes with ground truth.
+// graspsim: simulated transport-box scenes with ground truth, and the
+// box-clearing experiment.
 //   graspsim scene --objects dumbbell:6,pipe_tee:4 --seed 7 -o out/
-//            [--scale S] [--camera-height METRES] [--noise on|off] [--catalog FILE]
 //   graspsim clear --objects pipe_tee:10 --runs 10 --seed 3 -o clear/
-//            [--robot ARM.urdf] [--world WORLD.json] [--db A.graspdb ...] [--planner lbkpiece|rrtconnect]
+// The shipped models, arm and databases are found in ../share/graspdb/ beside
+// the executable (the build tree has the same layout), or in
+// $GRASPDB_DATA_DIR.
+#include <unistd.h>
+
 #include <cmath>
-#include <cstdlib>
-#include <cstring>
 #include <fstream>
 #include <iostream>
-#include <iterator>
-#include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "graspdb/report/progress.h"
+#include "cli.h"
+#include "graspdb/io/world_file.h"
 #include "graspdb/schema/file_io.h"
 #include "graspdb/sim/box_clearing.h"
-#include "graspdb/sim/clear_report.h"
 #include "graspdb/sim/scan_io.h"
 #include "graspdb/sim/scene.h"
-
-#ifndef GRASPDB_SOURCE_DIR
-#error "GRASPDB_SOURCE_DIR must be defined by the build"
+#ifdef GRASPDB_HAVE_REPORT
+#include "graspdb/report/progress.h"
+#include "graspdb/sim/clear_report.h"
 #endif
 
 namespace {
 
+using graspdb::apps::Failure;
 using graspdb::sim::SimError;
+namespace apps = graspdb::apps;
+namespace grasping = graspdb::grasping;
+namespace recognition = graspdb::recognition;
 
-const char kUsage[] =
-    "usage: graspsim scene --objects MODEL:COUNT[,MODEL:COUNT...] -o DIR [--seed N] [--scale S]\n"
-    "                      [--camera-height METRES] [--noise on|off] [--catalog FILE]\n"
-    "  MODEL is a model of the catalogue (default models/objects/catalog.json) or a mesh file.\n"
-    "  Writes DIR/scan.pcd, DIR/truth.json, DIR/depth.png, DIR/labels.png.\n"
-    "       graspsim clear --objects MODEL:COUNT[,...] -o DIR [--runs N] [--seed N] [--robot ARM.urdf]\n"
-    "                      [--world WORLD.json] [--db A.graspdb ...] [--planner lbkpiece|rrtconnect] [--catalog FILE]\n"
-    "                      [--keep-failures DIR] [--execute physics|teleport] [--finger-force N]\n"
-    "                      [--object-error MM,DEG] [--camera-error MM,DEG] [--report CLEAR.html] [--log FILE] [--quiet]\n"
-    "  The box-clearing experiment: scan, recognise, pick, check the plan against the true geometry, execute\n"
-    "  it in physics (the gripper closes on the object, lifts it and carries it out; only what is carried\n"
-    "  out leaves the box) or, with --execute teleport, remove the picked object by fiat; re-settle, until\n"
-    "  the box is empty or nothing can be picked. --object-error and --camera-error tell the runtime\n"
-    "  object poses or a camera pose that are off by exactly MM millimetres and DEG degrees. Writes\n"
-    "  DIR/table.md and DIR/table.json. Defaults: the shipped arm, world and databases; 40 N per finger.\n";
-
-double Number(const std::string& flag, const std::string& text) {
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || !std::isfinite(v)) throw SimError(flag + " expects a number, got '" + text + "'");
-  return v;
+// Where the shipped models, arm and databases are: $GRASPDB_DATA_DIR, or
+// share/graspdb beside the directory of this executable.
+std::string DataDir() {
+  if (const char* env = std::getenv("GRASPDB_DATA_DIR"); env && *env) return env;
+  char exe[4096];
+  const ssize_t n = ::readlink("/proc/self/exe", exe, sizeof exe - 1);
+  if (n <= 0) return "";
+  std::string dir(exe, size_t(n));
+  dir = dir.substr(0, dir.find_last_of('/'));
+  return dir.substr(0, dir.find_last_of('/')) + "/share/graspdb";
 }
 
-// A whole number in [lo, hi] for `flag`.
-double WholeNumber(const std::string& flag, const std::string& text, double lo, double hi) {
-  const double v = Number(flag, text);
-  if (v < lo || v > hi || v != std::floor(v))
-    throw SimError(flag + " expects a whole number in [" + std::to_string(uint64_t(lo)) + ", " +
-                   std::to_string(uint64_t(hi)) + "], got '" + text + "'");
-  return v;
-}
-
-int Scene(int argc, char** argv) {
-  graspdb::sim::SceneRequest request;
-  request.catalog = std::string(GRASPDB_SOURCE_DIR) + "/models/objects/catalog.json";
-  std::string out, objects;
-  double height = 1.0;
-  bool noise = true;
-  for (int i = 2; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (i + 1 >= argc) throw SimError("option " + a + " needs a value (see graspsim --help)");
-    const std::string v = argv[++i];
-    if (a == "--objects")
-      objects = v;
-    else if (a == "-o")
-      out = v;
-    else if (a == "--seed")
-      request.seed = uint64_t(WholeNumber(a, v, 0, 1e15));
-    else if (a == "--scale")
-      request.scale = Number(a, v);
-    else if (a == "--camera-height")
-      height = Number(a, v);
-    else if (a == "--catalog")
-      request.catalog = v;
-    else if (a == "--noise") {
-      if (v != "on" && v != "off") throw SimError("--noise expects on or off, got '" + v + "'");
-      noise = v == "on";
-    } else
-      throw SimError("unknown option " + a + " (see graspsim --help)");
-  }
-  if (objects.empty()) throw SimError("scene needs --objects MODEL:COUNT,...");
-  if (out.empty()) throw SimError("scene needs -o DIR");
-  if (!(height >= 0.5 && height <= 3.0))
-    throw SimError("--camera-height must be in [0.5, 3] m, got " + std::to_string(height));
-  request.objects = graspdb::sim::ParseObjectList(objects);
-  graspdb::sim::PrepareOutputDirectory(out);
-
-  const auto scene = graspdb::sim::Scene::Create(request);
-  const graspdb::sim::Camera camera = graspdb::sim::Camera::KinectLookingDown(height);
-  graspdb::sim::KinectNoise kinect;
-  kinect.enabled = noise;
-  // The noise seed follows the scene seed, so one seed fixes the whole scan.
-  const graspdb::sim::Scan scan = graspdb::sim::RenderScan(*scene, camera, kinect, request.seed * 7919 + 1);
-  graspdb::sim::WriteScanFiles(out, scan);
-  const auto& s = scene->last_settle();
-  std::cout << "scene: " << scan.truth.size() << " objects settled in " << s.simulated_seconds << " s simulated ("
-            << s.wall_seconds << " s wall" << (s.at_rest ? "" : ", time limit reached") << "), rendered in "
-            << scan.render_seconds * 1000 << " ms + sensor noise " << scan.noise_seconds * 1000 << " ms; wrote " << out
-            << "/{scan.pcd,truth.json,depth.png,labels.png}\n";
-  return 0;
-}
-
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw SimError("cannot read " + path);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+// A shipped file, or a one-line error naming where it was looked for.
+std::string Shipped(const std::string& relative, const char* option) {
+  const std::string path = DataDir() + "/" + relative;
+  if (::access(path.c_str(), R_OK) != 0)
+    throw Failure("cannot find the shipped " + relative + " (looked in " + DataDir() + "): give " + option +
+                  " or set GRASPDB_DATA_DIR");
+  return path;
 }
 
 // "MM,DEG" as metres and radians.
 graspdb::sim::PoseError ParsePoseError(const std::string& flag, const std::string& text) {
   const size_t comma = text.find(',');
-  if (comma == std::string::npos) throw SimError(flag + " expects MM,DEG (e.g. 3,2), got '" + text + "'");
+  char *end_mm = nullptr, *end_deg = nullptr;
+  const std::string mm = text.substr(0, comma), deg = comma == std::string::npos ? "" : text.substr(comma + 1);
   graspdb::sim::PoseError e;
-  e.metres = Number(flag, text.substr(0, comma)) / 1000.0;
-  e.radians = Number(flag, text.substr(comma + 1)) * M_PI / 180.0;
-  if (e.metres < 0 || e.metres > 0.1 || e.radians < 0 || e.radians > M_PI / 4)
-    throw SimError(flag + ": the error must be in [0, 100] mm and [0, 45] degrees");
+  e.metres = std::strtod(mm.c_str(), &end_mm) / 1000.0;
+  e.radians = std::strtod(deg.c_str(), &end_deg) * M_PI / 180.0;
+  if (comma == std::string::npos || mm.empty() || deg.empty() || *end_mm || *end_deg)
+    throw Failure(flag + " expects MM,DEG (e.g. 3,2), got '" + text + "'");
+  if (!(e.metres >= 0 && e.metres <= 0.1 && e.radians >= 0 && e.radians <= M_PI / 4))
+    throw Failure(flag + ": the error must be in [0, 100] mm and [0, 45] degrees");
   return e;
 }
 
-int Clear(int argc, char** argv) {
-  namespace rt = graspdb::runtime;
-  const std::string source = GRASPDB_SOURCE_DIR;
-  graspdb::sim::ClearRequest request;
-  request.catalog = source + "/models/objects/catalog.json";
-  std::string out, objects, robot_path = source + "/models/robots/iiwa14_graspdb.urdf", world_path,
-                            planner = "lbkpiece";
-  std::vector<std::string> db_paths;
-  std::string report_path, log_path;
+// graspsim scene
+struct SceneArgs {
+  std::string objects, out, catalog, noise = "on";
+  uint64_t seed = 1;
+  double scale = 1.0, camera_height = 1.0;
+};
+
+void AddScene(CLI::App* app, SceneArgs* a) {
+  CLI::App* c = app->add_subcommand(
+      "scene",
+      "Drop objects into the transport box, settle them (MuJoCo) and scan them (a simulated Kinect); "
+      "writes DIR/scan.pcd, truth.json, depth.png and labels.png");
+  c->add_option("--objects", a->objects, "MODEL:COUNT[,MODEL:COUNT...]; MODEL is a catalogue name or a mesh file")
+      ->required();
+  c->add_option("-o,--output", a->out, "the directory to write (created if missing)")->required();
+  c->add_option("--seed", a->seed, "the scene's seed (drop poses, sensor noise)")->check(apps::WholeNumberIn(0, 1e15));
+  c->add_option("--scale", a->scale, "metres per unit of mesh files given as MODEL")
+      ->check(apps::NumberIn(0, 1e6, "", /*lo_open=*/true));
+  c->add_option("--camera-height", a->camera_height, "the camera above the box floor, looking down")
+      ->check(apps::NumberIn(0.5, 3.0, "m"));
+  c->add_option("--noise", a->noise, "Kinect v1 noise, quantisation and missing returns")
+      ->check(apps::OneOf({"on", "off"}));
+  c->add_option("--catalog", a->catalog, "the catalogue of models (default: the shipped one)");
+}
+
+int Scene(const SceneArgs& a) {
+  graspdb::sim::SceneRequest request;
+  request.catalog = a.catalog.empty() ? Shipped("models/objects/catalog.json", "--catalog") : a.catalog;
+  request.seed = a.seed;
+  request.scale = a.scale;
+  request.objects = graspdb::sim::ParseObjectList(a.objects);
+  graspdb::sim::PrepareOutputDirectory(a.out);
+  const auto scene = graspdb::sim::Scene::Create(request);
+  const auto camera = graspdb::sim::PlacedCamera::KinectLookingDown(a.camera_height);
+  graspdb::sim::KinectNoise kinect;
+  kinect.enabled = a.noise == "on";
+  // The noise seed follows the scene seed, so one seed fixes the whole scan.
+  const graspdb::sim::Scan scan = graspdb::sim::RenderScan(*scene, camera, kinect, request.seed * 7919 + 1);
+  graspdb::sim::WriteScanFiles(a.out, scan);
+  const auto& s = scene->last_settle();
+  std::cout << "scene: " << scan.truth.size() << " objects settled in " << s.simulated_seconds << " s simulated ("
+            << s.wall_seconds << " s wall" << (s.at_rest ? "" : ", time limit reached") << "), rendered in "
+            << scan.render_seconds * 1000 << " ms + sensor noise " << scan.noise_seconds * 1000 << " ms; wrote "
+            << a.out << "/{scan.pcd,truth.json,depth.png,labels.png}\n";
+  return apps::kExitOk;
+}
+
+// graspsim clear
+struct ClearArgs {
+  std::string objects, out, catalog, robot, world, planner = "lbkpiece", keep_failures, execute = "physics";
+  std::string object_error, camera_error, report, log;
+  std::vector<std::string> dbs;
+  int runs = 10;
+  uint64_t seed = 3;
+  double finger_force = 40.0;
   bool quiet = false;
-  for (int i = 2; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--quiet") {
-      quiet = true;
-      continue;
-    }
-    if (i + 1 >= argc) throw SimError("option " + a + " needs a value (see graspsim --help)");
-    const std::string v = argv[++i];
-    if (a == "--objects")
-      objects = v;
-    else if (a == "-o")
-      out = v;
-    else if (a == "--runs")
-      request.runs = int(WholeNumber(a, v, 1, 1000));
-    else if (a == "--seed")
-      request.seed = uint64_t(WholeNumber(a, v, 0, 1e12));
-    else if (a == "--robot")
-      robot_path = v;
-    else if (a == "--world")
-      world_path = v;
-    else if (a == "--db")
-      db_paths.push_back(v);
-    else if (a == "--planner")
-      planner = v;
-    else if (a == "--catalog")
-      request.catalog = v;
-    else if (a == "--keep-failures")
-      request.failure_dir = v;
-    else if (a == "--report")
-      report_path = v;
-    else if (a == "--log")
-      log_path = v;
-    else if (a == "--execute") {
-      if (!graspdb::sim::StringToExecuteMode(v, &request.execute))
-        throw SimError("--execute expects physics or teleport, got '" + v + "'");
-    } else if (a == "--finger-force") {
-      request.finger_force = Number(a, v);
-      if (!(request.finger_force > 0 && request.finger_force <= 500))
-        throw SimError("--finger-force must be in (0, 500] N");
-    } else if (a == "--object-error")
-      request.object_pose_error = ParsePoseError(a, v);
-    else if (a == "--camera-error")
-      request.camera_pose_error = ParsePoseError(a, v);
-    else
-      throw SimError("unknown option " + a + " (see graspsim --help)");
+};
+
+void AddClear(CLI::App* app, ClearArgs* a) {
+  CLI::App* c = app->add_subcommand(
+      "clear",
+      "The box-clearing experiment: scan, recognise, pick, check the plan against the true geometry, execute it in "
+      "physics (only what is carried out leaves the box) or teleport the object; re-settle, until the box is empty "
+      "or nothing can be picked. Writes DIR/table.md and DIR/table.json");
+  c->add_option("--objects", a->objects, "MODEL:COUNT[,MODEL:COUNT...] in every run")->required();
+  c->add_option("-o,--output", a->out, "the directory to write (created if missing)")->required();
+  c->add_option("--runs", a->runs, "boxes to clear")->check(apps::WholeNumberIn(1, 1000));
+  c->add_option("--seed", a->seed, "the experiment's seed")->check(apps::WholeNumberIn(0, 1e12));
+  c->add_option("--robot", a->robot, "the arm's URDF (default: the shipped iiwa 14)");
+  c->add_option("--world", a->world, "the world file (default: the arm beside the box)");
+  c->add_option("--db", a->dbs, "compiled models to recognise (default: the shipped ones of --objects)")
+      ->default_str("");
+  c->add_option("--planner", a->planner, "OMPL planner of the joint-space segments")
+      ->check(apps::OneOf({"lbkpiece", "rrtconnect"}));
+  c->add_option("--catalog", a->catalog, "the catalogue of models (default: the shipped one)");
+  c->add_option("--keep-failures", a->keep_failures, "write the scan of each run's last, failed pick to DIR/run_N/");
+  c->add_option("--execute", a->execute, "execute picks in physics, or remove the picked object by fiat")
+      ->check(apps::OneOf({"physics", "teleport"}));
+  c->add_option("--finger-force", a->finger_force, "force limit of each finger in physics")
+      ->check(apps::NumberIn(0, 500, "N", /*lo_open=*/true));
+  c->add_option("--object-error", a->object_error, "MM,DEG: tell the runtime object poses off by exactly this");
+  c->add_option("--camera-error", a->camera_error, "MM,DEG: tell the runtime a camera pose off by exactly this");
+#ifdef GRASPDB_HAVE_REPORT
+  c->add_option("--report", a->report, "also write the HTML report: the run table and a view of every attempt");
+#endif
+  c->add_option("--log", a->log, "write the attempts' log to this file instead of stderr");
+  c->add_flag("--quiet", a->quiet, "no progress line and no log on stderr");
+}
+
+// The databases given, else the shipped ones of the listed models; owned by `dbs`.
+void LoadDatabases(const ClearArgs& a, graspdb::sim::ClearRequest* request,
+                   std::vector<std::unique_ptr<recognition::Database>>* dbs) {
+  std::vector<std::string> paths = a.dbs;
+  if (paths.empty())
+    for (const auto& [model, count] : request->objects)
+      paths.push_back(Shipped("databases/" + model + ".graspdb", "--db"));
+  for (const std::string& path : paths) {
+    auto db = std::make_unique<recognition::Database>();
+    const auto r = recognition::Database::Load(path, db.get());
+    if (!r) throw Failure(r.message);
+    request->databases[db->name()] = db.get();
+    dbs->push_back(std::move(db));
   }
-  if (objects.empty()) throw SimError("clear needs --objects MODEL:COUNT,...");
-  if (out.empty()) throw SimError("clear needs -o DIR");
-  request.objects = graspdb::sim::ParseObjectList(objects);
-  if (!rt::StringToPlannerKind(planner, &request.pick.planning.planner))
-    throw SimError("--planner expects lbkpiece or rrtconnect, got '" + planner + "'");
-  rt::RobotModel robot;
+}
+
+int Clear(const ClearArgs& a) {
+  graspdb::sim::ClearRequest request;
+  request.catalog = a.catalog.empty() ? Shipped("models/objects/catalog.json", "--catalog") : a.catalog;
+  request.runs = a.runs;
+  request.seed = a.seed;
+  request.failure_dir = a.keep_failures;
+  request.finger_force = a.finger_force;
+  graspdb::sim::StringToExecuteMode(a.execute, &request.execute);  // checked by the option's validator
+  if (!a.object_error.empty()) request.object_pose_error = ParsePoseError("--object-error", a.object_error);
+  if (!a.camera_error.empty()) request.camera_pose_error = ParsePoseError("--camera-error", a.camera_error);
+  request.objects = graspdb::sim::ParseObjectList(a.objects);
+  grasping::StringToPlannerKind(a.planner, &request.pick.planning.planner);
+  grasping::RobotModel robot;
   std::string error;
-  if (!rt::RobotModel::LoadUrdf(robot_path, {}, &robot, &error)) throw SimError(error);
+  const std::string robot_path = a.robot.empty() ? Shipped("models/robots/iiwa14_graspdb.urdf", "--robot") : a.robot;
+  if (!grasping::RobotModel::LoadUrdf(robot_path, {}, &robot, &error)) throw Failure(error);
   request.robot = &robot;
-  request.world = rt::DefaultPickWorld(robot.dof());
-  if (!world_path.empty() && !rt::ParsePickWorld(ReadText(world_path), robot.dof(), &request.world, &error))
-    throw SimError(world_path + ": " + error);
-  // Databases: the ones given, else the shipped ones of the listed models.
-  std::vector<std::unique_ptr<rt::Database>> dbs;
-  if (db_paths.empty())
-    for (const auto& [model, count] : request.objects) db_paths.push_back(source + "/databases/" + model + ".graspdb");
-  for (const std::string& path : db_paths) {
-    auto db = std::make_unique<rt::Database>();
-    const auto r = rt::Database::Load(path, db.get());
-    if (!r) throw SimError(r.message);
-    request.databases[db->name()] = db.get();
-    dbs.push_back(std::move(db));
-  }
-  graspdb::sim::PrepareOutputDirectory(out);
+  request.world = grasping::DefaultPickWorld(robot.dof());
+  if (!a.world.empty() && !graspdb::io::ReadPickWorld(a.world, robot.dof(), &request.world, &error))
+    throw Failure(error);
+  std::vector<std::unique_ptr<recognition::Database>> dbs;
+  LoadDatabases(a, &request, &dbs);
+  graspdb::sim::PrepareOutputDirectory(a.out);
+#ifdef GRASPDB_HAVE_REPORT
   // A bad report path fails now, not after the experiment.
-  if (!report_path.empty() && !graspdb::report::PrepareOutputPath(report_path, &error)) throw SimError(error);
+  if (!a.report.empty() && !graspdb::report::PrepareOutputPath(a.report, &error)) throw Failure(error);
+  // Progress in runs, the current one counted by the share of its objects out of the box.
+  graspdb::report::Progress progress("graspsim clear", request.runs, a.quiet);
+  auto clear_progress = [&] { progress.Clear(); };
+#else
+  auto clear_progress = [] {};
+#endif
   graspdb::sim::ModelLibrary library(request.catalog);
   request.library = &library;
-  // Progress in runs, the current one counted by the share of its objects out of the box.
-  graspdb::report::Progress progress("graspsim clear", request.runs, quiet);
   // The attempts' log: to --log FILE, else stderr (under the progress line).
   std::ofstream log_file;
-  if (!log_path.empty()) {
-    log_file.open(log_path);
-    if (!log_file) throw SimError("cannot write the log " + log_path);
+  if (!a.log.empty()) {
+    log_file.open(a.log);
+    if (!log_file) throw Failure("cannot write the log " + a.log);
   }
   request.log = [&](const std::string& m) {
     if (log_file.is_open()) {
       log_file << m << "\n" << std::flush;
       return;
     }
-    progress.Clear();
-    if (!quiet) std::cerr << "graspsim: " << m << "\n";
+    clear_progress();
+    if (!a.quiet) std::cerr << "graspsim: " << m << "\n";
   };
+#ifdef GRASPDB_HAVE_REPORT
   std::optional<graspdb::sim::ClearReportBuilder> views;
-  if (!report_path.empty()) views.emplace();
-  request.on_attempt = [&](const graspdb::sim::ClearAttempt& a) {
-    if (views) views->Add(a);
-    const double in_run = a.objects ? double(a.objects - a.present_after) / a.objects : 1.0;
-    progress.Update(a.run - 1 + in_run, "run " + std::to_string(a.run) + ", attempt " + std::to_string(a.attempt) +
-                                            ", " + std::to_string(a.present_after) + " left");
+  if (!a.report.empty()) views.emplace();
+  request.on_attempt = [&](const graspdb::sim::ClearAttempt& attempt) {
+    if (views) views->Add(attempt);
+    const double in_run = attempt.objects ? double(attempt.objects - attempt.present_after) / attempt.objects : 1.0;
+    progress.Update(attempt.run - 1 + in_run, "run " + std::to_string(attempt.run) + ", attempt " +
+                                                  std::to_string(attempt.attempt) + ", " +
+                                                  std::to_string(attempt.present_after) + " left");
   };
+#endif
   const graspdb::sim::ClearReport report = graspdb::sim::ClearBoxes(request);
-  progress.Clear();
+  clear_progress();
   const std::string md = graspdb::sim::ClearTableMarkdown(report);
-  std::vector<std::pair<std::string, std::string>> files = {{out + "/table.md", md},
-                                                            {out + "/table.json", graspdb::sim::ClearTableJson(report)}};
-  if (views) files.emplace_back(report_path, graspdb::report::RenderHtml(views->Finish(report)));
-  if (!graspdb::schema::WriteFilesAtomically(files, &error)) throw SimError(error);
+  std::vector<std::pair<std::string, std::string>> files = {
+      {a.out + "/table.md", md}, {a.out + "/table.json", graspdb::sim::ClearTableJson(report)}};
+#ifdef GRASPDB_HAVE_REPORT
+  if (views) files.emplace_back(a.report, graspdb::report::RenderHtml(views->Finish(report)));
+#endif
+  if (!graspdb::schema::WriteFilesAtomically(files, &error)) throw Failure(error);
   std::cout << md;
-  return 0;
+  return apps::kExitOk;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2) {
-    std::cerr << kUsage;
-    return 2;
-  }
-  const std::string command = argv[1];
-  try {
-    if (command == "scene") return Scene(argc, argv);
-    if (command == "clear") return Clear(argc, argv);
-    if (command == "--help" || command == "help" || command == "-h") {
-      std::cout << kUsage;
-      return 0;
-    }
-    std::cerr << "graspsim: unknown command '" << command << "'\n" << kUsage;
-  } catch (const SimError& e) {
-    std::cerr << "graspsim: " << e.what() << "\n";
-  } catch (const std::exception& e) {
-    std::cerr << "graspsim: internal error: " << e.what() << "\n";
-  }
-  return 2;
+  CLI::App app{"graspsim: simulated transport-box scenes with ground truth, and the box-clearing experiment",
+               "graspsim"};
+  apps::SetUpApp(&app, std::string("graspsim ") + GRASPDB_VERSION,
+                 "0 success, 2 an error (one line on stderr; no partial output is left).");
+  SceneArgs scene;
+  ClearArgs clear;
+  AddScene(&app, &scene);
+  AddClear(&app, &clear);
+  return apps::RunTool<SimError>(app, argc, argv, [&] {
+    if (app.get_subcommands().front()->get_name() == "scene") return Scene(scene);
+    return Clear(clear);
+  });
 }

@@ -32,7 +32,7 @@ target_link_libraries(recognition_bench PRIVATE ${OPENCV_SURFACE_MATCHING_LIBRAR
 # Real scans of ../shared/data: PCL reads the mOSD labels the runtime ignores.
 find_package(PCL 1.13 REQUIRED COMPONENTS common io)
 add_executable(real_scans_bench real_scans_bench.cc)
-target_link_libraries(real_scans_bench PRIVATE graspdb::runtime ${PCL_LIBRARIES})
+target_link_libraries(real_scans_bench PRIVATE graspdb::runtime graspdb::io ${PCL_LIBRARIES})
 target_include_directories(real_scans_bench SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(real_scans_bench PRIVATE GRASPDB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 graspdb_target_defaults(real_scans_bench)

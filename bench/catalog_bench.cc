@@ -18,7 +18,7 @@
 
 #include "graspdb/compiler/catalog.h"
 #include "graspdb/compiler/compile.h"
-#include "graspdb/runtime/recognition.h"
+#include "graspdb/recognition/recognition.h"
 #include "graspdb/schema/writer.h"
 #include "recognition_eval.h"
 
@@ -88,9 +88,9 @@ int main(int argc, char** argv) {
       paths.push_back(path);
     }
   const double compile_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
-  std::vector<runtime::Database> databases(paths.size());
+  std::vector<recognition::Database> databases(paths.size());
   for (size_t i = 0; i < paths.size(); ++i) {
-    const auto r = runtime::Database::Load(paths[i], &databases[i]);
+    const auto r = recognition::Database::Load(paths[i], &databases[i]);
     if (!r) {
       std::cerr << "catalog_bench: " << r.message << "\n";
       return 1;
@@ -107,24 +107,24 @@ int main(int argc, char** argv) {
       "| artifacts | distinct cylinder radii | time median / p95 (ms) | primitives | matching | verification | icp "
       "| recall of its shipped models (>= 50 %% visible) | detections of variants |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|\n");
-  runtime::RecognitionWorkspace ws;
+  recognition::RecognitionWorkspace ws;
   for (int size : sizes) {
-    std::vector<const runtime::Database*> dbs;
+    std::vector<const recognition::Database*> dbs;
     for (int i = 0; i < size && i < int(databases.size()); ++i) dbs.push_back(&databases[size_t(i)]);
     std::vector<double> total, prim, match, verify, icp;
     bench::Score score;
     int variants = 0;
     for (const bench::EvalScene& e : scenes) {
-      runtime::RecognitionRequest req;
+      recognition::RecognitionRequest req;
       req.databases = dbs;
       req.scan = &e.cloud;
-      (void)runtime::Recognize(req, &ws);  // warm-up
-      const runtime::RecognitionResult r = runtime::Recognize(req, &ws);
-      total.push_back(r.timings.total);
-      prim.push_back(r.timings.primitives);
-      match.push_back(r.timings.matching);
-      verify.push_back(r.timings.verification);
-      icp.push_back(r.timings.icp);
+      (void)recognition::Recognize(req, &ws);  // warm-up
+      const recognition::RecognitionResult r = recognition::Recognize(req, &ws);
+      total.push_back(1000 * r.timings.total_s);  // ms
+      prim.push_back(1000 * r.timings.primitives_s);
+      match.push_back(1000 * r.timings.matching_s);
+      verify.push_back(1000 * r.timings.verification_s);
+      icp.push_back(1000 * r.timings.icp_s);
       std::vector<bench::Detection> detections;
       for (const auto& o : r.objects) {
         if (o.database >= bench::ModelNames().size()) ++variants;

@@ -16,7 +16,7 @@ build=${1:-build}
 out=${2:-out/clear}
 runs=${3:-10}
 error_runs=${4:-$runs}
-sim=$build/sim/graspsim
+sim=$build/bin/graspsim
 mkdir -p "$out"
 clear() {  # clear NAME OBJECTS SEED RUNS [options...]
   local name=$1 objects=$2 seed=$3 n=$4; shift 4

@@ -16,8 +16,8 @@
 #include <kdl/chainiksolverpos_lma.hpp>
 
 #include "bench_cli.h"
+#include "graspdb/grasping/pick.h"
 #include "graspdb/report/progress.h"
-#include "graspdb/runtime/pick.h"
 #include "recognition_eval.h"
 
 namespace {
@@ -42,7 +42,7 @@ KDL::Frame ToKdl(const Eigen::Isometry3d& X) {
 
 // The same chain in KDL: a fixed segment to each joint, the joint, and the
 // flange and TCP offsets at the end.
-KDL::Chain ToKdlChain(const runtime::RobotModel& robot) {
+KDL::Chain ToKdlChain(const grasping::RobotModel& robot) {
   KDL::Chain chain;
   for (int k = 0; k < robot.dof(); ++k) {
     chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::None), ToKdl(robot.joint_origins()[k])));
@@ -87,19 +87,19 @@ int main(int argc, char** argv) {
   }
   const std::string source = GRASPDB_SOURCE_DIR;
   sim::ModelLibrary library(source + "/models/objects/catalog.json");
-  std::vector<runtime::Database> dbs(bench::ModelNames().size());
-  std::vector<const runtime::Database*> db_ptrs;
+  std::vector<recognition::Database> dbs(bench::ModelNames().size());
+  std::vector<const recognition::Database*> db_ptrs;
   for (size_t i = 0; i < dbs.size(); ++i) {
-    if (!runtime::Database::Load(source + "/databases/" + bench::ModelNames()[i] + ".graspdb", &dbs[i])) return 1;
+    if (!recognition::Database::Load(source + "/databases/" + bench::ModelNames()[i] + ".graspdb", &dbs[i])) return 1;
     db_ptrs.push_back(&dbs[i]);
   }
-  runtime::RobotModel arm;
+  grasping::RobotModel arm;
   std::string error;
-  if (!runtime::RobotModel::LoadUrdf(source + "/models/robots/iiwa14_graspdb.urdf", {}, &arm, &error)) {
+  if (!grasping::RobotModel::LoadUrdf(source + "/models/robots/iiwa14_graspdb.urdf", {}, &arm, &error)) {
     std::fprintf(stderr, "%s\n", error.c_str());
     return 1;
   }
-  const runtime::PickWorld world = runtime::DefaultPickWorld(arm.dof());
+  const grasping::PickWorld world = grasping::DefaultPickWorld(arm.dof());
   const KDL::Chain chain = ToKdlChain(arm);
   KDL::ChainIkSolverPos_LMA kdl(chain);
 
@@ -109,19 +109,19 @@ int main(int argc, char** argv) {
   Row lbkpiece_default("LBKPIECE1 + OMPL's default projection (ms)");
   Row ik_ours("IK: ours, DLS + 12 restarts (ms)"), ik_kdl("IK: KDL ChainIkSolverPos_LMA (ms)");
   int picked = 0, no_pick = 0;
-  runtime::RecognitionWorkspace rws;
-  runtime::PickWorkspace pws;
-  runtime::SegmentFailureModel failures, failures_fixed;
+  recognition::RecognitionWorkspace rws;
+  grasping::PickWorkspace pws;
+  grasping::SegmentFailureModel failures, failures_fixed;
   report::Progress progress("grasp_bench scenes", scenes, quiet);
   for (int s = 0; s < scenes; ++s) {
     progress.Update(s, "seed " + std::to_string(first_seed + uint64_t(s)));
     const uint64_t seed = first_seed + uint64_t(s);
     bench::EvalScene scene = bench::MakeScene(seed, &library, 1.0);
-    runtime::RecognitionRequest rr;
+    recognition::RecognitionRequest rr;
     rr.databases = db_ptrs;
     rr.scan = &scene.cloud;
-    const runtime::RecognitionResult rec = runtime::Recognize(rr, &rws);
-    runtime::PickRequest pr;
+    const recognition::RecognitionResult rec = recognition::Recognize(rr, &rws);
+    grasping::PickRequest pr;
     pr.databases = db_ptrs;
     pr.scan = &scene.cloud;
     pr.recognition = &rec;
@@ -129,71 +129,74 @@ int main(int argc, char** argv) {
     pr.world = world;
     pr.failure_model = &failures;
     pr.workspace = &pws;
-    const runtime::PickResult pick = runtime::Pick(pr);
-    runtime::PickRequest fixed = pr;
+    const grasping::PickResult pick = grasping::Pick(pr);
+    grasping::PickRequest fixed = pr;
     fixed.options.fixed_segment_order = true;
     fixed.failure_model = &failures_fixed;
-    const runtime::PickResult pick_fixed = runtime::Pick(fixed);
-    selection.ms.push_back(pick.timings.selection);
+    const grasping::PickResult pick_fixed = grasping::Pick(fixed);
+    selection.ms.push_back(1000 * pick.timings.selection_s);
     ++selection.total;
     if (!pick) {
       ++no_pick;
-      std::fprintf(stderr, "seed %llu: %s\n", (unsigned long long)seed, pick.reason.c_str());
+      std::fprintf(stderr, "seed %llu: %s\n", (unsigned long long)seed, pick.message.c_str());
       continue;
     }
     ++picked;
     ++selection.solved;
-    planning.ms.push_back(pick.timings.planning);
+    planning.ms.push_back(1000 * pick.timings.planning_s);
     planning.total = ++planning.solved;
-    pick_total.ms.push_back(pick.timings.total);
+    pick_total.ms.push_back(1000 * pick.timings.total_s);
     pick_total.total = ++pick_total.solved;
     if (pick_fixed) {
-      planning_fixed.ms.push_back(pick_fixed.timings.planning);
+      planning_fixed.ms.push_back(1000 * pick_fixed.timings.planning_s);
       ++planning_fixed.solved;
     }
     ++planning_fixed.total;
 
     // The same collision world as the pick's, for the peers.
-    const runtime::RecognizedObject& object = rec.objects[pick.object];
-    const runtime::Database& db = *db_ptrs[object.database];
+    const recognition::RecognizedObject& object = rec.objects[pick.object];
+    const recognition::Database& db = *db_ptrs[object.database];
     std::vector<Eigen::Vector3f> points;
-    runtime::WorldPoints(scene.cloud, &points);
+    grasping::WorldPoints(scene.cloud, &points);
     std::vector<char> own;
-    const runtime::HeightMap map = runtime::TargetHeightMap(points, object, db, world, pr.options, &own);
-    runtime::RobotModel robot = arm;
+    const grasping::HeightMap map = grasping::TargetHeightMap(points, object, db, world, pr.options, &own);
+    grasping::RobotModel robot = arm;
     const Gripper& g = db.artifact().gripper;
     robot.AttachGripper(g, pick.grasp.opening);
-    runtime::CollisionWorld check(&robot, world.X_WB, &map, world.box.Solids(), pr.options.collision_margin);
+    grasping::CollisionWorld check(&robot, world.X_WB, &map, world.box.Solids(), pr.options.collision_margin);
     check.SetTarget(db.artifact().distance_grid, object.X_WO);
-    const std::vector<std::pair<runtime::JointVector, runtime::JointVector>> queries = {
+    const std::vector<std::pair<grasping::JointVector, grasping::JointVector>> queries = {
         {world.q_start, pick.q_over}, {pick.q_over, pick.q_pregrasp}, {world.q_start, pick.q_pregrasp}};
     for (int variant = 0; variant < 3; ++variant) {
-      runtime::PlanningOptions po;
-      po.planner = variant == 2 ? runtime::PlannerKind::kRrtConnect : runtime::PlannerKind::kLbkpiece;
+      grasping::PlanningOptions po;
+      po.planner = variant == 2 ? grasping::PlannerKind::kRrtConnect : grasping::PlannerKind::kLbkpiece;
       po.wrist_projection = variant != 1;
       po.straight_first = false;
-      runtime::ReachPlanner planner(&check, po);
+      grasping::ReachPlanner planner(&check, po);
       Row& row = variant == 0 ? lbkpiece : variant == 1 ? lbkpiece_default : rrt;
       for (const auto& [from, to] : queries) {
-        const runtime::SegmentOutcome o = planner.PlanJoint("query", from, to, Clock::now() + std::chrono::seconds(2));
-        if (!o.ok && getenv("WHY")) std::fprintf(stderr, "%s\n", o.reason.c_str());
+        const grasping::SegmentOutcome o =
+            planner.PlanJoint(grasping::Segment::kToPregrasp, from, to, Clock::now() + std::chrono::seconds(2));
+        if (!o && getenv("WHY")) std::fprintf(stderr, "%s\n", o.message.c_str());
         ++row.total;
-        row.ms.push_back(o.milliseconds);
-        if (o.ok && o.milliseconds <= 2000) ++row.solved;
+        row.ms.push_back(1000 * o.seconds);
+        if (o && o.seconds <= 2.0) ++row.solved;
       }
     }
     // IK on the pre-grasp targets of the candidates that passed the height map.
     int targets = 0;
-    for (const runtime::GraspCandidate& c : pick.all_candidates) {
-      if (c.object != size_t(pick.object) || c.removed_by == "from_below" || c.removed_by == "height_map") continue;
+    for (const grasping::GraspCandidate& c : pick.all_candidates) {
+      if (c.object != size_t(pick.object) || c.removed_by == grasping::PickStage::kFromBelow ||
+          c.removed_by == grasping::PickStage::kHeightMap)
+        continue;
       if (++targets > 40) break;
       const Eigen::Isometry3d X_BPre = world.X_WB.inverse() * c.X_WPre;
-      runtime::IkOptions io;
+      grasping::IkOptions io;
       Clock::time_point t0 = Clock::now();
-      const runtime::IkResult ours = runtime::SolveIkFromSeeds(robot, X_BPre, {pick.q_over}, io, nullptr);
+      const grasping::IkResult ours = grasping::SolveIkFromSeeds(robot, X_BPre, {pick.q_over}, io, nullptr);
       ik_ours.ms.push_back(Ms(t0));
       ++ik_ours.total;
-      ik_ours.solved += ours.ok;
+      ik_ours.solved += bool(ours);
       // KDL from the same seeds: q_over, then 12 random ones within the limits.
       t0 = Clock::now();
       bool ok = false;
@@ -206,7 +209,7 @@ int main(int argc, char** argv) {
                              : robot.lower()[k] + (robot.upper()[k] - robot.lower()[k]) *
                                                       (double(same_seeds()) / double(same_seeds.max()));
         if (kdl.CartToJnt(seed_q, ToKdl(X_BPre), out) >= 0) {
-          runtime::JointVector q(7);
+          grasping::JointVector q(7);
           for (int k = 0; k < 7; ++k) q[k] = out(k);
           ok = robot.WithinLimits(q);
         }

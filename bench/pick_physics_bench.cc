@@ -15,8 +15,8 @@
 #include <vector>
 
 #include "bench_cli.h"
+#include "graspdb/grasping/pick.h"
 #include "graspdb/report/progress.h"
-#include "graspdb/runtime/pick.h"
 #include "graspdb/sim/pick_execution.h"
 #include "graspdb/sim/scene.h"
 
@@ -36,9 +36,9 @@ double Quantile(std::vector<double> v, double q) {
 }
 
 struct Setup {
-  std::vector<std::unique_ptr<runtime::Database>> dbs;
-  std::vector<const runtime::Database*> list;
-  runtime::RobotModel robot;
+  std::vector<std::unique_ptr<recognition::Database>> dbs;
+  std::vector<const recognition::Database*> list;
+  grasping::RobotModel robot;
   bool quiet = false;  // no progress line
   sim::ModelLibrary library{kSource + "/models/objects/catalog.json"};
   size_t Index(const std::string& model) const {
@@ -73,11 +73,11 @@ void Coverage(Setup& s, int piles) {
     for (int p = 0; p < piles; ++p) {
       progress.Update(p);
       const auto scene = sim::Scene::Create(SceneFor(s, objects, 9100 + uint64_t(p)));
-      const sim::Scan scan = sim::RenderScan(*scene, sim::Camera::KinectLookingDown(1.0), sim::KinectNoise(), 11);
-      const runtime::ScanCloud cloud = sim::ToScanCloud(scan);
+      const sim::Scan scan = sim::RenderScan(*scene, sim::PlacedCamera::KinectLookingDown(1.0), sim::KinectNoise(), 11);
+      const recognition::ScanCloud cloud = sim::ToScanCloud(scan);
       for (const sim::Scan::Truth& t : scan.truth) {
-        runtime::RecognitionResult one;
-        runtime::RecognizedObject o;
+        recognition::RecognitionResult one;
+        recognition::RecognizedObject o;
         o.model = t.model;
         o.database = s.Index(t.model);
         o.X_WO = t.X_WO;
@@ -86,13 +86,13 @@ void Coverage(Setup& s, int piles) {
         for (size_t px = 0; px < scan.clean.label.size(); ++px)
           if (scan.clean.label[px] == uint16_t(t.index + 1)) o.support.push_back(int(px));
         one.objects.push_back(o);
-        runtime::PickRequest request;
+        grasping::PickRequest request;
         request.databases = s.list;
         request.scan = &cloud;
         request.recognition = &one;
         request.robot = &s.robot;
-        request.world = runtime::DefaultPickWorld(s.robot.dof());
-        const bool ok = bool(runtime::Pick(request));
+        request.world = grasping::DefaultPickWorld(s.robot.dof());
+        const bool ok = bool(grasping::Pick(request));
         ++total;
         feasible += ok;
         per_model[t.model].first += 1;
@@ -117,33 +117,32 @@ void SingleObject(Setup& s, int runs) {
     progress.Update(run, kModels[run % 5]);
     const std::string model = kModels[run % 5];
     const auto scene = sim::Scene::Create(SceneFor(s, {{model, 1}}, 7000 + uint64_t(run)));
-    const runtime::ScanCloud cloud = sim::ToScanCloud(
-        sim::RenderScan(*scene, sim::Camera::KinectLookingDown(1.0), sim::KinectNoise(), 100 + uint64_t(run)));
-    runtime::PickRequest request;
+    const recognition::ScanCloud cloud = sim::ToScanCloud(
+        sim::RenderScan(*scene, sim::PlacedCamera::KinectLookingDown(1.0), sim::KinectNoise(), 100 + uint64_t(run)));
+    grasping::PickRequest request;
     request.databases = s.list;
     request.scan = &cloud;
     request.robot = &s.robot;
-    request.world = runtime::DefaultPickWorld(s.robot.dof());
-    const runtime::PickResult pick = runtime::Pick(request);
+    request.world = grasping::DefaultPickWorld(s.robot.dof());
+    const grasping::PickResult pick = grasping::Pick(request);
     if (!pick) {
-      failures.push_back(model + " (run " + std::to_string(run) + "): " + pick.reason);
+      failures.push_back(model + " (run " + std::to_string(run) + "): " + pick.message);
       continue;
     }
     ++picked_ok;
-    collision_free.push_back(pick.timings.collision_free);
-    reachable.push_back(pick.timings.selection);
-    per_plan.push_back(pick.timings.planning / double(pick.candidates.planning + 1));
-    runtime::RobotModel arm = s.robot;
+    collision_free.push_back(1000 * pick.timings.collision_free_s);  // ms
+    reachable.push_back(1000 * pick.timings.selection_s);
+    per_plan.push_back(1000 * pick.timings.planning_s / double(pick.candidates.planning + 1));
+    grasping::RobotModel arm = s.robot;
     const Gripper& gripper = s.list.front()->artifact().gripper;
     arm.AttachGripper(gripper, pick.grasp.opening);
     const sim::ExecutionResult done =
         sim::ExecutePick(scene.get(), 0, arm, request.world.X_WB, pick, sim::ExecutionOptions());
-    executed_ok += done.success;
-    if (!done.success) failures.push_back(model + " (run " + std::to_string(run) + "): " + done.failure);
+    executed_ok += bool(done);
+    if (!done) failures.push_back(model + " (run " + std::to_string(run) + "): " + done.message);
   }
   progress.Clear();
-  std::printf("%-44s %10s %10s %10s %10s\n", "time (ms, from the start of the pick)", "median", "p95", "max",
-              "paper");
+  std::printf("%-44s %10s %10s %10s %10s\n", "time (ms, from the start of the pick)", "median", "p95", "max", "paper");
   auto row = [](const char* name, const std::vector<double>& v, const char* paper) {
     std::printf("%-44s %10.1f %10.1f %10.1f %10s\n", name, Quantile(v, 0.5), Quantile(v, 0.95), Quantile(v, 1.0),
                 paper);
@@ -179,13 +178,13 @@ int main(int argc, char** argv) {
   Setup s;
   s.quiet = quiet;
   std::string error;
-  if (!runtime::RobotModel::LoadUrdf(kSource + "/models/robots/iiwa14_graspdb.urdf", {}, &s.robot, &error)) {
+  if (!grasping::RobotModel::LoadUrdf(kSource + "/models/robots/iiwa14_graspdb.urdf", {}, &s.robot, &error)) {
     std::fprintf(stderr, "pick_physics_bench: %s\n", error.c_str());
     return 1;
   }
   for (const char* m : kModels) {
-    auto db = std::make_unique<runtime::Database>();
-    const auto r = runtime::Database::Load(kSource + "/databases/" + m + ".graspdb", db.get());
+    auto db = std::make_unique<recognition::Database>();
+    const auto r = recognition::Database::Load(kSource + "/databases/" + m + ".graspdb", db.get());
     if (!r) {
       std::fprintf(stderr, "pick_physics_bench: %s\n", r.message.c_str());
       return 1;

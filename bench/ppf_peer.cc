@@ -74,12 +74,12 @@ std::vector<Detection> Detect(const std::vector<Model>& models, const PpfScene& 
 //   T <ms>                       training done
 //   S <ms> <n>                   a scene done, then n lines
 //   D <model> <12 numbers>       a detection, X_WO's top 3x4, row-major
-void Child(int fd, const std::vector<const runtime::Database*>& dbs, const std::vector<PpfScene>& scenes,
+void Child(int fd, const std::vector<const recognition::Database*>& dbs, const std::vector<PpfScene>& scenes,
            const PpfParams& p) {
   FILE* out = fdopen(fd, "w");
   auto t0 = Clock::now();
   std::vector<Model> models;
-  for (const runtime::Database* db : dbs) {
+  for (const recognition::Database* db : dbs) {
     const schema::ArtifactView& a = db->artifact();
     std::vector<Eigen::Vector3f> pos, nrm;
     for (size_t i = 0; i < a.surface.size(); ++i) {
@@ -115,7 +115,7 @@ void Child(int fd, const std::vector<const runtime::Database*>& dbs, const std::
 
 }  // namespace
 
-PpfRun RunPpf(const std::vector<const runtime::Database*>& models, const std::vector<PpfScene>& scenes,
+PpfRun RunPpf(const std::vector<const recognition::Database*>& models, const std::vector<PpfScene>& scenes,
               const PpfParams& params) {
   PpfRun run;
   int fds[2];

@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "graspdb/runtime/database.h"
-#include "graspdb/runtime/point_set.h"
+#include "graspdb/primitives/point_set.h"
+#include "graspdb/recognition/database.h"
 #include "recognition_eval.h"
 
 namespace graspdb::bench {
@@ -32,7 +32,7 @@ struct PpfParams {
 };
 
 struct PpfScene {
-  runtime::OrientedPoints points_W;      // the preprocessed scan
+  primitives::OrientedPoints points_W;   // the preprocessed scan
   std::map<std::string, int> instances;  // how many of each model it holds
 };
 
@@ -48,7 +48,7 @@ struct PpfRun {
 // PPF has no verification of its own: it is told how many instances of
 // each model a scene holds (as BOP's "ViVo" task does) and returns that
 // many distinct, best-voted poses per model, in the world frame.
-PpfRun RunPpf(const std::vector<const runtime::Database*>& models, const std::vector<PpfScene>& scenes,
+PpfRun RunPpf(const std::vector<const recognition::Database*>& models, const std::vector<PpfScene>& scenes,
               const PpfParams& params);
 
 }  // namespace graspdb::bench

@@ -21,7 +21,8 @@
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>
 
-#include "graspdb/runtime/recognition.h"
+#include "graspdb/io/pcd_file.h"
+#include "graspdb/recognition/recognition.h"
 
 namespace {
 
@@ -43,17 +44,17 @@ const std::vector<RealScan> kScans = {
     {"mosd/test45.pcd", {{3, "can, red lid"}, {4, "white tin on a box"}, {7, "cookie tin under a box"}}},
 };
 
-runtime::PrimitivesResult Detect(const runtime::ScanCloud& scan) {
-  runtime::PrimitivesRequest req;
+recognition::PrimitivesResult Detect(const recognition::ScanCloud& scan) {
+  recognition::PrimitivesRequest req;
   req.scan = &scan;
   req.options.preprocess.crop = false;  // no transport box: the table scene as it is
   req.min_radius = 0.01;
   req.max_radius = 0.10;
-  return runtime::DetectScanPrimitives(req);
+  return recognition::DetectScanPrimitives(req);
 }
 
-bool LoadXyz(const std::string& path, runtime::ScanCloud* scan) {
-  const runtime::ScanLoadResult r = runtime::LoadScanPcd(path, scan);
+bool LoadXyz(const std::string& path, recognition::ScanCloud* scan) {
+  const io::ScanLoadResult r = io::LoadScanPcd(path, scan);
   if (!r) std::cerr << "real_scans_bench: " << r.message << "\n";
   return bool(r);
 }
@@ -76,7 +77,7 @@ int main(int argc, char** argv) {
   for (const RealScan& s : kScans) {
     const std::string path = data + "/" + s.file;
     pcl::PointCloud<pcl::PointXYZL> labelled;
-    runtime::ScanCloud scan;
+    recognition::ScanCloud scan;
     if (pcl::io::loadPCDFile(path, labelled) != 0 || !LoadXyz(path, &scan)) {
       std::cerr << "real_scans_bench: cannot read " << path << "\n";
       return 1;
@@ -88,15 +89,15 @@ int main(int argc, char** argv) {
     std::map<int, int> visible;
     for (size_t i = 0; i < labelled.size(); ++i)
       if (std::isfinite(labelled[i].z)) ++visible[object_of(int(i))];
-    const runtime::PrimitivesResult r = Detect(scan);
-    if (!r.ok) {
+    const recognition::PrimitivesResult r = Detect(scan);
+    if (!r) {
       std::cerr << "real_scans_bench: " << path << ": " << r.message << "\n";
       return 1;
     }
-    ms.push_back(r.milliseconds);
+    ms.push_back(1000 * r.total_s);
     for (const Expected& e : s.cylinders) {
       // The largest cylinder whose support is mostly this object.
-      const runtime::DetectedPrimitive* best = nullptr;
+      const primitives::DetectedPrimitive* best = nullptr;
       double best_share = 0;
       for (const auto& d : r.primitives) {
         if (d.primitive.type != PrimitiveType::kCylinder) continue;
@@ -132,10 +133,10 @@ int main(int argc, char** argv) {
   // PCL's stereo scan of a mug on a table (no labels): the cylinders found
   // with a mug's radius (25-60 mm), largest first.
   const std::string mug = data + "/pcl/table_scene_mug_stereo_textured.pcd";
-  runtime::ScanCloud scan;
+  recognition::ScanCloud scan;
   if (!LoadXyz(mug, &scan)) return 1;
-  const runtime::PrimitivesResult r = Detect(scan);
-  if (!r.ok) {
+  const recognition::PrimitivesResult r = Detect(scan);
+  if (!r) {
     std::cerr << "real_scans_bench: " << mug << ": " << r.message << "\n";
     return 1;
   }
@@ -143,7 +144,7 @@ int main(int argc, char** argv) {
       "| table_scene_mug_stereo_textured: cylinder | radius (mm) | support | centre in the camera frame (m) | axis "
       "|\n");
   std::printf("|---|---|---|---|---|\n");
-  std::vector<const runtime::DetectedPrimitive*> round;
+  std::vector<const primitives::DetectedPrimitive*> round;
   for (const auto& d : r.primitives)
     if (d.primitive.type == PrimitiveType::kCylinder && d.primitive.radius >= 0.025 && d.primitive.radius <= 0.06)
       round.push_back(&d);
@@ -154,6 +155,6 @@ int main(int argc, char** argv) {
     std::printf("| %zu | %.1f | %zu | (%.3f, %.3f, %.3f) | (%.2f, %.2f, %.2f) |\n", k + 1, 1000 * p.radius,
                 round[k]->support.size(), c.x(), c.y(), c.z(), a.x(), a.y(), a.z());
   }
-  std::printf("\n%zu primitives in %.0f ms\n", r.primitives.size(), r.milliseconds);
+  std::printf("\n%zu primitives in %.0f ms\n", r.primitives.size(), 1000 * r.total_s);
   return found_2000 == expected_2000 ? 0 : 1;
 }

@@ -12,10 +12,10 @@
 #include <iostream>
 #include <map>
 
-#include "graspdb/runtime/preprocess.h"
 #include "bench_cli.h"
+#include "graspdb/recognition/preprocess.h"
+#include "graspdb/recognition/recognition.h"
 #include "graspdb/report/progress.h"
-#include "graspdb/runtime/recognition.h"
 #include "ppf_peer.h"
 #include "recognition_eval.h"
 
@@ -86,15 +86,15 @@ struct PrimitiveStats {
 
 // A scene primitive is genuine when it lies on a primitive of a true object
 // (same type; axis, centre or plane within 5 mm and 10 degrees).
-void ScorePrimitives(const bench::EvalScene& e, const std::vector<runtime::DetectedPrimitive>& found,
-                     const std::vector<const runtime::Database*>& dbs, double ms, PrimitiveStats* s) {
+void ScorePrimitives(const bench::EvalScene& e, const std::vector<primitives::DetectedPrimitive>& found,
+                     const std::vector<const recognition::Database*>& dbs, double ms, PrimitiveStats* s) {
   s->ms.push_back(ms);
   for (const auto& d : found) {
     const Primitive& p = d.primitive;
     double best_err = INFINITY;
     bool genuine = false;
     for (const auto& t : e.scan.truth) {
-      const runtime::Database* db = nullptr;
+      const recognition::Database* db = nullptr;
       for (const auto* x : dbs)
         if (x->name() == t.model) db = x;
       if (!db) continue;
@@ -131,7 +131,7 @@ std::string Percent(int n, int of) {
 
 double Median(std::vector<double> v) { return bench::Quantile(std::move(v), 0.5); }
 
-bool SameObjects(const runtime::RecognitionResult& a, const runtime::RecognitionResult& b) {
+bool SameObjects(const recognition::RecognitionResult& a, const recognition::RecognitionResult& b) {
   if (a.objects.size() != b.objects.size()) return false;
   for (size_t i = 0; i < a.objects.size(); ++i)
     if (a.objects[i].model != b.objects[i].model || !a.objects[i].X_WO.isApprox(b.objects[i].X_WO, 0.0) ||
@@ -172,10 +172,11 @@ int main(int argc, char** argv) {
   if (!Parse(argc, argv, &args)) return 2;
   const std::string source = GRASPDB_SOURCE_DIR;
   sim::ModelLibrary library(source + "/models/objects/catalog.json");
-  std::vector<runtime::Database> databases(bench::ModelNames().size());
-  std::vector<const runtime::Database*> dbs;
+  std::vector<recognition::Database> databases(bench::ModelNames().size());
+  std::vector<const recognition::Database*> dbs;
   for (size_t i = 0; i < databases.size(); ++i) {
-    const auto r = runtime::Database::Load(source + "/databases/" + bench::ModelNames()[i] + ".graspdb", &databases[i]);
+    const auto r =
+        recognition::Database::Load(source + "/databases/" + bench::ModelNames()[i] + ".graspdb", &databases[i]);
     if (!r) {
       std::cerr << r.message << "\n";
       return 2;
@@ -204,45 +205,45 @@ int main(int argc, char** argv) {
   }
   const double generation_s = std::chrono::duration<double>(Clock::now() - g0).count();
 
-  runtime::RecognitionOptions options;
+  recognition::RecognitionOptions options;
   options.preprocess.stride = args.stride;
   bench::Score ours;
   PrimitiveStats our_primitives, free_radii;
   std::vector<double> total, preprocess, primitives, graph, matching, verification, icp;
   int nondeterministic = 0;
-  runtime::RecognitionWorkspace ws;
+  recognition::RecognitionWorkspace ws;
   // One untimed run: the first call in a process pays for page faults and
   // lazy binding of the PCL libraries (~80 ms).
   if (!scenes.empty()) {
-    runtime::RecognitionRequest req;
+    recognition::RecognitionRequest req;
     req.databases = dbs;
     req.scan = &scenes[0].cloud;
     req.options = options;
-    (void)runtime::Recognize(req, &ws);
+    (void)recognition::Recognize(req, &ws);
   }
   report::Progress progress("recognition_bench scenes", double(scenes.size()), quiet);
   for (const bench::EvalScene& e : scenes) {
     progress.Update(double(&e - scenes.data()), "seed " + std::to_string(e.seed));
-    runtime::RecognitionRequest req;
+    recognition::RecognitionRequest req;
     req.databases = dbs;
     req.scan = &e.cloud;
     req.options = options;
-    std::vector<runtime::RecognitionResult> runs;
-    for (int k = 0; k < args.repeats; ++k) runs.push_back(runtime::Recognize(req, &ws));
-    const runtime::RecognitionResult& r = runs[0];
+    std::vector<recognition::RecognitionResult> runs;
+    for (int k = 0; k < args.repeats; ++k) runs.push_back(recognition::Recognize(req, &ws));
+    const recognition::RecognitionResult& r = runs[0];
     for (const auto& x : runs) nondeterministic += !SameObjects(x, r);
-    auto median_of = [&](double runtime::RecognitionTimings::*field) {
+    auto median_of = [&](double recognition::RecognitionTimings::*field) {
       std::vector<double> v;
-      for (const auto& x : runs) v.push_back(x.timings.*field);
+      for (const auto& x : runs) v.push_back(1000 * x.timings.*field);  // ms
       return Median(v);
     };
-    total.push_back(median_of(&runtime::RecognitionTimings::total));
-    preprocess.push_back(median_of(&runtime::RecognitionTimings::preprocess));
-    primitives.push_back(median_of(&runtime::RecognitionTimings::primitives));
-    graph.push_back(median_of(&runtime::RecognitionTimings::graph));
-    matching.push_back(median_of(&runtime::RecognitionTimings::matching));
-    verification.push_back(median_of(&runtime::RecognitionTimings::verification));
-    icp.push_back(median_of(&runtime::RecognitionTimings::icp));
+    total.push_back(median_of(&recognition::RecognitionTimings::total_s));
+    preprocess.push_back(median_of(&recognition::RecognitionTimings::preprocess_s));
+    primitives.push_back(median_of(&recognition::RecognitionTimings::primitives_s));
+    graph.push_back(median_of(&recognition::RecognitionTimings::graph_s));
+    matching.push_back(median_of(&recognition::RecognitionTimings::matching_s));
+    verification.push_back(median_of(&recognition::RecognitionTimings::verification_s));
+    icp.push_back(median_of(&recognition::RecognitionTimings::icp_s));
 
     std::vector<bench::Detection> detections;
     for (const auto& o : r.objects) detections.push_back({o.model, o.X_WO});
@@ -253,11 +254,11 @@ int main(int argc, char** argv) {
     // mm) on the same preprocessed points, same tolerances; its time
     // without the preprocessing, as ours is reported.
     {
-      runtime::PrimitivesRequest pr;
+      recognition::PrimitivesRequest pr;
       pr.scan = &e.cloud;
       pr.options = options;
-      const runtime::PrimitivesResult p = runtime::DetectScanPrimitives(pr);
-      ScorePrimitives(e, p.primitives, dbs, p.detection_milliseconds, &free_radii);
+      const recognition::PrimitivesResult p = recognition::DetectScanPrimitives(pr);
+      ScorePrimitives(e, p.primitives, dbs, 1000 * p.detection_s, &free_radii);
     }
     if (args.verbose)
       std::cout << "seed " << e.seed << ": " << e.scan.truth.size() << " objects, " << detections.size()
@@ -275,7 +276,7 @@ int main(int argc, char** argv) {
     std::vector<bench::PpfScene> inputs;
     for (int s = 0; s < ppf_scenes; ++s) {
       bench::PpfScene in;
-      in.points_W = runtime::Preprocess(scenes[size_t(s)].cloud, options.preprocess).points_W;
+      in.points_W = recognition::Preprocess(scenes[size_t(s)].cloud, options.preprocess).points_W;
       for (const auto& t : scenes[size_t(s)].scan.truth) ++in.instances[t.model];
       inputs.push_back(std::move(in));
     }

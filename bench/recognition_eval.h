@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "graspdb/runtime/database.h"
-#include "graspdb/runtime/scan.h"
+#include "graspdb/recognition/database.h"
+#include "graspdb/recognition/scan_cloud.h"
 #include "graspdb/sim/scene.h"
 
 namespace graspdb::bench {
@@ -27,11 +27,11 @@ struct EvalScene {
   uint64_t seed = 0;
   std::unique_ptr<sim::Scene> scene;
   sim::Scan scan;
-  runtime::ScanCloud cloud;
+  recognition::ScanCloud cloud;
 };
 
 inline EvalScene MakeScene(uint64_t seed, sim::ModelLibrary* library, double drop_area, bool noise = true,
-                           Eigen::Vector2d box_inner = sim::TransportBox().inner_size) {
+                           Eigen::Vector2d box_inner = primitives::TransportBox().inner_size) {
   std::mt19937_64 rng(seed * 104729 + 7);
   const int count = 5 + int(rng() % 6);
   std::vector<int> per_model(ModelNames().size(), 0);
@@ -49,7 +49,7 @@ inline EvalScene MakeScene(uint64_t seed, sim::ModelLibrary* library, double dro
   e.scene = sim::Scene::Create(r);
   sim::KinectNoise kinect;
   kinect.enabled = noise;
-  e.scan = sim::RenderScan(*e.scene, sim::Camera::KinectLookingDown(1.0), kinect, seed * 7919 + 1);
+  e.scan = sim::RenderScan(*e.scene, sim::PlacedCamera::KinectLookingDown(1.0), kinect, seed * 7919 + 1);
   e.cloud = sim::ToScanCloud(e.scan);
   return e;
 }
@@ -170,16 +170,16 @@ struct Score {
 // A detection is correct when its symmetric ADD is within 10 % of the object's diameter
 // (the BOP convention); each true object matches at most one detection.
 inline void ScoreScene(const EvalScene& e, const std::vector<Detection>& detections,
-                       const std::vector<const runtime::Database*>& databases, Score* score) {
-  auto database_of = [&](const std::string& name) -> const runtime::Database* {
-    for (const runtime::Database* d : databases)
+                       const std::vector<const recognition::Database*>& databases, Score* score) {
+  auto database_of = [&](const std::string& name) -> const recognition::Database* {
+    for (const recognition::Database* d : databases)
       if (d->name() == name) return d;
     return nullptr;
   };
   std::vector<bool> matched(e.scan.truth.size(), false);
   score->detections += int(detections.size());
   for (const Detection& d : detections) {
-    const runtime::Database* db = database_of(d.model);
+    const recognition::Database* db = database_of(d.model);
     if (!db) continue;
     double best = INFINITY;
     size_t best_i = 0;

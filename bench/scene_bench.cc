@@ -25,18 +25,18 @@ double Quantile(std::vector<double> v, double q) {
 
 std::string Row(const char* name, const std::vector<double>& v, double scale, const char* unit) {
   char buf[200];
-  std::snprintf(buf, sizeof buf, "| %s | %.1f | %.1f | %.1f | %s |", name, Quantile(v, 0.5) * scale, Quantile(v, 0.95) * scale,
-                *std::max_element(v.begin(), v.end()) * scale, unit);
+  std::snprintf(buf, sizeof buf, "| %s | %.1f | %.1f | %.1f | %s |", name, Quantile(v, 0.5) * scale,
+                Quantile(v, 0.95) * scale, *std::max_element(v.begin(), v.end()) * scale, unit);
   return buf;
 }
 
 // Measured sigma and mean of the floor's depth in the middle of an empty box.
 std::pair<double, double> FloorNoise(double h, const KinectNoise& noise, uint64_t seed) {
-  const TransportBox box;
-  const graspdb::compiler::TriangleMesh mesh = box.Mesh();
-  const Camera camera = Camera::KinectLookingDown(h);
+  const graspdb::compiler::TriangleMesh mesh = BoxMesh(graspdb::primitives::TransportBox());
+  const PlacedCamera placed = PlacedCamera::KinectLookingDown(h);
+  const graspdb::primitives::Camera& camera = placed.camera;
   DepthImage clean;
-  RenderDepth(camera, {RenderInstance{&mesh, Eigen::Isometry3d::Identity(), 0}}, &clean);
+  RenderDepth(placed, {RenderInstance{&mesh, Eigen::Isometry3d::Identity(), 0}}, &clean);
   const std::vector<float> depth = ApplyKinectNoise(clean, camera, noise, seed);
   double sum = 0, sum2 = 0;
   size_t n = 0;
@@ -72,7 +72,7 @@ int main(int argc, char** argv) {
 
   std::vector<double> create, settle, simulated, render, noise, truth, penetration, fractions;
   int at_rest = 0, partly = 0, objects = 0;
-  const Camera camera = Camera::KinectLookingDown(1.0);
+  const PlacedCamera camera = PlacedCamera::KinectLookingDown(1.0);
   for (int s = 1; s <= scenes; ++s) {
     SceneRequest r;
     r.library = &library;
@@ -109,10 +109,12 @@ int main(int argc, char** argv) {
   std::cout << Row("frame: render + noise", frame, 1000, "ms") << "\n";
   std::cout << Row("ground truth (one render per object)", truth, 1000, "ms") << "\n";
   std::cout << Row("max interpenetration (meshes)", penetration, 1e6, "µm") << "\n";
-  std::cout << "\n" << at_rest << " of " << scenes << " scenes came to rest within the time limit; visible fraction median "
+  std::cout << "\n"
+            << at_rest << " of " << scenes << " scenes came to rest within the time limit; visible fraction median "
             << Fmt(Quantile(fractions, 0.5)) << ", " << partly << " of " << objects << " objects 20-80 % visible.\n\n";
 
-  std::cout << "| distance (m) | sigma(z) model (mm) | measured, quantisation off (mm) | error | measured, quantisation on (mm) "
+  std::cout << "| distance (m) | sigma(z) model (mm) | measured, quantisation off (mm) | error | measured, "
+               "quantisation on (mm) "
                "| error | quantisation step (mm) | mean bias (mm) |\n|---|---|---|---|---|---|---|---|\n";
   for (double h : {0.6, 0.8, 1.0, 1.2, 1.5}) {
     KinectNoise off, on;
@@ -121,8 +123,8 @@ int main(int argc, char** argv) {
     const auto [s_on, m_on] = FloorNoise(h, on, 42);
     const double model = KinectNoise::AxialSigma(h);
     char buf[300];
-    std::snprintf(buf, sizeof buf, "| %.1f | %.3f | %.3f | %+.1f %% | %.3f | %+.1f %% | %.3f | %+.3f |", h, model * 1000,
-                  s_off * 1000, 100 * (s_off / model - 1), s_on * 1000, 100 * (s_on / model - 1),
+    std::snprintf(buf, sizeof buf, "| %.1f | %.3f | %.3f | %+.1f %% | %.3f | %+.1f %% | %.3f | %+.3f |", h,
+                  model * 1000, s_off * 1000, 100 * (s_off / model - 1), s_on * 1000, 100 * (s_on / model - 1),
                   on.QuantizationStep(h, 525.0) * 1000, m_on * 1000);
     std::cout << buf << "\n";
   }

@@ -3,6 +3,10 @@
 add_library(graspdb_build_flags INTERFACE)
 target_compile_features(graspdb_build_flags INTERFACE cxx_std_17)
 target_compile_options(graspdb_build_flags INTERFACE -Wall -Wextra -Wpedantic -Wno-sign-compare)
+# Link only what is used: PCL's config hands every component VTK's libraries,
+# and a library that names them must not load them (graspdb::runtime loads
+# no VTK; a test checks it).
+target_link_options(graspdb_build_flags INTERFACE -Wl,--as-needed)
 if(GRASPDB_WERROR)
   target_compile_options(graspdb_build_flags INTERFACE -Werror)
 endif()

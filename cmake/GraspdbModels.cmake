@@ -60,7 +60,7 @@ function(graspdb_add_model name)
     OUTPUT ${outputs}
     COMMAND graspdb::graspc ${args}
     DEPENDS "${model}" "${gripper}" "${stamp}" graspdb::graspc $<TARGET_FILE:graspdb::graspc>
-            $<TARGET_FILE:graspdb::compiler> $<TARGET_FILE:graspdb::runtime> $<TARGET_FILE:graspdb::schema>
+            $<TARGET_FILE:graspdb::compiler> $<TARGET_FILE:graspdb::primitives> $<TARGET_FILE:graspdb::schema>
     COMMENT "graspdb: compiling ${name}"
     VERBATIM)
   add_custom_target(${name} ALL DEPENDS ${outputs})

@@ -1,15 +1,33 @@
-# Installation and the exported package: find_package(graspdb) gives
-# graspdb::schema, graspdb::runtime, graspdb::report, graspdb::compiler, graspdb::sim, graspdb::graspc and
-# graspdb_add_model().
+# Installation and the exported package: find_package(graspdb) gives the
+# libraries built (graspdb::schema, primitives, recognition, grasping,
+# runtime, io, compiler, report, sim), graspdb::graspc and graspdb_add_model().
 include(CMakePackageConfigHelpers)
 
-install(TARGETS graspdb_schema graspdb_runtime graspdb_report graspdb_compiler graspdb_sim graspc grasprt graspsim
+set(graspdb_libraries graspdb_schema graspdb_primitives graspdb_recognition graspdb_grasping graspdb_runtime
+                      graspdb_io graspdb_compiler)
+foreach(optional graspdb_report graspdb_sim)
+  if(TARGET ${optional})
+    list(APPEND graspdb_libraries ${optional})
+  endif()
+endforeach()
+set(graspdb_tools "")
+foreach(tool graspc grasprt graspsim)
+  if(TARGET ${tool})
+    list(APPEND graspdb_tools ${tool})
+  endif()
+endforeach()
+
+install(TARGETS ${graspdb_libraries} ${graspdb_tools} graspdb_ompl
   EXPORT graspdbTargets
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY schema/include/ runtime/include/ report/include/ compiler/include/ sim/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+foreach(lib schema primitives recognition grasping io compiler report sim)
+  if(TARGET graspdb_${lib})
+    install(DIRECTORY ${lib}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  endif()
+endforeach()
 install(FILES schema/FORMAT.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 set(GRASPDB_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/graspdb)

@@ -1,5 +1,6 @@
 # graspdb::compiler — mesh import, sampling, model primitives and graph (with
-# the runtime's detection and graph code), symmetries, grasps, pruning.
+# graspdb::primitives' detection and graph code, the same as recognition's),
+# symmetries, grasps, self-collision pruning. It links no OMPL or urdfdom.
 find_package(assimp REQUIRED)
 find_package(CGAL REQUIRED)
 find_package(fcl REQUIRED)
@@ -19,12 +20,6 @@ graspdb_add_library(graspdb_compiler EXPORT_NAME compiler SOURCES
   src/symmetry.cc
 )
 target_link_libraries(graspdb_compiler
-  PUBLIC graspdb::runtime graspdb::schema
+  PUBLIC graspdb::primitives graspdb::schema
   PRIVATE assimp::assimp CGAL::CGAL fcl nlohmann_json::nlohmann_json OpenSSL::Crypto)
 target_compile_definitions(graspdb_compiler PRIVATE GRASPDB_VERSION="${PROJECT_VERSION}")
-
-add_executable(graspc tools/graspc.cc)
-add_executable(graspdb::graspc ALIAS graspc)
-target_link_libraries(graspc PRIVATE graspdb::compiler graspdb::report)
-target_compile_definitions(graspc PRIVATE GRASPDB_VERSION="${PROJECT_VERSION}")
-graspdb_target_defaults(graspc)

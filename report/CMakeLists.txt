@@ -39,5 +39,5 @@ graspdb_add_library(graspdb_report EXPORT_NAME report SOURCES
   "${viewer_source}"
 )
 target_link_libraries(graspdb_report
-  PUBLIC graspdb::runtime graspdb::schema Eigen3::Eigen
+  PUBLIC graspdb::grasping graspdb::recognition graspdb::schema Eigen3::Eigen
   PRIVATE nlohmann_json::nlohmann_json)

@@ -1,6 +1,7 @@
-# graspdb's test suite. Labels: `core` (schema, runtime and compiler unit
-# tests: also run under ASan/UBSan), `tools` (command-line behaviour),
-# `integration` (databases freshness, installed package, fuzzing).
+# graspdb's test suite. Labels: `core` (unit tests of the libraries: also run
+# under ASan/UBSan), `grasping` (the pick end to end: not under ASan, see
+# below), `tools` (command-line behaviour), `integration` (databases
+# freshness, the installed package, layering, fuzzing).
 find_package(GTest REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 include(GoogleTest)
@@ -25,6 +26,9 @@ function(graspdb_add_test name)
     GRASPDB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     GRASPDB_BINARY_DIR="${PROJECT_BINARY_DIR}"
     GRASPDB_SHARED_DATA="${GRASPDB_SHARED_DATA}")
+  if(have_shared_data)
+    target_compile_definitions(${name} PRIVATE GRASPDB_HAVE_SHARED_DATA=1)
+  endif()
   graspdb_target_defaults(${name})
   gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}" DISCOVERY_TIMEOUT 60)
 endfunction()
@@ -41,13 +45,11 @@ target_include_directories(make_conformance_corpus PRIVATE ${CMAKE_CURRENT_SOURC
 graspdb_target_defaults(make_conformance_corpus)
 
 if(NOT GRASPDB_SCHEMA_ONLY)
-  graspdb_add_test(runtime_test
-    SOURCES runtime/primitive_fit_test.cc runtime/primitive_detection_test.cc runtime/primitive_graph_test.cc
-            runtime/database_test.cc
-    LIBRARIES graspdb::runtime
+  graspdb_add_test(primitives_test
+    SOURCES primitives/primitive_fit_test.cc primitives/primitive_detection_test.cc
+            primitives/primitive_graph_test.cc
+    LIBRARIES graspdb::primitives
     LABELS core)
-  target_compile_definitions(runtime_test PRIVATE
-    GRASPDB_RUNTIME_LIBRARY="$<TARGET_FILE:graspdb_runtime>")
 
   graspdb_add_test(compiler_test
     SOURCES compiler/mesh_test.cc compiler/gripper_test.cc compiler/compile_test.cc compiler/distance_grid_test.cc
@@ -55,49 +57,47 @@ if(NOT GRASPDB_SCHEMA_ONLY)
     LIBRARIES graspdb::compiler
     LABELS core)
   target_include_directories(compiler_test PRIVATE ${PROJECT_SOURCE_DIR}/models)
-  if(have_shared_data)
-    target_compile_definitions(compiler_test PRIVATE GRASPDB_HAVE_SHARED_DATA=1)
-  endif()
 
-  # Recognition end to end: simulated scans (graspdb::sim) of the shipped
-  # artifacts, scored with the benchmark's own symmetric ADD.
-  graspdb_add_test(recognition_test
-    SOURCES runtime/recognition_test.cc
-    LIBRARIES graspdb::runtime graspdb::sim
-    LABELS core)
-  target_include_directories(recognition_test PRIVATE ${PROJECT_SOURCE_DIR}/bench)
-
-  # Grasping: height map, robot model, IK, collision, planning and the pick.
+  # Height map, robot model, IK and collision: no simulator needed.
   graspdb_add_test(grasping_test
-    SOURCES runtime/height_map_test.cc runtime/robot_model_test.cc
-    LIBRARIES graspdb::runtime
+    SOURCES grasping/height_map_test.cc grasping/robot_model_test.cc
+    LIBRARIES graspdb::grasping
     LABELS core)
-  target_compile_definitions(grasping_test PRIVATE GRASPDB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  if(have_shared_data)
-    target_compile_definitions(grasping_test PRIVATE GRASPDB_HAVE_SHARED_DATA=1)
+
+  if(GRASPDB_BUILD_SIM)
+    # Recognition end to end: simulated scans (graspdb::sim) of the shipped
+    # artifacts, scored with the benchmark's own symmetric ADD.
+    graspdb_add_test(recognition_test
+      SOURCES recognition/database_test.cc recognition/recognition_test.cc
+      LIBRARIES graspdb::recognition graspdb::sim
+      LABELS core)
+    target_include_directories(recognition_test PRIVATE ${PROJECT_SOURCE_DIR}/bench)
+
+    # Not under ASan (scripts/test.sh): there ASan reports a bad free inside
+    # OMPL 1.5's own RealVectorRandomLinearProjectionEvaluator destructor, which
+    # a minimal OMPL program under ASan does not show; valgrind finds no error
+    # in its main case (PickTest.PlansAPickThatTheIndependentCheckConfirms).
+    graspdb_add_test(pick_test
+      SOURCES grasping/pick_test.cc sim/pick_execution_test.cc
+      LIBRARIES graspdb::runtime graspdb::io graspdb::sim
+      LABELS grasping)
+
+    graspdb_add_test(sim_test
+      SOURCES sim/sim_test.cc compiler/test_meshes.cc
+      LIBRARIES graspdb::sim
+      LABELS core)
   endif()
 
-  # Not under ASan (scripts/test.sh): there ASan reports a bad free inside
-  # OMPL 1.5's own RealVectorRandomLinearProjectionEvaluator destructor, which
-  # a minimal OMPL program under ASan does not show; valgrind finds no error
-  # in its main case (PickTest.PlansAPickThatTheIndependentCheckConfirms).
-  graspdb_add_test(pick_test
-    SOURCES runtime/pick_test.cc sim/pick_execution_test.cc
-    LIBRARIES graspdb::runtime graspdb::sim
-    LABELS grasping)
-  target_compile_definitions(pick_test PRIVATE GRASPDB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(GRASPDB_BUILD_REPORT)
+    graspdb_add_test(report_test
+      SOURCES report/report_test.cc
+      LIBRARIES graspdb::report
+      LABELS core)
+  endif()
 
-  graspdb_add_test(sim_test
-    SOURCES sim/sim_test.cc compiler/test_meshes.cc
-    LIBRARIES graspdb::sim
-    LABELS core)
-
-  graspdb_add_test(report_test
-    SOURCES report/report_test.cc
-    LIBRARIES graspdb::report
-    LABELS core)
-
-  add_subdirectory(tools)
+  if(GRASPDB_BUILD_APPS AND GRASPDB_BUILD_SIM AND GRASPDB_BUILD_REPORT)
+    add_subdirectory(tools)
+  endif()
   add_subdirectory(integration)
 endif()
 add_subdirectory(fuzz)

@@ -24,8 +24,9 @@ Catalog LoadCatalog(const std::string& path) {
     throw CompileError(path + ": malformed catalogue: " + e.what());
   }
   auto fail = [&path](const std::string& m) { throw CompileError(path + ": " + m); };
-  if (!j.is_object() || j.value("format", "") != "graspdb-catalog/1")
-    fail("expected \"format\": \"graspdb-catalog/1\"");
+  if (!j.is_object()) fail("a catalogue is a JSON object");
+  std::string error;
+  if (!schema::CheckFileFormat(j.value("format", ""), kCatalogFormat, &error)) fail(error);
   const size_t slash = path.find_last_of('/');
   const std::string dir = slash == std::string::npos ? "" : path.substr(0, slash + 1);
   auto resolve = [&dir](const std::string& p) { return !p.empty() && p[0] == '/' ? p : dir + p; };

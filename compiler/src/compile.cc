@@ -14,8 +14,8 @@
 #include "graspdb/compiler/error.h"
 #include "graspdb/compiler/gripper_file.h"
 #include "graspdb/compiler/surface_sampling.h"
-#include "graspdb/runtime/primitive_detection.h"
-#include "graspdb/runtime/primitive_graph.h"
+#include "graspdb/primitives/primitive_detection.h"
+#include "graspdb/primitives/primitive_graph.h"
 #include "graspdb/schema/writer.h"
 
 #ifndef GRASPDB_VERSION
@@ -142,12 +142,12 @@ ModelPrimitives DetectModelPrimitives(const TriangleMesh& mesh, const CompileOpt
   const MeshTolerances tol = EstimateTolerances(mesh, options.crease_angle);
   const double area = mesh.SurfaceArea();
   const double diagonal = mesh.Bounds().diagonal().norm();
-  runtime::OrientedPoints samples = SampleSurface(mesh, options.samples, options.seed);
+  primitives::OrientedPoints samples = SampleSurface(mesh, options.samples, options.seed);
   const double spacing = std::sqrt(area / double(options.samples));
 
   const double roughness = EstimateRoughness(samples, 20, 1000);
 
-  runtime::DetectionOptions det;
+  primitives::DetectionOptions det;
   const double base_epsilon = std::max({2.0 * tol.facet_sag, 4.0 * roughness, 1e-5 * diagonal});
   det.normal_angle = std::clamp(tol.normal_spread + 1.0 * M_PI / 180.0, 2.0 * M_PI / 180.0, 25.0 * M_PI / 180.0);
   det.cluster_epsilon = 3.0 * spacing;
@@ -171,13 +171,13 @@ ModelPrimitives DetectModelPrimitives(const TriangleMesh& mesh, const CompileOpt
   constexpr double kRmsPerEpsilon = 0.35;
   const double max_epsilon =
       options.mesh_kind == MeshKind::kScan ? std::max(base_epsilon, 0.01 * diagonal) : base_epsilon;
-  runtime::DetectionResult detected;
+  primitives::DetectionResult detected;
   double best_coverage = -1.0;
   size_t refused = 0;
   for (double eps = base_epsilon; eps <= max_epsilon * (1 + 1e-9); eps *= 2) {
-    runtime::DetectionOptions trial = det;
+    primitives::DetectionOptions trial = det;
     trial.epsilon = eps;
-    runtime::DetectionResult r = runtime::DetectPrimitives(samples, trial);
+    primitives::DetectionResult r = primitives::DetectPrimitives(samples, trial);
     size_t loose = 0;
     for (auto it = r.primitives.begin(); it != r.primitives.end();) {
       if (it->primitive.fit_rms > kRmsPerEpsilon * eps) {
@@ -231,9 +231,9 @@ ModelPrimitives DetectModelPrimitives(const TriangleMesh& mesh, const CompileOpt
         break;
     }
   }
-  runtime::GraphOptions graph;
+  primitives::GraphOptions graph;
   graph.adjacency_distance = 2.0 * det.cluster_epsilon;
-  out.edges = runtime::BuildPrimitiveGraph(out.primitives, out.supports, samples, graph);
+  out.edges = primitives::BuildPrimitiveGraph(out.primitives, out.supports, samples, graph);
   out.samples = samples;
   out.detection = det;
   out.area = area;
@@ -253,8 +253,8 @@ Artifact CompileMesh(const TriangleMesh& mesh, const Gripper& gripper, const Com
   Artifact a;
   a.primitives = model.primitives;
   a.edges = model.edges;
-  const runtime::OrientedPoints& samples = model.samples;
-  const runtime::DetectionOptions& det = model.detection;
+  const primitives::OrientedPoints& samples = model.samples;
+  const primitives::DetectionOptions& det = model.detection;
   const double area = model.area;
   const double diagonal = model.diagonal;
 

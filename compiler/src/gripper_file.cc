@@ -84,8 +84,9 @@ Gripper ParseGripper(const std::string& text, const std::string& name) {
                  {"format", "name", "units", "max_opening", "clearance", "pre_grasp_standoff", "finger", "palm",
                   "tcp_in_flange", "comment"});
   const json& format = probe.Child(j, "format", "");
-  if (!format.is_string() || format.get<std::string>() != "graspdb-gripper/1")
-    probe.Fail("format", "expected \"graspdb-gripper/1\", got " + format.dump());
+  std::string error;
+  if (!format.is_string() || !schema::CheckFileFormat(format.get<std::string>(), kGripperFormat, &error))
+    probe.Fail("format", format.is_string() ? error : "expected a string, got " + format.dump());
   double scale = 1.0;
   if (j.contains("units")) {
     if (!j["units"].is_string() || !UnitScale(j["units"].get<std::string>(), &scale))
@@ -104,9 +105,9 @@ Gripper ParseGripper(const std::string& text, const std::string& name) {
 
   const json& finger = r.Child(j, "finger", "");
   r.OnlyKeys(finger, "finger", {"width", "thickness", "length", "pad_length"});
-  g.finger_size =
-      Eigen::Vector3d(r.Length(finger, "width", "finger", 1e-4, 0.5, true), r.Length(finger, "thickness", "finger", 1e-4, 0.5, true),
-                      r.Length(finger, "length", "finger", 1e-4, 0.5, true));
+  g.finger_size = Eigen::Vector3d(r.Length(finger, "width", "finger", 1e-4, 0.5, true),
+                                  r.Length(finger, "thickness", "finger", 1e-4, 0.5, true),
+                                  r.Length(finger, "length", "finger", 1e-4, 0.5, true));
   g.pad_length = r.Length(finger, "pad_length", "finger", 0.0, 0.5);
   if (g.pad_length > g.finger_size.z()) r.Fail("finger.pad_length", "longer than the finger");
 

@@ -28,11 +28,11 @@ double Percentile(std::vector<double> v, double q) {
 
 }  // namespace
 
-runtime::OrientedPoints SampleSurface(const TriangleMesh& mesh, size_t count, uint64_t seed) {
+primitives::OrientedPoints SampleSurface(const TriangleMesh& mesh, size_t count, uint64_t seed) {
   std::vector<double> cdf(mesh.faces.size());
   double total = 0.0;
   for (size_t f = 0; f < mesh.faces.size(); ++f) cdf[f] = (total += mesh.FaceArea(f));
-  runtime::OrientedPoints out;
+  primitives::OrientedPoints out;
   out.positions.reserve(count);
   out.normals.reserve(count);
   std::mt19937_64 rng(seed);
@@ -50,7 +50,7 @@ runtime::OrientedPoints SampleSurface(const TriangleMesh& mesh, size_t count, ui
   return out;
 }
 
-std::vector<SurfaceSample> EvenSubset(const runtime::OrientedPoints& points, double surface_area, size_t count) {
+std::vector<SurfaceSample> EvenSubset(const primitives::OrientedPoints& points, double surface_area, size_t count) {
   std::vector<SurfaceSample> out;
   if (points.empty() || count == 0) return out;
   // A surface of area A crosses about A / h^2 cells of size h.
@@ -74,7 +74,7 @@ std::vector<SurfaceSample> EvenSubset(const runtime::OrientedPoints& points, dou
   return out;
 }
 
-double EstimateRoughness(const runtime::OrientedPoints& points, size_t k, size_t probes) {
+double EstimateRoughness(const primitives::OrientedPoints& points, size_t k, size_t probes) {
   using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
   using Traits = CGAL::Search_traits_3<Kernel>;
   using Search = CGAL::Orthogonal_k_neighbor_search<Traits>;

@@ -53,7 +53,7 @@ void CanonicalizeAxis(Symmetry* s) {
 // Aligns the candidate rotation R about c to the surface (point-to-point
 // Umeyama on closest points), then writes it as a rotation of finite order
 // about a line. False if it is not near a symmetry at all.
-bool RefineRotation(const MeshQuery& surface, const runtime::OrientedPoints& samples, const Eigen::Vector3d& c,
+bool RefineRotation(const MeshQuery& surface, const primitives::OrientedPoints& samples, const Eigen::Vector3d& c,
                     const Eigen::Matrix3d& R, const SymmetryOptions& o, Symmetry* out) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.linear() = R;
@@ -97,7 +97,7 @@ bool RefineRotation(const MeshQuery& surface, const runtime::OrientedPoints& sam
 
 }  // namespace
 
-double ConfirmSymmetry(const MeshQuery& surface, const runtime::OrientedPoints& samples, const Eigen::Isometry3d& X,
+double ConfirmSymmetry(const MeshQuery& surface, const primitives::OrientedPoints& samples, const Eigen::Isometry3d& X,
                        const SymmetryOptions& o) {
   const size_t n = std::min(o.check_samples, samples.size());
   if (n == 0) return -1.0;
@@ -120,7 +120,7 @@ double ConfirmSymmetry(const MeshQuery& surface, const runtime::OrientedPoints& 
   return std::sqrt(sum_sq / double(n));
 }
 
-std::vector<Symmetry> FindSymmetries(const MeshQuery& surface, const runtime::OrientedPoints& samples,
+std::vector<Symmetry> FindSymmetries(const MeshQuery& surface, const primitives::OrientedPoints& samples,
                                      const std::vector<Primitive>& primitives, const SymmetryOptions& o) {
   std::vector<Symmetry> result;
   if (samples.empty()) return result;

@@ -1,4 +1,4 @@
-#include "graspdb/runtime/collision_world.h"
+#include "graspdb/grasping/collision_world.h"
 
 #include <memory>
 
@@ -7,15 +7,11 @@
 
 #include <cmath>
 
-namespace graspdb::runtime {
-namespace {
+namespace graspdb::grasping {
 
-OrientedBox MakeBox(const Eigen::Vector3d& center, const Eigen::Vector3d& size) {
-  OrientedBox b;
-  b.X_WB.translation() = center;
-  b.half_extents = 0.5 * size;
-  return b;
-}
+using primitives::OrientedBox;
+
+namespace {
 
 std::shared_ptr<fcl::CollisionGeometryd> FclShape(const CollisionShape& s) {
   switch (s.type) {
@@ -30,8 +26,8 @@ std::shared_ptr<fcl::CollisionGeometryd> FclShape(const CollisionShape& s) {
 }
 
 // Are two bodies' primitive shapes (FCL, exact) closer than `distance`?
-bool ShapesWithin(const RobotBody& a, const Eigen::Isometry3d& X_Ba, const RobotBody& b,
-                  const Eigen::Isometry3d& X_Bb, double distance) {
+bool ShapesWithin(const RobotBody& a, const Eigen::Isometry3d& X_Ba, const RobotBody& b, const Eigen::Isometry3d& X_Bb,
+                  double distance) {
   for (const CollisionShape& sa : a.shapes)
     for (const CollisionShape& sb : b.shapes) {
       const fcl::CollisionObjectd oa(FclShape(sa), X_Ba * sa.X_LS), ob(FclShape(sb), X_Bb * sb.X_LS);
@@ -43,31 +39,6 @@ bool ShapesWithin(const RobotBody& a, const Eigen::Isometry3d& X_Ba, const Robot
 }
 
 }  // namespace
-
-std::vector<OrientedBox> BoxGeometry::Solids() const {
-  const double x = 0.5 * inner_size.x(), y = 0.5 * inner_size.y(), t = wall_thickness, h = wall_height;
-  const double f = floor_thickness;
-  return {
-      MakeBox({0, 0, -0.5 * f}, {2 * (x + t), 2 * (y + t), f}),
-      MakeBox({-(x + 0.5 * t), 0, 0.5 * h}, {t, 2 * (y + t), h}),
-      MakeBox({+(x + 0.5 * t), 0, 0.5 * h}, {t, 2 * (y + t), h}),
-      MakeBox({0, -(y + 0.5 * t), 0.5 * h}, {2 * x, t, h}),
-      MakeBox({0, +(y + 0.5 * t), 0.5 * h}, {2 * x, t, h}),
-      // The table the box stands on: 3 x 3 m, 5 cm thick.
-      MakeBox({0, 0, -f - 0.025}, {3.0, 3.0, 0.05}),
-  };
-}
-
-Eigen::AlignedBox2d BoxGeometry::InnerXY() const { return {-0.5 * inner_size, 0.5 * inner_size}; }
-
-bool BoxGeometry::IsValid(std::string* error) const {
-  if (!(inner_size.minCoeff() > 0.05 && inner_size.maxCoeff() < 5.0 && wall_height > 0 && wall_height < 2.0 &&
-        wall_thickness > 0 && floor_thickness > 0)) {
-    *error = "box needs inner size in (0.05, 5) m and positive wall height and thicknesses";
-    return false;
-  }
-  return true;
-}
 
 bool BoxesOverlap(const OrientedBox& a, const OrientedBox& b, double margin) {
   // Separating-axis test: 3 + 3 face normals and 9 edge cross products.
@@ -223,4 +194,4 @@ bool CollisionWorld::RobotCollides(const JointVector& q, bool allow_gripper_targ
   return false;
 }
 
-}  // namespace graspdb::runtime
+}  // namespace graspdb::grasping

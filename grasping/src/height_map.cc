@@ -1,9 +1,11 @@
-#include "graspdb/runtime/height_map.h"
+#include "graspdb/grasping/height_map.h"
 
 #include <algorithm>
 #include <cmath>
 
-namespace graspdb::runtime {
+namespace graspdb::grasping {
+
+using primitives::OrientedBox;
 
 bool HeightMapOptions::IsValid(std::string* error) const {
   if (cells < 8 || cells % 4 != 0 || cells > 4096) {
@@ -224,4 +226,4 @@ bool HeightMap::CollidesSphere(const Eigen::Vector3d& center_W, double radius, d
   });
 }
 
-}  // namespace graspdb::runtime
+}  // namespace graspdb::grasping

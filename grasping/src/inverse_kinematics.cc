@@ -1,8 +1,10 @@
-#include "graspdb/runtime/inverse_kinematics.h"
+#include "graspdb/grasping/inverse_kinematics.h"
 
 #include <random>
 
-namespace graspdb::runtime {
+#include "graspdb/schema/enum_names.h"
+
+namespace graspdb::grasping {
 
 bool IkOptions::IsValid(std::string* error) const {
   if (max_iterations < 1 || !(position_tolerance > 0) || !(angle_tolerance > 0) || !(damping >= 0) || !(max_step > 0) ||
@@ -26,6 +28,15 @@ Eigen::Matrix<double, 6, 1> PoseError(const Eigen::Isometry3d& X, const Eigen::I
 
 }  // namespace
 
+const char* IkStatusToString(IkStatus status) {
+  static const std::pair<IkStatus, const char*> kNames[] = {
+      {IkStatus::kOk, "ok"},
+      {IkStatus::kNotConverged, "not converged"},
+      {IkStatus::kRejected, "rejected"},
+  };
+  return EnumName(kNames, status);
+}
+
 IkResult SolveIk(const RobotModel& robot, const Eigen::Isometry3d& X_BG, const JointVector& seed,
                  const IkOptions& options) {
   IkResult r;
@@ -37,7 +48,7 @@ IkResult SolveIk(const RobotModel& robot, const Eigen::Isometry3d& X_BG, const J
     r.position_error = e.head<3>().norm();
     r.angle_error = e.tail<3>().norm();
     if (r.position_error < options.position_tolerance && r.angle_error < options.angle_tolerance) {
-      r.ok = true;
+      r.status = IkStatus::kOk;
       break;
     }
     r.iterations = it + 1;
@@ -56,6 +67,7 @@ IkResult SolveIkFromSeeds(const RobotModel& robot, const Eigen::Isometry3d& X_BG
                           const IkOptions& options, const std::function<bool(const JointVector&)>& accept) {
   std::mt19937 rng(options.seed);
   IkResult total;
+  bool converged = false;
   const size_t attempts = seeds.size() + size_t(options.random_seeds);
   for (size_t a = 0; a < attempts; ++a) {
     JointVector seed(robot.dof());
@@ -71,12 +83,15 @@ IkResult SolveIkFromSeeds(const RobotModel& robot, const Eigen::Isometry3d& X_BG
     total.position_error = r.position_error;
     total.angle_error = r.angle_error;
     total.q = r.q;
-    if (r.ok && robot.WithinLimits(r.q) && (!accept || accept(r.q))) {
-      total.ok = true;
+    if (!r) continue;
+    converged = true;
+    if (robot.WithinLimits(r.q) && (!accept || accept(r.q))) {
+      total.status = IkStatus::kOk;
       return total;
     }
   }
+  total.status = converged ? IkStatus::kRejected : IkStatus::kNotConverged;
   return total;
 }
 
-}  // namespace graspdb::runtime
+}  // namespace graspdb::grasping

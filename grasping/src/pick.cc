@@ -1,4 +1,9 @@
-#include "graspdb/runtime/pick.h"
+// One pick (DESIGN.md §1 Grasping), as a list of stages of increasing cost:
+// every grasp placed on every recognised object, from below dropped, the
+// gripper against the height map and the box, collision-free IK, the
+// approach's segments (the one most likely to fail first), the lift and the
+// carry; then the gripper's commands on the plan's clock.
+#include "graspdb/grasping/pick.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,22 +11,31 @@
 #include <map>
 #include <memory>
 
-namespace graspdb::runtime {
+#include "graspdb/schema/enum_names.h"
+
+namespace graspdb::grasping {
+
+using primitives::OrientedBox;
+using recognition::Database;
+using recognition::RecognitionResult;
+using recognition::RecognizedObject;
+using recognition::ScanCloud;
+
 namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double Ms(Clock::time_point since) { return std::chrono::duration<double, std::milli>(Clock::now() - since).count(); }
+double Seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
 
 // X_OO' of the copies of a grasp that the artifact's symmetries allow: each
-// discrete symmetry once, and quarter turns about each continuous axis.
-std::vector<Eigen::Isometry3d> SymmetricVariants(const schema::ArtifactView& model) {
+// discrete symmetry once, and even turns about each continuous axis.
+std::vector<Eigen::Isometry3d> SymmetricVariants(const schema::ArtifactView& model, int continuous_copies) {
   std::vector<Eigen::Isometry3d> variants = {Eigen::Isometry3d::Identity()};
   for (const Symmetry& s : model.symmetries) {
     if (s.kind == SymmetryKind::kDiscreteRotation) {
       for (uint32_t k = 1; k < std::max<uint32_t>(s.order, 2); ++k) variants.push_back(s.Transform(k * s.angle));
     } else {
-      for (int k = 1; k < 4; ++k) variants.push_back(s.Transform(k * M_PI / 2));
+      for (int k = 1; k < continuous_copies; ++k) variants.push_back(s.Transform(k * (2 * M_PI / continuous_copies)));
     }
   }
   return variants;
@@ -34,8 +48,8 @@ struct HeldObject {
   GripperBox box_G;
 };
 
-HeldObject DescribeHeld(const schema::ArtifactView& model, const Eigen::Isometry3d& X_WO,
-                        const Eigen::Isometry3d& X_WG, double margin) {
+HeldObject DescribeHeld(const schema::ArtifactView& model, const Eigen::Isometry3d& X_WO, const Eigen::Isometry3d& X_WG,
+                        double margin) {
   HeldObject held;
   held.lowest_z_W = std::numeric_limits<double>::infinity();
   const Eigen::Isometry3d X_GO = X_WG.inverse() * X_WO;
@@ -58,108 +72,123 @@ HeldObject DescribeHeld(const schema::ArtifactView& model, const Eigen::Isometry
   return held;
 }
 
-// Lift, hold and carry: straight up out of the pile, then a joint-space
-// move to the place, with the held object's box checked against the walls,
-// the height map and the table. Fills `result`'s lift and retreat.
+// The lift and the carry that follow a grasp, or the segment that failed.
 struct CarryOutcome {
   bool ok = false;
-  std::string reason;
+  Segment failed = Segment::kLift;
+  std::string message;
   TimedPath lift, retreat;
   JointVector q_lift, q_place;
 };
 
+// Concatenates `b` after `a` (b's first waypoint is a's last).
+std::vector<JointVector> Joined(std::vector<JointVector> a, const std::vector<JointVector>& b) {
+  a.insert(a.end(), b.begin() + 1, b.end());
+  return a;
+}
+
+// The lift: the jaws closed on the object, which is not in the map.
+// Straight up; or, when a tilted gripper would scrape a neighbour that way,
+// first back out along the approach (the way it came in) to the pre-grasp,
+// then up, by the same total rise. Sets X_WLift to where the TCP ends.
+bool PlanLift(const RobotModel& closed, const GraspCandidate& c, const JointVector& q_grasp, double rise,
+              const HeightMap& map, const PickWorld& world, const PickOptions& options, CarryOutcome* out,
+              Eigen::Isometry3d* X_WLift) {
+  const Eigen::Isometry3d X_BW = world.X_WB.inverse();
+  const CollisionWorld lift_world(&closed, world.X_WB, &map, world.box.Solids(), options.collision_margin);
+  ReachPlanner planner(&lift_world, options.planning);
+  *X_WLift = Eigen::Translation3d(0, 0, rise) * c.X_WG;
+  SegmentOutcome straight = planner.PlanLine(Segment::kLift, q_grasp, X_BW * *X_WLift, options.ik);
+  if (straight) {
+    out->lift = std::move(straight.path);
+    return true;
+  }
+  const SegmentOutcome back = planner.PlanLine(Segment::kLift, q_grasp, X_BW * c.X_WPre, options.ik);
+  if (!back) return out->message = "lift: " + straight.message + "; backing out: " + back.message, false;
+  const double rest = rise - (c.X_WPre.translation().z() - c.X_WG.translation().z());
+  *X_WLift = Eigen::Translation3d(0, 0, std::max(0.0, rest)) * c.X_WPre;
+  const SegmentOutcome up = planner.PlanLine(Segment::kLift, back.path.joints.back(), X_BW * *X_WLift, options.ik);
+  if (!up) return out->message = "lift: " + straight.message + "; up from the pre-grasp: " + up.message, false;
+  out->lift.segment = Segment::kLift;
+  out->lift.joints = Joined(back.path.joints, up.path.joints);
+  TimeParameterize(closed, &out->lift);
+  return true;
+}
+
+// The carry: at the lift's height to above the place, then straight down
+// onto the table, the object's box riding in the jaws; several turns about
+// the vertical are tried (PickOptions::place_turns).
+bool PlanRetreat(const RobotModel& carrying, const HeldObject& held, const GraspCandidate& c,
+                 const Eigen::Isometry3d& X_WLift, const HeightMap& map, const PickWorld& world,
+                 const PickOptions& options, Clock::time_point deadline, CarryOutcome* out) {
+  const Eigen::Isometry3d X_BW = world.X_WB.inverse();
+  const CollisionWorld carry_world(&carrying, world.X_WB, &map, world.box.Solids(), options.collision_margin);
+  if (carry_world.RobotCollides(out->q_lift, false)) return out->message = "the lifted object touches something", false;
+  Eigen::Isometry3d X_WPlace = X_WLift;
+  // The box's lowest corner place_clearance above the table, beyond the margin.
+  X_WPlace.translation() = world.place_W + Eigen::Vector3d(0, 0,
+                                                           c.X_WG.translation().z() - held.lowest_z_W +
+                                                               options.place_clearance + options.collision_margin);
+  auto free = [&](const JointVector& q) { return !carry_world.RobotCollides(q, false); };
+  ReachPlanner planner(&carry_world, options.planning);
+  SegmentOutcome carry, down;
+  std::string message = "retreat: no collision-free IK above the place";
+  for (const double yaw : options.place_turns) {
+    Eigen::Isometry3d X_WTurned = X_WPlace;
+    X_WTurned.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * X_WPlace.linear();
+    Eigen::Isometry3d X_WAbove = X_WTurned;
+    X_WAbove.translation().z() = std::max(X_WPlace.translation().z(), X_WLift.translation().z());
+    const IkResult above = SolveIkFromSeeds(carrying, X_BW * X_WAbove, {out->q_lift, world.q_start}, options.ik, free);
+    if (!above) continue;
+    carry = planner.PlanJoint(Segment::kRetreat, out->q_lift, above.q, deadline);
+    if (!carry) {
+      message = "retreat: " + carry.message;
+      continue;
+    }
+    down = planner.PlanLine(Segment::kRetreat, above.q, X_BW * X_WTurned, options.ik);
+    if (down) break;
+    message = "retreat, down onto the table: " + down.message;
+  }
+  if (!carry || !down) return out->message = message, false;
+  out->retreat.segment = Segment::kRetreat;
+  out->retreat.joints = Joined(carry.path.joints, down.path.joints);
+  TimeParameterize(carrying, &out->retreat);
+  out->q_place = out->retreat.joints.back();
+  return true;
+}
+
+// Stage 5: lift, hold and carry. The object is lifted straight up until its
+// lowest point clears the rim and the pile, then carried to the place.
 CarryOutcome PlanCarry(const RobotModel& arm, const Gripper& gripper, const GraspCandidate& c,
                        const RecognizedObject& object, const schema::ArtifactView& model, const JointVector& q_grasp,
                        const HeightMap& map, const PickWorld& world, const PickOptions& options,
                        Clock::time_point deadline) {
   CarryOutcome out;
-  const Eigen::Isometry3d X_BW = world.X_WB.inverse();
-  const std::vector<OrientedBox> solids = world.box.Solids();
   const HeldObject held = DescribeHeld(model, object.X_WO, c.X_WG, options.collision_margin);
-  // High enough that the object's lowest point clears the rim and the pile.
   const double top = std::max(world.box.wall_height, map.max_height());
-  const double lift = std::max(options.lift_height, top + options.carry_clearance - held.lowest_z_W);
-  Eigen::Isometry3d X_WLift = Eigen::Translation3d(0, 0, lift) * c.X_WG;
-
-  // The lift: the jaws closed on the object, which is not in the map.
-  // Straight up; or, when a tilted gripper would scrape a neighbour that
-  // way, first back out along the approach (the way it came in) to the
-  // pre-grasp, then up, by the same total rise.
+  const double rise = std::max(options.lift_height, top + options.carry_clearance - held.lowest_z_W);
   RobotModel closed = arm;
   closed.AttachGripper(gripper, c.width);
-  const CollisionWorld lift_world(&closed, world.X_WB, &map, solids, options.collision_margin);
-  ReachPlanner lift_planner(&lift_world, options.planning);
-  SegmentOutcome lift_outcome = lift_planner.PlanLine("lift", q_grasp, X_BW * X_WLift, options.ik);
-  if (lift_outcome.ok) {
-    out.lift = std::move(lift_outcome.path);
-  } else {
-    const SegmentOutcome back = lift_planner.PlanLine("lift", q_grasp, X_BW * c.X_WPre, options.ik);
-    if (!back.ok) return out.reason = "lift: " + lift_outcome.reason + "; backing out: " + back.reason, out;
-    const double rest = lift - (c.X_WPre.translation().z() - c.X_WG.translation().z());
-    X_WLift = Eigen::Translation3d(0, 0, std::max(0.0, rest)) * c.X_WPre;
-    const SegmentOutcome up = lift_planner.PlanLine("lift", back.path.joints.back(), X_BW * X_WLift, options.ik);
-    if (!up.ok) return out.reason = "lift: " + lift_outcome.reason + "; up from the pre-grasp: " + up.reason, out;
-    out.lift.name = "lift";
-    out.lift.joints = back.path.joints;
-    out.lift.joints.insert(out.lift.joints.end(), up.path.joints.begin() + 1, up.path.joints.end());
-    TimeParameterize(closed, &out.lift);
-  }
+  Eigen::Isometry3d X_WLift;
+  if (!PlanLift(closed, c, q_grasp, rise, map, world, options, &out, &X_WLift)) return out;
   out.q_lift = out.lift.joints.back();
-
-  // The carry: the object's box rides in the jaws.
   RobotModel carrying = arm;
   carrying.AttachGripper(gripper, c.width, {held.box_G});
-  const CollisionWorld carry_world(&carrying, world.X_WB, &map, solids, options.collision_margin);
-  if (carry_world.RobotCollides(out.q_lift, false)) return out.reason = "the lifted object touches something", out;
-  Eigen::Isometry3d X_WPlace = X_WLift;
-  // The box's lowest corner place_clearance above the table, beyond the margin.
-  X_WPlace.translation() = world.place_W + Eigen::Vector3d(0, 0, c.X_WG.translation().z() - held.lowest_z_W +
-                                                                      options.place_clearance +
-                                                                      options.collision_margin);
-  // Carried at the lift's height to above the place, then straight down:
-  // a joint-space move that stays high, and a short line onto the table.
-  // Any turn about the vertical puts the object down as well, so several
-  // are tried when the first has no collision-free IK or plan.
-  auto free = [&](const JointVector& q) { return !carry_world.RobotCollides(q, false); };
-  ReachPlanner carry_planner(&carry_world, options.planning);
-  SegmentOutcome carry, down;
-  std::string reason = "retreat: no collision-free IK above the place";
-  for (const double yaw : {0.0, M_PI / 2, -M_PI / 2, M_PI, M_PI / 4, -M_PI / 4, 3 * M_PI / 4, -3 * M_PI / 4}) {
-    Eigen::Isometry3d X_WTurned = X_WPlace;
-    X_WTurned.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * X_WPlace.linear();
-    Eigen::Isometry3d X_WAbove = X_WTurned;
-    X_WAbove.translation().z() = std::max(X_WPlace.translation().z(), X_WLift.translation().z());
-    const IkResult above =
-        SolveIkFromSeeds(carrying, X_BW * X_WAbove, {out.q_lift, world.q_start}, options.ik, free);
-    if (!above) continue;
-    carry = carry_planner.PlanJoint("retreat", out.q_lift, above.q, deadline);
-    if (!carry.ok) {
-      reason = "retreat: " + carry.reason;
-      continue;
-    }
-    down = carry_planner.PlanLine("retreat", above.q, X_BW * X_WTurned, options.ik);
-    if (down.ok) break;
-    reason = "retreat, down onto the table: " + down.reason;
-  }
-  if (!carry.ok || !down.ok) return out.reason = reason, out;
-  out.retreat.name = "retreat";
-  out.retreat.joints = carry.path.joints;
-  out.retreat.joints.insert(out.retreat.joints.end(), down.path.joints.begin() + 1, down.path.joints.end());
-  TimeParameterize(carrying, &out.retreat);
-  out.q_place = out.retreat.joints.back();
+  out.failed = Segment::kRetreat;
+  if (!PlanRetreat(carrying, held, c, X_WLift, map, world, options, deadline, &out)) return out;
   out.ok = true;
   return out;
 }
 
 // Puts the segments on one clock with the gripper's commands between them:
 // open on the way in, close at the grasp, wait, lift, hold, carry, let go.
-void ScheduleGripper(const GraspCandidate& c, const PickOptions& options,
-                     std::vector<TimedPath>* segments, std::vector<GripperEvent>* events) {
+void ScheduleGripper(const GraspCandidate& c, const PickOptions& options, std::vector<TimedPath>* segments,
+                     std::vector<GripperEvent>* events) {
   double t = 0;
-  events->push_back({0.0, "open", c.opening});
+  events->push_back({0.0, GripperCommand::kOpen, c.opening});
   for (TimedPath& s : *segments) {
-    if (s.name == "lift") t += options.gripper_dwell;  // the jaws close and the force builds
-    if (s.name == "retreat") {
+    if (s.segment == Segment::kLift) t += options.gripper_dwell;  // the jaws close and the force builds
+    if (s.segment == Segment::kRetreat) {
       // Hold at the top until the object has been held min_hold_time by the
       // time it is let go.
       const double lift_end = t;
@@ -167,27 +196,40 @@ void ScheduleGripper(const GraspCandidate& c, const PickOptions& options,
     }
     s.start = t;
     t += s.duration();
-    if (s.name == "approach") events->push_back({t, "close", c.width});
+    if (s.segment == Segment::kApproach) events->push_back({t, GripperCommand::kClose, c.width});
   }
-  events->push_back({t, "open", c.opening});
+  events->push_back({t, GripperCommand::kOpen, c.opening});
 }
 
 }  // namespace
 
 const char* PickStatusToString(PickStatus status) {
-  switch (status) {
-    case PickStatus::kOk:
-      return "ok";
-    case PickStatus::kNoObjects:
-      return "no_objects";
-    case PickStatus::kNoFeasibleGrasp:
-      return "no_feasible_grasp";
-    case PickStatus::kTimeout:
-      return "timeout";
-    case PickStatus::kInvalidRequest:
-      return "invalid_request";
-  }
-  return "unknown";
+  static const std::pair<PickStatus, const char*> kNames[] = {
+      {PickStatus::kOk, "ok"},
+      {PickStatus::kNoObjects, "no_objects"},
+      {PickStatus::kNoFeasibleGrasp, "no_feasible_grasp"},
+      {PickStatus::kTimeout, "timeout"},
+      {PickStatus::kInvalidRequest, "invalid_request"},
+  };
+  return EnumName(kNames, status);
+}
+
+const char* PickStageToString(PickStage stage) {
+  static const std::pair<PickStage, const char*> kNames[] = {
+      {PickStage::kFromBelow, "from_below"},
+      {PickStage::kHeightMap, "height_map"},
+      {PickStage::kIk, "ik"},
+      {PickStage::kPlanning, "planning"},
+  };
+  return EnumName(kNames, stage);
+}
+
+const char* GripperCommandToString(GripperCommand command) {
+  static const std::pair<GripperCommand, const char*> kNames[] = {
+      {GripperCommand::kOpen, "open"},
+      {GripperCommand::kClose, "close"},
+  };
+  return EnumName(kNames, command);
 }
 
 bool PickWorld::IsValid(const RobotModel& robot, std::string* error) const {
@@ -217,8 +259,7 @@ bool PickWorld::IsValid(const RobotModel& robot, std::string* error) const {
       *error = "the second arm needs a finite base pose and a start configuration within the robot's limits";
       return false;
     }
-    if (second_arm->place_W &&
-        (!second_arm->place_W->allFinite() || outer.contains(second_arm->place_W->head<2>()))) {
+    if (second_arm->place_W && (!second_arm->place_W->allFinite() || outer.contains(second_arm->place_W->head<2>()))) {
       *error = "the second arm's place must lie outside the box";
       return false;
     }
@@ -243,12 +284,14 @@ bool PickOptions::IsValid(std::string* error) const {
   if (!(max_approach_angle > 0 && max_approach_angle <= M_PI) || !(collision_margin >= 0 && collision_margin < 0.1) ||
       !(own_point_distance >= 0 && own_point_distance < 0.1) ||
       !(box_point_distance >= 0 && box_point_distance < 0.05) || !(max_grasp_retreat >= 0 && max_grasp_retreat < 0.1) ||
-      max_planned < 1 || !(lift_height >= 0.1 && lift_height < 1.0) ||
-      !(carry_clearance >= 0 && carry_clearance < 0.5) || !(place_clearance >= 0 && place_clearance < 0.2) ||
+      !(grasp_retreat_step > 0) || !(pad_contact_margin >= 0) || continuous_symmetry_copies < 1 || max_planned < 1 ||
+      !(lift_height >= 0.1 && lift_height < 1.0) || !(carry_clearance >= 0 && carry_clearance < 0.5) ||
+      !(place_clearance >= 0 && place_clearance < 0.2) || place_turns.empty() ||
       !(gripper_dwell >= 0 && gripper_dwell < 10) || !(min_hold_time >= 0 && min_hold_time < 60)) {
     *error =
         "pick options need max_approach_angle in (0, pi], collision_margin and own_point_distance in [0, 0.1) m, "
-        "max_planned >= 1, lift_height in [0.1, 1) m, gripper_dwell and min_hold_time >= 0 s";
+        "a positive grasp_retreat_step, continuous_symmetry_copies and max_planned >= 1, lift_height in [0.1, 1) m, "
+        "at least one place turn, gripper_dwell and min_hold_time >= 0 s";
     return false;
   }
   return true;
@@ -306,37 +349,24 @@ HeightMap TargetHeightMap(const std::vector<Eigen::Vector3f>& points_W, const Re
 
 namespace {
 
-// `result` with a failure status and reason, its total time since `start`.
-PickResult Failed(PickResult* result, PickStatus status, std::string reason, Clock::time_point start) {
+// `result` with a failure status and message, its total time since `start`.
+PickResult Failed(PickResult* result, PickStatus status, std::string message, Clock::time_point start) {
   result->status = status;
-  result->reason = std::move(reason);
-  result->timings.total = Ms(start);
+  result->message = std::move(message);
+  result->timings.total_s = Seconds(start);
   return *result;
 }
 
-// One arm's pick: `world` is the request's, with that arm's base and start.
-PickResult PickWithArm(const PickRequest& request, const PickWorld& world) {
-  const Clock::time_point start = Clock::now();
-  PickResult result;
-  auto fail = [&](PickStatus status, std::string reason) { return Failed(&result, status, std::move(reason), start); };
+// Stage 1: every grasp of every object, placed in W (with its symmetric
+// copies); those from below marked.
+std::vector<GraspCandidate> PlaceCandidates(const PickRequest& request) {
   const RecognitionResult& recognition = *request.recognition;
   const PickOptions& options = request.options;
-  SeedOmplOnce(options.seed);
-  SegmentFailureModel local_failures;
-  SegmentFailureModel& failures = request.failure_model ? *request.failure_model : local_failures;
-  const Eigen::Isometry3d X_BW = world.X_WB.inverse();
-  PickWorkspace local_workspace;
-  PickWorkspace& workspace = request.workspace ? *request.workspace : local_workspace;
-  WorldPoints(*request.scan, &workspace.points_W);
-  const std::vector<Eigen::Vector3f>& points_W = workspace.points_W;
-  const std::vector<OrientedBox> solids = world.box.Solids();
-
-  // Stage 1: every grasp of every object, placed; those from below dropped.
-  std::vector<GraspCandidate>& candidates = result.all_candidates;
+  std::vector<GraspCandidate> candidates;
   for (size_t o = 0; o < recognition.objects.size(); ++o) {
     const RecognizedObject& object = recognition.objects[o];
     const schema::ArtifactView& model = request.databases[object.database]->artifact();
-    const std::vector<Eigen::Isometry3d> variants = SymmetricVariants(model);
+    const std::vector<Eigen::Isometry3d> variants = SymmetricVariants(model, options.continuous_symmetry_copies);
     for (size_t g = 0; g < model.grasps.size(); ++g)
       for (size_t v = 0; v < variants.size(); ++v) {
         GraspCandidate c;
@@ -349,177 +379,272 @@ PickResult PickWithArm(const PickRequest& request, const PickWorld& world) {
         c.score = model.grasps[g].score;
         c.object_rank = object.rank;
         const double down = -c.X_WG.linear().col(2).z();  // cosine between approach and -z
-        if (down < std::cos(options.max_approach_angle)) c.removed_by = "from_below";
+        if (down < std::cos(options.max_approach_angle)) c.removed_by = PickStage::kFromBelow;
         candidates.push_back(c);
       }
   }
-  result.candidates.total = int(candidates.size());
+  return candidates;
+}
 
-  // Stage 2: gripper at grasp and pre-grasp against the target's height map
-  // (everything but the target) and the box.
-  std::map<size_t, HeightMap> maps;
-  auto map_for = [&](size_t o) -> const HeightMap& {
-    auto it = maps.find(o);
-    if (it != maps.end()) return it->second;
-    const RecognizedObject& object = recognition.objects[o];
-    return maps
-        .emplace(o,
-                 TargetHeightMap(points_W, object, *request.databases[object.database], world, options, &workspace.own))
-        .first->second;
-  };
-  // The arm with the object's gripper open to `opening`.
-  std::map<std::pair<size_t, double>, std::unique_ptr<RobotModel>> robots;
-  auto robot_at = [&](size_t object, double opening) -> const RobotModel& {
-    const schema::ArtifactView& model = request.databases[recognition.objects[object].database]->artifact();
-    auto& slot = robots[{object, opening}];
-    if (!slot) {
-      slot = std::make_unique<RobotModel>(*request.robot);
-      slot->AttachGripper(model.gripper, opening);
-    }
-    return *slot;
-  };
-  auto robot_for = [&](const GraspCandidate& c) -> const RobotModel& { return robot_at(c.object, c.opening); };
-  for (const GraspCandidate& c : candidates)
-    if (!c.removed_by.empty()) ++result.candidates.from_below;
-  // Objects are pruned lazily, in rank order: a pick that succeeds on the
-  // first object never builds the others' height maps.
-  std::vector<char> pruned(recognition.objects.size(), 0);
-  auto prune_object = [&](size_t object) {
-    if (pruned[object]) return;
-    pruned[object] = 1;
-    for (GraspCandidate& c : candidates) {
-      if (c.object != object || !c.removed_by.empty()) continue;
-      const HeightMap& map = map_for(c.object);
-      const Gripper& gripper = request.databases[recognition.objects[c.object].database]->artifact().gripper;
-      // The jaws open as wide as the clutter allows: a pose error of more
-      // than the clearance (5 mm a side) would put a fingertip on the
-      // object; wide open there is room for more. Else the grasp width
-      // plus the clearance, as the compiler kept it.
-      std::vector<double> openings = {gripper.ApproachOpening(c.width)};
-      if (options.open_wide && gripper.max_opening > openings.front() + 1e-9)
-        openings.insert(openings.begin(), gripper.max_opening);
-      // The stored depth centres the pads on the object; when the fingertips
-      // would touch what lies under it, a shallower grasp (backed off along
-      // the approach, the contact still on the pads) is the same grasp.
-      const double max_retreat =
-          std::max(0.0, std::min(options.max_grasp_retreat, 0.5 * gripper.pad_length - 0.005));
-      bool free = false;
-      for (const double opening : openings) {
-        const CollisionWorld check(&robot_at(c.object, opening), world.X_WB, &map, solids, options.collision_margin);
-        for (double retreat = 0.0; retreat <= max_retreat + 1e-9 && !free; retreat += 0.004) {
-          const Eigen::Isometry3d X_WG = c.X_WG * Eigen::Translation3d(0, 0, -retreat);
-          const Eigen::Isometry3d X_WPre = c.X_WPre * Eigen::Translation3d(0, 0, -retreat);
-          if (!check.GripperCollides(X_WG, false) && !check.GripperCollides(X_WPre, false)) {
-            c.X_WG = X_WG;
-            c.X_WPre = X_WPre;
-            c.retreat = retreat;
-            c.opening = opening;
-            free = true;
-          }
-        }
-        if (free) break;
-      }
-      if (!free) {
-        c.removed_by = "height_map";
-        ++result.candidates.height_map;
-      }
-    }
-  };
-
-  // Ranked: object rank, then grasp score, then the artifact's order.
+// Candidates not from below, by object rank, then grasp score, then the
+// artifact's order.
+std::vector<size_t> RankCandidates(const std::vector<GraspCandidate>& candidates) {
   std::vector<size_t> order;
   for (size_t i = 0; i < candidates.size(); ++i)
-    if (candidates[i].removed_by != "from_below") order.push_back(i);
+    if (candidates[i].removed_by != PickStage::kFromBelow) order.push_back(i);
   std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
     const GraspCandidate &x = candidates[a], &y = candidates[b];
     if (x.object_rank != y.object_rank) return x.object_rank < y.object_rank;
     if (x.score != y.score) return x.score > y.score;
     return std::make_pair(x.grasp, x.variant) < std::make_pair(y.grasp, y.variant);
   });
+  return order;
+}
 
-  // The over-the-box configuration: seeded from the start.
+// The scene one arm picks in: the scan in W, the box's solids, and what is
+// built once and kept for the whole pick: each object's height map, the arm
+// with each gripper opening, and which objects' candidates are pruned.
+class ArmScene {
+ public:
+  ArmScene(const PickRequest& request, const PickWorld& world, PickWorkspace* workspace)
+      : request_(request), world_(world), workspace_(*workspace), solids_(world.box.Solids()) {
+    WorldPoints(*request.scan, &workspace_.points_W);
+    pruned_.assign(request.recognition->objects.size(), 0);
+  }
+
+  const std::vector<OrientedBox>& solids() const { return solids_; }
+  const RecognizedObject& object(size_t o) const { return request_.recognition->objects[o]; }
+  const schema::ArtifactView& model(size_t o) const { return request_.databases[object(o).database]->artifact(); }
+  bool pruned(size_t o) const { return pruned_[o]; }
+
+  // The height map of everything but object o (built on first use).
+  const HeightMap& MapFor(size_t o) {
+    auto it = maps_.find(o);
+    if (it != maps_.end()) return it->second;
+    HeightMap map = TargetHeightMap(workspace_.points_W, object(o), *request_.databases[object(o).database], world_,
+                                    request_.options, &workspace_.own);
+    return maps_.emplace(o, std::move(map)).first->second;
+  }
+
+  // The arm with object o's gripper open to `opening`.
+  const RobotModel& ArmAt(size_t o, double opening) {
+    auto& slot = robots_[{o, opening}];
+    if (!slot) {
+      slot = std::make_unique<RobotModel>(*request_.robot);
+      slot->AttachGripper(model(o).gripper, opening);
+    }
+    return *slot;
+  }
+
+  // Stage 2 for object o's candidates (once): the gripper at grasp and
+  // pre-grasp against the object's height map (everything but it) and the
+  // box. Objects are pruned lazily, in rank order: a pick that succeeds on
+  // the first object never builds the others' height maps.
+  void PruneObject(size_t o, std::vector<GraspCandidate>* candidates, CandidateCounts* counts) {
+    if (pruned_[o]) return;
+    pruned_[o] = 1;
+    for (GraspCandidate& c : *candidates) {
+      if (c.object != o || c.removed_by) continue;
+      if (!FitGripper(&c)) {
+        c.removed_by = PickStage::kHeightMap;
+        ++counts->height_map;
+      }
+    }
+  }
+
+ private:
+  // The widest opening and the shallowest retreat at which the gripper is
+  // free at grasp and pre-grasp; false if none is.
+  bool FitGripper(GraspCandidate* c) {
+    const PickOptions& options = request_.options;
+    const HeightMap& map = MapFor(c->object);
+    const Gripper& gripper = model(c->object).gripper;
+    // The jaws open as wide as the clutter allows: a pose error of more
+    // than the clearance (5 mm a side) would put a fingertip on the
+    // object; wide open there is room for more. Else the grasp width plus
+    // the clearance, as the compiler kept it.
+    std::vector<double> openings = {gripper.ApproachOpening(c->width)};
+    if (options.open_wide && gripper.max_opening > openings.front() + 1e-9)
+      openings.insert(openings.begin(), gripper.max_opening);
+    // The stored depth centres the pads on the object; when the fingertips
+    // would touch what lies under it, a shallower grasp (backed off along
+    // the approach, the contact still on the pads) is the same grasp.
+    const double max_retreat =
+        std::max(0.0, std::min(options.max_grasp_retreat, 0.5 * gripper.pad_length - options.pad_contact_margin));
+    for (const double opening : openings) {
+      const CollisionWorld check(&ArmAt(c->object, opening), world_.X_WB, &map, solids_, options.collision_margin);
+      for (double retreat = 0.0; retreat <= max_retreat + 1e-9; retreat += options.grasp_retreat_step) {
+        const Eigen::Isometry3d X_WG = c->X_WG * Eigen::Translation3d(0, 0, -retreat);
+        const Eigen::Isometry3d X_WPre = c->X_WPre * Eigen::Translation3d(0, 0, -retreat);
+        if (!check.GripperCollides(X_WG, false) && !check.GripperCollides(X_WPre, false)) {
+          c->X_WG = X_WG;
+          c->X_WPre = X_WPre;
+          c->retreat = retreat;
+          c->opening = opening;
+          return true;
+        }
+      }
+    }
+    return false;
+  }
+
+  const PickRequest& request_;
+  const PickWorld& world_;
+  PickWorkspace& workspace_;
+  std::vector<OrientedBox> solids_;
+  std::map<size_t, HeightMap> maps_;
+  std::map<std::pair<size_t, double>, std::unique_ptr<RobotModel>> robots_;
+  std::vector<char> pruned_;
+};
+
+// The configurations stage 3 found for a candidate.
+struct CandidateIk {
+  JointVector q_pregrasp, q_grasp;
+};
+
+// Stage 3: collision-free IK for the pre-grasp (seeded from the waypoint
+// over the box and the start), then the grasp from it.
+bool SolveCandidateIk(const CollisionWorld& check, const GraspCandidate& c, const JointVector& q_over,
+                      const PickWorld& world, const PickOptions& options, CandidateIk* ik) {
+  const RobotModel& robot = check.robot();
+  const Eigen::Isometry3d X_BW = world.X_WB.inverse();
+  const IkResult pre = SolveIkFromSeeds(robot, X_BW * c.X_WPre, {q_over, world.q_start}, options.ik,
+                                        [&](const JointVector& q) { return !check.RobotCollides(q, false); });
+  if (!pre) return false;
+  const IkResult grasp = SolveIk(robot, X_BW * c.X_WG, pre.q, options.ik);
+  if (!grasp || !robot.WithinLimits(grasp.q) || check.RobotCollides(grasp.q, true)) return false;
+  ik->q_pregrasp = pre.q;
+  ik->q_grasp = grasp.q;
+  return true;
+}
+
+// Stage 4: the approach's segments, the one most likely to fail first (or
+// in path order with PickOptions::fixed_segment_order). Fills `segments` in
+// path order; false with `message` naming the segment that failed.
+bool PlanApproach(const CollisionWorld& check, const GraspCandidate& c, const JointVector& q_over,
+                  const CandidateIk& ik, const PickRequest& request, const PickWorld& world,
+                  SegmentFailureModel* failures, std::vector<Segment>* planning_order, std::vector<TimedPath>* segments,
+                  std::string* message) {
+  const PickOptions& options = request.options;
+  const Eigen::Isometry3d X_BW = world.X_WB.inverse();
+  ReachPlanner planner(&check, options.planning);
+  const std::vector<Segment> path_order = {Segment::kOverBox, Segment::kToPregrasp, Segment::kApproach};
+  *planning_order = options.fixed_segment_order ? path_order : failures->Order(path_order);
+  std::map<Segment, SegmentOutcome> outcomes;
+  for (const Segment segment : *planning_order) {
+    SegmentOutcome s;
+    if (segment == Segment::kOverBox)
+      s = planner.PlanJoint(segment, world.q_start, q_over, request.deadline);
+    else if (segment == Segment::kToPregrasp)
+      s = planner.PlanJoint(segment, q_over, ik.q_pregrasp, request.deadline);
+    else
+      s = planner.PlanLine(segment, ik.q_pregrasp, X_BW * c.X_WG, options.ik);
+    failures->Record(segment, !s);
+    if (!s) {
+      *message = std::string(SegmentToString(segment)) + ": " + s.message;
+      return false;
+    }
+    outcomes[segment] = std::move(s);
+  }
+  for (const Segment segment : path_order) segments->push_back(std::move(outcomes[segment].path));
+  return true;
+}
+
+// Candidates still standing on objects whose pruning never ran.
+int CountNotEvaluated(const std::vector<GraspCandidate>& candidates, const ArmScene& scene) {
+  int n = 0;
+  for (const GraspCandidate& c : candidates)
+    if (!c.removed_by && !scene.pruned(c.object)) ++n;
+  return n;
+}
+
+// Why no candidate led to a plan, counted by stage.
+std::string NoPlanMessage(const CandidateCounts& n, size_t objects, const std::string& last, int planned,
+                          int max_planned) {
+  return "of " + std::to_string(n.total) + " candidates on " + std::to_string(objects) + " objects, " +
+         std::to_string(n.from_below) + " approach from below, " + std::to_string(n.height_map) +
+         " hit the height map or box, " + std::to_string(n.ik) + " have no collision-free IK, " +
+         std::to_string(n.planning) + " no plan" + (n.planning ? " (last: " + last + ")" : "") +
+         (planned >= max_planned ? "; stopped after " + std::to_string(planned) + " planned" : "");
+}
+
+// One arm's pick: `world` is the request's, with that arm's base and start.
+PickResult PickWithArm(const PickRequest& request, const PickWorld& world) {
+  const Clock::time_point start = Clock::now();
+  PickResult result;
+  auto fail = [&](PickStatus status, std::string message) {
+    return Failed(&result, status, std::move(message), start);
+  };
+  const PickOptions& options = request.options;
+  SeedOmplOnce(options.seed);
+  SegmentFailureModel local_failures;
+  SegmentFailureModel& failures = request.failure_model ? *request.failure_model : local_failures;
+  PickWorkspace local_workspace;
+  ArmScene scene(request, world, request.workspace ? request.workspace : &local_workspace);
+  const Eigen::Isometry3d X_BW = world.X_WB.inverse();
+
+  std::vector<GraspCandidate>& candidates = result.all_candidates;
+  candidates = PlaceCandidates(request);  // stage 1
+  result.candidates.total = int(candidates.size());
+  for (const GraspCandidate& c : candidates)
+    if (c.removed_by) ++result.candidates.from_below;
+  const std::vector<size_t> order = RankCandidates(candidates);
+
+  // The over-the-box configuration, approach straight down: seeded from the start.
   Eigen::Isometry3d X_WOver = Eigen::Isometry3d::Identity();
-  X_WOver.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();  // approach = -z of W
+  X_WOver.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
   X_WOver.translation() = Eigen::Vector3d(0, 0, world.over_box_height);
 
   int planned = 0;
   bool first_through_ik = false, first_collision_free = false;
-  std::string last_reason;
-  JointVector q_over;
-  bool have_over = false;
-  for (size_t rank = 0; rank < order.size(); ++rank) {
+  std::string last_message;
+  std::optional<JointVector> q_over;
+  for (const size_t index : order) {
     if (Clock::now() > request.deadline)
       return fail(PickStatus::kTimeout, "the deadline passed during grasp selection");
-    GraspCandidate& c = candidates[order[rank]];
+    GraspCandidate& c = candidates[index];
     if (planned >= options.max_planned) break;
-    prune_object(c.object);
-    if (!c.removed_by.empty()) continue;
+    scene.PruneObject(c.object, &candidates, &result.candidates);  // stage 2
+    if (c.removed_by) continue;
     if (!first_collision_free) {
       first_collision_free = true;
-      result.timings.collision_free = Ms(start);
+      result.timings.collision_free_s = Seconds(start);
     }
-    const RecognizedObject& object = recognition.objects[c.object];
-    const schema::ArtifactView& model = request.databases[object.database]->artifact();
-    const RobotModel& robot = robot_for(c);
-    const HeightMap& map = map_for(c.object);
-    CollisionWorld check(&robot, world.X_WB, &map, solids, options.collision_margin);
+    const RecognizedObject& object = scene.object(c.object);
+    const schema::ArtifactView& model = scene.model(c.object);
+    const HeightMap& map = scene.MapFor(c.object);
+    CollisionWorld check(&scene.ArmAt(c.object, c.opening), world.X_WB, &map, scene.solids(), options.collision_margin);
     check.SetTarget(model.distance_grid, object.X_WO);
 
-    // Stage 3: collision-free IK for the pre-grasp, then the grasp from it.
-    const Clock::time_point ik_start = Clock::now();
-    if (!have_over) {
-      const IkResult over = SolveIkFromSeeds(robot, X_BW * X_WOver, {world.q_start}, options.ik,
+    const Clock::time_point ik_start = Clock::now();  // stage 3
+    if (!q_over) {
+      const IkResult over = SolveIkFromSeeds(check.robot(), X_BW * X_WOver, {world.q_start}, options.ik,
                                              [&](const JointVector& q) { return !check.RobotCollides(q, false); });
       if (!over) return fail(PickStatus::kNoFeasibleGrasp, "the arm cannot reach its waypoint over the box");
       q_over = over.q;
-      have_over = true;
     }
-    const IkResult pre = SolveIkFromSeeds(robot, X_BW * c.X_WPre, {q_over, world.q_start}, options.ik,
-                                          [&](const JointVector& q) { return !check.RobotCollides(q, false); });
-    IkResult grasp;
-    if (pre) {
-      grasp = SolveIk(robot, X_BW * c.X_WG, pre.q, options.ik);
-      grasp.ok = grasp.ok && robot.WithinLimits(grasp.q) && !check.RobotCollides(grasp.q, true);
-    }
-    result.timings.ik += Ms(ik_start);
-    if (!pre || !grasp) {
-      c.removed_by = "ik";
+    CandidateIk ik;
+    const bool reachable = SolveCandidateIk(check, c, *q_over, world, options, &ik);
+    result.timings.ik_s += Seconds(ik_start);
+    if (!reachable) {
+      c.removed_by = PickStage::kIk;
       ++result.candidates.ik;
-      last_reason = "no collision-free IK for the pre-grasp or grasp";
+      last_message = "no collision-free IK for the pre-grasp or grasp";
       continue;
     }
     if (!first_through_ik) {
       first_through_ik = true;
-      result.timings.selection = Ms(start);
+      result.timings.selection_s = Seconds(start);
     }
 
-    // Stage 4: the segments, the one most likely to fail first.
-    const Clock::time_point plan_start = Clock::now();
+    const Clock::time_point plan_start = Clock::now();  // stage 4
     ++planned;
-    ReachPlanner planner(&check, options.planning);
-    const std::vector<std::string> path_order = {"over_box", "to_pregrasp", "approach"};
-    result.planning_order = options.fixed_segment_order ? path_order : failures.Order(path_order);
-    std::map<std::string, SegmentOutcome> outcomes;
-    bool all_ok = true;
-    for (const std::string& name : result.planning_order) {
-      SegmentOutcome s;
-      if (name == "over_box")
-        s = planner.PlanJoint(name, world.q_start, q_over, request.deadline);
-      else if (name == "to_pregrasp")
-        s = planner.PlanJoint(name, q_over, pre.q, request.deadline);
-      else
-        s = planner.PlanLine(name, pre.q, X_BW * c.X_WG, options.ik);
-      failures.Record(name, !s.ok);
-      if (!s.ok) {
-        all_ok = false;
-        last_reason = name + ": " + s.reason;
-        break;
-      }
-      outcomes[name] = std::move(s);
-    }
-    result.timings.planning += Ms(plan_start);
-    if (!all_ok) {
-      c.removed_by = "planning";
+    std::vector<TimedPath> segments;
+    const bool approached = PlanApproach(check, c, *q_over, ik, request, world, &failures, &result.planning_order,
+                                         &segments, &last_message);
+    result.timings.planning_s += Seconds(plan_start);
+    if (!approached) {
+      c.removed_by = PickStage::kPlanning;
       ++result.candidates.planning;
       continue;
     }
@@ -527,44 +652,88 @@ PickResult PickWithArm(const PickRequest& request, const PickWorld& world) {
     // Stage 5: lift, hold and carry out; a candidate that cannot is a
     // planning failure like the others.
     const Clock::time_point carry_start = Clock::now();
-    const JointVector q_grasp = outcomes["approach"].path.joints.back();
-    CarryOutcome carry = PlanCarry(*request.robot, model.gripper, c, object, model, q_grasp, map, world, options,
-                                   request.deadline);
-    failures.Record("carry", !carry.ok);
-    result.timings.planning += Ms(carry_start);
+    const JointVector q_grasp = segments.back().joints.back();
+    CarryOutcome carry =
+        PlanCarry(*request.robot, model.gripper, c, object, model, q_grasp, map, world, options, request.deadline);
+    failures.Record(Segment::kLift, !carry.ok && carry.failed == Segment::kLift);
+    if (carry.ok || carry.failed == Segment::kRetreat) failures.Record(Segment::kRetreat, !carry.ok);
+    result.timings.planning_s += Seconds(carry_start);
     if (!carry.ok) {
-      c.removed_by = "planning";
+      c.removed_by = PickStage::kPlanning;
       ++result.candidates.planning;
-      last_reason = carry.reason;
+      last_message = carry.message;
       continue;
     }
     c.key = model.grasps[c.grasp].Key() + (c.variant ? "/sym" + std::to_string(c.variant) : "");
     result.object = int(c.object);
     result.grasp = c;
-    result.q_over = q_over;
-    result.q_pregrasp = pre.q;
+    result.q_over = *q_over;
+    result.q_pregrasp = ik.q_pregrasp;
     result.q_grasp = q_grasp;
     result.q_lift = carry.q_lift;
     result.q_place = carry.q_place;
-    for (const std::string& name : path_order) result.segments.push_back(std::move(outcomes[name].path));
+    result.segments = std::move(segments);
     result.segments.push_back(std::move(carry.lift));
     result.segments.push_back(std::move(carry.retreat));
     ScheduleGripper(c, options, &result.segments, &result.gripper);
-    for (const GraspCandidate& other : candidates)
-      if (other.removed_by.empty() && !pruned[other.object]) ++result.candidates.not_evaluated;
-    result.timings.total = Ms(start);
+    result.candidates.not_evaluated = CountNotEvaluated(candidates, scene);
+    result.timings.total_s = Seconds(start);
     return result;
   }
-  if (!first_through_ik) result.timings.selection = Ms(start);
-  for (const GraspCandidate& other : candidates)
-    if (other.removed_by.empty() && !pruned[other.object]) ++result.candidates.not_evaluated;
-  const CandidateCounts& n = result.candidates;
-  last_reason = "of " + std::to_string(n.total) + " candidates on " + std::to_string(recognition.objects.size()) +
-                " objects, " + std::to_string(n.from_below) + " approach from below, " + std::to_string(n.height_map) +
-                " hit the height map or box, " + std::to_string(n.ik) + " have no collision-free IK, " +
-                std::to_string(n.planning) + " no plan" + (n.planning ? " (last: " + last_reason + ")" : "") +
-                (planned >= options.max_planned ? "; stopped after " + std::to_string(planned) + " planned" : "");
-  return fail(PickStatus::kNoFeasibleGrasp, last_reason);
+  if (!first_through_ik) result.timings.selection_s = Seconds(start);
+  result.candidates.not_evaluated = CountNotEvaluated(candidates, scene);
+  return fail(PickStatus::kNoFeasibleGrasp, NoPlanMessage(result.candidates, request.recognition->objects.size(),
+                                                          last_message, planned, options.max_planned));
+}
+
+// Recognises the objects first (the request brought no recognition), then
+// picks from what was found.
+PickResult RecogniseThenPick(const PickRequest& request, Clock::time_point start) {
+  recognition::RecognitionRequest rr;
+  rr.databases = request.databases;
+  rr.scan = request.scan;
+  rr.options = request.recognition_options;
+  rr.deadline = request.deadline;
+  rr.log = request.log;
+  recognition::RecognitionWorkspace local;
+  RecognitionResult recognition = Recognize(rr, request.recognition_workspace ? request.recognition_workspace : &local);
+  const double recognition_s = Seconds(start);
+  if (!recognition) {
+    using recognition::RecognitionStatus;
+    const PickStatus status = recognition.status == RecognitionStatus::kTimeout    ? PickStatus::kTimeout
+                              : recognition.status == RecognitionStatus::kNoPoints ? PickStatus::kNoObjects
+                                                                                   : PickStatus::kInvalidRequest;
+    PickResult failed;
+    Failed(&failed, status, std::string("recognition: ") + recognition.message, start);
+    failed.recognition_s = recognition_s;
+    return failed;
+  }
+  PickRequest with = request;
+  with.recognition = &recognition;
+  PickResult result = Pick(with);
+  result.recognition = std::move(recognition);
+  result.recognition_s = recognition_s;
+  result.timings.total_s = Seconds(start);
+  return result;
+}
+
+// The second arm, from its own base, start and place, after the first found
+// no feasible pick; its times count the first's.
+PickResult PickWithSecondArm(const PickRequest& request, const PickResult& first, Clock::time_point start) {
+  const PickWorld::Arm& arm = *request.world.second_arm;
+  PickWorld other = request.world;
+  other.X_WB = arm.X_WB;
+  other.q_start = arm.q_start;
+  other.place_W = arm.place_W.value_or(request.world.place_W);
+  PickResult second = PickWithArm(request, other);
+  second.arm = 1;
+  second.timings.collision_free_s += first.timings.total_s;
+  second.timings.selection_s += first.timings.total_s;
+  second.timings.ik_s += first.timings.ik_s;
+  second.timings.planning_s += first.timings.planning_s;
+  second.timings.total_s = Seconds(start);
+  if (!second) second.message = "first arm: " + first.message + "; second arm: " + second.message;
+  return second;
 }
 
 }  // namespace
@@ -572,63 +741,23 @@ PickResult PickWithArm(const PickRequest& request, const PickWorld& world) {
 PickResult Pick(const PickRequest& request) {
   const Clock::time_point start = Clock::now();
   PickResult invalid;
-  auto fail = [&](PickStatus status, std::string reason) { return Failed(&invalid, status, std::move(reason), start); };
+  auto fail = [&](PickStatus status, std::string message) {
+    return Failed(&invalid, status, std::move(message), start);
+  };
   std::string error;
   if (!request.scan || !request.robot) return fail(PickStatus::kInvalidRequest, "a pick needs a scan and a robot");
   if (!request.options.IsValid(&error) || !request.world.IsValid(*request.robot, &error))
     return fail(PickStatus::kInvalidRequest, error);
   if (!request.scan->has_viewpoint)
     return fail(PickStatus::kInvalidRequest, "the scan has no VIEWPOINT (camera pose): grasping needs the world frame");
-  if (!request.recognition) {
-    // Detect first, then pick from what was found.
-    RecognitionRequest rr;
-    rr.databases = request.databases;
-    rr.scan = request.scan;
-    rr.options = request.recognition_options;
-    rr.deadline = request.deadline;
-    rr.log = request.log;
-    RecognitionWorkspace local;
-    RecognitionResult recognition =
-        Recognize(rr, request.recognition_workspace ? request.recognition_workspace : &local);
-    const double recognition_ms = Ms(start);
-    if (!recognition) {
-      const PickStatus status = recognition.status == RecognitionStatus::kTimeout    ? PickStatus::kTimeout
-                                : recognition.status == RecognitionStatus::kNoPoints ? PickStatus::kNoObjects
-                                                                                     : PickStatus::kInvalidRequest;
-      PickResult failed = fail(status, std::string("recognition: ") + recognition.message);
-      failed.recognition_ms = recognition_ms;
-      return failed;
-    }
-    PickRequest with = request;
-    with.recognition = &recognition;
-    with.deadline = request.deadline;
-    PickResult result = Pick(with);
-    result.recognition = std::move(recognition);
-    result.recognition_ms = recognition_ms;
-    result.timings.total = Ms(start);
-    return result;
-  }
+  if (!request.recognition) return RecogniseThenPick(request, start);
   for (const RecognizedObject& o : request.recognition->objects)
     if (o.database >= request.databases.size() || !request.databases[o.database])
       return fail(PickStatus::kInvalidRequest, "a recognised object refers to a database the request lacks");
-  if (request.recognition->objects.empty())
-    return fail(PickStatus::kNoObjects, "no object was recognised in the scan");
-  PickResult first = PickWithArm(request, request.world);
+  if (request.recognition->objects.empty()) return fail(PickStatus::kNoObjects, "no object was recognised in the scan");
+  const PickResult first = PickWithArm(request, request.world);
   if (first.status != PickStatus::kNoFeasibleGrasp || !request.world.second_arm) return first;
-  // The other arm, from its own base and start.
-  PickWorld other = request.world;
-  other.X_WB = request.world.second_arm->X_WB;
-  other.q_start = request.world.second_arm->q_start;
-  other.place_W = request.world.second_arm->place_W.value_or(request.world.place_W);
-  PickResult second = PickWithArm(request, other);
-  second.arm = 1;
-  second.timings.collision_free += first.timings.total;
-  second.timings.selection += first.timings.total;
-  second.timings.ik += first.timings.ik;
-  second.timings.planning += first.timings.planning;
-  second.timings.total = Ms(start);
-  if (!second) second.reason = "first arm: " + first.reason + "; second arm: " + second.reason;
-  return second;
+  return PickWithSecondArm(request, first, start);
 }
 
-}  // namespace graspdb::runtime
+}  // namespace graspdb::grasping

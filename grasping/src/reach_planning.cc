@@ -1,4 +1,4 @@
-#include "graspdb/runtime/reach_planning.h"
+#include "graspdb/grasping/reach_planning.h"
 
 #include <pthread.h>
 
@@ -19,21 +19,44 @@
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
-namespace graspdb::runtime {
+#include "graspdb/schema/enum_names.h"
+
+namespace graspdb::grasping {
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
 
-const char* PlannerKindToString(PlannerKind kind) { return kind == PlannerKind::kLbkpiece ? "lbkpiece" : "rrtconnect"; }
+namespace {
 
-bool StringToPlannerKind(const std::string& text, PlannerKind* kind) {
-  if (text == "lbkpiece")
-    *kind = PlannerKind::kLbkpiece;
-  else if (text == "rrtconnect")
-    *kind = PlannerKind::kRrtConnect;
-  else
-    return false;
-  return true;
+const std::pair<PlannerKind, const char*> kPlannerNames[] = {
+    {PlannerKind::kLbkpiece, "lbkpiece"},
+    {PlannerKind::kRrtConnect, "rrtconnect"},
+};
+
+}  // namespace
+
+const char* PlannerKindToString(PlannerKind kind) { return EnumName(kPlannerNames, kind); }
+bool StringToPlannerKind(const std::string& text, PlannerKind* kind) { return EnumFromName(kPlannerNames, text, kind); }
+
+const char* SegmentToString(Segment segment) {
+  static const std::pair<Segment, const char*> kNames[] = {
+      {Segment::kOverBox, "over_box"}, {Segment::kToPregrasp, "to_pregrasp"}, {Segment::kApproach, "approach"},
+      {Segment::kLift, "lift"},        {Segment::kRetreat, "retreat"},
+  };
+  return EnumName(kNames, segment);
+}
+
+const char* SegmentStatusToString(SegmentStatus status) {
+  static const std::pair<SegmentStatus, const char*> kNames[] = {
+      {SegmentStatus::kOk, "ok"},
+      {SegmentStatus::kStartInCollision, "start in collision"},
+      {SegmentStatus::kGoalInCollision, "goal in collision"},
+      {SegmentStatus::kNoPath, "no path"},
+      {SegmentStatus::kOutOfReach, "out of reach"},
+      {SegmentStatus::kJointJump, "joint jump"},
+      {SegmentStatus::kInCollision, "in collision"},
+  };
+  return EnumName(kNames, status);
 }
 
 bool PlanningOptions::IsValid(std::string* error) const {
@@ -90,26 +113,26 @@ SegmentFailureModel::SegmentFailureModel() {
   // Priors from what fails most in a pile: the straight grasp line runs
   // between neighbours, the pre-grasp sits over the pile, the transfer over
   // the box is almost always free.
-  counts_["approach"].prior = 0.30;
-  counts_["to_pregrasp"].prior = 0.20;
-  counts_["over_box"].prior = 0.05;
+  counts_[Segment::kApproach].prior = 0.30;
+  counts_[Segment::kToPregrasp].prior = 0.20;
+  counts_[Segment::kOverBox].prior = 0.05;
 }
 
-double SegmentFailureModel::Probability(const std::string& segment) const {
+double SegmentFailureModel::Probability(Segment segment) const {
   const auto it = counts_.find(segment);
   const Counts c = it == counts_.end() ? Counts() : it->second;
   return (c.failures + c.prior * c.weight) / (c.trials + c.weight);
 }
 
-void SegmentFailureModel::Record(const std::string& segment, bool failed) {
+void SegmentFailureModel::Record(Segment segment, bool failed) {
   Counts& c = counts_[segment];
   ++c.trials;
   if (failed) ++c.failures;
 }
 
-std::vector<std::string> SegmentFailureModel::Order(std::vector<std::string> segments) const {
+std::vector<Segment> SegmentFailureModel::Order(std::vector<Segment> segments) const {
   std::stable_sort(segments.begin(), segments.end(),
-                   [&](const std::string& a, const std::string& b) { return Probability(a) > Probability(b); });
+                   [&](Segment a, Segment b) { return Probability(a) > Probability(b); });
   return segments;
 }
 
@@ -151,13 +174,13 @@ int FirstCollidingStep(const CollisionWorld& world, const JointVector& a, const 
   return 0;
 }
 
-// Fills the outcome's result and time; a successful path gets its times.
+// Fills the outcome's status and time; a successful path gets its times.
 SegmentOutcome& Finish(SegmentOutcome& out, const RobotModel& robot, std::chrono::steady_clock::time_point start,
-                       bool ok, std::string reason) {
-  out.ok = ok;
-  out.reason = std::move(reason);
-  out.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  if (ok) TimeParameterize(robot, &out.path);
+                       SegmentStatus status, std::string message) {
+  out.status = status;
+  out.message = std::move(message);
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (status == SegmentStatus::kOk) TimeParameterize(robot, &out.path);
   return out;
 }
 
@@ -260,19 +283,23 @@ bool ReachPlanner::PathValid(const std::vector<JointVector>& joints, bool allow_
   return true;
 }
 
-SegmentOutcome ReachPlanner::PlanJoint(const std::string& name, const JointVector& q_from, const JointVector& q_to,
+SegmentOutcome ReachPlanner::PlanJoint(Segment segment, const JointVector& q_from, const JointVector& q_to,
                                        std::chrono::steady_clock::time_point deadline) {
   const auto start = std::chrono::steady_clock::now();
   SegmentOutcome out;
-  out.path.name = name;
-  auto finish = [&](bool ok, std::string reason) { return Finish(out, world_->robot(), start, ok, std::move(reason)); };
+  out.path.segment = segment;
+  auto finish = [&](SegmentStatus status, std::string message) {
+    return Finish(out, world_->robot(), start, status, std::move(message));
+  };
   const RobotModel& robot = world_->robot();
-  if (world_->RobotCollides(q_from, false)) return finish(false, "the segment's start is in collision");
-  if (world_->RobotCollides(q_to, false)) return finish(false, "the segment's goal is in collision");
+  if (world_->RobotCollides(q_from, false))
+    return finish(SegmentStatus::kStartInCollision, "the segment's start is in collision");
+  if (world_->RobotCollides(q_to, false))
+    return finish(SegmentStatus::kGoalInCollision, "the segment's goal is in collision");
   // The straight joint-space move first: a planner would only add detours.
   if (options_.straight_first && PathValid({q_from, q_to}, false)) {
     out.path.joints = {q_from, q_to};
-    return finish(true, "");
+    return finish(SegmentStatus::kOk, "");
   }
   ob::ScopedState<ob::RealVectorStateSpace> from(ompl_->space), to(ompl_->space);
   for (int k = 0; k < robot.dof(); ++k) from[k] = q_from[k], to[k] = q_to[k];
@@ -300,7 +327,7 @@ SegmentOutcome ReachPlanner::PlanJoint(const std::string& name, const JointVecto
         planner->solve(ob::plannerOrTerminationCondition(ob::timedPlannerTerminationCondition(seconds), iterations));
   });
   if (status != ob::PlannerStatus::EXACT_SOLUTION)
-    return finish(false,
+    return finish(SegmentStatus::kNoPath,
                   std::string(PlannerKindToString(options_.planner)) + " found no path (" + status.asString() + ")");
   og::PathGeometric path = *pdef->getSolutionPath()->as<og::PathGeometric>();
   if (options_.simplify) {
@@ -313,15 +340,17 @@ SegmentOutcome ReachPlanner::PlanJoint(const std::string& name, const JointVecto
     out.path.joints.push_back(FromState(path.getState(i), robot.dof()));
   out.path.joints.front() = q_from;
   out.path.joints.back() = q_to;
-  return finish(true, "");
+  return finish(SegmentStatus::kOk, "");
 }
 
-SegmentOutcome ReachPlanner::PlanLine(const std::string& name, const JointVector& q_from,
-                                      const Eigen::Isometry3d& X_BG_to, const IkOptions& ik) {
+SegmentOutcome ReachPlanner::PlanLine(Segment segment, const JointVector& q_from, const Eigen::Isometry3d& X_BG_to,
+                                      const IkOptions& ik) {
   const auto start = std::chrono::steady_clock::now();
   SegmentOutcome out;
-  out.path.name = name;
-  auto finish = [&](bool ok, std::string reason) { return Finish(out, world_->robot(), start, ok, std::move(reason)); };
+  out.path.segment = segment;
+  auto finish = [&](SegmentStatus status, std::string message) {
+    return Finish(out, world_->robot(), start, status, std::move(message));
+  };
   const RobotModel& robot = world_->robot();
   const Eigen::Isometry3d X_BG_from = robot.TcpPose(q_from);
   const Eigen::Quaterniond r0(X_BG_from.linear()), r1(X_BG_to.linear());
@@ -337,14 +366,16 @@ SegmentOutcome ReachPlanner::PlanLine(const std::string& name, const JointVector
     X.linear() = r0.slerp(t, r1).toRotationMatrix();
     X.translation() = (1 - t) * X_BG_from.translation() + t * X_BG_to.translation();
     const IkResult r = SolveIk(robot, X, q, ik);
-    if (!r.ok || !robot.WithinLimits(r.q)) return finish(false, "the straight line leaves the arm's reach");
+    if (!r || !robot.WithinLimits(r.q))
+      return finish(SegmentStatus::kOutOfReach, "the straight line leaves the arm's reach");
     if ((r.q - q).cwiseAbs().maxCoeff() > options_.max_joint_jump)
-      return finish(false, "the straight line needs a joint jump");
+      return finish(SegmentStatus::kJointJump, "the straight line needs a joint jump");
     q = r.q;
     out.path.joints.push_back(q);
   }
-  if (!PathValid(out.path.joints, true)) return finish(false, "the straight line is in collision");
-  return finish(true, "");
+  if (!PathValid(out.path.joints, true))
+    return finish(SegmentStatus::kInCollision, "the straight line is in collision");
+  return finish(SegmentStatus::kOk, "");
 }
 
-}  // namespace graspdb::runtime
+}  // namespace graspdb::grasping

@@ -1,4 +1,4 @@
-#include "graspdb/runtime/robot_model.h"
+#include "graspdb/grasping/robot_model.h"
 
 #include <algorithm>
 #include <cmath>
@@ -11,7 +11,7 @@
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
-namespace graspdb::runtime {
+namespace graspdb::grasping {
 namespace {
 
 Eigen::Isometry3d ToIsometry(const urdf::Pose& pose) {
@@ -105,6 +105,13 @@ bool RobotModel::ParseUrdf(const std::string& xml, const RobotModelOptions& opti
     *error = "sphere_spacing must be in [0.005, 1] m, got " + std::to_string(options.sphere_spacing);
     return false;
   }
+  if (!(options.acceleration_time > 0 && options.acceleration_time <= 10) || !(options.always_close_distance >= 0) ||
+      options.always_close_samples < 0) {
+    *error =
+        "robot model options need acceleration_time in (0, 10] s, always_close_distance >= 0 m and "
+        "always_close_samples >= 0";
+    return false;
+  }
   RobotModel r;
   r.name_ = model->getName();
   r.options_ = options;
@@ -174,8 +181,8 @@ bool RobotModel::ParseUrdf(const std::string& xml, const RobotModelOptions& opti
     return false;
   }
   r.X_JF_ = X_JL;
-  // URDF has no acceleration limits; assume full speed within 0.25 s.
-  r.acceleration_ = 4.0 * r.velocity_;
+  // URDF has no acceleration limits (RobotModelOptions::acceleration_time).
+  r.acceleration_ = r.velocity_ / options.acceleration_time;
 
   // Every link of the tree becomes a body of the nearest chain joint above
   // it, as long as only fixed joints lie between.
@@ -279,7 +286,7 @@ void RobotModel::FindAlwaysClosePairs() {
       if (std::abs(bodies_[i].joint - bodies_[j].joint) > 1) candidates.emplace_back(i, j);
   std::mt19937 rng(7);
   std::vector<Eigen::Isometry3d> X;
-  for (int sample = 0; sample <= 500 && !candidates.empty(); ++sample) {
+  for (int sample = 0; sample <= options_.always_close_samples && !candidates.empty(); ++sample) {
     JointVector q = JointVector::Zero(dof());
     if (sample > 0)
       for (int k = 0; k < dof(); ++k) q[k] = lower_[k] + (upper_[k] - lower_[k]) * (double(rng()) / double(rng.max()));
@@ -289,7 +296,8 @@ void RobotModel::FindAlwaysClosePairs() {
       bool close = false;
       for (const CollisionSphere& a : bodies_[i].spheres)
         for (const CollisionSphere& b : bodies_[j].spheres)
-          close = close || (X[i] * a.center_L - X[j] * b.center_L).norm() < a.radius + b.radius + 0.02;
+          close = close ||
+                  (X[i] * a.center_L - X[j] * b.center_L).norm() < a.radius + b.radius + options_.always_close_distance;
       if (close) still_close.emplace_back(i, j);
     }
     candidates.swap(still_close);
@@ -364,4 +372,4 @@ Eigen::Matrix<double, 6, Eigen::Dynamic> RobotModel::TcpJacobian(const JointVect
   return J;
 }
 
-}  // namespace graspdb::runtime
+}  // namespace graspdb::grasping

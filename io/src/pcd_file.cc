@@ -1,5 +1,5 @@
-// Scan clouds: PCD input/output (PCL io, a private dependency) and intrinsics.
-#include "graspdb/runtime/scan.h"
+// PCD files through PCL's io (a private dependency of graspdb::io).
+#include "graspdb/io/pcd_file.h"
 
 #include <sys/stat.h>
 #include <unistd.h>
@@ -14,73 +14,14 @@
 #include <pcl/point_types.h>
 #include <Eigen/Dense>
 
+#include "graspdb/detail/pcl_quiet.h"
 #include "graspdb/schema/file_io.h"
-#include "pcl_quiet.h"
 
-namespace graspdb::runtime {
+namespace graspdb::io {
 
-std::size_t ScanCloud::CountValid() const {
-  std::size_t n = 0;
-  for (const auto& p : points_C) n += p.allFinite();
-  return n;
-}
+using recognition::ScanCloud;
 
-bool CameraIntrinsics::Project(const Eigen::Vector3d& p, int* u, int* v) const {
-  if (!(p.z() > 1e-6)) return false;
-  const double fu = fx * p.x() / p.z() + cx, fv = fy * p.y() / p.z() + cy;
-  const long ru = std::lround(fu), rv = std::lround(fv);
-  if (ru < 0 || rv < 0 || ru >= width || rv >= height) return false;
-  *u = int(ru);
-  *v = int(rv);
-  return true;
-}
-
-bool EstimateIntrinsics(const ScanCloud& scan, CameraIntrinsics* K) {
-  if (!scan.organized()) return false;
-  // Two independent 2-parameter fits: u z = fx x + cx z, v z = fy y + cy z.
-  Eigen::Matrix2d Au = Eigen::Matrix2d::Zero(), Av = Eigen::Matrix2d::Zero();
-  Eigen::Vector2d bu = Eigen::Vector2d::Zero(), bv = Eigen::Vector2d::Zero();
-  size_t n = 0;
-  for (int v = 0; v < scan.height; v += 3)
-    for (int u = 0; u < scan.width; u += 3) {
-      const Eigen::Vector3f& p = scan.points_C[size_t(v) * size_t(scan.width) + size_t(u)];
-      if (!p.allFinite() || p.z() <= 0) continue;
-      const Eigen::Vector2d ru(p.x(), p.z()), rv(p.y(), p.z());
-      Au += ru * ru.transpose();
-      bu += ru * (u * p.z());
-      Av += rv * rv.transpose();
-      bv += rv * (v * p.z());
-      ++n;
-    }
-  if (n < 100) return false;
-  const Eigen::Vector2d su = Au.ldlt().solve(bu), sv = Av.ldlt().solve(bv);
-  if (!su.allFinite() || !sv.allFinite() || !(su.x() > 10 && sv.x() > 10)) return false;
-  K->width = scan.width;
-  K->height = scan.height;
-  K->fx = su.x();
-  K->cx = su.y();
-  K->fy = sv.x();
-  K->cy = sv.y();
-  return true;
-}
-
-const char* ScanStatusToString(ScanStatus s) {
-  switch (s) {
-    case ScanStatus::kOk:
-      return "ok";
-    case ScanStatus::kCannotRead:
-      return "cannot read";
-    case ScanStatus::kEmpty:
-      return "empty cloud";
-    case ScanStatus::kNoValidPoints:
-      return "no valid points";
-    case ScanStatus::kTooLarge:
-      return "too large";
-    case ScanStatus::kBadValues:
-      return "bad values";
-  }
-  return "unknown";
-}
+using recognition::ScanCloud;
 
 ScanLoadResult LoadScanPcd(const std::string& path, ScanCloud* scan, const ScanLoadOptions& options) {
   ScanLoadResult r;
@@ -152,36 +93,61 @@ ScanLoadResult LoadScanPcd(const std::string& path, ScanCloud* scan, const ScanL
   return r;
 }
 
-bool WritePointsPcd(const std::string& path, const ScanCloud& scan, const std::vector<int>& indices,
-                    std::string* error) {
+bool ScanPcdBytes(const ScanCloud& scan, const std::vector<int>* indices, std::string* bytes, std::string* error) {
   pcl::PointCloud<pcl::PointXYZ> cloud;
-  cloud.reserve(indices.size());
-  for (int i : indices) {
-    const Eigen::Vector3f& p = scan.points_C[size_t(i)];
-    cloud.push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
+  auto point = [](const Eigen::Vector3f& p) { return pcl::PointXYZ(p.x(), p.y(), p.z()); };
+  if (indices) {
+    cloud.reserve(indices->size());
+    for (int i : *indices) cloud.push_back(point(scan.points_C[size_t(i)]));
+    cloud.width = uint32_t(cloud.size());
+    cloud.height = 1;
+  } else {
+    for (const Eigen::Vector3f& p : scan.points_C) cloud.push_back(point(p));
+    cloud.width = uint32_t(scan.width);
+    cloud.height = uint32_t(scan.height);
+    cloud.is_dense = false;
   }
-  cloud.width = uint32_t(cloud.size());
-  cloud.height = 1;
   cloud.sensor_origin_ << scan.X_WC.translation().cast<float>(), 0.0f;
-  cloud.sensor_orientation_ = Eigen::Quaternionf(Eigen::Quaterniond(scan.X_WC.linear()).cast<float>());
-  std::ostringstream bytes;
-  // PCL writes binary PCD only to a path: stage it in /tmp, then land it atomically.
+  cloud.sensor_orientation_ = Eigen::Quaternionf(Eigen::Quaterniond(scan.X_WC.linear()).normalized().cast<float>());
+  // PCL writes binary PCD only to a path: a private temporary, read back
+  // into memory so that callers can land several files together.
   char temp[] = "/tmp/graspdb_points_XXXXXX";
   const int fd = ::mkstemp(temp);
   if (fd < 0) {
-    *error = path + ": cannot create a temporary file";
+    *error = std::string("cannot create a temporary file: ") + std::strerror(errno);
     return false;
   }
   ::close(fd);
   if (cloud.empty() ? pcl::io::savePCDFileASCII(temp, cloud) != 0 : pcl::io::savePCDFileBinary(temp, cloud) != 0) {
     ::unlink(temp);
-    *error = path + ": PCL could not write the points";
+    *error = "PCL could not write the points";
     return false;
   }
   std::ifstream in(temp, std::ios::binary);
-  bytes << in.rdbuf();
+  std::ostringstream out;
+  out << in.rdbuf();
   ::unlink(temp);
-  return schema::WriteFileAtomically(path, bytes.str(), error);
+  *bytes = out.str();
+  return true;
 }
 
-}  // namespace graspdb::runtime
+bool WriteScanPcd(const std::string& path, const ScanCloud& scan, std::string* error) {
+  std::string bytes;
+  if (!ScanPcdBytes(scan, nullptr, &bytes, error)) {
+    *error = path + ": " + *error;
+    return false;
+  }
+  return schema::WriteFileAtomically(path, bytes, error);
+}
+
+bool WritePointsPcd(const std::string& path, const ScanCloud& scan, const std::vector<int>& indices,
+                    std::string* error) {
+  std::string bytes;
+  if (!ScanPcdBytes(scan, &indices, &bytes, error)) {
+    *error = path + ": " + *error;
+    return false;
+  }
+  return schema::WriteFileAtomically(path, bytes, error);
+}
+
+}  // namespace graspdb::io

@@ -1,10 +1,20 @@
 // The world file of a pick: where the robot stands, the box, the start.
+#include "graspdb/io/world_file.h"
+
+#include <fstream>
+#include <iterator>
+
 #include <nlohmann/json.hpp>
 
-#include "graspdb/runtime/pick.h"
+namespace graspdb::io {
 
-namespace graspdb::runtime {
+using grasping::JointVector;
+using grasping::PickWorld;
+
 namespace {
+
+using grasping::JointVector;
+using grasping::PickWorld;
 
 using nlohmann::json;
 
@@ -39,10 +49,10 @@ Eigen::Isometry3d Pose(const json& b, Eigen::Isometry3d pose, const std::string&
   if (b.contains("xyz")) pose.translation() = Vector3(b["xyz"], what + ".xyz");
   if (b.contains("rpy")) {
     const Eigen::Vector3d rpy = Vector3(b["rpy"], what + ".rpy");
-    pose.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
-                     Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
-                     Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
-                        .toRotationMatrix();
+    pose.linear() =
+        (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+         Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+            .toRotationMatrix();
   }
   return pose;
 }
@@ -61,12 +71,14 @@ bool ParsePickWorld(const std::string& json_text, int dof, PickWorld* world, std
   try {
     const json j = json::parse(json_text);
     if (!j.is_object()) throw std::runtime_error("a world file is a JSON object");
-    OnlyKeys(j, {"format", "comment", "units", "robot_base", "box", "q_start", "over_box_height", "place", "second_arm"},
+    OnlyKeys(j,
+             {"format", "comment", "units", "robot_base", "box", "q_start", "over_box_height", "place", "second_arm"},
              "the world");
-    if (j.value("format", "") != "graspdb-world/1")
-      throw std::runtime_error("format must be \"graspdb-world/1\", got \"" + j.value("format", "") + "\"");
+    std::string format_error;
+    if (!schema::CheckFileFormat(j.value("format", ""), kWorldFormat, &format_error))
+      throw std::runtime_error(format_error);
     if (j.contains("units") && j["units"] != "m") throw std::runtime_error("units must be \"m\" (metres, radians)");
-    PickWorld w = DefaultPickWorld(dof);
+    PickWorld w = grasping::DefaultPickWorld(dof);
     if (j.contains("robot_base")) w.X_WB = Pose(j["robot_base"], w.X_WB, "robot_base");
     if (j.contains("box")) {
       const json& b = j["box"];
@@ -103,7 +115,8 @@ bool ParsePickWorld(const std::string& json_text, int dof, PickWorld* world, std
       arm.q_start = Joints(a["q_start"], dof, "second_arm.q_start");
       if (a.contains("place")) {
         const json& p = a["place"];
-        if (!p.is_object() || !p.contains("xyz")) throw std::runtime_error("second_arm.place must be {\"xyz\": [x, y, z]}");
+        if (!p.is_object() || !p.contains("xyz"))
+          throw std::runtime_error("second_arm.place must be {\"xyz\": [x, y, z]}");
         OnlyKeys(p, {"xyz", "comment"}, "second_arm.place");
         arm.place_W = Vector3(p["xyz"], "second_arm.place.xyz");
       }
@@ -117,4 +130,16 @@ bool ParsePickWorld(const std::string& json_text, int dof, PickWorld* world, std
   }
 }
 
-}  // namespace graspdb::runtime
+bool ReadPickWorld(const std::string& path, int dof, PickWorld* world, std::string* error) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    *error = "cannot read world file " + path;
+    return false;
+  }
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (ParsePickWorld(text, dof, world, error)) return true;
+  *error = path + ": " + *error;
+  return false;
+}
+
+}  // namespace graspdb::io

@@ -16,7 +16,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-namespace graspdb::runtime::detail {
+namespace graspdb::primitives::detail {
 
 struct PredeterminedRadii {
   std::vector<double> cylinder, sphere;
@@ -111,7 +111,8 @@ class KnownRadiusCylinder : public KnownRadiusShape<Traits> {
     }
   }
   void cos_to_normal(const std::vector<std::size_t>& indices, std::vector<FT>& angles) const override {
-    for (std::size_t i = 0; i < indices.size(); ++i) angles[i] = FT(CosToNormal(this->P(indices[i]), this->N(indices[i])));
+    for (std::size_t i = 0; i < indices.size(); ++i)
+      angles[i] = FT(CosToNormal(this->P(indices[i]), this->N(indices[i])));
   }
 
  private:
@@ -172,4 +173,4 @@ class KnownRadiusSphere : public KnownRadiusShape<Traits> {
   double radius_ = 0.0;
 };
 
-}  // namespace graspdb::runtime::detail
+}  // namespace graspdb::primitives::detail

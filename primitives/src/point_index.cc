@@ -9,9 +9,11 @@
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_cloud.h>
 
-#include "pcl_points.h"
+#include "graspdb/detail/pcl_points.h"
 
-namespace graspdb::runtime::detail {
+namespace graspdb::primitives::detail {
+
+using graspdb::detail::Point;
 
 struct PointIndex::Impl {
   pcl::PointCloud<Point>::Ptr cloud{new pcl::PointCloud<Point>};
@@ -60,4 +62,4 @@ void PointIndex::RadiusSearch(const Eigen::Vector3f& q, double radius, std::vect
   for (int i : idx) found->push_back(impl_->original[size_t(i)]);
 }
 
-}  // namespace graspdb::runtime::detail
+}  // namespace graspdb::primitives::detail

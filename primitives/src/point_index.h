@@ -7,9 +7,9 @@
 
 #include <Eigen/Core>
 
-#include "graspdb/runtime/point_set.h"
+#include "graspdb/primitives/point_set.h"
 
-namespace graspdb::runtime::detail {
+namespace graspdb::primitives::detail {
 
 class PointIndex {
  public:
@@ -32,4 +32,4 @@ class PointIndex {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace graspdb::runtime::detail
+}  // namespace graspdb::primitives::detail

@@ -1,5 +1,5 @@
 // Efficient RANSAC (CGAL) + least-squares refit + fragment merging + extents.
-#include "graspdb/runtime/primitive_detection.h"
+#include "graspdb/primitives/primitive_detection.h"
 
 #include <algorithm>
 #include <cmath>
@@ -13,11 +13,11 @@
 #include <CGAL/convex_hull_2.h>
 #include <CGAL/property_map.h>
 
-#include "graspdb/runtime/primitive_fit.h"
+#include "graspdb/primitives/primitive_fit.h"
 #include "known_radius_shapes.h"
 #include "point_index.h"
 
-namespace graspdb::runtime {
+namespace graspdb::primitives {
 namespace {
 
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
@@ -520,4 +520,4 @@ DetectionResult DetectPrimitives(const OrientedPoints& points, const DetectionOp
   return result;
 }
 
-}  // namespace graspdb::runtime
+}  // namespace graspdb::primitives

@@ -1,12 +1,12 @@
 // Geometric least-squares fits with Eigen's Levenberg-Marquardt solver.
-#include "graspdb/runtime/primitive_fit.h"
+#include "graspdb/primitives/primitive_fit.h"
 
 #include <cmath>
 
 #include <Eigen/Eigenvalues>
 #include <unsupported/Eigen/NonLinearOptimization>
 
-namespace graspdb::runtime {
+namespace graspdb::primitives {
 namespace {
 
 // Shape of the functor Eigen's solver expects.
@@ -161,4 +161,4 @@ SphereFit FitSphere(const std::vector<Eigen::Vector3d>& points, const SphereFit&
   return fit;
 }
 
-}  // namespace graspdb::runtime
+}  // namespace graspdb::primitives

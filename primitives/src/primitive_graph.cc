@@ -1,5 +1,5 @@
 // Edge attributes per type pair (FORMAT.md "EDGE") and graph construction.
-#include "graspdb/runtime/primitive_graph.h"
+#include "graspdb/primitives/primitive_graph.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 
 #include "point_index.h"
 
-namespace graspdb::runtime {
+namespace graspdb::primitives {
 namespace {
 
 double AngleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b, bool undirected) {
@@ -102,4 +102,4 @@ std::vector<PrimitiveEdge> BuildPrimitiveGraph(const std::vector<Primitive>& pri
   return edges;
 }
 
-}  // namespace graspdb::runtime
+}  // namespace graspdb::primitives

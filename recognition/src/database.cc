@@ -1,7 +1,7 @@
 // Loading of artifacts for the runtime.
-#include "graspdb/runtime/database.h"
+#include "graspdb/recognition/database.h"
 
-namespace graspdb::runtime {
+namespace graspdb::recognition {
 
 schema::LoadResult Database::Load(const std::string& path, Database* database) {
   std::shared_ptr<const schema::MappedArtifact> mapped;
@@ -10,4 +10,4 @@ schema::LoadResult Database::Load(const std::string& path, Database* database) {
   return result;
 }
 
-}  // namespace graspdb::runtime
+}  // namespace graspdb::recognition

@@ -6,10 +6,15 @@
 #include <pcl/registration/icp.h>
 #include <pcl/registration/transformation_estimation_point_to_plane.h>
 
-#include "pcl_points.h"
-#include "pcl_quiet.h"
+#include "graspdb/detail/pcl_points.h"
+#include "graspdb/detail/pcl_quiet.h"
 
-namespace graspdb::runtime::detail {
+namespace graspdb::recognition::detail {
+
+using graspdb::detail::PointWithNormal;
+using graspdb::detail::ScopedPclQuiet;
+using primitives::OrientedPoints;
+
 namespace {
 
 using Cloud = pcl::PointCloud<PointWithNormal>;
@@ -61,4 +66,4 @@ Eigen::Isometry3d RefineWithIcp(const OrientedPoints& model_samples_W, const Ori
   return X;
 }
 
-}  // namespace graspdb::runtime::detail
+}  // namespace graspdb::recognition::detail

@@ -4,9 +4,9 @@
 
 #include <Eigen/Geometry>
 
-#include "graspdb/runtime/point_set.h"
+#include "graspdb/primitives/point_set.h"
 
-namespace graspdb::runtime::detail {
+namespace graspdb::recognition::detail {
 
 struct IcpOptions {
   int iterations = 10;          // 0: no refinement
@@ -18,7 +18,8 @@ struct IcpOptions {
 // normals, smoothed over a window, are biased on curved surfaces and at
 // edges; the model's are not. Returns the refined X_WO, or X_WO unchanged
 // when there are fewer than 10 points on either side.
-Eigen::Isometry3d RefineWithIcp(const OrientedPoints& model_samples_W, const OrientedPoints& scan_points_W,
-                                const Eigen::Isometry3d& X_WO, const IcpOptions& options);
+Eigen::Isometry3d RefineWithIcp(const primitives::OrientedPoints& model_samples_W,
+                                const primitives::OrientedPoints& scan_points_W, const Eigen::Isometry3d& X_WO,
+                                const IcpOptions& options);
 
-}  // namespace graspdb::runtime::detail
+}  // namespace graspdb::recognition::detail

@@ -9,7 +9,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 
-namespace graspdb::runtime::detail {
+namespace graspdb::recognition::detail {
 namespace {
 
 using T = PrimitiveType;
@@ -409,4 +409,4 @@ std::vector<Eigen::Isometry3d> PosesFromCorrespondences(const std::vector<Primit
   return poses;
 }
 
-}  // namespace graspdb::runtime::detail
+}  // namespace graspdb::recognition::detail

@@ -8,10 +8,10 @@
 
 #include <Eigen/Geometry>
 
-#include "graspdb/runtime/primitive_detection.h"
+#include "graspdb/primitives/primitive_detection.h"
 #include "graspdb/schema/types.h"
 
-namespace graspdb::runtime::detail {
+namespace graspdb::recognition::detail {
 
 struct MatchOptions {
   double angle_sigma = 0.14;      // rad
@@ -54,4 +54,4 @@ std::vector<Eigen::Isometry3d> PosesFromCorrespondences(const std::vector<Primit
 // Node compatibility: same type, radius, and not larger in the scene.
 bool Compatible(const Primitive& model, const Primitive& scene, const MatchOptions& options);
 
-}  // namespace graspdb::runtime::detail
+}  // namespace graspdb::recognition::detail

@@ -1,6 +1,6 @@
 // Scan preprocessing with PCL, on graspdb's own point type where a k-d
 // tree is searched (pcl_points.h).
-#include "graspdb/runtime/preprocess.h"
+#include "graspdb/recognition/preprocess.h"
 
 #include <cmath>
 #include <map>
@@ -12,9 +12,9 @@
 #include <pcl/point_cloud.h>
 #include <pcl/search/kdtree.h>
 
-#include "pcl_points.h"
+#include "graspdb/detail/pcl_points.h"
 
-namespace graspdb::runtime {
+namespace graspdb::recognition {
 namespace {
 
 using Cloud = pcl::PointCloud<detail::Point>;
@@ -158,4 +158,4 @@ PreparedCloud Preprocess(const ScanCloud& scan, const PreprocessOptions& o, Prep
   return out;
 }
 
-}  // namespace graspdb::runtime
+}  // namespace graspdb::recognition

@@ -1,339 +1,436 @@
-// The recognition pipeline: preprocess, primitives with the models' radii,
-// scene graph, matching, poses, depth-image verification, ICP, ranking.
-#include "graspdb/runtime/recognition.h"
+// The recognition pipeline (DESIGN.md §1 steps 1-7): preprocess, primitives
+// with the models' radii, scene graph, matching and poses, verification
+// against the depth image, ICP and greedy acceptance, ranking. Each step is
+// a function below; Recognize calls them in order.
+#include "graspdb/recognition/recognition.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <map>
-#include <set>
 
-#include "graspdb/runtime/primitive_graph.h"
+#include "graspdb/primitives/primitive_graph.h"
+#include "graspdb/schema/enum_names.h"
 #include "icp_refinement.h"
 #include "model_matching.h"
+#include "scene_primitives.h"
+#include "verification.h"
 
-namespace graspdb::runtime {
+namespace graspdb::recognition {
+
+using primitives::DetectedPrimitive;
+using primitives::DetectionOptions;
+using primitives::DetectionResult;
+using primitives::GraphOptions;
+using primitives::OrientedPoints;
+
 namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double Ms(Clock::time_point since) { return std::chrono::duration<double, std::milli>(Clock::now() - since).count(); }
+double Seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
 
 // Kinect axial noise, the scale of every depth tolerance below.
-double Sigma(double z) { return KinectAxialSigma(z); }
+double Sigma(double z) { return primitives::KinectAxialSigma(z); }
 
-// The scan as a depth image in C, and for each pixel the scan point there.
-struct DepthView {
-  CameraIntrinsics K;
-  std::vector<float>* depth = nullptr;
-  std::vector<int> pixel_to_point;  // -1 where none (unorganized clouds only)
-  bool organized = false;
-  float At(int u, int v) const { return (*depth)[size_t(v) * size_t(K.width) + size_t(u)]; }
+// Per model: its bounding radius about its origin and the surface area each
+// of its samples stands for.
+struct ModelGeometry {
+  std::vector<double> bounding_radius, area_per_sample;
 };
 
-void BuildDepthView(const ScanCloud& scan, DepthView* view) {
-  std::vector<float>& depth = *view->depth;
-  depth.assign(size_t(view->K.width) * size_t(view->K.height), std::numeric_limits<float>::quiet_NaN());
-  if (scan.organized() && scan.width == view->K.width && scan.height == view->K.height) {
-    view->organized = true;
-    for (size_t i = 0; i < scan.points_C.size(); ++i)
-      if (scan.points_C[i].allFinite()) depth[i] = scan.points_C[i].z();
-    return;
+ModelGeometry DescribeModels(const std::vector<const Database*>& databases) {
+  ModelGeometry g;
+  for (const Database* db : databases) {
+    const schema::ArtifactView& a = db->artifact();
+    double area = 0, radius = 0;
+    for (const Primitive& p : a.primitives) area += p.area;
+    for (size_t i = 0; i < a.surface.size(); ++i) radius = std::max(radius, double(a.surface[i].position.norm()));
+    g.bounding_radius.push_back(radius);
+    g.area_per_sample.push_back(area / double(std::max<size_t>(1, a.surface.size())));
   }
-  // An unorganized cloud: a z-buffer of its points.
-  view->pixel_to_point.assign(depth.size(), -1);
-  for (size_t i = 0; i < scan.points_C.size(); ++i) {
-    const Eigen::Vector3f& p = scan.points_C[i];
-    int u, v;
-    if (!p.allFinite() || !view->K.Project(p.cast<double>(), &u, &v)) continue;
-    const size_t k = size_t(v) * size_t(view->K.width) + size_t(u);
-    if (!(depth[k] <= p.z())) {
-      depth[k] = p.z();
-      view->pixel_to_point[k] = int(i);
-    }
-  }
+  return g;
 }
 
-struct Verification {
-  int supported = 0, violated = 0, occluded = 0, unknown = 0;
-  double overlap = 0.0, free_space = 0.0, inside = 0.0;
-  std::vector<int> pixels;  // pixels of the supported samples
-  double Score() const { return overlap * (1.0 - free_space); }
+// A verified hypothesis: its best pose of all its correspondences allow.
+struct Candidate {
+  size_t database;
+  Eigen::Isometry3d X_WO;
+  detail::Verification check;
+  std::vector<uint32_t> scene_primitives;
+  double area_per_sample;  // m^2 of model surface each sample stands for
+  // Confirmed surface area, discounted by disagreement: where two models
+  // fit the same points (an elbow inside a tee, a tee laid over a dumbbell
+  // and an elbow), the one explaining more of the scan wins.
+  double Value(double unexplained_cost) const {
+    const double unexplained = check.overlap > 0 ? check.supported * (1.0 / check.overlap - 1.0) : 0.0;
+    return (check.supported - unexplained_cost * unexplained) * area_per_sample * (1.0 - check.free_space);
+  }
 };
 
-// True when every valid pixel within 1 px of (u, v) measures beyond `depth`.
-bool SeenThroughAround(const DepthView& view, int u, int v, double depth) {
-  constexpr int kRadius = 1;
-  for (int dv = -kRadius; dv <= kRadius; ++dv)
-    for (int du = -kRadius; du <= kRadius; ++du) {
-      const int x = u + du, y = v + dv;
-      if (x < 0 || y < 0 || x >= view.K.width || y >= view.K.height) continue;
-      const float m = view.At(x, y);
-      if (std::isfinite(m) && m <= depth) return false;
-    }
-  return true;
+// The scene's primitives and the graph of neighbouring ones.
+struct SceneGraph {
+  std::vector<Primitive> primitives;
+  std::vector<std::vector<int>> supports;  // into the prepared points
+  std::vector<PrimitiveEdge> edges;
+  GraphOptions options;
+};
+
+// What every step reads: the request, the prepared scan and its depth image.
+struct Pipeline {
+  const RecognitionRequest& request;
+  const RecognitionOptions& options;
+  const ScanCloud& scan;
+  const PreparedCloud& prepared;
+  const detail::DepthView& view;
+  Eigen::Isometry3d X_CW;
+  ModelGeometry models;
+  bool Late() const { return Clock::now() > request.deadline; }
+};
+
+// Why a request cannot be served, or kOk.
+RecognitionStatus CheckRequest(const RecognitionRequest& req, std::string* error) {
+  if (req.scan == nullptr) return *error = "no scan", RecognitionStatus::kInvalidRequest;
+  if (req.databases.empty()) return *error = "no model databases", RecognitionStatus::kInvalidRequest;
+  for (const Database* db : req.databases)
+    if (db == nullptr || !db->loaded()) return *error = "a database is not loaded", RecognitionStatus::kInvalidRequest;
+  if (!req.options.IsValid(error)) return RecognitionStatus::kInvalidRequest;
+  if (req.scan->points_C.empty() || req.scan->CountValid() == 0)
+    return *error = "the scan has no valid points", RecognitionStatus::kNoPoints;
+  return RecognitionStatus::kOk;
 }
 
-// Calls visit(p_C, u, v, measured) for each of the placed model's surface
-// samples that faces the sensor (not grazing) and projects into the image;
-// `measured` is the scan's depth at that pixel (NaN: no return).
-template <class Visit>
-void ForEachFacingSample(const schema::ArtifactView& model, const Eigen::Isometry3d& X_CO, const DepthView& view,
-                         Visit&& visit) {
-  for (size_t i = 0; i < model.surface.size(); ++i) {
-    const SurfaceSample s = model.surface[i];
-    const Eigen::Vector3d p = X_CO * s.position.cast<double>();
-    const Eigen::Vector3d n = X_CO.linear() * s.normal.cast<double>();
-    if (n.dot(-p) <= 0.1 * p.norm()) continue;  // faces away (or grazing): no evidence either way
-    int u, v;
-    if (!view.K.Project(p, &u, &v)) continue;
-    visit(p, u, v, double(view.At(u, v)));
+// The scan as a depth image for verification, with the camera's intrinsics
+// as given, estimated from an organized cloud, or Kinect v1's.
+detail::DepthView MakeDepthView(const RecognitionRequest& req, RecognitionWorkspace* ws) {
+  detail::DepthView view;
+  view.depth = &ws->depth;
+  if (req.camera)
+    view.K = *req.camera;
+  else if (!EstimateIntrinsics(*req.scan, &view.K) && req.scan->organized() && req.log)
+    req.log("intrinsics could not be estimated from the cloud; assuming Kinect v1");
+  detail::BuildDepthView(*req.scan, &view);
+  return view;
+}
+
+// Step 2: Efficient RANSAC with the models' radii, round shapes first.
+DetectionResult DetectScenePrimitives(const RecognitionRequest& req, const PreparedCloud& prepared) {
+  DetectionOptions det = detail::SceneDetectionOptions(req.options, prepared.points_W, req.scan->X_WC);
+  detail::UseModelRadii(req.databases, req.options, &det);
+  return detail::DetectRoundFirst(prepared.points_W, det);
+}
+
+// Step 3: the graph of spatially close scene primitives.
+SceneGraph BuildSceneGraph(const DetectionResult& detected, const PreparedCloud& prepared,
+                           const RecognitionOptions& o) {
+  SceneGraph scene;
+  for (const DetectedPrimitive& d : detected.primitives) {
+    scene.primitives.push_back(d.primitive);
+    scene.supports.push_back(d.support);
   }
+  scene.options.adjacency_distance = o.adjacency_distance;
+  scene.options.parallel_angle = o.parallel_angle;
+  scene.edges = primitives::BuildPrimitiveGraph(scene.primitives, scene.supports, prepared.points_W, scene.options);
+  return scene;
 }
 
-// Places the model's surface samples with X_WO and compares each sample
-// that faces the sensor with the depth measured along its ray.
-Verification Verify(const schema::ArtifactView& model, const Eigen::Isometry3d& X_WO, const Eigen::Isometry3d& X_CW,
-                    const DepthView& view, double tau_extra) {
-  Verification r;
-  ForEachFacingSample(model, X_CW * X_WO, view, [&](const Eigen::Vector3d& p, int u, int v, double measured) {
-    if (!std::isfinite(measured)) {
-      ++r.unknown;
-      return;
-    }
-    const double tau = 3 * Sigma(p.z()) + tau_extra;
-    if (measured > p.z() + tau) {
-      // The sensor saw through where the model is solid, unless a pixel
-      // nearby did not: Kinect's lateral noise moves silhouettes by a pixel
-      // or so, and a model's rim samples then land on the background.
-      if (SeenThroughAround(view, u, v, p.z() + tau))
-        ++r.violated;
-      else
-        ++r.unknown;
-    } else if (measured < p.z() - tau) {
-      ++r.occluded;  // something in front: no evidence against the pose
-    } else {
-      ++r.supported;
-      r.pixels.push_back(v * view.K.width + u);
-    }
-  });
-  const int seen = r.supported + r.violated;
-  r.overlap = seen ? double(r.supported) / double(seen) : 0.0;
-  r.free_space = seen ? double(r.violated) / double(seen) : 1.0;
-  return r;
-}
-
-// How well the placed model's sensor-facing samples agree with the
-// measured depth: the mean of min(r^2, 9) over samples, r the depth
-// difference in units of the sensor noise, samples behind something else
-// left out. Finer than Verify's in-or-out count: it tells two nearly right
-// poses apart (one slid by 2 mm along a can, one turned by 2 degrees).
-double DepthResidual(const schema::ArtifactView& model, const Eigen::Isometry3d& X_WO, const Eigen::Isometry3d& X_CW,
-                     const DepthView& view) {
-  double cost = 0;
-  size_t n = 0;
-  ForEachFacingSample(model, X_CW * X_WO, view, [&](const Eigen::Vector3d& p, int, int, double measured) {
-    const double r = std::isfinite(measured) ? (measured - p.z()) / Sigma(p.z()) : 3.0;
-    if (r < -3) return;  // occluded
-    cost += std::min(r * r, 9.0);
-    ++n;
-  });
-  return n ? cost / double(n) : 9.0;
-}
-
-double InsideShare(const schema::ArtifactView& model, const Eigen::Isometry3d& X_WO, const OrientedPoints& points,
-                   const std::vector<int>& indices, double tau) {
-  if (indices.empty()) return 0.0;
-  const Eigen::Isometry3d X_OW = X_WO.inverse();
-  size_t inside = 0;
-  for (int i : indices)
-    inside += model.distance_grid.SignedDistance(X_OW * points.positions[size_t(i)].cast<double>()) < -tau;
-  return double(inside) / double(indices.size());
-}
-
-// Outward surface normal of the model at p_O: the distance grid's gradient.
-Eigen::Vector3d GridNormal(const DistanceGridView& grid, const Eigen::Vector3d& p_O) {
-  const double h = grid.voxel;
-  Eigen::Vector3d g;
-  for (int a = 0; a < 3; ++a) {
-    const Eigen::Vector3d e = Eigen::Vector3d::Unit(a) * h;
-    g[a] = grid.SignedDistance(p_O + e) - grid.SignedDistance(p_O - e);
-  }
-  return g.normalized();
-}
-
-// ICP (icp_refinement.h) of the scan points on the placed model's surface
-// onto its samples. Only scan points near the surface and facing as it
-// does take part: a neighbour in contact would drag the model towards it.
-Eigen::Isometry3d RefineIcp(const schema::ArtifactView& model, const Eigen::Isometry3d& X_WO,
-                            const OrientedPoints& scene, double radius, const RecognitionOptions& o) {
-  OrientedPoints samples, target;
-  for (size_t i = 0; i < model.surface.size(); ++i) {
-    const SurfaceSample s = model.surface[i];
-    samples.positions.push_back((X_WO * s.position.cast<double>()).cast<float>());
-    samples.normals.push_back((X_WO.linear() * s.normal.cast<double>()).cast<float>());
-  }
-  const Eigen::Vector3d centre = X_WO.translation();
-  const Eigen::Isometry3d X_OW = X_WO.inverse();
-  for (size_t i = 0; i < scene.size(); ++i) {
-    const Eigen::Vector3d p = scene.positions[i].cast<double>();
-    if ((p - centre).norm() > radius) continue;
-    const Eigen::Vector3d p_O = X_OW * p;
-    if (std::abs(model.distance_grid.SignedDistance(p_O)) > 1.5 * o.icp_max_distance) continue;
-    // Facing the other way: the back of a thin wall, or a neighbour's side.
-    if ((X_WO.linear() * GridNormal(model.distance_grid, p_O)).dot(scene.normals[i].cast<double>()) < 0) continue;
-    target.positions.push_back(scene.positions[i]);
-    target.normals.push_back(scene.normals[i]);
-  }
-  detail::IcpOptions icp;
-  icp.iterations = o.icp_iterations;
-  icp.max_distance = o.icp_max_distance;
-  return detail::RefineWithIcp(samples, target, X_WO, icp);
-}
-
-// The share of the placed model's surface samples that lie more than 3 mm
-// inside an accepted object (its distance grid).
-double PenetratesAccepted(const schema::ArtifactView& model, const Eigen::Isometry3d& X_WO, double radius,
-                          const std::vector<RecognizedObject>& accepted, const std::vector<const Database*>& databases,
-                          const std::vector<double>& bounding_radii) {
-  if (model.surface.size() == 0) return 0.0;
-  size_t inside = 0;
-  for (size_t k = 0; k < accepted.size(); ++k) {
-    const RecognizedObject& other = accepted[k];
-    if ((other.X_WO.translation() - X_WO.translation()).norm() > radius + bounding_radii[other.database]) continue;
-    const schema::ArtifactView& a = databases[other.database]->artifact();
-    const Eigen::Isometry3d X_AO = other.X_WO.inverse() * X_WO;
-    for (size_t i = 0; i < model.surface.size(); ++i)
-      inside += a.distance_grid.SignedDistance(X_AO * model.surface[i].position.cast<double>()) < -0.003;
-  }
-  return double(inside) / double(model.surface.size());
-}
-
-// Two artifacts' radii within half a millimetre are one radius to detect.
-bool SameRadius(double a, double b) { return std::abs(a - b) < 5e-4; }
-
-std::vector<double> UniqueRadii(const std::vector<const Database*>& databases, PrimitiveType type) {
-  std::vector<double> radii;
-  for (const Database* db : databases)
-    for (const Primitive& p : db->artifact().primitives)
-      if (p.type == type) {
-        bool seen = false;
-        for (double r : radii) seen = seen || SameRadius(r, p.radius);
-        if (!seen) radii.push_back(p.radius);
+// The scene as one model sees it: a primitive whose radius none of the
+// model's fits, but one of its alternatives does, takes that alternative,
+// and the edges are rebuilt.
+void SceneForModel(const schema::ArtifactView& model, const DetectionResult& detected, const SceneGraph& scene,
+                   const Pipeline& p, std::vector<Primitive>* primitives, std::vector<PrimitiveEdge>* edges) {
+  *primitives = scene.primitives;
+  bool substituted = false;
+  auto fits = [&](const Primitive& s) {
+    for (const Primitive& m : model.primitives)
+      if (m.type == s.type && detail::SameRadius(m.radius, s.radius, p.options)) return true;
+    return false;
+  };
+  for (size_t k = 0; k < scene.primitives.size(); ++k) {
+    if (scene.primitives[k].type == PrimitiveType::kPlane || fits(scene.primitives[k])) continue;
+    for (const Primitive& alt : detected.primitives[k].alternatives)
+      if (fits(alt)) {
+        (*primitives)[k] = alt;
+        substituted = true;
+        break;
       }
-  std::sort(radii.begin(), radii.end());
-  return radii;
-}
-
-// Detect cylinders and spheres with the radii the models have, and only
-// the kinds some model has.
-void UseModelRadii(const std::vector<const Database*>& databases, DetectionOptions* det) {
-  det->cylinder_radii = UniqueRadii(databases, PrimitiveType::kCylinder);
-  det->sphere_radii = UniqueRadii(databases, PrimitiveType::kSphere);
-  det->cylinders = !det->cylinder_radii.empty();
-  det->spheres = !det->sphere_radii.empty();
-}
-
-// A detected primitive with its support as indices into the scan, not into
-// the prepared points.
-DetectedPrimitive InScanIndices(DetectedPrimitive d, const PreparedCloud& prepared) {
-  for (int& i : d.support) i = prepared.source[size_t(i)];
-  return d;
-}
-
-double BoundingRadius(const schema::ArtifactView& a) {
-  double r = 0;
-  for (size_t i = 0; i < a.surface.size(); ++i) r = std::max(r, double(a.surface[i].position.norm()));
-  return r;
-}
-
-DetectionOptions SceneDetectionOptions(const RecognitionOptions& o, const OrientedPoints& points,
-                                       const Eigen::Isometry3d& X_WC) {
-  DetectionOptions d;
-  double eps = o.epsilon;
-  if (eps <= 0) {
-    // The noise at the scene's median depth sets the inlier band.
-    std::vector<double> z;
-    const Eigen::Isometry3d X_CW = X_WC.inverse();
-    for (size_t i = 0; i < points.size(); i += 7) z.push_back((X_CW * points.positions[i].cast<double>()).z());
-    std::nth_element(z.begin(), z.begin() + long(z.size() / 2), z.end());
-    eps = 2.0 * Sigma(z.empty() ? 1.0 : z[z.size() / 2]) + 0.001;
   }
-  d.epsilon = eps;
-  d.normal_angle = o.normal_angle;
-  d.cluster_epsilon = o.cluster_epsilon;
-  d.min_points = o.min_points;
-  d.probability = 0.05;
-  d.seed = o.seed;
-  d.radius_tolerance = o.radius_tolerance;
-  d.merge_distance = 2 * eps;
-  d.merge_angle = 5.0 * M_PI / 180.0;
-  return d;
+  *edges = substituted
+               ? primitives::BuildPrimitiveGraph(*primitives, scene.supports, p.prepared.points_W, scene.options)
+               : scene.edges;
 }
 
-// Cylinders and spheres first, then planes on what is left: within a
-// scan's noise the top of a lying cylinder is flat enough to pass for a
-// plane, and RANSAC takes the largest shape first.
-DetectionResult DetectRoundFirst(const OrientedPoints& points, const DetectionOptions& options) {
-  DetectionOptions round = options;
-  round.planes = false;
-  DetectionResult result;
-  std::vector<bool> taken(points.size(), false);
-  if (round.cylinders || round.spheres) {
-    result = DetectPrimitives(points, round);
-    for (const DetectedPrimitive& d : result.primitives)
-      for (int i : d.support) taken[size_t(i)] = true;
-  }
-  if (!options.planes) return result;
-  OrientedPoints rest;
-  std::vector<int> index;
-  for (size_t i = 0; i < points.size(); ++i)
-    if (!taken[i]) {
-      rest.positions.push_back(points.positions[i]);
-      rest.normals.push_back(points.normals[i]);
-      index.push_back(int(i));
+// Time spent verifying, and in the ICP that rescues poses sunk into the
+// floor (counted as ICP).
+struct MatchTimes {
+  double verify_s = 0, rescue_s = 0;
+};
+
+// Steps 5 and 6a for one hypothesis: every pose its correspondences allow,
+// each verified against the depth image; the best, if any pose is confirmed
+// enough. With a world frame nothing rests in the floor or the walls: a pose
+// of several primitives that does may only carry a poorly fitted axis (a
+// short cylinder strip tilts by degrees and sinks the far end of the
+// object), so ICP gets one chance to fix it.
+bool VerifyHypothesis(const Pipeline& p, size_t d, const std::vector<Primitive>& scene_for_model,
+                      const detail::MatchHypothesis& h, MatchTimes* times, RecognitionResult* result, Candidate* best) {
+  const RecognitionOptions& o = p.options;
+  const schema::ArtifactView& model = p.request.databases[d]->artifact();
+  const Eigen::AlignedBox3d& workspace = o.preprocess.workspace_W;
+  const std::vector<Eigen::Isometry3d> poses =
+      detail::PosesFromCorrespondences(model.primitives, scene_for_model, h.pairs, model.symmetries);
+  *best = Candidate{d, Eigen::Isometry3d::Identity(), {}, {}, p.models.area_per_sample[d]};
+  bool any = false;
+  for (Eigen::Isometry3d X : poses) {
+    const double outside = o.preprocess.crop ? detail::OutsideWorkspace(model, X, workspace, o.workspace_slack) : 0.0;
+    if (outside > o.max_outside) {
+      if (h.pairs.size() < 2 || outside > o.rescue_max_outside) continue;  // far off: not a tilt
+      const auto i0 = Clock::now();
+      X = detail::RefineIcp(model, X, p.prepared.points_W, p.models.bounding_radius[d] + o.search_margin, o);
+      times->rescue_s += Seconds(i0);
+      if (detail::OutsideWorkspace(model, X, workspace, o.workspace_slack) > o.max_outside) continue;
     }
-  DetectionOptions flat = options;
-  flat.cylinders = flat.spheres = false;
-  DetectionResult planes = DetectPrimitives(rest, flat);
-  for (DetectedPrimitive& d : planes.primitives) {
-    for (int& i : d.support) i = index[size_t(i)];
-    result.primitives.push_back(std::move(d));
+    detail::Verification v = detail::Verify(model, X, p.X_CW, p.view, o);
+    ++result->hypotheses;
+    if (v.supported < o.min_supported_samples) continue;
+    if (!any || v.Score() * v.supported > best->check.Score() * best->check.supported) {
+      best->X_WO = X;
+      best->check = std::move(v);
+      any = true;
+    }
   }
-  result.unassigned_points = planes.unassigned_points;
-  result.merged_fragments += planes.merged_fragments;
-  return result;
+  if (any)
+    for (const auto& c : h.pairs) best->scene_primitives.push_back(c.scene);
+  return any;
 }
 
-// Share of the model's surface samples that a pose puts through the box's
-// floor or walls (more than `slack` outside the workspace's sides and floor).
-double OutsideWorkspace(const schema::ArtifactView& model, const Eigen::Isometry3d& X_WO,
-                        const Eigen::AlignedBox3d& box, double slack) {
-  if (model.surface.size() == 0) return 0.0;
-  size_t outside = 0;
-  for (size_t i = 0; i < model.surface.size(); ++i) {
-    const Eigen::Vector3d p = X_WO * model.surface[i].position.cast<double>();
-    outside += p.x() < box.min().x() - slack || p.x() > box.max().x() + slack || p.y() < box.min().y() - slack ||
-               p.y() > box.max().y() + slack || p.z() < box.min().z() - slack;
+// Steps 4 to 6a: each model's graph matched into the scene's, every
+// hypothesis' poses verified. False when the deadline passed.
+bool MatchAndVerifyModels(const Pipeline& p, const DetectionResult& detected, const SceneGraph& scene,
+                          std::vector<Candidate>* candidates, RecognitionResult* result) {
+  const RecognitionOptions& o = p.options;
+  const auto t0 = Clock::now();
+  MatchTimes times;
+  detail::MatchOptions mo;
+  mo.angle_sigma = o.angle_sigma;
+  mo.distance_sigma = o.distance_sigma;
+  bool in_time = true;
+  for (size_t d = 0; d < p.request.databases.size() && in_time; ++d) {
+    const schema::ArtifactView& model = p.request.databases[d]->artifact();
+    std::vector<Primitive> scene_for_model;
+    std::vector<PrimitiveEdge> edges_for_model;
+    SceneForModel(model, detected, scene, p, &scene_for_model, &edges_for_model);
+    const std::vector<detail::MatchHypothesis> hyps =
+        detail::MatchModel(model.primitives, model.edges, scene_for_model, edges_for_model, mo);
+    for (const detail::MatchHypothesis& h : hyps) {
+      if (p.Late()) {
+        in_time = false;
+        break;
+      }
+      const auto v0 = Clock::now();
+      Candidate best{};
+      const bool confirmed = VerifyHypothesis(p, d, scene_for_model, h, &times, result, &best);
+      times.verify_s += Seconds(v0);
+      if (confirmed) candidates->push_back(std::move(best));
+    }
   }
-  return double(outside) / double(model.surface.size());
+  result->timings.verification_s = times.verify_s - times.rescue_s;
+  result->timings.matching_s = Seconds(t0) - times.verify_s;
+  result->timings.icp_s = times.rescue_s;
+  return in_time;
+}
+
+// Which accepted object each scan point belongs to: the first accepted
+// object whose placed surface it lies on. A point near the contact of two
+// objects lies within tau of both surfaces: it counts as taken unless the
+// candidate's surface is clearly (owner_margin) nearer to it than the
+// accepted owner's. A duplicate of an accepted object is as near as the
+// owner, so its points stay taken.
+class PointOwners {
+ public:
+  PointOwners(const Pipeline& p, RecognitionWorkspace* ws) : p_(p), owner_(ws->owner), distance_(ws->owner_distance) {
+    owner_.assign(p.scan.size(), -1);
+    distance_.assign(p.scan.size(), INFINITY);
+  }
+
+  // The share of `pixels` (confirmed samples) whose scan points an accepted
+  // object owns, for the model placed at X_WO.
+  double TakenShare(const std::vector<int>& pixels, const schema::ArtifactView& model,
+                    const Eigen::Isometry3d& X_WO) const {
+    const Eigen::Isometry3d X_OC = X_WO.inverse() * p_.scan.X_WC;
+    size_t taken = 0;
+    for (int pixel : pixels) {
+      const int point = p_.view.organized ? pixel : p_.view.pixel_to_point[size_t(pixel)];
+      if (point < 0 || owner_[size_t(point)] < 0) continue;
+      const double own =
+          std::abs(model.distance_grid.SignedDistance(X_OC * p_.scan.points_C[size_t(point)].cast<double>()));
+      taken += own + p_.options.owner_margin >= distance_[size_t(point)];  // clearly nearer, or a duplicate
+    }
+    return pixels.empty() ? 0.0 : double(taken) / double(pixels.size());
+  }
+
+  // Claims the unowned scan points on the surface of `object` (model at
+  // its X_WO, within radius of its origin) as object `id`'s support.
+  void Claim(int id, const schema::ArtifactView& model, double radius, RecognizedObject* object) {
+    const RecognitionOptions& o = p_.options;
+    const Eigen::Isometry3d X_OC = object->X_WO.inverse() * p_.scan.X_WC;
+    const Eigen::Vector3d c_C = p_.X_CW * object->X_WO.translation();
+    for (size_t i = 0; i < p_.scan.size(); ++i) {
+      const Eigen::Vector3f& q = p_.scan.points_C[i];
+      if (!q.allFinite() || owner_[i] >= 0 || (q.cast<double>() - c_C).norm() > radius + o.search_margin) continue;
+      const double tau = o.tau_sigmas * Sigma(q.z()) + o.tau_extra;
+      const double d = std::abs(model.distance_grid.SignedDistance(X_OC * q.cast<double>()));
+      if (d <= tau) {
+        owner_[i] = id;
+        distance_[i] = float(d);
+        object->support.push_back(int(i));
+      }
+    }
+  }
+
+  const std::vector<int>& owners() const { return owner_; }
+
+ private:
+  const Pipeline& p_;
+  std::vector<int>& owner_;
+  std::vector<float>& distance_;
+};
+
+// Step 6b for one candidate close to acceptance: ICP, then every test a
+// confirmed pose must pass, against the scan and the objects accepted so
+// far. Fills `report` and returns the outcome; on acceptance X_WO and
+// `verified` hold the pose kept.
+HypothesisOutcome RefineAndTest(const Pipeline& p, const SceneGraph& scene, const Candidate& c,
+                                const PointOwners& owners, const std::vector<RecognizedObject>& accepted, double* icp_s,
+                                CandidateReport* report, Eigen::Isometry3d* X_WO, detail::Verification* verified) {
+  const RecognitionOptions& o = p.options;
+  // Only candidates close to acceptance are worth an ICP run.
+  if (c.check.overlap < o.refine_overlap_factor * o.min_overlap ||
+      c.check.free_space > o.refine_free_space_factor * o.max_free_space)
+    return HypothesisOutcome::kTooFarToRefine;
+  const schema::ArtifactView& model = p.request.databases[c.database]->artifact();
+  if (owners.TakenShare(c.check.pixels, model, c.X_WO) > o.max_taken_share) return HypothesisOutcome::kPointsTaken;
+  const auto i0 = Clock::now();
+  const double radius = p.models.bounding_radius[c.database];
+  Eigen::Isometry3d X = detail::RefineIcp(model, c.X_WO, p.prepared.points_W, radius + o.search_margin, o);
+  *icp_s += Seconds(i0);
+  detail::Verification v = detail::Verify(model, X, p.X_CW, p.view, o);
+  // ICP fits the scan points but knows nothing of the free space around
+  // them; the matched pose comes from primitives fitted to hundreds of
+  // points. Keep whichever agrees better with the measured depth.
+  if (v.Score() < c.check.Score() - o.icp_score_slack ||
+      detail::DepthResidual(model, X, p.X_CW, p.view, o) > detail::DepthResidual(model, c.X_WO, p.X_CW, p.view, o)) {
+    X = c.X_WO;
+    v = c.check;
+  }
+  std::vector<int> claimed_support;
+  for (uint32_t sp : c.scene_primitives)
+    claimed_support.insert(claimed_support.end(), scene.supports[sp].begin(), scene.supports[sp].end());
+  const double inside =
+      detail::InsideShare(model, X, p.prepared.points_W, claimed_support, o.tau_sigmas * Sigma(1.0) + o.tau_extra);
+  report->X_WO = X;
+  report->overlap = v.overlap;
+  report->free_space = v.free_space;
+  report->supported = v.supported;
+  report->inside = inside;
+  if (v.overlap < o.min_overlap) return HypothesisOutcome::kLowOverlap;
+  if (v.free_space > o.max_free_space) return HypothesisOutcome::kSeenThrough;
+  if (inside > o.max_inside) return HypothesisOutcome::kPointsInside;
+  if (v.supported < o.min_supported_samples) return HypothesisOutcome::kTooFewSamples;
+  if (owners.TakenShare(v.pixels, model, X) > o.max_taken_share) return HypothesisOutcome::kPointsTakenAfterIcp;
+  // Solid objects do not interpenetrate. A pose from one primitive can
+  // hide its unseen part behind a neighbour in front, where the depth image
+  // cannot object to it, but not inside an accepted neighbour.
+  if (detail::PenetratesAccepted(model, X, radius, accepted, p.request.databases, p.models.bounding_radius,
+                                 o.penetration_depth) > o.max_penetration)
+    return HypothesisOutcome::kPenetrates;
+  *X_WO = X;
+  *verified = std::move(v);
+  return HypothesisOutcome::kAccepted;
+}
+
+// Step 6b: refine the promising candidates and accept greedily, best
+// first, not claiming what an accepted object already explains. False when
+// the deadline passed.
+bool AcceptBestFirst(const Pipeline& p, const SceneGraph& scene, std::vector<Candidate>* candidates,
+                     RecognitionWorkspace* ws, RecognitionResult* result) {
+  const RecognitionOptions& o = p.options;
+  const auto t0 = Clock::now();
+  std::stable_sort(candidates->begin(), candidates->end(), [&](const Candidate& a, const Candidate& b) {
+    return a.Value(o.unexplained_cost) > b.Value(o.unexplained_cost);
+  });
+  PointOwners owners(p, ws);
+  double icp_s = 0.0;
+  bool in_time = true;
+  for (const Candidate& c : *candidates) {
+    if (p.Late()) {
+      in_time = false;
+      break;
+    }
+    CandidateReport report;
+    report.database = c.database;
+    report.X_WO_matched = report.X_WO = c.X_WO;
+    report.overlap = c.check.overlap;
+    report.free_space = c.check.free_space;
+    report.supported = c.check.supported;
+    report.primitives = c.scene_primitives.size();
+    Eigen::Isometry3d X_WO;
+    detail::Verification verified;
+    report.outcome = RefineAndTest(p, scene, c, owners, result->objects, &icp_s, &report, &X_WO, &verified);
+    if (o.report_candidates) result->candidates.push_back(report);
+    if (report.outcome != HypothesisOutcome::kAccepted) continue;
+    const schema::ArtifactView& model = p.request.databases[c.database]->artifact();
+    RecognizedObject object;
+    object.model = model.Meta("name");
+    object.database = c.database;
+    object.X_WO = X_WO;
+    object.score = verified.overlap;
+    // Its support at full resolution: scan points on the placed surface.
+    owners.Claim(int(result->objects.size()), model, p.models.bounding_radius[c.database], &object);
+    object.visible_points = int(object.support.size());
+    result->objects.push_back(std::move(object));
+  }
+  result->timings.icp_s += icp_s;
+  result->timings.verification_s += Seconds(t0) - icp_s;
+  return in_time;
+}
+
+// Step 7: rank by visible points; every valid scan point no object owns is
+// background.
+void RankAndCollectBackground(const ScanCloud& scan, const std::vector<int>& owner, RecognitionResult* result) {
+  std::stable_sort(
+      result->objects.begin(), result->objects.end(),
+      [](const RecognizedObject& a, const RecognizedObject& b) { return a.visible_points > b.visible_points; });
+  for (size_t k = 0; k < result->objects.size(); ++k) result->objects[k].rank = int(k + 1);
+  for (size_t i = 0; i < scan.size(); ++i)
+    if (owner[i] < 0 && scan.points_C[i].allFinite()) result->background.push_back(int(i));
 }
 
 }  // namespace
 
-const char* RecognitionStatusToString(RecognitionStatus s) {
-  switch (s) {
-    case RecognitionStatus::kOk:
-      return "ok";
-    case RecognitionStatus::kTimeout:
-      return "timeout";
-    case RecognitionStatus::kInvalidRequest:
-      return "invalid request";
-    case RecognitionStatus::kNoPoints:
-      return "no points";
-  }
-  return "unknown";
+const char* RecognitionStatusToString(RecognitionStatus status) {
+  static const std::pair<RecognitionStatus, const char*> kNames[] = {
+      {RecognitionStatus::kOk, "ok"},
+      {RecognitionStatus::kTimeout, "timeout"},
+      {RecognitionStatus::kInvalidRequest, "invalid request"},
+      {RecognitionStatus::kNoPoints, "no points"},
+  };
+  return EnumName(kNames, status);
+}
+
+const char* HypothesisOutcomeToString(HypothesisOutcome outcome) {
+  static const std::pair<HypothesisOutcome, const char*> kNames[] = {
+      {HypothesisOutcome::kAccepted, "accepted"},
+      {HypothesisOutcome::kTooFarToRefine, "too far from acceptance to refine"},
+      {HypothesisOutcome::kPointsTaken, "its points belong to an accepted object"},
+      {HypothesisOutcome::kLowOverlap, "overlap too low after ICP"},
+      {HypothesisOutcome::kSeenThrough, "the sensor sees through it"},
+      {HypothesisOutcome::kPointsInside, "scan points inside it"},
+      {HypothesisOutcome::kTooFewSamples, "too few confirmed samples"},
+      {HypothesisOutcome::kPointsTakenAfterIcp, "after ICP, its points belong to an accepted object"},
+      {HypothesisOutcome::kPenetrates, "it passes through an accepted object"},
+  };
+  return EnumName(kNames, outcome);
 }
 
 bool RecognitionOptions::IsValid(std::string* error) const {
@@ -355,6 +452,24 @@ bool RecognitionOptions::IsValid(std::string* error) const {
       {max_penetration >= 0 && max_penetration <= 1, "max_penetration must be in [0, 1]"},
       {icp_iterations >= 0, "icp_iterations must be >= 0"},
       {icp_max_distance > 0, "icp_max_distance must be > 0 m"},
+      {epsilon_sigmas > 0 && epsilon_extra >= 0, "epsilon_sigmas must be > 0 and epsilon_extra >= 0 m"},
+      {ransac_probability > 0 && ransac_probability < 1, "ransac_probability must be in (0, 1)"},
+      {merge_distance_epsilons > 0 && merge_angle > 0, "merge_distance_epsilons and merge_angle must be > 0"},
+      {same_radius > 0, "same_radius must be > 0 m"},
+      {adjacency_distance > 0 && parallel_angle > 0, "adjacency_distance and parallel_angle must be > 0"},
+      {tau_sigmas > 0, "tau_sigmas must be > 0"},
+      {facing_cosine >= 0 && facing_cosine < 1, "facing_cosine must be in [0, 1)"},
+      {silhouette_slack_px >= 0 && silhouette_slack_px <= 8, "silhouette_slack_px must be in [0, 8]"},
+      {residual_cap_sigmas > 0, "residual_cap_sigmas must be > 0"},
+      {penetration_depth >= 0, "penetration_depth must be >= 0 m"},
+      {workspace_slack >= 0 && max_outside >= 0 && rescue_max_outside >= max_outside,
+       "workspace_slack and max_outside must be >= 0, rescue_max_outside >= max_outside"},
+      {refine_overlap_factor >= 0 && refine_free_space_factor >= 0, "the refine factors must be >= 0"},
+      {unexplained_cost >= 0, "unexplained_cost must be >= 0"},
+      {max_taken_share >= 0 && max_taken_share <= 1 && owner_margin >= 0,
+       "max_taken_share must be in [0, 1] and owner_margin >= 0 m"},
+      {icp_gate_factor > 0 && search_margin >= 0 && icp_score_slack >= 0,
+       "icp_gate_factor must be > 0, search_margin and icp_score_slack >= 0"},
   };
   for (const auto& [ok, rule] : rules)
     if (!ok) {
@@ -370,311 +485,60 @@ RecognitionResult Recognize(const RecognitionRequest& req, RecognitionWorkspace*
   auto fail = [&](RecognitionStatus s, const std::string& m) {
     result.status = s;
     result.message = m;
-    result.timings.total = Ms(start);
+    result.timings.total_s = Seconds(start);
     return result;
   };
   std::string error;
-  if (req.scan == nullptr) return fail(RecognitionStatus::kInvalidRequest, "no scan");
-  if (req.databases.empty()) return fail(RecognitionStatus::kInvalidRequest, "no model databases");
-  for (const Database* db : req.databases)
-    if (db == nullptr || !db->loaded()) return fail(RecognitionStatus::kInvalidRequest, "a database is not loaded");
-  if (!req.options.IsValid(&error)) return fail(RecognitionStatus::kInvalidRequest, error);
+  const RecognitionStatus valid = CheckRequest(req, &error);
+  if (valid != RecognitionStatus::kOk) return fail(valid, error);
   const ScanCloud& scan = *req.scan;
-  if (scan.points_C.empty() || scan.CountValid() == 0)
-    return fail(RecognitionStatus::kNoPoints, "the scan has no valid points");
-  const RecognitionOptions& o = req.options;
-  auto late = [&] { return Clock::now() > req.deadline; };
-
-  DepthView view;
-  view.depth = &ws->depth;
-  if (req.intrinsics)
-    view.K = *req.intrinsics;
-  else if (!EstimateIntrinsics(scan, &view.K) && scan.organized() && req.log)
-    req.log("intrinsics could not be estimated from the cloud; assuming Kinect v1");
-  BuildDepthView(scan, &view);
-  const Eigen::Isometry3d X_CW = scan.X_WC.inverse();
+  const detail::DepthView view = MakeDepthView(req, ws);
 
   auto t0 = Clock::now();
-  const PreparedCloud prepared = Preprocess(scan, o.preprocess, &ws->preprocess);
-  result.timings.preprocess = Ms(t0);
+  const PreparedCloud prepared = Preprocess(scan, req.options.preprocess, &ws->preprocess);  // step 1
+  result.timings.preprocess_s = Seconds(t0);
+  const Pipeline p{req, req.options, scan, prepared, view, scan.X_WC.inverse(), DescribeModels(req.databases)};
   if (prepared.points_W.empty()) {
     if (req.log) req.log("no scan point lies in the workspace");
     for (size_t i = 0; i < scan.size(); ++i)
       if (scan.points_C[i].allFinite()) result.background.push_back(int(i));
-    result.timings.total = Ms(start);
+    result.timings.total_s = Seconds(start);
     return result;
   }
-  if (late()) return fail(RecognitionStatus::kTimeout, "deadline passed after preprocessing");
+  if (p.Late()) return fail(RecognitionStatus::kTimeout, "deadline passed after preprocessing");
 
   t0 = Clock::now();
-  DetectionOptions det = SceneDetectionOptions(o, prepared.points_W, scan.X_WC);
-  UseModelRadii(req.databases, &det);
-  const DetectionResult detected = DetectRoundFirst(prepared.points_W, det);
-  result.timings.primitives = Ms(t0);
-  if (late()) return fail(RecognitionStatus::kTimeout, "deadline passed after primitive detection");
+  const DetectionResult detected = DetectScenePrimitives(req, prepared);  // step 2
+  result.timings.primitives_s = Seconds(t0);
+  if (p.Late()) return fail(RecognitionStatus::kTimeout, "deadline passed after primitive detection");
 
   t0 = Clock::now();
-  std::vector<Primitive> scene;
-  std::vector<std::vector<int>> supports;
-  for (const DetectedPrimitive& d : detected.primitives) {
-    scene.push_back(d.primitive);
-    supports.push_back(d.support);
-  }
-  GraphOptions graph;
-  graph.adjacency_distance = 0.015;
-  graph.parallel_angle = 5.0 * M_PI / 180.0;
-  result.scene_edges = BuildPrimitiveGraph(scene, supports, prepared.points_W, graph);
-  result.timings.graph = Ms(t0);
+  const SceneGraph scene = BuildSceneGraph(detected, prepared, req.options);  // step 3
+  result.scene_edges = scene.edges;
+  result.timings.graph_s = Seconds(t0);
 
-  // Matching and the poses of every hypothesis, each verified.
-  struct Candidate {
-    size_t database;
-    Eigen::Isometry3d X_WO;
-    Verification check;
-    std::vector<uint32_t> scene_primitives;
-    double area_per_sample;  // m^2 of model surface each sample stands for
-    // Confirmed surface area, discounted by disagreement: where two models
-    // fit the same points (an elbow inside a tee, a tee laid over a
-    // dumbbell and an elbow), the one explaining more of the scan wins.
-    // Each visible sample the scan does not confirm costs four confirmed
-    // ones.
-    double Value() const {
-      const double unexplained = check.overlap > 0 ? check.supported * (1.0 / check.overlap - 1.0) : 0.0;
-      return (check.supported - 4.0 * unexplained) * area_per_sample * (1.0 - check.free_space);
-    }
-  };
-  // Per model: the bounding radius about its origin and the surface area
-  // each of its samples stands for.
-  std::vector<double> bounding_radius, area_per_sample;
-  for (const Database* db : req.databases) {
-    const schema::ArtifactView& a = db->artifact();
-    double area = 0;
-    for (const Primitive& p : a.primitives) area += p.area;
-    bounding_radius.push_back(BoundingRadius(a));
-    area_per_sample.push_back(area / double(std::max<size_t>(1, a.surface.size())));
-  }
   std::vector<Candidate> candidates;
-  double verify_ms = 0.0, rescue_ms = 0.0;  // rescue: ICP on poses that sank into the floor (counted as icp)
-  t0 = Clock::now();
-  detail::MatchOptions mo;
-  mo.angle_sigma = o.angle_sigma;
-  mo.distance_sigma = o.distance_sigma;
-  for (size_t d = 0; d < req.databases.size(); ++d) {
-    const schema::ArtifactView& model = req.databases[d]->artifact();
-    // The scene as this model sees it: a primitive whose radius none of the
-    // model's fits, but one of its alternatives does, takes that
-    // alternative (and the edges are rebuilt).
-    std::vector<Primitive> scene_for_model = scene;
-    bool substituted = false;
-    for (size_t k = 0; k < scene.size(); ++k) {
-      auto fits = [&](const Primitive& s) {
-        for (const Primitive& m : model.primitives)
-          if (m.type == s.type && SameRadius(m.radius, s.radius)) return true;
-        return false;
-      };
-      if (scene[k].type == PrimitiveType::kPlane || fits(scene[k])) continue;
-      for (const Primitive& alt : detected.primitives[k].alternatives)
-        if (fits(alt)) {
-          scene_for_model[k] = alt;
-          substituted = true;
-          break;
-        }
-    }
-    const std::vector<PrimitiveEdge> edges_for_model =
-        substituted ? BuildPrimitiveGraph(scene_for_model, supports, prepared.points_W, graph) : result.scene_edges;
-    const std::vector<detail::MatchHypothesis> hyps =
-        detail::MatchModel(model.primitives, model.edges, scene_for_model, edges_for_model, mo);
-    for (const detail::MatchHypothesis& h : hyps) {
-      if (late()) return fail(RecognitionStatus::kTimeout, "deadline passed while matching");
-      const auto v0 = Clock::now();
-      const std::vector<Eigen::Isometry3d> poses =
-          detail::PosesFromCorrespondences(model.primitives, scene_for_model, h.pairs, model.symmetries);
-      Candidate best{d, Eigen::Isometry3d::Identity(), {}, {}, area_per_sample[d]};
-      bool any = false;
-      for (Eigen::Isometry3d X : poses) {
-        // With a world frame, nothing rests in the floor or the walls. A
-        // pose of several matched primitives that does may only carry a
-        // poorly fitted axis (a short cylinder strip tilts by degrees and
-        // sinks the far end of the object): ICP gets one chance to fix it.
-        const double outside = o.preprocess.crop ? OutsideWorkspace(model, X, o.preprocess.workspace_W, 0.008) : 0.0;
-        if (outside > 0.01) {
-          if (h.pairs.size() < 2 || outside > 0.1) continue;  // far off: not a tilt
-          const auto i0 = Clock::now();
-          X = RefineIcp(model, X, prepared.points_W, bounding_radius[d] + 0.01, o);
-          rescue_ms += Ms(i0);
-          if (OutsideWorkspace(model, X, o.preprocess.workspace_W, 0.008) > 0.01) continue;
-        }
-        Verification v = Verify(model, X, X_CW, view, o.tau_extra);
-        ++result.hypotheses;
-        if (v.supported < o.min_supported_samples) continue;
-        if (!any || v.Score() * v.supported > best.check.Score() * best.check.supported) {
-          best.X_WO = X;
-          best.check = std::move(v);
-          any = true;
-        }
-      }
-      verify_ms += Ms(v0);
-      if (!any) continue;
-      for (const auto& c : h.pairs) best.scene_primitives.push_back(c.scene);
-      candidates.push_back(std::move(best));
-    }
-  }
-  result.timings.verification = verify_ms - rescue_ms;
-  result.timings.matching = Ms(t0) - verify_ms;
-
-  // Refine the promising ones, then accept greedily: best first, not
-  // claiming what an accepted object already explains.
-  t0 = Clock::now();
-  std::stable_sort(candidates.begin(), candidates.end(),
-                   [](const Candidate& a, const Candidate& b) { return a.Value() > b.Value(); });
-  // A scan point belongs to the first accepted object whose placed surface
-  // it lies on; a candidate whose confirmed samples fall on points already
-  // owned is a duplicate (or a rival) of an accepted object.
-  // A point near the contact of two objects lies within tau of both
-  // surfaces: it counts as taken unless the candidate's surface is clearly
-  // (2 mm) nearer to it than the accepted owner's. A duplicate of an
-  // accepted object is as near as the owner, so its points stay taken.
-  std::vector<int>& owner = ws->owner;
-  std::vector<float>& owner_distance = ws->owner_distance;
-  owner.assign(scan.size(), -1);
-  owner_distance.assign(scan.size(), INFINITY);
-  auto taken_share = [&](const std::vector<int>& pixels, const schema::ArtifactView& model,
-                         const Eigen::Isometry3d& X_WO) {
-    const Eigen::Isometry3d X_OC = X_WO.inverse() * scan.X_WC;
-    size_t taken = 0;
-    for (int pixel : pixels) {
-      const int point = view.organized ? pixel : view.pixel_to_point[size_t(pixel)];
-      if (point < 0 || owner[size_t(point)] < 0) continue;
-      const double own =
-          std::abs(model.distance_grid.SignedDistance(X_OC * scan.points_C[size_t(point)].cast<double>()));
-      taken += own + 0.002 >= owner_distance[size_t(point)];  // clearly nearer, or a duplicate
-    }
-    return pixels.empty() ? 0.0 : double(taken) / double(pixels.size());
-  };
-  double icp_ms = 0.0;
-  for (Candidate& c : candidates) {
-    if (late()) return fail(RecognitionStatus::kTimeout, "deadline passed while verifying");
-    CandidateReport report;
-    report.database = c.database;
-    report.X_WO_matched = report.X_WO = c.X_WO;
-    report.overlap = c.check.overlap;
-    report.free_space = c.check.free_space;
-    report.supported = c.check.supported;
-    report.primitives = c.scene_primitives.size();
-    auto done = [&](const char* outcome) {
-      if (!o.report_candidates) return;
-      report.outcome = outcome;
-      result.candidates.push_back(report);
-    };
-    // Only candidates close to acceptance are worth an ICP run.
-    if (c.check.overlap < 0.8 * o.min_overlap || c.check.free_space > 1.5 * o.max_free_space) {
-      done("too far from acceptance to refine");
-      continue;
-    }
-    const schema::ArtifactView& model = req.databases[c.database]->artifact();
-    if (taken_share(c.check.pixels, model, c.X_WO) > 0.3) {
-      done("its points belong to an accepted object");
-      continue;
-    }
-    const auto i0 = Clock::now();
-    const double radius = bounding_radius[c.database];
-    Eigen::Isometry3d X = RefineIcp(model, c.X_WO, prepared.points_W, radius + 0.01, o);
-    icp_ms += Ms(i0);
-    Verification v = Verify(model, X, X_CW, view, o.tau_extra);
-    // ICP fits the scan points but knows nothing of the free space around
-    // them; the matched pose comes from primitives fitted to hundreds of
-    // points. Keep whichever agrees better with the measured depth.
-    if (v.Score() < c.check.Score() - 0.02 ||
-        DepthResidual(model, X, X_CW, view) > DepthResidual(model, c.X_WO, X_CW, view)) {
-      X = c.X_WO;
-      v = c.check;
-    }
-    std::vector<int> claimed_support;
-    for (uint32_t sp : c.scene_primitives)
-      claimed_support.insert(claimed_support.end(), supports[sp].begin(), supports[sp].end());
-    const double inside = InsideShare(model, X, prepared.points_W, claimed_support, 3 * Sigma(1.0) + o.tau_extra);
-    report.X_WO = X;
-    report.overlap = v.overlap;
-    report.free_space = v.free_space;
-    report.supported = v.supported;
-    report.inside = inside;
-    if (v.overlap < o.min_overlap) {
-      done("overlap too low after ICP");
-      continue;
-    }
-    if (v.free_space > o.max_free_space) {
-      done("the sensor sees through it");
-      continue;
-    }
-    if (inside > o.max_inside) {
-      done("scan points inside it");
-      continue;
-    }
-    if (v.supported < o.min_supported_samples) {
-      done("too few confirmed samples");
-      continue;
-    }
-    if (taken_share(v.pixels, model, X) > 0.3) {
-      done("after ICP, its points belong to an accepted object");
-      continue;
-    }
-    // Solid objects do not interpenetrate. A pose from one primitive can
-    // hide its unseen part behind a neighbour in front, where the depth
-    // image cannot object to it, but not inside an accepted neighbour.
-    if (PenetratesAccepted(model, X, radius, result.objects, req.databases, bounding_radius) > o.max_penetration) {
-      done("it passes through an accepted object");
-      continue;
-    }
-    done("accepted");
-    // Its support at full resolution: scan points on the placed surface.
-    RecognizedObject obj;
-    obj.model = model.Meta("name");
-    obj.database = c.database;
-    obj.X_WO = X;
-    obj.score = v.overlap;
-    const Eigen::Isometry3d X_OC = X.inverse() * scan.X_WC;
-    const Eigen::Vector3d c_C = X_CW * X.translation();
-    const int id = int(result.objects.size());
-    for (size_t i = 0; i < scan.size(); ++i) {
-      const Eigen::Vector3f& p = scan.points_C[i];
-      if (!p.allFinite() || owner[i] >= 0 || (p.cast<double>() - c_C).norm() > radius + 0.01) continue;
-      const double tau = 3 * Sigma(p.z()) + o.tau_extra;
-      const double d = std::abs(model.distance_grid.SignedDistance(X_OC * p.cast<double>()));
-      if (d <= tau) {
-        owner[i] = id;
-        owner_distance[i] = float(d);
-        obj.support.push_back(int(i));
-      }
-    }
-    obj.visible_points = int(obj.support.size());
-    result.objects.push_back(std::move(obj));
-  }
-  result.timings.icp = icp_ms + rescue_ms;
-  result.timings.verification += Ms(t0) - icp_ms;
-
-  std::stable_sort(
-      result.objects.begin(), result.objects.end(),
-      [](const RecognizedObject& a, const RecognizedObject& b) { return a.visible_points > b.visible_points; });
-  for (size_t k = 0; k < result.objects.size(); ++k) result.objects[k].rank = int(k + 1);
-  for (size_t i = 0; i < scan.size(); ++i)
-    if (owner[i] < 0 && scan.points_C[i].allFinite()) result.background.push_back(int(i));
-  for (const DetectedPrimitive& d : detected.primitives) result.scene_primitives.push_back(InScanIndices(d, prepared));
-  result.timings.total = Ms(start);
+  if (!MatchAndVerifyModels(p, detected, scene, &candidates, &result))  // steps 4, 5, 6a
+    return fail(RecognitionStatus::kTimeout, "deadline passed while matching");
+  if (!AcceptBestFirst(p, scene, &candidates, ws, &result))  // step 6b
+    return fail(RecognitionStatus::kTimeout, "deadline passed while verifying");
+  RankAndCollectBackground(scan, ws->owner, &result);  // step 7
+  for (const DetectedPrimitive& d : detected.primitives)
+    result.scene_primitives.push_back(detail::InScanIndices(d, prepared));
+  result.timings.total_s = Seconds(start);
   return result;
 }
 
 PrimitivesResult DetectScanPrimitives(const PrimitivesRequest& req) {
   const auto start = Clock::now();
   PrimitivesResult result;
-  std::string error;
   if (req.scan == nullptr || req.scan->CountValid() == 0) {
-    result.ok = false;
+    result.status = RecognitionStatus::kNoPoints;
     result.message = "the scan has no valid points";
     return result;
   }
-  if (!req.options.IsValid(&error)) {
-    result.ok = false;
-    result.message = error;
+  if (!req.options.IsValid(&result.message)) {
+    result.status = RecognitionStatus::kInvalidRequest;
     return result;
   }
   const PreparedCloud prepared = Preprocess(*req.scan, req.options.preprocess);
@@ -682,19 +546,20 @@ PrimitivesResult DetectScanPrimitives(const PrimitivesRequest& req) {
     result.message = "no scan point lies in the workspace";
     return result;
   }
-  DetectionOptions det = SceneDetectionOptions(req.options, prepared.points_W, req.scan->X_WC);
+  DetectionOptions det = detail::SceneDetectionOptions(req.options, prepared.points_W, req.scan->X_WC);
   if (!req.databases.empty()) {
-    UseModelRadii(req.databases, &det);
+    detail::UseModelRadii(req.databases, req.options, &det);
   } else {
     det.min_radius = req.min_radius;
     det.max_radius = req.max_radius;
   }
   const auto detection_start = Clock::now();
-  DetectionResult detected = DetectRoundFirst(prepared.points_W, det);
-  result.detection_milliseconds = Ms(detection_start);
-  for (const DetectedPrimitive& d : detected.primitives) result.primitives.push_back(InScanIndices(d, prepared));
-  result.milliseconds = Ms(start);
+  DetectionResult detected = detail::DetectRoundFirst(prepared.points_W, det);
+  result.detection_s = Seconds(detection_start);
+  for (const DetectedPrimitive& d : detected.primitives)
+    result.primitives.push_back(detail::InScanIndices(d, prepared));
+  result.total_s = Seconds(start);
   return result;
 }
 
-}  // namespace graspdb::runtime
+}  // namespace graspdb::recognition

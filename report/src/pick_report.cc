@@ -9,27 +9,27 @@
 namespace graspdb::report {
 namespace {
 
-using runtime::JointVector;
+using grasping::JointVector;
 
 const char* kChosen = "#ffffff";
 
 // The objects the pick chose from: the request's, or those it recognised itself.
-const runtime::RecognitionResult& RecognitionOf(const PickReportInput& input) {
+const recognition::RecognitionResult& RecognitionOf(const PickReportInput& input) {
   return input.request->recognition ? *input.request->recognition : input.pick->recognition;
 }
 
 // The arm's bodies as report shapes.
-std::vector<Animation::Body> ArmBodies(const runtime::RobotModel& robot) {
+std::vector<Animation::Body> ArmBodies(const grasping::RobotModel& robot) {
   std::vector<Animation::Body> bodies;
   for (int b = 0; b < int(robot.bodies().size()); ++b) {
     Animation::Body body;
     body.colour = b >= robot.gripper_body_begin() && robot.has_gripper() ? "#d9dde3" : "#8f98a6";
-    for (const runtime::CollisionShape& s : robot.bodies()[b].shapes) {
+    for (const grasping::CollisionShape& s : robot.bodies()[b].shapes) {
       BodyShape shape;
       shape.X_BS = s.X_LS;
       shape.size = s.size;
-      shape.type = s.type == runtime::CollisionShape::Type::kBox        ? BodyShape::Type::kBox
-                   : s.type == runtime::CollisionShape::Type::kCylinder ? BodyShape::Type::kCylinder
+      shape.type = s.type == grasping::CollisionShape::Type::kBox        ? BodyShape::Type::kBox
+                   : s.type == grasping::CollisionShape::Type::kCylinder ? BodyShape::Type::kCylinder
                                                                          : BodyShape::Type::kSphere;
       body.shapes.push_back(shape);
     }
@@ -45,7 +45,7 @@ Eigen::AlignedBox3d ObjectBox(const schema::ArtifactView& artifact) {
   return box;
 }
 
-void AddHeightMap(const runtime::HeightMap& map, double floor_z, Layer* layer) {
+void AddHeightMap(const grasping::HeightMap& map, double floor_z, Layer* layer) {
   const int M = map.options().cells, lo = M / 4, hi = 3 * M / 4;
   std::vector<Eigen::Vector3f> vertices;
   std::vector<uint32_t> triangles;
@@ -76,23 +76,24 @@ void AddHeightMap(const runtime::HeightMap& map, double floor_z, Layer* layer) {
   layer->AddLegend("high (" + Fixed(top * 100, 1) + " cm)", HeightColour(1));
 }
 
-void AddArmMotion(const PickReportInput& input, const runtime::PickResult& pick,
-                  const runtime::RecognitionResult& recognition, View* view) {
-  const runtime::PickRequest& request = *input.request;
+void AddArmMotion(const PickReportInput& input, const grasping::PickResult& pick,
+                  const recognition::RecognitionResult& recognition, View* view) {
+  const grasping::PickRequest& request = *input.request;
   if (pick.segments.empty() || !request.robot) return;
-  const runtime::RecognizedObject& object = recognition.objects[std::size_t(pick.object)];
-  const runtime::Database& db = *request.databases[object.database];
+  const recognition::RecognizedObject& object = recognition.objects[std::size_t(pick.object)];
+  const recognition::Database& db = *request.databases[object.database];
   const Gripper& gripper = db.artifact().gripper;
   // Two copies of the arm: jaws as opened for the approach, and closed on the object.
-  runtime::RobotModel open = *request.robot, closed = *request.robot;
+  grasping::RobotModel open = *request.robot, closed = *request.robot;
   open.AttachGripper(gripper, pick.grasp.opening);
   closed.AttachGripper(gripper, pick.grasp.width);
-  const Eigen::Isometry3d X_WB = pick.arm == 1 && request.world.second_arm ? request.world.second_arm->X_WB : request.world.X_WB;
+  const Eigen::Isometry3d X_WB =
+      pick.arm == 1 && request.world.second_arm ? request.world.second_arm->X_WB : request.world.X_WB;
 
   double t_close = std::numeric_limits<double>::infinity(), t_release = t_close;
-  for (const runtime::GripperEvent& e : pick.gripper) {
-    if (e.command == "close") t_close = e.t;
-    if (e.command == "open" && e.t > 0) t_release = e.t;
+  for (const grasping::GripperEvent& e : pick.gripper) {
+    if (e.command == grasping::GripperCommand::kClose) t_close = e.t;
+    if (e.command == grasping::GripperCommand::kOpen && e.t > 0) t_release = e.t;
   }
   auto holding = [&](double t) { return t >= t_close && t < t_release; };
   // The opening lives in the gripper shapes, not in the poses (both copies
@@ -112,7 +113,8 @@ void AddArmMotion(const PickReportInput& input, const runtime::PickResult& pick,
   Animation::Body held;
   held.colour = ModelColour(object.database);
   held.only_in_state = 1;
-  held.shapes.push_back({BodyShape::Type::kBox, Eigen::Isometry3d(Eigen::Translation3d(box_O.center())), box_O.sizes()});
+  held.shapes.push_back(
+      {BodyShape::Type::kBox, Eigen::Isometry3d(Eigen::Translation3d(box_O.center())), box_O.sizes()});
   animation.bodies.push_back(held);
   // The object in the TCP frame, as grasped.
   const Eigen::Isometry3d X_GO = pick.grasp.X_WG.inverse() * object.X_WO;
@@ -124,17 +126,18 @@ void AddArmMotion(const PickReportInput& input, const runtime::PickResult& pick,
   std::vector<Eigen::Isometry3d> X_BL;
   const double dt = 1.0 / std::max(1.0, input.frame_rate);
   for (std::size_t s = 0; s < pick.segments.size(); ++s) {
-    const runtime::TimedPath& segment = pick.segments[s];
+    const grasping::TimedPath& segment = pick.segments[s];
     const double duration = segment.duration();
-    animation.segments.push_back({segment.name, segment.start, segment.start + duration});
+    const std::string name = grasping::SegmentToString(segment.segment);
+    animation.segments.push_back({name, segment.start, segment.start + duration});
     const Colour colour = ModelColour(s + 2);
-    tcp.AddLegend(segment.name, colour);
+    tcp.AddLegend(name, colour);
     const int steps = std::max(1, int(std::ceil(duration / dt)));
     Eigen::Vector3f previous;
     for (int k = 0; k <= steps; ++k) {
       const double local = duration * double(k) / steps;
       const double t = segment.start + local;
-      const JointVector q = runtime::JointsAt(segment, local);
+      const JointVector q = grasping::JointsAt(segment, local);
       open.BodyPoses(q, &X_BL);
       std::vector<Eigen::Isometry3d> frame;
       for (int b = 0; b < arm_bodies; ++b) frame.push_back(X_WB * X_BL[b]);
@@ -156,12 +159,12 @@ void AddArmMotion(const PickReportInput& input, const runtime::PickResult& pick,
     const std::vector<Animation::Body>& bodies = holding(segment.start + duration) ? closed_bodies : open_bodies;
     for (std::size_t b = 0; b < bodies.size(); ++b)
       for (const BodyShape& shape : bodies[b].shapes) ghosts.AddShape(X_WB * X_BL[b], shape, colour, 0.22);
-    ghosts.AddLegend(segment.name, colour);
+    ghosts.AddLegend(name, colour);
   }
   tcp.AddLines(tcp_lines, tcp_colours);
   // Opens at the grasp: the moment the jaws close.
   for (const Animation::Segment& s : animation.segments)
-    if (s.name == "lift") animation.start = s.start;
+    if (s.name == grasping::SegmentToString(grasping::Segment::kLift)) animation.start = s.start;
   Layer& motion = view->AddLayer("arm motion (animated)");
   motion.SetAnimation(animation);
   motion.AddLegend("arm", "#8f98a6");
@@ -191,24 +194,25 @@ bool IsValid(const PickReportInput& input, std::string* error) {
   if (!input.request || !input.request->scan) return fail("no request or no scan");
   if (!input.pick) return fail("no pick result");
   if (!input.request->robot) return fail("no robot");
-  const runtime::RecognitionResult& recognition = RecognitionOf(input);
-  for (const runtime::RecognizedObject& o : recognition.objects)
+  const recognition::RecognitionResult& recognition = RecognitionOf(input);
+  for (const recognition::RecognizedObject& o : recognition.objects)
     if (o.database >= input.request->databases.size() || !input.request->databases[o.database])
       return fail("a recognised object's database is missing");
-  if (input.pick->object >= int(recognition.objects.size())) return fail("the picked object is not among the recognised");
+  if (input.pick->object >= int(recognition.objects.size()))
+    return fail("the picked object is not among the recognised");
   return true;
 }
 
 View PickView(const PickReportInput& input, const std::string& name) {
-  const runtime::PickRequest& request = *input.request;
-  const runtime::PickResult& pick = *input.pick;
-  const runtime::RecognitionResult& recognition = RecognitionOf(input);
+  const grasping::PickRequest& request = *input.request;
+  const grasping::PickResult& pick = *input.pick;
+  const recognition::RecognitionResult& recognition = RecognitionOf(input);
   View view;
   view.name = name;
   view.description = pick ? "Picked rank " + std::to_string(pick.grasp.object_rank) + " (" +
                                 recognition.objects[std::size_t(pick.object)].model + ") with arm " +
                                 std::to_string(pick.arm) + ". World frame W, z up."
-                          : std::string("No pick: ") + runtime::PickStatusToString(pick.status) + ": " + pick.reason;
+                          : std::string("No pick: ") + grasping::PickStatusToString(pick.status) + ": " + pick.message;
   // W's origin is the box floor's centre: look into the box from above, from
   // the side away from the robot (the default world's arm stands at -y).
   const Eigen::Vector3d towards_camera =
@@ -217,14 +221,15 @@ View PickView(const PickReportInput& input, const std::string& name) {
 
   // The scan: points on recognised objects in their model's colour, the rest grey.
   std::vector<Eigen::Vector3f> points_W;
-  runtime::WorldPoints(*request.scan, &points_W);
+  grasping::WorldPoints(*request.scan, &points_W);
   std::vector<int> owner(points_W.size(), -1);
   for (std::size_t k = 0; k < recognition.objects.size(); ++k)
     for (int i : recognition.objects[k].support)
       if (i >= 0 && std::size_t(i) < owner.size()) owner[i] = int(k);
   std::size_t valid = 0;
   for (const Eigen::Vector3f& p : points_W) valid += p.allFinite();
-  const std::size_t stride = std::max<std::size_t>(1, (valid + input.max_points - 1) / std::max<std::size_t>(1, input.max_points));
+  const std::size_t stride =
+      std::max<std::size_t>(1, (valid + input.max_points - 1) / std::max<std::size_t>(1, input.max_points));
   std::vector<Eigen::Vector3f> background, on_objects;
   std::vector<Rgb> object_colours;
   std::size_t seen = 0;
@@ -250,7 +255,7 @@ View PickView(const PickReportInput& input, const std::string& name) {
   Layer& labels = view.AddLayer("object labels");
   std::vector<bool> legend_done(request.databases.size(), false);
   for (std::size_t k = 0; k < recognition.objects.size(); ++k) {
-    const runtime::RecognizedObject& o = recognition.objects[k];
+    const recognition::RecognizedObject& o = recognition.objects[k];
     const schema::ArtifactView& artifact = request.databases[o.database]->artifact();
     const Colour colour = ModelColour(o.database);
     detail::AddPrimitives(&objects, o.X_WO, artifact.primitives, colour, int(k) == pick.object ? 0.8 : 0.5);
@@ -268,14 +273,16 @@ View PickView(const PickReportInput& input, const std::string& name) {
   // none of whose candidates was removed was never evaluated (PickResult
   // counts those as not_evaluated).
   std::vector<bool> evaluated(recognition.objects.size(), false);
-  for (const runtime::GraspCandidate& c : pick.all_candidates)
-    if (c.object < evaluated.size() && !c.removed_by.empty()) evaluated[c.object] = true;
+  for (const grasping::GraspCandidate& c : pick.all_candidates)
+    if (c.object < evaluated.size() && c.removed_by) evaluated[c.object] = true;
   if (pick) evaluated[std::size_t(pick.object)] = true;
-  for (const runtime::GraspCandidate& c : pick.all_candidates) {
+  for (const grasping::GraspCandidate& c : pick.all_candidates) {
     if (c.object >= recognition.objects.size()) continue;
-    const std::string fate = c.removed_by.empty() && !evaluated[c.object] ? "not_evaluated" : c.removed_by;
-    const bool chosen = pick && c.object == std::size_t(pick.object) && c.grasp == pick.grasp.grasp &&
-                        c.variant == pick.grasp.variant;
+    const std::string fate = c.removed_by          ? grasping::PickStageToString(*c.removed_by)
+                             : evaluated[c.object] ? ""
+                                                   : "not_evaluated";
+    const bool chosen =
+        pick && c.object == std::size_t(pick.object) && c.grasp == pick.grasp.grasp && c.variant == pick.grasp.variant;
     if (chosen) continue;
     for (std::size_t s = 0; s < CandidateStages().size(); ++s)
       if (fate == CandidateStages()[s].removed_by) {
@@ -296,8 +303,8 @@ View PickView(const PickReportInput& input, const std::string& name) {
   }
 
   if (pick) {
-    const runtime::RecognizedObject& object = recognition.objects[std::size_t(pick.object)];
-    const runtime::Database& db = *request.databases[object.database];
+    const recognition::RecognizedObject& object = recognition.objects[std::size_t(pick.object)];
+    const recognition::Database& db = *request.databases[object.database];
     const Gripper& gripper = db.artifact().gripper;
     Layer& chosen = view.AddLayer("chosen grasp and pre-grasp");
     detail::AddGripperBoxes(&chosen, gripper, pick.grasp.X_WG, pick.grasp.opening, kChosen, 0.55);
@@ -310,8 +317,8 @@ View PickView(const PickReportInput& input, const std::string& name) {
     chosen.AddLegend("pre-grasp", "#5fd068");
 
     std::vector<char> scratch;
-    const runtime::HeightMap map =
-        runtime::TargetHeightMap(points_W, object, db, request.world, request.options, &scratch);
+    const grasping::HeightMap map =
+        grasping::TargetHeightMap(points_W, object, db, request.world, request.options, &scratch);
     Layer& height = view.AddLayer("height map around the target", false);
     AddHeightMap(map, 0.0, &height);  // z = 0: the box floor
     AddArmMotion(input, pick, recognition, &view);
@@ -319,7 +326,7 @@ View PickView(const PickReportInput& input, const std::string& name) {
 
   Layer& box = view.AddLayer("transport box");
   Layer& table = view.AddLayer("table", false);
-  const std::vector<runtime::OrientedBox> solids = request.world.box.Solids();
+  const std::vector<primitives::OrientedBox> solids = request.world.box.Solids();
   // Solids() ends with the table top, which would fill the view.
   for (std::size_t i = 0; i < solids.size(); ++i)
     (i + 1 < solids.size() ? box : table).AddBox(solids[i].X_WB, 2 * solids[i].half_extents, "#8a7358", 0.3);
@@ -334,20 +341,21 @@ View PickView(const PickReportInput& input, const std::string& name) {
   Table& timing = view.tables.emplace_back();
   timing.title = "Stage timings (ms)";
   timing.columns = {"recognition", "collision-free grasps", "selection", "IK", "planning", "pick total"};
-  const double recognition_ms = request.recognition ? recognition.timings.total : pick.recognition_ms;
-  timing.rows.push_back({recognition_ms > 0 ? Fixed(recognition_ms, 1) : "-",
-                         Fixed(pick.timings.collision_free, 1), Fixed(pick.timings.selection, 1),
-                         Fixed(pick.timings.ik, 1), Fixed(pick.timings.planning, 1), Fixed(pick.timings.total, 1)});
+  const double recognition_s = request.recognition ? recognition.timings.total_s : pick.recognition_s;
+  auto ms = [](double seconds) { return Fixed(1000 * seconds, 1); };
+  timing.rows.push_back({recognition_s > 0 ? ms(recognition_s) : "-", ms(pick.timings.collision_free_s),
+                         ms(pick.timings.selection_s), ms(pick.timings.ik_s), ms(pick.timings.planning_s),
+                         ms(pick.timings.total_s)});
   Table& cand = view.tables.emplace_back();
   cand.title = "Candidate grasps by the stage that removed them";
   cand.columns = {"total", "from below", "height map / box", "IK", "planning", "not evaluated"};
-  const runtime::CandidateCounts& n = pick.candidates;
+  const grasping::CandidateCounts& n = pick.candidates;
   cand.rows.push_back({std::to_string(n.total), std::to_string(n.from_below), std::to_string(n.height_map),
                        std::to_string(n.ik), std::to_string(n.planning), std::to_string(n.not_evaluated)});
   Table& objs = view.tables.emplace_back();
   objs.title = "Recognised objects (W)";
   objs.columns = {"rank", "model", "score", "visible points", "x m", "y m", "z m"};
-  for (const runtime::RecognizedObject& o : recognition.objects) {
+  for (const recognition::RecognizedObject& o : recognition.objects) {
     const Eigen::Vector3d p = o.X_WO.translation();
     objs.rows.push_back({std::to_string(o.rank), o.model, Fixed(o.score, 3), std::to_string(o.visible_points),
                          Fixed(p.x(), 3), Fixed(p.y(), 3), Fixed(p.z(), 3)});
@@ -356,21 +364,22 @@ View PickView(const PickReportInput& input, const std::string& name) {
     Table& seg = view.tables.emplace_back();
     seg.title = "Planned segments";
     seg.columns = {"segment", "start s", "duration s", "waypoints"};
-    for (const runtime::TimedPath& s : pick.segments)
-      seg.rows.push_back({s.name, Fixed(s.start, 2), Fixed(s.duration(), 2), std::to_string(s.joints.size())});
+    for (const grasping::TimedPath& s : pick.segments)
+      seg.rows.push_back({grasping::SegmentToString(s.segment), Fixed(s.start, 2), Fixed(s.duration(), 2),
+                          std::to_string(s.joints.size())});
     Table& grip = view.tables.emplace_back();
     grip.title = "Gripper commands";
     grip.columns = {"t s", "command", "width mm"};
-    for (const runtime::GripperEvent& e : pick.gripper)
-      grip.rows.push_back({Fixed(e.t, 2), e.command, Fixed(e.width * 1000, 1)});
+    for (const grasping::GripperEvent& e : pick.gripper)
+      grip.rows.push_back({Fixed(e.t, 2), grasping::GripperCommandToString(e.command), Fixed(e.width * 1000, 1)});
   }
   return view;
 }
 
 Document PickReport(const PickReportInput& input, const std::string& source) {
   Document doc;
-  const runtime::PickResult& pick = *input.pick;
-  doc.title = "graspdb pick: " + std::string(runtime::PickStatusToString(pick.status));
+  const grasping::PickResult& pick = *input.pick;
+  doc.title = "graspdb pick: " + std::string(grasping::PickStatusToString(pick.status));
   doc.subtitle = source;
   doc.views.push_back(PickView(input, "pick"));
   return doc;

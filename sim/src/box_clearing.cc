@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
+#include "graspdb/schema/enum_names.h"
 #include "graspdb/sim/motion_check.h"
 #include "graspdb/sim/scan_io.h"
 
@@ -64,19 +66,25 @@ int Present(const Scene& scene) {
 
 }  // namespace
 
-const char* ExecuteModeToString(ExecuteMode mode) { return mode == ExecuteMode::kPhysics ? "physics" : "teleport"; }
+namespace {
 
+const std::pair<ExecuteMode, const char*> kExecuteModeNames[] = {
+    {ExecuteMode::kPhysics, "physics"},
+    {ExecuteMode::kTeleport, "teleport"},
+};
+
+}  // namespace
+
+const char* ExecuteModeToString(ExecuteMode mode) { return EnumName(kExecuteModeNames, mode); }
 bool StringToExecuteMode(const std::string& text, ExecuteMode* mode) {
-  if (text == "physics") return *mode = ExecuteMode::kPhysics, true;
-  if (text == "teleport") return *mode = ExecuteMode::kTeleport, true;
-  return false;
+  return EnumFromName(kExecuteModeNames, text, mode);
 }
 
 ClearReport ClearBoxes(const ClearRequest& request) {
   if (!request.robot) throw SimError("box clearing needs a robot");
   if (request.runs < 1 || request.runs > 1000)
     throw SimError("runs must be in [1, 1000], got " + std::to_string(request.runs));
-  std::vector<const runtime::Database*> databases;
+  std::vector<const recognition::Database*> databases;
   std::map<std::string, size_t> database_index;
   for (const auto& [model, count] : request.objects) {
     const auto it = request.databases.find(model);
@@ -92,7 +100,7 @@ ClearReport ClearBoxes(const ClearRequest& request) {
   const bool physics = request.execute == ExecuteMode::kPhysics;
   // One gripper for the whole experiment: the physics world holds one.
   const Gripper& gripper = databases.front()->artifact().gripper;
-  for (const runtime::Database* d : databases)
+  for (const recognition::Database* d : databases)
     if (d->artifact().gripper.name != gripper.name)
       throw SimError("the databases were compiled for different grippers ('" + gripper.name + "', '" +
                      d->artifact().gripper.name + "'); one box-clearing run uses one");
@@ -108,19 +116,16 @@ ClearReport ClearBoxes(const ClearRequest& request) {
   if (!camera_error.empty()) report.errors += (report.errors.empty() ? "" : ", ") + camera_error;
   for (const auto& [model, count] : request.objects)
     report.objects += (report.objects.empty() ? "" : ",") + model + ":" + std::to_string(count);
-  runtime::SegmentFailureModel failures;  // learnt over the whole experiment, as a robot would
-  runtime::PickWorkspace pick_workspace;
-  runtime::RecognitionWorkspace recognition_workspace;
+  grasping::SegmentFailureModel failures;  // learnt over the whole experiment, as a robot would
+  grasping::PickWorkspace pick_workspace;
+  recognition::RecognitionWorkspace recognition_workspace;
   for (int run = 1; run <= request.runs; ++run) {
     SceneRequest scene_request;
     scene_request.objects = request.objects;
     scene_request.seed = request.seed * 1000 + uint64_t(run);
     scene_request.catalog = request.catalog;
     scene_request.library = request.library;
-    scene_request.box.inner_size = request.world.box.inner_size;
-    scene_request.box.wall_height = request.world.box.wall_height;
-    scene_request.box.wall_thickness = request.world.box.wall_thickness;
-    scene_request.box.floor_thickness = request.world.box.floor_thickness;
+    scene_request.box = request.world.box;
     if (physics) {
       scene_request.gripper = gripper;
       scene_request.finger_force = request.finger_force;
@@ -139,21 +144,21 @@ ClearReport ClearBoxes(const ClearRequest& request) {
       }
       KinectNoise noise;
       const Scan scan = RenderScan(*scene, request.camera, noise, scene_request.seed * 7919 + uint64_t(attempts));
-      runtime::ScanCloud cloud = ToScanCloud(scan);
+      recognition::ScanCloud cloud = ToScanCloud(scan);
       // A camera calibrated wrongly: the runtime is told this X_WC.
       if (request.camera_pose_error.any()) cloud.X_WC = Perturb(cloud.X_WC, request.camera_pose_error, error_rng);
-      runtime::RecognitionRequest rr;
+      recognition::RecognitionRequest rr;
       rr.databases = databases;
       rr.scan = &cloud;
       rr.options = request.recognition;
-      runtime::RecognitionResult recognition = runtime::Recognize(rr, &recognition_workspace);
+      recognition::RecognitionResult recognition = recognition::Recognize(rr, &recognition_workspace);
       if (request.object_pose_error.any())
-        for (runtime::RecognizedObject& o : recognition.objects)
+        for (recognition::RecognizedObject& o : recognition.objects)
           o.X_WO = Perturb(o.X_WO, request.object_pose_error, error_rng);
       int detections = 0;
-      for (const runtime::RecognizedObject& o : recognition.objects)
+      for (const recognition::RecognizedObject& o : recognition.objects)
         if (MatchTruth(*scene, o.model, o.X_WO, request.match_distance) >= 0) ++detections;
-      runtime::PickRequest pr;
+      grasping::PickRequest pr;
       pr.databases = databases;
       pr.scan = &cloud;
       pr.recognition = &recognition;
@@ -162,7 +167,7 @@ ClearReport ClearBoxes(const ClearRequest& request) {
       pr.options = request.pick;
       pr.failure_model = &failures;
       pr.workspace = &pick_workspace;
-      const runtime::PickResult pick = runtime::Pick(pr);
+      const grasping::PickResult pick = grasping::Pick(pr);
       // `also_log`: the log says the same, "run R: " + outcome.
       auto attempt_done = [&](const std::string& outcome, bool also_log = false) {
         if (also_log && request.log) request.log("run " + std::to_string(run) + ": " + outcome);
@@ -178,8 +183,8 @@ ClearReport ClearBoxes(const ClearRequest& request) {
         request.on_attempt(a);
       };
       if (!pick) {
-        attempt_done(std::string("no pick: ") + runtime::PickStatusToString(pick.status) + ": " + pick.reason);
-        r.stop_reason = std::string(runtime::PickStatusToString(pick.status)) + ": " + pick.reason;
+        attempt_done(std::string("no pick: ") + grasping::PickStatusToString(pick.status) + ": " + pick.message);
+        r.stop_reason = std::string(grasping::PickStatusToString(pick.status)) + ": " + pick.message;
         if (!request.failure_dir.empty()) {
           PrepareOutputDirectory(request.failure_dir);
           WriteScanFiles(request.failure_dir + "/run_" + std::to_string(run), scan);
@@ -195,7 +200,7 @@ ClearReport ClearBoxes(const ClearRequest& request) {
         break;
       }
       ++trials;
-      const runtime::RecognizedObject& picked = recognition.objects[pick.object];
+      const recognition::RecognizedObject& picked = recognition.objects[pick.object];
       const int target = MatchTruth(*scene, picked.model, picked.X_WO, request.match_distance);
       if (target < 0) {
         ++r.wrong_objects;
@@ -203,7 +208,7 @@ ClearReport ClearBoxes(const ClearRequest& request) {
         continue;
       }
       // The independent check, with the gripper opened as the pick opened it.
-      runtime::RobotModel robot = *request.robot;
+      grasping::RobotModel robot = *request.robot;
       robot.AttachGripper(gripper, pick.grasp.opening);
       const Eigen::Isometry3d X_WB = pick.arm == 1 ? request.world.second_arm->X_WB : request.world.X_WB;
       const MotionCheckResult check = CheckMotion(*scene, target, robot, X_WB, pick.segments);
@@ -216,8 +221,8 @@ ClearReport ClearBoxes(const ClearRequest& request) {
       p.model = picked.model;
       p.detections = detections;
       p.present = Present(*scene);
-      p.selection_s = pick.timings.selection / 1000.0;
-      p.planning_s = pick.timings.planning / 1000.0;
+      p.selection_s = pick.timings.selection_s;
+      p.planning_s = pick.timings.planning_s;
       p.arm = pick.arm;
       if (physics) {
         const int before = Present(*scene);
@@ -226,12 +231,12 @@ ClearReport ClearBoxes(const ClearRequest& request) {
         p.disturbed = int(done.disturbed.size());
         r.disturbances += p.disturbed;
         const int left = before - Present(*scene);
-        r.lost += left - (done.success ? 1 : 0);
-        if (!done.success) {
+        r.lost += left - (bool(done) ? 1 : 0);
+        if (!bool(done)) {
           if (request.log)
             request.log("run " + std::to_string(run) + ": grasp of " + picked.model + "#" + std::to_string(target) +
-                        " failed: " + done.failure);
-          attempt_done("grasp failed: " + done.failure);
+                        " failed: " + done.message);
+          attempt_done("grasp failed: " + done.message);
           continue;
         }
         ++r.grasp_successes;
@@ -307,26 +312,40 @@ Summary Summarise(const ClearReport& report) {
   return s;
 }
 
-using report::Fixed;  // every value here is finite: medians of none are 0
+// Every value here is finite: medians of none are 0.
+std::string Fixed(double value, int digits) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*f", digits, value);
+  return buffer;
+}
 
 }  // namespace
 
 ClearTable MakeClearTable(const ClearReport& report) {
   const bool physics = report.execute == "physics";
-  ClearTable result;
-  report::Table& table = result.table;
+  ClearTable table;
   table.title = "Box clearing: " + report.objects + " (execution: " + report.execute +
                 (report.errors.empty() ? "" : "; injected errors: " + report.errors) + ")";
-  table.columns = {"run", "objects", "cleared", "detected / present per scan", "grasp selection (s, median)",
-                   "planning (s, median)", "trials per object", "colliding plans"};
+  table.columns = {"run",
+                   "objects",
+                   "cleared",
+                   "detected / present per scan",
+                   "grasp selection (s, median)",
+                   "planning (s, median)",
+                   "trials per object",
+                   "colliding plans"};
   if (physics) table.columns.insert(table.columns.end(), {"grasps succeeded / executed", "disturbances", "lost"});
   for (const ClearRun& r : report.runs) {
     std::string detected;
     for (const ClearPick& p : r.picks)
       detected += (detected.empty() ? "" : " ") + std::to_string(p.detections) + "/" + std::to_string(p.present);
-    std::vector<std::string> row = {std::to_string(r.run), std::to_string(r.objects),
-                                    r.cleared ? "yes" : "no: " + r.stop_reason, detected, Fixed(r.selection_s, 3),
-                                    Fixed(r.planning_s, 3), Fixed(r.trials_per_object, 2),
+    std::vector<std::string> row = {std::to_string(r.run),
+                                    std::to_string(r.objects),
+                                    r.cleared ? "yes" : "no: " + r.stop_reason,
+                                    detected,
+                                    Fixed(r.selection_s, 3),
+                                    Fixed(r.planning_s, 3),
+                                    Fixed(r.trials_per_object, 2),
                                     std::to_string(r.colliding_plans)};
     if (physics)
       row.insert(row.end(), {std::to_string(r.grasp_successes) + " / " + std::to_string(r.executed),
@@ -337,21 +356,21 @@ ClearTable MakeClearTable(const ClearReport& report) {
   std::ostringstream line;
   line << s.cleared << " of " << s.runs << " boxes cleared; " << s.picked << " of " << s.objects
        << " objects picked in " << s.trials << " trials (" << Fixed(s.picked ? double(s.trials) / s.picked : 0.0, 3)
-       << " per object); " << Fixed(100.0 * s.detected, 1) << " % of present objects detected per scan; grasp selection "
-       << Fixed(s.selection_s, 3) << " s and planning " << Fixed(s.planning_s, 3) << " s (medians); " << s.colliding
-       << " colliding plans; " << s.wrong << " picks of objects that were not there";
+       << " per object); " << Fixed(100.0 * s.detected, 1)
+       << " % of present objects detected per scan; grasp selection " << Fixed(s.selection_s, 3) << " s and planning "
+       << Fixed(s.planning_s, 3) << " s (medians); " << s.colliding << " colliding plans; " << s.wrong
+       << " picks of objects that were not there";
   if (physics)
     line << "; " << s.successes << " of " << s.executed << " executed grasps succeeded ("
          << Fixed(s.executed ? 100.0 * s.successes / s.executed : 0.0, 1) << " %), " << s.disturbances
          << " disturbances, " << s.lost << " objects lost, " << s.second_arm << " picks by the second arm";
   line << ".";
-  result.summary = line.str();
-  return result;
+  table.summary = line.str();
+  return table;
 }
 
 std::string ClearTableMarkdown(const ClearReport& report) {
-  const ClearTable clear = MakeClearTable(report);
-  const report::Table& table = clear.table;
+  const ClearTable table = MakeClearTable(report);
   std::ostringstream md;
   md << "# " << table.title << "\n\n|";
   for (const std::string& c : table.columns) md << " " << c << " |";
@@ -363,12 +382,12 @@ std::string ClearTableMarkdown(const ClearReport& report) {
     for (const std::string& cell : row) md << " " << cell << " |";
     md << "\n";
   }
-  md << "\n" << clear.summary << "\n";
+  md << "\n" << table.summary << "\n";
   return md.str();
 }
 
 std::string ClearTableJson(const ClearReport& report) {
-  using nlohmann::json;
+  using json = nlohmann::ordered_json;  // keys in insertion order: "format" first
   json runs = json::array();
   for (const ClearRun& r : report.runs) {
     json picks = json::array();
@@ -414,7 +433,8 @@ std::string ClearTableJson(const ClearReport& report) {
                   {"disturbances", s.disturbances},
                   {"lost", s.lost},
                   {"second_arm_picks", s.second_arm}};
-  return json({{"objects", report.objects},
+  return json({{"format", kClearTableFormat.ToString()},
+               {"objects", report.objects},
                {"execute", report.execute},
                {"errors", report.errors},
                {"runs", runs},

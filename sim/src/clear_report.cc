@@ -8,13 +8,13 @@ ClearReportBuilder::ClearReportBuilder(std::size_t max_points_per_view) : max_po
 
 void ClearReportBuilder::Add(const ClearAttempt& attempt) {
   if (!attempt.pick || !attempt.request || !attempt.request->recognition) return;
-  const runtime::PickResult& pick = *attempt.pick;
-  const runtime::RecognitionResult& recognition = *attempt.request->recognition;
+  const grasping::PickResult& pick = *attempt.pick;
+  const recognition::RecognitionResult& recognition = *attempt.request->recognition;
   report::PickReportInput input;
   input.request = attempt.request;
   input.pick = &pick;
   input.max_points = max_points_;
-  input.frame_rate = 10;           // a hundred views: keep each small
+  input.frame_rate = 10;          // a hundred views: keep each small
   input.draw_from_below = false;  // most candidates, and off by default anyway
   std::string error;
   if (!report::IsValid(input, &error)) return;
@@ -27,16 +27,19 @@ void ClearReportBuilder::Add(const ClearAttempt& attempt) {
   attempt_rows_.push_back({std::to_string(attempt.run), std::to_string(attempt.attempt), model,
                            pick ? std::to_string(pick.grasp.object_rank) : "-", attempt.outcome,
                            std::to_string(attempt.present_after) + " / " + std::to_string(attempt.objects),
-                           report::Fixed(pick.timings.selection, 1), report::Fixed(pick.timings.planning, 1)});
+                           report::Fixed(1000 * pick.timings.selection_s, 1),
+                           report::Fixed(1000 * pick.timings.planning_s, 1)});
 }
 
 report::Document ClearReportBuilder::Finish(const ClearReport& clear) {
   report::Document doc;
   const ClearTable table = MakeClearTable(clear);
-  doc.title = "graspdb " + table.table.title;
+  doc.title = "graspdb " + table.title;
   doc.subtitle = table.summary;
-  report::Table& runs = doc.tables.emplace_back(table.table);
+  report::Table& runs = doc.tables.emplace_back();
   runs.title = "Runs (Table 1 of the paper)";
+  runs.columns = table.columns;
+  runs.rows = table.rows;
   report::Table& attempts = doc.tables.emplace_back();
   attempts.title = "Attempts (pick one in the view selector)";
   attempts.columns = {"run", "attempt", "model", "rank", "outcome", "left in the box", "selection ms", "planning ms"};

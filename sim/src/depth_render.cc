@@ -14,7 +14,8 @@ constexpr double kNearPlane = 0.05;
 
 }  // namespace
 
-void RenderDepth(const Camera& camera, const std::vector<RenderInstance>& instances, DepthImage* image) {
+void RenderDepth(const PlacedCamera& placed, const std::vector<RenderInstance>& instances, DepthImage* image) {
+  const primitives::Camera& camera = placed.camera;
   const int W = camera.width, H = camera.height;
   image->width = W;
   image->height = H;
@@ -23,7 +24,7 @@ void RenderDepth(const Camera& camera, const std::vector<RenderInstance>& instan
   image->label.assign(n, kNoLabel);
   image->incidence.assign(n, 0.0f);
   std::vector<double> zbuf(n, std::numeric_limits<double>::infinity());
-  const Eigen::Isometry3d X_CW = camera.X_WC.inverse();
+  const Eigen::Isometry3d X_CW = placed.X_WC.inverse();
   std::vector<Eigen::Vector3d> p_C;
   std::vector<Eigen::Vector2d> px;
 

@@ -44,7 +44,7 @@ constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
 }  // namespace
 
-std::vector<float> ApplyKinectNoise(const DepthImage& clean, const Camera& camera, const KinectNoise& k,
+std::vector<float> ApplyKinectNoise(const DepthImage& clean, const primitives::Camera& camera, const KinectNoise& k,
                                     uint64_t seed) {
   const int W = clean.width, H = clean.height;
   std::vector<float> out(clean.depth.size(), kNaN);

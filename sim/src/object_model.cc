@@ -100,7 +100,7 @@ std::shared_ptr<const ObjectModel> MakeObjectModel(const std::string& name, comp
   const Eigen::AlignedBox3d box = m->mesh.Bounds();
   m->center_O = box.center();
   for (const auto& v : m->mesh.vertices) m->bounding_radius = std::max(m->bounding_radius, (v - m->center_O).norm());
-  const runtime::OrientedPoints dense = compiler::SampleSurface(m->mesh, 20000, 1);
+  const primitives::OrientedPoints dense = compiler::SampleSurface(m->mesh, 20000, 1);
   m->surface = compiler::EvenSubset(dense, m->mesh.SurfaceArea(), 2048);
   m->query = std::make_shared<compiler::MeshQuery>(m->mesh);
 
@@ -161,7 +161,8 @@ std::shared_ptr<const ObjectModel> LoadObjectModel(const std::string& spec, doub
       if (!catalog_error.empty()) throw SimError(catalog_error);
       std::string names;
       for (const auto& e : catalog.models) names += (names.empty() ? "" : ", ") + e.name;
-      throw SimError("unknown model '" + spec + "': neither a mesh file nor a model of " + catalog_path + " (" + names + ")");
+      throw SimError("unknown model '" + spec + "': neither a mesh file nor a model of " + catalog_path + " (" + names +
+                     ")");
     }
     const size_t slash = spec.find_last_of('/');
     name = spec.substr(slash == std::string::npos ? 0 : slash + 1);

@@ -72,7 +72,7 @@ std::string ActuatorXml(const PhysicsGripper& g) {
   return x + "  </actuator>\n";
 }
 
-std::string SceneXml(const TransportBox& box, const std::vector<const ObjectModel*>& objects,
+std::string SceneXml(const primitives::TransportBox& box, const std::vector<const ObjectModel*>& objects,
                      const std::vector<Eigen::Isometry3d>& X_WO, const PhysicsOptions& o,
                      const PhysicsGripper* gripper) {
   std::string x = "<mujoco model=\"graspdb_box\">\n  <compiler angle=\"radian\" inertiafromgeom=\"true\"/>\n";
@@ -127,7 +127,7 @@ std::string SceneXml(const TransportBox& box, const std::vector<const ObjectMode
 
 }  // namespace
 
-Physics::Physics(const TransportBox& box, const std::vector<const ObjectModel*>& objects,
+Physics::Physics(const primitives::TransportBox& box, const std::vector<const ObjectModel*>& objects,
                  const std::vector<Eigen::Isometry3d>& X_WO, const PhysicsOptions& options,
                  const PhysicsGripper* gripper)
     : count_(objects.size()), options_(options) {

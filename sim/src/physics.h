@@ -44,9 +44,9 @@ struct PhysicsGripper {
   // inside the object per jaw) asks for more than the limit, so the jaws
   // press at the limit.
   double finger_gain = 5000.0;
-  double finger_mass = 0.05;     // kg per finger
-  double finger_damping = 20.0;  // N s/m on each finger's slide
-  double finger_speed = 0.1;     // m/s: the servo target moves no faster (a real gripper's closing speed)
+  double finger_mass = 0.05;      // kg per finger
+  double finger_damping = 20.0;   // N s/m on each finger's slide
+  double finger_speed = 0.1;      // m/s: the servo target moves no faster (a real gripper's closing speed)
   double weld_timeconst = 0.005;  // s: how stiffly the gripper body follows the commanded TCP
 };
 
@@ -54,7 +54,7 @@ class Physics {
  public:
   // One free body per object, at its initial pose X_WO; with `gripper`, also
   // the gripper, parked far above the box.
-  Physics(const TransportBox& box, const std::vector<const ObjectModel*>& objects,
+  Physics(const primitives::TransportBox& box, const std::vector<const ObjectModel*>& objects,
           const std::vector<Eigen::Isometry3d>& X_WO, const PhysicsOptions& options,
           const PhysicsGripper* gripper = nullptr);
   ~Physics();

@@ -6,14 +6,15 @@
 #include <chrono>
 #include <cmath>
 
+#include "graspdb/schema/enum_names.h"
 #include "graspdb/sim/motion_check.h"
 
 namespace graspdb::sim {
 namespace {
 
-const runtime::TimedPath* Find(const std::vector<runtime::TimedPath>& segments, const std::string& name) {
-  for (const runtime::TimedPath& s : segments)
-    if (s.name == name) return &s;
+const grasping::TimedPath* Find(const std::vector<grasping::TimedPath>& segments, grasping::Segment segment) {
+  for (const grasping::TimedPath& s : segments)
+    if (s.segment == segment) return &s;
   return nullptr;
 }
 
@@ -28,6 +29,17 @@ bool Clear(const Scene& scene, const Eigen::Vector3d& p_W, double radius) {
 
 }  // namespace
 
+const char* ExecutionStatusToString(ExecutionStatus status) {
+  static const std::pair<ExecutionStatus, const char*> kNames[] = {
+      {ExecutionStatus::kHeld, "held"},
+      {ExecutionStatus::kArmTouched, "arm touched"},
+      {ExecutionStatus::kNotLifted, "not lifted"},
+      {ExecutionStatus::kNotHeld, "not held"},
+      {ExecutionStatus::kNotCarriedOut, "not carried out"},
+  };
+  return EnumName(kNames, status);
+}
+
 bool ExecutionOptions::IsValid(std::string* error) const {
   if (!(lift_required > 0 && hold_required >= 0 && disturbance > 0 && squeeze >= 0 && squeeze < 0.05 &&
         release_settle >= 0 && arm_check_step > 0 && contact_gap >= 0)) {
@@ -37,20 +49,19 @@ bool ExecutionOptions::IsValid(std::string* error) const {
   return true;
 }
 
-ExecutionResult ExecutePick(Scene* scene, int target, const runtime::RobotModel& robot,
-                            const Eigen::Isometry3d& X_WB, const runtime::PickResult& pick,
-                            const ExecutionOptions& options) {
+ExecutionResult ExecutePick(Scene* scene, int target, const grasping::RobotModel& robot, const Eigen::Isometry3d& X_WB,
+                            const grasping::PickResult& pick, const ExecutionOptions& options) {
   const auto wall_start = std::chrono::steady_clock::now();
   std::string error;
   if (!options.IsValid(&error)) throw SimError(error);
   if (!scene->has_gripper()) throw SimError("pick execution needs a scene with a gripper");
   if (target < 0 || size_t(target) >= scene->objects().size() || !scene->objects()[size_t(target)].present)
     throw SimError("pick execution: no object " + std::to_string(target) + " in the box");
-  const runtime::TimedPath* lift = Find(pick.segments, "lift");
-  const runtime::TimedPath* retreat = Find(pick.segments, "retreat");
-  if (!lift || !retreat || pick.gripper.size() < 3 || pick.gripper.back().command != "open")
+  const grasping::TimedPath* lift = Find(pick.segments, grasping::Segment::kLift);
+  const grasping::TimedPath* retreat = Find(pick.segments, grasping::Segment::kRetreat);
+  if (!lift || !retreat || pick.gripper.size() < 3 || pick.gripper.back().command != grasping::GripperCommand::kOpen)
     throw SimError("pick execution needs a plan with lift and retreat segments and open/close/open commands");
-  for (const runtime::TimedPath& s : pick.segments)
+  for (const grasping::TimedPath& s : pick.segments)
     if (s.joints.empty() || s.times.size() != s.joints.size()) throw SimError("a plan segment has no waypoints");
 
   ExecutionResult result;
@@ -59,8 +70,8 @@ ExecutionResult ExecutePick(Scene* scene, int target, const runtime::RobotModel&
   const double release = pick.gripper.back().t;
   const double end = release + options.release_settle;
   double close = release;
-  for (const runtime::GripperEvent& e : pick.gripper)
-    if (e.command == "close") close = std::min(close, e.t);
+  for (const grasping::GripperEvent& e : pick.gripper)
+    if (e.command == grasping::GripperCommand::kClose) close = std::min(close, e.t);
   // A sphere about the TCP that holds the whole gripper, jaws wide open.
   double gripper_radius = 0;
   for (const GripperBox& b : robot.gripper().CollisionBoxes(robot.gripper().max_opening))
@@ -71,7 +82,7 @@ ExecutionResult ExecutePick(Scene* scene, int target, const runtime::RobotModel&
   const double start_z = Centre(scene->objects()[t_index]).z();
 
   ArmContactCheck arm(*scene, robot, X_WB);
-  const runtime::JointVector q0 = pick.segments.front().joints.front();
+  const grasping::JointVector q0 = pick.segments.front().joints.front();
   scene->MoveGripper(X_WB * robot.TcpPose(q0), true);
   scene->CommandGripper(pick.gripper.front().width, true);
   size_t next_event = 1;
@@ -79,11 +90,12 @@ ExecutionResult ExecutePick(Scene* scene, int target, const runtime::RobotModel&
   double held_since = -1, last_held = -1;
   bool lift_measured = false;
   for (double t = 0; t < end; t += dt) {
-    const runtime::JointVector q = runtime::JointsAt(pick.segments, std::min(t, release));
+    const grasping::JointVector q = grasping::JointsAt(pick.segments, std::min(t, release));
     const Eigen::Isometry3d X_WG = X_WB * robot.TcpPose(q);
     for (; next_event < pick.gripper.size() && pick.gripper[next_event].t <= t; ++next_event) {
-      const runtime::GripperEvent& e = pick.gripper[next_event];
-      scene->CommandGripper(e.command == "close" ? std::max(0.0, e.width - 2 * options.squeeze) : e.width);
+      const grasping::GripperEvent& e = pick.gripper[next_event];
+      scene->CommandGripper(e.command == grasping::GripperCommand::kClose ? std::max(0.0, e.width - 2 * options.squeeze)
+                                                                          : e.width);
     }
     // On the way in, while the gripper is clear of every object, nothing
     // but the gripper moves: the settled pile is not stepped (a third of
@@ -99,7 +111,8 @@ ExecutionResult ExecutePick(Scene* scene, int target, const runtime::RobotModel&
       last_checked_tcp = X_WG.translation();
       result.arm_contact = arm.Contact(q);
       if (!result.arm_contact.empty()) {
-        result.failure = "the arm touched the scene (" + result.arm_contact + ") at t = " + std::to_string(t) + " s";
+        result.status = ExecutionStatus::kArmTouched;
+        result.message = "the arm touched the scene (" + result.arm_contact + ") at t = " + std::to_string(t) + " s";
         break;
       }
     }
@@ -128,7 +141,7 @@ ExecutionResult ExecutePick(Scene* scene, int target, const runtime::RobotModel&
   result.simulated_s += scene->last_settle().simulated_seconds;
 
   // What the truth says: what is outside the box leaves the scene.
-  const TransportBox& box = scene->box();
+  const primitives::TransportBox& box = scene->box();
   for (size_t i = 0; i < scene->objects().size(); ++i) {
     const SceneObject& o = scene->objects()[i];
     if (!o.present) continue;
@@ -141,17 +154,20 @@ ExecutionResult ExecutePick(Scene* scene, int target, const runtime::RobotModel&
     }
   }
   for (size_t i : result.removed) scene->Remove(i);
-  if (result.failure.empty()) {
-    if (result.lifted < options.lift_required - 1e-3)
-      result.failure = "the object rose " + std::to_string(result.lifted) + " m, not " +
+  if (result.status == ExecutionStatus::kHeld) {
+    if (result.lifted < options.lift_required - 1e-3) {
+      result.status = ExecutionStatus::kNotLifted;
+      result.message = "the object rose " + std::to_string(result.lifted) + " m, not " +
                        std::to_string(options.lift_required) + " m";
-    else if (result.held_s < options.hold_required - 2 * dt)
-      result.failure = "the object was held " + std::to_string(result.held_s) + " s, not " +
+    } else if (result.held_s < options.hold_required - 2 * dt) {
+      result.status = ExecutionStatus::kNotHeld;
+      result.message = "the object was held " + std::to_string(result.held_s) + " s, not " +
                        std::to_string(options.hold_required) + " s";
-    else if (!result.carried_out)
-      result.failure = "the object did not end outside the box";
+    } else if (!result.carried_out) {
+      result.status = ExecutionStatus::kNotCarriedOut;
+      result.message = "the object did not end outside the box";
+    }
   }
-  result.success = result.failure.empty();
   result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return result;
 }

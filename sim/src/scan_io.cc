@@ -1,7 +1,6 @@
-// Scan files: PCD through PCL, PNG through libpng, JSON through nlohmann.
+// Scan files: PCD and PNG through graspdb::io, JSON through nlohmann.
 #include "graspdb/sim/scan_io.h"
 
-#include <png.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -13,20 +12,20 @@
 #include <fstream>
 #include <sstream>
 
-#include <pcl/io/pcd_io.h>
-#include <pcl/point_cloud.h>
-#include <pcl/point_types.h>
 #include <nlohmann/json.hpp>
 
+#include "graspdb/io/json_output.h"
+#include "graspdb/io/pcd_file.h"
+#include "graspdb/io/png_file.h"
 #include "graspdb/schema/file_io.h"
 
 namespace graspdb::sim {
 namespace {
 
-nlohmann::json Matrix4(const Eigen::Isometry3d& X) {
-  nlohmann::json rows = nlohmann::json::array();
+nlohmann::ordered_json Matrix4(const Eigen::Isometry3d& X) {
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   for (int r = 0; r < 4; ++r) {
-    nlohmann::json row = nlohmann::json::array();
+    nlohmann::ordered_json row = nlohmann::ordered_json::array();
     for (int c = 0; c < 4; ++c) row.push_back(X.matrix()(r, c));
     rows.push_back(row);
   }
@@ -34,28 +33,9 @@ nlohmann::json Matrix4(const Eigen::Isometry3d& X) {
 }
 
 std::string EncodePng(int width, int height, const std::vector<unsigned char>& rgb) {
-  std::string out;
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
-  png_infop info = png_create_info_struct(png);
-  if (!png || !info) throw SimError("libpng: out of memory");
-  if (setjmp(png_jmpbuf(png))) {
-    png_destroy_write_struct(&png, &info);
-    throw SimError("libpng: encoding failed");
-  }
-  png_set_write_fn(
-      png, &out,
-      [](png_structp p, png_bytep data, png_size_t n) {
-        static_cast<std::string*>(png_get_io_ptr(p))->append(reinterpret_cast<const char*>(data), n);
-      },
-      nullptr);
-  png_set_IHDR(png, info, png_uint_32(width), png_uint_32(height), 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
-               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-  png_write_info(png, info);
-  for (int v = 0; v < height; ++v)
-    png_write_row(png, const_cast<png_bytep>(rgb.data() + size_t(v) * size_t(width) * 3));
-  png_write_end(png, nullptr);
-  png_destroy_write_struct(&png, &info);
-  return out;
+  std::string png, error;
+  if (!io::EncodePngRgb(width, height, rgb, &png, &error)) throw SimError(error);
+  return png;
 }
 
 // Turbo-like colour ramp, t in [0, 1] (near = red ... far = blue).
@@ -70,53 +50,26 @@ void Ramp(double t, unsigned char* rgb) {
 }
 
 std::string PcdBytes(const Scan& scan) {
-  pcl::PointCloud<pcl::PointXYZ> cloud;
-  const Camera& c = scan.camera;
-  cloud.width = uint32_t(c.width);
-  cloud.height = uint32_t(c.height);
-  cloud.is_dense = false;
-  cloud.points.resize(size_t(c.width) * size_t(c.height));
-  for (int v = 0; v < c.height; ++v)
-    for (int u = 0; u < c.width; ++u) {
-      const size_t i = size_t(v) * size_t(c.width) + size_t(u);
-      const float z = scan.depth[i];
-      pcl::PointXYZ& p = cloud.points[i];
-      if (!std::isfinite(z)) {
-        p.x = p.y = p.z = std::numeric_limits<float>::quiet_NaN();
-        continue;
-      }
-      p.x = float((u - c.cx) * z / c.fx);
-      p.y = float((v - c.cy) * z / c.fy);
-      p.z = z;
-    }
-  cloud.sensor_origin_ = Eigen::Vector4f(float(c.X_WC.translation().x()), float(c.X_WC.translation().y()),
-                                         float(c.X_WC.translation().z()), 0.0f);
-  cloud.sensor_orientation_ = Eigen::Quaternionf(Eigen::Quaterniond(c.X_WC.linear()).normalized().cast<float>());
-  // PCL writes to a path: a private temporary, read back into memory so the
-  // scan files can land together.
-  char temp[] = "/tmp/graspdb_scan_XXXXXX";
-  const int fd = ::mkstemp(temp);
-  if (fd < 0) throw SimError(std::string("cannot create a temporary file: ") + std::strerror(errno));
-  ::close(fd);
-  if (pcl::io::savePCDFileBinary(temp, cloud) != 0) {
-    ::unlink(temp);
-    throw SimError("PCL could not write the scan");
-  }
-  std::ifstream in(temp, std::ios::binary);
-  std::stringstream bytes;
-  bytes << in.rdbuf();
-  ::unlink(temp);
-  return bytes.str();
+  std::string bytes, error;
+  if (!io::ScanPcdBytes(ToScanCloud(scan), nullptr, &bytes, &error)) throw SimError(error);
+  return bytes;
 }
 
 }  // namespace
 
 std::string TruthJson(const Scan& scan) {
-  const Camera& c = scan.camera;
-  nlohmann::json j;
-  j["camera"] = {{"width", c.width}, {"height", c.height},     {"fx", c.fx}, {"fy", c.fy}, {"cx", c.cx},
-                 {"cy", c.cy},       {"X_WC", Matrix4(c.X_WC)}};
-  nlohmann::json objects = nlohmann::json::array();
+  const primitives::Camera& c = scan.camera.camera;
+  nlohmann::ordered_json j;
+  j["format"] = kTruthFormat.ToString();
+  for (const auto& [id, meaning] : io::FrameDescriptions({"W", "C", "O"})) j["frames"][id] = meaning;
+  j["camera"] = {{"width", c.width},
+                 {"height", c.height},
+                 {"fx", c.fx},
+                 {"fy", c.fy},
+                 {"cx", c.cx},
+                 {"cy", c.cy},
+                 {"X_WC", Matrix4(scan.camera.X_WC)}};
+  nlohmann::ordered_json objects = nlohmann::ordered_json::array();
   for (const Scan::Truth& t : scan.truth)
     objects.push_back({{"model", t.model},
                        {"X_WO", Matrix4(t.X_WO)},
@@ -127,7 +80,7 @@ std::string TruthJson(const Scan& scan) {
 }
 
 std::string DepthPng(const Scan& scan) {
-  const int W = scan.camera.width, H = scan.camera.height;
+  const int W = scan.camera.camera.width, H = scan.camera.camera.height;
   float lo = INFINITY, hi = -INFINITY;
   for (float z : scan.depth)
     if (std::isfinite(z)) {
@@ -141,7 +94,7 @@ std::string DepthPng(const Scan& scan) {
 }
 
 std::string LabelPng(const Scan& scan) {
-  const int W = scan.camera.width, H = scan.camera.height;
+  const int W = scan.camera.camera.width, H = scan.camera.camera.height;
   std::vector<unsigned char> rgb(size_t(W) * size_t(H) * 3, 0);
   for (size_t i = 0; i < scan.depth.size(); ++i) {
     const uint16_t l = scan.clean.label[i];
@@ -153,11 +106,6 @@ std::string LabelPng(const Scan& scan) {
     Ramp(std::fmod(l * 0.618033988749895, 1.0), &rgb[3 * i]);  // golden-ratio hues: neighbours differ
   }
   return EncodePng(W, H, rgb);
-}
-
-void WriteScanPcd(const std::string& path, const Scan& scan) {
-  std::string error;
-  if (!schema::WriteFileAtomically(path, PcdBytes(scan), &error)) throw SimError(error);
 }
 
 void PrepareOutputDirectory(const std::string& directory) {

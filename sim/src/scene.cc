@@ -88,7 +88,7 @@ std::unique_ptr<Scene> Scene::Create(const SceneRequest& request) {
   if (!request.IsValid(&error)) throw SimError(error);
   std::unique_ptr<Scene> scene(new Scene());
   scene->box_ = request.box;
-  scene->box_mesh_ = request.box.Mesh();
+  scene->box_mesh_ = BoxMesh(request.box);
 
   std::map<std::string, std::shared_ptr<const ObjectModel>> models;
   std::vector<std::shared_ptr<const ObjectModel>> list;
@@ -101,7 +101,7 @@ std::unique_ptr<Scene> Scene::Create(const SceneRequest& request) {
   }
   // Does it fit? Each object through the box's opening, and all of them
   // within half the inner volume (random piles do not pack densely).
-  const TransportBox& box = request.box;
+  const primitives::TransportBox& box = request.box;
   const double inner_volume = box.inner_size.x() * box.inner_size.y() * box.wall_height;
   double bounding_volume = 0.0, largest = 0.0;
   for (const auto& m : list) {
@@ -144,8 +144,8 @@ std::unique_ptr<Scene> Scene::Create(const SceneRequest& request) {
     gripper->gripper = *request.gripper;
     gripper->finger_force = request.finger_force;
   }
-  scene->physics_ = std::make_unique<detail::Physics>(box, raw, X_WO, detail::PhysicsOptions{},
-                                                      gripper ? &*gripper : nullptr);
+  scene->physics_ =
+      std::make_unique<detail::Physics>(box, raw, X_WO, detail::PhysicsOptions{}, gripper ? &*gripper : nullptr);
   for (size_t i = 0; i < list.size(); ++i) scene->objects_.push_back(SceneObject{list[i], X_WO[i], true});
   scene->Settle();
   for (size_t i = 0; i < scene->objects_.size(); ++i) {
@@ -245,7 +245,7 @@ double Scene::MaxInterpenetration() const {
   return worst;
 }
 
-Scan RenderScan(const Scene& scene, const Camera& camera, const KinectNoise& noise, uint64_t seed) {
+Scan RenderScan(const Scene& scene, const PlacedCamera& camera, const KinectNoise& noise, uint64_t seed) {
   const auto start = std::chrono::steady_clock::now();
   Scan scan;
   scan.camera = camera;
@@ -253,7 +253,7 @@ Scan RenderScan(const Scene& scene, const Camera& camera, const KinectNoise& noi
   RenderDepth(camera, instances, &scan.clean);
   scan.render_seconds = Seconds(start);
   const auto noise_start = std::chrono::steady_clock::now();
-  scan.depth = ApplyKinectNoise(scan.clean, camera, noise, seed);
+  scan.depth = ApplyKinectNoise(scan.clean, camera.camera, noise, seed);
   scan.noise_seconds = Seconds(noise_start);
   const auto truth_start = std::chrono::steady_clock::now();
   // Ground truth: visibility against the object rendered alone at its pose.
@@ -278,12 +278,12 @@ Scan RenderScan(const Scene& scene, const Camera& camera, const KinectNoise& noi
   return scan;
 }
 
-runtime::ScanCloud ToScanCloud(const Scan& scan) {
-  const Camera& c = scan.camera;
-  runtime::ScanCloud cloud;
+recognition::ScanCloud ToScanCloud(const Scan& scan) {
+  const primitives::Camera& c = scan.camera.camera;
+  recognition::ScanCloud cloud;
   cloud.width = c.width;
   cloud.height = c.height;
-  cloud.X_WC = c.X_WC;
+  cloud.X_WC = scan.camera.X_WC;
   cloud.has_viewpoint = true;
   cloud.points_C.resize(scan.depth.size());
   for (int v = 0; v < c.height; ++v)

@@ -1,4 +1,4 @@
-// Transport box geometry and camera set-up.
+// The transport box as a mesh, and the camera set-up.
 #include "graspdb/sim/world.h"
 
 #include <cmath>
@@ -18,34 +18,21 @@ void AddBox(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, compiler::Tria
 
 }  // namespace
 
-compiler::TriangleMesh TransportBox::Mesh() const {
+compiler::TriangleMesh BoxMesh(const primitives::TransportBox& box) {
   compiler::TriangleMesh m;
-  const double hx = inner_size.x() / 2, hy = inner_size.y() / 2, t = wall_thickness, h = wall_height;
-  AddBox({-hx - t, -hy - t, -floor_thickness}, {hx + t, hy + t, 0.0}, &m);          // floor
-  AddBox({-hx - t, -hy - t, 0.0}, {-hx, hy + t, h}, &m);                            // -x wall
-  AddBox({hx, -hy - t, 0.0}, {hx + t, hy + t, h}, &m);                              // +x wall
-  AddBox({-hx, -hy - t, 0.0}, {hx, -hy, h}, &m);                                    // -y wall
-  AddBox({-hx, hy, 0.0}, {hx, hy + t, h}, &m);                                      // +y wall
-  AddBox({-1.5, -1.5, -floor_thickness - 0.05}, {1.5, 1.5, -floor_thickness}, &m);  // the table
+  const double hx = box.inner_size.x() / 2, hy = box.inner_size.y() / 2, t = box.wall_thickness, h = box.wall_height,
+               f = box.floor_thickness;
+  AddBox({-hx - t, -hy - t, -f}, {hx + t, hy + t, 0.0}, &m);  // floor
+  AddBox({-hx - t, -hy - t, 0.0}, {-hx, hy + t, h}, &m);      // -x wall
+  AddBox({hx, -hy - t, 0.0}, {hx + t, hy + t, h}, &m);        // +x wall
+  AddBox({-hx, -hy - t, 0.0}, {hx, -hy, h}, &m);              // -y wall
+  AddBox({-hx, hy, 0.0}, {hx, hy + t, h}, &m);                // +y wall
+  AddBox({-1.5, -1.5, -f - 0.05}, {1.5, 1.5, -f}, &m);        // the table
   return m;
 }
 
-bool TransportBox::Contains(const Eigen::Vector3d& p, double margin) const {
-  return std::abs(p.x()) <= inner_size.x() / 2 + margin && std::abs(p.y()) <= inner_size.y() / 2 + margin &&
-         p.z() >= -margin;
-}
-
-bool TransportBox::IsValid(std::string* error) const {
-  if (!(inner_size.x() > 0.05 && inner_size.y() > 0.05 && inner_size.maxCoeff() < 5 && wall_height > 0.01 &&
-        wall_height < 2 && wall_thickness > 0 && floor_thickness > 0)) {
-    *error = "transport box: inner size must be in (0.05, 5) m, walls in (0.01, 2) m high, thicknesses > 0";
-    return false;
-  }
-  return true;
-}
-
-Camera Camera::KinectLookingDown(double height) {
-  Camera c;
+PlacedCamera PlacedCamera::KinectLookingDown(double height) {
+  PlacedCamera c;
   c.X_WC = Eigen::Isometry3d::Identity();
   c.X_WC.linear() << 1, 0, 0,  //
       0, -1, 0,                //
@@ -54,12 +41,8 @@ Camera Camera::KinectLookingDown(double height) {
   return c;
 }
 
-bool Camera::IsValid(std::string* error) const {
-  if (width < 8 || height < 8 || width > 8192 || height > 8192 || !(fx > 0 && fy > 0) || !std::isfinite(cx) ||
-      !std::isfinite(cy)) {
-    *error = "camera: image size must be in [8, 8192] px and focal lengths positive";
-    return false;
-  }
+bool PlacedCamera::IsValid(std::string* error) const {
+  if (!camera.IsValid(error)) return false;
   const Eigen::Matrix3d R = X_WC.linear();
   if (!X_WC.matrix().allFinite() || (R * R.transpose() - Eigen::Matrix3d::Identity()).norm() > 1e-6 ||
       R.determinant() < 0) {

@@ -4,15 +4,16 @@
 //   robot_app [SCAN.pcd ROBOT.urdf]
 #include <iostream>
 
-#include "graspdb/runtime/database.h"
-#include "graspdb/runtime/pick.h"
-#include "graspdb/runtime/robot_model.h"
-#include "graspdb/runtime/scan.h"
+#include "graspdb/grasping/pick.h"
+#include "graspdb/grasping/robot_model.h"
+#include "graspdb/io/pcd_file.h"
+#include "graspdb/recognition/database.h"
 
 int main(int argc, char** argv) {
-  namespace rt = graspdb::runtime;
-  rt::Database db;
-  const auto result = rt::Database::Load(ARTIFACT, &db);
+  namespace grasping = graspdb::grasping;
+  namespace recognition = graspdb::recognition;
+  recognition::Database db;
+  const auto result = recognition::Database::Load(ARTIFACT, &db);
   if (!result) {
     std::cerr << "robot_app: " << result.message << "\n";
     return 1;
@@ -23,33 +24,33 @@ int main(int argc, char** argv) {
   if (a.grasps.empty()) return 1;
   if (argc < 3) return 0;
 
-  rt::ScanCloud scan;
-  const rt::ScanLoadResult loaded = rt::LoadScanPcd(argv[1], &scan);
+  recognition::ScanCloud scan;
+  const graspdb::io::ScanLoadResult loaded = graspdb::io::LoadScanPcd(argv[1], &scan);
   if (!loaded) {
     std::cerr << "robot_app: " << loaded.message << "\n";
     return 1;
   }
-  rt::RobotModel robot;
+  grasping::RobotModel robot;
   std::string error;
-  if (!rt::RobotModel::LoadUrdf(argv[2], {}, &robot, &error)) {
+  if (!grasping::RobotModel::LoadUrdf(argv[2], {}, &robot, &error)) {
     std::cerr << "robot_app: " << error << "\n";
     return 1;
   }
-  rt::PickRequest request;
+  grasping::PickRequest request;
   request.databases = {&db};
   request.scan = &scan;  // the cloud in the camera frame, with its pose X_WC
   request.robot = &robot;
-  request.world = rt::DefaultPickWorld(robot.dof());  // base, box, q_start, place
+  request.world = grasping::DefaultPickWorld(robot.dof());  // base, box, q_start, place
   request.deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-  const rt::PickResult pick = rt::Pick(request);
-  std::cout << "detected " << pick.recognition.objects.size() << " objects; pick: "
-            << rt::PickStatusToString(pick.status);
+  const grasping::PickResult pick = grasping::Pick(request);
+  std::cout << "detected " << pick.recognition.objects.size()
+            << " objects; pick: " << grasping::PickStatusToString(pick.status);
   if (pick) {
     std::cout << " " << pick.recognition.objects[pick.object].model << " by " << pick.grasp.key << ", "
               << pick.segments.size() << " segments, " << pick.gripper.size() << " gripper commands";
   } else {
-    std::cout << ": " << pick.reason;
+    std::cout << ": " << pick.message;
   }
   std::cout << "\n";
-  return pick.status == rt::PickStatus::kInvalidRequest ? 1 : 0;
+  return pick.status == grasping::PickStatus::kInvalidRequest ? 1 : 0;
 }

@@ -1,9 +1,12 @@
 // The multi-resolution height map on exact, hand-made configurations.
-#include "graspdb/runtime/height_map.h"
+#include "graspdb/grasping/height_map.h"
 
 #include <gtest/gtest.h>
 
-namespace graspdb::runtime {
+namespace graspdb::grasping {
+
+using primitives::OrientedBox;
+
 namespace {
 
 const Eigen::AlignedBox2d kEverywhere(Eigen::Vector2d(-10, -10), Eigen::Vector2d(10, 10));
@@ -153,4 +156,4 @@ TEST(HeightMapTest, NonFinitePointsAreIgnoredAndOptionsChecked) {
 }
 
 }  // namespace
-}  // namespace graspdb::runtime
+}  // namespace graspdb::grasping

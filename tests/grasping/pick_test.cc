@@ -1,12 +1,13 @@
 // A whole pick on simulated scans: candidates, IK, segments, the
 // independent check against the true geometry, determinism and bad requests.
-#include "graspdb/runtime/pick.h"
+#include "graspdb/grasping/pick.h"
 
 #include <fstream>
 #include <iterator>
 
 #include <gtest/gtest.h>
 
+#include "graspdb/io/world_file.h"
 #include "graspdb/sim/box_clearing.h"
 #include "graspdb/sim/motion_check.h"
 
@@ -16,18 +17,18 @@ namespace {
 const std::string kSource = GRASPDB_SOURCE_DIR;
 
 struct Fixture {
-  runtime::Database db;
-  runtime::RobotModel robot;
+  recognition::Database db;
+  grasping::RobotModel robot;
   std::unique_ptr<sim::Scene> scene;
-  runtime::ScanCloud cloud;
-  runtime::RecognitionResult recognition;
+  recognition::ScanCloud cloud;
+  recognition::RecognitionResult recognition;
 };
 
 std::unique_ptr<Fixture> MakeFixture(uint64_t seed, int count) {
   auto f = std::make_unique<Fixture>();
-  EXPECT_TRUE(runtime::Database::Load(kSource + "/databases/pipe_tee.graspdb", &f->db));
+  EXPECT_TRUE(recognition::Database::Load(kSource + "/databases/pipe_tee.graspdb", &f->db));
   std::string error;
-  EXPECT_TRUE(runtime::RobotModel::LoadUrdf(kSource + "/models/robots/iiwa14_graspdb.urdf", {}, &f->robot, &error))
+  EXPECT_TRUE(grasping::RobotModel::LoadUrdf(kSource + "/models/robots/iiwa14_graspdb.urdf", {}, &f->robot, &error))
       << error;
   sim::SceneRequest r;
   r.objects = {{"pipe_tee", count}};
@@ -35,47 +36,49 @@ std::unique_ptr<Fixture> MakeFixture(uint64_t seed, int count) {
   r.catalog = kSource + "/models/objects/catalog.json";
   f->scene = sim::Scene::Create(r);
   f->cloud =
-      sim::ToScanCloud(sim::RenderScan(*f->scene, sim::Camera::KinectLookingDown(1.0), sim::KinectNoise(), seed));
-  runtime::RecognitionRequest rr;
+      sim::ToScanCloud(sim::RenderScan(*f->scene, sim::PlacedCamera::KinectLookingDown(1.0), sim::KinectNoise(), seed));
+  recognition::RecognitionRequest rr;
   rr.databases = {&f->db};
   rr.scan = &f->cloud;
-  runtime::RecognitionWorkspace ws;
-  f->recognition = runtime::Recognize(rr, &ws);
+  recognition::RecognitionWorkspace ws;
+  f->recognition = recognition::Recognize(rr, &ws);
   return f;
 }
 
-runtime::PickRequest Request(const Fixture& f) {
-  runtime::PickRequest r;
+grasping::PickRequest Request(const Fixture& f) {
+  grasping::PickRequest r;
   r.databases = {&f.db};
   r.scan = &f.cloud;
   r.recognition = &f.recognition;
   r.robot = &f.robot;
-  r.world = runtime::DefaultPickWorld(7);
+  r.world = grasping::DefaultPickWorld(7);
   return r;
 }
 
 TEST(PickTest, PlansAPickThatTheIndependentCheckConfirms) {
   const auto f = MakeFixture(4, 3);
   ASSERT_FALSE(f->recognition.objects.empty());
-  const runtime::PickRequest request = Request(*f);
-  const runtime::PickResult r = runtime::Pick(request);
-  ASSERT_TRUE(r) << r.reason;
-  const runtime::CandidateCounts& c = r.candidates;
+  const grasping::PickRequest request = Request(*f);
+  const grasping::PickResult r = grasping::Pick(request);
+  ASSERT_TRUE(r) << r.message;
+  const grasping::CandidateCounts& c = r.candidates;
   EXPECT_GT(c.total, 0);
   EXPECT_LE(c.from_below + c.height_map + c.ik + c.planning + c.not_evaluated, c.total - 1);
   ASSERT_EQ(r.segments.size(), 5u);
-  const char* names[] = {"over_box", "to_pregrasp", "approach", "lift", "retreat"};
-  for (size_t i = 0; i < 5; ++i) EXPECT_EQ(r.segments[i].name, names[i]);
+  using grasping::Segment;
+  const Segment order[] = {Segment::kOverBox, Segment::kToPregrasp, Segment::kApproach, Segment::kLift,
+                           Segment::kRetreat};
+  for (size_t i = 0; i < 5; ++i) EXPECT_EQ(r.segments[i].segment, order[i]);
   EXPECT_TRUE(r.segments[0].joints.front().isApprox(request.world.q_start));
   for (size_t i = 1; i < r.segments.size(); ++i)
     EXPECT_TRUE(r.segments[i].joints.front().isApprox(r.segments[i - 1].joints.back()));
-  for (const runtime::TimedPath& p : r.segments) {
+  for (const grasping::TimedPath& p : r.segments) {
     ASSERT_EQ(p.times.size(), p.joints.size());
     for (size_t i = 1; i < p.times.size(); ++i) EXPECT_GT(p.times[i], p.times[i - 1]);
     for (const auto& q : p.joints) EXPECT_TRUE(f->robot.WithinLimits(q));
   }
   // The arm ends at the grasp, with the gripper mounted as the artifact says.
-  runtime::RobotModel arm = f->robot;
+  grasping::RobotModel arm = f->robot;
   const Gripper& gripper = f->db.artifact().gripper;
   arm.AttachGripper(gripper, r.grasp.opening);
   const Eigen::Isometry3d X_WG = request.world.X_WB * arm.TcpPose(r.segments[2].joints.back());
@@ -83,7 +86,7 @@ TEST(PickTest, PlansAPickThatTheIndependentCheckConfirms) {
   EXPECT_GT(-r.grasp.X_WG.linear().col(2).z(), std::cos(request.options.max_approach_angle));
   // The picked object is one that is really there, and the motion is free
   // against the true meshes.
-  const runtime::RecognizedObject& o = f->recognition.objects[r.object];
+  const recognition::RecognizedObject& o = f->recognition.objects[r.object];
   int target = -1;
   for (size_t i = 0; i < f->scene->objects().size(); ++i)
     if ((f->scene->objects()[i].X_WO.translation() - o.X_WO.translation()).norm() < 0.02) target = int(i);
@@ -95,19 +98,19 @@ TEST(PickTest, PlansAPickThatTheIndependentCheckConfirms) {
 
 TEST(PickTest, LiftsHoldsAndCarriesTheObjectOutWithGripperCommands) {
   const auto f = MakeFixture(4, 3);
-  const runtime::PickRequest request = Request(*f);
-  const runtime::PickResult r = runtime::Pick(request);
-  ASSERT_TRUE(r) << r.reason;
+  const grasping::PickRequest request = Request(*f);
+  const grasping::PickResult r = grasping::Pick(request);
+  ASSERT_TRUE(r) << r.message;
   ASSERT_EQ(r.segments.size(), 5u);
   // One clock: segments in order, never overlapping.
   for (size_t i = 1; i < r.segments.size(); ++i)
     EXPECT_GE(r.segments[i].start, r.segments[i - 1].start + r.segments[i - 1].duration() - 1e-9);
-  const runtime::TimedPath &approach = r.segments[2], &lift = r.segments[3], &retreat = r.segments[4];
+  const grasping::TimedPath &approach = r.segments[2], &lift = r.segments[3], &retreat = r.segments[4];
   // Open on the way in, close at the grasp, open at the place.
   ASSERT_EQ(r.gripper.size(), 3u);
-  EXPECT_EQ(r.gripper[0].command, "open");
-  EXPECT_EQ(r.gripper[1].command, "close");
-  EXPECT_EQ(r.gripper[2].command, "open");
+  EXPECT_EQ(r.gripper[0].command, grasping::GripperCommand::kOpen);
+  EXPECT_EQ(r.gripper[1].command, grasping::GripperCommand::kClose);
+  EXPECT_EQ(r.gripper[2].command, grasping::GripperCommand::kOpen);
   EXPECT_NEAR(r.gripper[1].t, approach.start + approach.duration(), 1e-9);
   EXPECT_DOUBLE_EQ(r.gripper[1].width, r.grasp.width);
   // The jaws approach at least the compiler's opening apart, at most the stroke.
@@ -119,7 +122,7 @@ TEST(PickTest, LiftsHoldsAndCarriesTheObjectOutWithGripperCommands) {
   EXPECT_NEAR(r.gripper[2].t, retreat.start + retreat.duration(), 1e-9);
   EXPECT_GE(r.gripper[2].t - (lift.start + lift.duration()), request.options.min_hold_time - 1e-9);
   // The lift goes straight up by at least 10 cm; the retreat ends over the place.
-  runtime::RobotModel arm = f->robot;
+  grasping::RobotModel arm = f->robot;
   arm.AttachGripper(f->db.artifact().gripper, r.grasp.width);
   const Eigen::Isometry3d X_WG0 = request.world.X_WB * arm.TcpPose(lift.joints.front());
   const Eigen::Isometry3d X_WG1 = request.world.X_WB * arm.TcpPose(lift.joints.back());
@@ -133,36 +136,36 @@ TEST(PickTest, LiftsHoldsAndCarriesTheObjectOutWithGripperCommands) {
 
 TEST(PickTest, DetectsAndPicksInOneCall) {
   const auto f = MakeFixture(4, 3);
-  runtime::PickRequest request = Request(*f);
+  grasping::PickRequest request = Request(*f);
   request.recognition = nullptr;  // Pick recognises first
-  const runtime::PickResult r = runtime::Pick(request);
-  ASSERT_TRUE(r) << r.reason;
+  const grasping::PickResult r = grasping::Pick(request);
+  ASSERT_TRUE(r) << r.message;
   ASSERT_EQ(r.recognition.objects.size(), f->recognition.objects.size());
-  EXPECT_GT(r.recognition_ms, 0.0);
-  const runtime::PickResult given = runtime::Pick(Request(*f));
+  EXPECT_GT(r.recognition_s, 0.0);
+  const grasping::PickResult given = grasping::Pick(Request(*f));
   EXPECT_EQ(r.grasp.key, given.grasp.key);
   EXPECT_TRUE(r.recognition.objects[size_t(r.object)].X_WO.isApprox(f->recognition.objects[size_t(given.object)].X_WO));
 }
 
 TEST(PickTest, TheSecondArmPicksWhenTheFirstCannotReach) {
   const auto f = MakeFixture(4, 3);
-  runtime::PickRequest request = Request(*f);
-  const runtime::PickWorld standard = runtime::DefaultPickWorld(7);
+  grasping::PickRequest request = Request(*f);
+  const grasping::PickWorld standard = grasping::DefaultPickWorld(7);
   request.world.X_WB.translation() = Eigen::Vector3d(0, -3.0, 0);  // far out of reach
-  request.world.second_arm = runtime::PickWorld::Arm{standard.X_WB, standard.q_start, std::nullopt};
-  const runtime::PickResult r = runtime::Pick(request);
-  ASSERT_TRUE(r) << r.reason;
+  request.world.second_arm = grasping::PickWorld::Arm{standard.X_WB, standard.q_start, std::nullopt};
+  const grasping::PickResult r = grasping::Pick(request);
+  ASSERT_TRUE(r) << r.message;
   EXPECT_EQ(r.arm, 1);
   EXPECT_TRUE(r.segments.front().joints.front().isApprox(standard.q_start));
   // With the reachable arm first, the first arm picks.
   request.world.X_WB = standard.X_WB;
-  EXPECT_EQ(runtime::Pick(request).arm, 0);
+  EXPECT_EQ(grasping::Pick(request).arm, 0);
 }
 
 TEST(PickTest, TheSameInputsGiveTheSamePlan) {
   const auto f = MakeFixture(4, 3);
-  const runtime::PickResult a = runtime::Pick(Request(*f));
-  const runtime::PickResult b = runtime::Pick(Request(*f));
+  const grasping::PickResult a = grasping::Pick(Request(*f));
+  const grasping::PickResult b = grasping::Pick(Request(*f));
   ASSERT_TRUE(a && b);
   EXPECT_EQ(a.grasp.key, b.grasp.key);
   ASSERT_EQ(a.segments.size(), b.segments.size());
@@ -175,18 +178,18 @@ TEST(PickTest, TheSameInputsGiveTheSamePlan) {
 
 TEST(PickTest, TheIndependentCheckSeesACollidingMotion) {
   const auto f = MakeFixture(4, 3);
-  runtime::RobotModel arm = f->robot;
+  grasping::RobotModel arm = f->robot;
   arm.AttachGripper(f->db.artifact().gripper, 0.05);
   // From the start to the palm inside the first object.
-  const runtime::PickWorld world = runtime::DefaultPickWorld(7);
+  const grasping::PickWorld world = grasping::DefaultPickWorld(7);
   Eigen::Isometry3d X_WG = Eigen::Isometry3d::Identity();
   X_WG.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
   X_WG.translation() = f->scene->objects()[0].X_WO.translation() - Eigen::Vector3d(0, 0, 0.03);
-  const runtime::IkResult ik =
-      runtime::SolveIkFromSeeds(arm, world.X_WB.inverse() * X_WG, {world.q_start}, runtime::IkOptions(), nullptr);
+  const grasping::IkResult ik =
+      grasping::SolveIkFromSeeds(arm, world.X_WB.inverse() * X_WG, {world.q_start}, grasping::IkOptions(), nullptr);
   ASSERT_TRUE(ik);
-  runtime::TimedPath down;
-  down.name = "over_box";
+  grasping::TimedPath down;
+  down.segment = grasping::Segment::kOverBox;
   down.joints = {world.q_start, ik.q};
   const sim::MotionCheckResult check = sim::CheckMotion(*f->scene, -1, arm, world.X_WB, {down});
   EXPECT_TRUE(check.colliding);
@@ -195,56 +198,56 @@ TEST(PickTest, TheIndependentCheckSeesACollidingMotion) {
 
 TEST(PickTest, NoFeasibleGraspIsAnOutcomeWithAReason) {
   const auto f = MakeFixture(4, 3);
-  runtime::PickRequest request = Request(*f);
+  grasping::PickRequest request = Request(*f);
   request.world.X_WB.translation() = Eigen::Vector3d(0, -3.0, 0);  // far out of reach
-  const runtime::PickResult r = runtime::Pick(request);
-  EXPECT_EQ(r.status, runtime::PickStatus::kNoFeasibleGrasp);
-  EXPECT_FALSE(r.reason.empty());
+  const grasping::PickResult r = grasping::Pick(request);
+  EXPECT_EQ(r.status, grasping::PickStatus::kNoFeasibleGrasp);
+  EXPECT_FALSE(r.message.empty());
 
-  runtime::RecognitionResult none;
+  recognition::RecognitionResult none;
   request = Request(*f);
   request.recognition = &none;
-  EXPECT_EQ(runtime::Pick(request).status, runtime::PickStatus::kNoObjects);
+  EXPECT_EQ(grasping::Pick(request).status, grasping::PickStatus::kNoObjects);
 }
 
 TEST(PickTest, BadRequestsAreRejected) {
   const auto f = MakeFixture(4, 1);
-  runtime::PickRequest request = Request(*f);
-  runtime::ScanCloud no_viewpoint = f->cloud;
+  grasping::PickRequest request = Request(*f);
+  recognition::ScanCloud no_viewpoint = f->cloud;
   no_viewpoint.has_viewpoint = false;
   request.scan = &no_viewpoint;
-  runtime::PickResult r = runtime::Pick(request);
-  EXPECT_EQ(r.status, runtime::PickStatus::kInvalidRequest);
-  EXPECT_NE(r.reason.find("VIEWPOINT"), std::string::npos) << r.reason;
+  grasping::PickResult r = grasping::Pick(request);
+  EXPECT_EQ(r.status, grasping::PickStatus::kInvalidRequest);
+  EXPECT_NE(r.message.find("VIEWPOINT"), std::string::npos) << r.message;
   request = Request(*f);
-  request.world.q_start = runtime::JointVector::Constant(7, 10.0);
-  EXPECT_EQ(runtime::Pick(request).status, runtime::PickStatus::kInvalidRequest);
+  request.world.q_start = grasping::JointVector::Constant(7, 10.0);
+  EXPECT_EQ(grasping::Pick(request).status, grasping::PickStatus::kInvalidRequest);
   request = Request(*f);
   request.options.height_map.cells = 7;
-  EXPECT_EQ(runtime::Pick(request).status, runtime::PickStatus::kInvalidRequest);
+  EXPECT_EQ(grasping::Pick(request).status, grasping::PickStatus::kInvalidRequest);
   request = Request(*f);
   request.robot = nullptr;
-  EXPECT_EQ(runtime::Pick(request).status, runtime::PickStatus::kInvalidRequest);
+  EXPECT_EQ(grasping::Pick(request).status, grasping::PickStatus::kInvalidRequest);
 }
 
 TEST(PickWorldTest, ParsesWorldFilesAndRejectsBadOnes) {
-  runtime::PickWorld w;
+  grasping::PickWorld w;
   std::string error;
-  ASSERT_TRUE(runtime::ParsePickWorld(
+  ASSERT_TRUE(io::ParsePickWorld(
       R"({"format": "graspdb-world/1", "robot_base": {"xyz": [0.1, -0.7, 0.05]}, "q_start": [0,0,0,-1,0,1,0]})", 7, &w,
       &error))
       << error;
   EXPECT_DOUBLE_EQ(w.X_WB.translation().y(), -0.7);
   EXPECT_DOUBLE_EQ(w.q_start[3], -1.0);
-  EXPECT_FALSE(runtime::ParsePickWorld(R"({"format": "graspdb-world/2"})", 7, &w, &error));
-  EXPECT_FALSE(runtime::ParsePickWorld(R"({"format": "graspdb-world/1", "q_start": [0, 0]})", 7, &w, &error));
+  EXPECT_FALSE(io::ParsePickWorld(R"({"format": "graspdb-world/2"})", 7, &w, &error));
+  EXPECT_FALSE(io::ParsePickWorld(R"({"format": "graspdb-world/1", "q_start": [0, 0]})", 7, &w, &error));
   EXPECT_NE(error.find("7 joint values"), std::string::npos) << error;
-  EXPECT_FALSE(runtime::ParsePickWorld(R"({"format": "graspdb-world/1", "units": "mm"})", 7, &w, &error));
-  EXPECT_FALSE(runtime::ParsePickWorld(R"({"format": "graspdb-world/1", "robot": 1})", 7, &w, &error));
+  EXPECT_FALSE(io::ParsePickWorld(R"({"format": "graspdb-world/1", "units": "mm"})", 7, &w, &error));
+  EXPECT_FALSE(io::ParsePickWorld(R"({"format": "graspdb-world/1", "robot": 1})", 7, &w, &error));
   EXPECT_NE(error.find("unknown key"), std::string::npos) << error;
-  EXPECT_FALSE(runtime::ParsePickWorld("{not json", 7, &w, &error));
+  EXPECT_FALSE(io::ParsePickWorld("{not json", 7, &w, &error));
   // A place and a second arm.
-  ASSERT_TRUE(runtime::ParsePickWorld(
+  ASSERT_TRUE(io::ParsePickWorld(
       R"({"format": "graspdb-world/1", "place": {"xyz": [-0.5, 0.3, -0.01]},
           "second_arm": {"robot_base": {"xyz": [0, 0.62, 0], "rpy": [0, 0, -1.5707963]}, "q_start": [0,0,0,-1,0,1,0]}})",
       7, &w, &error))
@@ -255,26 +258,26 @@ TEST(PickWorldTest, ParsesWorldFilesAndRejectsBadOnes) {
   EXPECT_FALSE(w.second_arm->place_W);
   // The shipped two-arm world: the second arm puts down on its own side.
   std::ifstream two(kSource + "/models/worlds/two_arms.json");
-  ASSERT_TRUE(runtime::ParsePickWorld(
-      std::string((std::istreambuf_iterator<char>(two)), std::istreambuf_iterator<char>()), 7, &w, &error))
+  ASSERT_TRUE(io::ParsePickWorld(std::string((std::istreambuf_iterator<char>(two)), std::istreambuf_iterator<char>()),
+                                 7, &w, &error))
       << error;
   ASSERT_TRUE(w.second_arm && w.second_arm->place_W);
   EXPECT_DOUBLE_EQ(w.second_arm->place_W->y(), 0.35);
-  EXPECT_FALSE(runtime::ParsePickWorld(R"({"format": "graspdb-world/1", "second_arm": {"q_start": [0,0,0,0,0,0,0]}})",
-                                       7, &w, &error));
+  EXPECT_FALSE(io::ParsePickWorld(R"({"format": "graspdb-world/1", "second_arm": {"q_start": [0,0,0,0,0,0,0]}})", 7, &w,
+                                  &error));
   EXPECT_NE(error.find("robot_base"), std::string::npos) << error;
   // A place inside the box is refused when the world is checked.
-  runtime::RobotModel robot;
-  ASSERT_TRUE(runtime::RobotModel::LoadUrdf(kSource + "/models/robots/iiwa14_graspdb.urdf", {}, &robot, &error));
-  runtime::PickWorld inside = runtime::DefaultPickWorld(7);
+  grasping::RobotModel robot;
+  ASSERT_TRUE(grasping::RobotModel::LoadUrdf(kSource + "/models/robots/iiwa14_graspdb.urdf", {}, &robot, &error));
+  grasping::PickWorld inside = grasping::DefaultPickWorld(7);
   inside.place_W = Eigen::Vector3d(0.1, 0.0, 0.0);
   EXPECT_FALSE(inside.IsValid(robot, &error));
   EXPECT_NE(error.find("outside the box"), std::string::npos) << error;
   // The shipped world file is the default world.
   std::ifstream in(kSource + "/models/worlds/box_side.json");
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  ASSERT_TRUE(runtime::ParsePickWorld(text, 7, &w, &error)) << error;
-  const runtime::PickWorld d = runtime::DefaultPickWorld(7);
+  ASSERT_TRUE(io::ParsePickWorld(text, 7, &w, &error)) << error;
+  const grasping::PickWorld d = grasping::DefaultPickWorld(7);
   EXPECT_TRUE(w.place_W.isApprox(d.place_W));
   EXPECT_FALSE(w.second_arm);
   EXPECT_TRUE(w.X_WB.isApprox(d.X_WB, 1e-12));

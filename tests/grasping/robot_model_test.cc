@@ -1,13 +1,13 @@
 // The robot model (urdfdom), forward kinematics, the Jacobian and IK.
-#include "graspdb/runtime/robot_model.h"
-#include "graspdb/runtime/collision_world.h"
-#include "graspdb/runtime/inverse_kinematics.h"
+#include "graspdb/grasping/robot_model.h"
+#include "graspdb/grasping/collision_world.h"
+#include "graspdb/grasping/inverse_kinematics.h"
 
 #include <random>
 
 #include <gtest/gtest.h>
 
-namespace graspdb::runtime {
+namespace graspdb::grasping {
 namespace {
 
 const std::string kOwnArm = std::string(GRASPDB_SOURCE_DIR) + "/models/robots/iiwa14_graspdb.urdf";
@@ -202,4 +202,4 @@ TEST(CoverWithSpheresTest, EveryPointOfTheShapeIsCovered) {
 }
 
 }  // namespace
-}  // namespace graspdb::runtime
+}  // namespace graspdb::grasping

@@ -22,7 +22,7 @@ mtime() { stat -c %.9Y "$work/consumer/dumbbell.graspdb"; }
 configure -DCONSUMER_SAMPLES=20000
 build
 # A scan of a simulated pile of dumbbells, made by this build's simulator.
-"$build/sim/graspsim" scene --objects dumbbell:3 --seed 4 -o "$work/scene" >"$work/scene.log"
+"$build/bin/graspsim" scene --objects dumbbell:3 --seed 4 -o "$work/scene" >"$work/scene.log"
 "$work/consumer/robot_app" "$work/scene/scan.pcd" "$src/models/robots/iiwa14_graspdb.urdf" | tee "$work/run.log"
 grep -q "^loaded dumbbell: 3 primitives" "$work/run.log"
 grep -Eq "^detected [1-9][0-9]* objects; pick: ok dumbbell by .*, 5 segments, 3 gripper commands" "$work/run.log"

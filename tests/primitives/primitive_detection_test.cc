@@ -1,10 +1,10 @@
 // Efficient RANSAC detection with refit, merging and extents.
 #include <gtest/gtest.h>
 
-#include "graspdb/runtime/primitive_detection.h"
+#include "graspdb/primitives/primitive_detection.h"
 #include "synthetic_points.h"
 
-namespace graspdb::runtime {
+namespace graspdb::primitives {
 namespace {
 
 // A plane, a cylinder lying on it, and a sphere beside it.
@@ -111,4 +111,4 @@ TEST(PrimitiveDetectionTest, OptionsSayWhatIsWrong) {
 }
 
 }  // namespace
-}  // namespace graspdb::runtime
+}  // namespace graspdb::primitives

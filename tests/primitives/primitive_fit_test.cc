@@ -1,10 +1,10 @@
 // Least-squares fits recover exact parameters from clean and noisy points.
 #include <gtest/gtest.h>
 
-#include "graspdb/runtime/primitive_fit.h"
+#include "graspdb/primitives/primitive_fit.h"
 #include "synthetic_points.h"
 
-namespace graspdb::runtime {
+namespace graspdb::primitives {
 namespace {
 
 std::vector<Eigen::Vector3d> Positions(const OrientedPoints& p) {
@@ -79,4 +79,4 @@ TEST(PrimitiveFitTest, TooFewPointsReturnTheGuessUnconverged) {
 }
 
 }  // namespace
-}  // namespace graspdb::runtime
+}  // namespace graspdb::primitives

@@ -1,10 +1,10 @@
 // Edge attributes on exact hand-made configurations, and adjacency.
 #include <gtest/gtest.h>
 
-#include "graspdb/runtime/primitive_graph.h"
+#include "graspdb/primitives/primitive_graph.h"
 #include "synthetic_points.h"
 
-namespace graspdb::runtime {
+namespace graspdb::primitives {
 namespace {
 
 Primitive Cylinder(const Eigen::Vector3d& c, const Eigen::Vector3d& a, double r, double h) {
@@ -114,4 +114,4 @@ TEST(PrimitiveGraphTest, JoinsOnlyPrimitivesWhoseSupportsTouch) {
 }
 
 }  // namespace
-}  // namespace graspdb::runtime
+}  // namespace graspdb::primitives

@@ -7,7 +7,7 @@
 
 #include <Eigen/Geometry>
 
-#include "graspdb/runtime/point_set.h"
+#include "graspdb/primitives/point_set.h"
 
 namespace graspdb::testing {
 
@@ -16,7 +16,7 @@ inline double Uniform(std::mt19937_64& rng, double lo, double hi) {
 }
 
 // Cylinder side around the axis through `c` along unit `a`, t in [-h, h].
-inline void AddCylinder(runtime::OrientedPoints* out, const Eigen::Vector3d& c, const Eigen::Vector3d& a, double r,
+inline void AddCylinder(primitives::OrientedPoints* out, const Eigen::Vector3d& c, const Eigen::Vector3d& a, double r,
                         double h, size_t n, std::mt19937_64& rng, double noise = 0.0) {
   const Eigen::Vector3d u = a.unitOrthogonal(), v = a.cross(u);
   std::normal_distribution<double> gauss(0.0, 1.0);
@@ -28,8 +28,8 @@ inline void AddCylinder(runtime::OrientedPoints* out, const Eigen::Vector3d& c, 
   }
 }
 
-inline void AddSphere(runtime::OrientedPoints* out, const Eigen::Vector3d& c, double r, size_t n, std::mt19937_64& rng,
-                      double noise = 0.0) {
+inline void AddSphere(primitives::OrientedPoints* out, const Eigen::Vector3d& c, double r, size_t n,
+                      std::mt19937_64& rng, double noise = 0.0) {
   std::normal_distribution<double> gauss(0.0, 1.0);
   for (size_t i = 0; i < n; ++i) {
     Eigen::Vector3d d(gauss(rng), gauss(rng), gauss(rng));
@@ -40,7 +40,7 @@ inline void AddSphere(runtime::OrientedPoints* out, const Eigen::Vector3d& c, do
 }
 
 // A square patch of side 2 s in the plane through `c` with unit normal `n`.
-inline void AddPlane(runtime::OrientedPoints* out, const Eigen::Vector3d& c, const Eigen::Vector3d& n, double s,
+inline void AddPlane(primitives::OrientedPoints* out, const Eigen::Vector3d& c, const Eigen::Vector3d& n, double s,
                      size_t count, std::mt19937_64& rng, double noise = 0.0) {
   const Eigen::Vector3d u = n.unitOrthogonal(), v = n.cross(u);
   std::normal_distribution<double> gauss(0.0, 1.0);

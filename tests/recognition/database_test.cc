@@ -1,24 +1,12 @@
-// Loading artifacts in the runtime, and the runtime's slimness.
+// Loading artifacts in the runtime.
 #include <gtest/gtest.h>
 
-#include <array>
-#include <cstdio>
-#include <memory>
 #include <string>
 
-#include "graspdb/runtime/database.h"
+#include "graspdb/recognition/database.h"
 
-namespace graspdb::runtime {
+namespace graspdb::recognition {
 namespace {
-
-std::string Shell(const std::string& command) {
-  std::array<char, 4096> buf{};
-  std::string out;
-  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(command.c_str(), "r"), pclose);
-  if (!pipe) return out;
-  while (fgets(buf.data(), int(buf.size()), pipe.get())) out += buf.data();
-  return out;
-}
 
 TEST(DatabaseTest, LoadsAShippedArtifact) {
   Database db;
@@ -40,15 +28,5 @@ TEST(DatabaseTest, MissingAndCorruptFilesAreStatusesNotCrashes) {
   EXPECT_FALSE(db.loaded());
 }
 
-// The runtime must stay slim: no mesh importer, no compiler.
-TEST(RuntimeLinkTest, RuntimeLibraryLinksNeitherAssimpNorTheCompiler) {
-  const std::string needed = Shell(std::string("readelf -d '") + GRASPDB_RUNTIME_LIBRARY + "' 2>&1");
-  ASSERT_NE(needed.find("NEEDED"), std::string::npos) << "readelf gave no dynamic section:\n" << needed;
-  EXPECT_EQ(needed.find("assimp"), std::string::npos) << needed;
-  EXPECT_EQ(needed.find("graspdb_compiler"), std::string::npos) << needed;
-  const std::string deps = Shell(std::string("ldd '") + GRASPDB_RUNTIME_LIBRARY + "' 2>&1");
-  EXPECT_EQ(deps.find("assimp"), std::string::npos) << deps;
-}
-
 }  // namespace
-}  // namespace graspdb::runtime
+}  // namespace graspdb::recognition

@@ -6,10 +6,10 @@
 #include <limits>
 #include <random>
 
-#include "graspdb/runtime/recognition.h"
+#include "graspdb/recognition/recognition.h"
 #include "recognition_eval.h"  // bench/: scenes, symmetric ADD, scoring
 
-namespace graspdb::runtime {
+namespace graspdb::recognition {
 namespace {
 
 class RecognitionTest : public ::testing::Test {
@@ -170,4 +170,4 @@ TEST_F(RecognitionTest, PastDeadlineTimesOut) {
 }
 
 }  // namespace
-}  // namespace graspdb::runtime
+}  // namespace graspdb::recognition

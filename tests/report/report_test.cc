@@ -9,10 +9,10 @@
 #include <nlohmann/json.hpp>
 #include <regex>
 
+#include "graspdb/recognition/database.h"
 #include "graspdb/report/html_report.h"
 #include "graspdb/report/model_report.h"
 #include "graspdb/report/progress.h"
-#include "graspdb/runtime/database.h"
 
 namespace graspdb::report {
 namespace {
@@ -121,8 +121,8 @@ TEST(HtmlReportTest, ColoursParseAndRamp) {
 }
 
 TEST(ModelReportTest, ShowsEveryPrimitiveEdgeSymmetryAndGrasp) {
-  runtime::Database db;
-  ASSERT_TRUE(runtime::Database::Load(std::string(GRASPDB_SOURCE_DIR) + "/databases/pipe_tee.graspdb", &db));
+  recognition::Database db;
+  ASSERT_TRUE(recognition::Database::Load(std::string(GRASPDB_SOURCE_DIR) + "/databases/pipe_tee.graspdb", &db));
   const schema::ArtifactView& a = db.artifact();
   const nlohmann::json data = PageData(RenderHtml(ModelReport(a, "pipe_tee.graspdb")));
   std::map<std::string, int> counts;

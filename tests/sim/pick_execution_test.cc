@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "graspdb/runtime/pick.h"
+#include "graspdb/grasping/pick.h"
 
 namespace graspdb {
 namespace {
@@ -12,10 +12,10 @@ namespace {
 const std::string kSource = GRASPDB_SOURCE_DIR;
 
 struct PhysicalPick {
-  runtime::Database db;
-  runtime::RobotModel robot;  // with the gripper at the pick's approach opening
+  recognition::Database db;
+  grasping::RobotModel robot;  // with the gripper at the pick's approach opening
   std::unique_ptr<sim::Scene> scene;
-  runtime::PickResult pick;
+  grasping::PickResult pick;
   int target = -1;
 };
 
@@ -23,9 +23,9 @@ struct PhysicalPick {
 // runtime's pick of it (recognised on a rendered scan).
 std::unique_ptr<PhysicalPick> Plan(uint64_t seed, int count, double finger_force) {
   auto p = std::make_unique<PhysicalPick>();
-  EXPECT_TRUE(runtime::Database::Load(kSource + "/databases/pipe_tee.graspdb", &p->db));
+  EXPECT_TRUE(recognition::Database::Load(kSource + "/databases/pipe_tee.graspdb", &p->db));
   std::string error;
-  EXPECT_TRUE(runtime::RobotModel::LoadUrdf(kSource + "/models/robots/iiwa14_graspdb.urdf", {}, &p->robot, &error));
+  EXPECT_TRUE(grasping::RobotModel::LoadUrdf(kSource + "/models/robots/iiwa14_graspdb.urdf", {}, &p->robot, &error));
   sim::SceneRequest r;
   r.objects = {{"pipe_tee", count}};
   r.seed = seed;
@@ -33,15 +33,15 @@ std::unique_ptr<PhysicalPick> Plan(uint64_t seed, int count, double finger_force
   r.gripper = p->db.artifact().gripper;
   r.finger_force = finger_force;
   p->scene = sim::Scene::Create(r);
-  const runtime::ScanCloud cloud =
-      sim::ToScanCloud(sim::RenderScan(*p->scene, sim::Camera::KinectLookingDown(1.0), sim::KinectNoise(), seed));
-  runtime::PickRequest request;
+  const recognition::ScanCloud cloud =
+      sim::ToScanCloud(sim::RenderScan(*p->scene, sim::PlacedCamera::KinectLookingDown(1.0), sim::KinectNoise(), seed));
+  grasping::PickRequest request;
   request.databases = {&p->db};
   request.scan = &cloud;
   request.robot = &p->robot;
-  request.world = runtime::DefaultPickWorld(7);
-  p->pick = runtime::Pick(request);
-  EXPECT_TRUE(p->pick) << p->pick.reason;
+  request.world = grasping::DefaultPickWorld(7);
+  p->pick = grasping::Pick(request);
+  EXPECT_TRUE(p->pick) << p->pick.message;
   if (!p->pick) return p;
   const Gripper& gripper = p->db.artifact().gripper;
   p->robot.AttachGripper(gripper, p->pick.grasp.opening);
@@ -55,9 +55,9 @@ std::unique_ptr<PhysicalPick> Plan(uint64_t seed, int count, double finger_force
 TEST(PickExecutionTest, ThePlannedGraspLiftsHoldsAndCarriesTheObjectOut) {
   const auto p = Plan(4, 3, 40.0);
   ASSERT_GE(p->target, 0);
-  const Eigen::Isometry3d X_WB = runtime::DefaultPickWorld(7).X_WB;
+  const Eigen::Isometry3d X_WB = grasping::DefaultPickWorld(7).X_WB;
   const sim::ExecutionResult r = sim::ExecutePick(p->scene.get(), p->target, p->robot, X_WB, p->pick);
-  EXPECT_TRUE(r.success) << r.failure;
+  EXPECT_TRUE(r) << r.message;
   EXPECT_GE(r.lifted, 0.10 - 1e-3);
   EXPECT_GE(r.held_s, 2.0 - 0.01);
   EXPECT_TRUE(r.carried_out);
@@ -75,32 +75,32 @@ TEST(PickExecutionTest, FingersTooWeakToHoldTheObjectFailTheGrasp) {
   // the pipe's weight, so it stays behind (and in the box).
   const auto p = Plan(4, 3, 0.2);
   ASSERT_GE(p->target, 0);
-  const Eigen::Isometry3d X_WB = runtime::DefaultPickWorld(7).X_WB;
+  const Eigen::Isometry3d X_WB = grasping::DefaultPickWorld(7).X_WB;
   const sim::ExecutionResult r = sim::ExecutePick(p->scene.get(), p->target, p->robot, X_WB, p->pick);
-  EXPECT_FALSE(r.success);
+  EXPECT_FALSE(r);
   EXPECT_LT(r.lifted, 0.10);
   EXPECT_FALSE(r.carried_out);
-  EXPECT_FALSE(r.failure.empty());
+  EXPECT_FALSE(r.message.empty());
   EXPECT_TRUE(p->scene->objects()[size_t(p->target)].present);
 }
 
 TEST(PickExecutionTest, APlanWithoutLiftOrGripperCommandsIsRefused) {
   const auto p = Plan(4, 1, 40.0);
   ASSERT_GE(p->target, 0);
-  runtime::PickResult partial = p->pick;
+  grasping::PickResult partial = p->pick;
   partial.segments.resize(3);  // no lift, no retreat
-  EXPECT_THROW(sim::ExecutePick(p->scene.get(), p->target, p->robot, runtime::DefaultPickWorld(7).X_WB, partial),
+  EXPECT_THROW(sim::ExecutePick(p->scene.get(), p->target, p->robot, grasping::DefaultPickWorld(7).X_WB, partial),
                sim::SimError);
   partial = p->pick;
   partial.gripper.clear();
-  EXPECT_THROW(sim::ExecutePick(p->scene.get(), p->target, p->robot, runtime::DefaultPickWorld(7).X_WB, partial),
+  EXPECT_THROW(sim::ExecutePick(p->scene.get(), p->target, p->robot, grasping::DefaultPickWorld(7).X_WB, partial),
                sim::SimError);
   // A scene without a gripper cannot execute anything.
   sim::SceneRequest r;
   r.objects = {{"pipe_tee", 1}};
   r.catalog = kSource + "/models/objects/catalog.json";
   const auto bare = sim::Scene::Create(r);
-  EXPECT_THROW(sim::ExecutePick(bare.get(), 0, p->robot, runtime::DefaultPickWorld(7).X_WB, p->pick), sim::SimError);
+  EXPECT_THROW(sim::ExecutePick(bare.get(), 0, p->robot, grasping::DefaultPickWorld(7).X_WB, p->pick), sim::SimError);
 }
 
 }  // namespace

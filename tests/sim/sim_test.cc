@@ -15,23 +15,24 @@ namespace {
 const std::string kCatalog = std::string(GRASPDB_SOURCE_DIR) + "/models/objects/catalog.json";
 
 // The world point a pixel's ray meets the plane z = 0.
-Eigen::Vector3d FloorHit(const Camera& c, int u, int v) {
-  const Eigen::Vector3d ray_W = c.X_WC.linear() * Eigen::Vector3d((u - c.cx) / c.fx, (v - c.cy) / c.fy, 1.0);
-  const Eigen::Vector3d o = c.X_WC.translation();
+Eigen::Vector3d FloorHit(const PlacedCamera& placed, int u, int v) {
+  const primitives::Camera& c = placed.camera;
+  const Eigen::Vector3d ray_W = placed.X_WC.linear() * Eigen::Vector3d((u - c.cx) / c.fx, (v - c.cy) / c.fy, 1.0);
+  const Eigen::Vector3d o = placed.X_WC.translation();
   return o + ray_W * (-o.z() / ray_W.z());
 }
 
 TEST(RenderTest, BoxFloorRendersAtItsExactDepth) {
-  const TransportBox box;
-  const compiler::TriangleMesh mesh = box.Mesh();
+  const primitives::TransportBox box;
+  const compiler::TriangleMesh mesh = BoxMesh(box);
   for (double h : {0.8, 1.0, 1.2}) {
-    const Camera camera = Camera::KinectLookingDown(h);
+    const PlacedCamera camera = PlacedCamera::KinectLookingDown(h);
     DepthImage image;
     RenderDepth(camera, {RenderInstance{&mesh, Eigen::Isometry3d::Identity(), 0}}, &image);
     size_t floor_pixels = 0;
     double worst = 0;
-    for (int v = 0; v < camera.height; ++v)
-      for (int u = 0; u < camera.width; ++u) {
+    for (int v = 0; v < camera.camera.height; ++v)
+      for (int u = 0; u < camera.camera.width; ++u) {
         const Eigen::Vector3d p = FloorHit(camera, u, v);
         if (std::abs(p.x()) > 0.299 || std::abs(p.y()) > 0.199) continue;  // floor inside the walls
         ASSERT_TRUE(std::isfinite(image.Depth(u, v)));
@@ -50,15 +51,16 @@ TEST(RenderTest, SphereRendersAtItsExactDepths) {
   const compiler::TriangleMesh sphere = compiler::CheckMesh(testing::SphereMesh(r, 96, 192), "sphere", {});
   Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
   X_WO.translation() = centre;
-  const Camera camera = Camera::KinectLookingDown(1.0);
+  const PlacedCamera camera = PlacedCamera::KinectLookingDown(1.0);
   DepthImage image;
   RenderDepth(camera, {RenderInstance{&sphere, X_WO, 1}}, &image);
   const Eigen::Vector3d c_C = camera.X_WC.inverse() * centre;
   size_t hits = 0;
   double worst = 0;
-  for (int v = 0; v < camera.height; ++v)
-    for (int u = 0; u < camera.width; ++u) {
-      const Eigen::Vector3d d((u - camera.cx) / camera.fx, (v - camera.cy) / camera.fy, 1.0);
+  for (int v = 0; v < camera.camera.height; ++v)
+    for (int u = 0; u < camera.camera.width; ++u) {
+      const Eigen::Vector3d d((u - camera.camera.cx) / camera.camera.fx, (v - camera.camera.cy) / camera.camera.fy,
+                              1.0);
       // Ray {s d} against the exact sphere: s^2 |d|^2 - 2 s d.c + |c|^2 - r^2 = 0.
       const double a = d.squaredNorm(), b = d.dot(c_C), disc = b * b - a * (c_C.squaredNorm() - r * r);
       if (disc <= 0) continue;
@@ -67,7 +69,7 @@ TEST(RenderTest, SphereRendersAtItsExactDepths) {
       // error at grazing incidence, whatever the tessellation.
       const Eigen::Vector3d n = (z * d - c_C).normalized();
       if (-n.dot(d.normalized()) < 0.5) continue;
-      ASSERT_EQ(image.label[size_t(v) * camera.width + u], 1) << u << "," << v;
+      ASSERT_EQ(image.label[size_t(v) * camera.camera.width + u], 1) << u << "," << v;
       worst = std::max(worst, std::abs(image.Depth(u, v) - z));
       ++hits;
     }
@@ -87,19 +89,19 @@ TEST(RenderTest, SphereRendersAtItsExactDepths) {
 
 // Residual statistics of the noisy floor in the middle of the box.
 std::pair<double, double> FloorNoise(double h, const KinectNoise& noise) {
-  const TransportBox box;
-  const compiler::TriangleMesh mesh = box.Mesh();
-  const Camera camera = Camera::KinectLookingDown(h);
+  const primitives::TransportBox box;
+  const compiler::TriangleMesh mesh = BoxMesh(box);
+  const PlacedCamera camera = PlacedCamera::KinectLookingDown(h);
   DepthImage clean;
   RenderDepth(camera, {RenderInstance{&mesh, Eigen::Isometry3d::Identity(), 0}}, &clean);
-  const std::vector<float> depth = ApplyKinectNoise(clean, camera, noise, 42);
+  const std::vector<float> depth = ApplyKinectNoise(clean, camera.camera, noise, 42);
   double sum = 0, sum2 = 0;
   size_t n = 0;
-  for (int v = 0; v < camera.height; ++v)
-    for (int u = 0; u < camera.width; ++u) {
+  for (int v = 0; v < camera.camera.height; ++v)
+    for (int u = 0; u < camera.camera.width; ++u) {
       const Eigen::Vector3d p = FloorHit(camera, u, v);
       if (std::abs(p.x()) > 0.25 || std::abs(p.y()) > 0.15) continue;
-      const float z = depth[size_t(v) * camera.width + u];
+      const float z = depth[size_t(v) * camera.camera.width + u];
       if (!std::isfinite(z)) continue;
       sum += z - h;
       sum2 += (z - h) * (z - h);
@@ -126,13 +128,13 @@ TEST(NoiseTest, QuantisationGivesDisparitySteps) {
   KinectNoise noise;
   noise.axial = false;
   noise.lateral = false;
-  const TransportBox box;
-  const compiler::TriangleMesh mesh = box.Mesh();
-  const Camera camera = Camera::KinectLookingDown(1.0);
+  const primitives::TransportBox box;
+  const compiler::TriangleMesh mesh = BoxMesh(box);
+  const PlacedCamera camera = PlacedCamera::KinectLookingDown(1.0);
   DepthImage clean;
   RenderDepth(camera, {RenderInstance{&mesh, Eigen::Isometry3d::Identity(), 0}}, &clean);
-  const std::vector<float> depth = ApplyKinectNoise(clean, camera, noise, 1);
-  const double bf = noise.baseline * camera.fx;
+  const std::vector<float> depth = ApplyKinectNoise(clean, camera.camera, noise, 1);
+  const double bf = noise.baseline * camera.camera.fx;
   for (size_t i = 0; i < depth.size(); i += 97) {
     if (!std::isfinite(depth[i])) continue;
     const double steps = bf / depth[i] / noise.subpixel;  // disparity in subpixel units: a whole number
@@ -142,7 +144,7 @@ TEST(NoiseTest, QuantisationGivesDisparitySteps) {
 
 // A synthetic reading: depth `z` everywhere, one incidence for all pixels.
 DepthImage Uniform(double z, double incidence_deg) {
-  const Camera c;
+  const primitives::Camera c;
   DepthImage img;
   img.width = c.width;
   img.height = c.height;
@@ -159,7 +161,7 @@ double MissingShare(const std::vector<float>& depth, size_t from, size_t to) {
 }
 
 TEST(NoiseTest, MissingReturnsRiseWithTheGrazingAngle) {
-  const Camera c;
+  const primitives::Camera c;
   const size_t n = size_t(c.width) * c.height;
   EXPECT_EQ(MissingShare(ApplyKinectNoise(Uniform(1.0, 0), c, KinectNoise{}, 1), 0, n), 0.0);
   EXPECT_NEAR(MissingShare(ApplyKinectNoise(Uniform(1.0, 77.5), c, KinectNoise{}, 1), 0, n), 0.5, 0.02);
@@ -167,7 +169,7 @@ TEST(NoiseTest, MissingReturnsRiseWithTheGrazingAngle) {
 }
 
 TEST(NoiseTest, MissingReturnsOnTheFarSideOfADepthJump) {
-  const Camera c;
+  const primitives::Camera c;
   DepthImage img = Uniform(1.0, 0);
   for (int v = 0; v < c.height; ++v)
     for (int u = 0; u < c.width / 2; ++u) img.depth[size_t(v) * c.width + u] = 0.9f;  // a near left half
@@ -187,14 +189,14 @@ TEST(NoiseTest, MissingReturnsOnTheFarSideOfADepthJump) {
 }
 
 TEST(NoiseTest, OffSwitchGivesTheCleanDepth) {
-  const TransportBox box;
-  const compiler::TriangleMesh mesh = box.Mesh();
-  const Camera camera = Camera::KinectLookingDown(1.0);
+  const primitives::TransportBox box;
+  const compiler::TriangleMesh mesh = BoxMesh(box);
+  const PlacedCamera camera = PlacedCamera::KinectLookingDown(1.0);
   DepthImage clean;
   RenderDepth(camera, {RenderInstance{&mesh, Eigen::Isometry3d::Identity(), 0}}, &clean);
   KinectNoise off;
   off.enabled = false;
-  const std::vector<float> exact = ApplyKinectNoise(clean, camera, off, 3);
+  const std::vector<float> exact = ApplyKinectNoise(clean, camera.camera, off, 3);
   for (size_t i = 0; i < exact.size(); ++i) {
     if (std::isfinite(clean.depth[i])) {
       EXPECT_EQ(exact[i], clean.depth[i]);
@@ -236,7 +238,7 @@ std::string Slurp(const std::string& path) {
 }
 
 TEST(SceneTest, SameSeedGivesByteIdenticalFiles) {
-  const Camera camera = Camera::KinectLookingDown(1.0);
+  const PlacedCamera camera = PlacedCamera::KinectLookingDown(1.0);
   std::vector<std::string> dirs;
   for (int run = 0; run < 2; ++run) {
     const auto scene = Scene::Create(Mixed(5, 2));
@@ -259,7 +261,7 @@ TEST(SceneTest, TruthDescribesWhatTheSensorSees) {
   const auto scene = Scene::Create(Mixed(7, 2));
   KinectNoise off;
   off.enabled = false;
-  const Scan scan = RenderScan(*scene, Camera::KinectLookingDown(1.0), off, 1);
+  const Scan scan = RenderScan(*scene, PlacedCamera::KinectLookingDown(1.0), off, 1);
   ASSERT_EQ(scan.truth.size(), scene->objects().size());
   for (const Scan::Truth& t : scan.truth) {
     EXPECT_GE(t.visible_fraction, 0.0);
@@ -270,12 +272,12 @@ TEST(SceneTest, TruthDescribesWhatTheSensorSees) {
     EXPECT_EQ(size_t(t.visible_points), pixels);
   }
   // Points of the organized scan back-project along their pixel's ray.
-  const Camera& c = scan.camera;
+  const primitives::Camera& c = scan.camera.camera;
   for (size_t i = 0; i < scan.depth.size(); i += 1013) {
     if (!std::isfinite(scan.depth[i])) continue;
     const int u = int(i % size_t(c.width)), v = int(i / size_t(c.width));
-    const Eigen::Vector3d p_W =
-        c.X_WC * Eigen::Vector3d((u - c.cx) * scan.depth[i] / c.fx, (v - c.cy) * scan.depth[i] / c.fy, scan.depth[i]);
+    const Eigen::Vector3d p_W = scan.camera.X_WC * Eigen::Vector3d((u - c.cx) * scan.depth[i] / c.fx,
+                                                                   (v - c.cy) * scan.depth[i] / c.fy, scan.depth[i]);
     if (scan.clean.label[i] == 0 && std::abs(p_W.x()) < 0.29 && std::abs(p_W.y()) < 0.19 && p_W.z() < 0.001) {
       EXPECT_NEAR(p_W.z(), 0.0, 1e-4);  // the floor
     }
@@ -288,7 +290,7 @@ TEST(SceneTest, RemovedObjectLeavesAndTheRestResettle) {
   scene->Remove(0);
   scene->Settle();
   EXPECT_TRUE(scene->last_settle().at_rest);
-  const Scan scan = RenderScan(*scene, Camera::KinectLookingDown(1.0), KinectNoise{}, 2);
+  const Scan scan = RenderScan(*scene, PlacedCamera::KinectLookingDown(1.0), KinectNoise{}, 2);
   EXPECT_EQ(scan.truth.size(), n - 1);
   EXPECT_EQ(std::count(scan.clean.label.begin(), scan.clean.label.end(), uint16_t(1)), 0);
   for (size_t i = 1; i < n; ++i)
@@ -334,7 +336,7 @@ TEST(SceneTest, BadInputsAreOneLineErrors) {
   EXPECT_NE(CreateError(r).find("request fewer objects"), std::string::npos);
   // An output directory that cannot be made.
   const auto scene = Scene::Create(Mixed(9, 1));
-  const Scan scan = RenderScan(*scene, Camera::KinectLookingDown(1.0), KinectNoise{}, 1);
+  const Scan scan = RenderScan(*scene, PlacedCamera::KinectLookingDown(1.0), KinectNoise{}, 1);
   EXPECT_THROW(WriteScanFiles("/proc/graspdb_cannot_write_here", scan), SimError);
 }
 

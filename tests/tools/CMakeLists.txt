@@ -31,6 +31,15 @@ foreach(case ${rt_cases})
   set_tests_properties(grasprt_cli.${case} PROPERTIES LABELS tools TIMEOUT 120)
 endforeach()
 
+# What the three tools share: --help with units and defaults, --version,
+# --key=value, one line naming a bad option or value.
+foreach(case help_everywhere version_everywhere key_value_form bad_value_names_the_option)
+  add_test(NAME cli.${case}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_common_test.sh ${case} $<TARGET_FILE:graspc> $<TARGET_FILE:grasprt>
+            $<TARGET_FILE:graspsim> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/common_${case})
+  set_tests_properties(cli.${case} PROPERTIES LABELS tools TIMEOUT 120)
+endforeach()
+
 # The HTML reports: opened in headless Chromium (skipped, exit 77, only where
 # it is not installed), deterministic, bad input, progress only on a terminal.
 set(report_cases model_in_browser pick_in_browser clear_in_browser deterministic bad_artifact unwritable

@@ -31,9 +31,11 @@ dump_stable)
 dump_json)
   compile_box
   run 0 "$graspc" dump --json box.graspdb
+  validate artifact_dump out.txt
   python3 - out.txt <<'PY' || fail "JSON contract"
 import json, sys
 j = json.load(open(sys.argv[1]))
+assert j["format"] == "graspdb.artifact_dump/1.0" and j["artifact_version"] == "1.0"
 assert j["meta"]["name"] == "box"
 assert all(p["type"] in ("plane", "cylinder", "sphere") for p in j["primitives"])
 assert len(j["grasps"]) > 0
@@ -98,7 +100,7 @@ wrong_units)
   one_line_error "wrong units?"
   ;;
 malformed_gripper)
-  printf '{"format": "graspdb-gripper/1", "name": "g", ' >g.json
+  printf '{"format": "graspdb.gripper/1.0", "name": "g", ' >g.json
   run 2 "$graspc" compile "$models/box.obj" --gripper g.json -o x.graspdb
   one_line_error "g.json: malformed gripper file"
   sed 's/"clearance"/"clearence"/' "$gripper" >typo.json
@@ -160,9 +162,18 @@ write_failure_keeps_outputs)
   ;;
 bad_option)
   run 2 "$graspc" compile "$models/box.obj" --gripper "$gripper" -o x.graspdb --samples many
-  one_line_error "--samples expects a number"
+  one_line_error "--samples: expects a whole number, got 'many'"
+  run 2 "$graspc" compile "$models/box.obj" --gripper "$gripper" -o x.graspdb --samples=10
+  one_line_error "--samples: expects a whole number in [1000, 5000000]"
+  run 2 "$graspc" compile "$models/box.obj" --gripper "$gripper" -o x.graspdb --units mm --scale 0.001
+  one_line_error "excludes"
+  run 2 "$graspc" compile "$models/box.obj" --gripper "$gripper" -o x.graspdb --frobnicate
+  one_line_error "--frobnicate"
+  run 2 "$graspc" compile "$models/box.obj" -o x.graspdb
+  one_line_error "--gripper is required"
   run 2 "$graspc" frobnicate
-  grep -q "unknown command" err.txt || fail "$(cat err.txt)"
+  one_line_error "unknown command 'frobnicate'"
+  [[ -e x.graspdb ]] && fail "a bad command line wrote an artifact"
   ;;
 build_catalog)
   # The output directory and its parents are created (a fresh checkout has no out/).

@@ -18,11 +18,14 @@ detect_contract)
   run 0 "$grasprt" "${detect_args[@]}" --scan s/scan.pcd -o r.json --background bg.pcd
   grep -q "^detect: 3 objects" out.txt || fail "summary line: $(cat out.txt)"
   [[ -s err.txt ]] && fail "stderr not empty: $(cat err.txt)"
+  validate recognition r.json
+  validate truth s/truth.json
   python3 - r.json s/truth.json bg.pcd <<'PY' || fail "result.json contract"
 import json, math, sys
 r, t = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
-assert set(r) == {"objects", "background_points", "timings_ms"}, r.keys()
-assert set(r["timings_ms"]) == {"preprocess", "primitives", "graph", "matching", "verification", "icp", "total"}
+assert next(iter(r)) == "format" and r["format"] == "graspdb.recognition/1.0", r["format"]
+assert r["status"] == "ok" and r["message"] == ""
+assert r["timings"]["total_s"] >= r["timings"]["preprocess_s"] > 0
 assert [o["rank"] for o in r["objects"]] == list(range(1, len(r["objects"]) + 1))
 for o in r["objects"]:
     X = o["X_WO"]
@@ -53,6 +56,7 @@ assert a['objects'] == b['objects'] and a['background_points'] == b['background_
 primitives_db)
   scene
   run 0 "$grasprt" primitives --db "$db/dumbbell.graspdb" --scan s/scan.pcd -o p.json
+  validate primitives p.json
   python3 - p.json "$db/dumbbell.graspdb.txt" <<'PY' || fail "prims.json contract"
 import json, sys
 p = json.load(open(sys.argv[1]))["primitives"]
@@ -173,37 +177,44 @@ bad_option)
   one_line_error "MIN:MAX"
   run 2 "$grasprt" primitives --scan x.pcd -o p.json --radius-range 0.1:0.05
   one_line_error "MIN < MAX"
+  run 2 "$grasprt" primitives --scan x.pcd -o p.json --radius-range 0.01:0.05 --db "$db/can.graspdb"
+  one_line_error "excludes"
+  run 2 "$grasprt" detect --db "$db/can.graspdb" --scan x.pcd -o r.json --deadline-ms=-5
+  one_line_error "--deadline-ms"
   run 2 "$grasprt" detect --db "$db/can.graspdb" --scan x.pcd
   one_line_error "-o"
   run 2 "$grasprt" teleport
   grep -q "unknown command" err.txt || fail "unknown command: $(cat err.txt)"
   run 0 "$grasprt" --help
   grep -q "detect" out.txt || fail "--help does not list detect"
+  run 2 "$grasprt"
+  one_line_error "subcommand is required"
   ;;
 pick_contract)
   scene
   run 0 "$grasprt" pick --db "$db/dumbbell.graspdb" --db "$db/pipe_tee.graspdb" --scan s/scan.pcd \
     --robot "$src/models/robots/iiwa14_graspdb.urdf" --world "$src/models/worlds/box_side.json" -o p.json
   grep -q "^pick: ok" out.txt || fail "summary line: $(cat out.txt)"
+  validate pick p.json
   python3 - p.json <<'PY' || fail "pick.json contract"
 import json, sys
 p = json.load(open(sys.argv[1]))
-for k in ("status", "reason", "object", "grasp", "segments", "gripper", "arm", "candidates", "timings_ms"):
-    assert k in p, k
-assert p["status"] == "ok" and p["reason"] == ""
-assert set(p["grasp"]) >= {"X_WG", "X_WPre", "width", "score"}
-assert set(p["candidates"]) >= {"total", "from_below", "height_map", "ik", "planning"}
-assert set(p["timings_ms"]) == {"recognition", "selection", "ik", "planning", "total"}
+assert next(iter(p)) == "format" and p["format"] == "graspdb.pick/1.0"
+assert p["status"] == "ok" and p["message"] == ""
+assert set(p["frames"]) == {"W", "O", "G", "Pre"}
 assert [s["name"] for s in p["segments"]] == ["over_box", "to_pregrasp", "approach", "lift", "retreat"]
+assert sorted(p["planning_order"]) == sorted(["over_box", "to_pregrasp", "approach"])
 for s in p["segments"]:
-    assert all(len(q) == 7 for q in s["joints"]) and len(s["t"]) == len(s["joints"])
-    assert s["t"] == sorted(s["t"])
+    assert all(len(q) == 7 for q in s["joints"]) and len(s["t_s"]) == len(s["joints"])
+    assert s["t_s"] == sorted(s["t_s"])
 # One clock: segments back to back or later, the gripper closing at the grasp.
 for a, b in zip(p["segments"], p["segments"][1:]):
-    assert b["start"] >= a["start"] + a["t"][-1] - 1e-9
+    assert b["start_s"] >= a["start_s"] + a["t_s"][-1] - 1e-9
 assert [e["command"] for e in p["gripper"]] == ["open", "close", "open"]
 approach = p["segments"][2]
-assert abs(p["gripper"][1]["t"] - (approach["start"] + approach["t"][-1])) < 1e-9
+assert abs(p["gripper"][1]["t_s"] - (approach["start_s"] + approach["t_s"][-1])) < 1e-9
+t = p["timings"]
+assert t["total_s"] >= t["recognition_s"] > 0 and t["total_s"] < 60, t
 assert abs(p["gripper"][1]["width"] - p["grasp"]["width"]) < 1e-12
 assert p["arm"] == 0
 # Segments join up.
@@ -226,38 +237,46 @@ assert a['grasp'] == b['grasp'] and a['segments'] == b['segments'] and a['candid
 pick_no_grasp)
   scene
   # A world with the robot 3 m away: nothing is reachable, which is an outcome, not an error.
-  echo '{"format": "graspdb-world/1", "robot_base": {"xyz": [0, -3.0, 0]}}' > far.json
+  echo '{"format": "graspdb.world/1.0", "robot_base": {"xyz": [0, -3.0, 0]}}' > far.json
   run 1 "$grasprt" pick --db "$db/pipe_tee.graspdb" --scan s/scan.pcd --robot "$src/models/robots/iiwa14_graspdb.urdf" \
     --world far.json -o p.json
   python3 -c "
 import json, sys
 p = json.load(open(sys.argv[1]))
-assert p['status'] == 'no_feasible_grasp' and p['reason'] and p['segments'] == [] and p['grasp'] is None" p.json \
+assert p['status'] == 'no_feasible_grasp' and p['message'] and p['segments'] == [] and p['grasp'] is None" p.json \
     || fail "no-grasp result: $(cat p.json)"
+  validate pick p.json
   ;;
 pick_bad_inputs)
   scene
   args=(pick --db "$db/pipe_tee.graspdb" --scan s/scan.pcd -o p.json)
   run 2 "$grasprt" "${args[@]}"
-  one_line_error "needs --robot"
+  one_line_error "--robot is required"
   echo '<robot name="x"><link name="a"/>' > bad.urdf
   run 2 "$grasprt" "${args[@]}" --robot bad.urdf
   one_line_error "not a valid URDF"
   run 2 "$grasprt" "${args[@]}" --robot missing.urdf
   one_line_error "cannot read robot description"
-  echo '{"format": "graspdb-world/1", "q_start": [0, 0]}' > w.json
+  echo '{"format": "graspdb.world/1.0", "q_start": [0, 0]}' > w.json
   run 2 "$grasprt" "${args[@]}" --robot "$src/models/robots/iiwa14_graspdb.urdf" --world w.json
   one_line_error "7 joint values"
-  echo '{"format": "graspdb-world/1", "units": "mm"}' > mm.json
+  echo '{"format": "graspdb.world/1.0", "units": "mm"}' > mm.json
   run 2 "$grasprt" "${args[@]}" --robot "$src/models/robots/iiwa14_graspdb.urdf" --world mm.json
   one_line_error "units"
   run 2 "$grasprt" "${args[@]}" --robot "$src/models/robots/iiwa14_graspdb.urdf" --planner prm
-  one_line_error "--planner expects"
+  one_line_error "--planner: expects lbkpiece|rrtconnect, got 'prm'"
   run 2 "$grasprt" "${args[@]}" --robot "$src/models/robots/iiwa14_graspdb.urdf" --seed -4
-  one_line_error "--seed expects"
+  one_line_error "--seed: expects a whole number in [0, 4294967295]"
+  # The spelling before the versioning rule is read as 1.0; a newer minor or another major is refused.
   echo '{"format": "graspdb-world/1", "box": 3}' > nb.json
   run 2 "$grasprt" "${args[@]}" --robot "$src/models/robots/iiwa14_graspdb.urdf" --world nb.json
   one_line_error "box must be an object"
+  echo '{"format": "graspdb.world/1.1"}' > newer.json
+  run 2 "$grasprt" "${args[@]}" --robot "$src/models/robots/iiwa14_graspdb.urdf" --world newer.json
+  one_line_error "graspdb.world/1.1"
+  echo '{"format": "graspdb.world/2.0"}' > major.json
+  run 2 "$grasprt" "${args[@]}" --robot "$src/models/robots/iiwa14_graspdb.urdf" --world major.json
+  one_line_error "incompatible"
   python3 - s/scan.pcd nv.pcd <<'PY'
 import sys
 data = open(sys.argv[1], "rb").read()
@@ -275,7 +294,8 @@ slim)
   for lib in assimp graspdb_compiler graspdb_sim mujoco; do
     grep -q "$lib" <<<"$deps" && fail "grasprt links $lib: $(grep "$lib" <<<"$deps")"
   done
-  grep -q graspdb_runtime <<<"$deps" || fail "grasprt does not link the runtime?"
+  grep -q graspdb_recognition <<<"$deps" && grep -q graspdb_grasping <<<"$deps" ||
+    fail "grasprt does not link the runtime (recognition, grasping)?"
   ;;
 *) fail "unknown case" ;;
 esac

@@ -13,6 +13,7 @@ scene_files)
   for f in scan.pcd truth.json depth.png labels.png; do [[ -s a/$f ]] || fail "missing a/$f"; done
   head -c 200 a/scan.pcd | grep -q "^WIDTH 640" || fail "not an organized 640-wide PCD"
   head -c 200 a/scan.pcd | grep -q "^VIEWPOINT 0 0 1 0 1 0 0" || fail "VIEWPOINT is not the sensor pose"
+  validate truth a/truth.json
   python3 - a/truth.json <<'PY' || fail "truth.json contract"
 import json, sys
 j = json.load(open(sys.argv[1]))
@@ -61,6 +62,7 @@ unwritable_output)
 clear_tables)
   run 0 "$graspsim" clear --objects pipe_tee:2 --runs 1 --seed 3 -o c
   [[ -s c/table.md && -s c/table.json ]] || fail "no tables"
+  validate clear_table c/table.json
   grep -q "^| 1 | 2 |" c/table.md || fail "table.md row: $(cat c/table.md)"
   python3 - c/table.json <<'PY' || fail "table.json contract: $(cat c/table.json)"
 import json, sys
@@ -99,7 +101,7 @@ clear_bad_options)
   run 2 "$graspsim" clear --objects pipe_tee:2 -o c --planner prm
   one_line_error "--planner"
   run 2 "$graspsim" clear --objects pipe_tee:2 -o c --execute fiat
-  one_line_error "--execute expects physics or teleport"
+  one_line_error "--execute: expects physics|teleport, got 'fiat'"
   run 2 "$graspsim" clear --objects pipe_tee:2 -o c --object-error 3
   one_line_error "--object-error expects MM,DEG"
   run 2 "$graspsim" clear --objects pipe_tee:2 -o c --camera-error 3,90
@@ -109,7 +111,7 @@ clear_bad_options)
   ;;
 bad_option)
   run 2 "$graspsim" scene --objects can:1 -o x --noise maybe
-  one_line_error "--noise expects on or off"
+  one_line_error "--noise: expects on|off, got 'maybe'"
   run 2 "$graspsim" scene --objects can:1 -o x --camera-height 9
   one_line_error "--camera-height"
   ;;

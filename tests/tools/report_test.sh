@@ -134,7 +134,7 @@ bad_artifact)
   one_line_error "truncated.graspdb"
   [[ -e r.html ]] && fail "a report was written for a bad artifact"
   run 2 "$graspc" report "$db/can.graspdb"
-  one_line_error "-o OUT.html"
+  one_line_error "--output is required"
   ;;
 unwritable)
   run 2 "$graspc" report "$db/can.graspdb" -o /proc/graspdb/r.html

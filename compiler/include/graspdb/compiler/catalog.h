@@ -5,7 +5,12 @@
 #include <string>
 #include <vector>
 
+#include "graspdb/schema/file_format.h"
+
 namespace graspdb::compiler {
+
+// The catalogue file this graspdb reads (docs/FILES.md).
+inline const schema::FileFormat kCatalogFormat{"catalog", 1, 0};
 
 struct CatalogEntry {
   std::string name;

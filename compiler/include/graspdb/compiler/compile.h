@@ -8,8 +8,8 @@
 #include "graspdb/compiler/grasps.h"
 #include "graspdb/compiler/mesh.h"
 #include "graspdb/compiler/symmetry.h"
-#include "graspdb/runtime/point_set.h"
-#include "graspdb/runtime/primitive_detection.h"
+#include "graspdb/primitives/point_set.h"
+#include "graspdb/primitives/primitive_detection.h"
 #include "graspdb/schema/types.h"
 
 namespace graspdb::compiler {
@@ -72,10 +72,10 @@ struct ModelPrimitives {
   std::vector<Primitive> primitives;
   std::vector<std::vector<int>> supports;  // indices into `samples`
   std::vector<PrimitiveEdge> edges;
-  runtime::OrientedPoints samples;      // dense surface samples, O frame
-  runtime::DetectionOptions detection;  // with the epsilon finally used
-  double area = 0.0;                    // mesh surface area (m^2)
-  double diagonal = 0.0;                // bounding-box diagonal (m)
+  primitives::OrientedPoints samples;      // dense surface samples, O frame
+  primitives::DetectionOptions detection;  // with the epsilon finally used
+  double area = 0.0;                       // mesh surface area (m^2)
+  double diagonal = 0.0;                   // bounding-box diagonal (m)
 };
 ModelPrimitives DetectModelPrimitives(const TriangleMesh& mesh, const CompileOptions& options, CompileReport* report);
 

@@ -1,12 +1,16 @@
-// Reading a parallel-jaw gripper description (JSON, see
-// models/grippers/README.md for the fields).
+// Reading a parallel-jaw gripper description (JSON; docs/FILES.md lists the
+// fields).
 #pragma once
 
 #include <string>
 
+#include "graspdb/schema/file_format.h"
 #include "graspdb/schema/types.h"
 
 namespace graspdb::compiler {
+
+// The gripper file this graspdb reads (docs/FILES.md).
+inline const schema::FileFormat kGripperFormat{"gripper", 1, 0};
 
 // Parses and validates the file; throws CompileError naming `path` and the
 // offending field on any problem.

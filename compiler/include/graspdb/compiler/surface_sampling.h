@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "graspdb/compiler/mesh.h"
-#include "graspdb/runtime/point_set.h"
+#include "graspdb/primitives/point_set.h"
 #include "graspdb/schema/types.h"
 
 namespace graspdb::compiler {
@@ -15,11 +15,11 @@ namespace graspdb::compiler {
 // outward normal. Deterministic for a given seed (std::mt19937_64 with our
 // own conversion to doubles: the standard's distributions differ between
 // library implementations).
-runtime::OrientedPoints SampleSurface(const TriangleMesh& mesh, size_t count, uint64_t seed);
+primitives::OrientedPoints SampleSurface(const TriangleMesh& mesh, size_t count, uint64_t seed);
 
 // An even subset of about `count` of `points` (one per cell of a voxel grid
 // sized for that count), in a canonical order.
-std::vector<SurfaceSample> EvenSubset(const runtime::OrientedPoints& points, double surface_area, size_t count);
+std::vector<SurfaceSample> EvenSubset(const primitives::OrientedPoints& points, double surface_area, size_t count);
 
 // How far a tessellated surface may lie from the exact primitive it
 // approximates. A circle tessellated with facets whose normals differ by
@@ -37,6 +37,6 @@ MeshTolerances EstimateTolerances(const TriangleMesh& mesh, double crease_angle)
 // quadric fitted to each point's k nearest neighbours (a quadric absorbs the
 // curvature, so what remains is noise: scan noise on a scanned mesh, facet
 // steps on a tessellated one). Evaluated on about `probes` points.
-double EstimateRoughness(const runtime::OrientedPoints& points, size_t k, size_t probes);
+double EstimateRoughness(const primitives::OrientedPoints& points, size_t k, size_t probes);
 
 }  // namespace graspdb::compiler

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "graspdb/compiler/mesh_query.h"
-#include "graspdb/runtime/point_set.h"
+#include "graspdb/primitives/point_set.h"
 #include "graspdb/schema/types.h"
 
 namespace graspdb::compiler {
@@ -22,12 +22,12 @@ struct SymmetryOptions {
 // Continuous axes first, then discrete rotations (those about a continuous
 // axis are implied by it and left out; of several flips that differ only by
 // a rotation about a continuous axis, one is kept). All in the object frame.
-std::vector<Symmetry> FindSymmetries(const MeshQuery& surface, const runtime::OrientedPoints& samples,
+std::vector<Symmetry> FindSymmetries(const MeshQuery& surface, const primitives::OrientedPoints& samples,
                                      const std::vector<Primitive>& primitives, const SymmetryOptions& options);
 
 // RMS surface distance of the samples mapped by X_OO' if at least the
 // required share passes the checks; negative otherwise.
-double ConfirmSymmetry(const MeshQuery& surface, const runtime::OrientedPoints& samples, const Eigen::Isometry3d& X,
+double ConfirmSymmetry(const MeshQuery& surface, const primitives::OrientedPoints& samples, const Eigen::Isometry3d& X,
                        const SymmetryOptions& options);
 
 }  // namespace graspdb::compiler

@@ -6,26 +6,15 @@
 
 #include <vector>
 
-#include "graspdb/runtime/height_map.h"
-#include "graspdb/runtime/robot_model.h"
+#include "graspdb/grasping/height_map.h"
+#include "graspdb/grasping/robot_model.h"
 #include "graspdb/schema/types.h"
 
-namespace graspdb::runtime {
-
-// The transport box as the runtime knows it (DESIGN.md §3): floor top at
-// z = 0 in W, centred on the origin.
-struct BoxGeometry {
-  Eigen::Vector2d inner_size = Eigen::Vector2d(0.6, 0.4);
-  double wall_height = 0.2, wall_thickness = 0.01, floor_thickness = 0.01;
-  // Floor, four walls and the table top below them, as boxes in W.
-  std::vector<OrientedBox> Solids() const;
-  Eigen::AlignedBox2d InnerXY() const;
-  [[nodiscard]] bool IsValid(std::string* error) const;
-};
+namespace graspdb::grasping {
 
 // Exact tests between oriented boxes and spheres (grown by `margin`).
-bool BoxesOverlap(const OrientedBox& a, const OrientedBox& b, double margin);
-bool SphereOverlapsBox(const Eigen::Vector3d& center, double radius, const OrientedBox& box, double margin);
+bool BoxesOverlap(const primitives::OrientedBox& a, const primitives::OrientedBox& b, double margin);
+bool SphereOverlapsBox(const Eigen::Vector3d& center, double radius, const primitives::OrientedBox& box, double margin);
 
 struct CollisionCounters {
   long robot_checks = 0, gripper_checks = 0;
@@ -36,7 +25,7 @@ class CollisionWorld {
   // `robot` has its gripper attached; `X_WB` is its base in W. The map, the
   // target's grid and the robot must outlive this object.
   CollisionWorld(const RobotModel* robot, const Eigen::Isometry3d& X_WB, const HeightMap* map,
-                 std::vector<OrientedBox> solids_W, double margin);
+                 std::vector<primitives::OrientedBox> solids_W, double margin);
   // The target: its signed-distance grid at X_WO.
   void SetTarget(const DistanceGridView& grid, const Eigen::Isometry3d& X_WO);
 
@@ -54,7 +43,7 @@ class CollisionWorld {
   const CollisionCounters& counters() const { return counters_; }
 
  private:
-  bool BoxHitsEnvironment(const OrientedBox& box_W, bool check_target) const;
+  bool BoxHitsEnvironment(const primitives::OrientedBox& box_W, bool check_target) const;
   bool SphereHitsEnvironment(const Eigen::Vector3d& c_W, double r, bool check_target) const;
   // A lower bound on the distance from p_O to the target's surface
   // (negative inside), valid outside its grid too.
@@ -63,7 +52,7 @@ class CollisionWorld {
   const RobotModel* robot_;
   Eigen::Isometry3d X_WB_;
   const HeightMap* map_;
-  std::vector<OrientedBox> solids_W_;
+  std::vector<primitives::OrientedBox> solids_W_;
   double margin_;
   bool has_target_ = false;
   DistanceGridView target_grid_;
@@ -72,4 +61,4 @@ class CollisionWorld {
   mutable std::vector<Eigen::Isometry3d> X_BL_;  // scratch
 };
 
-}  // namespace graspdb::runtime
+}  // namespace graspdb::grasping

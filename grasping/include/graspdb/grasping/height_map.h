@@ -14,7 +14,9 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-namespace graspdb::runtime {
+#include "graspdb/primitives/transport_box.h"
+
+namespace graspdb::grasping {
 
 struct HeightMapOptions {
   int cells = 64;              // M, a multiple of 4 and >= 8
@@ -25,12 +27,6 @@ struct HeightMapOptions {
   int unknown_neighbourhood = 2;
 
   [[nodiscard]] bool IsValid(std::string* error) const;
-};
-
-// An oriented box in the world frame (a gripper part or a link's bound).
-struct OrientedBox {
-  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();  // box centre and axes in W
-  Eigen::Vector3d half_extents = Eigen::Vector3d::Zero();
 };
 
 class HeightMap {
@@ -69,7 +65,7 @@ class HeightMap {
   // Does anything mapped reach into the box (grown by `margin`)? Each column
   // is tested at its cell centre with the box grown by half the cell's
   // diagonal, so the margin grows with the level's cell size.
-  bool Collides(const OrientedBox& box_W, double margin) const;
+  bool Collides(const primitives::OrientedBox& box_W, double margin) const;
   // Does anything mapped reach into the sphere (grown by `margin`)? Exact for
   // the map's cells: a cell's height is compared with the sphere's lowest
   // point over that cell.
@@ -90,4 +86,4 @@ class HeightMap {
   double max_height_ = kFree;
 };
 
-}  // namespace graspdb::runtime
+}  // namespace graspdb::grasping

@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "graspdb/runtime/robot_model.h"
+#include "graspdb/grasping/robot_model.h"
 
-namespace graspdb::runtime {
+namespace graspdb::grasping {
 
 struct IkOptions {
   int max_iterations = 200;
@@ -23,13 +23,20 @@ struct IkOptions {
   [[nodiscard]] bool IsValid(std::string* error) const;
 };
 
+enum class IkStatus {
+  kOk,
+  kNotConverged,  // no seed reached the pose within the tolerances and iterations
+  kRejected,      // solutions were found, but none within the limits that the caller's check accepted
+};
+const char* IkStatusToString(IkStatus status);
+
 struct IkResult {
-  bool ok = false;
-  JointVector q;
+  IkStatus status = IkStatus::kNotConverged;
+  JointVector q;       // rad: the solution, or the last iterate
   int iterations = 0;  // in all attempts
   int attempts = 0;    // seeds tried
   double position_error = 0, angle_error = 0;
-  explicit operator bool() const { return ok; }
+  explicit operator bool() const { return status == IkStatus::kOk; }
 };
 
 // One solve from `seed` for the TCP pose X_BG (robot base frame B).
@@ -41,4 +48,4 @@ IkResult SolveIk(const RobotModel& robot, const Eigen::Isometry3d& X_BG, const J
 IkResult SolveIkFromSeeds(const RobotModel& robot, const Eigen::Isometry3d& X_BG, const std::vector<JointVector>& seeds,
                           const IkOptions& options, const std::function<bool(const JointVector&)>& accept);
 
-}  // namespace graspdb::runtime
+}  // namespace graspdb::grasping

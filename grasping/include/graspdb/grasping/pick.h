@@ -10,19 +10,19 @@
 #include <string>
 #include <vector>
 
-#include "graspdb/runtime/collision_world.h"
-#include "graspdb/runtime/database.h"
-#include "graspdb/runtime/inverse_kinematics.h"
-#include "graspdb/runtime/reach_planning.h"
-#include "graspdb/runtime/recognition.h"
-#include "graspdb/runtime/scan.h"
+#include "graspdb/grasping/collision_world.h"
+#include "graspdb/grasping/inverse_kinematics.h"
+#include "graspdb/grasping/reach_planning.h"
+#include "graspdb/recognition/database.h"
+#include "graspdb/recognition/recognition.h"
+#include "graspdb/recognition/scan_cloud.h"
 
-namespace graspdb::runtime {
+namespace graspdb::grasping {
 
 // Where the robot stands and where it starts.
 struct PickWorld {
   Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();  // robot base in W
-  BoxGeometry box;
+  primitives::TransportBox box;
   JointVector q_start;
   // The "over the box" waypoint: the TCP this high above the box floor's
   // centre (m), pointing down.
@@ -60,11 +60,20 @@ struct PickOptions {
   // about 3 sigma of the Kinect's depth noise at 1 m. The box itself is
   // checked as exact geometry.
   double box_point_distance = 0.007;
-  // A grasp may be backed off along its approach by up to this (m, and at
-  // most half the pad length less 5 mm) when its fingertips would touch
-  // what lies under the object.
+  // A grasp may be backed off along its approach by up to this (m), in steps
+  // of grasp_retreat_step (m), when its fingertips would touch what lies
+  // under the object: the same grasp as long as the contact stays on the
+  // pads, at least pad_contact_margin (m) from their end, so by at most half
+  // the pad length less that margin.
   double max_grasp_retreat = 0.012;
-  int max_planned = 12;              // candidates tried by the planner before giving up
+  double grasp_retreat_step = 0.004;
+  double pad_contact_margin = 0.005;
+  // Each grasp is also tried turned about every continuous symmetry axis of
+  // its object, at this many even turns (the object's pose about such an
+  // axis is arbitrary, so its grasps are too); discrete symmetries give one
+  // copy per symmetric pose.
+  int continuous_symmetry_copies = 4;
+  int max_planned = 12;  // candidates tried by the planner before giving up
   // Approach with the jaws wide open where the height map allows it (else
   // grasp width + the gripper's clearance).
   bool open_wide = true;
@@ -75,10 +84,14 @@ struct PickOptions {
   double lift_height = 0.10;
   double carry_clearance = 0.03;
   double place_clearance = 0.01;
+  // Turns about the vertical tried in order for putting the object down,
+  // when the first has no collision-free IK or plan (rad): any turn puts it
+  // down as well.
+  std::vector<double> place_turns = {0.0, M_PI / 2, -M_PI / 2, M_PI, M_PI / 4, -M_PI / 4, 3 * M_PI / 4, -3 * M_PI / 4};
   // The plan waits this long after each gripper command (s), and holds the
   // lifted object at least min_hold_time (s) before it lets go.
   double gripper_dwell = 0.5;
-  double min_hold_time = 2.5;  // the simulator judges 2 s: half a second to spare
+  double min_hold_time = 2.5;        // the simulator judges 2 s: half a second to spare
   bool fixed_segment_order = false;  // ablation: plan in path order, not by failure probability
   uint32_t seed = 1;
   [[nodiscard]] bool IsValid(std::string* error) const;
@@ -97,12 +110,12 @@ struct PickWorkspace {
 // first (with recognition_options) and returns them in
 // PickResult::recognition.
 struct PickRequest {
-  std::vector<const Database*> databases;  // as given to recognition (indices match)
-  const ScanCloud* scan = nullptr;         // the cloud in C and its VIEWPOINT X_WC
-  const RecognitionResult* recognition = nullptr;  // optional: objects already recognised in `scan`
-  RecognitionOptions recognition_options;          // when Pick recognises them itself
-  RecognitionWorkspace* recognition_workspace = nullptr;  // optional
-  const RobotModel* robot = nullptr;  // the arm; Pick mounts the artifact's gripper
+  std::vector<const recognition::Database*> databases;                 // as given to recognition (indices match)
+  const recognition::ScanCloud* scan = nullptr;                        // the cloud in C and its VIEWPOINT X_WC
+  const recognition::RecognitionResult* recognition = nullptr;         // optional: objects already recognised in `scan`
+  recognition::RecognitionOptions recognition_options;                 // when Pick recognises them itself
+  recognition::RecognitionWorkspace* recognition_workspace = nullptr;  // optional
+  const RobotModel* robot = nullptr;                                   // the arm; Pick mounts the artifact's gripper
   PickWorld world;
   PickOptions options;
   SegmentFailureModel* failure_model = nullptr;  // optional, kept by the caller across picks
@@ -110,6 +123,11 @@ struct PickRequest {
   std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
   std::function<void(const std::string&)> log;
 };
+
+// The stages that prune grasp candidates, in the order they run (tests of
+// increasing cost).
+enum class PickStage { kFromBelow, kHeightMap, kIk, kPlanning };
+const char* PickStageToString(PickStage stage);  // "from_below", "height_map", "ik", "planning"
 
 struct GraspCandidate {
   std::size_t object = 0;  // index into RecognitionResult::objects
@@ -122,8 +140,7 @@ struct GraspCandidate {
   double opening = 0;  // m between the jaws on the approach (set by the height-map stage)
   double retreat = 0;  // m backed off along the approach from the stored grasp
   int object_rank = 0;
-  // "", or the stage that removed it: from_below, height_map, ik, planning.
-  std::string removed_by;
+  std::optional<PickStage> removed_by;  // the stage that removed it; empty while it survives
 };
 
 // What each stage removed. Objects are evaluated lazily in rank order, so
@@ -132,29 +149,32 @@ struct CandidateCounts {
   int total = 0, from_below = 0, height_map = 0, ik = 0, planning = 0, not_evaluated = 0;
 };
 
-// A gripper command on the plan's clock: "open" to `width` (m between the
-// jaws), or "close" on an object `width` wide (the jaws press on until the
+enum class GripperCommand { kOpen, kClose };
+const char* GripperCommandToString(GripperCommand command);  // "open", "close"
+
+// A gripper command on the plan's clock: open to `width` (m between the
+// jaws), or close on an object `width` wide (the jaws press on until the
 // gripper's force limit).
 struct GripperEvent {
   double t = 0;  // s from the plan's start
-  std::string command;
-  double width = 0;
+  GripperCommand command = GripperCommand::kOpen;
+  double width = 0;  // m
 };
 
 enum class PickStatus { kOk, kNoObjects, kNoFeasibleGrasp, kTimeout, kInvalidRequest };
 const char* PickStatusToString(PickStatus status);
 
-// ms. collision_free: to the first candidate (in rank order) clear of the
-// height map and the box; selection: to the first through IK as well.
+// Seconds. collision_free: to the first candidate (in rank order) clear of
+// the height map and the box; selection: to the first through IK as well.
 struct PickTimings {
-  double collision_free = 0, selection = 0, ik = 0, planning = 0, total = 0;
+  double collision_free_s = 0, selection_s = 0, ik_s = 0, planning_s = 0, total_s = 0;
 };
 
 struct PickResult {
   PickStatus status = PickStatus::kOk;
-  std::string reason;
-  int object = -1;  // index into RecognitionResult::objects
-  int arm = 0;      // 0: the world's arm; 1: its second_arm
+  std::string message;  // why, unless kOk
+  int object = -1;      // index into RecognitionResult::objects
+  int arm = 0;          // 0: the world's arm; 1: its second_arm
   GraspCandidate grasp;
   // The over-the-box waypoint, pre-grasp, grasp, lifted and put-down configurations.
   JointVector q_over, q_pregrasp, q_grasp, q_lift, q_place;
@@ -162,14 +182,14 @@ struct PickResult {
   // with its start on the plan's clock; the gripper commands between them.
   std::vector<TimedPath> segments;
   std::vector<GripperEvent> gripper;
-  std::vector<std::string> planning_order;
+  std::vector<Segment> planning_order;  // the order the approach's segments were planned in
   CandidateCounts candidates;
   std::vector<GraspCandidate> all_candidates;  // every candidate with its fate
   PickTimings timings;
   // The recognition Pick ran itself (when the request brought none):
   // `object` indexes its objects.
-  RecognitionResult recognition;
-  double recognition_ms = 0;
+  recognition::RecognitionResult recognition;
+  double recognition_s = 0;
   explicit operator bool() const { return status == PickStatus::kOk; }
 };
 
@@ -179,22 +199,11 @@ PickResult Pick(const PickRequest& request);
 // inside, from every scan point (W) but the object's own (its support and
 // every point within options.own_point_distance of its placed surface) and
 // the box's (within options.box_point_distance of its solids).
-HeightMap TargetHeightMap(const std::vector<Eigen::Vector3f>& points_W, const RecognizedObject& object,
-                          const Database& database, const PickWorld& world, const PickOptions& options,
+HeightMap TargetHeightMap(const std::vector<Eigen::Vector3f>& points_W, const recognition::RecognizedObject& object,
+                          const recognition::Database& database, const PickWorld& world, const PickOptions& options,
                           std::vector<char>* own_scratch);
 
 // The scan's points in W (NaN stays NaN), into `points_W`.
-void WorldPoints(const ScanCloud& scan, std::vector<Eigen::Vector3f>* points_W);
+void WorldPoints(const recognition::ScanCloud& scan, std::vector<Eigen::Vector3f>* points_W);
 
-}  // namespace graspdb::runtime
-
-namespace graspdb::runtime {
-
-// Reads a world file (JSON, "graspdb-world/1"): {"robot_base": {"xyz", "rpy"},
-// "box": {"inner_size", "wall_height", "wall_thickness", "floor_thickness"},
-// "q_start": [...], "over_box_height", "place": {"xyz"}, "second_arm":
-// {"robot_base", "q_start", "place"}}; absent keys keep the defaults of
-// DefaultPickWorld(dof). Unknown keys and wrong types are errors.
-[[nodiscard]] bool ParsePickWorld(const std::string& json_text, int dof, PickWorld* world, std::string* error);
-
-}  // namespace graspdb::runtime
+}  // namespace graspdb::grasping

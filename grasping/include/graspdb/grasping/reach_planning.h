@@ -10,14 +10,20 @@
 #include <string>
 #include <vector>
 
-#include "graspdb/runtime/collision_world.h"
-#include "graspdb/runtime/inverse_kinematics.h"
+#include "graspdb/grasping/collision_world.h"
+#include "graspdb/grasping/inverse_kinematics.h"
 
-namespace graspdb::runtime {
+namespace graspdb::grasping {
 
 enum class PlannerKind { kLbkpiece, kRrtConnect };
-const char* PlannerKindToString(PlannerKind kind);
+const char* PlannerKindToString(PlannerKind kind);  // "lbkpiece", "rrtconnect"
 bool StringToPlannerKind(const std::string& text, PlannerKind* kind);
+
+// The segments of a pick's plan, in path order: to the waypoint over the
+// box, to the pre-grasp, the straight approach to the grasp, the lift out of
+// the pile, and the carry to the place and down onto the table.
+enum class Segment { kOverBox, kToPregrasp, kApproach, kLift, kRetreat };
+const char* SegmentToString(Segment segment);  // "over_box", "to_pregrasp", "approach", "lift", "retreat"
 
 struct PlanningOptions {
   PlannerKind planner = PlannerKind::kLbkpiece;
@@ -43,10 +49,10 @@ struct PlanningOptions {
 
 // A joint path with the time (s, from the segment's start) of each waypoint.
 struct TimedPath {
-  std::string name;
-  std::vector<JointVector> joints;
-  std::vector<double> times;
-  double start = 0;  // s: when the segment begins on its plan's clock
+  Segment segment = Segment::kOverBox;
+  std::vector<JointVector> joints;  // rad
+  std::vector<double> times;        // s from the segment's start
+  double start = 0;                 // s: when the segment begins on its plan's clock
   double duration() const { return times.empty() ? 0.0 : times.back(); }
 };
 
@@ -70,24 +76,36 @@ bool SeedOmplOnce(uint32_t seed);
 class SegmentFailureModel {
  public:
   SegmentFailureModel();
-  double Probability(const std::string& segment) const;
-  void Record(const std::string& segment, bool failed);
-  // Segment names, most likely to fail first (ties by name).
-  std::vector<std::string> Order(std::vector<std::string> segments) const;
+  double Probability(Segment segment) const;
+  void Record(Segment segment, bool failed);
+  // The segments, most likely to fail first (ties by name).
+  std::vector<Segment> Order(std::vector<Segment> segments) const;
 
  private:
   struct Counts {
     double prior = 0.1, weight = 4.0;
     int trials = 0, failures = 0;
   };
-  std::map<std::string, Counts> counts_;
+  std::map<Segment, Counts> counts_;
 };
 
+enum class SegmentStatus {
+  kOk,
+  kStartInCollision,  // the segment's first configuration collides
+  kGoalInCollision,   // its last one does
+  kNoPath,            // the planner found none within its time and iteration limits
+  kOutOfReach,        // the straight line leaves the arm's reach or joint limits
+  kJointJump,         // the straight line needs a jump between neighbouring IK solutions
+  kInCollision,       // the straight line collides
+};
+const char* SegmentStatusToString(SegmentStatus status);
+
 struct SegmentOutcome {
-  bool ok = false;
-  std::string reason;
-  double milliseconds = 0;
+  SegmentStatus status = SegmentStatus::kOk;
+  std::string message;  // why, unless kOk
+  double seconds = 0;   // planning time
   TimedPath path;
+  explicit operator bool() const { return status == SegmentStatus::kOk; }
 };
 
 // Plans segments in one collision world (one target, one gripper opening).
@@ -97,11 +115,11 @@ class ReachPlanner {
   ~ReachPlanner();
   // Joint space, from q_from to q_to, with the whole arm checked (the
   // gripper may not touch the target).
-  SegmentOutcome PlanJoint(const std::string& name, const JointVector& q_from, const JointVector& q_to,
+  SegmentOutcome PlanJoint(Segment segment, const JointVector& q_from, const JointVector& q_to,
                            std::chrono::steady_clock::time_point deadline);
   // The TCP on the straight line from its pose at q_from to X_BG_to (base
   // frame B), the gripper allowed to touch the target.
-  SegmentOutcome PlanLine(const std::string& name, const JointVector& q_from, const Eigen::Isometry3d& X_BG_to,
+  SegmentOutcome PlanLine(Segment segment, const JointVector& q_from, const Eigen::Isometry3d& X_BG_to,
                           const IkOptions& ik);
   // Dense check of a joint path: each step moves no collision point more
   // than options.max_link_step.
@@ -115,4 +133,4 @@ class ReachPlanner {
   std::unique_ptr<Ompl> ompl_;
 };
 
-}  // namespace graspdb::runtime
+}  // namespace graspdb::grasping

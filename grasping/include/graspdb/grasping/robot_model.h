@@ -13,7 +13,7 @@
 
 #include "graspdb/schema/types.h"
 
-namespace graspdb::runtime {
+namespace graspdb::grasping {
 
 using JointVector = Eigen::Matrix<double, Eigen::Dynamic, 1>;
 
@@ -46,6 +46,14 @@ struct RobotModelOptions {
   // Spacing of the spheres that cover cylinders and boxes (m); smaller is
   // tighter and slower.
   double sphere_spacing = 0.04;
+  // URDF has no acceleration limits: each joint is assumed to reach its
+  // velocity limit within this time (s).
+  double acceleration_time = 0.25;
+  // Links whose covering spheres come this close (m) in the zero
+  // configuration and in every one of always_close_samples random ones are
+  // "always close" and not checked against each other, as an SRDF would list.
+  double always_close_distance = 0.02;
+  int always_close_samples = 500;
 };
 
 class RobotModel {
@@ -131,4 +139,4 @@ class RobotModel {
 // inside one), at most `spacing` apart along its long axis.
 std::vector<CollisionSphere> CoverWithSpheres(const CollisionShape& shape, double spacing);
 
-}  // namespace graspdb::runtime
+}  // namespace graspdb::grasping

@@ -19,7 +19,7 @@
 #include <pcl/register_point_struct.h>
 #include <Eigen/Core>
 
-namespace graspdb::runtime::detail {
+namespace graspdb::detail {
 
 struct EIGEN_ALIGN16 Point {
   PCL_ADD_POINT4D;
@@ -37,9 +37,9 @@ struct EIGEN_ALIGN16 PointWithNormal {
   PCL_MAKE_ALIGNED_OPERATOR_NEW
 };
 
-}  // namespace graspdb::runtime::detail
+}  // namespace graspdb::detail
 
-POINT_CLOUD_REGISTER_POINT_STRUCT(graspdb::runtime::detail::Point, (float, x, x)(float, y, y)(float, z, z))
-POINT_CLOUD_REGISTER_POINT_STRUCT(graspdb::runtime::detail::PointWithNormal,
+POINT_CLOUD_REGISTER_POINT_STRUCT(graspdb::detail::Point, (float, x, x)(float, y, y)(float, z, z))
+POINT_CLOUD_REGISTER_POINT_STRUCT(graspdb::detail::PointWithNormal,
                                   (float, x, x)(float, y, y)(float, z, z)(float, normal_x, normal_x)(
                                       float, normal_y, normal_y)(float, normal_z, normal_z))

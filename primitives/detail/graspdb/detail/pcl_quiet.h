@@ -7,7 +7,7 @@
 
 #include <pcl/console/print.h>
 
-namespace graspdb::runtime::detail {
+namespace graspdb::detail {
 
 class ScopedPclQuiet {
  public:
@@ -22,4 +22,4 @@ class ScopedPclQuiet {
   pcl::console::VERBOSITY_LEVEL saved_;
 };
 
-}  // namespace graspdb::runtime::detail
+}  // namespace graspdb::detail

@@ -8,7 +8,7 @@
 
 #include <Eigen/Core>
 
-namespace graspdb::runtime {
+namespace graspdb::primitives {
 
 struct OrientedPoints {
   std::vector<Eigen::Vector3f> positions;
@@ -18,4 +18,4 @@ struct OrientedPoints {
   bool empty() const { return positions.empty(); }
 };
 
-}  // namespace graspdb::runtime
+}  // namespace graspdb::primitives

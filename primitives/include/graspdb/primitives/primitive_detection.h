@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
-#include "graspdb/runtime/point_set.h"
+#include "graspdb/primitives/point_set.h"
 #include "graspdb/schema/types.h"
 
-namespace graspdb::runtime {
+namespace graspdb::primitives {
 
 struct DetectionOptions {
   // Largest point-to-surface distance of an inlier (m). Required: derive it
@@ -92,4 +92,4 @@ void ComputeExtent(const OrientedPoints& points, const std::vector<int>& support
 // Point-to-surface distance of `p` from the primitive's infinite surface.
 double SurfaceDistance(const Primitive& primitive, const Eigen::Vector3d& p);
 
-}  // namespace graspdb::runtime
+}  // namespace graspdb::primitives

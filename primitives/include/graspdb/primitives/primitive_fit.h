@@ -7,7 +7,7 @@
 
 #include <Eigen/Core>
 
-namespace graspdb::runtime {
+namespace graspdb::primitives {
 
 struct PlaneFit {
   Eigen::Vector3d point = Eigen::Vector3d::Zero();    // centroid of the points
@@ -38,4 +38,4 @@ CylinderFit FitCylinder(const std::vector<Eigen::Vector3d>& points, const Cylind
                         double fixed_radius = 0.0);
 SphereFit FitSphere(const std::vector<Eigen::Vector3d>& points, const SphereFit& initial, double fixed_radius = 0.0);
 
-}  // namespace graspdb::runtime
+}  // namespace graspdb::primitives

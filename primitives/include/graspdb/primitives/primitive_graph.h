@@ -6,10 +6,10 @@
 #include <cstdint>
 #include <vector>
 
-#include "graspdb/runtime/point_set.h"
+#include "graspdb/primitives/point_set.h"
 #include "graspdb/schema/types.h"
 
-namespace graspdb::runtime {
+namespace graspdb::primitives {
 
 struct GraphOptions {
   // Two primitives are neighbours when some support points of both lie
@@ -31,4 +31,4 @@ std::vector<PrimitiveEdge> BuildPrimitiveGraph(const std::vector<Primitive>& pri
                                                const std::vector<std::vector<int>>& supports,
                                                const OrientedPoints& points, const GraphOptions& options);
 
-}  // namespace graspdb::runtime
+}  // namespace graspdb::primitives

@@ -8,7 +8,7 @@
 
 #include "graspdb/schema/reader.h"
 
-namespace graspdb::runtime {
+namespace graspdb::recognition {
 
 class Database {
  public:
@@ -28,4 +28,4 @@ class Database {
   std::shared_ptr<const schema::MappedArtifact> mapped_;
 };
 
-}  // namespace graspdb::runtime
+}  // namespace graspdb::recognition

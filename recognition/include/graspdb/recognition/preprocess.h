@@ -9,10 +9,10 @@
 
 #include <Eigen/Geometry>
 
-#include "graspdb/runtime/point_set.h"
-#include "graspdb/runtime/scan.h"
+#include "graspdb/primitives/point_set.h"
+#include "graspdb/recognition/scan_cloud.h"
 
-namespace graspdb::runtime {
+namespace graspdb::recognition {
 
 struct PreprocessOptions {
   // Keep points inside this box of the world frame (default: the transport
@@ -33,7 +33,7 @@ struct PreprocessOptions {
 // Points with unit normals (pointing towards the sensor) in the world frame,
 // each remembering its index in the scan.
 struct PreparedCloud {
-  OrientedPoints points_W;
+  primitives::OrientedPoints points_W;
   std::vector<int> source;
 };
 
@@ -57,4 +57,4 @@ class PreprocessWorkspace {
 PreparedCloud Preprocess(const ScanCloud& scan, const PreprocessOptions& options,
                          PreprocessWorkspace* workspace = nullptr);
 
-}  // namespace graspdb::runtime
+}  // namespace graspdb::recognition

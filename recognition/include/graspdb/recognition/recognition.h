@@ -10,37 +10,98 @@
 #include <string>
 #include <vector>
 
-#include "graspdb/runtime/database.h"
-#include "graspdb/runtime/preprocess.h"
-#include "graspdb/runtime/primitive_detection.h"
-#include "graspdb/runtime/scan.h"
+#include "graspdb/primitives/primitive_detection.h"
+#include "graspdb/recognition/database.h"
+#include "graspdb/recognition/preprocess.h"
+#include "graspdb/recognition/scan_cloud.h"
 
-namespace graspdb::runtime {
+namespace graspdb::recognition {
 
 struct RecognitionOptions {
   PreprocessOptions preprocess;
-  // Efficient RANSAC on the scan. epsilon <= 0 derives it from the Kinect
-  // noise model at the scene's median depth: 2 sigma(z) + 1 mm.
+
+  // Primitive detection (Efficient RANSAC with the models' radii). The
+  // inlier band `epsilon` (m); <= 0 derives it from the Kinect noise model
+  // at the scene's median depth: epsilon_sigmas sigma(z) + epsilon_extra.
   double epsilon = -1.0;
-  double normal_angle = 18.0 * M_PI / 180.0;
-  double cluster_epsilon = 0.012;  // m
-  std::size_t min_points = 40;
-  double radius_tolerance = 0.004;  // a sample pair may miss a model radius by this (m)
+  double epsilon_sigmas = 2.0;                // sigma(z) in the derived band: two hold 95 % of the noise
+  double epsilon_extra = 0.001;               // m added to it: quantisation and fit error on top of the noise
+  double normal_angle = 18.0 * M_PI / 180.0;  // rad between a point's normal and the surface's
+  double cluster_epsilon = 0.012;             // m: points closer are connected (3 px at 1 m, stride 2)
+  std::size_t min_points = 40;                // smallest support of a scene primitive
+  double radius_tolerance = 0.004;            // m a sample pair may miss a model radius by
+  // RANSAC's chance of missing the largest remaining shape: 5 %, not the
+  // compiler's 1 %, as a scan has many candidates and a deadline.
+  double ransac_probability = 0.05;
+  double merge_distance_epsilons = 2.0;     // fragments within this many epsilon are one primitive
+  double merge_angle = 5.0 * M_PI / 180.0;  // rad: ... and within this angle
+  double same_radius = 5e-4;                // m: two models' radii this close are one radius to detect
+
+  // The scene graph: primitives whose supports come this close are
+  // neighbours (m; a scan's edges are ragged, so wider than the compiler's
+  // 5 mm), and directions this close to parallel count as parallel (rad).
+  double adjacency_distance = 0.015;
+  double parallel_angle = 5.0 * M_PI / 180.0;
+
   // Matching: attribute tolerances of graph edges (1 sigma of the score).
-  double angle_sigma = 8.0 * M_PI / 180.0;
-  double distance_sigma = 0.006;  // m
-  // Verification: depth agreement of a model surface sample with the scan
-  // (tau = 3 sigma(z) + tau_extra), and what a confirmed pose needs.
-  double tau_extra = 0.004;        // m
-  double min_overlap = 0.55;       // share of visible model samples the scan confirms
-  double max_free_space = 0.12;    // share where the scan sees through the model
-  double max_inside = 0.05;        // share of supporting scan points inside the model
-  int min_supported_samples = 25;  // confirmed samples, absolute
-  double max_penetration = 0.03;   // share of model samples inside an accepted object
-  // ICP (PCL point-to-plane) on the supporting points.
+  double angle_sigma = 8.0 * M_PI / 180.0;  // rad
+  double distance_sigma = 0.006;            // m
+
+  // Verification against the depth image: a model surface sample agrees
+  // with the scan when their depths differ by at most tau = tau_sigmas
+  // sigma(z) + tau_extra.
+  double tau_sigmas = 3.0;
+  double tau_extra = 0.004;  // m: pose error a hypothesis may still have before ICP
+  // Samples whose normal is within this cosine of perpendicular to the ray
+  // are grazing: no evidence either way (0.1: 84 degrees).
+  double facing_cosine = 0.1;
+  // px: a sample is seen through only if every pixel this close sees past
+  // it; Kinect's lateral noise moves silhouettes by a pixel or so.
+  int silhouette_slack_px = 1;
+  // The finer depth residual that picks the better of two nearly right
+  // poses counts a sample's misfit up to this many sigma(z).
+  double residual_cap_sigmas = 3.0;
+
+  // What a confirmed pose needs.
+  double min_overlap = 0.55;         // share of visible model samples the scan confirms
+  double max_free_space = 0.12;      // share where the scan sees through the model
+  double max_inside = 0.05;          // share of supporting scan points inside the model
+  int min_supported_samples = 25;    // confirmed samples, absolute
+  double max_penetration = 0.03;     // share of model samples inside an accepted object ...
+  double penetration_depth = 0.003;  // m: ... by more than this
+  // With a world frame, a pose whose samples reach more than
+  // workspace_slack (m) through the box's floor or walls is refused when
+  // more than max_outside of them do; up to rescue_max_outside, a pose of
+  // several primitives gets one ICP run to fix a tilted axis first.
+  double workspace_slack = 0.008;
+  double max_outside = 0.01;
+  double rescue_max_outside = 0.1;
+  // Only hypotheses close to acceptance get an ICP run: overlap at least
+  // refine_overlap_factor min_overlap, free space at most
+  // refine_free_space_factor max_free_space.
+  double refine_overlap_factor = 0.8;
+  double refine_free_space_factor = 1.5;
+  // Where two models fit the same points, the one explaining more of the
+  // scan wins: each visible sample the scan does not confirm costs this many
+  // confirmed ones in a hypothesis' value.
+  double unexplained_cost = 4.0;
+  // A hypothesis whose confirmed points are more than max_taken_share
+  // owned by accepted objects is a duplicate or a rival of one; a point near
+  // a contact stays the owner's unless the hypothesis' surface is nearer by
+  // owner_margin (m).
+  double max_taken_share = 0.3;
+  double owner_margin = 0.002;
+
+  // ICP (PCL point-to-plane) of the scan points on the placed surface.
   int icp_iterations = 10;
-  double icp_max_distance = 0.008;  // m
-  uint32_t seed = 1;
+  double icp_max_distance = 0.008;  // m: correspondences further apart are dropped
+  double icp_gate_factor = 1.5;     // scan points further than this many icp_max_distance from the surface take no part
+  double search_margin = 0.01;      // m beyond a model's bounding radius that ICP and the support look at
+  // ICP's pose is kept unless its verification score falls by more than
+  // this (or its depth residual grows): ICP fits points, not free space.
+  double icp_score_slack = 0.02;
+
+  uint32_t seed = 1;               // of RANSAC (reseeded every call)
   bool report_candidates = false;  // fill RecognitionResult::candidates (for diagnosis)
 
   [[nodiscard]] bool IsValid(std::string* error) const;
@@ -49,10 +110,10 @@ struct RecognitionOptions {
 struct RecognitionRequest {
   std::vector<const Database*> databases;  // the models to look for
   const ScanCloud* scan = nullptr;
-  // Optional: the camera's intrinsics, when the cloud comes with its depth
-  // image. Otherwise they are estimated from an organized cloud, or
-  // assumed Kinect v1 for an unorganized one.
-  const CameraIntrinsics* intrinsics = nullptr;
+  // Optional: the camera's intrinsics (its pose is the scan's X_WC), when
+  // the cloud comes with its depth image. Otherwise they are estimated from
+  // an organized cloud, or assumed Kinect v1 for an unorganized one.
+  const primitives::Camera* camera = nullptr;
   RecognitionOptions options;
   std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
   std::function<void(const std::string&)> log;  // progress and warnings; may be empty
@@ -68,6 +129,20 @@ struct RecognizedObject {
   std::vector<int> support;                                // indices into the scan
 };
 
+// What became of a verified hypothesis: accepted, or the test that refused it.
+enum class HypothesisOutcome {
+  kAccepted,
+  kTooFarToRefine,       // far from acceptance already: not worth an ICP run
+  kPointsTaken,          // its confirmed points belong to an accepted object
+  kLowOverlap,           // too little of its visible surface confirmed, after ICP
+  kSeenThrough,          // the sensor sees through where it would be solid
+  kPointsInside,         // scan points lie inside it
+  kTooFewSamples,        // too few confirmed surface samples
+  kPointsTakenAfterIcp,  // after ICP, its points belong to an accepted object
+  kPenetrates,           // it passes through an accepted object
+};
+const char* HypothesisOutcomeToString(HypothesisOutcome outcome);
+
 // What became of one verified hypothesis (RecognitionOptions::report_candidates).
 struct CandidateReport {
   std::size_t database = 0;
@@ -76,22 +151,23 @@ struct CandidateReport {
   double overlap = 0, free_space = 0, inside = 0;
   int supported = 0;
   std::size_t primitives = 0;  // matched scene primitives
-  std::string outcome;         // "accepted", or why not
+  HypothesisOutcome outcome = HypothesisOutcome::kAccepted;
 };
 
 enum class RecognitionStatus { kOk, kTimeout, kInvalidRequest, kNoPoints };
 const char* RecognitionStatusToString(RecognitionStatus status);
 
+// Seconds spent in each step of Recognize.
 struct RecognitionTimings {
-  double preprocess = 0, primitives = 0, graph = 0, matching = 0, verification = 0, icp = 0, total = 0;  // ms
+  double preprocess_s = 0, primitives_s = 0, graph_s = 0, matching_s = 0, verification_s = 0, icp_s = 0, total_s = 0;
 };
 
 struct RecognitionResult {
   RecognitionStatus status = RecognitionStatus::kOk;
-  std::string message;                              // why, unless kOk
-  std::vector<RecognizedObject> objects;            // by rank
-  std::vector<int> background;                      // scan points (valid) that support no object
-  std::vector<DetectedPrimitive> scene_primitives;  // in W; supports index the scan
+  std::string message;                                          // why, unless kOk
+  std::vector<RecognizedObject> objects;                        // by rank
+  std::vector<int> background;                                  // scan points (valid) that support no object
+  std::vector<primitives::DetectedPrimitive> scene_primitives;  // in W; supports index the scan
   std::vector<PrimitiveEdge> scene_edges;
   std::size_t hypotheses = 0;               // poses verified
   std::vector<CandidateReport> candidates;  // best pose of each hypothesis, if asked for
@@ -119,12 +195,13 @@ struct PrimitivesRequest {
   double min_radius = 0.01, max_radius = 0.10;
 };
 struct PrimitivesResult {
-  std::vector<DetectedPrimitive> primitives;  // in W; supports index the scan
-  std::string message;
-  bool ok = true;
-  double milliseconds = 0;            // in all
-  double detection_milliseconds = 0;  // the detection alone, without preprocessing
+  RecognitionStatus status = RecognitionStatus::kOk;  // kInvalidRequest, kNoPoints, or kOk
+  std::string message;  // why, unless kOk; else a warning (e.g. nothing in the workspace) or empty
+  std::vector<primitives::DetectedPrimitive> primitives;  // in W; supports index the scan
+  double total_s = 0;                                     // in all
+  double detection_s = 0;                                 // the detection alone, without preprocessing
+  explicit operator bool() const { return status == RecognitionStatus::kOk; }
 };
 PrimitivesResult DetectScanPrimitives(const PrimitivesRequest& request);
 
-}  // namespace graspdb::runtime
+}  // namespace graspdb::recognition

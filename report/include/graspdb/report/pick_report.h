@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "graspdb/grasping/pick.h"
 #include "graspdb/report/html_report.h"
-#include "graspdb/runtime/pick.h"
 
 namespace graspdb::report {
 
@@ -17,8 +17,8 @@ namespace graspdb::report {
 // request's scan, databases, robot, world and options (its recognition, or
 // the pick's own when the pick recognised), and the result.
 struct PickReportInput {
-  const runtime::PickRequest* request = nullptr;
-  const runtime::PickResult* pick = nullptr;
+  const grasping::PickRequest* request = nullptr;
+  const grasping::PickResult* pick = nullptr;
   std::size_t max_points = 60000;  // scan points drawn, thinned evenly beyond this
   double frame_rate = 25;          // animation frames per second of the plan
   bool draw_from_below = true;     // the candidates removed first (most of them; their layer starts hidden)

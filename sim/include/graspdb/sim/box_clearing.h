@@ -12,8 +12,8 @@
 #include <utility>
 #include <vector>
 
-#include "graspdb/report/html_report.h"
-#include "graspdb/runtime/pick.h"
+#include "graspdb/grasping/pick.h"
+#include "graspdb/schema/file_format.h"
 #include "graspdb/sim/pick_execution.h"
 #include "graspdb/sim/scene.h"
 
@@ -40,8 +40,8 @@ struct ClearAttempt {
   int objects = 0;           // in the box when the run began
   int present_after = 0;     // in the box after this attempt
   std::string outcome;       // "held and carried out", "grasp failed: ...", "colliding plan (...)", ...
-  const runtime::PickRequest* request = nullptr;
-  const runtime::PickResult* pick = nullptr;
+  const grasping::PickRequest* request = nullptr;
+  const grasping::PickResult* pick = nullptr;
 };
 
 struct ClearRequest {
@@ -50,12 +50,12 @@ struct ClearRequest {
   uint64_t seed = 3;
   std::string catalog;
   ModelLibrary* library = nullptr;
-  std::map<std::string, const runtime::Database*> databases;  // by model name
-  const runtime::RobotModel* robot = nullptr;
-  runtime::PickWorld world;
-  runtime::PickOptions pick;
-  runtime::RecognitionOptions recognition;
-  Camera camera = Camera::KinectLookingDown(1.0);
+  std::map<std::string, const recognition::Database*> databases;  // by model name
+  const grasping::RobotModel* robot = nullptr;
+  grasping::PickWorld world;
+  grasping::PickOptions pick;
+  recognition::RecognitionOptions recognition;
+  PlacedCamera camera = PlacedCamera::KinectLookingDown(1.0);
   // If set, the scan of each run's last, failed pick goes to DIR/run_N/.
   std::string failure_dir;
   double match_distance = 0.02;  // m: a detection or pick is of a true object this close (same model)
@@ -105,12 +105,18 @@ ClearReport ClearBoxes(const ClearRequest& request);
 // The Table-1-style rows, one per run, and the summary sentence under them:
 // what ClearTableMarkdown prints and the HTML report shows.
 struct ClearTable {
-  report::Table table;
+  std::string title;
+  std::vector<std::string> columns;
+  std::vector<std::vector<std::string>> rows;
   std::string summary;
 };
 ClearTable MakeClearTable(const ClearReport& report);
 
-// The Table-1-style table, and the JSON of every run with a summary.
+inline const schema::FileFormat kClearTableFormat{"clear_table", 1, 0};
+
+// The Table-1-style table, and the JSON of every run with a summary
+// (table.json: "format", "objects", "execute", "errors", "runs", "summary";
+// times in seconds, *_s).
 std::string ClearTableMarkdown(const ClearReport& report);
 std::string ClearTableJson(const ClearReport& report);
 

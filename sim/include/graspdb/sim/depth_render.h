@@ -31,6 +31,6 @@ struct DepthImage {
 inline constexpr uint16_t kNoLabel = 0xFFFF;
 
 // Renders the instances from `camera`. A reusable `image` avoids allocation.
-void RenderDepth(const Camera& camera, const std::vector<RenderInstance>& instances, DepthImage* image);
+void RenderDepth(const PlacedCamera& camera, const std::vector<RenderInstance>& instances, DepthImage* image);
 
 }  // namespace graspdb::sim

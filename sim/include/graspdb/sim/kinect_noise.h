@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "graspdb/runtime/scan.h"
+#include "graspdb/primitives/camera.h"
 #include "graspdb/sim/depth_render.h"
 
 namespace graspdb::sim {
@@ -36,14 +36,14 @@ struct KinectNoise {
   // Outside this range the sensor reports nothing (m).
   double min_range = 0.4, max_range = 4.0;
 
-  static double AxialSigma(double z) { return runtime::KinectAxialSigma(z); }  // the runtime's model
+  static double AxialSigma(double z) { return primitives::KinectAxialSigma(z); }  // the runtime's model
   // The depth step of one quantum of disparity at depth z.
   double QuantizationStep(double z, double fx) const { return z * z * subpixel / (baseline * fx); }
 };
 
 // The sensor's reading of a clean render: depth per pixel (NaN: no return).
 // Deterministic for a given seed.
-std::vector<float> ApplyKinectNoise(const DepthImage& clean, const Camera& camera, const KinectNoise& noise,
+std::vector<float> ApplyKinectNoise(const DepthImage& clean, const primitives::Camera& camera, const KinectNoise& noise,
                                     uint64_t seed);
 
 }  // namespace graspdb::sim

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "graspdb/runtime/reach_planning.h"
+#include "graspdb/grasping/reach_planning.h"
 #include "graspdb/sim/scene.h"
 
 namespace graspdb::sim {
@@ -26,8 +26,8 @@ struct MotionCheckResult {
 // the gripper as grasped at the end of the approach: the gripper may touch
 // it, the arm may not; lifted off the pile it may touch what it rested on,
 // carried ("retreat") it may touch nothing. Nothing else may touch anything.
-MotionCheckResult CheckMotion(const Scene& scene, int target, const runtime::RobotModel& robot,
-                              const Eigen::Isometry3d& X_WB, const std::vector<runtime::TimedPath>& segments,
+MotionCheckResult CheckMotion(const Scene& scene, int target, const grasping::RobotModel& robot,
+                              const Eigen::Isometry3d& X_WB, const std::vector<grasping::TimedPath>& segments,
                               double max_step = 0.01);
 
 // The arm's links (not the gripper, which the physics simulates) against
@@ -35,10 +35,10 @@ MotionCheckResult CheckMotion(const Scene& scene, int target, const runtime::Rob
 // execution checks at every step. The scene and robot must outlive it.
 class ArmContactCheck {
  public:
-  ArmContactCheck(const Scene& scene, const runtime::RobotModel& robot, const Eigen::Isometry3d& X_WB);
+  ArmContactCheck(const Scene& scene, const grasping::RobotModel& robot, const Eigen::Isometry3d& X_WB);
   ~ArmContactCheck();
   // "link vs what" for the first contact at q, or "".
-  std::string Contact(const runtime::JointVector& q);
+  std::string Contact(const grasping::JointVector& q);
 
  private:
   struct Impl;

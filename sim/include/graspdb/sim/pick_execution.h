@@ -3,13 +3,13 @@
 // fingers close with contact physics and a force limit, and the result is
 // judged on the simulated truth. The arm itself is not simulated: it is
 // checked kinematically against the true geometry at every step (see
-// docs/SIMULATION.md for why).
+// docs/SIMULATOR.md for why).
 #pragma once
 
 #include <string>
 #include <vector>
 
-#include "graspdb/runtime/pick.h"
+#include "graspdb/grasping/pick.h"
 #include "graspdb/sim/scene.h"
 
 namespace graspdb::sim {
@@ -21,22 +21,33 @@ struct ExecutionOptions {
   // The close command aims this far (m, per jaw) inside the object's width,
   // so the servo presses on at its force limit.
   double squeeze = 0.01;
-  double release_settle = 0.5;  // s of physics after letting go, before the gripper leaves
+  double release_settle = 0.5;   // s of physics after letting go, before the gripper leaves
   double arm_check_step = 0.01;  // m of TCP travel between kinematic checks of the arm
   double contact_gap = 0.02;     // s: a shorter break in the fingers' contact is not letting go
   [[nodiscard]] bool IsValid(std::string* error) const;
 };
 
+// How an executed pick ended, judged on the truth.
+enum class ExecutionStatus {
+  kHeld,           // lifted, held and carried out of the box as required
+  kArmTouched,     // the arm (not simulated) touched the scene's true geometry
+  kNotLifted,      // the object did not rise as far as ExecutionOptions::lift_required
+  kNotHeld,        // both fingers did not hold it for ExecutionOptions::hold_required
+  kNotCarriedOut,  // it did not end outside the box
+};
+const char* ExecutionStatusToString(ExecutionStatus status);
+
 struct ExecutionResult {
-  bool success = false;
-  std::string failure;  // why not (empty on success)
+  ExecutionStatus status = ExecutionStatus::kHeld;
+  std::string message;  // why not (empty on success)
   double lifted = 0;    // m the target rose by the end of the lift
   double held_s = 0;    // s both fingers held it without a break (see contact_gap), from the lift's end to the release
-  bool carried_out = false;      // let go outside the box
+  bool carried_out = false;       // let go outside the box
   std::vector<size_t> disturbed;  // other objects that moved more than options.disturbance
   std::vector<size_t> removed;    // objects outside the box afterwards, taken out of the scene (the target too)
   std::string arm_contact;        // the arm's first contact with the true geometry ("" if none)
   double simulated_s = 0, wall_s = 0;
+  explicit operator bool() const { return status == ExecutionStatus::kHeld; }
 };
 
 // Executes `pick` (its segments on their clock, with its gripper events)
@@ -45,8 +56,7 @@ struct ExecutionResult {
 // Afterwards the gripper is parked, the pile has re-settled, and objects
 // outside the box are removed. Throws SimError on a plan without the
 // segments and events a physical pick needs.
-ExecutionResult ExecutePick(Scene* scene, int target, const runtime::RobotModel& robot,
-                            const Eigen::Isometry3d& X_WB, const runtime::PickResult& pick,
-                            const ExecutionOptions& options = {});
+ExecutionResult ExecutePick(Scene* scene, int target, const grasping::RobotModel& robot, const Eigen::Isometry3d& X_WB,
+                            const grasping::PickResult& pick, const ExecutionOptions& options = {});
 
 }  // namespace graspdb::sim

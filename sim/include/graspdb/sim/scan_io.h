@@ -4,17 +4,16 @@
 
 #include <string>
 
+#include "graspdb/schema/file_format.h"
 #include "graspdb/sim/scene.h"
 
 namespace graspdb::sim {
 
-// Organized width x height cloud of x y z in the camera frame C (NaN for no
-// return); VIEWPOINT is X_WC (translation, then quaternion w x y z). Binary
-// PCD written by PCL. Throws SimError.
-void WriteScanPcd(const std::string& path, const Scan& scan);
+inline const schema::FileFormat kTruthFormat{"truth", 1, 0};
 
-// {"camera": {width, height, fx, fy, cx, cy, X_WC}, "objects": [{model,
-// X_WO (4x4 row-major), visible_fraction, visible_points}]}.
+// truth.json: {"format", "frames", "camera": {width, height, fx, fy, cx, cy,
+// X_WC}, "objects": [{model, X_WO (4x4 row-major), visible_fraction,
+// visible_points}]}.
 std::string TruthJson(const Scan& scan);
 
 // depth.png: depth false-coloured (near red, far blue; no return black).
@@ -22,7 +21,9 @@ std::string TruthJson(const Scan& scan);
 std::string DepthPng(const Scan& scan);
 std::string LabelPng(const Scan& scan);
 
-// All four files into `directory` (created if missing), as one atomic group.
+// All four files into `directory` (created if missing), as one atomic group:
+// scan.pcd (organized binary PCD of x y z in the camera frame C, NaN for no
+// return, VIEWPOINT = X_WC), truth.json, depth.png and labels.png.
 void WriteScanFiles(const std::string& directory, const Scan& scan);
 
 // Creates `directory` if missing and checks it takes files, so a tool can

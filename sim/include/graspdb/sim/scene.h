@@ -9,7 +9,7 @@
 #include <utility>
 #include <vector>
 
-#include "graspdb/runtime/scan.h"
+#include "graspdb/recognition/scan_cloud.h"
 #include "graspdb/sim/depth_render.h"
 #include "graspdb/sim/kinect_noise.h"
 #include "graspdb/sim/object_model.h"
@@ -28,7 +28,7 @@ struct SceneRequest {
   double scale = 1.0;               // metres per unit of mesh paths
   std::string catalog;              // the model catalogue (models/objects/catalog.json)
   ModelLibrary* library = nullptr;  // optional: reuse models loaded for earlier scenes
-  TransportBox box;
+  primitives::TransportBox box;
   int max_objects = 60;
   // Objects are dropped over this share of the box's floor (centred); a
   // smaller area piles them onto each other.
@@ -66,7 +66,7 @@ class Scene {
   ~Scene();
 
   const std::vector<SceneObject>& objects() const { return objects_; }
-  const TransportBox& box() const { return box_; }
+  const primitives::TransportBox& box() const { return box_; }
   const SettleReport& last_settle() const { return last_settle_; }
 
   // Takes object i out of the box; call Settle() to let the rest move.
@@ -96,7 +96,7 @@ class Scene {
 
  private:
   Scene() = default;
-  TransportBox box_;
+  primitives::TransportBox box_;
   compiler::TriangleMesh box_mesh_;
   std::vector<SceneObject> objects_;
   std::unique_ptr<detail::Physics> physics_;
@@ -105,7 +105,7 @@ class Scene {
 
 // What the sensor saw, with ground truth per object.
 struct Scan {
-  Camera camera;
+  PlacedCamera camera;
   DepthImage clean;          // noise-free render with labels
   std::vector<float> depth;  // the sensor's reading (NaN: no return)
   struct Truth {
@@ -121,9 +121,9 @@ struct Scan {
   double truth_seconds = 0.0;   // visibility ground truth (one render per object)
 };
 
-Scan RenderScan(const Scene& scene, const Camera& camera, const KinectNoise& noise, uint64_t seed);
+Scan RenderScan(const Scene& scene, const PlacedCamera& camera, const KinectNoise& noise, uint64_t seed);
 
 // The rendered scan as the runtime's cloud (organized, in C, X_WC known).
-runtime::ScanCloud ToScanCloud(const Scan& scan);
+recognition::ScanCloud ToScanCloud(const Scan& scan);
 
 }  // namespace graspdb::sim

@@ -1,0 +1,43 @@
+// Point Cloud Data files (PCL's io, which pulls in VTK: kept out of the
+// runtime): scans in, scans and background clouds out. A PCD's VIEWPOINT is
+// the camera pose X_WC (translation, then quaternion w x y z).
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "graspdb/recognition/scan_cloud.h"
+
+namespace graspdb::io {
+
+enum class ScanStatus { kOk, kCannotRead, kEmpty, kNoValidPoints, kTooLarge };
+
+struct [[nodiscard]] ScanLoadResult {
+  ScanStatus status = ScanStatus::kOk;
+  std::string message;  // one line naming the file and the problem
+  std::string warning;  // e.g. no VIEWPOINT: identity assumed
+  explicit operator bool() const { return status == ScanStatus::kOk; }
+};
+
+struct ScanLoadOptions {
+  std::size_t max_points = 4000000;  // larger clouds are refused, not processed
+};
+
+// Reads a PCD file (x y z fields; organized or not; VIEWPOINT as X_WC).
+// PCL's reader does the parsing; graspdb validates what it returns.
+ScanLoadResult LoadScanPcd(const std::string& path, recognition::ScanCloud* scan, const ScanLoadOptions& options = {});
+
+// The bytes of a binary PCD of the scan: organized as it is, or, with
+// `indices`, those points as an unorganized cloud (ASCII when there are
+// none: PCL writes no empty binary cloud). False with `error` on failure.
+[[nodiscard]] bool ScanPcdBytes(const recognition::ScanCloud& scan, const std::vector<int>* indices, std::string* bytes,
+                                std::string* error);
+
+// ScanPcdBytes, written atomically: the whole scan, or the points `indices`
+// (e.g. the background that supports no object).
+[[nodiscard]] bool WriteScanPcd(const std::string& path, const recognition::ScanCloud& scan, std::string* error);
+[[nodiscard]] bool WritePointsPcd(const std::string& path, const recognition::ScanCloud& scan,
+                                  const std::vector<int>& indices, std::string* error);
+
+}  // namespace graspdb::io
