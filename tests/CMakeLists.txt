@@ -35,7 +35,7 @@ endfunction()
 
 graspdb_add_test(schema_test
   SOURCES schema/checksum_test.cc schema/format_test.cc schema/dump_test.cc schema/conformance_test.cc
-          schema/test_artifacts.cc
+          schema/file_format_test.cc schema/test_artifacts.cc
   LIBRARIES graspdb::schema
   LABELS core)
 
@@ -53,32 +53,40 @@ if(NOT GRASPDB_SCHEMA_ONLY)
 
   graspdb_add_test(compiler_test
     SOURCES compiler/mesh_test.cc compiler/gripper_test.cc compiler/compile_test.cc compiler/distance_grid_test.cc
-            compiler/test_meshes.cc
+            compiler/symmetry_grasps_test.cc compiler/test_meshes.cc
     LIBRARIES graspdb::compiler
     LABELS core)
   target_include_directories(compiler_test PRIVATE ${PROJECT_SOURCE_DIR}/models)
 
   # Height map, robot model, IK and collision: no simulator needed.
   graspdb_add_test(grasping_test
-    SOURCES grasping/height_map_test.cc grasping/robot_model_test.cc
+    SOURCES grasping/height_map_test.cc grasping/robot_model_test.cc grasping/reach_planning_test.cc
     LIBRARIES graspdb::grasping
     LABELS core)
+
+  # Recognition's parts: loading, preprocessing, matching (white box, so the
+  # private headers are visible).
+  graspdb_add_test(recognition_test
+    SOURCES recognition/database_test.cc recognition/preprocess_test.cc recognition/matching_test.cc
+    LIBRARIES graspdb::recognition
+    LABELS core)
+  target_include_directories(recognition_test PRIVATE ${PROJECT_SOURCE_DIR}/recognition/src)
 
   if(GRASPDB_BUILD_SIM)
     # Recognition end to end: simulated scans (graspdb::sim) of the shipped
     # artifacts, scored with the benchmark's own symmetric ADD.
-    graspdb_add_test(recognition_test
-      SOURCES recognition/database_test.cc recognition/recognition_test.cc
+    graspdb_add_test(recognition_scene_test
+      SOURCES recognition/recognition_test.cc
       LIBRARIES graspdb::recognition graspdb::sim
       LABELS core)
-    target_include_directories(recognition_test PRIVATE ${PROJECT_SOURCE_DIR}/bench)
+    target_include_directories(recognition_scene_test PRIVATE ${PROJECT_SOURCE_DIR}/bench)
 
     # Not under ASan (scripts/test.sh): there ASan reports a bad free inside
     # OMPL 1.5's own RealVectorRandomLinearProjectionEvaluator destructor, which
     # a minimal OMPL program under ASan does not show; valgrind finds no error
     # in its main case (PickTest.PlansAPickThatTheIndependentCheckConfirms).
     graspdb_add_test(pick_test
-      SOURCES grasping/pick_test.cc sim/pick_execution_test.cc
+      SOURCES grasping/pick_test.cc grasping/planner_test.cc sim/pick_execution_test.cc
       LIBRARIES graspdb::runtime graspdb::io graspdb::sim
       LABELS grasping)
 

@@ -10,6 +10,7 @@
 #include "codec.h"
 #include "graspdb/schema/checksum.h"
 #include "graspdb/schema/enum_names.h"
+#include "graspdb/schema/writer.h"
 #include "layout.h"
 
 namespace graspdb::schema {
@@ -29,6 +30,10 @@ std::string TagName(uint32_t tag) {
 }
 
 bool Finite(const Eigen::Vector3d& v) { return v.allFinite(); }
+
+// A value that must be positive stays so as the writer stores it (FORMAT.md
+// "Canonical values"): what the reader accepts, the writer can write again.
+bool StoredPositive(double v) { return std::isfinite(v) && CanonicalF64(v) > 0; }
 bool IsUnit(const Eigen::Vector3d& v, double tol = 1e-6) { return v.allFinite() && std::abs(v.norm() - 1.0) <= tol; }
 
 // A proper rigid transform: finite, orthonormal rotation with det +1.
@@ -199,7 +204,7 @@ LoadResult DecodePrimitives(const SectionRef& s, const SectionRef& poly, std::ve
     if (!(std::isfinite(p.area) && p.area >= 0) || !(std::isfinite(p.fit_rms) && p.fit_rms >= 0))
       return BadValue("primitive", i, "area and fit_rms must be finite and >= 0");
     const bool round = p.type != PrimitiveType::kPlane;
-    if (round && !(std::isfinite(p.radius) && p.radius > 0 && p.radius < 1e3))
+    if (round && !(StoredPositive(p.radius) && p.radius < 1e3))
       return BadValue("primitive", i, "radius must be in (0, 1000) m");
     if (!round && p.radius != 0) return BadValue("primitive", i, "a plane has radius 0");
     if (p.type == PrimitiveType::kSphere) {
@@ -210,7 +215,7 @@ LoadResult DecodePrimitives(const SectionRef& s, const SectionRef& poly, std::ve
         return BadValue("primitive", i, "direction and reference must be orthogonal unit vectors");
     }
     if (p.type == PrimitiveType::kCylinder &&
-        !(std::isfinite(p.half_length) && p.half_length > 0 && p.half_length < 1e3))
+        !(StoredPositive(p.half_length) && p.half_length < 1e3))
       return BadValue("primitive", i, "cylinder half_length must be in (0, 1000) m");
     if (p.type != PrimitiveType::kCylinder && p.half_length != 0)
       return BadValue("primitive", i, "only cylinders have a half_length");
@@ -297,10 +302,10 @@ LoadResult DecodeSymmetries(const SectionRef& s, std::vector<Symmetry>* out) {
     if (y->kind == SymmetryKind::kContinuousRotation && (y->order != 0 || y->angle != 0))
       return BadValue("symmetry", i, "a continuous symmetry has order 0 and angle 0");
     if (y->kind == SymmetryKind::kDiscreteRotation) {
-      if (y->order < 2 || y->order > 1000 || !(y->angle > 0 && y->angle < 2 * M_PI))
+      if (y->order < 2 || y->order > 1000 || !(StoredPositive(y->angle) && y->angle < 2 * M_PI))
         return BadValue("symmetry", i, "a discrete symmetry has order in [2, 1000] and angle in (0, 2 pi)");
       const double turns = y->order * y->angle / (2 * M_PI);  // a whole number for a rotation of that order
-      if (std::abs(turns - std::round(turns)) > 1e-6)
+      if (std::abs(turns - std::round(turns)) > 1e-6 || std::round(turns) < 1)
         return BadValue("symmetry", i, "order " + std::to_string(y->order) + " times its angle is not a whole turn");
     }
     return {};
@@ -347,7 +352,8 @@ LoadResult DecodeGrasps(const SectionRef& s, const std::vector<Primitive>& primi
     if ((pre.translation() - g->X_OPre.translation()).norm() > 1e-6 ||
         (pre.linear() - g->X_OPre.linear()).cwiseAbs().maxCoeff() > 1e-6)
       return BadValue("grasp", i, "X_OPre is not X_OG moved back by the gripper's pre_grasp_standoff along -z");
-    if (!(g->width > 0 && g->width <= max_opening)) return BadValue("grasp", i, "width must be in (0, max_opening]");
+    if (!(StoredPositive(g->width) && g->width <= max_opening))
+      return BadValue("grasp", i, "width must be in (0, max_opening]");
     if (!(g->score >= 0 && g->score <= 1)) return BadValue("grasp", i, "score must be in [0, 1]");
     return {};
   });
@@ -386,7 +392,7 @@ LoadResult DecodeGrid(const SectionRef& h, const SectionRef& v, DistanceGridView
     cells *= n;
   }
   if (d.U32() != 0) return BadValue("distance grid", 0, "reserved field is not zero");
-  if (!Finite(out->origin) || !(std::isfinite(out->voxel) && out->voxel > 0 && out->voxel < 10))
+  if (!Finite(out->origin) || !(StoredPositive(out->voxel) && out->voxel < 10))
     return BadValue("distance grid", 0, "origin must be finite and voxel in (0, 10) m");
   if (cells != v.record_count)
     return Fail(LoadStatus::kBadSection, "section SDFV: " + std::to_string(v.record_count) + " values for a " +

@@ -259,19 +259,40 @@ TEST(FormatTest, SkippingChecksumsStillValidatesStructure) {
   EXPECT_EQ(Parse(bytes).status, LoadStatus::kChecksumMismatch);
 }
 
-TEST(FormatTest, RandomCorruptionNeverCrashesTheReader) {
+// Random damage with the checksums off, so that the value checks behind
+// them are reached: every damaged file is refused with a one-line reason, or
+// accepted as an artifact that is whole again (it re-serialises and reads
+// back to the same bytes, and dumps). Both must happen: a reader that refused
+// everything, or nothing, would not be validating.
+TEST(FormatTest, RandomCorruptionIsRefusedWithAReasonOrReadAsAWholeArtifact) {
   const std::vector<unsigned char> bytes = Serialize(MakeMinimalArtifact());
   std::mt19937 rng(11);
   ReadOptions no_crc;
   no_crc.verify_checksums = false;
+  int refused = 0, accepted = 0;
   for (int trial = 0; trial < 3000; ++trial) {
     std::vector<unsigned char> damaged = bytes;
     const int edits = 1 + int(rng() % 8);
     for (int k = 0; k < edits; ++k) damaged[rng() % damaged.size()] = static_cast<unsigned char>(rng());
     ArtifactView view;
-    (void)ParseArtifact(damaged.data(), damaged.size(), no_crc, &view);  // must return, whatever it says
+    const LoadResult r = ParseArtifact(damaged.data(), damaged.size(), no_crc, &view);
+    if (!r) {
+      ++refused;
+      EXPECT_FALSE(r.message.empty()) << "trial " << trial;
+      EXPECT_EQ(r.message.find('\n'), std::string::npos) << "trial " << trial << ": " << r.message;
+      continue;
+    }
+    ++accepted;
+    const Artifact a = view.ToArtifact();
+    std::vector<unsigned char> again;
+    std::string error;
+    ASSERT_TRUE(SerializeArtifact(a, &again, &error)) << "trial " << trial << ": accepted but not writable: " << error;
+    ArtifactView reread;
+    ASSERT_TRUE(ParseArtifact(again.data(), again.size(), {}, &reread)) << "trial " << trial;
+    EXPECT_EQ(Serialize(reread.ToArtifact()), again) << "trial " << trial;
   }
-  SUCCEED();
+  EXPECT_GT(refused, 1000) << "the reader let " << accepted << " of 3000 damaged files through";
+  EXPECT_GT(accepted, 0) << "every damaged file was refused: are value edits checked at all?";
 }
 
 TEST(WriterTest, RefusesAnInvalidArtifact) {

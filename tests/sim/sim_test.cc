@@ -188,20 +188,38 @@ TEST(NoiseTest, MissingReturnsOnTheFarSideOfADepthJump) {
   EXPECT_EQ(near_missing, 0u);
 }
 
-TEST(NoiseTest, OffSwitchGivesTheCleanDepth) {
-  const primitives::TransportBox box;
-  const compiler::TriangleMesh mesh = BoxMesh(box);
-  const PlacedCamera camera = PlacedCamera::KinectLookingDown(1.0);
-  DepthImage clean;
-  RenderDepth(camera, {RenderInstance{&mesh, Eigen::Isometry3d::Identity(), 0}}, &clean);
+// With the noise off the sensor reads the clean depth, exactly, except
+// where the Kinect reports nothing (nearer than 0.4 m, further than 4 m, no
+// hit); with it on, the same image reads otherwise.
+TEST(NoiseTest, OffSwitchGivesTheCleanDepthWithinTheSensorsRange) {
+  const primitives::Camera c;
+  DepthImage clean = Uniform(1.0, 0);
+  const size_t n = clean.depth.size();
+  for (size_t i = 0; i < n; ++i) {
+    if (i % 7 == 1) clean.depth[i] = 0.3f;  // too near
+    if (i % 7 == 2) clean.depth[i] = 4.5f;  // too far
+    if (i % 7 == 3) clean.depth[i] = NAN;   // nothing hit
+    if (i % 7 == 4) clean.depth[i] = float(0.5 + 3.0 * double(i % 1000) / 1000.0);  // across the range
+  }
   KinectNoise off;
   off.enabled = false;
-  const std::vector<float> exact = ApplyKinectNoise(clean, camera.camera, off, 3);
-  for (size_t i = 0; i < exact.size(); ++i) {
-    if (std::isfinite(clean.depth[i])) {
-      EXPECT_EQ(exact[i], clean.depth[i]);
+  const std::vector<float> exact = ApplyKinectNoise(clean, c, off, 3);
+  ASSERT_EQ(exact.size(), n);
+  size_t in_range = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const float z = clean.depth[i];
+    if (std::isfinite(z) && z >= off.min_range && z <= off.max_range) {
+      ASSERT_EQ(exact[i], z) << i;
+      ++in_range;
+    } else {
+      ASSERT_TRUE(std::isnan(exact[i])) << i << ": " << z << " read as " << exact[i];
     }
   }
+  EXPECT_GT(in_range, n / 3);
+  const std::vector<float> noisy = ApplyKinectNoise(clean, c, KinectNoise{}, 3);
+  size_t differ = 0;
+  for (size_t i = 0; i < n; ++i) differ += std::isfinite(clean.depth[i]) && !(noisy[i] == clean.depth[i]);
+  EXPECT_GT(differ, in_range / 2) << "the noise on changes nothing";
 }
 
 ModelLibrary& Library() {

@@ -1,0 +1,169 @@
+// Self-symmetries (FindSymmetries) and grasp sampling (SampleGrasps) on
+// procedural shapes whose answers are known in closed form.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+#include "graspdb/compiler/compile.h"
+#include "graspdb/compiler/grasps.h"
+#include "graspdb/compiler/mesh_query.h"
+#include "graspdb/compiler/symmetry.h"
+#include "test_meshes.h"
+
+namespace graspdb::compiler {
+namespace {
+
+struct Found {
+  int continuous = 0;
+  std::map<int, int> discrete_by_order;  // order -> how many axes
+};
+
+CompileOptions Named() {
+  CompileOptions o;
+  o.name = "test";
+  return o;
+}
+
+Found SymmetriesOf(const TriangleMesh& mesh) {
+  CompileReport report;
+  const ModelPrimitives model = DetectModelPrimitives(mesh, Named(), &report);
+  const MeshQuery query(mesh);
+  SymmetryOptions options;
+  options.distance_tolerance = std::max(2.0 * model.detection.epsilon, 2e-4 * model.diagonal);
+  options.normal_tolerance = model.detection.normal_angle + 2.0 * M_PI / 180.0;
+  Found f;
+  for (const Symmetry& s : FindSymmetries(query, model.samples, model.primitives, options)) {
+    EXPECT_NEAR(s.axis.norm(), 1.0, 1e-9);
+    if (s.kind == SymmetryKind::kContinuousRotation)
+      ++f.continuous;
+    else
+      ++f.discrete_by_order[int(s.order)];
+  }
+  return f;
+}
+
+// Every rotation of the group is listed once (a pick places a grasp at each).
+TEST(SymmetryTest, AnOblongBoxHasThreeHalfTurns) {
+  const Found f = SymmetriesOf(CheckMesh(testing::BoxMesh({0.03, 0.02, 0.01}), "box", {}));
+  EXPECT_EQ(f.continuous, 0);
+  EXPECT_EQ(f.discrete_by_order, (std::map<int, int>{{2, 3}}));
+}
+
+TEST(SymmetryTest, ASquareBoxHasTheSquaresWholeGroup) {
+  // A quarter and three quarters turn about the square's axis (order 4), the
+  // half turn about it, and half turns about both sides and both diagonals.
+  const Found f = SymmetriesOf(CheckMesh(testing::BoxMesh({0.02, 0.02, 0.035}), "square", {}));
+  EXPECT_EQ(f.continuous, 0);
+  EXPECT_EQ(f.discrete_by_order, (std::map<int, int>{{2, 5}, {4, 2}}));
+}
+
+TEST(SymmetryTest, AShiftedBoxIsNotSymmetricAboutTheOrigin) {
+  // The same box, its frame off centre: the symmetries hold about the box's
+  // own centre, so their axes pass through it, not through O.
+  TriangleMesh mesh = testing::BoxMesh({0.03, 0.02, 0.01});
+  for (auto& v : mesh.vertices) v += Eigen::Vector3d(0.05, -0.02, 0.01);
+  CompileReport report;
+  const TriangleMesh checked = CheckMesh(mesh, "shifted", {});
+  const ModelPrimitives model = DetectModelPrimitives(checked, Named(), &report);
+  const MeshQuery query(checked);
+  SymmetryOptions options;
+  options.distance_tolerance = 2e-4 * model.diagonal;
+  const std::vector<Symmetry> found = FindSymmetries(query, model.samples, model.primitives, options);
+  ASSERT_EQ(found.size(), 3u);
+  for (const Symmetry& s : found) {
+    const Eigen::Vector3d centre(0.05, -0.02, 0.01);
+    EXPECT_LT((s.Transform(s.angle) * centre - centre).norm(), 1e-6) << "the axis misses the box's centre";
+  }
+}
+
+Gripper TestGripper() {
+  Gripper g;
+  g.name = "test";
+  g.max_opening = 0.085;
+  g.clearance = 0.01;
+  g.pre_grasp_standoff = 0.1;
+  g.finger_size = Eigen::Vector3d(0.02, 0.01, 0.05);
+  g.pad_length = 0.03;
+  g.palm_size = Eigen::Vector3d(0.07, 0.12, 0.08);
+  return g;
+}
+
+Primitive Cylinder(double radius, double half_length) {
+  Primitive p;
+  p.type = PrimitiveType::kCylinder;
+  p.direction = Eigen::Vector3d::UnitZ();
+  p.reference = Eigen::Vector3d::UnitX();
+  p.radius = radius;
+  p.half_length = half_length;
+  return p;
+}
+
+TEST(GraspSamplingTest, CylinderSidesAreEvenlySpacedAroundAndAlongTheAxis) {
+  GraspSamplingOptions o;  // 1 cm along the axis, 15 degrees around it
+  const Gripper g = TestGripper();
+  const std::vector<Grasp> grasps = SampleGrasps({Cylinder(0.02, 0.05)}, g, o);
+  // Along: the pads (2 cm wide) stay on the 10 cm cylinder: t in [-4, 4] cm.
+  // Around: 24 angles. Ends: 12 rolls at either end.
+  int sides = 0, ends = 0;
+  for (const Grasp& gr : grasps) {
+    EXPECT_DOUBLE_EQ(gr.width, 0.04);
+    // The pre-grasp is the grasp moved back along the approach (+z of G) by the standoff.
+    const Eigen::Isometry3d back = gr.X_OG * Eigen::Translation3d(0, 0, -o.pre_grasp_standoff);
+    EXPECT_TRUE(back.isApprox(gr.X_OPre, 1e-12));
+    const Eigen::Vector3d approach = gr.X_OG.linear().col(2), closing = gr.X_OG.linear().col(1);
+    EXPECT_NEAR(approach.norm(), 1.0, 1e-12);
+    if (gr.kind == GraspKind::kCylinderSide) {
+      ++sides;
+      EXPECT_NEAR(approach.dot(Eigen::Vector3d::UnitZ()), 0.0, 1e-12) << "a side approach is across the axis";
+      EXPECT_NEAR(std::abs(closing.dot(Eigen::Vector3d::UnitZ())), 0.0, 1e-12) << "the jaws close across the axis";
+      EXPECT_LE(std::abs(gr.parameters.x()), 0.04 + 1e-12);
+      // The TCP lies past the centre line by the depth that centres the pads.
+      const Eigen::Vector3d radial(gr.X_OG.translation().x(), gr.X_OG.translation().y(), 0);
+      EXPECT_NEAR(radial.norm(), std::min(g.pad_length / 2, g.finger_size.z() - 0.02 - o.palm_margin), 1e-12);
+    } else if (gr.kind == GraspKind::kCylinderEnd) {
+      ++ends;
+      EXPECT_NEAR(std::abs(approach.z()), 1.0, 1e-12) << "an end approach is along the axis";
+    }
+  }
+  EXPECT_EQ(sides, 9 * 24);
+  EXPECT_EQ(ends, 2 * 12);
+}
+
+TEST(GraspSamplingTest, CentralSideGraspsScoreHigherThanOuterOnes) {
+  const std::vector<Grasp> grasps = SampleGrasps({Cylinder(0.02, 0.05)}, TestGripper(), GraspSamplingOptions());
+  double centre = -1, outer = 2;
+  for (const Grasp& g : grasps) {
+    if (g.kind != GraspKind::kCylinderSide) continue;
+    if (std::abs(g.parameters.x()) < 1e-9) centre = std::max(centre, g.score);
+    if (std::abs(std::abs(g.parameters.x()) - 0.04) < 1e-9) outer = std::min(outer, g.score);
+  }
+  EXPECT_GT(centre, outer);
+}
+
+TEST(GraspSamplingTest, ACylinderShorterThanAPadHasNoSideGrasps) {
+  const std::vector<Grasp> grasps = SampleGrasps({Cylinder(0.02, 0.005)}, TestGripper(), GraspSamplingOptions());
+  for (const Grasp& g : grasps) EXPECT_NE(g.kind, GraspKind::kCylinderSide);
+}
+
+TEST(GraspSamplingTest, SphereGraspsApproachTheCentreFromEveryDirection) {
+  Primitive s;
+  s.type = PrimitiveType::kSphere;
+  s.position = Eigen::Vector3d(0.01, 0.0, 0.02);
+  s.radius = 0.025;
+  GraspSamplingOptions o;
+  const std::vector<Grasp> grasps = SampleGrasps({s}, TestGripper(), o);
+  ASSERT_EQ(grasps.size(), o.sphere_directions * o.sphere_rolls);
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const Grasp& g : grasps) {
+    const Eigen::Vector3d to_centre = (s.position - g.X_OG.translation()).normalized();
+    const Eigen::Vector3d approach = g.X_OG.linear().col(2);
+    // The TCP sits on the line through the centre along the approach.
+    EXPECT_GT(std::abs(to_centre.dot(approach)), 1 - 1e-9);
+    mean += approach;
+  }
+  EXPECT_LT((mean / double(grasps.size())).norm(), 0.05) << "approach directions are not spread over the sphere";
+}
+
+}  // namespace
+}  // namespace graspdb::compiler

@@ -1,0 +1,99 @@
+// The reach planner (OMPL) on the shipped arm beside an empty box. Not under
+// ASan with the rest of grasping_test: OMPL 1.5's projection destructor
+// trips it (tests/CMakeLists.txt, pick_test).
+#include <gtest/gtest.h>
+
+#include "graspdb/grasping/pick.h"
+#include "graspdb/grasping/reach_planning.h"
+#include "graspdb/recognition/database.h"
+
+namespace graspdb::grasping {
+namespace {
+
+const std::string kOwnArm = std::string(GRASPDB_SOURCE_DIR) + "/models/robots/iiwa14_graspdb.urdf";
+
+RobotModel Arm() {
+  RobotModel robot;
+  std::string error;
+  EXPECT_TRUE(RobotModel::LoadUrdf(kOwnArm, {}, &robot, &error)) << error;
+  return robot;
+}
+
+// The shipped arm beside an empty box: the default world's solids, no height map.
+struct Planning {
+  RobotModel robot = Arm();
+  PickWorld world = DefaultPickWorld(7);
+  std::unique_ptr<CollisionWorld> check;
+  Planning() {
+    // The shipped gripper, as an artifact carries it.
+    recognition::Database db;
+    EXPECT_TRUE(recognition::Database::Load(std::string(GRASPDB_SOURCE_DIR) + "/databases/can.graspdb", &db));
+    robot.AttachGripper(db.artifact().gripper, 0.08);
+    check = std::make_unique<CollisionWorld>(&robot, world.X_WB, nullptr, world.box.Solids(), 0.005);
+  }
+  // A collision-free configuration with the TCP at `p_W`, pointing down.
+  JointVector Above(const Eigen::Vector3d& p_W) const {
+    Eigen::Isometry3d X_WG = Eigen::Isometry3d::Identity();
+    X_WG.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
+    X_WG.translation() = p_W;
+    const IkResult ik = SolveIkFromSeeds(robot, world.X_WB.inverse() * X_WG, {world.q_start}, IkOptions(),
+                                         [&](const JointVector& q) { return !check->RobotCollides(q, false); });
+    EXPECT_TRUE(ik) << IkStatusToString(ik.status);
+    return ik.q;
+  }
+};
+
+TEST(ReachPlannerTest, PlansAFreeJointMoveAndItsDenseCheckHolds) {
+  Planning p;
+  const JointVector from = p.Above({-0.15, 0.0, 0.45}), to = p.Above({0.15, 0.05, 0.35});
+  PlanningOptions options;
+  ReachPlanner planner(p.check.get(), options);
+  const SegmentOutcome s = planner.PlanJoint(Segment::kToPregrasp, from, to, std::chrono::steady_clock::now() +
+                                                                                   std::chrono::seconds(5));
+  ASSERT_TRUE(s) << s.message;
+  EXPECT_EQ(s.path.segment, Segment::kToPregrasp);
+  EXPECT_TRUE(s.path.joints.front().isApprox(from));
+  EXPECT_TRUE(s.path.joints.back().isApprox(to));
+  EXPECT_EQ(s.path.times.size(), s.path.joints.size());
+  EXPECT_TRUE(planner.PathValid(s.path.joints, false));
+}
+
+TEST(ReachPlannerTest, AStartInCollisionIsRefusedWithItsStatus) {
+  Planning p;
+  // The TCP 5 cm under the box floor.
+  JointVector inside = p.Above({0.0, 0.0, 0.3});
+  Eigen::Isometry3d X_WG = p.world.X_WB * p.robot.TcpPose(inside);
+  X_WG.translation().z() = -0.05;
+  const IkResult ik = SolveIk(p.robot, p.world.X_WB.inverse() * X_WG, inside, IkOptions());
+  ASSERT_TRUE(ik);
+  ASSERT_TRUE(p.check->RobotCollides(ik.q, false));
+  ReachPlanner planner(p.check.get(), PlanningOptions());
+  const SegmentOutcome s =
+      planner.PlanJoint(Segment::kOverBox, ik.q, inside, std::chrono::steady_clock::time_point::max());
+  EXPECT_EQ(s.status, SegmentStatus::kStartInCollision);
+  EXPECT_FALSE(s.message.empty());
+  EXPECT_FALSE(planner.PathValid({ik.q, inside}, false));
+}
+
+TEST(ReachPlannerTest, AStraightLineFollowsTheTcpAndStopsAtTheFloor) {
+  Planning p;
+  const JointVector from = p.Above({0.05, 0.0, 0.35});
+  const Eigen::Isometry3d X_WFrom = p.world.X_WB * p.robot.TcpPose(from);
+  ReachPlanner planner(p.check.get(), PlanningOptions());
+  // 10 cm straight down: free.
+  Eigen::Isometry3d X_WTo = Eigen::Translation3d(0, 0, -0.10) * X_WFrom;
+  const SegmentOutcome down = planner.PlanLine(Segment::kApproach, from, p.world.X_WB.inverse() * X_WTo, IkOptions());
+  ASSERT_TRUE(down) << down.message;
+  for (const JointVector& q : down.path.joints) {
+    const Eigen::Vector3d tcp = (p.world.X_WB * p.robot.TcpPose(q)).translation();
+    EXPECT_NEAR(tcp.x(), X_WFrom.translation().x(), 1e-3);
+    EXPECT_NEAR(tcp.y(), X_WFrom.translation().y(), 1e-3);
+  }
+  // Through the floor: the line is in collision.
+  X_WTo = Eigen::Translation3d(0, 0, -0.40) * X_WFrom;
+  const SegmentOutcome through = planner.PlanLine(Segment::kApproach, from, p.world.X_WB.inverse() * X_WTo, IkOptions());
+  EXPECT_EQ(through.status, SegmentStatus::kInCollision);
+}
+
+}  // namespace
+}  // namespace graspdb::grasping

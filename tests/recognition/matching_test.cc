@@ -1,0 +1,112 @@
+// Sub-graph matching and poses from correspondences (model_matching.h, white
+// box): a scene that is a shipped model moved by a known pose is matched
+// primitive for primitive, and the pose comes back.
+#include <gtest/gtest.h>
+
+#include "graspdb/recognition/database.h"
+#include "model_matching.h"
+
+namespace graspdb::recognition::detail {
+namespace {
+
+Database Shipped(const std::string& name) {
+  Database db;
+  const auto r = Database::Load(std::string(GRASPDB_SOURCE_DIR) + "/databases/" + name + ".graspdb", &db);
+  EXPECT_TRUE(r) << r.message;
+  return db;
+}
+
+Primitive Moved(Primitive p, const Eigen::Isometry3d& X_WO) {
+  p.position = X_WO * p.position;
+  p.direction = X_WO.linear() * p.direction;
+  p.reference = X_WO.linear() * p.reference;
+  return p;
+}
+
+Eigen::Isometry3d SomePose() {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = (Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()))
+                   .toRotationMatrix();
+  X.translation() = Eigen::Vector3d(0.12, -0.05, 0.04);
+  return X;
+}
+
+// Does X_WO put every model primitive onto its corresponding scene primitive?
+bool MapsOnto(const Eigen::Isometry3d& X_WO, const std::vector<Primitive>& model, const std::vector<Primitive>& scene,
+              const std::vector<Correspondence>& pairs) {
+  for (const Correspondence& c : pairs) {
+    const Primitive m = Moved(model[c.model], X_WO), &s = scene[c.scene];
+    if (m.type == PrimitiveType::kPlane) {
+      if (m.direction.dot(s.direction) < 1 - 1e-6 || std::abs((m.position - s.position).dot(s.direction)) > 1e-6)
+        return false;
+    } else if (m.type == PrimitiveType::kCylinder) {
+      if (std::abs(m.direction.dot(s.direction)) < 1 - 1e-6 || (m.position - s.position).cross(s.direction).norm() > 1e-6)
+        return false;
+    } else if ((m.position - s.position).norm() > 1e-6) {
+      return false;
+    }
+  }
+  return true;
+}
+
+void ExpectFoundAtItsPose(const std::string& name) {
+  const Database db = Shipped(name);
+  const schema::ArtifactView& model = db.artifact();
+  const Eigen::Isometry3d X_WO = SomePose();
+  std::vector<Primitive> scene;
+  for (const Primitive& p : model.primitives) scene.push_back(Moved(p, X_WO));
+  // Edge attributes are pose-invariant: the scene's graph is the model's.
+  const std::vector<PrimitiveEdge> scene_edges = model.edges;
+  const std::vector<MatchHypothesis> hyps = MatchModel(model.primitives, model.edges, scene, scene_edges, MatchOptions());
+  ASSERT_FALSE(hyps.empty()) << name;
+  // The best-scoring full match maps the model onto the scene.
+  const MatchHypothesis* full = nullptr;
+  for (const MatchHypothesis& h : hyps)
+    if (h.pairs.size() == model.primitives.size() && (!full || h.score > full->score)) full = &h;
+  ASSERT_NE(full, nullptr) << name << ": no hypothesis covers every primitive";
+  const std::vector<Eigen::Isometry3d> poses =
+      PosesFromCorrespondences(model.primitives, scene, full->pairs, model.symmetries);
+  ASSERT_FALSE(poses.empty()) << name;
+  bool found = false;
+  for (const Eigen::Isometry3d& X : poses) found = found || MapsOnto(X, model.primitives, scene, full->pairs);
+  EXPECT_TRUE(found) << name << ": no pose of " << poses.size() << " maps the model onto the scene";
+}
+
+TEST(MatchingTest, TheDumbbellMovedIsFoundAtItsPose) { ExpectFoundAtItsPose("dumbbell"); }
+TEST(MatchingTest, ThePipeTeeMovedIsFoundAtItsPose) { ExpectFoundAtItsPose("pipe_tee"); }
+TEST(MatchingTest, TheBoxMovedIsFoundAtItsPose) { ExpectFoundAtItsPose("box"); }
+
+TEST(MatchingTest, APrimitiveOfAnotherRadiusIsNotMatched) {
+  const Database db = Shipped("dumbbell");
+  const schema::ArtifactView& model = db.artifact();
+  std::vector<Primitive> scene;
+  for (const Primitive& p : model.primitives) scene.push_back(Moved(p, SomePose()));
+  std::vector<uint32_t> spheres;
+  for (uint32_t i = 0; i < scene.size(); ++i)
+    if (scene[i].type == PrimitiveType::kSphere) {
+      scene[i].radius *= 1.6;  // not the dumbbell's head
+      spheres.push_back(i);
+    }
+  ASSERT_FALSE(spheres.empty());
+  for (const MatchHypothesis& h : MatchModel(model.primitives, model.edges, scene, model.edges, MatchOptions()))
+    for (const Correspondence& c : h.pairs)
+      for (uint32_t s : spheres) EXPECT_NE(c.scene, s) << "a sphere of another radius was matched";
+}
+
+TEST(MatchingTest, CompatibleNeedsTheSameTypeAndRadius) {
+  Primitive a;
+  a.type = PrimitiveType::kCylinder;
+  a.radius = 0.02;
+  a.half_length = 0.05;
+  Primitive b = a;
+  MatchOptions o;
+  EXPECT_TRUE(Compatible(a, b, o));
+  b.radius = 0.02 + 2 * o.radius_tolerance;
+  EXPECT_FALSE(Compatible(a, b, o));
+  b = a;
+  b.type = PrimitiveType::kSphere;
+  EXPECT_FALSE(Compatible(a, b, o));
+}
+
+}  // namespace
+}  // namespace graspdb::recognition::detail
