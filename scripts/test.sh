@@ -1,21 +1,39 @@
 #!/usr/bin/env bash
-# The whole test suite: install what is missing, build with warnings as
-# errors, run ctest; then build the core libraries and their unit tests with
-# AddressSanitizer + UndefinedBehaviorSanitizer and run those again.
+# The whole test suite, in three stages (their times: docs/BENCHMARKS.md "CI"):
+#  1. the main build, warnings as errors, and the whole ctest;
+#  2. the libraries and their unit tests (label core) again under
+#     AddressSanitizer + UndefinedBehaviorSanitizer;
+#  3. the robot-only build (no simulator, no reports: it needs neither
+#     MuJoCo, Node.js nor Chromium), its Debian package installed, and the
+#     consumer project in tests/cmake_export/ built and run against it.
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 start=$SECONDS
-configure "$repo/build" -DGRASPDB_WERROR=ON
-build "$repo/build"
-(cd "$repo/build" && ctest -j "$(nproc)" --output-on-failure --timeout 900)
-echo "test.sh: main suite passed after $((SECONDS - start)) s; now the core tests under ASan + UBSan"
+stage() { echo "test.sh: $* ($((SECONDS - start)) s)"; }
 
-# -O1 -g1 (line tables only): sanitizer reports keep file and line, and the
-# build, most of the suite's time on a 2-core machine, is shorter (one heavy
-# file, primitive_detection.cc: 286 s at -O2 -g, 123 s at -O1 -g1, on a busy machine).
+# Line tables only (-g1): backtraces keep file and line, and the build, most
+# of the suite's time on two cores, is shorter (the heaviest file, PCL's ICP
+# in recognition/src/icp_refinement.cc: 102 s at -O2 -g, 71 s at -O2 -g1).
+lines_only=("-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG")
+configure "$repo/build" -DGRASPDB_WERROR=ON "${lines_only[@]}"
+build "$repo/build"
+stage "main build done"
+(cd "$repo/build" && ctest -j "$(nproc)" --output-on-failure --timeout 900)
+stage "main suite passed; now the core tests under ASan + UBSan"
+
+# -O1 -g1: sanitizer reports keep file and line, and the build is shorter.
 configure "$repo/build-asan" -DGRASPDB_WERROR=ON -DGRASPDB_SANITIZE=ON -DGRASPDB_BUILD_BENCHMARKS=OFF \
   "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG"
-build "$repo/build-asan" schema_test runtime_test compiler_test sim_test recognition_test grasping_test report_test
+build "$repo/build-asan" schema_test primitives_test compiler_test grasping_test recognition_test \
+  recognition_scene_test sim_test report_test
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 (cd "$repo/build-asan" && ctest -j "$(nproc)" --output-on-failure -L core --timeout 900)
-echo "test.sh: all passed in $((SECONDS - start)) s"
+stage "ASan + UBSan passed; now the robot-only package"
+
+# The same compile flags as the main build, so ccache serves its objects.
+configure "$repo/build-robot" -DGRASPDB_WERROR=ON "${lines_only[@]}" -DGRASPDB_BUILD_SIM=OFF \
+  -DGRASPDB_BUILD_REPORT=OFF -DGRASPDB_BUILD_TESTS=OFF -DGRASPDB_BUILD_BENCHMARKS=OFF \
+  -DCMAKE_DISABLE_FIND_PACKAGE_mujoco=ON -DCMAKE_INSTALL_PREFIX=/usr
+build "$repo/build-robot"
+bash "$repo/tests/integration/deb_test.sh" "$repo/build-robot" "$repo" "$repo/build-robot/deb_test"
+stage "all passed"
