@@ -10,11 +10,14 @@ packages=(
   liburdfdom-dev                      # robot descriptions (URDF parser)
   liborocos-kdl-dev                   # benchmark peer: KDL ChainIkSolverPos_LMA
   nlohmann-json3-dev                  # gripper and config files
+  libcli11-dev                        # command-line parsing of graspc, grasprt, graspsim
   libmujoco-dev libpng-dev            # simulator: physics, images
   libssl-dev                          # SHA-256 of compiler inputs
   libopencv-contrib-dev               # benchmark peer: surface_matching (PPF)
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   python3 binutils                    # test scripts (JSON checks, readelf)
+  python3-jsonschema                  # JSON outputs checked against docs/schemas
+  dpkg-dev file                       # the .deb package (CPack's dpkg-shlibdeps) and its install test
   chromium fonts-dejavu-core          # the browser test of the HTML reports (headless)
 )
 # The report viewer bundles three.js from the npm registry at build time; it
