@@ -1,6 +1,6 @@
 // What the three tools share on their command lines (CLI11): --help on every
 // subcommand with units and defaults, --version, --key=value and --key value,
-// one line for every error and the same exit codes (docs/TOOLS.md).
+// one line for every error and the same exit codes (docs/FILES.md "Command lines").
 #pragma once
 
 #include <cmath>
@@ -79,6 +79,12 @@ inline CLI::Validator OneOf(const std::vector<std::string>& choices) {
         return "expects " + list + ", got '" + value + "'";
       },
       list);
+}
+
+// One of an enum's names (the kXNames array beside the enum).
+template <std::size_t N>
+CLI::Validator OneOf(const char* const (&names)[N]) {
+  return OneOf(std::vector<std::string>(std::begin(names), std::end(names)));
 }
 
 // The tool's application: --version, defaults shown in every --help, the

@@ -26,9 +26,8 @@
 
 namespace {
 
-using graspdb::apps::Failure;
-using graspdb::compiler::CompileError;
 namespace apps = graspdb::apps;
+using apps::Failure;
 
 // Compiles one model and writes the artifact (and optionally its dump).
 // Returns the summary line.
@@ -248,7 +247,7 @@ int main(int argc, char** argv) {
   AddCompile(&app, &compile);
   AddBuild(&app, &build);
   AddInspect(&app, &inspect);
-  return apps::RunTool<CompileError>(app, argc, argv, [&] {
+  return apps::RunTool<graspdb::compiler::CompileError>(app, argc, argv, [&] {
     const CLI::App* sub = app.get_subcommands().front();
     const std::string name = sub->get_name();
     if (name == "compile") return Compile(*sub, compile);

@@ -73,7 +73,7 @@ void AddCommands(CLI::App* app, Args* a) {
   pick->add_option("--robot", a->robot, "the arm's URDF (serial chain; the artifact's gripper is mounted)")->required();
   pick->add_option("--world", a->world, "the world file: base, box, start, place (default: the shipped arm's)");
   pick->add_option("--planner", a->planner, "OMPL planner of the joint-space segments")
-      ->check(apps::OneOf({"lbkpiece", "rrtconnect"}));
+      ->check(apps::OneOf(grasping::kPlannerKindNames));
 #ifdef GRASPDB_HAVE_REPORT
   pick->add_option("--report", a->report, "also write the pick's HTML report (with the JSON, or neither)");
 #endif
@@ -189,7 +189,7 @@ grasping::PickWorld LoadWorld(const Args& a, const grasping::RobotModel& robot) 
 int Pick(const Args& a) {
   const auto start = Clock::now();
   grasping::PlanningOptions planning;
-  grasping::StringToPlannerKind(a.planner, &planning.planner);  // checked by the option's validator
+  graspdb::EnumFromName(grasping::kPlannerKindNames, a.planner, &planning.planner);  // checked by its validator
   grasping::RobotModel robot;
   std::string error;
   if (!grasping::RobotModel::LoadUrdf(a.robot, {}, &robot, &error)) throw Failure(error);

@@ -28,11 +28,10 @@
 
 namespace {
 
-using graspdb::apps::Failure;
-using graspdb::sim::SimError;
 namespace apps = graspdb::apps;
 namespace grasping = graspdb::grasping;
 namespace recognition = graspdb::recognition;
+using apps::Failure;
 
 // Where the shipped models, arm and databases are: $GRASPDB_DATA_DIR, or
 // share/graspdb beside the directory of this executable.
@@ -143,11 +142,11 @@ void AddClear(CLI::App* app, ClearArgs* a) {
   c->add_option("--db", a->dbs, "compiled models to recognise (default: the shipped ones of --objects)")
       ->default_str("");
   c->add_option("--planner", a->planner, "OMPL planner of the joint-space segments")
-      ->check(apps::OneOf({"lbkpiece", "rrtconnect"}));
+      ->check(apps::OneOf(grasping::kPlannerKindNames));
   c->add_option("--catalog", a->catalog, "the catalogue of models (default: the shipped one)");
   c->add_option("--keep-failures", a->keep_failures, "write the scan of each run's last, failed pick to DIR/run_N/");
   c->add_option("--execute", a->execute, "execute picks in physics, or remove the picked object by fiat")
-      ->check(apps::OneOf({"physics", "teleport"}));
+      ->check(apps::OneOf(graspdb::sim::kExecuteModeNames));
   c->add_option("--finger-force", a->finger_force, "force limit of each finger in physics")
       ->check(apps::NumberIn(0, 500, "N", /*lo_open=*/true));
   c->add_option("--object-error", a->object_error, "MM,DEG: tell the runtime object poses off by exactly this");
@@ -182,11 +181,12 @@ int Clear(const ClearArgs& a) {
   request.seed = a.seed;
   request.failure_dir = a.keep_failures;
   request.finger_force = a.finger_force;
-  graspdb::sim::StringToExecuteMode(a.execute, &request.execute);  // checked by the option's validator
+  // Both checked by the options' validators.
+  graspdb::EnumFromName(graspdb::sim::kExecuteModeNames, a.execute, &request.execute);
   if (!a.object_error.empty()) request.object_pose_error = ParsePoseError("--object-error", a.object_error);
   if (!a.camera_error.empty()) request.camera_pose_error = ParsePoseError("--camera-error", a.camera_error);
   request.objects = graspdb::sim::ParseObjectList(a.objects);
-  grasping::StringToPlannerKind(a.planner, &request.pick.planning.planner);
+  graspdb::EnumFromName(grasping::kPlannerKindNames, a.planner, &request.pick.planning.planner);
   grasping::RobotModel robot;
   std::string error;
   const std::string robot_path = a.robot.empty() ? Shipped("models/robots/iiwa14_graspdb.urdf", "--robot") : a.robot;
@@ -258,7 +258,7 @@ int main(int argc, char** argv) {
   ClearArgs clear;
   AddScene(&app, &scene);
   AddClear(&app, &clear);
-  return apps::RunTool<SimError>(app, argc, argv, [&] {
+  return apps::RunTool<graspdb::sim::SimError>(app, argc, argv, [&] {
     if (app.get_subcommands().front()->get_name() == "scene") return Scene(scene);
     return Clear(clear);
   });

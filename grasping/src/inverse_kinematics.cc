@@ -28,15 +28,6 @@ Eigen::Matrix<double, 6, 1> PoseError(const Eigen::Isometry3d& X, const Eigen::I
 
 }  // namespace
 
-const char* IkStatusToString(IkStatus status) {
-  static const std::pair<IkStatus, const char*> kNames[] = {
-      {IkStatus::kOk, "ok"},
-      {IkStatus::kNotConverged, "not converged"},
-      {IkStatus::kRejected, "rejected"},
-  };
-  return EnumName(kNames, status);
-}
-
 IkResult SolveIk(const RobotModel& robot, const Eigen::Isometry3d& X_BG, const JointVector& seed,
                  const IkOptions& options) {
   IkResult r;

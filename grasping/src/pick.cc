@@ -12,20 +12,14 @@
 #include <memory>
 
 #include "graspdb/schema/enum_names.h"
+#include "graspdb/schema/stopwatch.h"
 
 namespace graspdb::grasping {
 
 using primitives::OrientedBox;
-using recognition::Database;
-using recognition::RecognitionResult;
 using recognition::RecognizedObject;
-using recognition::ScanCloud;
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double Seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
 
 // X_OO' of the copies of a grasp that the artifact's symmetries allow: each
 // discrete symmetry once, and even turns about each continuous axis.
@@ -203,35 +197,6 @@ void ScheduleGripper(const GraspCandidate& c, const PickOptions& options, std::v
 
 }  // namespace
 
-const char* PickStatusToString(PickStatus status) {
-  static const std::pair<PickStatus, const char*> kNames[] = {
-      {PickStatus::kOk, "ok"},
-      {PickStatus::kNoObjects, "no_objects"},
-      {PickStatus::kNoFeasibleGrasp, "no_feasible_grasp"},
-      {PickStatus::kTimeout, "timeout"},
-      {PickStatus::kInvalidRequest, "invalid_request"},
-  };
-  return EnumName(kNames, status);
-}
-
-const char* PickStageToString(PickStage stage) {
-  static const std::pair<PickStage, const char*> kNames[] = {
-      {PickStage::kFromBelow, "from_below"},
-      {PickStage::kHeightMap, "height_map"},
-      {PickStage::kIk, "ik"},
-      {PickStage::kPlanning, "planning"},
-  };
-  return EnumName(kNames, stage);
-}
-
-const char* GripperCommandToString(GripperCommand command) {
-  static const std::pair<GripperCommand, const char*> kNames[] = {
-      {GripperCommand::kOpen, "open"},
-      {GripperCommand::kClose, "close"},
-  };
-  return EnumName(kNames, command);
-}
-
 bool PickWorld::IsValid(const RobotModel& robot, std::string* error) const {
   if (!box.IsValid(error)) return false;
   if (q_start.size() != robot.dof()) {
@@ -297,7 +262,7 @@ bool PickOptions::IsValid(std::string* error) const {
   return true;
 }
 
-void WorldPoints(const ScanCloud& scan, std::vector<Eigen::Vector3f>* points_W) {
+void WorldPoints(const recognition::ScanCloud& scan, std::vector<Eigen::Vector3f>* points_W) {
   points_W->resize(scan.points_C.size());
   const Eigen::Isometry3f X_WC = scan.X_WC.cast<float>();
   for (size_t i = 0; i < scan.points_C.size(); ++i) {
@@ -307,7 +272,7 @@ void WorldPoints(const ScanCloud& scan, std::vector<Eigen::Vector3f>* points_W) 
 }
 
 HeightMap TargetHeightMap(const std::vector<Eigen::Vector3f>& points_W, const RecognizedObject& object,
-                          const Database& database, const PickWorld& world, const PickOptions& options,
+                          const recognition::Database& database, const PickWorld& world, const PickOptions& options,
                           std::vector<char>* own_scratch) {
   const DistanceGridView& grid = database.artifact().distance_grid;
   const Eigen::Isometry3d X_OW = object.X_WO.inverse();
@@ -353,14 +318,14 @@ namespace {
 PickResult Failed(PickResult* result, PickStatus status, std::string message, Clock::time_point start) {
   result->status = status;
   result->message = std::move(message);
-  result->timings.total_s = Seconds(start);
+  result->timings.total_s = SecondsSince(start);
   return *result;
 }
 
 // Stage 1: every grasp of every object, placed in W (with its symmetric
 // copies); those from below marked.
 std::vector<GraspCandidate> PlaceCandidates(const PickRequest& request) {
-  const RecognitionResult& recognition = *request.recognition;
+  const recognition::RecognitionResult& recognition = *request.recognition;
   const PickOptions& options = request.options;
   std::vector<GraspCandidate> candidates;
   for (size_t o = 0; o < recognition.objects.size(); ++o) {
@@ -608,7 +573,7 @@ PickResult PickWithArm(const PickRequest& request, const PickWorld& world) {
     if (c.removed_by) continue;
     if (!first_collision_free) {
       first_collision_free = true;
-      result.timings.collision_free_s = Seconds(start);
+      result.timings.collision_free_s = SecondsSince(start);
     }
     const RecognizedObject& object = scene.object(c.object);
     const schema::ArtifactView& model = scene.model(c.object);
@@ -625,7 +590,7 @@ PickResult PickWithArm(const PickRequest& request, const PickWorld& world) {
     }
     CandidateIk ik;
     const bool reachable = SolveCandidateIk(check, c, *q_over, world, options, &ik);
-    result.timings.ik_s += Seconds(ik_start);
+    result.timings.ik_s += SecondsSince(ik_start);
     if (!reachable) {
       c.removed_by = PickStage::kIk;
       ++result.candidates.ik;
@@ -634,7 +599,7 @@ PickResult PickWithArm(const PickRequest& request, const PickWorld& world) {
     }
     if (!first_through_ik) {
       first_through_ik = true;
-      result.timings.selection_s = Seconds(start);
+      result.timings.selection_s = SecondsSince(start);
     }
 
     const Clock::time_point plan_start = Clock::now();  // stage 4
@@ -642,7 +607,7 @@ PickResult PickWithArm(const PickRequest& request, const PickWorld& world) {
     std::vector<TimedPath> segments;
     const bool approached = PlanApproach(check, c, *q_over, ik, request, world, &failures, &result.planning_order,
                                          &segments, &last_message);
-    result.timings.planning_s += Seconds(plan_start);
+    result.timings.planning_s += SecondsSince(plan_start);
     if (!approached) {
       c.removed_by = PickStage::kPlanning;
       ++result.candidates.planning;
@@ -657,7 +622,7 @@ PickResult PickWithArm(const PickRequest& request, const PickWorld& world) {
         PlanCarry(*request.robot, model.gripper, c, object, model, q_grasp, map, world, options, request.deadline);
     failures.Record(Segment::kLift, !carry.ok && carry.failed == Segment::kLift);
     if (carry.ok || carry.failed == Segment::kRetreat) failures.Record(Segment::kRetreat, !carry.ok);
-    result.timings.planning_s += Seconds(carry_start);
+    result.timings.planning_s += SecondsSince(carry_start);
     if (!carry.ok) {
       c.removed_by = PickStage::kPlanning;
       ++result.candidates.planning;
@@ -677,10 +642,10 @@ PickResult PickWithArm(const PickRequest& request, const PickWorld& world) {
     result.segments.push_back(std::move(carry.retreat));
     ScheduleGripper(c, options, &result.segments, &result.gripper);
     result.candidates.not_evaluated = CountNotEvaluated(candidates, scene);
-    result.timings.total_s = Seconds(start);
+    result.timings.total_s = SecondsSince(start);
     return result;
   }
-  if (!first_through_ik) result.timings.selection_s = Seconds(start);
+  if (!first_through_ik) result.timings.selection_s = SecondsSince(start);
   result.candidates.not_evaluated = CountNotEvaluated(candidates, scene);
   return fail(PickStatus::kNoFeasibleGrasp, NoPlanMessage(result.candidates, request.recognition->objects.size(),
                                                           last_message, planned, options.max_planned));
@@ -696,8 +661,8 @@ PickResult RecogniseThenPick(const PickRequest& request, Clock::time_point start
   rr.deadline = request.deadline;
   rr.log = request.log;
   recognition::RecognitionWorkspace local;
-  RecognitionResult recognition = Recognize(rr, request.recognition_workspace ? request.recognition_workspace : &local);
-  const double recognition_s = Seconds(start);
+  recognition::RecognitionResult recognition = Recognize(rr, request.recognition_workspace ? request.recognition_workspace : &local);
+  const double recognition_s = SecondsSince(start);
   if (!recognition) {
     using recognition::RecognitionStatus;
     const PickStatus status = recognition.status == RecognitionStatus::kTimeout    ? PickStatus::kTimeout
@@ -713,7 +678,7 @@ PickResult RecogniseThenPick(const PickRequest& request, Clock::time_point start
   PickResult result = Pick(with);
   result.recognition = std::move(recognition);
   result.recognition_s = recognition_s;
-  result.timings.total_s = Seconds(start);
+  result.timings.total_s = SecondsSince(start);
   return result;
 }
 
@@ -731,7 +696,7 @@ PickResult PickWithSecondArm(const PickRequest& request, const PickResult& first
   second.timings.selection_s += first.timings.total_s;
   second.timings.ik_s += first.timings.ik_s;
   second.timings.planning_s += first.timings.planning_s;
-  second.timings.total_s = Seconds(start);
+  second.timings.total_s = SecondsSince(start);
   if (!second) second.message = "first arm: " + first.message + "; second arm: " + second.message;
   return second;
 }

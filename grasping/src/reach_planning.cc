@@ -26,39 +26,6 @@ namespace graspdb::grasping {
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
 
-namespace {
-
-const std::pair<PlannerKind, const char*> kPlannerNames[] = {
-    {PlannerKind::kLbkpiece, "lbkpiece"},
-    {PlannerKind::kRrtConnect, "rrtconnect"},
-};
-
-}  // namespace
-
-const char* PlannerKindToString(PlannerKind kind) { return EnumName(kPlannerNames, kind); }
-bool StringToPlannerKind(const std::string& text, PlannerKind* kind) { return EnumFromName(kPlannerNames, text, kind); }
-
-const char* SegmentToString(Segment segment) {
-  static const std::pair<Segment, const char*> kNames[] = {
-      {Segment::kOverBox, "over_box"}, {Segment::kToPregrasp, "to_pregrasp"}, {Segment::kApproach, "approach"},
-      {Segment::kLift, "lift"},        {Segment::kRetreat, "retreat"},
-  };
-  return EnumName(kNames, segment);
-}
-
-const char* SegmentStatusToString(SegmentStatus status) {
-  static const std::pair<SegmentStatus, const char*> kNames[] = {
-      {SegmentStatus::kOk, "ok"},
-      {SegmentStatus::kStartInCollision, "start in collision"},
-      {SegmentStatus::kGoalInCollision, "goal in collision"},
-      {SegmentStatus::kNoPath, "no path"},
-      {SegmentStatus::kOutOfReach, "out of reach"},
-      {SegmentStatus::kJointJump, "joint jump"},
-      {SegmentStatus::kInCollision, "in collision"},
-  };
-  return EnumName(kNames, status);
-}
-
 bool PlanningOptions::IsValid(std::string* error) const {
   if (!(segment_time_limit > 0 && segment_time_limit <= 600) || max_iterations < 1 || !(max_link_step > 1e-4) ||
       !(projection_cell > 1e-3) || !(range >= 0) || !(line_step > 1e-4) || !(max_joint_jump > 0)) {
@@ -174,15 +141,28 @@ int FirstCollidingStep(const CollisionWorld& world, const JointVector& a, const 
   return 0;
 }
 
-// Fills the outcome's status and time; a successful path gets its times.
-SegmentOutcome& Finish(SegmentOutcome& out, const RobotModel& robot, std::chrono::steady_clock::time_point start,
-                       SegmentStatus status, std::string message) {
-  out.status = status;
-  out.message = std::move(message);
-  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (status == SegmentStatus::kOk) TimeParameterize(robot, &out.path);
-  return out;
-}
+// A segment being planned, timed from its construction: Finish fills the
+// outcome's status, message and time, and a successful path gets its times.
+class SegmentInProgress {
+ public:
+  SegmentInProgress(Segment segment, const RobotModel& robot)
+      : robot_(robot), start_(std::chrono::steady_clock::now()) {
+    out_.path.segment = segment;
+  }
+  std::vector<JointVector>& joints() { return out_.path.joints; }
+  SegmentOutcome Finish(SegmentStatus status, std::string message = "") {
+    out_.status = status;
+    out_.message = std::move(message);
+    out_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    if (status == SegmentStatus::kOk) TimeParameterize(robot_, &out_.path);
+    return std::move(out_);
+  }
+
+ private:
+  const RobotModel& robot_;
+  std::chrono::steady_clock::time_point start_;
+  SegmentOutcome out_;
+};
 
 class DenseMotionValidator : public ob::MotionValidator {
  public:
@@ -286,20 +266,16 @@ bool ReachPlanner::PathValid(const std::vector<JointVector>& joints, bool allow_
 SegmentOutcome ReachPlanner::PlanJoint(Segment segment, const JointVector& q_from, const JointVector& q_to,
                                        std::chrono::steady_clock::time_point deadline) {
   const auto start = std::chrono::steady_clock::now();
-  SegmentOutcome out;
-  out.path.segment = segment;
-  auto finish = [&](SegmentStatus status, std::string message) {
-    return Finish(out, world_->robot(), start, status, std::move(message));
-  };
   const RobotModel& robot = world_->robot();
+  SegmentInProgress out(segment, robot);
   if (world_->RobotCollides(q_from, false))
-    return finish(SegmentStatus::kStartInCollision, "the segment's start is in collision");
+    return out.Finish(SegmentStatus::kStartInCollision, "the segment's start is in collision");
   if (world_->RobotCollides(q_to, false))
-    return finish(SegmentStatus::kGoalInCollision, "the segment's goal is in collision");
+    return out.Finish(SegmentStatus::kGoalInCollision, "the segment's goal is in collision");
   // The straight joint-space move first: a planner would only add detours.
   if (options_.straight_first && PathValid({q_from, q_to}, false)) {
-    out.path.joints = {q_from, q_to};
-    return finish(SegmentStatus::kOk, "");
+    out.joints() = {q_from, q_to};
+    return out.Finish(SegmentStatus::kOk);
   }
   ob::ScopedState<ob::RealVectorStateSpace> from(ompl_->space), to(ompl_->space);
   for (int k = 0; k < robot.dof(); ++k) from[k] = q_from[k], to[k] = q_to[k];
@@ -327,7 +303,7 @@ SegmentOutcome ReachPlanner::PlanJoint(Segment segment, const JointVector& q_fro
         planner->solve(ob::plannerOrTerminationCondition(ob::timedPlannerTerminationCondition(seconds), iterations));
   });
   if (status != ob::PlannerStatus::EXACT_SOLUTION)
-    return finish(SegmentStatus::kNoPath,
+    return out.Finish(SegmentStatus::kNoPath,
                   std::string(PlannerKindToString(options_.planner)) + " found no path (" + status.asString() + ")");
   og::PathGeometric path = *pdef->getSolutionPath()->as<og::PathGeometric>();
   if (options_.simplify) {
@@ -337,28 +313,23 @@ SegmentOutcome ReachPlanner::PlanJoint(Segment segment, const JointVector& q_fro
     simplifier.reduceVertices(path);
   }
   for (std::size_t i = 0; i < path.getStateCount(); ++i)
-    out.path.joints.push_back(FromState(path.getState(i), robot.dof()));
-  out.path.joints.front() = q_from;
-  out.path.joints.back() = q_to;
-  return finish(SegmentStatus::kOk, "");
+    out.joints().push_back(FromState(path.getState(i), robot.dof()));
+  out.joints().front() = q_from;
+  out.joints().back() = q_to;
+  return out.Finish(SegmentStatus::kOk);
 }
 
 SegmentOutcome ReachPlanner::PlanLine(Segment segment, const JointVector& q_from, const Eigen::Isometry3d& X_BG_to,
                                       const IkOptions& ik) {
-  const auto start = std::chrono::steady_clock::now();
-  SegmentOutcome out;
-  out.path.segment = segment;
-  auto finish = [&](SegmentStatus status, std::string message) {
-    return Finish(out, world_->robot(), start, status, std::move(message));
-  };
   const RobotModel& robot = world_->robot();
+  SegmentInProgress out(segment, robot);
   const Eigen::Isometry3d X_BG_from = robot.TcpPose(q_from);
   const Eigen::Quaterniond r0(X_BG_from.linear()), r1(X_BG_to.linear());
   const double angle = r0.angularDistance(r1);
   // A rotation moves points 10 cm from the TCP by angle * 0.1 m.
   const double length = (X_BG_to.translation() - X_BG_from.translation()).norm() + 0.1 * angle;
   const int n = std::max(1, int(std::ceil(length / options_.line_step)));
-  out.path.joints.push_back(q_from);
+  out.joints().push_back(q_from);
   JointVector q = q_from;
   for (int i = 1; i <= n; ++i) {
     const double t = double(i) / n;
@@ -367,15 +338,14 @@ SegmentOutcome ReachPlanner::PlanLine(Segment segment, const JointVector& q_from
     X.translation() = (1 - t) * X_BG_from.translation() + t * X_BG_to.translation();
     const IkResult r = SolveIk(robot, X, q, ik);
     if (!r || !robot.WithinLimits(r.q))
-      return finish(SegmentStatus::kOutOfReach, "the straight line leaves the arm's reach");
+      return out.Finish(SegmentStatus::kOutOfReach, "the straight line leaves the arm's reach");
     if ((r.q - q).cwiseAbs().maxCoeff() > options_.max_joint_jump)
-      return finish(SegmentStatus::kJointJump, "the straight line needs a joint jump");
+      return out.Finish(SegmentStatus::kJointJump, "the straight line needs a joint jump");
     q = r.q;
-    out.path.joints.push_back(q);
+    out.joints().push_back(q);
   }
-  if (!PathValid(out.path.joints, true))
-    return finish(SegmentStatus::kInCollision, "the straight line is in collision");
-  return finish(SegmentStatus::kOk, "");
+  if (!PathValid(out.joints(), true)) return out.Finish(SegmentStatus::kInCollision, "the straight line is in collision");
+  return out.Finish(SegmentStatus::kOk);
 }
 
 }  // namespace graspdb::grasping

@@ -50,22 +50,25 @@ std::string RecognitionJson(const recognition::RecognitionResult& r) {
   out["status"] = recognition::RecognitionStatusToString(r.status);
   out["message"] = r.message;
   json objects = json::array();
-  for (const auto& o : r.objects)
-    objects.push_back({{"rank", o.rank},
-                       {"model", o.model},
-                       {"X_WO", Matrix4(o.X_WO)},
-                       {"score", o.score},
-                       {"visible_points", o.visible_points}});
+  for (const auto& o : r.objects) {
+    const json object = {{"rank", o.rank},
+                         {"model", o.model},
+                         {"X_WO", Matrix4(o.X_WO)},
+                         {"score", o.score},
+                         {"visible_points", o.visible_points}};
+    objects.push_back(object);
+  }
   out["objects"] = objects;
   out["background_points"] = r.background.size();
   const auto& t = r.timings;
-  out["timings"] = {{"preprocess_s", t.preprocess_s},
-                    {"primitives_s", t.primitives_s},
-                    {"graph_s", t.graph_s},
-                    {"matching_s", t.matching_s},
-                    {"verification_s", t.verification_s},
-                    {"icp_s", t.icp_s},
-                    {"total_s", t.total_s}};
+  const json timings = {{"preprocess_s", t.preprocess_s},
+                        {"primitives_s", t.primitives_s},
+                        {"graph_s", t.graph_s},
+                        {"matching_s", t.matching_s},
+                        {"verification_s", t.verification_s},
+                        {"icp_s", t.icp_s},
+                        {"total_s", t.total_s}};
+  out["timings"] = timings;
   return out.dump(1) + "\n";
 }
 

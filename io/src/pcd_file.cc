@@ -131,15 +131,6 @@ bool ScanPcdBytes(const ScanCloud& scan, const std::vector<int>* indices, std::s
   return true;
 }
 
-bool WriteScanPcd(const std::string& path, const ScanCloud& scan, std::string* error) {
-  std::string bytes;
-  if (!ScanPcdBytes(scan, nullptr, &bytes, error)) {
-    *error = path + ": " + *error;
-    return false;
-  }
-  return schema::WriteFileAtomically(path, bytes, error);
-}
-
 bool WritePointsPcd(const std::string& path, const ScanCloud& scan, const std::vector<int>& indices,
                     std::string* error) {
   std::string bytes;

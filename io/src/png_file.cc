@@ -6,6 +6,27 @@
 #include <csetjmp>
 
 namespace graspdb::io {
+namespace {
+
+void AppendToString(png_structp png, png_bytep data, png_size_t n) {
+  static_cast<std::string*>(png_get_io_ptr(png))->append(reinterpret_cast<const char*>(data), n);
+}
+
+// The libpng calls alone. libpng reports errors by longjmp, so this frame
+// holds no object with a destructor and no local that changes after setjmp
+// (-Wclobbered); the caller owns the output string and the structs.
+bool WriteImage(png_structp png, png_infop info, int width, int height, const unsigned char* rgb, std::string* out) {
+  if (setjmp(png_jmpbuf(png))) return false;
+  png_set_write_fn(png, out, AppendToString, nullptr);
+  png_set_IHDR(png, info, png_uint_32(width), png_uint_32(height), 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
+               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_write_info(png, info);
+  for (int v = 0; v < height; ++v) png_write_row(png, const_cast<png_bytep>(rgb + size_t(v) * size_t(width) * 3));
+  png_write_end(png, nullptr);
+  return true;
+}
+
+}  // namespace
 
 bool EncodePngRgb(int width, int height, const std::vector<unsigned char>& rgb, std::string* png_bytes,
                   std::string* error) {
@@ -13,7 +34,6 @@ bool EncodePngRgb(int width, int height, const std::vector<unsigned char>& rgb, 
     *error = "PNG: the image is not width x height RGB pixels";
     return false;
   }
-  std::string out;
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (!png || !info) {
@@ -21,26 +41,13 @@ bool EncodePngRgb(int width, int height, const std::vector<unsigned char>& rgb, 
     *error = "libpng: out of memory";
     return false;
   }
-  // libpng reports errors by longjmp: nothing with a destructor lives
-  // between here and the end of the encoding.
-  if (setjmp(png_jmpbuf(png))) {
-    png_destroy_write_struct(&png, &info);
+  std::string out;
+  const bool written = WriteImage(png, info, width, height, rgb.data(), &out);
+  png_destroy_write_struct(&png, &info);
+  if (!written) {
     *error = "libpng: encoding failed";
     return false;
   }
-  png_set_write_fn(
-      png, &out,
-      [](png_structp p, png_bytep data, png_size_t n) {
-        static_cast<std::string*>(png_get_io_ptr(p))->append(reinterpret_cast<const char*>(data), n);
-      },
-      nullptr);
-  png_set_IHDR(png, info, png_uint_32(width), png_uint_32(height), 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
-               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-  png_write_info(png, info);
-  for (int v = 0; v < height; ++v)
-    png_write_row(png, const_cast<png_bytep>(rgb.data() + size_t(v) * size_t(width) * 3));
-  png_write_end(png, nullptr);
-  png_destroy_write_struct(&png, &info);
   *png_bytes = std::move(out);
   return true;
 }

@@ -37,7 +37,10 @@ class RadiiScope {
   const PredeterminedRadii* previous_;
 };
 
-template <class Traits>
+// What both known-radius shapes share: point access, the sample size, and
+// the distance CGAL asks for, through Derived::Distance and Derived::kKind
+// (static dispatch: squared_distance runs for every point RANSAC scores).
+template <class Traits, class Derived>
 class KnownRadiusShape : public CGAL::Shape_detection::Shape_base<Traits> {
  protected:
   using Base = CGAL::Shape_detection::Shape_base<Traits>;
@@ -54,27 +57,36 @@ class KnownRadiusShape : public CGAL::Shape_detection::Shape_base<Traits> {
     return {CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z())};
   }
   std::size_t minimum_sample_size() const override { return 2; }
-};
 
-template <class Traits>
-class KnownRadiusCylinder : public KnownRadiusShape<Traits> {
  public:
-  using FT = typename Traits::FT;
-  const Eigen::Vector3d& point_on_axis() const { return center_; }
-  const Eigen::Vector3d& axis() const { return axis_; }
   double radius() const { return radius_; }
+  // The squared distance of p from the surface, whose signed distance
+  // Distance gives.
   FT squared_distance(const typename Traits::Point_3& p) const override {
-    const double d = Distance(this->P(p));
+    const double d = static_cast<const Derived*>(this)->Distance(P(p));
     return FT(d * d);
   }
   std::string info() const override {
     std::ostringstream s;
-    s << "known-radius cylinder r=" << radius_ << " #pts " << this->m_indices.size();
+    s << "known-radius " << Derived::kKind << " r=" << radius_ << " #pts " << this->m_indices.size();
     return s.str();
   }
 
  protected:
-  double Distance(const Eigen::Vector3d& p) const { return (p - center_).cross(axis_).norm() - radius_; }
+  double radius_ = 0.0;
+};
+
+template <class Traits>
+class KnownRadiusCylinder : public KnownRadiusShape<Traits, KnownRadiusCylinder<Traits>> {
+ public:
+  using FT = typename Traits::FT;
+  const Eigen::Vector3d& point_on_axis() const { return center_; }
+  const Eigen::Vector3d& axis() const { return axis_; }
+
+ protected:
+  friend class KnownRadiusShape<Traits, KnownRadiusCylinder<Traits>>;
+  static constexpr const char* kKind = "cylinder";
+  double Distance(const Eigen::Vector3d& p) const { return (p - center_).cross(axis_).norm() - this->radius_; }
   void create_shape(const std::vector<std::size_t>& indices) override {
     if (tls_radii == nullptr || tls_radii->cylinder.empty()) return;
     const Eigen::Vector3d p1 = this->P(indices[0]), p2 = this->P(indices[1]);
@@ -89,7 +101,7 @@ class KnownRadiusCylinder : public KnownRadiusShape<Traits> {
       const Eigen::Vector3d off = (c2 - c1) - (c2 - c1).dot(a) * a;
       if (off.norm() < best) {
         best = off.norm();
-        radius_ = r;
+        this->radius_ = r;
         center_ = 0.5 * (c1 + c2);
       }
     }
@@ -118,26 +130,18 @@ class KnownRadiusCylinder : public KnownRadiusShape<Traits> {
  private:
   Eigen::Vector3d center_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d axis_ = Eigen::Vector3d::UnitZ();
-  double radius_ = 0.0;
 };
 
 template <class Traits>
-class KnownRadiusSphere : public KnownRadiusShape<Traits> {
+class KnownRadiusSphere : public KnownRadiusShape<Traits, KnownRadiusSphere<Traits>> {
  public:
   using FT = typename Traits::FT;
   const Eigen::Vector3d& center() const { return center_; }
-  double radius() const { return radius_; }
-  FT squared_distance(const typename Traits::Point_3& p) const override {
-    const double d = (this->P(p) - center_).norm() - radius_;
-    return FT(d * d);
-  }
-  std::string info() const override {
-    std::ostringstream s;
-    s << "known-radius sphere r=" << radius_ << " #pts " << this->m_indices.size();
-    return s.str();
-  }
 
  protected:
+  friend class KnownRadiusShape<Traits, KnownRadiusSphere<Traits>>;
+  static constexpr const char* kKind = "sphere";
+  double Distance(const Eigen::Vector3d& p) const { return (p - center_).norm() - this->radius_; }
   void create_shape(const std::vector<std::size_t>& indices) override {
     if (tls_radii == nullptr || tls_radii->sphere.empty()) return;
     const Eigen::Vector3d p1 = this->P(indices[0]), p2 = this->P(indices[1]);
@@ -147,19 +151,19 @@ class KnownRadiusSphere : public KnownRadiusShape<Traits> {
       const Eigen::Vector3d c1 = p1 - r * n1, c2 = p2 - r * n2;
       if ((c1 - c2).norm() < best) {
         best = (c1 - c2).norm();
-        radius_ = r;
+        this->radius_ = r;
         center_ = 0.5 * (c1 + c2);
       }
     }
     if (!(best <= tls_radii->tolerance)) return;
-    const double d = (p1 - center_).norm() - radius_;
+    const double d = (p1 - center_).norm() - this->radius_;
     if (std::abs(d) > double(this->m_epsilon) || (p1 - center_).normalized().dot(n1) < double(this->m_normal_threshold))
       return;
     this->m_is_valid = true;
   }
   void squared_distance(const std::vector<std::size_t>& indices, std::vector<FT>& dists) const override {
     for (std::size_t i = 0; i < indices.size(); ++i) {
-      const double d = (this->P(indices[i]) - center_).norm() - radius_;
+      const double d = (this->P(indices[i]) - center_).norm() - this->radius_;
       dists[i] = FT(d * d);
     }
   }
@@ -170,7 +174,6 @@ class KnownRadiusSphere : public KnownRadiusShape<Traits> {
 
  private:
   Eigen::Vector3d center_ = Eigen::Vector3d::Zero();
-  double radius_ = 0.0;
 };
 
 }  // namespace graspdb::primitives::detail

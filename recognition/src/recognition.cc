@@ -11,6 +11,7 @@
 
 #include "graspdb/primitives/primitive_graph.h"
 #include "graspdb/schema/enum_names.h"
+#include "graspdb/schema/stopwatch.h"
 #include "icp_refinement.h"
 #include "model_matching.h"
 #include "scene_primitives.h"
@@ -25,10 +26,6 @@ using primitives::GraphOptions;
 using primitives::OrientedPoints;
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double Seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
 
 // Kinect axial noise, the scale of every depth tolerance below.
 double Sigma(double z) { return primitives::KinectAxialSigma(z); }
@@ -187,7 +184,7 @@ bool VerifyHypothesis(const Pipeline& p, size_t d, const std::vector<Primitive>&
       if (h.pairs.size() < 2 || outside > o.rescue_max_outside) continue;  // far off: not a tilt
       const auto i0 = Clock::now();
       X = detail::RefineIcp(model, X, p.prepared.points_W, p.models.bounding_radius[d] + o.search_margin, o);
-      times->rescue_s += Seconds(i0);
+      times->rescue_s += SecondsSince(i0);
       if (detail::OutsideWorkspace(model, X, workspace, o.workspace_slack) > o.max_outside) continue;
     }
     detail::Verification v = detail::Verify(model, X, p.X_CW, p.view, o);
@@ -230,12 +227,12 @@ bool MatchAndVerifyModels(const Pipeline& p, const DetectionResult& detected, co
       const auto v0 = Clock::now();
       Candidate best{};
       const bool confirmed = VerifyHypothesis(p, d, scene_for_model, h, &times, result, &best);
-      times.verify_s += Seconds(v0);
+      times.verify_s += SecondsSince(v0);
       if (confirmed) candidates->push_back(std::move(best));
     }
   }
   result->timings.verification_s = times.verify_s - times.rescue_s;
-  result->timings.matching_s = Seconds(t0) - times.verify_s;
+  result->timings.matching_s = SecondsSince(t0) - times.verify_s;
   result->timings.icp_s = times.rescue_s;
   return in_time;
 }
@@ -313,7 +310,7 @@ HypothesisOutcome RefineAndTest(const Pipeline& p, const SceneGraph& scene, cons
   const auto i0 = Clock::now();
   const double radius = p.models.bounding_radius[c.database];
   Eigen::Isometry3d X = detail::RefineIcp(model, c.X_WO, p.prepared.points_W, radius + o.search_margin, o);
-  *icp_s += Seconds(i0);
+  *icp_s += SecondsSince(i0);
   detail::Verification v = detail::Verify(model, X, p.X_CW, p.view, o);
   // ICP fits the scan points but knows nothing of the free space around
   // them; the matched pose comes from primitives fitted to hundreds of
@@ -391,7 +388,7 @@ bool AcceptBestFirst(const Pipeline& p, const SceneGraph& scene, std::vector<Can
     result->objects.push_back(std::move(object));
   }
   result->timings.icp_s += icp_s;
-  result->timings.verification_s += Seconds(t0) - icp_s;
+  result->timings.verification_s += SecondsSince(t0) - icp_s;
   return in_time;
 }
 
@@ -407,31 +404,6 @@ void RankAndCollectBackground(const ScanCloud& scan, const std::vector<int>& own
 }
 
 }  // namespace
-
-const char* RecognitionStatusToString(RecognitionStatus status) {
-  static const std::pair<RecognitionStatus, const char*> kNames[] = {
-      {RecognitionStatus::kOk, "ok"},
-      {RecognitionStatus::kTimeout, "timeout"},
-      {RecognitionStatus::kInvalidRequest, "invalid request"},
-      {RecognitionStatus::kNoPoints, "no points"},
-  };
-  return EnumName(kNames, status);
-}
-
-const char* HypothesisOutcomeToString(HypothesisOutcome outcome) {
-  static const std::pair<HypothesisOutcome, const char*> kNames[] = {
-      {HypothesisOutcome::kAccepted, "accepted"},
-      {HypothesisOutcome::kTooFarToRefine, "too far from acceptance to refine"},
-      {HypothesisOutcome::kPointsTaken, "its points belong to an accepted object"},
-      {HypothesisOutcome::kLowOverlap, "overlap too low after ICP"},
-      {HypothesisOutcome::kSeenThrough, "the sensor sees through it"},
-      {HypothesisOutcome::kPointsInside, "scan points inside it"},
-      {HypothesisOutcome::kTooFewSamples, "too few confirmed samples"},
-      {HypothesisOutcome::kPointsTakenAfterIcp, "after ICP, its points belong to an accepted object"},
-      {HypothesisOutcome::kPenetrates, "it passes through an accepted object"},
-  };
-  return EnumName(kNames, outcome);
-}
 
 bool RecognitionOptions::IsValid(std::string* error) const {
   if (!preprocess.IsValid(error)) return false;
@@ -485,7 +457,7 @@ RecognitionResult Recognize(const RecognitionRequest& req, RecognitionWorkspace*
   auto fail = [&](RecognitionStatus s, const std::string& m) {
     result.status = s;
     result.message = m;
-    result.timings.total_s = Seconds(start);
+    result.timings.total_s = SecondsSince(start);
     return result;
   };
   std::string error;
@@ -496,26 +468,26 @@ RecognitionResult Recognize(const RecognitionRequest& req, RecognitionWorkspace*
 
   auto t0 = Clock::now();
   const PreparedCloud prepared = Preprocess(scan, req.options.preprocess, &ws->preprocess);  // step 1
-  result.timings.preprocess_s = Seconds(t0);
+  result.timings.preprocess_s = SecondsSince(t0);
   const Pipeline p{req, req.options, scan, prepared, view, scan.X_WC.inverse(), DescribeModels(req.databases)};
   if (prepared.points_W.empty()) {
     if (req.log) req.log("no scan point lies in the workspace");
     for (size_t i = 0; i < scan.size(); ++i)
       if (scan.points_C[i].allFinite()) result.background.push_back(int(i));
-    result.timings.total_s = Seconds(start);
+    result.timings.total_s = SecondsSince(start);
     return result;
   }
   if (p.Late()) return fail(RecognitionStatus::kTimeout, "deadline passed after preprocessing");
 
   t0 = Clock::now();
   const DetectionResult detected = DetectScenePrimitives(req, prepared);  // step 2
-  result.timings.primitives_s = Seconds(t0);
+  result.timings.primitives_s = SecondsSince(t0);
   if (p.Late()) return fail(RecognitionStatus::kTimeout, "deadline passed after primitive detection");
 
   t0 = Clock::now();
   const SceneGraph scene = BuildSceneGraph(detected, prepared, req.options);  // step 3
   result.scene_edges = scene.edges;
-  result.timings.graph_s = Seconds(t0);
+  result.timings.graph_s = SecondsSince(t0);
 
   std::vector<Candidate> candidates;
   if (!MatchAndVerifyModels(p, detected, scene, &candidates, &result))  // steps 4, 5, 6a
@@ -525,7 +497,7 @@ RecognitionResult Recognize(const RecognitionRequest& req, RecognitionWorkspace*
   RankAndCollectBackground(scan, ws->owner, &result);  // step 7
   for (const DetectedPrimitive& d : detected.primitives)
     result.scene_primitives.push_back(detail::InScanIndices(d, prepared));
-  result.timings.total_s = Seconds(start);
+  result.timings.total_s = SecondsSince(start);
   return result;
 }
 
@@ -555,10 +527,10 @@ PrimitivesResult DetectScanPrimitives(const PrimitivesRequest& req) {
   }
   const auto detection_start = Clock::now();
   DetectionResult detected = detail::DetectRoundFirst(prepared.points_W, det);
-  result.detection_s = Seconds(detection_start);
+  result.detection_s = SecondsSince(detection_start);
   for (const DetectedPrimitive& d : detected.primitives)
     result.primitives.push_back(detail::InScanIndices(d, prepared));
-  result.total_s = Seconds(start);
+  result.total_s = SecondsSince(start);
   return result;
 }
 

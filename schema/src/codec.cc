@@ -35,58 +35,26 @@ Eigen::Isometry3d Decoder::Pose() {
 }
 
 void EncodeGripper(const Gripper& g, Encoder* e) {
-  e->F64(g.max_opening);
-  e->F64(g.clearance);
-  e->F64(g.pre_grasp_standoff);
-  e->Vec3(g.finger_size);
-  e->F64(g.pad_length);
-  e->Vec3(g.palm_size);
-  e->Pose(g.X_FG);
+  e->Record(g.max_opening, g.clearance, g.pre_grasp_standoff, g.finger_size, g.pad_length, g.palm_size, g.X_FG);
 }
 
 void EncodePrimitive(const Primitive& p, uint32_t polygon_first, Encoder* e) {
-  e->U32(static_cast<uint32_t>(p.type));
-  e->U32(static_cast<uint32_t>(p.polygon.size()));
-  e->U32(p.polygon.empty() ? 0u : polygon_first);
-  e->U32(0);
-  e->Vec3(p.position);
-  e->Vec3(p.direction);
-  e->Vec3(p.reference);
-  e->F64(p.radius);
-  e->F64(p.half_length);
-  e->F64(p.area);
-  e->F64(p.fit_rms);
+  e->Record(static_cast<uint32_t>(p.type), static_cast<uint32_t>(p.polygon.size()),
+            p.polygon.empty() ? 0u : polygon_first, 0u, p.position, p.direction, p.reference, p.radius,
+            p.half_length, p.area, p.fit_rms);
 }
 
 void EncodeEdge(const PrimitiveEdge& edge, Encoder* e) {
-  e->U32(edge.a);
-  e->U32(edge.b);
-  e->F64(edge.angle);
-  e->F64(edge.distance);
-  e->F64(edge.position_a);
-  e->F64(edge.position_b);
-  e->F64(edge.gap);
+  e->Record(edge.a, edge.b, edge.angle, edge.distance, edge.position_a, edge.position_b, edge.gap);
 }
 
 void EncodeSymmetry(const Symmetry& s, Encoder* e) {
-  e->U32(static_cast<uint32_t>(s.kind));
-  e->U32(s.order);
-  e->Vec3(s.point);
-  e->Vec3(s.axis);
-  e->F64(s.angle);
-  e->F64(s.residual);
+  e->Record(static_cast<uint32_t>(s.kind), s.order, s.point, s.axis, s.angle, s.residual);
 }
 
 void EncodeGrasp(const Grasp& g, Encoder* e) {
-  e->U32(static_cast<uint32_t>(g.kind));
-  e->U32(g.primitive);
-  e->U32(g.secondary);
-  e->U32(0);
-  e->Vec3(g.parameters);
-  e->Pose(g.X_OG);
-  e->Pose(g.X_OPre);
-  e->F64(g.width);
-  e->F64(g.score);
+  e->Record(static_cast<uint32_t>(g.kind), g.primitive, g.secondary, 0u, g.parameters, g.X_OG, g.X_OPre, g.width,
+            g.score);
 }
 
 }  // namespace graspdb::schema::codec

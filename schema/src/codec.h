@@ -22,12 +22,21 @@ class Encoder {
     for (int i = 0; i < 3; ++i) F64(v[i]);
   }
   void Pose(const Eigen::Isometry3d& X);  // top three rows of the 4x4 matrix
+  // A record's fields in order, each by its type (u32, f64, vec3, pose).
+  template <typename... Fields>
+  void Record(const Fields&... fields) {
+    (Field(fields), ...);
+  }
   void Bytes(const void* p, size_t n) { Put(p, n); }
   void PadTo8() {
     while (out_->size() % 8) out_->push_back(0);
   }
 
  private:
+  void Field(uint32_t v) { U32(v); }
+  void Field(double v) { F64(v); }
+  void Field(const Eigen::Vector3d& v) { Vec3(v); }
+  void Field(const Eigen::Isometry3d& X) { Pose(X); }
   void Put(const void* p, size_t n) {
     const auto* b = static_cast<const unsigned char*>(p);
     out_->insert(out_->end(), b, b + n);

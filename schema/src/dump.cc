@@ -147,6 +147,11 @@ std::string DumpJson(const Artifact& a) {
   o += "  \"format\": \"" + kArtifactDumpFormat.ToString() + "\",\n";
   o += "  \"artifact_version\": \"" + std::to_string(layout::kMajorVersion) + "." +
        std::to_string(layout::kMinorVersion) + "\",\n";
+  // The frames of its poses, worded as in the other JSON files (docs/FILES.md).
+  o += "  \"frames\": {\"O\": \"object: the model's mesh frame after the compiler's scale\", "
+       "\"F\": \"the robot's flange, where the gripper mounts\", "
+       "\"G\": \"gripper TCP: +z approach, +y closing, origin between the fingertips\", "
+       "\"Pre\": \"the gripper TCP at the pre-grasp\"},\n";
   MetaEntries meta = a.meta;
   std::sort(meta.begin(), meta.end());
   o += "  \"meta\": {";

@@ -214,8 +214,7 @@ LoadResult DecodePrimitives(const SectionRef& s, const SectionRef& poly, std::ve
       if (!IsUnit(p.direction) || !IsUnit(p.reference) || std::abs(p.direction.dot(p.reference)) > 1e-6)
         return BadValue("primitive", i, "direction and reference must be orthogonal unit vectors");
     }
-    if (p.type == PrimitiveType::kCylinder &&
-        !(StoredPositive(p.half_length) && p.half_length < 1e3))
+    if (p.type == PrimitiveType::kCylinder && !(StoredPositive(p.half_length) && p.half_length < 1e3))
       return BadValue("primitive", i, "cylinder half_length must be in (0, 1000) m");
     if (p.type != PrimitiveType::kCylinder && p.half_length != 0)
       return BadValue("primitive", i, "only cylinders have a half_length");
@@ -406,23 +405,6 @@ LoadResult DecodeGrid(const SectionRef& h, const SectionRef& v, DistanceGridView
 
 }  // namespace
 
-const char* LoadStatusToString(LoadStatus status) {
-  static const std::pair<LoadStatus, const char*> kNames[] = {
-      {LoadStatus::kOk, "ok"},
-      {LoadStatus::kCannotOpen, "cannot open"},
-      {LoadStatus::kTruncated, "truncated"},
-      {LoadStatus::kBadMagic, "bad magic"},
-      {LoadStatus::kUnsupportedVersion, "unsupported version"},
-      {LoadStatus::kBadHeader, "bad header"},
-      {LoadStatus::kBadDirectory, "bad section directory"},
-      {LoadStatus::kChecksumMismatch, "checksum mismatch"},
-      {LoadStatus::kMissingSection, "missing section"},
-      {LoadStatus::kBadSection, "bad section"},
-      {LoadStatus::kBadValue, "bad value"},
-  };
-  return EnumName(kNames, status);
-}
-
 std::string LoadResult::AsString() const {
   if (status == LoadStatus::kOk) return "ok";
   return message;
@@ -545,17 +527,10 @@ LoadResult ParseArtifact(const unsigned char* data, std::size_t size, const Read
   return {};
 }
 
-std::string ArtifactView::Meta(std::string_view key) const { return FindMeta(meta, key); }
-
 Artifact ArtifactView::ToArtifact() const {
   Artifact a;
-  a.meta = meta;
-  a.gripper = gripper;
+  static_cast<ArtifactRecords&>(a) = *this;
   a.gripper.name = Meta("gripper.name");
-  a.primitives = primitives;
-  a.edges = edges;
-  a.symmetries = symmetries;
-  a.grasps = grasps;
   a.surface.resize(surface.size());
   for (size_t i = 0; i < surface.size(); ++i) a.surface[i] = surface[i];
   a.distance_grid.origin = distance_grid.origin;

@@ -147,6 +147,6 @@ std::string FindMeta(const MetaEntries& meta, std::string_view key) {
   return {};
 }
 
-std::string Artifact::Meta(std::string_view key) const { return FindMeta(meta, key); }
+std::string ArtifactRecords::Meta(std::string_view key) const { return FindMeta(meta, key); }
 
 }  // namespace graspdb

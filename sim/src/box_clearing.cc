@@ -15,6 +15,12 @@
 #include "graspdb/sim/scan_io.h"
 
 namespace graspdb::sim {
+
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ClearPick, model, detections, present, selection_s, planning_s, trials, arm,
+                                   disturbed)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ClearRun, run, objects, cleared, picks, trials_per_object, selection_s, planning_s,
+                                   colliding_plans, wrong_objects, failed_trials_at_end, executed, grasp_successes,
+                                   disturbances, lost, stop_reason)
 namespace {
 
 double Median(std::vector<double> v) {
@@ -65,20 +71,6 @@ int Present(const Scene& scene) {
 }
 
 }  // namespace
-
-namespace {
-
-const std::pair<ExecuteMode, const char*> kExecuteModeNames[] = {
-    {ExecuteMode::kPhysics, "physics"},
-    {ExecuteMode::kTeleport, "teleport"},
-};
-
-}  // namespace
-
-const char* ExecuteModeToString(ExecuteMode mode) { return EnumName(kExecuteModeNames, mode); }
-bool StringToExecuteMode(const std::string& text, ExecuteMode* mode) {
-  return EnumFromName(kExecuteModeNames, text, mode);
-}
 
 ClearReport ClearBoxes(const ClearRequest& request) {
   if (!request.robot) throw SimError("box clearing needs a robot");
@@ -274,11 +266,15 @@ ClearReport ClearBoxes(const ClearRequest& request) {
 
 namespace {
 
+// The whole experiment in numbers, named as table.json names them.
 struct Summary {
-  int runs = 0, cleared = 0, objects = 0, picked = 0, colliding = 0, wrong = 0, trials = 0;
-  int executed = 0, successes = 0, disturbances = 0, lost = 0, second_arm = 0;
-  double detected = 0;  // detections / present, over all scans that led to a pick
-  double selection_s = 0, planning_s = 0;
+  int runs = 0, cleared = 0, objects = 0, picked = 0, trials = 0;
+  double trials_per_object = 0;
+  double detected_per_scan = 0;  // detections / present, over all scans that led to a pick
+  double selection_s_median = 0, planning_s_median = 0;
+  int colliding_plans = 0, wrong_objects = 0, executed = 0, grasp_successes = 0;
+  double grasp_success_rate = 0;
+  int disturbances = 0, lost = 0, second_arm_picks = 0;
 };
 
 Summary Summarise(const ClearReport& report) {
@@ -290,14 +286,14 @@ Summary Summarise(const ClearReport& report) {
     s.cleared += r.cleared;
     s.objects += r.objects;
     s.picked += int(r.picks.size());
-    s.colliding += r.colliding_plans;
-    s.wrong += r.wrong_objects;
+    s.colliding_plans += r.colliding_plans;
+    s.wrong_objects += r.wrong_objects;
     s.executed += r.executed;
-    s.successes += r.grasp_successes;
+    s.grasp_successes += r.grasp_successes;
     s.disturbances += r.disturbances;
     s.lost += r.lost;
     for (const ClearPick& p : r.picks) {
-      s.second_arm += p.arm == 1;
+      s.second_arm_picks += p.arm == 1;
       selection.push_back(p.selection_s);
       planning.push_back(p.planning_s);
       detections += p.detections;
@@ -306,11 +302,18 @@ Summary Summarise(const ClearReport& report) {
     }
     s.trials += r.failed_trials_at_end;
   }
-  s.detected = present ? double(detections) / present : 0.0;
-  s.selection_s = Median(selection);
-  s.planning_s = Median(planning);
+  s.trials_per_object = s.picked ? double(s.trials) / s.picked : 0.0;
+  s.detected_per_scan = present ? double(detections) / present : 0.0;
+  s.selection_s_median = Median(selection);
+  s.planning_s_median = Median(planning);
+  s.grasp_success_rate = s.executed ? double(s.grasp_successes) / s.executed : 0.0;
   return s;
 }
+
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Summary, runs, cleared, objects, picked, trials, trials_per_object,
+                                   detected_per_scan, selection_s_median, planning_s_median, colliding_plans,
+                                   wrong_objects, executed, grasp_successes, grasp_success_rate, disturbances, lost,
+                                   second_arm_picks)
 
 // Every value here is finite: medians of none are 0.
 std::string Fixed(double value, int digits) {
@@ -355,15 +358,14 @@ ClearTable MakeClearTable(const ClearReport& report) {
   const Summary s = Summarise(report);
   std::ostringstream line;
   line << s.cleared << " of " << s.runs << " boxes cleared; " << s.picked << " of " << s.objects
-       << " objects picked in " << s.trials << " trials (" << Fixed(s.picked ? double(s.trials) / s.picked : 0.0, 3)
-       << " per object); " << Fixed(100.0 * s.detected, 1)
-       << " % of present objects detected per scan; grasp selection " << Fixed(s.selection_s, 3) << " s and planning "
-       << Fixed(s.planning_s, 3) << " s (medians); " << s.colliding << " colliding plans; " << s.wrong
-       << " picks of objects that were not there";
+       << " objects picked in " << s.trials << " trials (" << Fixed(s.trials_per_object, 3) << " per object); "
+       << Fixed(100.0 * s.detected_per_scan, 1) << " % of present objects detected per scan; grasp selection "
+       << Fixed(s.selection_s_median, 3) << " s and planning " << Fixed(s.planning_s_median, 3) << " s (medians); "
+       << s.colliding_plans << " colliding plans; " << s.wrong_objects << " picks of objects that were not there";
   if (physics)
-    line << "; " << s.successes << " of " << s.executed << " executed grasps succeeded ("
-         << Fixed(s.executed ? 100.0 * s.successes / s.executed : 0.0, 1) << " %), " << s.disturbances
-         << " disturbances, " << s.lost << " objects lost, " << s.second_arm << " picks by the second arm";
+    line << "; " << s.grasp_successes << " of " << s.executed << " executed grasps succeeded ("
+         << Fixed(100.0 * s.grasp_success_rate, 1) << " %), " << s.disturbances << " disturbances, " << s.lost
+         << " objects lost, " << s.second_arm_picks << " picks by the second arm";
   line << ".";
   table.summary = line.str();
   return table;
@@ -387,60 +389,17 @@ std::string ClearTableMarkdown(const ClearReport& report) {
 }
 
 std::string ClearTableJson(const ClearReport& report) {
-  using json = nlohmann::ordered_json;  // keys in insertion order: "format" first
-  json runs = json::array();
-  for (const ClearRun& r : report.runs) {
-    json picks = json::array();
-    for (const ClearPick& p : r.picks)
-      picks.push_back({{"model", p.model},
-                       {"detections", p.detections},
-                       {"present", p.present},
-                       {"selection_s", p.selection_s},
-                       {"planning_s", p.planning_s},
-                       {"trials", p.trials},
-                       {"arm", p.arm},
-                       {"disturbed", p.disturbed}});
-    runs.push_back({{"run", r.run},
-                    {"objects", r.objects},
-                    {"cleared", r.cleared},
-                    {"picks", picks},
-                    {"trials_per_object", r.trials_per_object},
-                    {"selection_s", r.selection_s},
-                    {"planning_s", r.planning_s},
-                    {"colliding_plans", r.colliding_plans},
-                    {"wrong_objects", r.wrong_objects},
-                    {"executed", r.executed},
-                    {"grasp_successes", r.grasp_successes},
-                    {"disturbances", r.disturbances},
-                    {"lost", r.lost},
-                    {"stop_reason", r.stop_reason}});
-  }
-  const Summary s = Summarise(report);
-  json summary = {{"runs", s.runs},
-                  {"cleared", s.cleared},
-                  {"objects", s.objects},
-                  {"picked", s.picked},
-                  {"trials", s.trials},
-                  {"trials_per_object", s.picked ? double(s.trials) / s.picked : 0.0},
-                  {"detected_per_scan", s.detected},
-                  {"selection_s_median", s.selection_s},
-                  {"planning_s_median", s.planning_s},
-                  {"colliding_plans", s.colliding},
-                  {"wrong_objects", s.wrong},
-                  {"executed", s.executed},
-                  {"grasp_successes", s.successes},
-                  {"grasp_success_rate", s.executed ? double(s.successes) / s.executed : 0.0},
-                  {"disturbances", s.disturbances},
-                  {"lost", s.lost},
-                  {"second_arm_picks", s.second_arm}};
-  return json({{"format", kClearTableFormat.ToString()},
-               {"objects", report.objects},
-               {"execute", report.execute},
-               {"errors", report.errors},
-               {"runs", runs},
-               {"summary", summary}})
-             .dump(1) +
-         "\n";
+  // The runs and the summary through their to_json (sorted keys), under a
+  // top level whose keys keep their order: "format" first.
+  const nlohmann::json runs = report.runs, summary = Summarise(report);
+  nlohmann::ordered_json table;
+  table["format"] = kClearTableFormat.ToString();
+  table["objects"] = report.objects;
+  table["execute"] = report.execute;
+  table["errors"] = report.errors;
+  table["runs"] = nlohmann::ordered_json::parse(runs.dump());
+  table["summary"] = nlohmann::ordered_json::parse(summary.dump());
+  return table.dump(1) + "\n";
 }
 
 }  // namespace graspdb::sim

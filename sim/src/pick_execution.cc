@@ -29,17 +29,6 @@ bool Clear(const Scene& scene, const Eigen::Vector3d& p_W, double radius) {
 
 }  // namespace
 
-const char* ExecutionStatusToString(ExecutionStatus status) {
-  static const std::pair<ExecutionStatus, const char*> kNames[] = {
-      {ExecutionStatus::kHeld, "held"},
-      {ExecutionStatus::kArmTouched, "arm touched"},
-      {ExecutionStatus::kNotLifted, "not lifted"},
-      {ExecutionStatus::kNotHeld, "not held"},
-      {ExecutionStatus::kNotCarriedOut, "not carried out"},
-  };
-  return EnumName(kNames, status);
-}
-
 bool ExecutionOptions::IsValid(std::string* error) const {
   if (!(lift_required > 0 && hold_required >= 0 && disturbance > 0 && squeeze >= 0 && squeeze < 0.05 &&
         release_settle >= 0 && arm_check_step > 0 && contact_gap >= 0)) {

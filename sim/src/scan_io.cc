@@ -22,10 +22,12 @@
 namespace graspdb::sim {
 namespace {
 
-nlohmann::ordered_json Matrix4(const Eigen::Isometry3d& X) {
-  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+using json = nlohmann::ordered_json;  // keys in insertion order: "format" first
+
+json Matrix4(const Eigen::Isometry3d& X) {
+  json rows = json::array();
   for (int r = 0; r < 4; ++r) {
-    nlohmann::ordered_json row = nlohmann::ordered_json::array();
+    json row = json::array();
     for (int c = 0; c < 4; ++c) row.push_back(X.matrix()(r, c));
     rows.push_back(row);
   }
@@ -59,22 +61,25 @@ std::string PcdBytes(const Scan& scan) {
 
 std::string TruthJson(const Scan& scan) {
   const primitives::Camera& c = scan.camera.camera;
-  nlohmann::ordered_json j;
+  json j;
   j["format"] = kTruthFormat.ToString();
   for (const auto& [id, meaning] : io::FrameDescriptions({"W", "C", "O"})) j["frames"][id] = meaning;
-  j["camera"] = {{"width", c.width},
-                 {"height", c.height},
-                 {"fx", c.fx},
-                 {"fy", c.fy},
-                 {"cx", c.cx},
-                 {"cy", c.cy},
-                 {"X_WC", Matrix4(scan.camera.X_WC)}};
-  nlohmann::ordered_json objects = nlohmann::ordered_json::array();
-  for (const Scan::Truth& t : scan.truth)
-    objects.push_back({{"model", t.model},
-                       {"X_WO", Matrix4(t.X_WO)},
-                       {"visible_fraction", t.visible_fraction},
-                       {"visible_points", t.visible_points}});
+  const json camera = {{"width", c.width},
+                       {"height", c.height},
+                       {"fx", c.fx},
+                       {"fy", c.fy},
+                       {"cx", c.cx},
+                       {"cy", c.cy},
+                       {"X_WC", Matrix4(scan.camera.X_WC)}};
+  j["camera"] = camera;
+  json objects = json::array();
+  for (const Scan::Truth& t : scan.truth) {
+    const json object = {{"model", t.model},
+                         {"X_WO", Matrix4(t.X_WO)},
+                         {"visible_fraction", t.visible_fraction},
+                         {"visible_points", t.visible_points}};
+    objects.push_back(object);
+  }
   j["objects"] = objects;
   return j.dump(2) + "\n";
 }

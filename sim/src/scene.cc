@@ -8,14 +8,11 @@
 #include <random>
 #include <sstream>
 
+#include "graspdb/schema/stopwatch.h"
 #include "physics.h"
 
 namespace graspdb::sim {
 namespace {
-
-double Seconds(std::chrono::steady_clock::time_point since) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
-}
 
 // Platform-independent uniform draws (see kinect_noise.cc).
 double Uniform(std::mt19937_64& rng) { return double(rng() >> 11) * 0x1.0p-53; }
@@ -172,7 +169,7 @@ const SettleReport& Scene::Settle() {
   last_settle_.simulated_seconds = physics_->Settle(&last_settle_.at_rest);
   for (size_t i = 0; i < objects_.size(); ++i)
     if (objects_[i].present) objects_[i].X_WO = physics_->Pose(i);
-  last_settle_.wall_seconds = Seconds(start);
+  last_settle_.wall_seconds = SecondsSince(start);
   return last_settle_;
 }
 
@@ -251,10 +248,10 @@ Scan RenderScan(const Scene& scene, const PlacedCamera& camera, const KinectNois
   scan.camera = camera;
   const std::vector<RenderInstance> instances = scene.RenderInstances();
   RenderDepth(camera, instances, &scan.clean);
-  scan.render_seconds = Seconds(start);
+  scan.render_seconds = SecondsSince(start);
   const auto noise_start = std::chrono::steady_clock::now();
   scan.depth = ApplyKinectNoise(scan.clean, camera.camera, noise, seed);
-  scan.noise_seconds = Seconds(noise_start);
+  scan.noise_seconds = SecondsSince(noise_start);
   const auto truth_start = std::chrono::steady_clock::now();
   // Ground truth: visibility against the object rendered alone at its pose.
   DepthImage alone;
@@ -274,7 +271,7 @@ Scan RenderScan(const Scene& scene, const PlacedCamera& camera, const KinectNois
     t.visible_points = points;
     scan.truth.push_back(t);
   }
-  scan.truth_seconds = Seconds(truth_start);
+  scan.truth_seconds = SecondsSince(truth_start);
   return scan;
 }
 

@@ -7,6 +7,7 @@
 
 #include "graspdb/compiler/compile.h"
 #include "graspdb/compiler/grasps.h"
+#include "graspdb/compiler/gripper_file.h"
 #include "graspdb/compiler/mesh_query.h"
 #include "graspdb/compiler/symmetry.h"
 #include "test_meshes.h"
@@ -77,17 +78,8 @@ TEST(SymmetryTest, AShiftedBoxIsNotSymmetricAboutTheOrigin) {
   }
 }
 
-Gripper TestGripper() {
-  Gripper g;
-  g.name = "test";
-  g.max_opening = 0.085;
-  g.clearance = 0.01;
-  g.pre_grasp_standoff = 0.1;
-  g.finger_size = Eigen::Vector3d(0.02, 0.01, 0.05);
-  g.pad_length = 0.03;
-  g.palm_size = Eigen::Vector3d(0.07, 0.12, 0.08);
-  return g;
-}
+// The shipped gripper (models/grippers/parallel_jaw.json).
+Gripper TestGripper() { return LoadGripper(testing::SourcePath("models/grippers/parallel_jaw.json")); }
 
 Primitive Cylinder(double radius, double half_length) {
   Primitive p;
@@ -103,8 +95,11 @@ TEST(GraspSamplingTest, CylinderSidesAreEvenlySpacedAroundAndAlongTheAxis) {
   GraspSamplingOptions o;  // 1 cm along the axis, 15 degrees around it
   const Gripper g = TestGripper();
   const std::vector<Grasp> grasps = SampleGrasps({Cylinder(0.02, 0.05)}, g, o);
-  // Along: the pads (2 cm wide) stay on the 10 cm cylinder: t in [-4, 4] cm.
-  // Around: 24 angles. Ends: 12 rolls at either end.
+  // Along: the pads stay on the 10 cm cylinder, |t| <= 5 cm less half a
+  // finger's width, every centimetre. Around: 24 angles. Ends: 12 rolls at
+  // either end.
+  const double reach = 0.05 - g.finger_size.x() / 2;
+  const int along = 2 * int(std::floor(reach / o.cylinder_step + 1e-9)) + 1;
   int sides = 0, ends = 0;
   for (const Grasp& gr : grasps) {
     EXPECT_DOUBLE_EQ(gr.width, 0.04);
@@ -117,7 +112,7 @@ TEST(GraspSamplingTest, CylinderSidesAreEvenlySpacedAroundAndAlongTheAxis) {
       ++sides;
       EXPECT_NEAR(approach.dot(Eigen::Vector3d::UnitZ()), 0.0, 1e-12) << "a side approach is across the axis";
       EXPECT_NEAR(std::abs(closing.dot(Eigen::Vector3d::UnitZ())), 0.0, 1e-12) << "the jaws close across the axis";
-      EXPECT_LE(std::abs(gr.parameters.x()), 0.04 + 1e-12);
+      EXPECT_LE(std::abs(gr.parameters.x()), reach + 1e-12);
       // The TCP lies past the centre line by the depth that centres the pads.
       const Eigen::Vector3d radial(gr.X_OG.translation().x(), gr.X_OG.translation().y(), 0);
       EXPECT_NEAR(radial.norm(), std::min(g.pad_length / 2, g.finger_size.z() - 0.02 - o.palm_margin), 1e-12);
@@ -126,7 +121,7 @@ TEST(GraspSamplingTest, CylinderSidesAreEvenlySpacedAroundAndAlongTheAxis) {
       EXPECT_NEAR(std::abs(approach.z()), 1.0, 1e-12) << "an end approach is along the axis";
     }
   }
-  EXPECT_EQ(sides, 9 * 24);
+  EXPECT_EQ(sides, along * 24);
   EXPECT_EQ(ends, 2 * 12);
 }
 
@@ -136,7 +131,7 @@ TEST(GraspSamplingTest, CentralSideGraspsScoreHigherThanOuterOnes) {
   for (const Grasp& g : grasps) {
     if (g.kind != GraspKind::kCylinderSide) continue;
     if (std::abs(g.parameters.x()) < 1e-9) centre = std::max(centre, g.score);
-    if (std::abs(std::abs(g.parameters.x()) - 0.04) < 1e-9) outer = std::min(outer, g.score);
+    if (std::abs(g.parameters.x()) > 0.02) outer = std::min(outer, g.score);
   }
   EXPECT_GT(centre, outer);
 }

@@ -3,6 +3,8 @@
 // trips it (tests/CMakeLists.txt, pick_test).
 #include <gtest/gtest.h>
 
+#include "shipped_arm.h"
+
 #include "graspdb/grasping/pick.h"
 #include "graspdb/grasping/reach_planning.h"
 #include "graspdb/recognition/database.h"
@@ -10,14 +12,7 @@
 namespace graspdb::grasping {
 namespace {
 
-const std::string kOwnArm = std::string(GRASPDB_SOURCE_DIR) + "/models/robots/iiwa14_graspdb.urdf";
-
-RobotModel Arm() {
-  RobotModel robot;
-  std::string error;
-  EXPECT_TRUE(RobotModel::LoadUrdf(kOwnArm, {}, &robot, &error)) << error;
-  return robot;
-}
+RobotModel Arm() { return testing::LoadArm(); }
 
 // The shipped arm beside an empty box: the default world's solids, no height map.
 struct Planning {

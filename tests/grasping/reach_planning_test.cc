@@ -5,18 +5,13 @@
 
 #include <gtest/gtest.h>
 
+#include "shipped_arm.h"
+
 
 namespace graspdb::grasping {
 namespace {
 
-const std::string kOwnArm = std::string(GRASPDB_SOURCE_DIR) + "/models/robots/iiwa14_graspdb.urdf";
-
-RobotModel Arm() {
-  RobotModel robot;
-  std::string error;
-  EXPECT_TRUE(RobotModel::LoadUrdf(kOwnArm, {}, &robot, &error)) << error;
-  return robot;
-}
+RobotModel Arm() { return testing::LoadArm(); }
 
 JointVector Q(std::initializer_list<double> values) {
   JointVector q(int(values.size()));

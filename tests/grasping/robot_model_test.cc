@@ -7,17 +7,14 @@
 
 #include <gtest/gtest.h>
 
+#include "shipped_arm.h"
+
 namespace graspdb::grasping {
 namespace {
 
-const std::string kOwnArm = std::string(GRASPDB_SOURCE_DIR) + "/models/robots/iiwa14_graspdb.urdf";
+const std::string& kOwnArm = testing::kShippedArm;
 
-RobotModel Load(const std::string& path) {
-  RobotModel robot;
-  std::string error;
-  EXPECT_TRUE(RobotModel::LoadUrdf(path, {}, &robot, &error)) << error;
-  return robot;
-}
+RobotModel Load(const std::string& path) { return testing::LoadArm(path); }
 
 JointVector RandomWithin(const RobotModel& robot, std::mt19937* rng, double shrink = 1.0) {
   JointVector q(robot.dof());

@@ -8,6 +8,7 @@
 
 #include "graspdb/schema/dump.h"
 #include "graspdb/schema/reader.h"
+#include "common/files.h"
 #include "test_artifacts.h"
 
 namespace graspdb::schema {
@@ -15,16 +16,9 @@ namespace {
 
 const std::string kCorpus = std::string(GRASPDB_SOURCE_DIR) + "/tests/conformance/";
 
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 TEST(ConformanceTest, MinimalCaseBytesMatchTheCorpus) {
   const std::vector<unsigned char> bytes = testing::Serialize(testing::MakeMinimalArtifact());
-  const std::string golden = ReadFile(kCorpus + "minimal.graspdb");
+  const std::string golden = testing::ReadFile(kCorpus + "minimal.graspdb");
   ASSERT_FALSE(golden.empty()) << "missing " << kCorpus
                                << "minimal.graspdb (regenerate: build/tests/make_conformance_corpus tests/conformance)";
   EXPECT_EQ(std::string(bytes.begin(), bytes.end()), golden)
@@ -35,12 +29,12 @@ TEST(ConformanceTest, MinimalCaseDumpMatchesTheCorpus) {
   Artifact a;
   const LoadResult r = ReadArtifactFile(kCorpus + "minimal.graspdb", &a);
   ASSERT_TRUE(r) << r.message;
-  EXPECT_EQ(DumpText(a), ReadFile(kCorpus + "minimal.txt"));
+  EXPECT_EQ(DumpText(a), testing::ReadFile(kCorpus + "minimal.txt"));
 }
 
 // Each damaged case names its expected status in damaged.txt: "FILE STATUS".
 TEST(ConformanceTest, DamagedCasesGiveTheirStatus) {
-  std::istringstream list(ReadFile(kCorpus + "damaged.txt"));
+  std::istringstream list(testing::ReadFile(kCorpus + "damaged.txt"));
   std::string file, status;
   int cases = 0;
   while (list >> file >> status) {

@@ -216,25 +216,27 @@ TEST(FormatTest, UnknownSectionInThisMinorVersionIsRefused) {
   EXPECT_NE(r.message.find("XTRA"), std::string::npos) << r.message;
 }
 
-TEST(FormatTest, NonFiniteValueBehindAValidChecksumIsABadValue) {
+// The minimal artifact with `value` written at byte `at` of record `record`
+// of section `tag`, checksums recomputed so that the value checks are reached.
+template <typename T>
+LoadResult ParsePatched(const std::string& tag, size_t record, size_t at, T value) {
   std::vector<unsigned char> bytes = Serialize(MakeMinimalArtifact());
   const auto dir = testing::Directory(bytes);
-  const auto* prim = Find(dir, "PRIM");
-  // Record 1 (the cylinder), field radius at byte 88.
-  testing::Put<double>(&bytes, prim->offset + prim->record_size + 88, std::nan(""));
+  const auto* section = Find(dir, tag);
+  testing::Put<T>(&bytes, section->offset + record * section->record_size + at, value);
   Reseal(&bytes);
-  const LoadResult r = Parse(bytes);
+  return Parse(bytes);
+}
+
+TEST(FormatTest, NonFiniteValueBehindAValidChecksumIsABadValue) {
+  // Record 1 (the cylinder), field radius at byte 88.
+  const LoadResult r = ParsePatched<double>("PRIM", 1, 88, std::nan(""));
   EXPECT_EQ(r.status, LoadStatus::kBadValue);
   EXPECT_NE(r.message.find("primitive 1"), std::string::npos) << r.message;
 }
 
 TEST(FormatTest, GraspPointingAtAMissingPrimitiveIsABadValue) {
-  std::vector<unsigned char> bytes = Serialize(MakeMinimalArtifact());
-  const auto dir = testing::Directory(bytes);
-  const auto* grasps = Find(dir, "GRSP");
-  testing::Put<uint32_t>(&bytes, grasps->offset + 4, 7);
-  Reseal(&bytes);
-  EXPECT_EQ(Parse(bytes).status, LoadStatus::kBadValue);
+  EXPECT_EQ(ParsePatched<uint32_t>("GRSP", 0, 4, 7).status, LoadStatus::kBadValue);
 }
 
 TEST(FormatTest, OversizedCountIsABadSectionNotAnOverread) {

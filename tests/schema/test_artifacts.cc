@@ -24,18 +24,19 @@ Artifact MakeMinimalArtifact() {
   g.palm_size = Eigen::Vector3d(0.07, 0.12, 0.08);
   g.X_FG.translation() = Eigen::Vector3d(0, 0, 0.13);
 
-  Primitive plane;
-  plane.type = PrimitiveType::kPlane;
-  plane.position = Eigen::Vector3d(0, 0, 0.05);
-  plane.direction = Eigen::Vector3d::UnitZ();
-  plane.reference = Eigen::Vector3d::UnitX();
+  // Both along z of O, with x as the reference direction.
+  auto along_z = [](PrimitiveType type, double z) {
+    Primitive p;
+    p.type = type;
+    p.position = Eigen::Vector3d(0, 0, z);
+    p.direction = Eigen::Vector3d::UnitZ();
+    p.reference = Eigen::Vector3d::UnitX();
+    return p;
+  };
+  Primitive plane = along_z(PrimitiveType::kPlane, 0.05);
   plane.area = 0.0016;
   plane.polygon = {{-0.02, -0.02}, {0.02, -0.02}, {0.02, 0.02}, {-0.02, 0.02}};
-  Primitive cylinder;
-  cylinder.type = PrimitiveType::kCylinder;
-  cylinder.position = Eigen::Vector3d(0, 0, 0.025);
-  cylinder.direction = Eigen::Vector3d::UnitZ();
-  cylinder.reference = Eigen::Vector3d::UnitX();
+  Primitive cylinder = along_z(PrimitiveType::kCylinder, 0.025);
   cylinder.radius = 0.02;
   cylinder.half_length = 0.025;
   cylinder.area = 2 * M_PI * 0.02 * 0.05;

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "common/files.h"
 #include "compiler/test_meshes.h"
 #include "graspdb/sim/scan_io.h"
 #include "graspdb/sim/scene.h"
@@ -248,13 +249,6 @@ TEST(SceneTest, SettledPilesRestInsideTheBoxWithoutInterpenetration) {
   }
 }
 
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 TEST(SceneTest, SameSeedGivesByteIdenticalFiles) {
   const PlacedCamera camera = PlacedCamera::KinectLookingDown(1.0);
   std::vector<std::string> dirs;
@@ -265,14 +259,14 @@ TEST(SceneTest, SameSeedGivesByteIdenticalFiles) {
     WriteScanFiles(dirs.back(), scan);
   }
   for (const char* f : {"/scan.pcd", "/truth.json", "/depth.png", "/labels.png"}) {
-    const std::string a = Slurp(dirs[0] + f);
+    const std::string a = testing::ReadFile(dirs[0] + f);
     EXPECT_FALSE(a.empty()) << f;
-    EXPECT_EQ(a, Slurp(dirs[1] + f)) << f << " differs between two runs";
+    EXPECT_EQ(a, testing::ReadFile(dirs[1] + f)) << f << " differs between two runs";
   }
   // And another seed gives another scene.
   const auto other = Scene::Create(Mixed(6, 2));
   const Scan scan = RenderScan(*other, camera, KinectNoise{}, 11);
-  EXPECT_NE(TruthJson(scan), Slurp(dirs[0] + "/truth.json"));
+  EXPECT_NE(TruthJson(scan), testing::ReadFile(dirs[0] + "/truth.json"));
 }
 
 TEST(SceneTest, TruthDescribesWhatTheSensorSees) {

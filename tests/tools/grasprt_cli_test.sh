@@ -257,26 +257,25 @@ pick_bad_inputs)
   one_line_error "not a valid URDF"
   run 2 "$grasprt" "${args[@]}" --robot missing.urdf
   one_line_error "cannot read robot description"
-  echo '{"format": "graspdb.world/1.0", "q_start": [0, 0]}' > w.json
-  run 2 "$grasprt" "${args[@]}" --robot "$src/models/robots/iiwa14_graspdb.urdf" --world w.json
-  one_line_error "7 joint values"
-  echo '{"format": "graspdb.world/1.0", "units": "mm"}' > mm.json
-  run 2 "$grasprt" "${args[@]}" --robot "$src/models/robots/iiwa14_graspdb.urdf" --world mm.json
-  one_line_error "units"
-  run 2 "$grasprt" "${args[@]}" --robot "$src/models/robots/iiwa14_graspdb.urdf" --planner prm
+  arm=(--robot "$src/models/robots/iiwa14_graspdb.urdf")
+  # Bad world files: WORLD JSON | what the one-line error names. The spelling
+  # before the versioning rule (graspdb-world/1) is read as 1.0; a newer minor
+  # or another major is refused.
+  while IFS='|' read -r world expected; do
+    echo "$world" >w.json
+    run 2 "$grasprt" "${args[@]}" "${arm[@]}" --world w.json
+    one_line_error "$expected"
+  done <<'CASES'
+{"format": "graspdb.world/1.0", "q_start": [0, 0]}|7 joint values
+{"format": "graspdb.world/1.0", "units": "mm"}|units
+{"format": "graspdb-world/1", "box": 3}|box must be an object
+{"format": "graspdb.world/1.1"}|graspdb.world/1.1
+{"format": "graspdb.world/2.0"}|incompatible
+CASES
+  run 2 "$grasprt" "${args[@]}" "${arm[@]}" --planner prm
   one_line_error "--planner: expects lbkpiece|rrtconnect, got 'prm'"
-  run 2 "$grasprt" "${args[@]}" --robot "$src/models/robots/iiwa14_graspdb.urdf" --seed -4
+  run 2 "$grasprt" "${args[@]}" "${arm[@]}" --seed -4
   one_line_error "--seed: expects a whole number in [0, 4294967295]"
-  # The spelling before the versioning rule is read as 1.0; a newer minor or another major is refused.
-  echo '{"format": "graspdb-world/1", "box": 3}' > nb.json
-  run 2 "$grasprt" "${args[@]}" --robot "$src/models/robots/iiwa14_graspdb.urdf" --world nb.json
-  one_line_error "box must be an object"
-  echo '{"format": "graspdb.world/1.1"}' > newer.json
-  run 2 "$grasprt" "${args[@]}" --robot "$src/models/robots/iiwa14_graspdb.urdf" --world newer.json
-  one_line_error "graspdb.world/1.1"
-  echo '{"format": "graspdb.world/2.0"}' > major.json
-  run 2 "$grasprt" "${args[@]}" --robot "$src/models/robots/iiwa14_graspdb.urdf" --world major.json
-  one_line_error "incompatible"
   python3 - s/scan.pcd nv.pcd <<'PY'
 import sys
 data = open(sys.argv[1], "rb").read()

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "graspdb/grasping/robot_model.h"
+#include "graspdb/schema/enum_names.h"
 
 namespace graspdb::grasping {
 
@@ -28,7 +29,8 @@ enum class IkStatus {
   kNotConverged,  // no seed reached the pose within the tolerances and iterations
   kRejected,      // solutions were found, but none within the limits that the caller's check accepted
 };
-const char* IkStatusToString(IkStatus status);
+inline constexpr const char* kIkStatusNames[] = {"ok", "not_converged", "rejected"};
+inline const char* IkStatusToString(IkStatus status) { return EnumName(kIkStatusNames, status); }
 
 struct IkResult {
   IkStatus status = IkStatus::kNotConverged;

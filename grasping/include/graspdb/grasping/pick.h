@@ -127,7 +127,8 @@ struct PickRequest {
 // The stages that prune grasp candidates, in the order they run (tests of
 // increasing cost).
 enum class PickStage { kFromBelow, kHeightMap, kIk, kPlanning };
-const char* PickStageToString(PickStage stage);  // "from_below", "height_map", "ik", "planning"
+inline constexpr const char* kPickStageNames[] = {"from_below", "height_map", "ik", "planning"};
+inline const char* PickStageToString(PickStage stage) { return EnumName(kPickStageNames, stage); }
 
 struct GraspCandidate {
   std::size_t object = 0;  // index into RecognitionResult::objects
@@ -150,7 +151,8 @@ struct CandidateCounts {
 };
 
 enum class GripperCommand { kOpen, kClose };
-const char* GripperCommandToString(GripperCommand command);  // "open", "close"
+inline constexpr const char* kGripperCommandNames[] = {"open", "close"};
+inline const char* GripperCommandToString(GripperCommand command) { return EnumName(kGripperCommandNames, command); }
 
 // A gripper command on the plan's clock: open to `width` (m between the
 // jaws), or close on an object `width` wide (the jaws press on until the
@@ -162,7 +164,9 @@ struct GripperEvent {
 };
 
 enum class PickStatus { kOk, kNoObjects, kNoFeasibleGrasp, kTimeout, kInvalidRequest };
-const char* PickStatusToString(PickStatus status);
+inline constexpr const char* kPickStatusNames[] = {"ok", "no_objects", "no_feasible_grasp", "timeout",
+                                                   "invalid_request"};
+inline const char* PickStatusToString(PickStatus status) { return EnumName(kPickStatusNames, status); }
 
 // Seconds. collision_free: to the first candidate (in rank order) clear of
 // the height map and the box; selection: to the first through IK as well.

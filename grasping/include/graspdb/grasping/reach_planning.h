@@ -12,18 +12,20 @@
 
 #include "graspdb/grasping/collision_world.h"
 #include "graspdb/grasping/inverse_kinematics.h"
+#include "graspdb/schema/enum_names.h"
 
 namespace graspdb::grasping {
 
 enum class PlannerKind { kLbkpiece, kRrtConnect };
-const char* PlannerKindToString(PlannerKind kind);  // "lbkpiece", "rrtconnect"
-bool StringToPlannerKind(const std::string& text, PlannerKind* kind);
+inline constexpr const char* kPlannerKindNames[] = {"lbkpiece", "rrtconnect"};
+inline const char* PlannerKindToString(PlannerKind kind) { return EnumName(kPlannerKindNames, kind); }
 
 // The segments of a pick's plan, in path order: to the waypoint over the
 // box, to the pre-grasp, the straight approach to the grasp, the lift out of
 // the pile, and the carry to the place and down onto the table.
 enum class Segment { kOverBox, kToPregrasp, kApproach, kLift, kRetreat };
-const char* SegmentToString(Segment segment);  // "over_box", "to_pregrasp", "approach", "lift", "retreat"
+inline constexpr const char* kSegmentNames[] = {"over_box", "to_pregrasp", "approach", "lift", "retreat"};
+inline const char* SegmentToString(Segment segment) { return EnumName(kSegmentNames, segment); }
 
 struct PlanningOptions {
   PlannerKind planner = PlannerKind::kLbkpiece;
@@ -98,7 +100,9 @@ enum class SegmentStatus {
   kJointJump,         // the straight line needs a jump between neighbouring IK solutions
   kInCollision,       // the straight line collides
 };
-const char* SegmentStatusToString(SegmentStatus status);
+inline constexpr const char* kSegmentStatusNames[] = {
+    "ok", "start_in_collision", "goal_in_collision", "no_path", "out_of_reach", "joint_jump", "in_collision"};
+inline const char* SegmentStatusToString(SegmentStatus status) { return EnumName(kSegmentStatusNames, status); }
 
 struct SegmentOutcome {
   SegmentStatus status = SegmentStatus::kOk;

@@ -1,5 +1,6 @@
 // Point Cloud Data files (PCL's io, which pulls in VTK: kept out of the
-// runtime): scans in, scans and background clouds out. A PCD's VIEWPOINT is
+// runtime): scans in, scans (as bytes, for callers that land several files together)
+// and background clouds out. A PCD's VIEWPOINT is
 // the camera pose X_WC (translation, then quaternion w x y z).
 #pragma once
 
@@ -34,9 +35,8 @@ ScanLoadResult LoadScanPcd(const std::string& path, recognition::ScanCloud* scan
 [[nodiscard]] bool ScanPcdBytes(const recognition::ScanCloud& scan, const std::vector<int>* indices, std::string* bytes,
                                 std::string* error);
 
-// ScanPcdBytes, written atomically: the whole scan, or the points `indices`
-// (e.g. the background that supports no object).
-[[nodiscard]] bool WriteScanPcd(const std::string& path, const recognition::ScanCloud& scan, std::string* error);
+// ScanPcdBytes of the points `indices` (e.g. the background that supports
+// no object), written atomically.
 [[nodiscard]] bool WritePointsPcd(const std::string& path, const recognition::ScanCloud& scan,
                                   const std::vector<int>& indices, std::string* error);
 

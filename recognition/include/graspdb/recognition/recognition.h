@@ -14,6 +14,7 @@
 #include "graspdb/recognition/database.h"
 #include "graspdb/recognition/preprocess.h"
 #include "graspdb/recognition/scan_cloud.h"
+#include "graspdb/schema/enum_names.h"
 
 namespace graspdb::recognition {
 
@@ -141,7 +142,18 @@ enum class HypothesisOutcome {
   kPointsTakenAfterIcp,  // after ICP, its points belong to an accepted object
   kPenetrates,           // it passes through an accepted object
 };
-const char* HypothesisOutcomeToString(HypothesisOutcome outcome);
+inline constexpr const char* kHypothesisOutcomeNames[] = {"accepted",
+                                                          "too far from acceptance to refine",
+                                                          "its points belong to an accepted object",
+                                                          "overlap too low after ICP",
+                                                          "the sensor sees through it",
+                                                          "scan points inside it",
+                                                          "too few confirmed samples",
+                                                          "after ICP, its points belong to an accepted object",
+                                                          "it passes through an accepted object"};
+inline const char* HypothesisOutcomeToString(HypothesisOutcome outcome) {
+  return EnumName(kHypothesisOutcomeNames, outcome);
+}
 
 // What became of one verified hypothesis (RecognitionOptions::report_candidates).
 struct CandidateReport {
@@ -155,7 +167,10 @@ struct CandidateReport {
 };
 
 enum class RecognitionStatus { kOk, kTimeout, kInvalidRequest, kNoPoints };
-const char* RecognitionStatusToString(RecognitionStatus status);
+inline constexpr const char* kRecognitionStatusNames[] = {"ok", "timeout", "invalid_request", "no_points"};
+inline const char* RecognitionStatusToString(RecognitionStatus status) {
+  return EnumName(kRecognitionStatusNames, status);
+}
 
 // Seconds spent in each step of Recognize.
 struct RecognitionTimings {

@@ -28,3 +28,25 @@ bool EnumFromName(const std::pair<Enum, const char*> (&table)[N], std::string_vi
 }
 
 }  // namespace graspdb
+
+namespace graspdb {
+
+// The name of `value` for an enum whose values run 0, 1, 2, ... in the order
+// of `names` (declared beside the enum, so the header shows the names).
+template <typename Enum, std::size_t N>
+constexpr const char* EnumName(const char* const (&names)[N], Enum value) {
+  const auto i = static_cast<std::size_t>(value);
+  return i < N ? names[i] : "unknown";
+}
+
+template <typename Enum, std::size_t N>
+bool EnumFromName(const char* const (&names)[N], std::string_view text, Enum* value) {
+  for (std::size_t i = 0; i < N; ++i)
+    if (text == names[i]) {
+      *value = static_cast<Enum>(i);
+      return true;
+    }
+  return false;
+}
+
+}  // namespace graspdb

@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include "graspdb/schema/enum_names.h"
 #include "graspdb/schema/file_io.h"
 #include "graspdb/schema/types.h"
 
@@ -24,7 +25,11 @@ enum class LoadStatus {
   kBadSection,          // a section's size or record layout is wrong
   kBadValue,            // a record holds a value outside its domain
 };
-const char* LoadStatusToString(LoadStatus status);
+inline constexpr const char* kLoadStatusNames[] = {
+    "ok",         "cannot open",           "truncated",         "bad magic",       "unsupported version",
+    "bad header", "bad section directory", "checksum mismatch", "missing section", "bad section",
+    "bad value"};
+inline const char* LoadStatusToString(LoadStatus status) { return EnumName(kLoadStatusNames, status); }
 
 struct ReadOptions {
   // Off only for fuzzing: lets mutated bytes reach the structural checks
@@ -43,19 +48,12 @@ struct [[nodiscard]] LoadResult {
 
 // A validated, non-owning view of artifact bytes. Small sections are decoded
 // into values; the surface samples and the distance grid stay in the bytes.
-struct ArtifactView {
+struct ArtifactView : ArtifactRecords {
   uint16_t major_version = 0;
   uint16_t minor_version = 0;
-  MetaEntries meta;
-  Gripper gripper;
-  std::vector<Primitive> primitives;
-  std::vector<PrimitiveEdge> edges;
-  std::vector<Symmetry> symmetries;
-  std::vector<Grasp> grasps;
   SurfaceSamplesView surface;
   DistanceGridView distance_grid;
 
-  std::string Meta(std::string_view key) const;
   Artifact ToArtifact() const;  // copies the viewed arrays
 };
 

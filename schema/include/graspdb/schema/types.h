@@ -175,19 +175,25 @@ using MetaEntries = std::vector<std::pair<std::string, std::string>>;
 // The value of `key` in `meta`, or empty.
 std::string FindMeta(const MetaEntries& meta, std::string_view key);
 
-// Everything an artifact holds, as owning values.
-struct Artifact {
+// The records an artifact holds as values, whether owned (Artifact) or read
+// from mapped bytes (schema::ArtifactView, which decodes these and leaves the
+// large arrays in place).
+struct ArtifactRecords {
   MetaEntries meta;
+  Gripper gripper;
   std::vector<Primitive> primitives;
   std::vector<PrimitiveEdge> edges;
   std::vector<Symmetry> symmetries;
   std::vector<Grasp> grasps;
-  Gripper gripper;
-  std::vector<SurfaceSample> surface;
-  DistanceGrid distance_grid;
 
   // The value of a meta key, or empty.
   std::string Meta(std::string_view key) const;
+};
+
+// Everything an artifact holds, as owning values.
+struct Artifact : ArtifactRecords {
+  std::vector<SurfaceSample> surface;
+  DistanceGrid distance_grid;
 };
 
 }  // namespace graspdb

@@ -20,8 +20,8 @@
 namespace graspdb::sim {
 
 enum class ExecuteMode { kPhysics, kTeleport };
-const char* ExecuteModeToString(ExecuteMode mode);
-bool StringToExecuteMode(const std::string& text, ExecuteMode* mode);
+inline constexpr const char* kExecuteModeNames[] = {"physics", "teleport"};
+inline const char* ExecuteModeToString(ExecuteMode mode) { return EnumName(kExecuteModeNames, mode); }
 
 // Errors injected between the truth and what the runtime is told: each
 // recognised object's pose, or the camera pose X_WC of the scan, is moved

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "graspdb/grasping/pick.h"
+#include "graspdb/schema/enum_names.h"
 #include "graspdb/sim/scene.h"
 
 namespace graspdb::sim {
@@ -35,7 +36,9 @@ enum class ExecutionStatus {
   kNotHeld,        // both fingers did not hold it for ExecutionOptions::hold_required
   kNotCarriedOut,  // it did not end outside the box
 };
-const char* ExecutionStatusToString(ExecutionStatus status);
+inline constexpr const char* kExecutionStatusNames[] = {"held", "arm_touched", "not_lifted", "not_held",
+                                                        "not_carried_out"};
+inline const char* ExecutionStatusToString(ExecutionStatus status) { return EnumName(kExecutionStatusNames, status); }
 
 struct ExecutionResult {
   ExecutionStatus status = ExecutionStatus::kHeld;
