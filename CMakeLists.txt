@@ -8,6 +8,7 @@ option(GRASPDB_BUILD_APPS "Build the command-line tools graspc, grasprt, graspsi
 option(GRASPDB_BUILD_REPORT "Build graspdb::report, the HTML reports (needs Node.js and the viewer's npm packages)" ON)
 option(GRASPDB_BUILD_SIM "Build graspdb::sim, the simulator and box-clearing experiment (needs MuJoCo)" ON)
 option(GRASPDB_BUILD_TESTS "Build the test suite" ON)
+option(GRASPDB_BUILD_UNIT_TESTS "With the test suite, also the unit tests of the libraries (label core)" ON)
 option(GRASPDB_BUILD_BENCHMARKS "Build the benchmarks in bench/ (needs GRASPDB_BUILD_SIM)" ON)
 option(GRASPDB_WERROR "Treat compiler warnings as errors (CI)" OFF)
 option(GRASPDB_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)

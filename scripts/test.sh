@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # The whole test suite, in three stages (their times: docs/BENCHMARKS.md "CI"):
-#  1. the main build, warnings as errors, and the whole ctest;
-#  2. the libraries and their unit tests (label core) again under
-#     AddressSanitizer + UndefinedBehaviorSanitizer;
+#  1. the main build, warnings as errors, and every test but the unit tests;
+#  2. the libraries again and their unit tests (label core) under
+#     AddressSanitizer + UndefinedBehaviorSanitizer: each test runs once, the
+#     unit tests where memory errors show and the end-to-end tests (tools,
+#     packaging, browser, the pick with OMPL) where they run at full speed;
 #  3. the robot-only build (no simulator, no reports: it needs neither
 #     MuJoCo, Node.js nor Chromium), its Debian package installed, and the
 #     consumer project in tests/cmake_export/ built and run against it.
@@ -14,11 +16,11 @@ stage() { echo "test.sh: $* ($((SECONDS - start)) s)"; }
 # of the suite's time on two cores, is shorter (the heaviest file, PCL's ICP
 # in recognition/src/icp_refinement.cc: 102 s at -O2 -g, 71 s at -O2 -g1).
 lines_only=("-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG")
-configure "$repo/build" -DGRASPDB_WERROR=ON "${lines_only[@]}"
+configure "$repo/build" -DGRASPDB_WERROR=ON -DGRASPDB_BUILD_UNIT_TESTS=OFF "${lines_only[@]}"
 build "$repo/build"
 stage "main build done"
 (cd "$repo/build" && ctest -j "$(nproc)" --output-on-failure --timeout 900)
-stage "main suite passed; now the core tests under ASan + UBSan"
+stage "main suite passed; now the unit tests under ASan + UBSan"
 
 # -O1 -g1: sanitizer reports keep file and line, and the build is shorter.
 configure "$repo/build-asan" -DGRASPDB_WERROR=ON -DGRASPDB_SANITIZE=ON -DGRASPDB_BUILD_BENCHMARKS=OFF \

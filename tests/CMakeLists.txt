@@ -16,12 +16,18 @@ else()
                   "third-party data are not registered")
 endif()
 
-# graspdb_add_test(<name> SOURCES ... LIBRARIES ... LABELS ...)
+# graspdb_add_test(<name> SOURCES ... LIBRARIES ... LABELS ... [INCLUDES ...])
+# A test executable whose cases ctest runs one by one. With
+# GRASPDB_BUILD_UNIT_TESTS off, the `core` ones are not built (scripts/test.sh
+# builds and runs them once, under the sanitizers, instead of twice).
 function(graspdb_add_test name)
-  cmake_parse_arguments(PARSE_ARGV 1 ARG "" "" "SOURCES;LIBRARIES;LABELS")
+  cmake_parse_arguments(PARSE_ARGV 1 ARG "" "" "SOURCES;LIBRARIES;LABELS;INCLUDES")
+  if("core" IN_LIST ARG_LABELS AND NOT GRASPDB_BUILD_UNIT_TESTS)
+    return()
+  endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBRARIES} GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${ARG_INCLUDES})
   target_compile_definitions(${name} PRIVATE
     GRASPDB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     GRASPDB_BINARY_DIR="${PROJECT_BINARY_DIR}"
@@ -30,6 +36,11 @@ function(graspdb_add_test name)
     target_compile_definitions(${name} PRIVATE GRASPDB_HAVE_SHARED_DATA=1)
   endif()
   graspdb_target_defaults(${name})
+  if(GRASPDB_SANITIZE)
+    # The test code itself at -O0 under the sanitizers: it compiles a third
+    # faster, and the libraries it drives keep the build type's optimisation.
+    target_compile_options(${name} PRIVATE -O0)
+  endif()
   gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}" DISCOVERY_TIMEOUT 60)
 endfunction()
 
@@ -55,8 +66,8 @@ if(NOT GRASPDB_SCHEMA_ONLY)
     SOURCES compiler/mesh_test.cc compiler/gripper_test.cc compiler/compile_test.cc compiler/distance_grid_test.cc
             compiler/symmetry_grasps_test.cc compiler/test_meshes.cc
     LIBRARIES graspdb::compiler
-    LABELS core)
-  target_include_directories(compiler_test PRIVATE ${PROJECT_SOURCE_DIR}/models)
+    LABELS core
+    INCLUDES ${PROJECT_SOURCE_DIR}/models)
 
   # Height map, robot model, IK and collision: no simulator needed.
   graspdb_add_test(grasping_test
@@ -69,8 +80,8 @@ if(NOT GRASPDB_SCHEMA_ONLY)
   graspdb_add_test(recognition_test
     SOURCES recognition/database_test.cc recognition/preprocess_test.cc recognition/matching_test.cc
     LIBRARIES graspdb::recognition
-    LABELS core)
-  target_include_directories(recognition_test PRIVATE ${PROJECT_SOURCE_DIR}/recognition/src)
+    LABELS core
+    INCLUDES ${PROJECT_SOURCE_DIR}/recognition/src)
 
   if(GRASPDB_BUILD_SIM)
     # Recognition end to end: simulated scans (graspdb::sim) of the shipped
@@ -78,8 +89,8 @@ if(NOT GRASPDB_SCHEMA_ONLY)
     graspdb_add_test(recognition_scene_test
       SOURCES recognition/recognition_test.cc
       LIBRARIES graspdb::recognition graspdb::sim
-      LABELS core)
-    target_include_directories(recognition_scene_test PRIVATE ${PROJECT_SOURCE_DIR}/bench)
+      LABELS core
+      INCLUDES ${PROJECT_SOURCE_DIR}/bench)
 
     # Not under ASan (scripts/test.sh): there ASan reports a bad free inside
     # OMPL 1.5's own RealVectorRandomLinearProjectionEvaluator destructor, which
