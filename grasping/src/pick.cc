@@ -10,6 +10,7 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <optional>
 
 #include "graspdb/schema/enum_names.h"
 #include "graspdb/schema/stopwatch.h"
@@ -534,6 +535,36 @@ std::string NoPlanMessage(const CandidateCounts& n, size_t objects, const std::s
 }
 
 // One arm's pick: `world` is the request's, with that arm's base and start.
+// The waypoint over the box (TCP pointing straight down at over_box_height
+// above the floor's centre), solved once per pick from the start.
+std::optional<JointVector> SolveOverBox(const CollisionWorld& check, const PickWorld& world,
+                                        const PickOptions& options) {
+  Eigen::Isometry3d X_WOver = Eigen::Isometry3d::Identity();
+  X_WOver.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  X_WOver.translation() = Eigen::Vector3d(0, 0, world.over_box_height);
+  const IkResult over = SolveIkFromSeeds(check.robot(), world.X_WB.inverse() * X_WOver, {world.q_start}, options.ik,
+                                         [&](const JointVector& q) { return !check.RobotCollides(q, false); });
+  if (!over) return std::nullopt;
+  return over.q;
+}
+
+// The plan of the first candidate through every stage: its waypoints, the
+// five segments in path order and the gripper's commands on their clock.
+void AcceptPlan(const GraspCandidate& c, const JointVector& q_over, const CandidateIk& ik,
+                std::vector<TimedPath> approach, CarryOutcome carry, const PickOptions& options, PickResult* result) {
+  result->object = int(c.object);
+  result->grasp = c;
+  result->q_over = q_over;
+  result->q_pregrasp = ik.q_pregrasp;
+  result->q_grasp = approach.back().joints.back();
+  result->q_lift = carry.q_lift;
+  result->q_place = carry.q_place;
+  result->segments = std::move(approach);
+  result->segments.push_back(std::move(carry.lift));
+  result->segments.push_back(std::move(carry.retreat));
+  ScheduleGripper(c, options, &result->segments, &result->gripper);
+}
+
 PickResult PickWithArm(const PickRequest& request, const PickWorld& world) {
   const Clock::time_point start = Clock::now();
   PickResult result;
@@ -546,7 +577,6 @@ PickResult PickWithArm(const PickRequest& request, const PickWorld& world) {
   SegmentFailureModel& failures = request.failure_model ? *request.failure_model : local_failures;
   PickWorkspace local_workspace;
   ArmScene scene(request, world, request.workspace ? request.workspace : &local_workspace);
-  const Eigen::Isometry3d X_BW = world.X_WB.inverse();
 
   std::vector<GraspCandidate>& candidates = result.all_candidates;
   candidates = PlaceCandidates(request);  // stage 1
@@ -554,11 +584,6 @@ PickResult PickWithArm(const PickRequest& request, const PickWorld& world) {
   for (const GraspCandidate& c : candidates)
     if (c.removed_by) ++result.candidates.from_below;
   const std::vector<size_t> order = RankCandidates(candidates);
-
-  // The over-the-box configuration, approach straight down: seeded from the start.
-  Eigen::Isometry3d X_WOver = Eigen::Isometry3d::Identity();
-  X_WOver.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
-  X_WOver.translation() = Eigen::Vector3d(0, 0, world.over_box_height);
 
   int planned = 0;
   bool first_through_ik = false, first_collision_free = false;
@@ -582,12 +607,8 @@ PickResult PickWithArm(const PickRequest& request, const PickWorld& world) {
     check.SetTarget(model.distance_grid, object.X_WO);
 
     const Clock::time_point ik_start = Clock::now();  // stage 3
-    if (!q_over) {
-      const IkResult over = SolveIkFromSeeds(check.robot(), X_BW * X_WOver, {world.q_start}, options.ik,
-                                             [&](const JointVector& q) { return !check.RobotCollides(q, false); });
-      if (!over) return fail(PickStatus::kNoFeasibleGrasp, "the arm cannot reach its waypoint over the box");
-      q_over = over.q;
-    }
+    if (!q_over) q_over = SolveOverBox(check, world, options);
+    if (!q_over) return fail(PickStatus::kNoFeasibleGrasp, "the arm cannot reach its waypoint over the box");
     CandidateIk ik;
     const bool reachable = SolveCandidateIk(check, c, *q_over, world, options, &ik);
     result.timings.ik_s += SecondsSince(ik_start);
@@ -630,17 +651,7 @@ PickResult PickWithArm(const PickRequest& request, const PickWorld& world) {
       continue;
     }
     c.key = model.grasps[c.grasp].Key() + (c.variant ? "/sym" + std::to_string(c.variant) : "");
-    result.object = int(c.object);
-    result.grasp = c;
-    result.q_over = *q_over;
-    result.q_pregrasp = ik.q_pregrasp;
-    result.q_grasp = q_grasp;
-    result.q_lift = carry.q_lift;
-    result.q_place = carry.q_place;
-    result.segments = std::move(segments);
-    result.segments.push_back(std::move(carry.lift));
-    result.segments.push_back(std::move(carry.retreat));
-    ScheduleGripper(c, options, &result.segments, &result.gripper);
+    AcceptPlan(c, *q_over, ik, std::move(segments), std::move(carry), options, &result);
     result.candidates.not_evaluated = CountNotEvaluated(candidates, scene);
     result.timings.total_s = SecondsSince(start);
     return result;
