@@ -184,6 +184,16 @@ build_catalog)
     [[ -s new/dbs/$m.graspdb && -s new/dbs/$m.graspdb.txt ]] || fail "missing outputs for $m"
   done
   ;;
+shipped_inputs)
+  # The files people write (gripper, catalogue, worlds) against their schemas;
+  # and the check can fail: a newer major of a world file is not valid.
+  validate gripper "$src"/models/grippers/*.json
+  validate catalog "$models/catalog.json"
+  validate world "$src"/models/worlds/*.json
+  sed 's#graspdb.world/1.0#graspdb.world/2.0#' "$src/models/worlds/box_side.json" >future.json
+  python3 "$(dirname "${BASH_SOURCE[0]}")/validate_json.py" world future.json >/dev/null 2>&1 &&
+    fail "a graspdb.world/2.0 file passed the 1.0 schema"
+  ;;
 *) fail "unknown case" ;;
 esac
 exit 0
