@@ -23,4 +23,6 @@ add_test(NAME schema_fuzz
   COMMAND ${CMAKE_COMMAND} -DFUZZER=${CMAKE_CURRENT_BINARY_DIR}/build/fuzz_artifact_reader
           -DSEEDS=${PROJECT_SOURCE_DIR}/tests/conformance -DWORK=${CMAKE_CURRENT_BINARY_DIR}/corpus
           -DSECONDS=${GRASPDB_FUZZ_SECONDS} -P ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.cmake)
-set_tests_properties(schema_fuzz PROPERTIES LABELS integration TIMEOUT 600)
+# COST: the longest tests start first, so a cold ctest -j (no timings from
+# an earlier run) does not end waiting for one of them.
+set_tests_properties(schema_fuzz PROPERTIES LABELS integration TIMEOUT 600 COST 30)

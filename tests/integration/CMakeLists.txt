@@ -12,7 +12,7 @@ if(GRASPDB_BUILD_APPS AND GRASPDB_BUILD_SIM)
   add_test(NAME cmake_export
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cmake_export_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
             ${CMAKE_CURRENT_BINARY_DIR}/cmake_export ${CMAKE_CXX_COMPILER} $<TARGET_FILE:graspsim>)
-  set_tests_properties(cmake_export PROPERTIES LABELS integration TIMEOUT 900)
+  set_tests_properties(cmake_export PROPERTIES LABELS integration TIMEOUT 900 COST 20)
 endif()
 
 find_package(Python3 REQUIRED COMPONENTS Interpreter)

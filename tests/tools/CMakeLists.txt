@@ -43,3 +43,5 @@ graspdb_add_script_tests(report SCRIPT report_test.sh TIMEOUT 600
   TOOLS $<TARGET_FILE:graspc> $<TARGET_FILE:grasprt> $<TARGET_FILE:graspsim>
   CASES model_in_browser pick_in_browser clear_in_browser deterministic bad_artifact unwritable
         progress_on_terminal_only)
+# The browser tests are the longest here: started first (see tests/fuzz/).
+set_tests_properties(report.clear_in_browser report.pick_in_browser report.model_in_browser PROPERTIES COST 15)
