@@ -25,7 +25,7 @@ stage "main suite passed; now the unit tests under ASan + UBSan"
 # -O1 -g1: sanitizer reports keep file and line, and the build is shorter.
 configure "$repo/build-asan" -DGRASPDB_WERROR=ON -DGRASPDB_SANITIZE=ON -DGRASPDB_BUILD_BENCHMARKS=OFF \
   "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG"
-build "$repo/build-asan" schema_test primitives_test compiler_test grasping_test recognition_test \
+build "$repo/build-asan" schema_test primitives_test compiler_test grasping_test io_test recognition_test \
   recognition_scene_test sim_test report_test
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1

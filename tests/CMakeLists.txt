@@ -75,6 +75,17 @@ if(NOT GRASPDB_SCHEMA_ONLY)
     LIBRARIES graspdb::grasping
     LABELS core)
 
+  # Scan files against headers that lie about their data. The test writes
+  # its clouds with PCL's own writer, so it links PCL io itself.
+  find_package(PCL 1.10 REQUIRED COMPONENTS common io)
+  graspdb_add_test(io_test
+    SOURCES io/pcd_file_test.cc
+    LIBRARIES graspdb::io ${PCL_LIBRARIES}
+    LABELS core)
+  if(TARGET io_test)
+    target_include_directories(io_test SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+  endif()
+
   # Recognition's parts: loading, preprocessing, matching (white box, so the
   # private headers are visible).
   graspdb_add_test(recognition_test

@@ -4,10 +4,12 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_cloud.h>
@@ -21,7 +23,156 @@ namespace graspdb::io {
 
 using recognition::ScanCloud;
 
-using recognition::ScanCloud;
+namespace {
+
+// What a PCD header announces, read before PCL sees the file: PCL trusts
+// the header, and its readHeader already allocates POINTS x bytes per
+// point; its decoder of binary_compressed then unpacks as many points as
+// the header says out of a block whose stored size may be smaller (a heap
+// overflow) or absurd. So the sizes are checked here first.
+struct AnnouncedData {
+  uint64_t width = 0, height = 1, points = 0;  // POINTS, or WIDTH x HEIGHT without it
+  uint64_t point_bytes = 0;                    // sum of SIZE x COUNT
+  uint64_t values = 0;                         // sum of COUNT
+  std::string encoding;                        // ascii, binary, binary_compressed
+  uint64_t data_offset = 0;                    // bytes before the data
+};
+
+// Reads the header's size lines; false with `error` when they are missing
+// or not numbers. Leaves `in` at the data.
+bool ReadAnnounced(std::ifstream& in, AnnouncedData* a, std::string* error) {
+  std::vector<uint64_t> sizes, counts;
+  bool have_points = false;
+  std::string line;
+  for (int k = 0; k < 64 && std::getline(in, line); ++k) {
+    std::istringstream words(line);
+    std::string key;
+    words >> key;
+    auto numbers = [&](std::vector<uint64_t>* out) {
+      for (uint64_t v; words >> v;) out->push_back(v);
+      return words.eof();
+    };
+    bool ok = true;
+    if (key == "SIZE")
+      ok = numbers(&sizes);
+    else if (key == "COUNT")
+      ok = numbers(&counts);
+    else if (key == "WIDTH")
+      ok = bool(words >> a->width);
+    else if (key == "HEIGHT")
+      ok = bool(words >> a->height);
+    else if (key == "POINTS")
+      ok = have_points = bool(words >> a->points);
+    else if (key == "DATA") {
+      words >> a->encoding;
+      a->data_offset = in.good() ? uint64_t(in.tellg()) : 0;
+      break;
+    }
+    if (!ok) {
+      *error = "the header's " + key + " line is not numbers: " + line.substr(0, 80);
+      return false;
+    }
+  }
+  if (a->encoding != "ascii" && a->encoding != "binary" && a->encoding != "binary_compressed") {
+    *error = a->encoding.empty() ? "no DATA line in the header" : "unknown DATA encoding " + a->encoding.substr(0, 40);
+    return false;
+  }
+  if (counts.empty()) counts.assign(sizes.size(), 1);
+  if (sizes.empty() || counts.size() != sizes.size()) {
+    *error = "the header's SIZE and COUNT lines do not match";
+    return false;
+  }
+  // Each factor is at most 2^32 in PCL's own types: no product overflows.
+  for (size_t i = 0; i < sizes.size(); ++i) {
+    if (sizes[i] > 8 || counts[i] > (uint64_t(1) << 32)) {
+      *error = "the header's SIZE or COUNT is out of range";
+      return false;
+    }
+    a->point_bytes += sizes[i] * counts[i];
+    a->values += counts[i];
+  }
+  if (a->width > (uint64_t(1) << 32) || a->height > (uint64_t(1) << 32)) {
+    *error = "the header's WIDTH or HEIGHT is out of range";
+    return false;
+  }
+  if (have_points && a->points != a->width * a->height) {
+    *error = "the header's POINTS " + std::to_string(a->points) + " is not WIDTH x HEIGHT " + std::to_string(a->width) +
+             " x " + std::to_string(a->height);
+    return false;
+  }
+  a->points = a->width * a->height;
+  return true;
+}
+
+// Why the data the header announces does not fit the file, or empty.
+std::string DataSizeProblem(std::ifstream& in, const AnnouncedData& a, uint64_t file_size) {
+  const uint64_t decoded = a.points * a.point_bytes;
+  const uint64_t available = file_size > a.data_offset ? file_size - a.data_offset : 0;
+  const std::string announced = "the header announces " + std::to_string(a.points) + " points";
+  if (a.encoding == "ascii") {  // a line a point
+    uint64_t lines = 0;
+    char buffer[1 << 16];
+    char last = '\n';
+    while (lines < a.points && in.read(buffer, sizeof buffer).gcount() > 0) {
+      const std::streamsize n = in.gcount();
+      lines += uint64_t(std::count(buffer, buffer + n, '\n'));
+      last = buffer[n - 1];
+    }
+    if (last != '\n') ++lines;
+    if (lines < a.points)
+      return "ascii data too short: " + announced + ", the file has " + std::to_string(lines) +
+             " lines after its header";
+    return "";
+  }
+  if (a.encoding == "binary") {
+    if (available < decoded)
+      return "truncated binary data: " + announced + " (" + std::to_string(decoded) + " bytes), the file has " +
+             std::to_string(available) + " after its header";
+    return "";
+  }
+  // binary_compressed: two little-endian uint32, the compressed and the
+  // uncompressed size, then the LZF block.
+  uint32_t sizes[2] = {0, 0};
+  if (available < sizeof sizes || !in.read(reinterpret_cast<char*>(sizes), sizeof sizes))
+    return "truncated binary_compressed data: no block sizes after the header";
+  if (sizes[1] != decoded)
+    return "binary_compressed data that does not match its header: " + announced + " (" + std::to_string(decoded) +
+           " bytes), the compressed block holds " + std::to_string(sizes[1]);
+  if (sizes[0] == 0 || sizes[0] > available - sizeof sizes)
+    return "truncated binary_compressed data: a block of " + std::to_string(sizes[0]) + " bytes, the file has " +
+           std::to_string(available - sizeof sizes) + " after its sizes";
+  return "";
+}
+
+// The header's sizes against the options and the file, before PCL reads it.
+ScanStatus CheckAnnounced(const std::string& path, const ScanLoadOptions& options, std::string* problem) {
+  std::ifstream in(path, std::ios::binary);
+  AnnouncedData a;
+  struct stat st {};
+  if (!in || ::stat(path.c_str(), &st) != 0 || !ReadAnnounced(in, &a, problem)) {
+    *problem = "not a readable PCD file" + (problem->empty() ? std::string() : ": " + *problem);
+    return ScanStatus::kCannotRead;
+  }
+  if (a.points == 0) {
+    *problem = "the cloud has no points";
+    return ScanStatus::kEmpty;
+  }
+  if (a.points > options.max_points) {
+    *problem = std::to_string(a.points) + " points, more than the limit of " + std::to_string(options.max_points) +
+               " (a scan has ~300 000)";
+    return ScanStatus::kTooLarge;
+  }
+  if (a.points * a.point_bytes > options.max_point_bytes) {
+    *problem = std::to_string(a.points) + " points of " + std::to_string(a.point_bytes) + " bytes are " +
+               std::to_string(a.points * a.point_bytes) + " bytes of point data, more than the limit of " +
+               std::to_string(options.max_point_bytes);
+    return ScanStatus::kTooLarge;
+  }
+  *problem = DataSizeProblem(in, a, uint64_t(st.st_size));
+  return problem->empty() ? ScanStatus::kOk : ScanStatus::kCannotRead;
+}
+
+}  // namespace
 
 ScanLoadResult LoadScanPcd(const std::string& path, ScanCloud* scan, const ScanLoadOptions& options) {
   ScanLoadResult r;
@@ -32,33 +183,23 @@ ScanLoadResult LoadScanPcd(const std::string& path, ScanCloud* scan, const ScanL
   };
   if (::access(path.c_str(), R_OK) != 0)
     return fail(ScanStatus::kCannotRead, std::string("cannot open: ") + std::strerror(errno));
+  // PCL's own complaints go to stderr; ours say the same in one line.
+  const detail::ScopedPclQuiet quiet;
+  std::string problem;
+  if (const ScanStatus s = CheckAnnounced(path, options, &problem); s != ScanStatus::kOk) return fail(s, problem);
   pcl::PCDReader reader;
   pcl::PCLPointCloud2 header;
   Eigen::Vector4f origin;
   Eigen::Quaternionf orientation;
   int version = 0, data_type = 0;
   unsigned int data_idx = 0;
-  // PCL's own complaints go to stderr; ours say the same in one line.
-  const detail::ScopedPclQuiet quiet;
   if (reader.readHeader(path, header, origin, orientation, version, data_type, data_idx) != 0)
     return fail(ScanStatus::kCannotRead, "not a readable PCD file");
   const uint64_t points = uint64_t(header.width) * header.height;
-  if (points == 0) return fail(ScanStatus::kEmpty, "the cloud has no points");
-  if (points > options.max_points)
-    return fail(ScanStatus::kTooLarge, std::to_string(points) + " points, more than the limit of " +
-                                           std::to_string(options.max_points) + " (a scan has ~300 000)");
   bool has_xyz[3] = {false, false, false};
   for (const auto& f : header.fields)
     for (int k = 0; k < 3; ++k) has_xyz[k] = has_xyz[k] || f.name == std::string(1, char('x' + k));
   if (!has_xyz[0] || !has_xyz[1] || !has_xyz[2]) return fail(ScanStatus::kCannotRead, "the cloud has no x y z fields");
-  if (data_type == 1) {  // binary: the size is known from the header
-    struct stat st {};
-    const uint64_t need = uint64_t(data_idx) + points * header.point_step;
-    if (::stat(path.c_str(), &st) == 0 && uint64_t(st.st_size) < need)
-      return fail(ScanStatus::kCannotRead, "truncated: the header announces " + std::to_string(points) + " points (" +
-                                               std::to_string(need) + " bytes), the file has " +
-                                               std::to_string(st.st_size) + " bytes");
-  }
   pcl::PointCloud<pcl::PointXYZ> cloud;
   if (reader.read(path, cloud) != 0 || cloud.size() != points)
     return fail(ScanStatus::kCannotRead, "PCL could not read the points (corrupt or truncated data)");

@@ -23,10 +23,17 @@ struct [[nodiscard]] ScanLoadResult {
 
 struct ScanLoadOptions {
   std::size_t max_points = 4000000;  // larger clouds are refused, not processed
+  // Bytes of decoded point data (points x bytes per point, from the header)
+  // that a file may announce; checked before PCL allocates. Default 256 MiB:
+  // a 640 x 480 scan with x y z rgb takes 4.9 MB, 4 million such points 64 MB.
+  std::size_t max_point_bytes = std::size_t(256) << 20;
 };
 
 // Reads a PCD file (x y z fields; organized or not; VIEWPOINT as X_WC).
-// PCL's reader does the parsing; graspdb validates what it returns.
+// PCL's reader does the parsing. graspdb first checks that the data the
+// header announces fits the file, for every encoding (ascii, binary,
+// binary_compressed: its block's stored sizes), so that PCL never allocates
+// or decodes past what is there; then it validates what PCL returns.
 ScanLoadResult LoadScanPcd(const std::string& path, recognition::ScanCloud* scan, const ScanLoadOptions& options = {});
 
 // The bytes of a binary PCD of the scan: organized as it is, or, with

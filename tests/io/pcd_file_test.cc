@@ -1,0 +1,151 @@
+// LoadScanPcd against files whose header and data disagree: every encoding
+// is refused with one line before PCL allocates or decodes (under ASan, the
+// compressed cases overflowed a heap buffer in PCL's decoder before).
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <string>
+
+#include <pcl/io/pcd_io.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include "common/files.h"
+#include "graspdb/io/pcd_file.h"
+
+namespace graspdb::io {
+namespace {
+
+enum class Encoding { kAscii, kBinary, kCompressed };
+
+// An organized w x h cloud of a tilted plane, written by PCL itself.
+std::string WriteCloud(const std::string& path, Encoding encoding, int w = 64, int h = 48) {
+  pcl::PointCloud<pcl::PointXYZ> cloud{static_cast<uint32_t>(w), static_cast<uint32_t>(h)};
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) cloud.at(u, v) = pcl::PointXYZ(0.01f * u, 0.01f * v, 0.8f + 0.001f * u);
+  cloud.sensor_origin_ << 0.1f, 0.2f, 1.0f, 0.0f;
+  const int rc = encoding == Encoding::kAscii    ? pcl::io::savePCDFileASCII(path, cloud)
+                 : encoding == Encoding::kBinary ? pcl::io::savePCDFileBinary(path, cloud)
+                                                 : pcl::io::savePCDFileBinaryCompressed(path, cloud);
+  EXPECT_EQ(rc, 0);
+  return path;
+}
+
+std::string Read(const std::string& path) { return graspdb::testing::ReadFile(path); }
+
+// A file in gtest's temporary directory named after the running test.
+std::string TempPath(const std::string& name) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::string test = std::string(info->test_suite_name()) + "." + info->name();
+  for (char& c : test)
+    if (c == '/') c = '_';
+  return ::testing::TempDir() + "graspdb_pcd_" + test + "_" + name;
+}
+
+void Write(const std::string& path, const std::string& bytes) {
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+}
+
+// Replaces the value of a header line ("WIDTH 64" -> "WIDTH 128").
+void SetHeader(const std::string& path, const std::string& key, const std::string& value) {
+  std::string s = Read(path);
+  const size_t at = s.find("\n" + key + " ");
+  ASSERT_NE(at, std::string::npos) << key;
+  const size_t end = s.find('\n', at + 1);
+  s.replace(at + 1, end - at - 1, key + " " + value);
+  Write(path, s);
+}
+
+// Overwrites one of the two uint32 sizes of a binary_compressed block
+// (0: compressed, 1: uncompressed).
+void SetBlockSize(const std::string& path, int which, uint32_t value) {
+  std::string s = Read(path);
+  const size_t data = s.find("\nDATA binary_compressed\n");
+  ASSERT_NE(data, std::string::npos);
+  std::memcpy(&s[data + std::strlen("\nDATA binary_compressed\n") + 4 * size_t(which)], &value, 4);
+  Write(path, s);
+}
+
+ScanLoadResult Load(const std::string& path) {
+  recognition::ScanCloud scan;
+  return LoadScanPcd(path, &scan);
+}
+
+void ExpectRefused(const ScanLoadResult& r, ScanStatus status, const std::string& says) {
+  EXPECT_EQ(r.status, status) << r.message;
+  EXPECT_NE(r.message.find(says), std::string::npos) << r.message;
+  EXPECT_EQ(r.message.find('\n'), std::string::npos) << "one line: " << r.message;
+}
+
+class PcdFileTest : public ::testing::TestWithParam<Encoding> {};
+
+TEST_P(PcdFileTest, WhatPclWroteReadsBackWithEveryPointAndTheViewpoint) {
+  const std::string path = WriteCloud(TempPath("c.pcd"), GetParam());
+  recognition::ScanCloud scan;
+  const ScanLoadResult r = LoadScanPcd(path, &scan);
+  ASSERT_TRUE(r) << r.message;
+  EXPECT_EQ(scan.width, 64);
+  EXPECT_EQ(scan.height, 48);
+  EXPECT_EQ(scan.CountValid(), size_t(64 * 48));
+  EXPECT_FLOAT_EQ(scan.points_C[65].x(), 0.01f);
+  EXPECT_NEAR(scan.X_WC.translation().y(), 0.2, 1e-6);
+}
+
+TEST_P(PcdFileTest, AHeaderClaimingTwiceItsPointsIsRefused) {
+  const std::string path = WriteCloud(TempPath("c.pcd"), GetParam());
+  SetHeader(path, "WIDTH", "128");
+  SetHeader(path, "POINTS", "6144");
+  const char* says = GetParam() == Encoding::kAscii    ? "ascii data too short"
+                     : GetParam() == Encoding::kBinary ? "truncated binary data"
+                                                       : "does not match its header";
+  ExpectRefused(Load(path), ScanStatus::kCannotRead, says);
+}
+
+TEST_P(PcdFileTest, AbsurdBytesPerPointAreRefusedBeforeAnyAllocation) {
+  // 3072 points of 3 x 40 MB values: 368 GB of point data announced.
+  const std::string path = WriteCloud(TempPath("c.pcd"), GetParam());
+  SetHeader(path, "COUNT", "10000000 10000000 10000000");
+  ExpectRefused(Load(path), ScanStatus::kTooLarge, "bytes of point data, more than the limit");
+}
+
+INSTANTIATE_TEST_SUITE_P(Encodings, PcdFileTest,
+                         ::testing::Values(Encoding::kAscii, Encoding::kBinary, Encoding::kCompressed),
+                         [](const auto& info) {
+                           return std::string(info.param == Encoding::kAscii    ? "ascii"
+                                              : info.param == Encoding::kBinary ? "binary"
+                                                                                : "binary_compressed");
+                         });
+
+TEST(PcdCompressedBlockTest, ACompressedBlockWithAnAbsurdUncompressedSizeIsRefused) {
+  const std::string path = WriteCloud(TempPath("c.pcd"), Encoding::kCompressed);
+  SetBlockSize(path, 1, 0xfffffff0u);
+  ExpectRefused(Load(path), ScanStatus::kCannotRead, "does not match its header");
+}
+
+TEST(PcdCompressedBlockTest, ACompressedBlockLongerThanTheFileIsRefused) {
+  const std::string path = WriteCloud(TempPath("c.pcd"), Encoding::kCompressed);
+  SetBlockSize(path, 0, 50000000u);
+  ExpectRefused(Load(path), ScanStatus::kCannotRead, "truncated binary_compressed data");
+}
+
+#ifdef GRASPDB_HAVE_SHARED_DATA
+// The reproduction: a real Kinect scan of the mOSD set (binary
+// compressed, label x y z rgba), its header claiming twice its points.
+TEST(PcdRealScanTest, ARealCompressedKinectScanReadsAndItsDoubledHeaderIsRefused) {
+  const std::string real = std::string(GRASPDB_SHARED_DATA) + "/scans/mosd/test45.pcd";
+  recognition::ScanCloud scan;
+  const ScanLoadResult ok = LoadScanPcd(real, &scan);
+  ASSERT_TRUE(ok) << ok.message;
+  EXPECT_EQ(scan.points_C.size(), size_t(640 * 480));
+  const std::string path = TempPath("doubled.pcd");
+  Write(path, Read(real));
+  SetHeader(path, "HEIGHT", "960");
+  SetHeader(path, "POINTS", "614400");
+  ExpectRefused(Load(path), ScanStatus::kCannotRead, "does not match its header");
+}
+#endif
+
+}  // namespace
+}  // namespace graspdb::io
