@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -36,6 +37,10 @@ struct AnnouncedData {
   uint64_t values = 0;                         // sum of COUNT
   std::string encoding;                        // ascii, binary, binary_compressed
   uint64_t data_offset = 0;                    // bytes before the data
+  // PCD's default VIEWPOINT (0 0 0 1 0 0 0) is indistinguishable from a
+  // real identity pose, so whether the line is there at all.
+  bool has_viewpoint = false;
+  double viewpoint[7] = {0, 0, 0, 1, 0, 0, 0};  // tx ty tz qw qx qy qz
 };
 
 // Reads the header's size lines; false with `error` when they are missing
@@ -63,7 +68,15 @@ bool ReadAnnounced(std::ifstream& in, AnnouncedData* a, std::string* error) {
       ok = bool(words >> a->height);
     else if (key == "POINTS")
       ok = have_points = bool(words >> a->points);
-    else if (key == "DATA") {
+    else if (key == "VIEWPOINT") {
+      // strtod, not >>: "nan" must read as NaN and be refused, not as 0.
+      a->has_viewpoint = true;
+      for (double& v : a->viewpoint) {
+        std::string word;
+        char* end = nullptr;
+        ok = ok && bool(words >> word) && (v = std::strtod(word.c_str(), &end), *end == '\0');
+      }
+    } else if (key == "DATA") {
       words >> a->encoding;
       a->data_offset = in.good() ? uint64_t(in.tellg()) : 0;
       break;
@@ -145,9 +158,10 @@ std::string DataSizeProblem(std::ifstream& in, const AnnouncedData& a, uint64_t 
 }
 
 // The header's sizes against the options and the file, before PCL reads it.
-ScanStatus CheckAnnounced(const std::string& path, const ScanLoadOptions& options, std::string* problem) {
+ScanStatus CheckAnnounced(const std::string& path, const ScanLoadOptions& options, AnnouncedData* announced,
+                          std::string* problem) {
   std::ifstream in(path, std::ios::binary);
-  AnnouncedData a;
+  AnnouncedData& a = *announced;
   struct stat st {};
   if (!in || ::stat(path.c_str(), &st) != 0 || !ReadAnnounced(in, &a, problem)) {
     *problem = "not a readable PCD file" + (problem->empty() ? std::string() : ": " + *problem);
@@ -172,6 +186,64 @@ ScanStatus CheckAnnounced(const std::string& path, const ScanLoadOptions& option
   return problem->empty() ? ScanStatus::kOk : ScanStatus::kCannotRead;
 }
 
+// Where x, y and z lie in a point, and whether they are doubles.
+struct XyzLayout {
+  uint32_t offset[3] = {0, 0, 0};
+  bool is_double[3] = {false, false, false};
+};
+
+// x, y and z must be single floats or doubles (F 4 or F 8), one value each.
+std::string FindXyz(const pcl::PCLPointCloud2& cloud, XyzLayout* layout) {
+  bool found[3] = {false, false, false};
+  for (const pcl::PCLPointField& f : cloud.fields)
+    for (int k = 0; k < 3; ++k) {
+      if (f.name != std::string(1, char('x' + k))) continue;
+      if ((f.datatype != pcl::PCLPointField::FLOAT32 && f.datatype != pcl::PCLPointField::FLOAT64) || f.count != 1)
+        return "field " + f.name + " is not one float (F 4) or double (F 8)";
+      found[k] = true;
+      layout->offset[k] = f.offset;
+      layout->is_double[k] = f.datatype == pcl::PCLPointField::FLOAT64;
+    }
+  if (!found[0] || !found[1] || !found[2]) return "the cloud has no x y z fields";
+  return "";
+}
+
+// The points of `cloud` in the camera frame; infinities and absurd
+// coordinates are no measurement and become NaN.
+void CopyPoints(const pcl::PCLPointCloud2& cloud, const XyzLayout& layout, ScanCloud* scan) {
+  scan->width = int(cloud.width);
+  scan->height = int(cloud.height);
+  scan->points_C.resize(size_t(cloud.width) * cloud.height);
+  for (size_t i = 0; i < scan->points_C.size(); ++i) {
+    const uint8_t* point = cloud.data.data() + i * cloud.point_step;
+    Eigen::Vector3f q;
+    for (int k = 0; k < 3; ++k) {
+      if (layout.is_double[k]) {
+        double v;
+        std::memcpy(&v, point + layout.offset[k], sizeof v);
+        q[k] = float(v);
+      } else {
+        std::memcpy(&q[k], point + layout.offset[k], sizeof(float));
+      }
+    }
+    if (!q.allFinite() || q.cwiseAbs().maxCoeff() > 1e4f)
+      q = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
+    scan->points_C[i] = q;
+  }
+}
+
+// The median distance of the valid points from the camera (metres if the
+// file is in metres).
+double MedianRange(const ScanCloud& scan) {
+  std::vector<float> ranges;
+  ranges.reserve(scan.points_C.size());
+  for (const Eigen::Vector3f& p : scan.points_C)
+    if (p.allFinite()) ranges.push_back(p.norm());
+  if (ranges.empty()) return 0;
+  std::nth_element(ranges.begin(), ranges.begin() + ranges.size() / 2, ranges.end());
+  return ranges[ranges.size() / 2];
+}
+
 }  // namespace
 
 ScanLoadResult LoadScanPcd(const std::string& path, ScanCloud* scan, const ScanLoadOptions& options) {
@@ -185,48 +257,35 @@ ScanLoadResult LoadScanPcd(const std::string& path, ScanCloud* scan, const ScanL
     return fail(ScanStatus::kCannotRead, std::string("cannot open: ") + std::strerror(errno));
   // PCL's own complaints go to stderr; ours say the same in one line.
   const detail::ScopedPclQuiet quiet;
+  AnnouncedData announced;
   std::string problem;
-  if (const ScanStatus s = CheckAnnounced(path, options, &problem); s != ScanStatus::kOk) return fail(s, problem);
+  if (const ScanStatus s = CheckAnnounced(path, options, &announced, &problem); s != ScanStatus::kOk)
+    return fail(s, problem);
   pcl::PCDReader reader;
-  pcl::PCLPointCloud2 header;
-  Eigen::Vector4f origin;
-  Eigen::Quaternionf orientation;
-  int version = 0, data_type = 0;
-  unsigned int data_idx = 0;
-  if (reader.readHeader(path, header, origin, orientation, version, data_type, data_idx) != 0)
-    return fail(ScanStatus::kCannotRead, "not a readable PCD file");
-  const uint64_t points = uint64_t(header.width) * header.height;
-  bool has_xyz[3] = {false, false, false};
-  for (const auto& f : header.fields)
-    for (int k = 0; k < 3; ++k) has_xyz[k] = has_xyz[k] || f.name == std::string(1, char('x' + k));
-  if (!has_xyz[0] || !has_xyz[1] || !has_xyz[2]) return fail(ScanStatus::kCannotRead, "the cloud has no x y z fields");
-  pcl::PointCloud<pcl::PointXYZ> cloud;
-  if (reader.read(path, cloud) != 0 || cloud.size() != points)
+  pcl::PCLPointCloud2 cloud;
+  if (reader.read(path, cloud) != 0 || uint64_t(cloud.width) * cloud.height != announced.points ||
+      cloud.data.size() < announced.points * cloud.point_step)
     return fail(ScanStatus::kCannotRead, "PCL could not read the points (corrupt or truncated data)");
-  scan->width = int(cloud.width);
-  scan->height = int(cloud.height);
-  scan->points_C.resize(cloud.size());
-  for (size_t i = 0; i < cloud.size(); ++i) {
-    const auto& p = cloud[i];
-    Eigen::Vector3f q(p.x, p.y, p.z);
-    // Infinities and absurd coordinates are no measurement.
-    if (!q.allFinite() || q.cwiseAbs().maxCoeff() > 1e4f)
-      q = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
-    scan->points_C[i] = q;
-  }
+  XyzLayout xyz;
+  if (problem = FindXyz(cloud, &xyz); !problem.empty()) return fail(ScanStatus::kCannotRead, problem);
+  const Eigen::Vector3d origin(announced.viewpoint[0], announced.viewpoint[1], announced.viewpoint[2]);
+  const Eigen::Quaterniond orientation(announced.viewpoint[3], announced.viewpoint[4], announced.viewpoint[5],
+                                       announced.viewpoint[6]);
+  if (!origin.allFinite() || !orientation.coeffs().allFinite() || orientation.norm() < 1e-6)
+    return fail(ScanStatus::kCannotRead, "the VIEWPOINT is not a pose (NaN, infinite, or a zero quaternion)");
+  CopyPoints(cloud, xyz, scan);
   if (scan->CountValid() == 0) return fail(ScanStatus::kNoValidPoints, "every point is NaN");
-  // PCD's default VIEWPOINT (0 0 0 1 0 0 0) is indistinguishable from a real
-  // identity pose, so look at the header text for the field itself.
-  std::ifstream in(path, std::ios::binary);
-  std::string line;
-  bool viewpoint = false;
-  for (int k = 0; k < 20 && std::getline(in, line); ++k)
-    if (line.rfind("VIEWPOINT", 0) == 0) viewpoint = true;
-  scan->has_viewpoint = viewpoint;
+  if (const double range = MedianRange(*scan); range > options.max_median_range) {
+    std::ostringstream m;
+    m << "the points lie a median " << range << " from the camera, more than " << options.max_median_range
+      << " m: the cloud looks like millimetres (scans are read in metres)";
+    return fail(ScanStatus::kNotMetres, m.str());
+  }
+  scan->has_viewpoint = announced.has_viewpoint;
   scan->X_WC = Eigen::Isometry3d::Identity();
-  if (viewpoint) {
-    scan->X_WC.translation() = origin.head<3>().cast<double>();
-    scan->X_WC.linear() = orientation.cast<double>().normalized().toRotationMatrix();
+  if (announced.has_viewpoint) {
+    scan->X_WC.translation() = origin;
+    scan->X_WC.linear() = orientation.normalized().toRotationMatrix();
   } else {
     r.warning =
         path + ": no VIEWPOINT in the header: the camera pose is assumed to be the identity (world = camera frame)";

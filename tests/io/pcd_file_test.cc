@@ -130,6 +130,64 @@ TEST(PcdCompressedBlockTest, ACompressedBlockLongerThanTheFileIsRefused) {
   ExpectRefused(Load(path), ScanStatus::kCannotRead, "truncated binary_compressed data");
 }
 
+// A hand-written ASCII PCD of the given fields and point lines.
+std::string WriteAscii(const std::string& path, const std::string& fields_size_type, int points,
+                       const std::string& viewpoint, const std::string& data) {
+  Write(path, "VERSION 0.7\n" + fields_size_type + "COUNT 1 1 1\nWIDTH " + std::to_string(points) +
+                  "\nHEIGHT 1\nVIEWPOINT " + viewpoint + "\nPOINTS " + std::to_string(points) + "\nDATA ascii\n" +
+                  data);
+  return path;
+}
+
+const char* kDoubleXyz = "FIELDS x y z\nSIZE 8 8 8\nTYPE F F F\n";
+const char* kFloatXyz = "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n";
+
+TEST(PcdUnitsTest, DoublePrecisionXyzIsReadAsItsValues) {
+  recognition::ScanCloud scan;
+  const std::string path =
+      WriteAscii(TempPath("d.pcd"), kDoubleXyz, 2, "0 0 0 1 0 0 0", "0.1 0.2 0.9\n-0.3 0.25 1.1\n");
+  const ScanLoadResult r = LoadScanPcd(path, &scan);
+  ASSERT_TRUE(r) << r.message;
+  ASSERT_EQ(scan.points_C.size(), 2u);
+  EXPECT_FLOAT_EQ(scan.points_C[0].z(), 0.9f);
+  EXPECT_FLOAT_EQ(scan.points_C[1].x(), -0.3f);
+  EXPECT_FLOAT_EQ(scan.points_C[1].y(), 0.25f);
+}
+
+TEST(PcdUnitsTest, DoublePrecisionBinaryXyzIsReadAsItsValues) {
+  const double xyz[6] = {0.1, 0.2, 0.9, -0.3, 0.25, 1.1};
+  std::string bytes(reinterpret_cast<const char*>(xyz), sizeof xyz);
+  const std::string path = TempPath("b.pcd");
+  Write(path, std::string("VERSION 0.7\n") + kDoubleXyz +
+                  "COUNT 1 1 1\nWIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA binary\n" + bytes);
+  recognition::ScanCloud scan;
+  const ScanLoadResult r = LoadScanPcd(path, &scan);
+  ASSERT_TRUE(r) << r.message;
+  EXPECT_FLOAT_EQ(scan.points_C[0].y(), 0.2f);
+  EXPECT_FLOAT_EQ(scan.points_C[1].z(), 1.1f);
+}
+
+TEST(PcdUnitsTest, AnIntegerXIsRefused) {
+  const std::string path =
+      WriteAscii(TempPath("u.pcd"), "FIELDS x y z\nSIZE 4 4 4\nTYPE U F F\n", 1, "0 0 0 1 0 0 0", "1 0.2 0.9\n");
+  ExpectRefused(Load(path), ScanStatus::kCannotRead, "field x is not one float");
+}
+
+TEST(PcdUnitsTest, ANanViewpointIsRefused) {
+  const std::string path = WriteAscii(TempPath("v.pcd"), kFloatXyz, 1, "nan 0 0 1 0 0 0", "0.1 0.2 0.9\n");
+  ExpectRefused(Load(path), ScanStatus::kCannotRead, "VIEWPOINT is not a pose");
+  WriteAscii(path, kFloatXyz, 1, "0 0 0 0 0 0 0", "0.1 0.2 0.9\n");
+  ExpectRefused(Load(path), ScanStatus::kCannotRead, "VIEWPOINT is not a pose");
+}
+
+TEST(PcdUnitsTest, AScanInMillimetresIsRefusedAndTheSameInMetresRead) {
+  const std::string path =
+      WriteAscii(TempPath("mm.pcd"), kFloatXyz, 3, "0 0 0 1 0 0 0", "100 200 900\n-300 250 1100\n10 20 850\n");
+  ExpectRefused(Load(path), ScanStatus::kNotMetres, "looks like millimetres");
+  WriteAscii(path, kFloatXyz, 3, "0 0 0 1 0 0 0", "0.1 0.2 0.9\n-0.3 0.25 1.1\n0.01 0.02 0.85\n");
+  EXPECT_TRUE(Load(path));
+}
+
 #ifdef GRASPDB_HAVE_SHARED_DATA
 // The reproduction: a real Kinect scan of the mOSD set (binary
 // compressed, label x y z rgba), its header claiming twice its points.

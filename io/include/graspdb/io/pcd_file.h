@@ -12,7 +12,7 @@
 
 namespace graspdb::io {
 
-enum class ScanStatus { kOk, kCannotRead, kEmpty, kNoValidPoints, kTooLarge };
+enum class ScanStatus { kOk, kCannotRead, kEmpty, kNoValidPoints, kTooLarge, kNotMetres };
 
 struct [[nodiscard]] ScanLoadResult {
   ScanStatus status = ScanStatus::kOk;
@@ -27,6 +27,10 @@ struct ScanLoadOptions {
   // that a file may announce; checked before PCL allocates. Default 256 MiB:
   // a 640 x 480 scan with x y z rgb takes 4.9 MB, 4 million such points 64 MB.
   std::size_t max_point_bytes = std::size_t(256) << 20;
+  // Median distance of the valid points from the camera above which the
+  // cloud is taken to be in millimetres and refused (m). Default 20: a
+  // depth camera over a box sees 0.5-5 m; the same scan in mm is ~1000.
+  double max_median_range = 20.0;
 };
 
 // Reads a PCD file (x y z fields; organized or not; VIEWPOINT as X_WC).
