@@ -208,26 +208,26 @@ int Diff(const InspectArgs& a) {
 }
 
 int Verify(const InspectArgs& a) {
-  std::shared_ptr<const graspdb::schema::MappedArtifact> mapped;
-  const auto r = graspdb::schema::MappedArtifact::Open(a.files[0], {}, &mapped);
+  std::shared_ptr<const graspdb::schema::LoadedArtifact> loaded;
+  const auto r = graspdb::schema::LoadedArtifact::Open(a.files[0], {}, &loaded);
   if (!r) throw Failure(r.message);
-  const auto& v = mapped->view();
+  const auto& v = loaded->view();
   std::cout << a.files[0] << ": valid graspdb " << v.major_version << "." << v.minor_version << " artifact '"
             << v.Meta("name") << "': " << v.primitives.size() << " primitives, " << v.edges.size() << " edges, "
             << v.symmetries.size() << " symmetries, " << v.grasps.size() << " grasps, " << v.surface.size()
-            << " surface samples, " << mapped->size_bytes() << " bytes\n";
+            << " surface samples, " << loaded->size_bytes() << " bytes\n";
   return apps::kExitOk;
 }
 
 #ifdef GRASPDB_HAVE_REPORT
 int Report(const InspectArgs& a) {
-  std::shared_ptr<const graspdb::schema::MappedArtifact> mapped;
-  const auto r = graspdb::schema::MappedArtifact::Open(a.files[0], {}, &mapped);
+  std::shared_ptr<const graspdb::schema::LoadedArtifact> loaded;
+  const auto r = graspdb::schema::LoadedArtifact::Open(a.files[0], {}, &loaded);
   if (!r) throw Failure(r.message);
   std::string error;
-  if (!graspdb::report::WriteHtml(graspdb::report::ModelReport(mapped->view(), a.files[0]), a.out, &error))
+  if (!graspdb::report::WriteHtml(graspdb::report::ModelReport(loaded->view(), a.files[0]), a.out, &error))
     throw Failure(error);
-  if (!a.quiet) std::cout << a.out << ": model report of '" << mapped->view().Meta("name") << "'\n";
+  if (!a.quiet) std::cout << a.out << ": model report of '" << loaded->view().Meta("name") << "'\n";
   return apps::kExitOk;
 }
 #endif

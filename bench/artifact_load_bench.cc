@@ -1,4 +1,4 @@
-// Loading an artifact: map + full validation (every CRC and value), against
+// Loading an artifact: read + full validation (every CRC and value), against
 // reading the file into memory first and against skipping the checksums.
 // The 1 MB artifact is the shipped tee compiled with a finer distance grid.
 //   artifact_load_bench --benchmark_repetitions=20 --benchmark_report_aggregates_only=true
@@ -36,11 +36,11 @@ const std::string& LargeArtifact() {
 
 const std::string kShipped = std::string(GRASPDB_SOURCE_DIR) + "/databases/pipe_tee.graspdb";
 
-void MapAndValidate(benchmark::State& state, const std::string& path) {
+void LoadAndValidate(benchmark::State& state, const std::string& path) {
   size_t bytes = 0;
   for (auto _ : state) {
-    std::shared_ptr<const schema::MappedArtifact> a;
-    const schema::LoadResult r = schema::MappedArtifact::Open(path, {}, &a);
+    std::shared_ptr<const schema::LoadedArtifact> a;
+    const schema::LoadResult r = schema::LoadedArtifact::Open(path, {}, &a);
     if (!r) state.SkipWithError(r.message.c_str());
     bytes = a ? a->size_bytes() : 0;
     benchmark::DoNotOptimize(a);
@@ -49,6 +49,7 @@ void MapAndValidate(benchmark::State& state, const std::string& path) {
   state.SetBytesProcessed(int64_t(state.iterations()) * int64_t(bytes));
 }
 
+// For comparison: the file read through an istream iterator, byte by byte.
 void ReadThenValidate(benchmark::State& state, const std::string& path) {
   for (auto _ : state) {
     std::ifstream in(path, std::ios::binary);
@@ -60,12 +61,12 @@ void ReadThenValidate(benchmark::State& state, const std::string& path) {
   }
 }
 
-void MapAndValidateWithoutChecksums(benchmark::State& state, const std::string& path) {
+void LoadAndValidateWithoutChecksums(benchmark::State& state, const std::string& path) {
   schema::ReadOptions o;
   o.verify_checksums = false;
   for (auto _ : state) {
-    std::shared_ptr<const schema::MappedArtifact> a;
-    const schema::LoadResult r = schema::MappedArtifact::Open(path, o, &a);
+    std::shared_ptr<const schema::LoadedArtifact> a;
+    const schema::LoadResult r = schema::LoadedArtifact::Open(path, o, &a);
     if (!r) state.SkipWithError(r.message.c_str());
     benchmark::DoNotOptimize(a);
   }
@@ -89,10 +90,10 @@ void Register(const char* name, void (*fn)(benchmark::State&, const std::string&
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   const std::string large = LargeArtifact();
-  Register("map+validate/1MB", MapAndValidate, large);
-  Register("read+validate/1MB", ReadThenValidate, large);
-  Register("map+validate_no_crc/1MB", MapAndValidateWithoutChecksums, large);
-  Register("map+validate/shipped_pipe_tee", MapAndValidate, kShipped);
+  Register("load+validate/1MB", LoadAndValidate, large);
+  Register("istream+validate/1MB", ReadThenValidate, large);
+  Register("load+validate_no_crc/1MB", LoadAndValidateWithoutChecksums, large);
+  Register("load+validate/shipped_pipe_tee", LoadAndValidate, kShipped);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

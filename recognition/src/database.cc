@@ -4,9 +4,9 @@
 namespace graspdb::recognition {
 
 schema::LoadResult Database::Load(const std::string& path, Database* database) {
-  std::shared_ptr<const schema::MappedArtifact> mapped;
-  schema::LoadResult result = schema::MappedArtifact::Open(path, schema::ReadOptions{}, &mapped);
-  if (result) database->mapped_ = std::move(mapped);
+  std::shared_ptr<const schema::LoadedArtifact> loaded;
+  schema::LoadResult result = schema::LoadedArtifact::Open(path, schema::ReadOptions{}, &loaded);
+  if (result) database->loaded_ = std::move(loaded);
   return result;
 }
 

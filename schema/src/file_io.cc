@@ -1,8 +1,7 @@
-// POSIX implementation of atomic writes and read-only mappings.
+// POSIX implementation of atomic writes and whole-file reads.
 #include "graspdb/schema/file_io.h"
 
 #include <fcntl.h>
-#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -96,56 +95,39 @@ bool WriteFileAtomically(const std::string& path, std::string_view text, std::st
   return WriteFileAtomically(path, text.data(), text.size(), error);
 }
 
-MappedFile::MappedFile(MappedFile&& other) noexcept
-    : data_(std::exchange(other.data_, nullptr)), size_(std::exchange(other.size_, 0)) {}
-
-MappedFile& MappedFile::operator=(MappedFile&& other) noexcept {
-  if (this != &other) {
-    Reset();
-    data_ = std::exchange(other.data_, nullptr);
-    size_ = std::exchange(other.size_, 0);
-  }
-  return *this;
-}
-
-MappedFile::~MappedFile() { Reset(); }
-
-void MappedFile::Reset() {
-  if (data_ != nullptr && size_ > 0) ::munmap(const_cast<unsigned char*>(data_), size_);
-  data_ = nullptr;
+bool FileBytes::Open(const std::string& path, std::string* error) {
+  words_.reset();
   size_ = 0;
-}
-
-bool MappedFile::Open(const std::string& path, std::string* error) {
-  Reset();
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) {
     *error = path + ": cannot open: " + Errno();
     return false;
   }
   struct stat st {};
-  if (::fstat(fd, &st) != 0) {
-    *error = path + ": cannot stat: " + Errno();
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    *error = path + (S_ISREG(st.st_mode) ? ": cannot stat: " + Errno() : std::string(": not a regular file"));
     ::close(fd);
     return false;
   }
-  if (!S_ISREG(st.st_mode)) {
-    *error = path + ": not a regular file";
-    ::close(fd);
-    return false;
+  const std::size_t size = std::size_t(st.st_size);
+  std::unique_ptr<std::uint64_t[]> words(new std::uint64_t[(size + 7) / 8]);
+  std::size_t done = 0;
+  while (done < size) {
+    const ssize_t n = ::read(fd, reinterpret_cast<char*>(words.get()) + done, size - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      // A file that shrank while it was read is as good as a failed read.
+      *error =
+          path + (n < 0 ? ": cannot read: " + Errno()
+                        : ": cannot read: the file shrank to " + std::to_string(done) + " bytes while it was read");
+      ::close(fd);
+      return false;
+    }
+    done += std::size_t(n);
   }
-  if (st.st_size == 0) {
-    ::close(fd);
-    return true;
-  }
-  void* p = ::mmap(nullptr, std::size_t(st.st_size), PROT_READ, MAP_PRIVATE, fd, 0);
   ::close(fd);
-  if (p == MAP_FAILED) {
-    *error = path + ": cannot map: " + Errno();
-    return false;
-  }
-  data_ = static_cast<const unsigned char*>(p);
-  size_ = std::size_t(st.st_size);
+  words_ = std::move(words);
+  size_ = size;
   return true;
 }
 

@@ -542,26 +542,26 @@ Artifact ArtifactView::ToArtifact() const {
   return a;
 }
 
-LoadResult MappedArtifact::Open(const std::string& path, const ReadOptions& options,
-                                std::shared_ptr<const MappedArtifact>* artifact) {
-  auto mapped = std::shared_ptr<MappedArtifact>(new MappedArtifact());
-  mapped->path_ = path;
+LoadResult LoadedArtifact::Open(const std::string& path, const ReadOptions& options,
+                                std::shared_ptr<const LoadedArtifact>* artifact) {
+  auto loaded = std::shared_ptr<LoadedArtifact>(new LoadedArtifact());
+  loaded->path_ = path;
   std::string error;
-  if (!mapped->file_.Open(path, &error)) return Fail(LoadStatus::kCannotOpen, error);
-  LoadResult r = ParseArtifact(mapped->file_.data(), mapped->file_.size(), options, &mapped->view_);
+  if (!loaded->file_.Open(path, &error)) return Fail(LoadStatus::kCannotOpen, error);
+  LoadResult r = ParseArtifact(loaded->file_.data(), loaded->file_.size(), options, &loaded->view_);
   if (!r) {
     r.message = path + ": " + r.message;
     return r;
   }
-  mapped->view_.gripper.name = mapped->view_.Meta("gripper.name");
-  *artifact = std::move(mapped);
+  loaded->view_.gripper.name = loaded->view_.Meta("gripper.name");
+  *artifact = std::move(loaded);
   return r;
 }
 
 LoadResult ReadArtifactFile(const std::string& path, Artifact* artifact, const ReadOptions& options) {
-  std::shared_ptr<const MappedArtifact> mapped;
-  LoadResult r = MappedArtifact::Open(path, options, &mapped);
-  if (r) *artifact = mapped->view().ToArtifact();
+  std::shared_ptr<const LoadedArtifact> loaded;
+  LoadResult r = LoadedArtifact::Open(path, options, &loaded);
+  if (r) *artifact = loaded->view().ToArtifact();
   return r;
 }
 

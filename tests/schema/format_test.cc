@@ -1,7 +1,8 @@
 // The artifact format: round trips, determinism, and every kind of damage a
 // file can suffer on its way to the robot.
-#include <gtest/gtest.h>
 #include <dirent.h>
+#include <fcntl.h>
+#include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -9,6 +10,7 @@
 #include <fstream>
 #include <random>
 
+#include "common/files.h"
 #include "graspdb/schema/file_io.h"
 #include "graspdb/schema/reader.h"
 #include "graspdb/schema/writer.h"
@@ -113,7 +115,7 @@ TEST(FormatTest, CanonicalValuesKeepShortDecimalsAndAreStable) {
   EXPECT_NEAR(CanonicalF64(M_PI), M_PI, 0.5e-10);
   EXPECT_FALSE(std::signbit(CanonicalF64(-0.0)));
   EXPECT_FALSE(std::signbit(CanonicalF64(-4e-11)));  // rounds to zero: +0.0
-  EXPECT_EQ(CanonicalF64(1e6 + 1e-9), 1e6 + 1e-9);     // beyond 1e5: kept as it is
+  EXPECT_EQ(CanonicalF64(1e6 + 1e-9), 1e6 + 1e-9);   // beyond 1e5: kept as it is
   EXPECT_FALSE(std::signbit(CanonicalF32(-0.0f)));
 }
 
@@ -445,22 +447,53 @@ TEST(FormatTest, EdgeEndpointsAreOrderedByType) {
   EXPECT_NE(WriteError(a).find("type of a must not exceed type of b"), std::string::npos);
 }
 
-TEST(MappedArtifactTest, OpensAFileAndReportsMissingOnes) {
+TEST(LoadedArtifactTest, OpensAFileAndReportsMissingOnes) {
   const std::string path = testing::TempDir() + "/m.graspdb";
   std::string error;
   ASSERT_TRUE(WriteArtifactFile(path, MakeMinimalArtifact(), &error)) << error;
-  std::shared_ptr<const MappedArtifact> mapped;
-  ASSERT_TRUE(MappedArtifact::Open(path, {}, &mapped));
-  EXPECT_EQ(mapped->view().Meta("name"), "test_object");
-  EXPECT_EQ(mapped->view().surface.size(), 4u);
-  EXPECT_NEAR(mapped->view().distance_grid.SignedDistance(Eigen::Vector3d(0, -0.03, -0.01)), -0.01, 1e-6);
-  EXPECT_EQ(mapped->view().distance_grid.SignedDistance(Eigen::Vector3d(std::nan(""), 0, 0)), INFINITY);
+  std::shared_ptr<const LoadedArtifact> loaded;
+  ASSERT_TRUE(LoadedArtifact::Open(path, {}, &loaded));
+  EXPECT_EQ(loaded->view().Meta("name"), "test_object");
+  EXPECT_EQ(loaded->view().surface.size(), 4u);
+  EXPECT_NEAR(loaded->view().distance_grid.SignedDistance(Eigen::Vector3d(0, -0.03, -0.01)), -0.01, 1e-6);
+  EXPECT_EQ(loaded->view().distance_grid.SignedDistance(Eigen::Vector3d(std::nan(""), 0, 0)), INFINITY);
 
-  const LoadResult missing = MappedArtifact::Open(path + ".nope", {}, &mapped);
+  const LoadResult missing = LoadedArtifact::Open(path + ".nope", {}, &loaded);
   EXPECT_EQ(missing.status, LoadStatus::kCannotOpen);
   EXPECT_NE(missing.message.find(".nope"), std::string::npos);
-  const LoadResult directory = MappedArtifact::Open("/tmp", {}, &mapped);
+  const LoadResult directory = LoadedArtifact::Open("/tmp", {}, &loaded);
   EXPECT_EQ(directory.status, LoadStatus::kCannotOpen);
+}
+
+// The runtime keeps a loaded artifact for hours while tools may rewrite the
+// file: overwriting it in place or truncating it must not change what was
+// loaded (a MAP_PRIVATE mapping showed the new bytes, and SIGBUS after a
+// truncation).
+TEST(LoadedArtifactTest, RewritingOrTruncatingTheFileLaterChangesNothingLoaded) {
+  const std::string path = testing::TempDir() + "/rewritten.graspdb";
+  std::string error;
+  ASSERT_TRUE(WriteArtifactFile(path, MakeMinimalArtifact(), &error)) << error;
+  std::shared_ptr<const LoadedArtifact> loaded;
+  ASSERT_TRUE(LoadedArtifact::Open(path, {}, &loaded));
+  const std::string before = testing::ReadFile(path);
+  // In place: the same inode, every byte but the first flipped.
+  {
+    std::string flipped = before;
+    for (size_t i = 1; i < flipped.size(); ++i) flipped[i] = char(~flipped[i]);
+    const int fd = ::open(path.c_str(), O_WRONLY);
+    ASSERT_GE(fd, 0);
+    ASSERT_EQ(::pwrite(fd, flipped.data(), flipped.size(), 0), ssize_t(flipped.size()));
+    ::close(fd);
+  }
+  EXPECT_EQ(loaded->view().Meta("name"), "test_object");
+  EXPECT_EQ(loaded->view().surface.size(), 4u);
+  ASSERT_EQ(::truncate(path.c_str(), 0), 0);
+  // Every stored value is still readable and the same.
+  EXPECT_NEAR(loaded->view().distance_grid.SignedDistance(Eigen::Vector3d(0, -0.03, -0.01)), -0.01, 1e-6);
+  Artifact copy = loaded->view().ToArtifact();
+  std::vector<unsigned char> again;
+  ASSERT_TRUE(SerializeArtifact(copy, &again, &error)) << error;
+  EXPECT_EQ(std::string(again.begin(), again.end()), before);
 }
 
 }  // namespace

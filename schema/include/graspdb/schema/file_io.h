@@ -2,6 +2,8 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -22,26 +24,21 @@ namespace graspdb::schema {
 [[nodiscard]] bool WriteFilesAtomically(const std::vector<std::pair<std::string, std::string>>& path_and_bytes,
                                         std::string* error);
 
-// A read-only memory map of a whole file. Move-only; unmaps on destruction.
-class MappedFile {
+// The whole contents of a file, read into memory, 8-byte aligned (so that
+// f64 fields can be read in place). Not memory-mapped: a mapping shows
+// later writes to the file through, and a truncation of the file ends in
+// SIGBUS on the next access; a copy cannot change under its reader. Move-only.
+class FileBytes {
  public:
-  MappedFile() = default;
-  MappedFile(MappedFile&& other) noexcept;
-  MappedFile& operator=(MappedFile&& other) noexcept;
-  MappedFile(const MappedFile&) = delete;
-  MappedFile& operator=(const MappedFile&) = delete;
-  ~MappedFile();
-
-  // Maps `path`; on failure returns false with a one-line `error`. An empty
-  // file maps successfully with size() == 0.
+  // Reads `path`; on failure returns false with a one-line `error`. An empty
+  // file reads successfully with size() == 0.
   [[nodiscard]] bool Open(const std::string& path, std::string* error);
 
-  const unsigned char* data() const { return data_; }
+  const unsigned char* data() const { return reinterpret_cast<const unsigned char*>(words_.get()); }
   std::size_t size() const { return size_; }
 
  private:
-  void Reset();
-  const unsigned char* data_ = nullptr;
+  std::unique_ptr<std::uint64_t[]> words_;
   std::size_t size_ = 0;
 };
 

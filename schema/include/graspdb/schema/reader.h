@@ -60,20 +60,20 @@ struct ArtifactView : ArtifactRecords {
 // Validates `size` bytes at `data` and fills `view`, which points into them.
 LoadResult ParseArtifact(const unsigned char* data, std::size_t size, const ReadOptions& options, ArtifactView* view);
 
-// An artifact file mapped read-only and validated once; immutable afterwards
-// and safe to share between threads.
-class MappedArtifact {
+// An artifact file read into memory and validated once; immutable afterwards
+// (later writes to the file do not show) and safe to share between threads.
+class LoadedArtifact {
  public:
   // Messages of a failed open start with the path.
   static LoadResult Open(const std::string& path, const ReadOptions& options,
-                         std::shared_ptr<const MappedArtifact>* artifact);
+                         std::shared_ptr<const LoadedArtifact>* artifact);
 
   const ArtifactView& view() const { return view_; }
   const std::string& path() const { return path_; }
   std::size_t size_bytes() const { return file_.size(); }
 
  private:
-  MappedFile file_;
+  FileBytes file_;
   ArtifactView view_;
   std::string path_;
 };

@@ -133,7 +133,7 @@ struct SurfaceSample {
   Eigen::Vector3f normal = Eigen::Vector3f::Zero();
 };
 
-// Read-only view of a signed-distance grid whose values may live in a mapped
+// Read-only view of a signed-distance grid whose values may live in a loaded
 // file (not necessarily 4-byte aligned, so values are read with memcpy).
 // Cell (i, j, k) is centred at origin + voxel * (i, j, k); x varies fastest;
 // negative inside the object.
@@ -160,7 +160,7 @@ struct DistanceGrid {
   DistanceGridView View() const;
 };
 
-// Read-only view of surface samples stored in a mapped file.
+// Read-only view of surface samples stored in a loaded file.
 struct SurfaceSamplesView {
   const unsigned char* data = nullptr;  // count records of 6 little-endian float32
   std::size_t count = 0;
@@ -176,7 +176,7 @@ using MetaEntries = std::vector<std::pair<std::string, std::string>>;
 std::string FindMeta(const MetaEntries& meta, std::string_view key);
 
 // The records an artifact holds as values, whether owned (Artifact) or read
-// from mapped bytes (schema::ArtifactView, which decodes these and leaves the
+// from loaded bytes (schema::ArtifactView, which decodes these and leaves the
 // large arrays in place).
 struct ArtifactRecords {
   MetaEntries meta;
