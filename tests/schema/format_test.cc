@@ -447,12 +447,19 @@ TEST(FormatTest, EdgeEndpointsAreOrderedByType) {
   EXPECT_NE(WriteError(a).find("type of a must not exceed type of b"), std::string::npos);
 }
 
+// The minimal artifact written to `path` and loaded from it.
+std::shared_ptr<const LoadedArtifact> WriteAndLoad(const std::string& path) {
+  std::string error;
+  EXPECT_TRUE(WriteArtifactFile(path, MakeMinimalArtifact(), &error)) << error;
+  std::shared_ptr<const LoadedArtifact> loaded;
+  EXPECT_TRUE(LoadedArtifact::Open(path, {}, &loaded));
+  return loaded;
+}
+
 TEST(LoadedArtifactTest, OpensAFileAndReportsMissingOnes) {
   const std::string path = testing::TempDir() + "/m.graspdb";
-  std::string error;
-  ASSERT_TRUE(WriteArtifactFile(path, MakeMinimalArtifact(), &error)) << error;
-  std::shared_ptr<const LoadedArtifact> loaded;
-  ASSERT_TRUE(LoadedArtifact::Open(path, {}, &loaded));
+  std::shared_ptr<const LoadedArtifact> loaded = WriteAndLoad(path);
+  ASSERT_NE(loaded, nullptr);
   EXPECT_EQ(loaded->view().Meta("name"), "test_object");
   EXPECT_EQ(loaded->view().surface.size(), 4u);
   EXPECT_NEAR(loaded->view().distance_grid.SignedDistance(Eigen::Vector3d(0, -0.03, -0.01)), -0.01, 1e-6);
@@ -471,10 +478,9 @@ TEST(LoadedArtifactTest, OpensAFileAndReportsMissingOnes) {
 // truncation).
 TEST(LoadedArtifactTest, RewritingOrTruncatingTheFileLaterChangesNothingLoaded) {
   const std::string path = testing::TempDir() + "/rewritten.graspdb";
+  const std::shared_ptr<const LoadedArtifact> loaded = WriteAndLoad(path);
+  ASSERT_NE(loaded, nullptr);
   std::string error;
-  ASSERT_TRUE(WriteArtifactFile(path, MakeMinimalArtifact(), &error)) << error;
-  std::shared_ptr<const LoadedArtifact> loaded;
-  ASSERT_TRUE(LoadedArtifact::Open(path, {}, &loaded));
   const std::string before = testing::ReadFile(path);
   // In place: the same inode, every byte but the first flipped.
   {
