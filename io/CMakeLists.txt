@@ -5,6 +5,10 @@ find_package(PCL 1.10 REQUIRED COMPONENTS common io)
 find_package(PNG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
+# Build-only helpers for the JSON writers of io and sim (never installed).
+add_library(graspdb_json_detail INTERFACE)
+target_include_directories(graspdb_json_detail INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/detail)
+
 graspdb_add_library(graspdb_io EXPORT_NAME io SOURCES
   src/pcd_file.cc
   src/json_output.cc
@@ -13,5 +17,6 @@ graspdb_add_library(graspdb_io EXPORT_NAME io SOURCES
 )
 target_link_libraries(graspdb_io
   PUBLIC graspdb::grasping graspdb::recognition graspdb::schema
-  PRIVATE ${PCL_LIBRARIES} PNG::PNG nlohmann_json::nlohmann_json $<BUILD_INTERFACE:graspdb_pcl_detail>)
+  PRIVATE ${PCL_LIBRARIES} PNG::PNG nlohmann_json::nlohmann_json $<BUILD_INTERFACE:graspdb_pcl_detail>
+          $<BUILD_INTERFACE:graspdb_json_detail>)
 target_include_directories(graspdb_io SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})

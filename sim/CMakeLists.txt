@@ -20,7 +20,7 @@ graspdb_add_library(graspdb_sim EXPORT_NAME sim SOURCES
 )
 target_link_libraries(graspdb_sim
   PUBLIC graspdb::compiler graspdb::grasping graspdb::recognition graspdb::io graspdb::primitives graspdb::schema
-  PRIVATE mujoco::mujoco nlohmann_json::nlohmann_json fcl)
+  PRIVATE mujoco::mujoco nlohmann_json::nlohmann_json fcl $<BUILD_INTERFACE:graspdb_json_detail>)
 if(GRASPDB_BUILD_REPORT)
   target_sources(graspdb_sim PRIVATE src/clear_report.cc)
   target_link_libraries(graspdb_sim PUBLIC graspdb::report)

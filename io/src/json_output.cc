@@ -1,18 +1,14 @@
 // The tools' JSON outputs, written with nlohmann-json.
 #include "graspdb/io/json_output.h"
 
-#include <nlohmann/json.hpp>
+#include "graspdb/detail/json_pose.h"
 
 namespace graspdb::io {
 namespace {
 
-using json = nlohmann::ordered_json;  // keys in insertion order: "format" first
-
-json Matrix4(const Eigen::Isometry3d& X) {
-  json rows = json::array();
-  for (int r = 0; r < 4; ++r) rows.push_back({X.matrix()(r, 0), X.matrix()(r, 1), X.matrix()(r, 2), X.matrix()(r, 3)});
-  return rows;
-}
+using json = detail::OrderedJson;
+constexpr auto Matrix4 = detail::JsonMatrix4;
+constexpr auto Header = detail::JsonHeader;
 
 json Vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
@@ -20,12 +16,6 @@ json Joints(const grasping::JointVector& q) {
   json j = json::array();
   for (int k = 0; k < q.size(); ++k) j.push_back(q[k]);
   return j;
-}
-
-json Header(const schema::FileFormat& format, std::initializer_list<const char*> frames) {
-  json described = json::object();
-  for (const auto& [id, meaning] : FrameDescriptions(frames)) described[id] = meaning;
-  return {{"format", format.ToString()}, {"frames", described}};
 }
 
 }  // namespace

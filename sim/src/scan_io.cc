@@ -12,8 +12,7 @@
 #include <fstream>
 #include <sstream>
 
-#include <nlohmann/json.hpp>
-
+#include "graspdb/detail/json_pose.h"
 #include "graspdb/io/json_output.h"
 #include "graspdb/io/pcd_file.h"
 #include "graspdb/io/png_file.h"
@@ -22,17 +21,8 @@
 namespace graspdb::sim {
 namespace {
 
-using json = nlohmann::ordered_json;  // keys in insertion order: "format" first
-
-json Matrix4(const Eigen::Isometry3d& X) {
-  json rows = json::array();
-  for (int r = 0; r < 4; ++r) {
-    json row = json::array();
-    for (int c = 0; c < 4; ++c) row.push_back(X.matrix()(r, c));
-    rows.push_back(row);
-  }
-  return rows;
-}
+using json = graspdb::detail::OrderedJson;
+constexpr auto Matrix4 = graspdb::detail::JsonMatrix4;
 
 std::string EncodePng(int width, int height, const std::vector<unsigned char>& rgb) {
   std::string png, error;
@@ -61,9 +51,7 @@ std::string PcdBytes(const Scan& scan) {
 
 std::string TruthJson(const Scan& scan) {
   const primitives::Camera& c = scan.camera.camera;
-  json j;
-  j["format"] = kTruthFormat.ToString();
-  for (const auto& [id, meaning] : io::FrameDescriptions({"W", "C", "O"})) j["frames"][id] = meaning;
+  json j = graspdb::detail::JsonHeader(kTruthFormat, {"W", "C", "O"});
   const json camera = {{"width", c.width},
                        {"height", c.height},
                        {"fx", c.fx},

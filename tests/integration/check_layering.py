@@ -19,7 +19,7 @@ ALLOWED = {
     "io": {"grasping", "recognition", "primitives", "schema", "detail"},
     "compiler": {"primitives", "schema"},
     "report": {"grasping", "recognition", "primitives", "schema", "io"},
-    "sim": {"compiler", "grasping", "recognition", "primitives", "schema", "io", "report"},
+    "sim": {"compiler", "grasping", "recognition", "primitives", "schema", "io", "report", "detail"},
 }
 INCLUDE = re.compile(r'^\s*#\s*include\s+"graspdb/([a-z_]+)/')
 
