@@ -534,7 +534,6 @@ std::string NoPlanMessage(const CandidateCounts& n, size_t objects, const std::s
          (planned >= max_planned ? "; stopped after " + std::to_string(planned) + " planned" : "");
 }
 
-// One arm's pick: `world` is the request's, with that arm's base and start.
 // The waypoint over the box (TCP pointing straight down at over_box_height
 // above the floor's centre), solved once per pick from the start.
 std::optional<JointVector> SolveOverBox(const CollisionWorld& check, const PickWorld& world,
@@ -565,6 +564,7 @@ void AcceptPlan(const GraspCandidate& c, const JointVector& q_over, const Candid
   ScheduleGripper(c, options, &result->segments, &result->gripper);
 }
 
+// One arm's pick: `world` is the request's, with that arm's base and start.
 PickResult PickWithArm(const PickRequest& request, const PickWorld& world) {
   const Clock::time_point start = Clock::now();
   PickResult result;
@@ -672,7 +672,8 @@ PickResult RecogniseThenPick(const PickRequest& request, Clock::time_point start
   rr.deadline = request.deadline;
   rr.log = request.log;
   recognition::RecognitionWorkspace local;
-  recognition::RecognitionResult recognition = Recognize(rr, request.recognition_workspace ? request.recognition_workspace : &local);
+  recognition::RecognitionResult recognition =
+      Recognize(rr, request.recognition_workspace ? request.recognition_workspace : &local);
   const double recognition_s = SecondsSince(start);
   if (!recognition) {
     using recognition::RecognitionStatus;

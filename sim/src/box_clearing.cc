@@ -397,8 +397,8 @@ std::string ClearTableJson(const ClearReport& report) {
   table["objects"] = report.objects;
   table["execute"] = report.execute;
   table["errors"] = report.errors;
-  table["runs"] = nlohmann::ordered_json::parse(runs.dump());
-  table["summary"] = nlohmann::ordered_json::parse(summary.dump());
+  table["runs"] = nlohmann::ordered_json(runs);
+  table["summary"] = nlohmann::ordered_json(summary);
   return table.dump(1) + "\n";
 }
 

@@ -1,5 +1,7 @@
-// Names of enum values, one table per enum: what every XToString and
-// StringToX of graspdb looks up, so that the names live in one place.
+// Names of enum values, one table per enum, so that the names live in one
+// place. Two forms: an array of names declared beside an enum whose values
+// run 0, 1, 2, ... (most of graspdb's), and a (value, name) table for the
+// artifact's stored enums, whose values the format fixes (they start at 1).
 #pragma once
 
 #include <cstddef>
@@ -26,10 +28,6 @@ bool EnumFromName(const std::pair<Enum, const char*> (&table)[N], std::string_vi
     }
   return false;
 }
-
-}  // namespace graspdb
-
-namespace graspdb {
 
 // The name of `value` for an enum whose values run 0, 1, 2, ... in the order
 // of `names` (declared beside the enum, so the header shows the names).
