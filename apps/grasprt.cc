@@ -206,7 +206,7 @@ int Pick(const Args& a) {
   req.robot = &robot;
   req.world = world;
   req.options.planning = planning;
-  req.options.seed = a.seed;
+  req.options.planning.seed = a.seed;
   req.options.ik.seed = a.seed;
   req.deadline = deadline;
   const grasping::PickResult r = grasping::Pick(req);

@@ -572,7 +572,6 @@ PickResult PickWithArm(const PickRequest& request, const PickWorld& world) {
     return Failed(&result, status, std::move(message), start);
   };
   const PickOptions& options = request.options;
-  SeedOmplOnce(options.seed);
   SegmentFailureModel local_failures;
   SegmentFailureModel& failures = request.failure_model ? *request.failure_model : local_failures;
   PickWorkspace local_workspace;

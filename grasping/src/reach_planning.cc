@@ -35,18 +35,6 @@ bool PlanningOptions::IsValid(std::string* error) const {
   return true;
 }
 
-bool SeedOmplOnce(uint32_t seed) {
-  static std::once_flag once;
-  static uint32_t used = 0;
-  std::call_once(once, [&] {
-    // OMPL prints every planner's start and end at INFO; graspdb reports its own outcome.
-    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-    ompl::RNG::setSeed(seed);
-    used = seed;
-  });
-  return used == seed;
-}
-
 JointVector JointsAt(const TimedPath& path, double t) {
   if (t <= 0) return path.joints.front();
   if (t >= path.duration()) return path.joints.back();
@@ -109,6 +97,68 @@ JointVector FromState(const ob::State* s, int dof) {
   const auto* v = s->as<ob::RealVectorStateSpace::StateType>();
   return Eigen::Map<const JointVector>(v->values, dof);
 }
+
+// Seeded OMPL objects. OMPL seeds every generator it creates from one
+// process-wide stream (ompl::RNG::setSeed takes effect once per process), so
+// a plan would depend on what was planned before it in the process and, with
+// several threads, on their interleaving. Every generator a plan draws from
+// is given its own seed from the request instead (PlanningOptions::seed).
+
+// 64-bit mixing (SplitMix64's finaliser): neighbouring inputs give unrelated seeds.
+uint32_t MixSeed(uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  x ^= x >> 31;
+  return uint32_t(x) | 1u;  // never 0
+}
+
+class SeededSampler : public ob::RealVectorStateSampler {
+ public:
+  SeededSampler(const ob::StateSpace* space, uint32_t seed) : ob::RealVectorStateSampler(space) {
+    rng_.setLocalSeed(seed);
+  }
+};
+
+class SeededRrtConnect : public og::RRTConnect {
+ public:
+  SeededRrtConnect(const ob::SpaceInformationPtr& si, uint32_t seed) : og::RRTConnect(si) { rng_.setLocalSeed(seed); }
+};
+
+class SeededLbkpiece : public og::LBKPIECE1 {
+ public:
+  SeededLbkpiece(const ob::SpaceInformationPtr& si, uint32_t seed);
+  // The type of Discretization's private generator, for the accessor below.
+  using TreeRng = ompl::RNG og::Discretization<Motion>::*;
+  struct TreeRngTag {
+    using type = TreeRng;
+    friend TreeRng MemberOf(TreeRngTag);
+  };
+};
+
+// OMPL 1.5's Discretization (LBKPIECE1's two trees) keeps its generator
+// private, with no setter. An explicit template instantiation may name a
+// private member ([temp.spec.general]/6), which is the one standard way to
+// reach it without patching OMPL.
+template <typename Tag, typename Tag::type Member>
+struct MemberAccess {
+  friend typename Tag::type MemberOf(Tag) { return Member; }
+};
+template struct MemberAccess<SeededLbkpiece::TreeRngTag, &og::Discretization<og::LBKPIECE1::Motion>::rng_>;
+
+SeededLbkpiece::SeededLbkpiece(const ob::SpaceInformationPtr& si, uint32_t seed) : og::LBKPIECE1(si) {
+  const TreeRng tree_rng = MemberOf(TreeRngTag{});
+  rng_.setLocalSeed(seed);
+  (dStart_.*tree_rng).setLocalSeed(MixSeed(uint64_t(seed) * 3 + 1));
+  (dGoal_.*tree_rng).setLocalSeed(MixSeed(uint64_t(seed) * 3 + 2));
+}
+
+class SeededSimplifier : public og::PathSimplifier {
+ public:
+  SeededSimplifier(const ob::SpaceInformationPtr& si, uint32_t seed) : og::PathSimplifier(si) {
+    rng_.setLocalSeed(seed);
+  }
+};
 
 // The wrist centre's position: a projection that spreads the arm's reachable
 // configurations over a 3-D grid of cells (OMPL's default projection for a
@@ -228,6 +278,8 @@ void RunOnLargeStack(const std::function<void()>& f) {
 
 struct ReachPlanner::Ompl {
   std::shared_ptr<ob::RealVectorStateSpace> space;
+  // The seed of the samplers the space allocates next (set per segment).
+  uint32_t sampler_seed = 1;
   // Given to the planner itself: the space's default projection is replaced
   // by OMPL's random linear one whenever the space is set up.
   ob::ProjectionEvaluatorPtr projection;
@@ -236,11 +288,17 @@ struct ReachPlanner::Ompl {
 
 ReachPlanner::ReachPlanner(const CollisionWorld* world, const PlanningOptions& options)
     : world_(world), options_(options), ompl_(std::make_unique<Ompl>()) {
+  static std::once_flag quiet;
+  // OMPL prints every planner's start and end at INFO; graspdb reports its own outcome.
+  std::call_once(quiet, [] { ompl::msg::setLogLevel(ompl::msg::LOG_WARN); });
   const RobotModel& robot = world->robot();
   ompl_->space = std::make_shared<ob::RealVectorStateSpace>(robot.dof());
   ob::RealVectorBounds bounds(robot.dof());
   for (int k = 0; k < robot.dof(); ++k) bounds.setLow(k, robot.lower()[k]), bounds.setHigh(k, robot.upper()[k]);
   ompl_->space->setBounds(bounds);
+  Ompl* ompl = ompl_.get();
+  ompl_->space->setStateSamplerAllocator(
+      [ompl](const ob::StateSpace* space) { return std::make_shared<SeededSampler>(space, ompl->sampler_seed); });
   ompl_->projection = std::make_shared<WristProjection>(ompl_->space, &robot, options.projection_cell);
   ompl_->si = std::make_shared<ob::SpaceInformation>(ompl_->space);
   ompl_->si->setStateValidityChecker(
@@ -281,14 +339,18 @@ SegmentOutcome ReachPlanner::PlanJoint(Segment segment, const JointVector& q_fro
   for (int k = 0; k < robot.dof(); ++k) from[k] = q_from[k], to[k] = q_to[k];
   auto pdef = std::make_shared<ob::ProblemDefinition>(ompl_->si);
   pdef->setStartAndGoalStates(from, to);
+  // This segment's generators: from the request's seed, the segment and
+  // how many segments this planner has planned before it.
+  const uint64_t segment_seed = (uint64_t(options_.seed) << 32) ^ (uint64_t(segment) << 24) ^ uint64_t(joint_plans_++);
+  ompl_->sampler_seed = MixSeed(segment_seed * 4 + 0);
   ob::PlannerPtr planner;
   if (options_.planner == PlannerKind::kLbkpiece) {
-    auto lbkpiece = std::make_shared<og::LBKPIECE1>(ompl_->si);
+    auto lbkpiece = std::make_shared<SeededLbkpiece>(ompl_->si, MixSeed(segment_seed * 4 + 1));
     if (options_.wrist_projection) lbkpiece->setProjectionEvaluator(ompl_->projection);
     if (options_.range > 0) lbkpiece->setRange(options_.range);
     planner = lbkpiece;
   } else {
-    auto rrt = std::make_shared<og::RRTConnect>(ompl_->si);
+    auto rrt = std::make_shared<SeededRrtConnect>(ompl_->si, MixSeed(segment_seed * 4 + 1));
     if (options_.range > 0) rrt->setRange(options_.range);
     planner = rrt;
   }
@@ -307,7 +369,7 @@ SegmentOutcome ReachPlanner::PlanJoint(Segment segment, const JointVector& q_fro
                   std::string(PlannerKindToString(options_.planner)) + " found no path (" + status.asString() + ")");
   og::PathGeometric path = *pdef->getSolutionPath()->as<og::PathGeometric>();
   if (options_.simplify) {
-    og::PathSimplifier simplifier(ompl_->si);
+    SeededSimplifier simplifier(ompl_->si, MixSeed(segment_seed * 4 + 2));
     simplifier.reduceVertices(path);
     simplifier.shortcutPath(path);
     simplifier.reduceVertices(path);

@@ -176,6 +176,29 @@ TEST(PickTest, TheSameInputsGiveTheSamePlan) {
   }
 }
 
+bool SamePlan(const grasping::PickResult& a, const grasping::PickResult& b) {
+  if (a.grasp.key != b.grasp.key || a.segments.size() != b.segments.size()) return false;
+  for (size_t s = 0; s < a.segments.size(); ++s)
+    if (a.segments[s].joints != b.segments[s].joints || a.segments[s].times != b.segments[s].times) return false;
+  return true;
+}
+
+// With the straight joint moves and the simplification (which often ends
+// in the straight move) off, OMPL's own paths make the joint-space segments.
+TEST(PickTest, TwoOrdersOfTheSameRequestsGiveTheSamePlans) {
+  const auto f = MakeFixture(4, 3);
+  grasping::PickRequest one = Request(*f), two = Request(*f);
+  for (grasping::PickRequest* r : {&one, &two}) r->options.planning.straight_first = r->options.planning.simplify = false;
+  one.options.planning.seed = 11;
+  two.options.planning.seed = 12;
+  const grasping::PickResult one_first = grasping::Pick(one), two_second = grasping::Pick(two);
+  const grasping::PickResult two_first = grasping::Pick(two), one_second = grasping::Pick(one);
+  ASSERT_TRUE(one_first && two_first) << one_first.message << " / " << two_first.message;
+  EXPECT_TRUE(SamePlan(one_first, one_second));
+  EXPECT_TRUE(SamePlan(two_first, two_second));
+  EXPECT_FALSE(SamePlan(one_first, two_first)) << "the planning seed does not reach the plan";
+}
+
 TEST(PickTest, TheIndependentCheckSeesACollidingMotion) {
   const auto f = MakeFixture(4, 3);
   grasping::RobotModel arm = f->robot;

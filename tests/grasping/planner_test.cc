@@ -1,6 +1,9 @@
 // The reach planner (OMPL) on the shipped arm beside an empty box. Not under
 // ASan with the rest of grasping_test: OMPL 1.5's projection destructor
 // trips it (tests/CMakeLists.txt, pick_test).
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include "shipped_arm.h"
@@ -88,6 +91,70 @@ TEST(ReachPlannerTest, AStraightLineFollowsTheTcpAndStopsAtTheFloor) {
   X_WTo = Eigen::Translation3d(0, 0, -0.40) * X_WFrom;
   const SegmentOutcome through = planner.PlanLine(Segment::kApproach, from, p.world.X_WB.inverse() * X_WTo, IkOptions());
   EXPECT_EQ(through.status, SegmentStatus::kInCollision);
+}
+
+// OMPL's own plan (no straight move, no simplification) between two fixed
+// configurations, with the given seed.
+std::vector<JointVector> OmplPath(const Planning& p, uint32_t seed, bool forward = true) {
+  const JointVector a = p.Above({-0.15, 0.0, 0.45}), b = p.Above({0.15, 0.05, 0.35});
+  PlanningOptions options;
+  options.straight_first = false;
+  options.simplify = false;
+  options.seed = seed;
+  ReachPlanner planner(p.check.get(), options);
+  const SegmentOutcome s = planner.PlanJoint(Segment::kToPregrasp, forward ? a : b, forward ? b : a,
+                                             std::chrono::steady_clock::now() + std::chrono::seconds(10));
+  EXPECT_TRUE(s) << s.message;
+  return s.path.joints;
+}
+
+bool Same(const std::vector<JointVector>& a, const std::vector<JointVector>& b) {
+  if (a.size() != b.size()) return false;
+  for (size_t i = 0; i < a.size(); ++i)
+    if (a[i] != b[i]) return false;
+  return true;
+}
+
+TEST(ReachPlannerTest, APlanDependsOnItsSeedAndNotOnWhatWasPlannedBefore) {
+  Planning p;
+  const std::vector<JointVector> first = OmplPath(p, 7);
+  ASSERT_GT(first.size(), 2u) << "OMPL did not plan";
+  // Plans in between with other seeds draw from OMPL's process-wide stream.
+  for (const uint32_t seed : {1u, 2u, 3u}) OmplPath(p, seed, false);
+  EXPECT_TRUE(Same(OmplPath(p, 7), first)) << "the same seed gave another plan after other plans";
+  int other = 0;
+  for (const uint32_t seed : {8u, 9u, 10u}) other += !Same(OmplPath(p, seed), first);
+  EXPECT_EQ(other, 3) << "another seed gave the same plan: the seed does not reach OMPL";
+}
+
+TEST(ReachPlannerTest, AFreshProcessPlansTheSameAsOneThatPlannedBefore) {
+  Planning p;
+  for (const uint32_t seed : {4u, 5u}) OmplPath(p, seed, false);
+  const std::vector<JointVector> here = OmplPath(p, 7);
+  // The child plans first thing (the fork copies no planner) and sends its joints.
+  int fds[2];
+  ASSERT_EQ(pipe(fds), 0);
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    close(fds[0]);
+    Planning fresh;
+    for (const JointVector& q : OmplPath(fresh, 7))
+      if (write(fds[1], q.data(), sizeof(double) * size_t(q.size())) < 0) _exit(2);
+    _exit(0);
+  }
+  close(fds[1]);
+  std::vector<double> received;
+  double buffer[64];
+  ssize_t n;
+  while ((n = read(fds[0], buffer, sizeof buffer)) > 0) received.insert(received.end(), buffer, buffer + n / 8);
+  close(fds[0]);
+  int status = 0;
+  waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  std::vector<double> mine;
+  for (const JointVector& q : here) mine.insert(mine.end(), q.data(), q.data() + q.size());
+  EXPECT_EQ(received, mine);
 }
 
 }  // namespace

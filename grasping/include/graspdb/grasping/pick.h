@@ -93,7 +93,8 @@ struct PickOptions {
   double gripper_dwell = 0.5;
   double min_hold_time = 2.5;        // the simulator judges 2 s: half a second to spare
   bool fixed_segment_order = false;  // ablation: plan in path order, not by failure probability
-  uint32_t seed = 1;
+  // A pick's random numbers come from ik.seed (IK restarts) and
+  // planning.seed (every planned segment) only.
   [[nodiscard]] bool IsValid(std::string* error) const;
 };
 

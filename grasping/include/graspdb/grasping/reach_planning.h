@@ -32,8 +32,13 @@ struct PlanningOptions {
   double segment_time_limit = 2.0;  // s per joint-space segment
   // Planner iterations per segment (termination-condition checks); with the
   // time limit, whichever comes first. A segment solved before either is
-  // reproducible from the OMPL seed.
+  // reproducible from `seed`.
   unsigned max_iterations = 5000000;
+  // Every random number of a planned segment (sampler, planner, its trees,
+  // the path simplifier) comes from this, the segment and the number of
+  // segments the same ReachPlanner planned before it: nothing process-wide,
+  // so a plan does not depend on what ran before it or on other threads.
+  uint32_t seed = 1;
   double max_link_step = 0.01;   // m: no collision point moves more between two checked states
   double projection_cell = 0.2;  // m: LBKPIECE's grid on the projected (wrist) position
   bool wrist_projection = true;  // false: OMPL's default projection (for the comparison only)
@@ -68,10 +73,6 @@ JointVector JointsAt(const std::vector<TimedPath>& segments, double t);
 // Stops at every waypoint; between two, each joint follows a trapezoidal
 // (or triangular) velocity profile stretched to the slowest joint's time.
 void TimeParameterize(const RobotModel& robot, TimedPath* path);
-
-// Seeds OMPL's random numbers once per process, before any planner exists
-// (DESIGN.md §4); later calls with another seed are ignored and say so.
-bool SeedOmplOnce(uint32_t seed);
 
 // The failure probability of each segment kind: a Beta prior updated by the
 // outcomes seen so far (what a caller keeps between picks).
@@ -135,6 +136,7 @@ class ReachPlanner {
   const CollisionWorld* world_;
   PlanningOptions options_;
   std::unique_ptr<Ompl> ompl_;
+  uint64_t joint_plans_ = 0;  // PlanJoint calls so far: part of each segment's seed
 };
 
 }  // namespace graspdb::grasping
