@@ -14,6 +14,13 @@ if(GRASPDB_SANITIZE)
   target_compile_options(graspdb_build_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
                                                        -fno-sanitize-recover=undefined)
   target_link_options(graspdb_build_flags INTERFACE -fsanitize=address,undefined)
+  # Under ASan Eigen stops trusting malloc's alignment and allocates with its
+  # own offset scheme, while Debian's OMPL, PCL and FCL (built without ASan)
+  # use plain malloc and free: memory allocated on one side and freed on the
+  # other is a "bad free" (seen in OMPL's random linear projection). glibc's
+  # and ASan's malloc both return 16-byte-aligned blocks on x86-64, Eigen's
+  # SSE alignment, so both sides agree again with this.
+  target_compile_definitions(graspdb_build_flags INTERFACE EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
 # graspdb_target_defaults(<target>): the flags above, privately.

@@ -24,16 +24,33 @@ namespace {
 
 // X_OO' of the copies of a grasp that the artifact's symmetries allow: each
 // discrete symmetry once, and even turns about each continuous axis.
+// The object's symmetric poses, the identity first: each listed discrete
+// symmetry once (the artifact lists every non-identity element of the
+// group, FORMAT.md "SYMM"), and `continuous_copies` even turns about each
+// continuous axis.
 std::vector<Eigen::Isometry3d> SymmetricVariants(const schema::ArtifactView& model, int continuous_copies) {
   std::vector<Eigen::Isometry3d> variants = {Eigen::Isometry3d::Identity()};
   for (const Symmetry& s : model.symmetries) {
     if (s.kind == SymmetryKind::kDiscreteRotation) {
-      for (uint32_t k = 1; k < std::max<uint32_t>(s.order, 2); ++k) variants.push_back(s.Transform(k * s.angle));
+      variants.push_back(s.Transform());
     } else {
       for (int k = 1; k < continuous_copies; ++k) variants.push_back(s.Transform(k * (2 * M_PI / continuous_copies)));
     }
   }
   return variants;
+}
+
+// How many candidates PlaceCandidates would build, counted before it does.
+uint64_t CountCandidates(const PickRequest& request) {
+  uint64_t count = 0;
+  for (const RecognizedObject& object : request.recognition->objects) {
+    const schema::ArtifactView& model = request.databases[object.database]->artifact();
+    const uint64_t discrete = DiscreteSymmetricPoses(model.symmetries);
+    const uint64_t continuous = model.symmetries.size() - (discrete - 1);
+    const uint64_t poses = discrete + continuous * uint64_t(request.options.continuous_symmetry_copies - 1);
+    count += uint64_t(model.grasps.size()) * poses;
+  }
+  return count;
 }
 
 // The held object, seen from the gripper: the bounding box of its surface
@@ -250,13 +267,15 @@ bool PickOptions::IsValid(std::string* error) const {
   if (!(max_approach_angle > 0 && max_approach_angle <= M_PI) || !(collision_margin >= 0 && collision_margin < 0.1) ||
       !(own_point_distance >= 0 && own_point_distance < 0.1) ||
       !(box_point_distance >= 0 && box_point_distance < 0.05) || !(max_grasp_retreat >= 0 && max_grasp_retreat < 0.1) ||
-      !(grasp_retreat_step > 0) || !(pad_contact_margin >= 0) || continuous_symmetry_copies < 1 || max_planned < 1 ||
+      !(grasp_retreat_step > 0) || !(pad_contact_margin >= 0) || continuous_symmetry_copies < 1 ||
+      continuous_symmetry_copies > 36 || max_candidates < 1 || max_planned < 1 ||
       !(lift_height >= 0.1 && lift_height < 1.0) || !(carry_clearance >= 0 && carry_clearance < 0.5) ||
       !(place_clearance >= 0 && place_clearance < 0.2) || place_turns.empty() ||
       !(gripper_dwell >= 0 && gripper_dwell < 10) || !(min_hold_time >= 0 && min_hold_time < 60)) {
     *error =
         "pick options need max_approach_angle in (0, pi], collision_margin and own_point_distance in [0, 0.1) m, "
-        "a positive grasp_retreat_step, continuous_symmetry_copies and max_planned >= 1, lift_height in [0.1, 1) m, "
+        "a positive grasp_retreat_step, continuous_symmetry_copies in [1, 36], max_candidates and max_planned >= 1, "
+        "lift_height in [0.1, 1) m, "
         "at least one place turn, gripper_dwell and min_hold_time >= 0 s";
     return false;
   }
@@ -578,6 +597,10 @@ PickResult PickWithArm(const PickRequest& request, const PickWorld& world) {
   ArmScene scene(request, world, request.workspace ? request.workspace : &local_workspace);
 
   std::vector<GraspCandidate>& candidates = result.all_candidates;
+  if (const uint64_t count = CountCandidates(request); count > options.max_candidates)
+    return fail(PickStatus::kInvalidRequest, "the objects' grasps in their symmetric poses make " +
+                                                 std::to_string(count) + " candidates, over max_candidates (" +
+                                                 std::to_string(options.max_candidates) + ")");
   candidates = PlaceCandidates(request);  // stage 1
   result.candidates.total = int(candidates.size());
   for (const GraspCandidate& c : candidates)

@@ -301,14 +301,34 @@ LoadResult DecodeSymmetries(const SectionRef& s, std::vector<Symmetry>* out) {
     if (y->kind == SymmetryKind::kContinuousRotation && (y->order != 0 || y->angle != 0))
       return BadValue("symmetry", i, "a continuous symmetry has order 0 and angle 0");
     if (y->kind == SymmetryKind::kDiscreteRotation) {
-      if (y->order < 2 || y->order > 1000 || !(StoredPositive(y->angle) && y->angle < 2 * M_PI))
-        return BadValue("symmetry", i, "a discrete symmetry has order in [2, 1000] and angle in (0, 2 pi)");
+      if (y->order < 2 || y->order > kMaxSymmetryOrder || !(StoredPositive(y->angle) && y->angle < 2 * M_PI))
+        return BadValue("symmetry", i,
+                        "a discrete symmetry has order in [2, " + std::to_string(kMaxSymmetryOrder) +
+                            "] and angle in (0, 2 pi); found order " + std::to_string(y->order));
       const double turns = y->order * y->angle / (2 * M_PI);  // a whole number for a rotation of that order
       if (std::abs(turns - std::round(turns)) > 1e-6 || std::round(turns) < 1)
         return BadValue("symmetry", i, "order " + std::to_string(y->order) + " times its angle is not a whole turn");
     }
     return {};
   });
+}
+
+// The limits of types.h "Limits on the work": what Pick would build from
+// this artifact, bounded before anyone builds it.
+LoadResult CheckWorkLimits(const std::vector<Symmetry>& symmetries, size_t grasps) {
+  const size_t poses = DiscreteSymmetricPoses(symmetries);
+  const size_t continuous = symmetries.size() - (poses - 1);
+  if (poses - 1 > kMaxDiscreteSymmetries || continuous > kMaxContinuousSymmetries)
+    return Fail(LoadStatus::kBadValue, "section SYMM: " + std::to_string(poses - 1) + " discrete and " +
+                                           std::to_string(continuous) + " continuous symmetries, at most " +
+                                           std::to_string(kMaxDiscreteSymmetries) + " and " +
+                                           std::to_string(kMaxContinuousSymmetries));
+  if (uint64_t(grasps) * poses > kMaxGraspCopies)
+    return Fail(LoadStatus::kBadValue, "sections GRSP and SYMM: " + std::to_string(grasps) + " grasps in " +
+                                           std::to_string(poses) + " symmetric poses make " +
+                                           std::to_string(uint64_t(grasps) * poses) + " grasp copies, at most " +
+                                           std::to_string(kMaxGraspCopies));
+  return {};
 }
 
 LoadResult DecodeGrasps(const SectionRef& s, const std::vector<Primitive>& primitives, const Gripper& gripper,
@@ -522,6 +542,7 @@ LoadResult ParseArtifact(const unsigned char* data, std::size_t size, const Read
   if (!(r = DecodeEdges(sections[kTagEdges], view->primitives, &view->edges))) return r;
   if (!(r = DecodeSymmetries(sections[kTagSymmetries], &view->symmetries))) return r;
   if (!(r = DecodeGrasps(sections[kTagGrasps], view->primitives, view->gripper, &view->grasps))) return r;
+  if (!(r = CheckWorkLimits(view->symmetries, view->grasps.size()))) return r;
   if (!(r = DecodeSurface(sections[kTagSurface], &view->surface))) return r;
   if (!(r = DecodeGrid(sections[kTagGridHeader], sections[kTagGridValues], &view->distance_grid))) return r;
   return {};

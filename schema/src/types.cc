@@ -56,6 +56,12 @@ Eigen::Isometry3d Symmetry::Transform(double theta) const {
   return X;
 }
 
+std::size_t DiscreteSymmetricPoses(const std::vector<Symmetry>& symmetries) {
+  std::size_t poses = 1;
+  for (const Symmetry& s : symmetries) poses += s.kind == SymmetryKind::kDiscreteRotation;
+  return poses;
+}
+
 std::string Grasp::Key() const {
   // Parameters are rounded to 0.1 mm / 0.1 degree: a key names the sample on
   // the primitive, so a refit that moves a grasp by a micrometre keeps its key.

@@ -199,6 +199,22 @@ TEST(PickTest, TwoOrdersOfTheSameRequestsGiveTheSamePlans) {
   EXPECT_FALSE(SamePlan(one_first, two_first)) << "the planning seed does not reach the plan";
 }
 
+TEST(PickTest, TooManyCandidatesAreRefusedBeforeAnyIsBuilt) {
+  const auto f = MakeFixture(4, 3);
+  grasping::PickRequest request = Request(*f);
+  const grasping::PickResult all = grasping::Pick(request);
+  ASSERT_GT(all.candidates.total, 100);
+  request.options.max_candidates = uint64_t(all.candidates.total) - 1;
+  const grasping::PickResult r = grasping::Pick(request);
+  EXPECT_EQ(r.status, grasping::PickStatus::kInvalidRequest);
+  EXPECT_NE(r.message.find(std::to_string(all.candidates.total) + " candidates, over max_candidates"),
+            std::string::npos)
+      << r.message;
+  EXPECT_TRUE(r.all_candidates.empty());
+  request.options.max_candidates = uint64_t(all.candidates.total);
+  EXPECT_TRUE(grasping::Pick(request)) << "the count must be exact";
+}
+
 TEST(PickTest, TheIndependentCheckSeesACollidingMotion) {
   const auto f = MakeFixture(4, 3);
   grasping::RobotModel arm = f->robot;

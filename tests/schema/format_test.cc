@@ -440,6 +440,36 @@ TEST(FormatTest, DiscreteSymmetryMustBeAWholeTurnInOrderSteps) {
   EXPECT_NE(WriteError(a).find("not a whole turn"), std::string::npos);
 }
 
+// The review's reproduction: an otherwise valid artifact whose symmetries
+// made Pick build ~23 million candidates before any check.
+TEST(FormatTest, SymmetriesAndGraspCopiesThatExplodeTheWorkAreRefused) {
+  Artifact a = MakeMinimalArtifact();
+  a.symmetries.clear();
+  Symmetry s;
+  s.kind = SymmetryKind::kDiscreteRotation;
+  s.axis = Eigen::Vector3d::UnitZ();
+  s.order = 1000;
+  s.angle = 2 * M_PI / 1000;
+  for (int i = 0; i < 23; ++i) a.symmetries.push_back(s);
+  EXPECT_NE(WriteError(a).find("order in [2, 60]"), std::string::npos) << WriteError(a);
+  // 59 non-identity elements of order up to 60 are a group's worth: fine.
+  for (Symmetry& y : a.symmetries) y.order = 60, y.angle = 2 * M_PI / 60;
+  while (a.symmetries.size() < 59) a.symmetries.push_back(a.symmetries.back());
+  std::vector<unsigned char> bytes;
+  std::string error;
+  EXPECT_TRUE(SerializeArtifact(a, &bytes, &error)) << error;
+  a.symmetries.push_back(a.symmetries.back());
+  EXPECT_NE(WriteError(a).find("60 discrete and 0 continuous symmetries, at most 59 and 3"), std::string::npos)
+      << WriteError(a);
+  // 60 poses x 1700 grasps = 102 000 grasp copies.
+  a.symmetries.pop_back();
+  const Grasp g = a.grasps[0];
+  while (a.grasps.size() < 1700) a.grasps.push_back(g);
+  EXPECT_NE(WriteError(a).find("1700 grasps in 60 symmetric poses make 102000 grasp copies, at most 100000"),
+            std::string::npos)
+      << WriteError(a);
+}
+
 TEST(FormatTest, EdgeEndpointsAreOrderedByType) {
   Artifact a = MakeMinimalArtifact();
   std::swap(a.primitives[0], a.primitives[1]);  // cylinder now p0, plane p1: edge p0-p1 is cylinder-plane

@@ -72,7 +72,12 @@ struct PickOptions {
   // its object, at this many even turns (the object's pose about such an
   // axis is arbitrary, so its grasps are too); discrete symmetries give one
   // copy per symmetric pose.
-  int continuous_symmetry_copies = 4;
+  int continuous_symmetry_copies = 4;  // in [1, 36]
+  // A pick whose objects' grasps in their symmetric poses would make more
+  // candidates than this is refused before any is built (kInvalidRequest):
+  // about 300 bytes each. The demo's 8 objects make 5342; artifacts carry at
+  // most 100 000 grasp copies each (kMaxGraspCopies in schema/types.h).
+  uint64_t max_candidates = 250000;
   int max_planned = 12;  // candidates tried by the planner before giving up
   // Approach with the jaws wide open where the height map allows it (else
   // grasp width + the gripper's clearance).

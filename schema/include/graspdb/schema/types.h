@@ -74,6 +74,19 @@ struct Symmetry {
   Eigen::Isometry3d Transform() const { return Transform(angle); }
 };
 
+// Limits on the work one artifact can cause at run time (FORMAT.md
+// "Limits"): Pick tries every grasp in every symmetric pose of its object.
+// The reader refuses an artifact beyond them, and the writer (so graspc)
+// validates with the reader, so it never writes one.
+inline constexpr uint32_t kMaxSymmetryOrder = 60;        // the largest finite rotation group of a body: 60
+inline constexpr size_t kMaxDiscreteSymmetries = 59;     // its non-identity elements, each listed once
+inline constexpr size_t kMaxContinuousSymmetries = 3;    // a lone sphere lists three axes
+inline constexpr uint64_t kMaxGraspCopies = 100000;      // grasps x discrete symmetric poses
+
+// The object's discrete symmetric poses: the identity and each listed
+// discrete symmetry (FORMAT.md: every non-identity element is listed).
+std::size_t DiscreteSymmetricPoses(const std::vector<Symmetry>& symmetries);
+
 enum class GraspKind : uint32_t {
   kCylinderSide = 1,  // approach perpendicular to the axis, close across it
   kCylinderEnd = 2,   // approach along the axis onto an end, close across it
