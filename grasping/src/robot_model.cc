@@ -186,6 +186,7 @@ bool RobotModel::ParseUrdf(const std::string& xml, const RobotModelOptions& opti
 
   // Every link of the tree becomes a body of the nearest chain joint above
   // it, as long as only fixed joints lie between.
+  std::string refusal;  // the first link that cannot be checked
   std::function<void(const urdf::Link&, int, const Eigen::Isometry3d&)> visit = [&](const urdf::Link& link, int joint,
                                                                                     const Eigen::Isometry3d& X_J) {
     RobotBody body;
@@ -214,13 +215,22 @@ bool RobotModel::ParseUrdf(const std::string& xml, const RobotModelOptions& opti
           break;
         }
         default:
-          r.warnings_.push_back("link '" + link.name +
-                                "': mesh collision geometry is not checked (describe it with primitives)");
+          // Skipping it would plan motions through the link (issue 15).
+          if (refusal.empty())
+            refusal = "link '" + link.name +
+                      "': mesh collision geometry cannot be checked by the runtime; describe the link with "
+                      "primitives (box, cylinder, sphere)";
           continue;
       }
       body.shapes.push_back(s);
       for (const auto& sphere : CoverWithSpheres(s, options.sphere_spacing)) body.spheres.push_back(sphere);
     }
+    // A link that is drawn but has no collision geometry would move through
+    // obstacles unchecked: refused, never assumed harmless.
+    const bool has_mass = link.inertial && link.inertial->mass > 0;
+    if (body.shapes.empty() && (!link.visual_array.empty() || has_mass) && refusal.empty())
+      refusal = "link '" + link.name + "' has " + (link.visual_array.empty() ? "mass" : "visual geometry") +
+                " but no collision geometry: it could not be checked; give it a <collision> (box, cylinder or sphere)";
     if (!body.shapes.empty()) r.bodies_.push_back(std::move(body));
     for (const auto& child : link.child_links) {
       const auto it = link_frame.find(child->name);
@@ -234,6 +244,10 @@ bool RobotModel::ParseUrdf(const std::string& xml, const RobotModelOptions& opti
     }
   };
   visit(*path[0], -1, Eigen::Isometry3d::Identity());
+  if (!refusal.empty()) {
+    *error = refusal;
+    return false;
+  }
   r.UpdateLevers();
   r.FindAlwaysClosePairs();
   *robot = std::move(r);

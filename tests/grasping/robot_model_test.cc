@@ -123,11 +123,39 @@ TEST(RobotModelTest, LoadsTheSharedIiwaAndPandaDescriptions) {
   for (const RobotBody& b : panda.bodies()) spheres += int(b.spheres.size());
   EXPECT_EQ(spheres, 58);
   EXPECT_NEAR(panda.upper()[3], -0.0698, 1e-4);
-  // Mesh collision geometry is skipped, and said so.
-  const RobotModel primitive = Load(robots + "iiwa_description/urdf/iiwa14_primitive_collision.urdf");
-  EXPECT_EQ(primitive.warnings().size(), 2u);
+  // Mesh collision geometry is refused, naming the link (it was skipped
+  // with a warning, and motions were planned through it).
+  RobotModel primitive;
+  std::string error;
+  EXPECT_FALSE(RobotModel::LoadUrdf(robots + "iiwa_description/urdf/iiwa14_primitive_collision.urdf", {}, &primitive,
+                                    &error));
+  EXPECT_NE(error.find(": link 'iiwa_link_6': mesh collision geometry cannot be checked"), std::string::npos) << error;
 }
 #endif
+
+// A link that is drawn but has no collision geometry was left out of every
+// check: grasprt pick planned through it and printed "pick: ok".
+TEST(RobotModelTest, ALinkWithVisualButNoCollisionGeometryIsRefused) {
+  const std::string chain =
+      "<robot name='x'><link name='base'><collision><geometry><box size='0.1 0.1 0.1'/></geometry></collision></link>"
+      "<link name='upper_arm'><visual><geometry><cylinder radius='0.05' length='0.4'/></geometry></visual>%s</link>"
+      "<joint name='j' type='revolute'><parent link='base'/><child link='upper_arm'/><axis xyz='0 0 1'/>"
+      "<limit lower='-1' upper='1' velocity='1' effort='1'/></joint></robot>";
+  auto with = [&](const std::string& collision) {
+    std::string urdf = chain;
+    urdf.replace(urdf.find("%s"), 2, collision);
+    return urdf;
+  };
+  RobotModel robot;
+  std::string error;
+  EXPECT_FALSE(RobotModel::ParseUrdf(with(""), {}, &robot, &error));
+  EXPECT_EQ(error.find("link 'upper_arm' has visual geometry but no collision geometry"), 0u) << error;
+  error.clear();
+  EXPECT_TRUE(RobotModel::ParseUrdf(
+      with("<collision><geometry><cylinder radius='0.05' length='0.4'/></geometry></collision>"), {}, &robot, &error))
+      << error;
+  EXPECT_EQ(robot.bodies().size(), 2u);
+}
 
 TEST(RobotModelTest, BadDescriptionsFailWithAReason) {
   RobotModel robot;

@@ -257,6 +257,18 @@ pick_bad_inputs)
   one_line_error "not a valid URDF"
   run 2 "$grasprt" "${args[@]}" --robot missing.urdf
   one_line_error "cannot read robot description"
+  # The shipped arm with link_3's collision element removed: it planned
+  # through link_3 and printed "pick: ok"; now refused, naming the link.
+  python3 - "$src/models/robots/iiwa14_graspdb.urdf" unchecked.urdf <<'PY'
+import sys, xml.etree.ElementTree as ET
+tree = ET.parse(sys.argv[1])
+link = next(l for l in tree.getroot().iter("link") if l.get("name") == "link_3")
+for c in link.findall("collision"):
+    link.remove(c)
+tree.write(sys.argv[2])
+PY
+  run 2 "$grasprt" "${args[@]}" --robot unchecked.urdf
+  one_line_error "link 'link_3' has visual geometry but no collision geometry"
   arm=(--robot "$src/models/robots/iiwa14_graspdb.urdf")
   # Bad world files: WORLD JSON | what the one-line error names. The spelling
   # before the versioning rule (graspdb-world/1) is read as 1.0; a newer minor
