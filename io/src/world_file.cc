@@ -1,6 +1,8 @@
 // The world file of a pick: where the robot stands, the box, the start.
 #include "graspdb/io/world_file.h"
 
+#include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iterator>
 
@@ -34,6 +36,31 @@ double Number(const json& j, const std::string& what) {
   return j.get<double>();
 }
 
+// World files are in metres, and a file without "units" was read as metres
+// whatever its values: one in millimetres put the box 600 m wide and the
+// arm 620 m away (issue 15). Every length must lie in the range a robot cell
+// can have; the message says what the value looks like.
+void CheckLength(double value, double low, double high, const std::string& what) {
+  if (value >= low && value <= high) return;
+  char buffer[160];
+  std::snprintf(buffer, sizeof buffer, "%s = %g m is outside [%g, %g] m%s", what.c_str(), value, low, high,
+                std::abs(value) > 10 * high ? ": world files are in metres (is this one in millimetres?)" : "");
+  throw std::runtime_error(buffer);
+}
+
+double Length(const json& j, double low, double high, const std::string& what) {
+  const double v = Number(j, what);
+  CheckLength(v, low, high, what);
+  return v;
+}
+
+// A position in the cell (m): within 20 m of the world origin on every axis.
+Eigen::Vector3d Position(const json& j, const std::string& what) {
+  const Eigen::Vector3d v = Vector3(j, what);
+  for (int i = 0; i < 3; ++i) CheckLength(v[i], -20, 20, what + "[" + std::to_string(i) + "]");
+  return v;
+}
+
 void OnlyKeys(const json& j, std::initializer_list<const char*> keys, const std::string& where) {
   for (auto it = j.begin(); it != j.end(); ++it) {
     bool known = false;
@@ -46,7 +73,7 @@ void OnlyKeys(const json& j, std::initializer_list<const char*> keys, const std:
 Eigen::Isometry3d Pose(const json& b, Eigen::Isometry3d pose, const std::string& what) {
   if (!b.is_object()) throw std::runtime_error(what + " must be an object {\"xyz\", \"rpy\"}");
   OnlyKeys(b, {"xyz", "rpy"}, what);
-  if (b.contains("xyz")) pose.translation() = Vector3(b["xyz"], what + ".xyz");
+  if (b.contains("xyz")) pose.translation() = Position(b["xyz"], what + ".xyz");
   if (b.contains("rpy")) {
     const Eigen::Vector3d rpy = Vector3(b["rpy"], what + ".rpy");
     pose.linear() =
@@ -88,19 +115,22 @@ bool ParsePickWorld(const std::string& json_text, int dof, PickWorld* world, std
         if (!b["inner_size"].is_array() || b["inner_size"].size() != 2 || !b["inner_size"][0].is_number() ||
             !b["inner_size"][1].is_number())
           throw std::runtime_error("box.inner_size must be [x, y] in metres");
-        w.box.inner_size = Eigen::Vector2d(b["inner_size"][0].get<double>(), b["inner_size"][1].get<double>());
+        for (int i = 0; i < 2; ++i)  // in order: the first bad value is the one named
+          w.box.inner_size[i] = Length(b["inner_size"][i], 0.05, 5, "box.inner_size[" + std::to_string(i) + "]");
       }
-      if (b.contains("wall_height")) w.box.wall_height = Number(b["wall_height"], "box.wall_height");
-      if (b.contains("wall_thickness")) w.box.wall_thickness = Number(b["wall_thickness"], "box.wall_thickness");
-      if (b.contains("floor_thickness")) w.box.floor_thickness = Number(b["floor_thickness"], "box.floor_thickness");
+      if (b.contains("wall_height")) w.box.wall_height = Length(b["wall_height"], 0.01, 2, "box.wall_height");
+      if (b.contains("wall_thickness"))
+        w.box.wall_thickness = Length(b["wall_thickness"], 0.001, 0.2, "box.wall_thickness");
+      if (b.contains("floor_thickness"))
+        w.box.floor_thickness = Length(b["floor_thickness"], 0, 0.2, "box.floor_thickness");
     }
     if (j.contains("q_start")) w.q_start = Joints(j["q_start"], dof, "q_start");
-    if (j.contains("over_box_height")) w.over_box_height = Number(j["over_box_height"], "over_box_height");
+    if (j.contains("over_box_height")) w.over_box_height = Length(j["over_box_height"], 0.01, 5, "over_box_height");
     if (j.contains("place")) {
       const json& p = j["place"];
       if (!p.is_object()) throw std::runtime_error("place must be an object {\"xyz\"}");
       OnlyKeys(p, {"xyz", "comment"}, "place");
-      if (p.contains("xyz")) w.place_W = Vector3(p["xyz"], "place.xyz");
+      if (p.contains("xyz")) w.place_W = Position(p["xyz"], "place.xyz");
     } else if (j.contains("box")) {
       w.place_W.z() = -w.box.floor_thickness;  // on the table the box stands on
     }
@@ -118,7 +148,7 @@ bool ParsePickWorld(const std::string& json_text, int dof, PickWorld* world, std
         if (!p.is_object() || !p.contains("xyz"))
           throw std::runtime_error("second_arm.place must be {\"xyz\": [x, y, z]}");
         OnlyKeys(p, {"xyz", "comment"}, "second_arm.place");
-        arm.place_W = Vector3(p["xyz"], "second_arm.place.xyz");
+        arm.place_W = Position(p["xyz"], "second_arm.place.xyz");
       }
       w.second_arm = arm;
     }

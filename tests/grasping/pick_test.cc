@@ -188,7 +188,12 @@ bool SamePlan(const grasping::PickResult& a, const grasping::PickResult& b) {
 TEST(PickTest, TwoOrdersOfTheSameRequestsGiveTheSamePlans) {
   const auto f = MakeFixture(4, 3);
   grasping::PickRequest one = Request(*f), two = Request(*f);
-  for (grasping::PickRequest* r : {&one, &two}) r->options.planning.straight_first = r->options.planning.simplify = false;
+  for (grasping::PickRequest* r : {&one, &two}) {
+    r->options.planning.straight_first = r->options.planning.simplify = false;
+    // Segments end by a solution, never by the clock (machine-dependent,
+    // and twenty times slower under ASan).
+    r->options.planning.segment_time_limit = 600;
+  }
   one.options.planning.seed = 11;
   two.options.planning.seed = 12;
   const grasping::PickResult one_first = grasping::Pick(one), two_second = grasping::Pick(two);
@@ -267,6 +272,30 @@ TEST(PickTest, BadRequestsAreRejected) {
   request = Request(*f);
   request.robot = nullptr;
   EXPECT_EQ(grasping::Pick(request).status, grasping::PickStatus::kInvalidRequest);
+}
+
+// The default world in millimetres, without a units key: it was read as a
+// box 600 m wide with the arm 620 m away ("no scan point lies in the
+// workspace" or no feasible grasp, exit 0 or 1).
+TEST(PickWorldTest, AWorldInMillimetresIsRefusedNamingTheKey) {
+  grasping::PickWorld w;
+  std::string error;
+  const char* cases[][2] = {
+      {R"({"format": "graspdb.world/1.0", "box": {"inner_size": [600, 400], "wall_height": 200}})",
+       "box.inner_size[0] = 600 m is outside [0.05, 5] m: world files are in metres (is this one in millimetres?)"},
+      {R"({"format": "graspdb.world/1.0", "robot_base": {"xyz": [0, -620, 0]}})", "robot_base.xyz[1] = -620 m"},
+      {R"({"format": "graspdb.world/1.0", "place": {"xyz": [500, -350, -10]}})", "place.xyz[0] = 500 m"},
+      {R"({"format": "graspdb.world/1.0", "over_box_height": 450})", "over_box_height = 450 m"},
+      {R"({"format": "graspdb.world/1.0", "box": {"wall_thickness": 10}})", "box.wall_thickness = 10 m"},
+  };
+  for (const auto& c : cases) {
+    error.clear();
+    EXPECT_FALSE(io::ParsePickWorld(c[0], 7, &w, &error)) << c[0];
+    EXPECT_NE(error.find(c[1]), std::string::npos) << error;
+  }
+  // The shipped worlds, in metres, still read.
+  for (const char* name : {"box_side.json", "two_arms.json"})
+    EXPECT_TRUE(io::ReadPickWorld(kSource + "/models/worlds/" + name, 7, &w, &error)) << error;
 }
 
 TEST(PickWorldTest, ParsesWorldFilesAndRejectsBadOnes) {

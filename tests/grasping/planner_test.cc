@@ -101,9 +101,12 @@ std::vector<JointVector> OmplPath(const Planning& p, uint32_t seed, bool forward
   options.straight_first = false;
   options.simplify = false;
   options.seed = seed;
+  // Ended by the iteration limit or a solution, never by the clock, which
+  // would make the plan depend on the machine (and is slow under ASan).
+  options.segment_time_limit = 600;
   ReachPlanner planner(p.check.get(), options);
   const SegmentOutcome s = planner.PlanJoint(Segment::kToPregrasp, forward ? a : b, forward ? b : a,
-                                             std::chrono::steady_clock::now() + std::chrono::seconds(10));
+                                             std::chrono::steady_clock::time_point::max());
   EXPECT_TRUE(s) << s.message;
   return s.path.joints;
 }

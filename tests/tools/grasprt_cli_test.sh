@@ -280,6 +280,7 @@ PY
   done <<'CASES'
 {"format": "graspdb.world/1.0", "q_start": [0, 0]}|7 joint values
 {"format": "graspdb.world/1.0", "units": "mm"}|units
+{"format": "graspdb.world/1.0", "box": {"inner_size": [600, 400]}}|is this one in millimetres?
 {"format": "graspdb-world/1", "box": 3}|box must be an object
 {"format": "graspdb.world/1.1"}|graspdb.world/1.1
 {"format": "graspdb.world/2.0"}|incompatible
