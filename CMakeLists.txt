@@ -12,6 +12,7 @@ option(GRASPDB_BUILD_UNIT_TESTS "With the test suite, also the unit tests of the
 option(GRASPDB_BUILD_BENCHMARKS "Build the benchmarks in bench/ (needs GRASPDB_BUILD_SIM)" ON)
 option(GRASPDB_WERROR "Treat compiler warnings as errors (CI)" OFF)
 option(GRASPDB_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(GRASPDB_SANITIZE_THREAD "Build everything with ThreadSanitizer (CI builds the concurrency test with it)" OFF)
 option(GRASPDB_SCHEMA_ONLY "Build only graspdb::schema and its tests (fuzzing, quick format work)" OFF)
 
 include(GNUInstallDirs)

@@ -39,3 +39,6 @@ graspdb_add_benchmark(grasp_bench SOURCES grasp_bench.cc
                       LIBRARIES graspdb::report graspdb::sim graspdb::runtime ${orocos_kdl_LIBRARIES}
                       INCLUDES ${orocos_kdl_INCLUDE_DIRS})
 graspdb_add_benchmark(pick_physics_bench SOURCES pick_physics_bench.cc LIBRARIES graspdb::sim graspdb::runtime)
+# Whole picks on several threads sharing one database (issue 15): results
+# against one thread, time per pick, throughput.
+graspdb_add_benchmark(concurrency_bench SOURCES concurrency_bench.cc LIBRARIES graspdb::sim graspdb::runtime)

@@ -23,6 +23,14 @@ if(GRASPDB_SANITIZE)
   target_compile_definitions(graspdb_build_flags INTERFACE EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
+if(GRASPDB_SANITIZE_THREAD)
+  if(GRASPDB_SANITIZE)
+    message(FATAL_ERROR "GRASPDB_SANITIZE and GRASPDB_SANITIZE_THREAD exclude each other (one build each)")
+  endif()
+  target_compile_options(graspdb_build_flags INTERFACE -fsanitize=thread -fno-omit-frame-pointer)
+  target_link_options(graspdb_build_flags INTERFACE -fsanitize=thread)
+endif()
+
 # graspdb_target_defaults(<target>): the flags above, privately.
 function(graspdb_target_defaults target)
   target_link_libraries(${target} PRIVATE $<BUILD_INTERFACE:graspdb_build_flags>)

@@ -36,12 +36,36 @@ function(graspdb_add_test name)
     target_compile_definitions(${name} PRIVATE GRASPDB_HAVE_SHARED_DATA=1)
   endif()
   graspdb_target_defaults(${name})
-  if(GRASPDB_SANITIZE)
+  if(GRASPDB_SANITIZE OR GRASPDB_SANITIZE_THREAD)
     # The test code itself at -O0 under the sanitizers: it compiles a third
     # faster, and the libraries it drives keep the build type's optimisation.
     target_compile_options(${name} PRIVATE -O0)
   endif()
   gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}" DISCOVERY_TIMEOUT 60)
+endfunction()
+
+# graspdb_discovered_test_properties(<name> TESTS ... [LABELS ...]
+#                                    [PROPERTIES ...]): properties of cases
+# gtest_discover_tests finds at test time (its include file comes first, so
+# the cases exist when this one runs).
+function(graspdb_discovered_test_properties name)
+  cmake_parse_arguments(PARSE_ARGV 1 ARG "" "" "TESTS;LABELS;PROPERTIES")
+  if(NOT TARGET ${name})
+    return()
+  endif()
+  set(file ${CMAKE_CURRENT_BINARY_DIR}/${name}_properties.cmake)
+  list(JOIN ARG_TESTS " " tests)
+  set(text "")
+  if(ARG_PROPERTIES)
+    list(JOIN ARG_PROPERTIES " " properties)
+    string(APPEND text "set_tests_properties(${tests} PROPERTIES ${properties})\n")
+  endif()
+  if(ARG_LABELS)
+    # Bracket-quoted: the list's semicolons must reach ctest as one value.
+    string(APPEND text "set_tests_properties(${tests} PROPERTIES LABELS [==[${ARG_LABELS}]==])\n")
+  endif()
+  file(WRITE ${file} "${text}")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${file})
 endfunction()
 
 graspdb_add_test(schema_test
@@ -111,6 +135,14 @@ if(NOT GRASPDB_SCHEMA_ONLY)
       SOURCES grasping/pick_test.cc grasping/planner_test.cc sim/pick_execution_test.cc
       LIBRARIES graspdb::runtime graspdb::io graspdb::sim
       LABELS grasping)
+    # The determinism tests plan with OMPL to the end (no straight moves, no
+    # simplification): 0.2-0.9 s each, but 30-50 s under ASan, so CI runs
+    # them in the main build and the rest of pick_test under ASan.
+    graspdb_discovered_test_properties(pick_test
+      TESTS ReachPlannerTest.APlanDependsOnItsSeedAndNotOnWhatWasPlannedBefore
+            ReachPlannerTest.AFreshProcessPlansTheSameAsOneThatPlannedBefore
+            PickTest.TwoOrdersOfTheSameRequestsGiveTheSamePlans
+      LABELS grasping determinism)
 
     graspdb_add_test(sim_test
       SOURCES sim/sim_test.cc compiler/test_meshes.cc
@@ -123,6 +155,30 @@ if(NOT GRASPDB_SCHEMA_ONLY)
       SOURCES report/report_test.cc
       LIBRARIES graspdb::report
       LABELS core)
+  endif()
+
+  # Whole picks on 8 threads sharing one database, equal to the same picks on
+  # one thread (also under ThreadSanitizer: scripts/test.sh). Its scenes are
+  # written by graspsim: this build's, or GRASPDB_SCENE_TOOL (the TSan build
+  # has no simulator and uses the main build's).
+  set(GRASPDB_SCENE_TOOL "" CACHE FILEPATH "graspsim for the concurrency test's scenes (empty: this build's)")
+  set(scene_tool "${GRASPDB_SCENE_TOOL}")
+  if(NOT scene_tool AND TARGET graspsim)
+    set(scene_tool $<TARGET_FILE:graspsim>)
+  endif()
+  if(scene_tool)
+    set(scenes ${CMAKE_CURRENT_BINARY_DIR}/concurrency_scenes)
+    add_test(NAME concurrency_scenes COMMAND bash -c
+      "rm -rf '${scenes}' && mkdir -p '${scenes}' && for s in 4 5 6 7; do '${scene_tool}' scene --objects pipe_tee:3 --seed $s -o '${scenes}'/$s >/dev/null || exit 1; done")
+    set_tests_properties(concurrency_scenes PROPERTIES FIXTURES_SETUP concurrency_scenes LABELS concurrency)
+    graspdb_add_test(concurrency_test
+      SOURCES concurrency/concurrent_picks_test.cc
+      LIBRARIES graspdb::runtime graspdb::io
+      LABELS concurrency
+      INCLUDES ${PROJECT_SOURCE_DIR}/bench)
+    graspdb_discovered_test_properties(concurrency_test
+      TESTS ConcurrentPicksTest.EightThreadsOfTwentyPicksGiveTheSingleThreadedResults
+      PROPERTIES FIXTURES_REQUIRED concurrency_scenes ENVIRONMENT GRASPDB_SCENES_DIR=${scenes} COST 20)
   endif()
 
   if(GRASPDB_BUILD_APPS AND GRASPDB_BUILD_SIM AND GRASPDB_BUILD_REPORT)
