@@ -29,19 +29,19 @@ namespace {
 namespace apps = graspdb::apps;
 using apps::Failure;
 
-// Compiles one model and writes the artifact (and optionally its dump).
-// Returns the summary line.
+using Files = std::vector<std::pair<std::string, std::string>>;
+
+// Compiles one model into the files to write, the artifact (and optionally
+// its dump), added to `files`. Returns the summary line.
 std::string CompileOne(const std::string& mesh, const std::string& gripper, const std::string& out,
-                       const graspdb::compiler::CompileOptions& options, const std::string& dump_path) {
+                       const graspdb::compiler::CompileOptions& options, const std::string& dump_path, Files* files) {
   graspdb::compiler::CompileReport report;
   const graspdb::Artifact artifact = graspdb::compiler::CompileModel(mesh, gripper, options, &report);
   std::vector<unsigned char> bytes;
   std::string error;
   if (!graspdb::schema::SerializeArtifact(artifact, &bytes, &error)) throw Failure(out + ": " + error);
-  // The artifact and its dump are one result: both land, or neither.
-  std::vector<std::pair<std::string, std::string>> files = {{out, std::string(bytes.begin(), bytes.end())}};
-  if (!dump_path.empty()) files.emplace_back(dump_path, graspdb::schema::DumpText(artifact));
-  if (!graspdb::schema::WriteFilesAtomically(files, &error)) throw Failure(error);
+  files->emplace_back(out, std::string(bytes.begin(), bytes.end()));
+  if (!dump_path.empty()) files->emplace_back(dump_path, graspdb::schema::DumpText(artifact));
   for (const std::string& w : report.warnings) std::cerr << "graspc: warning: " << w << "\n";
   return report.BriefReport(artifact.Meta("name"), bytes.size());
 }
@@ -107,7 +107,11 @@ graspdb::compiler::CompileOptions OptionsFrom(const CLI::App& c, const CompileAr
 }
 
 int Compile(const CLI::App& c, const CompileArgs& a) {
-  const std::string line = CompileOne(a.mesh, a.gripper, a.out, OptionsFrom(c, a), a.dump);
+  Files files;
+  const std::string line = CompileOne(a.mesh, a.gripper, a.out, OptionsFrom(c, a), a.dump, &files);
+  // The artifact and its dump are one result: both land, or neither.
+  std::string error;
+  if (!graspdb::schema::WriteFilesAtomically(files, &error)) throw Failure(error);
   if (!a.quiet) std::cout << line << "\n";
   return apps::kExitOk;
 }
@@ -134,6 +138,7 @@ int Build(const BuildArgs& a) {
     throw Failure(a.dir + ": cannot create: " + (ec ? ec.message() : "not a directory"));
   const graspdb::compiler::Catalog catalog = graspdb::compiler::LoadCatalog(a.catalog);
   int failures = 0;
+  Files files;  // every model's, written together at the end
 #ifdef GRASPDB_HAVE_REPORT
   graspdb::report::Progress progress("graspc build", double(catalog.models.size()), a.quiet);
 #endif
@@ -149,7 +154,7 @@ int Build(const BuildArgs& a) {
     const std::string out = a.dir + "/" + m.name + ".graspdb";
     std::string line;
     try {
-      line = CompileOne(m.mesh_path, catalog.gripper_path, out, o, a.dumps ? out + ".txt" : "");
+      line = CompileOne(m.mesh_path, catalog.gripper_path, out, o, a.dumps ? out + ".txt" : "", &files);
     } catch (const std::runtime_error& e) {  // one model's failure; the others still compile
       line.clear();
       std::cerr << "graspc: " << e.what() << "\n";
@@ -160,7 +165,13 @@ int Build(const BuildArgs& a) {
 #endif
     if (!line.empty() && !a.quiet) std::cout << line << "\n" << std::flush;
   }
-  return failures ? apps::kExitError : apps::kExitOk;
+  // A catalogue is one result: with a model that failed, no artifact is
+  // replaced (a robot would otherwise load a mix of old and new ones).
+  if (failures) throw Failure(std::to_string(failures) + " of " + std::to_string(catalog.models.size()) +
+                              " models failed: nothing written to " + a.dir);
+  std::string error;
+  if (!graspdb::schema::WriteFilesAtomically(files, &error)) throw Failure(error);
+  return apps::kExitOk;
 }
 
 // graspc dump, diff, verify

@@ -47,7 +47,9 @@ void AddScanOptions(CLI::App* c, Args* a) {
 
 void AddRecognitionOptions(CLI::App* c, Args* a) {
   c->add_option("--db", a->dbs, "a compiled model (.graspdb); repeat for several")->required()->default_str("");
-  c->add_option("--deadline-ms", a->deadline_ms, "time budget in ms (0: none); past it the call stops")
+  c->add_option("--deadline-ms", a->deadline_ms,
+                "time budget in ms (0: the libraries' own, 5 s to recognise, 10 s to pick); past it the call "
+                "returns status timeout (exit 1) with what it did")
       ->check(apps::NumberIn(0, 3.6e6, "ms"));
   c->add_option("--seed", a->seed, "seed of RANSAC (and of IK and planning for pick)")
       ->check(apps::WholeNumberIn(0, 4294967295));
@@ -121,7 +123,9 @@ recognition::RecognitionResult RecognizeScan(const Args& a, const std::vector<Da
   req.log = [](const std::string& m) { std::cerr << "grasprt: " << m << "\n"; };
   recognition::RecognitionWorkspace ws;
   recognition::RecognitionResult r = recognition::Recognize(req, &ws);
-  if (!r) throw Failure(std::string(recognition::RecognitionStatusToString(r.status)) + ": " + r.message);
+  // A timeout is an answer (written, exit 1), not an error.
+  if (!r && r.status != recognition::RecognitionStatus::kTimeout)
+    throw Failure(std::string(recognition::RecognitionStatusToString(r.status)) + ": " + r.message);
   return r;
 }
 
@@ -140,6 +144,11 @@ int Detect(const Args& a) {
   if (!a.background.empty()) {
     std::string error;
     if (!graspdb::io::WritePointsPcd(a.background, scan, r.background, &error)) throw Failure(error);
+  }
+  if (!r) {
+    std::cout << "detect: " << recognition::RecognitionStatusToString(r.status) << ": " << r.message << " after "
+              << 1000 * r.timings.total_s << " ms\n";
+    return apps::kExitNegative;
   }
   std::cout << "detect: " << r.objects.size() << " objects, " << r.scene_primitives.size() << " primitives, "
             << r.hypotheses << " poses verified, " << 1000 * r.timings.total_s << " ms\n";
@@ -209,7 +218,15 @@ int Pick(const Args& a) {
   req.options.planning.seed = a.seed;
   req.options.ik.seed = a.seed;
   req.deadline = deadline;
-  const grasping::PickResult r = grasping::Pick(req);
+  grasping::PickResult r;
+  if (rec) {
+    r = grasping::Pick(req);
+  } else {  // recognition used up the deadline: a pick result that says so
+    r.status = grasping::PickStatus::kTimeout;
+    r.message = "recognition: " + rec.message;
+    r.recognition_s = rec.timings.total_s;
+    r.timings.total_s = std::chrono::duration<double>(Clock::now() - start).count();
+  }
   if (r.status == grasping::PickStatus::kInvalidRequest) throw Failure(r.message);
 
   graspdb::io::PickJsonInput json;

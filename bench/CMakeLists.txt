@@ -42,3 +42,5 @@ graspdb_add_benchmark(pick_physics_bench SOURCES pick_physics_bench.cc LIBRARIES
 # Whole picks on several threads sharing one database (issue 15): results
 # against one thread, time per pick, throughput.
 graspdb_add_benchmark(concurrency_bench SOURCES concurrency_bench.cc LIBRARIES graspdb::sim graspdb::runtime)
+# Deadlines from 10 ms to 2 s on 50 simulated piles: how late each pick returns.
+graspdb_add_benchmark(deadline_bench SOURCES deadline_bench.cc LIBRARIES graspdb::sim graspdb::runtime)

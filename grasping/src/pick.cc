@@ -146,6 +146,7 @@ bool PlanRetreat(const RobotModel& carrying, const HeldObject& held, const Grasp
   SegmentOutcome carry, down;
   std::string message = "retreat: no collision-free IK above the place";
   for (const double yaw : options.place_turns) {
+    if (Clock::now() > deadline) return out->message = "retreat: the deadline passed", false;
     Eigen::Isometry3d X_WTurned = X_WPlace;
     X_WTurned.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * X_WPlace.linear();
     Eigen::Isometry3d X_WAbove = X_WTurned;
@@ -271,12 +272,13 @@ bool PickOptions::IsValid(std::string* error) const {
       continuous_symmetry_copies > 36 || max_candidates < 1 || max_planned < 1 ||
       !(lift_height >= 0.1 && lift_height < 1.0) || !(carry_clearance >= 0 && carry_clearance < 0.5) ||
       !(place_clearance >= 0 && place_clearance < 0.2) || place_turns.empty() ||
-      !(gripper_dwell >= 0 && gripper_dwell < 10) || !(min_hold_time >= 0 && min_hold_time < 60)) {
+      !(gripper_dwell >= 0 && gripper_dwell < 10) || !(min_hold_time >= 0 && min_hold_time < 60) ||
+      !(max_seconds > 0 && max_seconds <= 3600)) {
     *error =
         "pick options need max_approach_angle in (0, pi], collision_margin and own_point_distance in [0, 0.1) m, "
         "a positive grasp_retreat_step, continuous_symmetry_copies in [1, 36], max_candidates and max_planned >= 1, "
         "lift_height in [0.1, 1) m, "
-        "at least one place turn, gripper_dwell and min_hold_time >= 0 s";
+        "at least one place turn, gripper_dwell and min_hold_time >= 0 s, max_seconds in (0, 3600] s";
     return false;
   }
   return true;
@@ -349,6 +351,7 @@ std::vector<GraspCandidate> PlaceCandidates(const PickRequest& request) {
   const PickOptions& options = request.options;
   std::vector<GraspCandidate> candidates;
   for (size_t o = 0; o < recognition.objects.size(); ++o) {
+    if (Clock::now() > request.deadline) break;  // the caller's loop sees it and says so
     const RecognizedObject& object = recognition.objects[o];
     const schema::ArtifactView& model = request.databases[object.database]->artifact();
     const std::vector<Eigen::Isometry3d> variants = SymmetricVariants(model, options.continuous_symmetry_copies);
@@ -602,6 +605,7 @@ PickResult PickWithArm(const PickRequest& request, const PickWorld& world) {
                                                  std::to_string(count) + " candidates, over max_candidates (" +
                                                  std::to_string(options.max_candidates) + ")");
   candidates = PlaceCandidates(request);  // stage 1
+  if (Clock::now() > request.deadline) return fail(PickStatus::kTimeout, "the deadline passed while placing candidates");
   result.candidates.total = int(candidates.size());
   for (const GraspCandidate& c : candidates)
     if (c.removed_by) ++result.candidates.from_below;
@@ -737,8 +741,13 @@ PickResult PickWithSecondArm(const PickRequest& request, const PickResult& first
 
 }  // namespace
 
-PickResult Pick(const PickRequest& request) {
+PickResult Pick(const PickRequest& unbounded) {
   const Clock::time_point start = Clock::now();
+  // The request's deadline, or the options' finite budget if that is sooner.
+  PickRequest request = unbounded;
+  if (unbounded.options.max_seconds > 0 && unbounded.options.max_seconds <= 3600)
+    request.deadline = std::min(unbounded.deadline, start + std::chrono::duration_cast<Clock::duration>(
+                                                                std::chrono::duration<double>(unbounded.options.max_seconds)));
   PickResult invalid;
   auto fail = [&](PickStatus status, std::string message) {
     return Failed(&invalid, status, std::move(message), start);

@@ -214,15 +214,26 @@ class SegmentInProgress {
   SegmentOutcome out_;
 };
 
+// Past `*deadline` every motion is invalid without a check: the planner and
+// the path simplifier (whose shortcut and vertex-reduction passes have no
+// termination condition in OMPL 1.5, and took 115 ms on a long carry) then
+// finish at once, keeping only motions checked before it.
 class DenseMotionValidator : public ob::MotionValidator {
  public:
-  DenseMotionValidator(const ob::SpaceInformationPtr& si, const CollisionWorld* world, double max_step)
-      : ob::MotionValidator(si), world_(world), max_step_(max_step) {}
+  DenseMotionValidator(const ob::SpaceInformationPtr& si, const CollisionWorld* world, double max_step,
+                       const std::chrono::steady_clock::time_point* deadline)
+      : ob::MotionValidator(si), world_(world), max_step_(max_step), deadline_(deadline) {}
   bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
     std::pair<ob::State*, double> unused{nullptr, 0.0};
     return checkMotion(s1, s2, unused);
   }
   bool checkMotion(const ob::State* s1, const ob::State* s2, std::pair<ob::State*, double>& last_valid) const override {
+    if (std::chrono::steady_clock::now() > *deadline_) {
+      if (last_valid.first) si_->copyState(last_valid.first, s1);
+      last_valid.second = 0.0;
+      ++invalid_;
+      return false;
+    }
     const int dof = world_->robot().dof();
     const JointVector a = FromState(s1, dof), b = FromState(s2, dof);
     int n = 0;
@@ -241,6 +252,7 @@ class DenseMotionValidator : public ob::MotionValidator {
  private:
   const CollisionWorld* world_;
   double max_step_;
+  const std::chrono::steady_clock::time_point* deadline_;
 };
 
 // Runs `f` on a thread with a 512 MiB stack (only touched pages cost
@@ -280,6 +292,8 @@ struct ReachPlanner::Ompl {
   std::shared_ptr<ob::RealVectorStateSpace> space;
   // The seed of the samplers the space allocates next (set per segment).
   uint32_t sampler_seed = 1;
+  // The deadline of the segment being planned (DenseMotionValidator).
+  std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
   // Given to the planner itself: the space's default projection is replaced
   // by OMPL's random linear one whenever the space is set up.
   ob::ProjectionEvaluatorPtr projection;
@@ -303,7 +317,8 @@ ReachPlanner::ReachPlanner(const CollisionWorld* world, const PlanningOptions& o
   ompl_->si = std::make_shared<ob::SpaceInformation>(ompl_->space);
   ompl_->si->setStateValidityChecker(
       [world](const ob::State* s) { return !world->RobotCollides(FromState(s, world->robot().dof()), false); });
-  ompl_->si->setMotionValidator(std::make_shared<DenseMotionValidator>(ompl_->si, world, options.max_link_step));
+  ompl_->si->setMotionValidator(
+      std::make_shared<DenseMotionValidator>(ompl_->si, world, options.max_link_step, &ompl_->deadline));
   ompl_->si->setup();
 }
 
@@ -343,6 +358,7 @@ SegmentOutcome ReachPlanner::PlanJoint(Segment segment, const JointVector& q_fro
   // how many segments this planner has planned before it.
   const uint64_t segment_seed = (uint64_t(options_.seed) << 32) ^ (uint64_t(segment) << 24) ^ uint64_t(joint_plans_++);
   ompl_->sampler_seed = MixSeed(segment_seed * 4 + 0);
+  ompl_->deadline = deadline;
   ob::PlannerPtr planner;
   if (options_.planner == PlannerKind::kLbkpiece) {
     auto lbkpiece = std::make_shared<SeededLbkpiece>(ompl_->si, MixSeed(segment_seed * 4 + 1));

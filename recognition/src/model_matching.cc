@@ -198,6 +198,7 @@ std::vector<MatchHypothesis> MatchModel(const std::vector<Primitive>& model,
   std::stable_sort(seeds.begin(), seeds.end(), [](const Seed& x, const Seed& y) { return x.score > y.score; });
   std::map<std::vector<std::pair<uint32_t, uint32_t>>, double> found;
   for (const Seed& seed : seeds) {
+    if (std::chrono::steady_clock::now() > o.deadline) break;
     std::map<uint32_t, uint32_t> match = {{seed.a, seed.s}, {seed.b, seed.t}};
     double score = seed.score;
     Expand(model, mg, scene, sg, o, &match, &score);

@@ -3,6 +3,8 @@
 // Internal to graspdb::runtime.
 #pragma once
 
+#include <chrono>
+
 #include <cstdint>
 #include <vector>
 
@@ -18,6 +20,9 @@ struct MatchOptions {
   double distance_sigma = 0.006;  // m
   double radius_tolerance = 0.002;
   double length_slack = 0.015;  // a scene cylinder may look this much longer than the model's (m)
+  // Seeds are expanded until this passes; the hypotheses found so far are
+  // returned (the caller sees the deadline itself).
+  std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
 };
 
 struct Correspondence {

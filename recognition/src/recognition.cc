@@ -82,7 +82,9 @@ struct Pipeline {
   const detail::DepthView& view;
   Eigen::Isometry3d X_CW;
   ModelGeometry models;
-  bool Late() const { return Clock::now() > request.deadline; }
+  // The request's deadline, or the options' finite budget if that is sooner.
+  Clock::time_point deadline;
+  bool Late() const { return Clock::now() > deadline; }
 };
 
 // Why a request cannot be served, or kOk.
@@ -179,6 +181,7 @@ bool VerifyHypothesis(const Pipeline& p, size_t d, const std::vector<Primitive>&
   *best = Candidate{d, Eigen::Isometry3d::Identity(), {}, {}, p.models.area_per_sample[d]};
   bool any = false;
   for (Eigen::Isometry3d X : poses) {
+    if (p.Late()) break;  // the caller sees it too
     const double outside = o.preprocess.crop ? detail::OutsideWorkspace(model, X, workspace, o.workspace_slack) : 0.0;
     if (outside > o.max_outside) {
       if (h.pairs.size() < 2 || outside > o.rescue_max_outside) continue;  // far off: not a tilt
@@ -211,6 +214,7 @@ bool MatchAndVerifyModels(const Pipeline& p, const DetectionResult& detected, co
   detail::MatchOptions mo;
   mo.angle_sigma = o.angle_sigma;
   mo.distance_sigma = o.distance_sigma;
+  mo.deadline = p.deadline;
   bool in_time = true;
   for (size_t d = 0; d < p.request.databases.size() && in_time; ++d) {
     const schema::ArtifactView& model = p.request.databases[d]->artifact();
@@ -442,6 +446,7 @@ bool RecognitionOptions::IsValid(std::string* error) const {
        "max_taken_share must be in [0, 1] and owner_margin >= 0 m"},
       {icp_gate_factor > 0 && search_margin >= 0 && icp_score_slack >= 0,
        "icp_gate_factor must be > 0, search_margin and icp_score_slack >= 0"},
+      {max_seconds > 0 && max_seconds <= 3600, "max_seconds must be in (0, 3600] s"},
   };
   for (const auto& [ok, rule] : rules)
     if (!ok) {
@@ -469,7 +474,9 @@ RecognitionResult Recognize(const RecognitionRequest& req, RecognitionWorkspace*
   auto t0 = Clock::now();
   const PreparedCloud prepared = Preprocess(scan, req.options.preprocess, &ws->preprocess);  // step 1
   result.timings.preprocess_s = SecondsSince(t0);
-  const Pipeline p{req, req.options, scan, prepared, view, scan.X_WC.inverse(), DescribeModels(req.databases)};
+  const Pipeline p{req,  req.options,           scan, prepared, view, scan.X_WC.inverse(), DescribeModels(req.databases),
+                   std::min(req.deadline, start + std::chrono::duration_cast<Clock::duration>(
+                                                      std::chrono::duration<double>(req.options.max_seconds)))};
   if (prepared.points_W.empty()) {
     if (req.log) req.log("no scan point lies in the workspace");
     for (size_t i = 0; i < scan.size(); ++i)

@@ -69,21 +69,53 @@ std::string WriteTemporary(const std::string& path, const void* data, std::size_
 
 bool WriteFilesAtomically(const std::vector<std::pair<std::string, std::string>>& files, std::string* error) {
   std::vector<std::string> temps;
+  auto remove_all = [](const std::vector<std::string>& names, size_t from) {
+    for (size_t k = from; k < names.size(); ++k)
+      if (!names[k].empty()) ::unlink(names[k].c_str());
+  };
   for (const auto& [path, bytes] : files) {
     const std::string temp = WriteTemporary(path, bytes.data(), bytes.size(), error);
     if (temp.empty()) {
-      for (const std::string& t : temps) ::unlink(t.c_str());
+      remove_all(temps, 0);
       return false;
     }
     temps.push_back(temp);
   }
+  // Each target that exists keeps its old contents under a second name (a
+  // hard link, no copy) until every rename has succeeded: a rename that
+  // fails half-way puts the earlier targets back, so the set is replaced
+  // whole or not at all.
+  std::vector<std::string> backups(files.size());
   for (size_t i = 0; i < files.size(); ++i) {
-    if (::rename(temps[i].c_str(), files[i].first.c_str()) != 0) {
-      *error = files[i].first + ": cannot rename the temporary file into place: " + Errno();
-      for (size_t k = i; k < temps.size(); ++k) ::unlink(temps[k].c_str());
+    struct stat st;
+    // A new file has nothing to keep; a directory in the way makes its
+    // rename fail, and is never replaced.
+    if (::stat(files[i].first.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) continue;
+    backups[i] = temps[i] + ".old";
+    if (::link(files[i].first.c_str(), backups[i].c_str()) != 0) {
+      *error = files[i].first + ": cannot keep the old file while the new ones are put in place: " + Errno();
+      backups[i].clear();
+      remove_all(backups, 0);
+      remove_all(temps, 0);
       return false;
     }
   }
+  for (size_t i = 0; i < files.size(); ++i) {
+    if (::rename(temps[i].c_str(), files[i].first.c_str()) == 0) continue;
+    *error = files[i].first + ": cannot rename the temporary file into place: " + Errno();
+    for (size_t k = 0; k < i; ++k) {  // undo the renames done so far
+      if (!backups[k].empty()) {
+        ::rename(backups[k].c_str(), files[k].first.c_str());
+        backups[k].clear();
+      } else {
+        ::unlink(files[k].first.c_str());
+      }
+    }
+    remove_all(backups, 0);
+    remove_all(temps, i);
+    return false;
+  }
+  remove_all(backups, 0);
   return true;
 }
 

@@ -220,6 +220,30 @@ TEST(PickTest, TooManyCandidatesAreRefusedBeforeAnyIsBuilt) {
   EXPECT_TRUE(grasping::Pick(request)) << "the count must be exact";
 }
 
+// A deadline, or without one the finite default budget, ends a pick with a
+// result that says timeout and what was done (the default was infinite).
+TEST(PickTest, ADeadlineOrTheDefaultBudgetEndsAPickWithATimeoutResult) {
+  const auto f = MakeFixture(4, 3);
+  grasping::PickRequest recognising = Request(*f);
+  recognising.recognition = nullptr;
+  recognising.recognition_options.preprocess.crop = true;
+  recognising.deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(1);
+  const grasping::PickResult early = grasping::Pick(recognising);
+  EXPECT_EQ(early.status, grasping::PickStatus::kTimeout);
+  EXPECT_NE(early.message.find("recognition: deadline passed"), std::string::npos) << early.message;
+  EXPECT_GT(early.timings.total_s, 0);
+  // No deadline, but a budget of 1 microsecond: the pick times out too.
+  grasping::PickRequest budget = Request(*f);
+  budget.options.max_seconds = 1e-6;
+  const grasping::PickResult late = grasping::Pick(budget);
+  EXPECT_EQ(late.status, grasping::PickStatus::kTimeout);
+  EXPECT_NE(late.message.find("the deadline passed"), std::string::npos) << late.message;
+  EXPECT_EQ(grasping::PickOptions().max_seconds, 10.0);
+  EXPECT_EQ(recognition::RecognitionOptions().max_seconds, 5.0);
+  budget.options.max_seconds = 0;
+  EXPECT_EQ(grasping::Pick(budget).status, grasping::PickStatus::kInvalidRequest);
+}
+
 TEST(PickTest, TheIndependentCheckSeesACollidingMotion) {
   const auto f = MakeFixture(4, 3);
   grasping::RobotModel arm = f->robot;

@@ -167,6 +167,14 @@ TEST_F(RecognitionTest, PastDeadlineTimesOut) {
   req.deadline = std::chrono::steady_clock::now();
   RecognitionWorkspace ws;
   EXPECT_EQ(Recognize(req, &ws).status, RecognitionStatus::kTimeout);
+  // Without a deadline the finite default budget ends it: here 1 microsecond.
+  req.deadline = std::chrono::steady_clock::time_point::max();
+  req.options.max_seconds = 1e-6;
+  const RecognitionResult r = Recognize(req, &ws);
+  EXPECT_EQ(r.status, RecognitionStatus::kTimeout);
+  EXPECT_GT(r.timings.preprocess_s, 0) << "what was done is reported";
+  req.options.max_seconds = 0;
+  EXPECT_EQ(Recognize(req, &ws).status, RecognitionStatus::kInvalidRequest);
 }
 
 }  // namespace

@@ -350,6 +350,27 @@ TEST(WriterTest, FailedRenameRemovesItsTemporaries) {
   EXPECT_TRUE(Temporaries(dir).empty()) << ::testing::PrintToString(Temporaries(dir));
 }
 
+// The second of two renames fails: the first target was already replaced,
+// so the pair was half new, half old. Now the first is put back.
+TEST(WriterTest, ARenameFailingHalfWayPutsTheEarlierTargetsBack) {
+  const std::string dir = testing::TempDir() + "/halfway";
+  ::mkdir(dir.c_str(), 0755);
+  std::string error;
+  ASSERT_TRUE(WriteFileAtomically(dir + "/a.txt", std::string_view("old a"), &error)) << error;
+  const std::string blocked = dir + "/b.txt";
+  ASSERT_EQ(::mkdir(blocked.c_str(), 0755), 0);
+  EXPECT_FALSE(WriteFilesAtomically({{dir + "/a.txt", "new a"}, {dir + "/new.txt", "new"}, {blocked, "two"}}, &error));
+  EXPECT_EQ(Slurp(dir + "/a.txt"), "old a");
+  EXPECT_NE(::access((dir + "/new.txt").c_str(), F_OK), 0) << "a new file of a failed set is removed";
+  EXPECT_TRUE(Temporaries(dir).empty()) << ::testing::PrintToString(Temporaries(dir));
+  // And a set that succeeds replaces all and leaves no backup.
+  ASSERT_EQ(::rmdir(blocked.c_str()), 0);
+  EXPECT_TRUE(WriteFilesAtomically({{dir + "/a.txt", "new a"}, {blocked, "two"}}, &error)) << error;
+  EXPECT_EQ(Slurp(dir + "/a.txt"), "new a");
+  EXPECT_EQ(Slurp(blocked), "two");
+  EXPECT_TRUE(Temporaries(dir).empty()) << ::testing::PrintToString(Temporaries(dir));
+}
+
 TEST(WriterTest, FailedFirstWriteTouchesNoTarget) {
   const std::string dir = testing::TempDir();
   std::string error;

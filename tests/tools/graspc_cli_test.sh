@@ -183,6 +183,16 @@ build_catalog)
     grep -q "^$m: primitives" out.txt || fail "no line for $m"
     [[ -s new/dbs/$m.graspdb && -s new/dbs/$m.graspdb.txt ]] || fail "missing outputs for $m"
   done
+  # A catalogue is one result: with one model failing, none of the others
+  # replaces its old artifact (it did: a mix of old and new was left).
+  cp new/dbs/box.graspdb box_before.graspdb
+  printf '{"format": "graspdb.catalog/1.0", "gripper": "%s", "models": [{"name": "box", "mesh": "%s", "units": "m"}, {"name": "can", "mesh": "missing.stl", "units": "mm"}]}\n' \
+    "$src/models/grippers/parallel_jaw.json" "$src/models/objects/box.obj" >broken.json
+  touch -d '2001-01-01' new/dbs/box.graspdb
+  run 2 "$graspc" build broken.json -o new/dbs
+  grep -q "1 of 2 models failed: nothing written to new/dbs" err.txt || fail "no summary of the failure: $(cat err.txt)"
+  [[ $(stat -c %Y new/dbs/box.graspdb) == $(date -d '2001-01-01' +%s) ]] || fail "box.graspdb was replaced"
+  cmp -s new/dbs/box.graspdb box_before.graspdb || fail "box.graspdb changed"
   ;;
 shipped_inputs)
   # The files people write (gripper, catalogue, worlds) against their schemas;

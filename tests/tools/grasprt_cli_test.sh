@@ -234,6 +234,25 @@ a, b = (json.load(open(f)) for f in sys.argv[1:])
 assert a['grasp'] == b['grasp'] and a['segments'] == b['segments'] and a['candidates'] == b['candidates']" a.json b.json \
     || fail "two picks on the same scan differ"
   ;;
+pick_timeout)
+  scene
+  # A deadline too short for the whole pick: a result with status timeout and
+  # what was done, exit 1 (it was exit 2 with no file). Also for detect.
+  run 1 "$grasprt" pick --db "$db/pipe_tee.graspdb" --scan s/scan.pcd --robot "$src/models/robots/iiwa14_graspdb.urdf" \
+    --deadline-ms 40 -o p.json
+  python3 -c "
+import json, sys
+p = json.load(open(sys.argv[1]))
+assert p['status'] == 'timeout' and 'deadline' in p['message'] and p['segments'] == [], p" p.json \
+    || fail "timeout result: $(cat p.json)"
+  validate pick p.json
+  run 1 "$grasprt" "${detect_args[@]}" --scan s/scan.pcd --deadline-ms 1 -o r.json
+  python3 -c "
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r['status'] == 'timeout' and r['objects'] == [], r" r.json || fail "detect timeout: $(cat r.json)"
+  validate recognition r.json
+  ;;
 pick_no_grasp)
   scene
   # A world with the robot 3 m away: nothing is reachable, which is an outcome, not an error.

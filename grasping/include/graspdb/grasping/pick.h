@@ -98,6 +98,11 @@ struct PickOptions {
   double gripper_dwell = 0.5;
   double min_hold_time = 2.5;        // the simulator judges 2 s: half a second to spare
   bool fixed_segment_order = false;  // ablation: plan in path order, not by failure probability
+  // A finite time budget (s): Pick returns kTimeout, with what it counted so
+  // far, at its start + max_seconds even when the request has no deadline
+  // (recognition inside Pick shares it). A benchmarked pick's p99 is under
+  // 1 s; the README's demo pick takes 0.27 s.
+  double max_seconds = 10.0;
   // A pick's random numbers come from ik.seed (IK restarts) and
   // planning.seed (every planned segment) only.
   [[nodiscard]] bool IsValid(std::string* error) const;

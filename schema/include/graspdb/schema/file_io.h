@@ -18,9 +18,13 @@ namespace graspdb::schema {
 [[nodiscard]] bool WriteFileAtomically(const std::string& path, const void* data, std::size_t size, std::string* error);
 [[nodiscard]] bool WriteFileAtomically(const std::string& path, std::string_view text, std::string* error);
 
-// Several files that belong together (an artifact and its dump): all are
-// written to temporary files first and renamed only when every write
-// succeeded, so a failed write leaves every target as it was.
+// Several files that belong together (an artifact and its dump, a
+// catalogue's artifacts, a report and its outputs): all are written to
+// temporary files first and renamed only when every write succeeded; while
+// they are renamed, each old file is kept under a second name (a hard link)
+// and put back if a later rename fails. So a failed write leaves every
+// target as it was (a crash in the middle of the renames can still leave a
+// mix, and the backups beside the targets).
 [[nodiscard]] bool WriteFilesAtomically(const std::vector<std::pair<std::string, std::string>>& path_and_bytes,
                                         std::string* error);
 
