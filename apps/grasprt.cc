@@ -35,6 +35,7 @@ struct Args {
   std::vector<std::string> dbs;
   std::string scan, out, background, radius_range, crop = "auto", robot, world, planner = "lbkpiece", report;
   double deadline_ms = 0;
+  double max_scan_age = 0, scan_stamp = -1;
   uint32_t seed = 1;
 };
 
@@ -48,8 +49,8 @@ void AddScanOptions(CLI::App* c, Args* a) {
 void AddRecognitionOptions(CLI::App* c, Args* a) {
   c->add_option("--db", a->dbs, "a compiled model (.graspdb); repeat for several")->required()->default_str("");
   c->add_option("--deadline-ms", a->deadline_ms,
-                "time budget in ms (0: the libraries' own, 5 s to recognise, 10 s to pick); past it the call "
-                "returns status timeout (exit 1) with what it did")
+                "time budget in ms (0: the libraries' defaults, 5 s to recognise and then 10 s to pick); past "
+                "it the call returns status timeout (exit 1) with what it did")
       ->check(apps::NumberIn(0, 3.6e6, "ms"));
   c->add_option("--seed", a->seed, "seed of RANSAC (and of IK and planning for pick)")
       ->check(apps::WholeNumberIn(0, 4294967295));
@@ -76,6 +77,12 @@ void AddCommands(CLI::App* app, Args* a) {
   pick->add_option("--world", a->world, "the world file: base, box, start, place (default: the shipped arm's)");
   pick->add_option("--planner", a->planner, "OMPL planner of the joint-space segments")
       ->check(apps::OneOf(grasping::kPlannerKindNames));
+  pick->add_option("--scan-stamp", a->scan_stamp,
+                   "when the sensor captured the scan, in s since the Unix epoch (the camera driver's stamp)")
+      ->check(apps::NumberIn(0, 1e11, "s"));
+  pick->add_option("--max-scan-age", a->max_scan_age,
+                   "refuse a scan older than this (s; needs --scan-stamp; 0: no check)")
+      ->check(apps::NumberIn(0, 3600, "s"));
 #ifdef GRASPDB_HAVE_REPORT
   pick->add_option("--report", a->report, "also write the pick's HTML report (with the JSON, or neither)");
 #endif
@@ -205,8 +212,11 @@ int Pick(const Args& a) {
   for (const std::string& w : robot.warnings()) std::cerr << "grasprt: warning: " << w << "\n";
   const grasping::PickWorld world = LoadWorld(a, robot);
   const std::vector<Database> dbs = LoadDatabases(a.dbs);
-  const recognition::ScanCloud scan = LoadScan(a.scan, false);
+  recognition::ScanCloud scan = LoadScan(a.scan, false);
   if (!scan.has_viewpoint) throw Failure("the scan has no VIEWPOINT (camera pose X_WC): picking needs the world frame");
+  if (a.scan_stamp >= 0)
+    scan.captured_at = std::chrono::system_clock::time_point(std::chrono::duration_cast<std::chrono::system_clock::duration>(
+        std::chrono::duration<double>(a.scan_stamp)));
   const auto deadline = Deadline(a, start);
   grasping::PickRequest req;
   const recognition::RecognitionResult rec = RecognizeScan(a, dbs, scan, deadline, &req.databases);
@@ -215,6 +225,7 @@ int Pick(const Args& a) {
   req.robot = &robot;
   req.world = world;
   req.options.planning = planning;
+  if (a.max_scan_age > 0) req.max_scan_age = a.max_scan_age;
   req.options.planning.seed = a.seed;
   req.options.ik.seed = a.seed;
   req.deadline = deadline;

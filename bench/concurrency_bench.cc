@@ -44,11 +44,7 @@ int main(int argc, char** argv) {
   recognition::Database db;
   if (!recognition::Database::Load(source + "/databases/pipe_tee.graspdb", &db)) return 1;
   grasping::RobotModel robot;
-  std::string error;
-  if (!grasping::RobotModel::LoadUrdf(source + "/models/robots/iiwa14_graspdb.urdf", {}, &robot, &error)) {
-    std::fprintf(stderr, "%s\n", error.c_str());
-    return 1;
-  }
+  if (!bench::LoadShippedArm(source, &robot)) return 1;
   std::vector<recognition::ScanCloud> scans;
   for (int s = 0; s < scenes; ++s) {
     sim::SceneRequest request;

@@ -16,6 +16,14 @@
 
 namespace graspdb::bench {
 
+// The shipped arm (models/robots/iiwa14_graspdb.urdf); false after printing why.
+inline bool LoadShippedArm(const std::string& source_dir, grasping::RobotModel* robot) {
+  std::string error;
+  if (grasping::RobotModel::LoadUrdf(source_dir + "/models/robots/iiwa14_graspdb.urdf", {}, robot, &error)) return true;
+  std::fprintf(stderr, "%s\n", error.c_str());
+  return false;
+}
+
 // The request every pick makes: Pick recognises the objects itself, cropped
 // to the default world's box, as grasprt pick does.
 inline grasping::PickRequest ConcurrentPickRequest(const recognition::Database& db, const grasping::RobotModel& robot,

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "concurrent_picks.h"
 #include "graspdb/grasping/pick.h"
 #include "graspdb/sim/scene.h"
 
@@ -42,11 +43,7 @@ int main(int argc, char** argv) {
     pointers.push_back(&dbs[m]);
   }
   grasping::RobotModel robot;
-  std::string error;
-  if (!grasping::RobotModel::LoadUrdf(source + "/models/robots/iiwa14_graspdb.urdf", {}, &robot, &error)) {
-    std::fprintf(stderr, "%s\n", error.c_str());
-    return 1;
-  }
+  if (!bench::LoadShippedArm(source, &robot)) return 1;
   const std::vector<double> deadlines_ms = {10, 20, 50, 100, 200, 500, 1000, 2000};
   std::vector<std::vector<double>> late_ms(deadlines_ms.size());  // return time - deadline
   std::vector<int> timeouts(deadlines_ms.size(), 0), planned(deadlines_ms.size(), 0);

@@ -1,7 +1,8 @@
-# graspdb's test suite. Labels: `core` (unit tests of the libraries: also run
-# under ASan/UBSan), `grasping` (the pick end to end: not under ASan, see
-# below), `tools` (command-line behaviour), `integration` (databases
-# freshness, the installed package, layering, fuzzing).
+# graspdb's test suite. Labels: `core` (unit tests of the libraries),
+# `grasping` (the pick end to end), `tools` (command-line behaviour): these
+# three run under ASan/UBSan in CI; `integration` (databases freshness, the
+# installed package, layering, fuzzing), `concurrency` (also under TSan) and
+# `determinism` (OMPL to the end, too slow under ASan) in the main build.
 find_package(GTest REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 include(GoogleTest)
@@ -127,10 +128,9 @@ if(NOT GRASPDB_SCHEMA_ONLY)
       LABELS core
       INCLUDES ${PROJECT_SOURCE_DIR}/bench)
 
-    # Not under ASan (scripts/test.sh): there ASan reports a bad free inside
-    # OMPL 1.5's own RealVectorRandomLinearProjectionEvaluator destructor, which
-    # a minimal OMPL program under ASan does not show; valgrind finds no error
-    # in its main case (PickTest.PlansAPickThatTheIndependentCheckConfirms).
+    # Under ASan in CI (scripts/test.sh). Its "bad free" inside OMPL's random
+    # projection came from Eigen allocating differently under ASan than in
+    # Debian's OMPL (cmake/GraspdbBuildFlags.cmake, EIGEN_MALLOC_ALREADY_ALIGNED).
     graspdb_add_test(pick_test
       SOURCES grasping/pick_test.cc grasping/planner_test.cc sim/pick_execution_test.cc
       LIBRARIES graspdb::runtime graspdb::io graspdb::sim

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <map>
 #include <memory>
@@ -107,7 +108,7 @@ bool PlanLift(const RobotModel& closed, const GraspCandidate& c, const JointVect
               const HeightMap& map, const PickWorld& world, const PickOptions& options, CarryOutcome* out,
               Eigen::Isometry3d* X_WLift) {
   const Eigen::Isometry3d X_BW = world.X_WB.inverse();
-  const CollisionWorld lift_world(&closed, world.X_WB, &map, world.box.Solids(), options.collision_margin);
+  const CollisionWorld lift_world(&closed, world.X_WB, &map, world.Solids(), options.collision_margin);
   ReachPlanner planner(&lift_world, options.planning);
   *X_WLift = Eigen::Translation3d(0, 0, rise) * c.X_WG;
   SegmentOutcome straight = planner.PlanLine(Segment::kLift, q_grasp, X_BW * *X_WLift, options.ik);
@@ -134,7 +135,7 @@ bool PlanRetreat(const RobotModel& carrying, const HeldObject& held, const Grasp
                  const Eigen::Isometry3d& X_WLift, const HeightMap& map, const PickWorld& world,
                  const PickOptions& options, Clock::time_point deadline, CarryOutcome* out) {
   const Eigen::Isometry3d X_BW = world.X_WB.inverse();
-  const CollisionWorld carry_world(&carrying, world.X_WB, &map, world.box.Solids(), options.collision_margin);
+  const CollisionWorld carry_world(&carrying, world.X_WB, &map, world.Solids(), options.collision_margin);
   if (carry_world.RobotCollides(out->q_lift, false)) return out->message = "the lifted object touches something", false;
   Eigen::Isometry3d X_WPlace = X_WLift;
   // The box's lowest corner place_clearance above the table, beyond the margin.
@@ -215,6 +216,36 @@ void ScheduleGripper(const GraspCandidate& c, const PickOptions& options, std::v
 }
 
 }  // namespace
+
+std::vector<OrientedBox> PickWorld::Solids() const {
+  std::vector<OrientedBox> solids = box.Solids();
+  solids.insert(solids.end(), obstacles_W.begin(), obstacles_W.end());
+  return solids;
+}
+
+std::vector<OrientedBox> ArmObstacles(const RobotModel& robot, const Eigen::Isometry3d& X_WB, const JointVector& q) {
+  std::vector<Eigen::Isometry3d> X_BL;
+  robot.BodyPoses(q, &X_BL);
+  std::vector<OrientedBox> boxes;
+  for (size_t i = 0; i < robot.bodies().size(); ++i)
+    for (const CollisionShape& shape : robot.bodies()[i].shapes) {
+      OrientedBox b;
+      b.X_WB = X_WB * X_BL[i] * shape.X_LS;
+      switch (shape.type) {  // the box enclosing the shape (a cylinder along its z)
+        case CollisionShape::Type::kSphere:
+          b.half_extents = Eigen::Vector3d::Constant(shape.size.x());
+          break;
+        case CollisionShape::Type::kCylinder:
+          b.half_extents = Eigen::Vector3d(shape.size.x(), shape.size.x(), shape.size.y() / 2);
+          break;
+        case CollisionShape::Type::kBox:
+          b.half_extents = shape.size / 2;
+          break;
+      }
+      boxes.push_back(b);
+    }
+  return boxes;
+}
 
 bool PickWorld::IsValid(const RobotModel& robot, std::string* error) const {
   if (!box.IsValid(error)) return false;
@@ -395,7 +426,7 @@ std::vector<size_t> RankCandidates(const std::vector<GraspCandidate>& candidates
 class ArmScene {
  public:
   ArmScene(const PickRequest& request, const PickWorld& world, PickWorkspace* workspace)
-      : request_(request), world_(world), workspace_(*workspace), solids_(world.box.Solids()) {
+      : request_(request), world_(world), workspace_(*workspace), solids_(world.Solids()) {
     WorldPoints(*request.scan, &workspace_.points_W);
     pruned_.assign(request.recognition->objects.size(), 0);
   }
@@ -688,6 +719,27 @@ PickResult PickWithArm(const PickRequest& request, const PickWorld& world) {
                                                           last_message, planned, options.max_planned));
 }
 
+// PickRequest::max_scan_age against the stamp the caller gave the scan.
+bool ScanFreshEnough(const PickRequest& request, std::string* error) {
+  if (!request.max_scan_age) return true;
+  if (!(*request.max_scan_age > 0)) return *error = "max_scan_age must be > 0 s", false;
+  if (!request.scan->captured_at)
+    return *error = "max_scan_age is set but the scan has no capture stamp (ScanCloud::captured_at)", false;
+  const double age =
+      std::chrono::duration<double>(std::chrono::system_clock::now() - *request.scan->captured_at).count();
+  char buffer[160];
+  if (age < -1.0) {
+    std::snprintf(buffer, sizeof buffer, "the scan's capture stamp is %.1f s in the future: check the clocks", -age);
+    return *error = buffer, false;
+  }
+  if (age > *request.max_scan_age) {
+    std::snprintf(buffer, sizeof buffer, "the scan is %.2f s old, over max_scan_age (%.2f s): scan again", age,
+                  *request.max_scan_age);
+    return *error = buffer, false;
+  }
+  return true;
+}
+
 // Recognises the objects first (the request brought no recognition), then
 // picks from what was found.
 PickResult RecogniseThenPick(const PickRequest& request, Clock::time_point start) {
@@ -722,12 +774,26 @@ PickResult RecogniseThenPick(const PickRequest& request, Clock::time_point start
 
 // The second arm, from its own base, start and place, after the first found
 // no feasible pick; its times count the first's.
+// The other arm as it stands: the same model, with the first artifact's
+// gripper mounted wide open (what a second arm of the cell carries).
+RobotModel OtherArm(const PickRequest& request) {
+  RobotModel arm = *request.robot;
+  if (!request.databases.empty() && request.databases[0]) {
+    const Gripper& gripper = request.databases[0]->artifact().gripper;
+    arm.AttachGripper(gripper, gripper.max_opening);
+  }
+  return arm;
+}
+
 PickResult PickWithSecondArm(const PickRequest& request, const PickResult& first, Clock::time_point start) {
   const PickWorld::Arm& arm = *request.world.second_arm;
   PickWorld other = request.world;
   other.X_WB = arm.X_WB;
   other.q_start = arm.q_start;
   other.place_W = arm.place_W.value_or(request.world.place_W);
+  // The first arm, still at its start, is an obstacle now.
+  const std::vector<OrientedBox> first_arm = ArmObstacles(OtherArm(request), request.world.X_WB, request.world.q_start);
+  other.obstacles_W.insert(other.obstacles_W.end(), first_arm.begin(), first_arm.end());
   PickResult second = PickWithArm(request, other);
   second.arm = 1;
   second.timings.collision_free_s += first.timings.total_s;
@@ -743,11 +809,12 @@ PickResult PickWithSecondArm(const PickRequest& request, const PickResult& first
 
 PickResult Pick(const PickRequest& unbounded) {
   const Clock::time_point start = Clock::now();
-  // The request's deadline, or the options' finite budget if that is sooner.
+  // The request's deadline, or without one the options' finite budget.
   PickRequest request = unbounded;
-  if (unbounded.options.max_seconds > 0 && unbounded.options.max_seconds <= 3600)
-    request.deadline = std::min(unbounded.deadline, start + std::chrono::duration_cast<Clock::duration>(
-                                                                std::chrono::duration<double>(unbounded.options.max_seconds)));
+  if (unbounded.deadline == Clock::time_point::max() && unbounded.options.max_seconds > 0 &&
+      unbounded.options.max_seconds <= 3600)
+    request.deadline = start + std::chrono::duration_cast<Clock::duration>(
+                                   std::chrono::duration<double>(unbounded.options.max_seconds));
   PickResult invalid;
   auto fail = [&](PickStatus status, std::string message) {
     return Failed(&invalid, status, std::move(message), start);
@@ -758,12 +825,18 @@ PickResult Pick(const PickRequest& unbounded) {
     return fail(PickStatus::kInvalidRequest, error);
   if (!request.scan->has_viewpoint)
     return fail(PickStatus::kInvalidRequest, "the scan has no VIEWPOINT (camera pose): grasping needs the world frame");
+  if (!ScanFreshEnough(request, &error)) return fail(PickStatus::kInvalidRequest, error);
   if (!request.recognition) return RecogniseThenPick(request, start);
   for (const RecognizedObject& o : request.recognition->objects)
     if (o.database >= request.databases.size() || !request.databases[o.database])
       return fail(PickStatus::kInvalidRequest, "a recognised object refers to a database the request lacks");
   if (request.recognition->objects.empty()) return fail(PickStatus::kNoObjects, "no object was recognised in the scan");
-  const PickResult first = PickWithArm(request, request.world);
+  PickWorld first_world = request.world;
+  if (const auto& arm = request.world.second_arm) {  // the second arm, at its start, is an obstacle
+    const std::vector<OrientedBox> second_arm = ArmObstacles(OtherArm(request), arm->X_WB, arm->q_start);
+    first_world.obstacles_W.insert(first_world.obstacles_W.end(), second_arm.begin(), second_arm.end());
+  }
+  const PickResult first = PickWithArm(request, first_world);
   if (first.status != PickStatus::kNoFeasibleGrasp || !request.world.second_arm) return first;
   return PickWithSecondArm(request, first, start);
 }

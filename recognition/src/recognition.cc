@@ -82,7 +82,7 @@ struct Pipeline {
   const detail::DepthView& view;
   Eigen::Isometry3d X_CW;
   ModelGeometry models;
-  // The request's deadline, or the options' finite budget if that is sooner.
+  // The request's deadline, or without one the options' finite budget.
   Clock::time_point deadline;
   bool Late() const { return Clock::now() > deadline; }
 };
@@ -474,9 +474,12 @@ RecognitionResult Recognize(const RecognitionRequest& req, RecognitionWorkspace*
   auto t0 = Clock::now();
   const PreparedCloud prepared = Preprocess(scan, req.options.preprocess, &ws->preprocess);  // step 1
   result.timings.preprocess_s = SecondsSince(t0);
-  const Pipeline p{req,  req.options,           scan, prepared, view, scan.X_WC.inverse(), DescribeModels(req.databases),
-                   std::min(req.deadline, start + std::chrono::duration_cast<Clock::duration>(
-                                                      std::chrono::duration<double>(req.options.max_seconds)))};
+  const Clock::time_point deadline =  // the request's, or the finite default budget without one
+      req.deadline != Clock::time_point::max()
+          ? req.deadline
+          : start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(req.options.max_seconds));
+  const Pipeline p{req,  req.options,           scan,    prepared, view, scan.X_WC.inverse(), DescribeModels(req.databases),
+                   deadline};
   if (prepared.points_W.empty()) {
     if (req.log) req.log("no scan point lies in the workspace");
     for (size_t i = 0; i < scan.size(); ++i)

@@ -36,10 +36,7 @@ TEST(ConcurrentPicksTest, EightThreadsOfTwentyPicksGiveTheSingleThreadedResults)
   recognition::Database db;
   ASSERT_TRUE(recognition::Database::Load(std::string(GRASPDB_SOURCE_DIR) + "/databases/pipe_tee.graspdb", &db));
   grasping::RobotModel robot;
-  std::string error;
-  ASSERT_TRUE(grasping::RobotModel::LoadUrdf(std::string(GRASPDB_SOURCE_DIR) + "/models/robots/iiwa14_graspdb.urdf",
-                                             {}, &robot, &error))
-      << error;
+  ASSERT_TRUE(bench::LoadShippedArm(GRASPDB_SOURCE_DIR, &robot));
   // Each thread's first 2 picks recognise the objects too (recognition is
   // 90 % of a pick's time, 25 times slower under TSan).
   const bench::ConcurrentPicksResult r = bench::RunConcurrentPicks(db, robot, scans, 8, 20, 2);

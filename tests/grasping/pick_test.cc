@@ -157,9 +157,67 @@ TEST(PickTest, TheSecondArmPicksWhenTheFirstCannotReach) {
   ASSERT_TRUE(r) << r.message;
   EXPECT_EQ(r.arm, 1);
   EXPECT_TRUE(r.segments.front().joints.front().isApprox(standard.q_start));
-  // With the reachable arm first, the first arm picks.
+  // With the reachable arm first (and the other 3 m away), the first arm picks.
   request.world.X_WB = standard.X_WB;
+  request.world.second_arm->X_WB.translation() = Eigen::Vector3d(0, 3.0, 0);
   EXPECT_EQ(grasping::Pick(request).arm, 0);
+}
+
+// The other arm, at its current joints, is in the planning scene: with both
+// bases at one place every motion of either meets the other (before, each
+// arm planned as if the other were not there and "picked").
+TEST(PickTest, TheOtherArmAtItsJointsIsAnObstacle) {
+  const auto f = MakeFixture(4, 3);
+  grasping::PickRequest request = Request(*f);
+  const grasping::PickWorld standard = grasping::DefaultPickWorld(7);
+  request.world.second_arm = grasping::PickWorld::Arm{standard.X_WB, standard.q_start, std::nullopt};
+  const grasping::PickResult r = grasping::Pick(request);
+  EXPECT_EQ(r.status, grasping::PickStatus::kNoFeasibleGrasp) << r.message;
+  // The boxes enclose every collision sphere of the arm they stand for.
+  const std::vector<primitives::OrientedBox> boxes =
+      grasping::ArmObstacles(f->robot, standard.X_WB, standard.q_start);
+  std::vector<Eigen::Isometry3d> X_BL;
+  f->robot.BodyPoses(standard.q_start, &X_BL);
+  int outside = 0, spheres = 0;
+  for (size_t i = 0; i < f->robot.bodies().size(); ++i)
+    for (const grasping::CollisionSphere& sphere : f->robot.bodies()[i].spheres) {
+      ++spheres;
+      const Eigen::Vector3d c_W = standard.X_WB * X_BL[i] * sphere.center_L;
+      bool inside = false;
+      for (const primitives::OrientedBox& b : boxes) {
+        const Eigen::Vector3d c_b = b.X_WB.inverse() * c_W;
+        inside = inside || (c_b.cwiseAbs() - b.half_extents).maxCoeff() <= 1e-9;
+      }
+      outside += !inside;
+    }
+  EXPECT_GT(spheres, 10);
+  EXPECT_EQ(outside, 0);
+  // Objects put down on the table are obstacles too: one over the box's
+  // centre blocks the way in.
+  grasping::PickRequest blocked = Request(*f);
+  primitives::OrientedBox lid;
+  lid.X_WB.translation() = Eigen::Vector3d(0, 0, 0.30);
+  lid.half_extents = Eigen::Vector3d(0.4, 0.3, 0.02);
+  blocked.world.obstacles_W = {lid};
+  EXPECT_EQ(grasping::Pick(blocked).status, grasping::PickStatus::kNoFeasibleGrasp);
+}
+
+// A scan older than max_scan_age, or without a capture stamp, is refused.
+TEST(PickTest, AStaleOrUnstampedScanIsRefused) {
+  auto f = MakeFixture(4, 3);
+  grasping::PickRequest request = Request(*f);
+  request.max_scan_age = 1.0;
+  grasping::PickResult r = grasping::Pick(request);
+  EXPECT_EQ(r.status, grasping::PickStatus::kInvalidRequest);
+  EXPECT_NE(r.message.find("no capture stamp"), std::string::npos) << r.message;
+  f->cloud.captured_at = std::chrono::system_clock::now() - std::chrono::seconds(5);
+  r = grasping::Pick(request);
+  EXPECT_EQ(r.status, grasping::PickStatus::kInvalidRequest);
+  EXPECT_NE(r.message.find("over max_scan_age (1.00 s)"), std::string::npos) << r.message;
+  f->cloud.captured_at = std::chrono::system_clock::now() + std::chrono::seconds(30);
+  EXPECT_NE(grasping::Pick(request).message.find("in the future"), std::string::npos);
+  f->cloud.captured_at = std::chrono::system_clock::now();
+  EXPECT_TRUE(grasping::Pick(request)) << "a fresh scan is picked from";
 }
 
 TEST(PickTest, TheSameInputsGiveTheSamePlan) {

@@ -1,6 +1,6 @@
-// The reach planner (OMPL) on the shipped arm beside an empty box. Not under
-// ASan with the rest of grasping_test: OMPL 1.5's projection destructor
-// trips it (tests/CMakeLists.txt, pick_test).
+// The reach planner (OMPL) on the shipped arm beside an empty box, and its
+// determinism: a plan depends on its seed only (in pick_test, under ASan in
+// CI but for the determinism cases, tests/CMakeLists.txt).
 #include <sys/wait.h>
 #include <unistd.h>
 

@@ -90,7 +90,9 @@ head, body = data.split(b"DATA binary\n", 1)
 head = b"".join(l + b"\n" for l in head.split(b"\n") if l and not l.startswith(b"VIEWPOINT"))
 open(sys.argv[2], "wb").write(head + b"DATA binary\n" + body)
 PY
-  run 0 "$grasprt" "${detect_args[@]}" --scan nv.pcd -o r.json
+  # Uncropped, the whole scan is searched: under ASan that takes longer than
+  # the 5 s default budget, so the test gives its own deadline.
+  run 0 "$grasprt" "${detect_args[@]}" --scan nv.pcd -o r.json --deadline-ms 600000
   one_line_error "no VIEWPOINT"
   grep -q "assumed to be the identity" err.txt || fail "the warning does not say what is assumed: $(cat err.txt)"
   [[ -s r.json ]] || fail "no result written"
@@ -304,6 +306,12 @@ PY
 {"format": "graspdb.world/1.1"}|graspdb.world/1.1
 {"format": "graspdb.world/2.0"}|incompatible
 CASES
+  # A scan older than --max-scan-age by the stamp the caller gives it, or
+  # without a stamp, is refused.
+  run 2 "$grasprt" "${args[@]}" "${arm[@]}" --max-scan-age 5
+  one_line_error "no capture stamp"
+  run 2 "$grasprt" "${args[@]}" "${arm[@]}" --max-scan-age 5 --scan-stamp $(($(date +%s) - 100))
+  one_line_error "over max_scan_age (5.00 s): scan again"
   run 2 "$grasprt" "${args[@]}" "${arm[@]}" --planner prm
   one_line_error "--planner: expects lbkpiece|rrtconnect, got 'prm'"
   run 2 "$grasprt" "${args[@]}" "${arm[@]}" --seed -4

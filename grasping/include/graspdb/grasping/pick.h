@@ -38,8 +38,19 @@ struct PickWorld {
     std::optional<Eigen::Vector3d> place_W;  // its own place (W); absent: the world's
   };
   std::optional<Arm> second_arm;
+  // Further solids in W the arm must not touch (m): objects already put down
+  // on the table, fixtures. Pick adds the other arm, at its current joints,
+  // itself.
+  std::vector<primitives::OrientedBox> obstacles_W;
   [[nodiscard]] bool IsValid(const RobotModel& robot, std::string* error) const;
+  // The planning scene's solids: the box's, then obstacles_W.
+  std::vector<primitives::OrientedBox> Solids() const;
 };
+
+// Boxes in W enclosing the collision shapes of `robot` (its links, not a
+// gripper) at joints q with its base at X_WB: the other arm as an obstacle.
+std::vector<primitives::OrientedBox> ArmObstacles(const RobotModel& robot, const Eigen::Isometry3d& X_WB,
+                                                  const JointVector& q);
 
 // The default world: the shipped arm beside the box's long side (-y),
 // folded over the box.
@@ -98,9 +109,9 @@ struct PickOptions {
   double gripper_dwell = 0.5;
   double min_hold_time = 2.5;        // the simulator judges 2 s: half a second to spare
   bool fixed_segment_order = false;  // ablation: plan in path order, not by failure probability
-  // A finite time budget (s): Pick returns kTimeout, with what it counted so
-  // far, at its start + max_seconds even when the request has no deadline
-  // (recognition inside Pick shares it). A benchmarked pick's p99 is under
+  // A finite time budget (s) for a request without a deadline: Pick returns
+  // kTimeout, with what it counted so far, at its start + max_seconds
+  // (recognition inside Pick shares it). A deadline replaces it. A benchmarked pick's p99 is under
   // 1 s; the README's demo pick takes 0.27 s.
   double max_seconds = 10.0;
   // A pick's random numbers come from ik.seed (IK restarts) and
@@ -132,6 +143,10 @@ struct PickRequest {
   SegmentFailureModel* failure_model = nullptr;  // optional, kept by the caller across picks
   PickWorkspace* workspace = nullptr;            // optional
   std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
+  // When set (s): the scan must carry ScanCloud::captured_at, no older than
+  // this and not in the future (beyond 1 s of clock skew), or the pick is
+  // refused (kInvalidRequest): the pile may have changed since.
+  std::optional<double> max_scan_age;
   std::function<void(const std::string&)> log;
 };
 

@@ -102,8 +102,8 @@ struct RecognitionOptions {
   // this (or its depth residual grows): ICP fits points, not free space.
   double icp_score_slack = 0.02;
 
-  // A finite time budget (s): Recognize returns kTimeout at its start +
-  // max_seconds even when the request has no deadline. The slowest
+  // A finite time budget (s) for a request without a deadline: Recognize
+  // returns kTimeout at its start + max_seconds. A deadline replaces it. The slowest
   // benchmarked recognition, 50 artifacts on a simulated pile, takes 0.94 s;
   // the real mOSD scans 0.6-0.72 s.
   double max_seconds = 5.0;

@@ -3,7 +3,9 @@
 // W. Files (PCD) are read and written by graspdb::io.
 #pragma once
 
+#include <chrono>
 #include <cstddef>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -19,6 +21,9 @@ struct ScanCloud {
   std::vector<Eigen::Vector3f> points_C;  // row-major; NaN where the sensor saw nothing
   Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
   bool has_viewpoint = false;  // false: X_WC was not given and is assumed identity
+  // When the sensor captured it, as the camera driver stamps it (not a file
+  // time); PickRequest::max_scan_age checks it.
+  std::optional<std::chrono::system_clock::time_point> captured_at;
 
   std::size_t size() const { return points_C.size(); }
   bool organized() const { return height > 1; }
