@@ -169,6 +169,10 @@ TEST(PickTest, TheSecondArmPicksWhenTheFirstCannotReach) {
 TEST(PickTest, TheOtherArmAtItsJointsIsAnObstacle) {
   const auto f = MakeFixture(4, 3);
   grasping::PickRequest request = Request(*f);
+  // Every candidate fails, which under ASan takes longer than the default
+  // 10 s budget: the outcome is asked of the planning scene, not the clock.
+  const auto no_hurry = std::chrono::steady_clock::now() + std::chrono::minutes(30);
+  request.deadline = no_hurry;
   const grasping::PickWorld standard = grasping::DefaultPickWorld(7);
   request.world.second_arm = grasping::PickWorld::Arm{standard.X_WB, standard.q_start, std::nullopt};
   const grasping::PickResult r = grasping::Pick(request);
@@ -195,6 +199,7 @@ TEST(PickTest, TheOtherArmAtItsJointsIsAnObstacle) {
   // Objects put down on the table are obstacles too: one over the box's
   // centre blocks the way in.
   grasping::PickRequest blocked = Request(*f);
+  blocked.deadline = no_hurry;
   primitives::OrientedBox lid;
   lid.X_WB.translation() = Eigen::Vector3d(0, 0, 0.30);
   lid.half_extents = Eigen::Vector3d(0.4, 0.3, 0.02);
