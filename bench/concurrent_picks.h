@@ -34,6 +34,9 @@ inline grasping::PickRequest ConcurrentPickRequest(const recognition::Database& 
   r.robot = &robot;
   r.world = grasping::DefaultPickWorld(robot.dof());
   r.recognition_options.preprocess.crop = true;
+  // Results are compared, not times: 8 threads on 2 cores under TSan take
+  // longer than the 10 s default budget, and a timeout would differ.
+  r.deadline = std::chrono::steady_clock::now() + std::chrono::hours(1);
   return r;
 }
 
