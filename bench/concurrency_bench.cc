@@ -10,22 +10,16 @@
 #include <cstring>
 
 #include "concurrent_picks.h"
+#include "recognition_eval.h"
 #include "graspdb/sim/scene.h"
 
 namespace {
 
 using namespace graspdb;
 
-double Quantile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  const double pos = q * double(v.size() - 1);
-  const size_t i = size_t(pos);
-  return i + 1 < v.size() ? v[i] + (pos - double(i)) * (v[i + 1] - v[i]) : v.back();
-}
-
 void Row(int threads, const bench::ConcurrentPicksResult& r) {
   std::printf("| %d | %d | %d | %.0f | %.0f | %.0f | %.1f |\n", threads, r.picks, r.mismatches,
-              1000 * Quantile(r.pick_s, 0.5), 1000 * Quantile(r.pick_s, 0.95), 1000 * Quantile(r.pick_s, 0.99),
+              1000 * bench::Quantile(r.pick_s, 0.5), 1000 * bench::Quantile(r.pick_s, 0.95), 1000 * bench::Quantile(r.pick_s, 0.99),
               r.picks / r.threaded_s);
 }
 

@@ -10,6 +10,7 @@
 #include <cstring>
 
 #include "concurrent_picks.h"
+#include "recognition_eval.h"
 #include "graspdb/grasping/pick.h"
 #include "graspdb/sim/scene.h"
 
@@ -17,13 +18,6 @@ namespace {
 
 using namespace graspdb;
 using Clock = std::chrono::steady_clock;
-
-double Quantile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  const double pos = q * double(v.size() - 1);
-  const size_t i = size_t(pos);
-  return i + 1 < v.size() ? v[i] + (pos - double(i)) * (v[i + 1] - v[i]) : v.back();
-}
 
 }  // namespace
 
@@ -86,7 +80,7 @@ int main(int argc, char** argv) {
     const int n_over = int(std::count_if(v.begin(), v.end(), [](double x) { return x > 50; }));
     over += n_over;
     std::printf("| %.0f | %zu | %d | %d | %.1f | %.1f | %.1f | %d |\n", deadlines_ms[d], v.size(), planned[d],
-                timeouts[d], Quantile(v, 0.5), Quantile(v, 0.99), *std::max_element(v.begin(), v.end()), n_over);
+                timeouts[d], bench::Quantile(v, 0.5), bench::Quantile(v, 0.99), *std::max_element(v.begin(), v.end()), n_over);
   }
   std::printf("\nNegative: returned before the deadline (a plan, or no feasible grasp).\n");
   return over ? 2 : 0;

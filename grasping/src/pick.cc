@@ -46,9 +46,8 @@ uint64_t CountCandidates(const PickRequest& request) {
   uint64_t count = 0;
   for (const RecognizedObject& object : request.recognition->objects) {
     const schema::ArtifactView& model = request.databases[object.database]->artifact();
-    const uint64_t discrete = DiscreteSymmetricPoses(model.symmetries);
-    const uint64_t continuous = model.symmetries.size() - (discrete - 1);
-    const uint64_t poses = discrete + continuous * uint64_t(request.options.continuous_symmetry_copies - 1);
+    // The same poses PlaceCandidates uses: at most a few hundred transforms.
+    const size_t poses = SymmetricVariants(model, request.options.continuous_symmetry_copies).size();
     count += uint64_t(model.grasps.size()) * poses;
   }
   return count;
