@@ -16,6 +16,7 @@
 
 #include "bench_cli.h"
 #include "graspdb/grasping/pick.h"
+#include "graspdb/grasping/pick_diagnosis.h"
 #include "graspdb/io/joint_limits_file.h"
 #include "graspdb/report/progress.h"
 #include "graspdb/sim/pick_execution.h"
@@ -70,14 +71,17 @@ void Coverage(Setup& s, int piles) {
   for (const auto& [name, objects] : kinds) {
     int total = 0, feasible = 0;
     std::map<std::string, std::pair<int, int>> per_model;
+    grasping::BlockerTally blockers;  // of the objects without a feasible grasp
     report::Progress progress("coverage: " + name, piles, s.quiet);
     for (int p = 0; p < piles; ++p) {
       progress.Update(p);
       const auto scene = sim::Scene::Create(SceneFor(s, objects, 9100 + uint64_t(p)));
       const sim::Scan scan = sim::RenderScan(*scene, sim::PlacedCamera::KinectLookingDown(1.0), sim::KinectNoise(), 11);
       const recognition::ScanCloud cloud = sim::ToScanCloud(scan);
+      // Every object at its true pose, its own pixels as support: the
+      // others are recognised neighbours of the one picked.
+      recognition::RecognitionResult all;
       for (const sim::Scan::Truth& t : scan.truth) {
-        recognition::RecognitionResult one;
         recognition::RecognizedObject o;
         o.model = t.model;
         o.database = s.Index(t.model);
@@ -86,18 +90,24 @@ void Coverage(Setup& s, int piles) {
         o.rank = 1;
         for (size_t px = 0; px < scan.clean.label.size(); ++px)
           if (scan.clean.label[px] == uint16_t(t.index + 1)) o.support.push_back(int(px));
-        one.objects.push_back(o);
+        all.objects.push_back(o);
+      }
+      for (size_t i = 0; i < all.objects.size(); ++i) {
         grasping::PickRequest request;
         request.databases = s.list;
         request.scan = &cloud;
-        request.recognition = &one;
+        request.recognition = &all;
+        request.only_object = i;
         request.robot = &s.robot;
         request.world = grasping::DefaultPickWorld(s.robot.dof());
-        const bool ok = bool(grasping::Pick(request));
+        const grasping::PickResult pick = grasping::Pick(request);
+        const bool ok = bool(pick);
+        if (!ok) blockers.Add(grasping::DiagnosePick(request, pick));
+        const std::string& model = all.objects[i].model;
         ++total;
         feasible += ok;
-        per_model[t.model].first += 1;
-        per_model[t.model].second += ok;
+        per_model[model].first += 1;
+        per_model[model].second += ok;
       }
     }
     progress.Clear();
@@ -105,6 +115,9 @@ void Coverage(Setup& s, int piles) {
     for (const auto& [model, counts] : per_model)
       std::printf("  %-26s %8d %9d %8.1f %%\n", model.c_str(), counts.first, counts.second,
                   100.0 * counts.second / std::max(1, counts.first));
+    std::printf(
+        "\nWhy the %s objects without a feasible grasp have none (every candidate's stage and contacts):\n\n%s\n",
+        name.c_str(), blockers.Markdown().c_str());
   }
 }
 
@@ -172,8 +185,8 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  if (piles < 1 || singles < 1) {
-    std::fprintf(stderr, "pick_physics_bench: --piles and --singles must be at least 1\n");
+  if (piles < 1 || singles < 0) {
+    std::fprintf(stderr, "pick_physics_bench: --piles must be at least 1, --singles at least 0\n");
     return 2;
   }
   Setup s;
@@ -193,7 +206,7 @@ int main(int argc, char** argv) {
     s.list.push_back(db.get());
     s.dbs.push_back(std::move(db));
   }
-  SingleObject(s, singles);
+  if (singles > 0) SingleObject(s, singles);
   Coverage(s, piles);
   return 0;
 }

@@ -110,18 +110,30 @@ void CollisionWorld::LetHeldObjectLeaveItsRest(const JointVector& q_grasp) {
       if (BoxesOverlap(held, solids_W_[k], margin_)) held_rests_on_[k] = true;
 }
 
-bool CollisionWorld::HeldBoxHitsEnvironment(const OrientedBox& box_W) const {
-  if (!held_leaves_rest_ && map_ && map_->Collides(box_W, margin_)) return true;
+namespace {
+// Fills `hit` (when asked for) and says the shape met something.
+bool Hit(Contact* hit, Contact::Obstacle obstacle, int index = -1) {
+  if (hit) hit->obstacle = obstacle, hit->index = index;
+  return true;
+}
+}  // namespace
+
+bool CollisionWorld::HeldBoxHitsEnvironment(const OrientedBox& box_W, Contact* hit) const {
+  if (!held_leaves_rest_ && map_ && map_->Collides(box_W, margin_)) return Hit(hit, Contact::Obstacle::kHeightMap);
   for (size_t k = 0; k < solids_W_.size(); ++k)
-    if (!(held_leaves_rest_ && held_rests_on_[k]) && BoxesOverlap(box_W, solids_W_[k], margin_)) return true;
+    if (!(held_leaves_rest_ && held_rests_on_[k]) && BoxesOverlap(box_W, solids_W_[k], margin_))
+      return Hit(hit, Contact::Obstacle::kSolid, int(k));
   return false;
 }
 
-bool CollisionWorld::SphereHitsEnvironment(const Eigen::Vector3d& c_W, double r, bool check_target) const {
-  if (map_ && map_->CollidesSphere(c_W, r, margin_)) return true;
-  for (const OrientedBox& s : solids_W_)
-    if (SphereOverlapsBox(c_W, r, s, margin_)) return true;
-  return check_target && has_target_ && TargetDistanceLowerBound(X_OW_ * c_W) < r + margin_;
+bool CollisionWorld::SphereHitsEnvironment(const Eigen::Vector3d& c_W, double r, bool check_target,
+                                           Contact* hit) const {
+  if (map_ && map_->CollidesSphere(c_W, r, margin_)) return Hit(hit, Contact::Obstacle::kHeightMap);
+  for (size_t k = 0; k < solids_W_.size(); ++k)
+    if (SphereOverlapsBox(c_W, r, solids_W_[k], margin_)) return Hit(hit, Contact::Obstacle::kSolid, int(k));
+  if (check_target && has_target_ && TargetDistanceLowerBound(X_OW_ * c_W) < r + margin_)
+    return Hit(hit, Contact::Obstacle::kTarget);
+  return false;
 }
 
 double CollisionWorld::TargetDistanceLowerBound(const Eigen::Vector3d& p_O) const {
@@ -140,11 +152,15 @@ double CollisionWorld::TargetDistanceLowerBound(const Eigen::Vector3d& p_O) cons
   return border >= 0 ? std::hypot(outside, border) : outside;
 }
 
-bool CollisionWorld::BoxHitsEnvironment(const OrientedBox& box_W, bool check_target) const {
-  if (map_ && map_->Collides(box_W, margin_)) return true;
-  for (const OrientedBox& s : solids_W_)
-    if (BoxesOverlap(box_W, s, margin_)) return true;
-  if (!check_target || !has_target_) return false;
+bool CollisionWorld::BoxHitsEnvironment(const OrientedBox& box_W, bool check_target, Contact* hit) const {
+  if (map_ && map_->Collides(box_W, margin_)) return Hit(hit, Contact::Obstacle::kHeightMap);
+  for (size_t k = 0; k < solids_W_.size(); ++k)
+    if (BoxesOverlap(box_W, solids_W_[k], margin_)) return Hit(hit, Contact::Obstacle::kSolid, int(k));
+  if (check_target && has_target_ && BoxMeetsTarget(box_W)) return Hit(hit, Contact::Obstacle::kTarget);
+  return false;
+}
+
+bool CollisionWorld::BoxMeetsTarget(const OrientedBox& box_W) const {
   // The grid's distance is a lower bound outside it, so a box whose centre
   // is farther than its half diagonal cannot touch the target.
   const Eigen::Vector3d c_O = X_OW_ * box_W.X_WB.translation();
@@ -185,29 +201,81 @@ bool CollisionWorld::GripperCollides(const Eigen::Isometry3d& X_WG, bool check_t
   return false;
 }
 
+namespace {
+// Adds `c` unless its body already met the same obstacle.
+void AddContact(const Contact& c, std::vector<Contact>* contacts) {
+  for (const Contact& k : *contacts)
+    if (k.body == c.body && k.obstacle == c.obstacle && k.index == c.index) return;
+  contacts->push_back(c);
+}
+}  // namespace
+
+std::vector<Contact> CollisionWorld::GripperContacts(const Eigen::Isometry3d& X_WG, bool check_target) const {
+  std::vector<Contact> contacts;
+  const std::vector<RobotBody>& bodies = robot_->bodies();
+  for (size_t i = robot_->gripper_body_begin(); i < bodies.size(); ++i)
+    for (const CollisionShape& s : bodies[i].shapes) {
+      Contact c;
+      c.body = int(i);
+      c.box_W.X_WB = X_WG * s.X_LS;
+      c.box_W.half_extents = 0.5 * s.size;
+      if (BoxHitsEnvironment(c.box_W, check_target, &c)) AddContact(c, &contacts);
+    }
+  return contacts;
+}
+
+std::vector<Contact> CollisionWorld::RobotContacts(const JointVector& q, bool allow_gripper_target) const {
+  std::vector<Contact> contacts;
+  RobotContactsImpl(q, allow_gripper_target, &contacts);
+  return contacts;
+}
+
 bool CollisionWorld::RobotCollides(const JointVector& q, bool allow_gripper_target) const {
   ++counters_.robot_checks;
+  return RobotContactsImpl(q, allow_gripper_target, nullptr);
+}
+
+bool CollisionWorld::RobotContactsImpl(const JointVector& q, bool allow_gripper_target,
+                                       std::vector<Contact>* contacts) const {
   robot_->BodyPoses(q, &X_BL_);
   const std::vector<RobotBody>& bodies = robot_->bodies();
   const int gripper_begin = robot_->gripper_body_begin();
+  Contact c;
+  Contact* hit = contacts ? &c : nullptr;
+  // Records a contact; true when the caller stops at the first.
+  auto met = [&]() {
+    if (!contacts) return true;
+    AddContact(c, contacts);
+    return false;
+  };
   for (size_t i = 0; i < bodies.size(); ++i) {
     const Eigen::Isometry3d X_WL = X_WB_ * X_BL_[i];
+    c.body = int(i);
+    c.sphere_radius = 0;
     if (int(i) >= gripper_begin) {
       // Only the fingers may touch the target, and only when allowed: the
       // palm never (as the independent check demands).
       const bool finger = bodies[i].name.rfind("gripper_finger", 0) == 0;
       const bool held = bodies[i].name == "held_object";
       for (const CollisionShape& s : bodies[i].shapes) {
-        OrientedBox b;
-        b.X_WB = X_WL * s.X_LS;
-        b.half_extents = 0.5 * s.size;
-        if (held ? HeldBoxHitsEnvironment(b) : BoxHitsEnvironment(b, !(allow_gripper_target && finger))) return true;
+        c.box_W.X_WB = X_WL * s.X_LS;
+        c.box_W.half_extents = 0.5 * s.size;
+        const bool collides = held ? HeldBoxHitsEnvironment(c.box_W, hit)
+                                   : BoxHitsEnvironment(c.box_W, !(allow_gripper_target && finger), hit);
+        if (collides && met()) return true;
       }
       continue;
     }
     if (bodies[i].joint < 0) continue;  // the base stands where it stands
-    for (const CollisionSphere& s : bodies[i].spheres)
-      if (SphereHitsEnvironment(X_WL * s.center_L, s.radius, true)) return true;
+    for (const CollisionSphere& s : bodies[i].spheres) {
+      const Eigen::Vector3d c_W = X_WL * s.center_L;
+      if (contacts) {
+        c.box_W.X_WB = Eigen::Isometry3d(Eigen::Translation3d(c_W));
+        c.box_W.half_extents = Eigen::Vector3d::Constant(s.radius);
+        c.sphere_radius = s.radius;
+      }
+      if (SphereHitsEnvironment(c_W, s.radius, true, hit) && met()) return true;
+    }
   }
   // Self-collision between the spheres of non-adjacent bodies. Both bodies
   // move, so they close by up to twice what one moves between two checked
@@ -228,9 +296,17 @@ bool CollisionWorld::RobotCollides(const JointVector& q, bool allow_gripper_targ
   for (size_t i = 0; i < bodies.size(); ++i)
     for (size_t j = i + 1; j < bodies.size(); ++j) {
       if (robot_->SkipPair(int(i), int(j))) continue;
-      if (spheres_meet(i, j) && ShapesWithin(bodies[i], X_BL_[i], bodies[j], X_BL_[j], 2 * margin_)) return true;
+      if (spheres_meet(i, j) && ShapesWithin(bodies[i], X_BL_[i], bodies[j], X_BL_[j], 2 * margin_)) {
+        c.body = int(i);
+        c.obstacle = Contact::Obstacle::kSelf;
+        c.index = int(j);
+        c.sphere_radius = 0;
+        c.box_W.X_WB = X_WB_ * X_BL_[i];
+        c.box_W.half_extents.setZero();
+        if (met()) return true;
+      }
     }
-  return false;
+  return contacts && !contacts->empty();
 }
 
 }  // namespace graspdb::grasping

@@ -114,6 +114,10 @@ HeightMap HeightMap::Build(const std::vector<Eigen::Vector3f>& points_W, const s
       for (int i = 0; i < M; ++i) {
         float& h = map.heights_[map.Index(l, i, j)];
         if (!std::isnan(h)) continue;
+        if (!options.fill_unknown) {
+          h = kKnownFree;
+          continue;
+        }
         double around = kFree;
         bool known_around = false;
         for (int dj = -k; dj <= k; ++dj)

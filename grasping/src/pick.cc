@@ -44,7 +44,9 @@ std::vector<Eigen::Isometry3d> SymmetricVariants(const schema::ArtifactView& mod
 // How many candidates PlaceCandidates would build, counted before it does.
 uint64_t CountCandidates(const PickRequest& request) {
   uint64_t count = 0;
-  for (const RecognizedObject& object : request.recognition->objects) {
+  for (size_t o = 0; o < request.recognition->objects.size(); ++o) {
+    if (request.only_object && *request.only_object != o) continue;
+    const RecognizedObject& object = request.recognition->objects[o];
     const schema::ArtifactView& model = request.databases[object.database]->artifact();
     // The same poses PlaceCandidates uses: at most a few hundred transforms.
     const size_t poses = SymmetricVariants(model, request.options.continuous_symmetry_copies).size();
@@ -336,9 +338,9 @@ void WorldPoints(const recognition::ScanCloud& scan, std::vector<Eigen::Vector3f
   }
 }
 
-HeightMap TargetHeightMap(const std::vector<Eigen::Vector3f>& points_W, const RecognizedObject& object,
-                          const recognition::Database& database, const PickWorld& world, const PickOptions& options,
-                          std::vector<char>* own_scratch) {
+void MarkOwnPoints(const std::vector<Eigen::Vector3f>& points_W, const RecognizedObject& object,
+                   const recognition::Database& database, const PickWorld& world, const PickOptions& options,
+                   std::vector<char>* own_scratch) {
   const DistanceGridView& grid = database.artifact().distance_grid;
   const Eigen::Isometry3d X_OW = object.X_WO.inverse();
   std::vector<char>& own = *own_scratch;
@@ -358,7 +360,6 @@ HeightMap TargetHeightMap(const std::vector<Eigen::Vector3f>& points_W, const Re
   // Points on the box (its floor, walls and rim, seen with sensor noise) are
   // the box's: it is checked as exact geometry. Without this the Kinect's
   // shadows along the rim would be filled to the walls' height.
-  const Eigen::AlignedBox2d inner = world.box.InnerXY();
   const double band = options.box_point_distance;
   std::vector<Eigen::AlignedBox3d> box_zones;  // the box's solids (axis-aligned) grown by the band
   for (const OrientedBox& s : world.box.Solids()) {
@@ -374,7 +375,14 @@ HeightMap TargetHeightMap(const std::vector<Eigen::Vector3f>& points_W, const Re
         break;
       }
   }
-  return HeightMap::Build(points_W, own, object.X_WO.translation().head<2>(), inner, options.height_map);
+}
+
+HeightMap TargetHeightMap(const std::vector<Eigen::Vector3f>& points_W, const RecognizedObject& object,
+                          const recognition::Database& database, const PickWorld& world, const PickOptions& options,
+                          std::vector<char>* own_scratch) {
+  MarkOwnPoints(points_W, object, database, world, options, own_scratch);
+  return HeightMap::Build(points_W, *own_scratch, object.X_WO.translation().head<2>(), world.box.InnerXY(),
+                          options.height_map);
 }
 
 namespace {
@@ -395,6 +403,7 @@ std::vector<GraspCandidate> PlaceCandidates(const PickRequest& request) {
   std::vector<GraspCandidate> candidates;
   for (size_t o = 0; o < recognition.objects.size(); ++o) {
     if (Clock::now() > request.deadline) break;  // the caller's loop sees it and says so
+    if (request.only_object && *request.only_object != o) continue;
     const RecognizedObject& object = recognition.objects[o];
     const schema::ArtifactView& model = request.databases[object.database]->artifact();
     const std::vector<Eigen::Isometry3d> variants = SymmetricVariants(model, options.continuous_symmetry_copies);
@@ -599,8 +608,8 @@ std::string NoPlanMessage(const CandidateCounts& n, size_t objects, const std::s
          (planned >= max_planned ? "; stopped after " + std::to_string(planned) + " planned" : "");
 }
 
-// The waypoint over the box (TCP pointing straight down at over_box_height
-// above the floor's centre), solved once per pick from the start.
+}  // namespace
+
 std::optional<JointVector> SolveOverBox(const CollisionWorld& check, const PickWorld& world,
                                         const PickOptions& options) {
   Eigen::Isometry3d X_WOver = Eigen::Isometry3d::Identity();
@@ -611,6 +620,8 @@ std::optional<JointVector> SolveOverBox(const CollisionWorld& check, const PickW
   if (!over) return std::nullopt;
   return over.q;
 }
+
+namespace {
 
 // The plan of the first candidate through every stage: its waypoints, the
 // five segments in path order and the gripper's commands on their clock.
@@ -648,7 +659,8 @@ PickResult PickWithArm(const PickRequest& request, const PickWorld& world) {
                                                  std::to_string(count) + " candidates, over max_candidates (" +
                                                  std::to_string(options.max_candidates) + ")");
   candidates = PlaceCandidates(request);  // stage 1
-  if (Clock::now() > request.deadline) return fail(PickStatus::kTimeout, "the deadline passed while placing candidates");
+  if (Clock::now() > request.deadline)
+    return fail(PickStatus::kTimeout, "the deadline passed while placing candidates");
   result.candidates.total = int(candidates.size());
   for (const GraspCandidate& c : candidates)
     if (c.removed_by) ++result.candidates.from_below;
@@ -700,6 +712,7 @@ PickResult PickWithArm(const PickRequest& request, const PickWorld& world) {
     result.timings.planning_s += SecondsSince(plan_start);
     if (!approached) {
       c.removed_by = PickStage::kPlanning;
+      c.failure = last_message;
       ++result.candidates.planning;
       continue;
     }
@@ -716,7 +729,7 @@ PickResult PickWithArm(const PickRequest& request, const PickWorld& world) {
     if (!carry.ok) {
       c.removed_by = PickStage::kPlanning;
       ++result.candidates.planning;
-      last_message = carry.message;
+      last_message = c.failure = carry.message;
       continue;
     }
     c.key = model.grasps[c.grasp].Key() + (c.variant ? "/sym" + std::to_string(c.variant) : "");
@@ -727,8 +740,9 @@ PickResult PickWithArm(const PickRequest& request, const PickWorld& world) {
   }
   if (!first_through_ik) result.timings.selection_s = SecondsSince(start);
   result.candidates.not_evaluated = CountNotEvaluated(candidates, scene);
-  return fail(PickStatus::kNoFeasibleGrasp, NoPlanMessage(result.candidates, request.recognition->objects.size(),
-                                                          last_message, planned, options.max_planned));
+  const size_t objects = request.only_object ? 1 : request.recognition->objects.size();
+  return fail(PickStatus::kNoFeasibleGrasp,
+              NoPlanMessage(result.candidates, objects, last_message, planned, options.max_planned));
 }
 
 // PickRequest::max_scan_age against the stamp the caller gave the scan.
@@ -798,15 +812,7 @@ RobotModel OtherArm(const PickRequest& request) {
 }
 
 PickResult PickWithSecondArm(const PickRequest& request, const PickResult& first, Clock::time_point start) {
-  const PickWorld::Arm& arm = *request.world.second_arm;
-  PickWorld other = request.world;
-  other.X_WB = arm.X_WB;
-  other.q_start = arm.q_start;
-  other.place_W = arm.place_W.value_or(request.world.place_W);
-  // The first arm, still at its start, is an obstacle now.
-  const std::vector<OrientedBox> first_arm = ArmObstacles(OtherArm(request), request.world.X_WB, request.world.q_start);
-  other.obstacles_W.insert(other.obstacles_W.end(), first_arm.begin(), first_arm.end());
-  PickResult second = PickWithArm(request, other);
+  PickResult second = PickWithArm(request, ArmWorld(request, 1));
   second.arm = 1;
   second.timings.collision_free_s += first.timings.total_s;
   second.timings.selection_s += first.timings.total_s;
@@ -818,6 +824,26 @@ PickResult PickWithSecondArm(const PickRequest& request, const PickResult& first
 }
 
 }  // namespace
+
+PickWorld ArmWorld(const PickRequest& request, int arm) {
+  PickWorld world = request.world;
+  const Eigen::Isometry3d* X_WOther = nullptr;
+  const JointVector* q_other = nullptr;
+  if (arm == 1 && request.world.second_arm) {
+    const PickWorld::Arm& second = *request.world.second_arm;
+    world.X_WB = second.X_WB;
+    world.q_start = second.q_start;
+    world.place_W = second.place_W.value_or(request.world.place_W);
+    X_WOther = &request.world.X_WB, q_other = &request.world.q_start;
+  } else if (request.world.second_arm) {
+    X_WOther = &request.world.second_arm->X_WB, q_other = &request.world.second_arm->q_start;
+  }
+  if (X_WOther) {  // the other arm, at its start, is an obstacle
+    const std::vector<OrientedBox> other = ArmObstacles(OtherArm(request), *X_WOther, *q_other);
+    world.obstacles_W.insert(world.obstacles_W.end(), other.begin(), other.end());
+  }
+  return world;
+}
 
 PickResult Pick(const PickRequest& unbounded) {
   const Clock::time_point start = Clock::now();
@@ -843,12 +869,9 @@ PickResult Pick(const PickRequest& unbounded) {
     if (o.database >= request.databases.size() || !request.databases[o.database])
       return fail(PickStatus::kInvalidRequest, "a recognised object refers to a database the request lacks");
   if (request.recognition->objects.empty()) return fail(PickStatus::kNoObjects, "no object was recognised in the scan");
-  PickWorld first_world = request.world;
-  if (const auto& arm = request.world.second_arm) {  // the second arm, at its start, is an obstacle
-    const std::vector<OrientedBox> second_arm = ArmObstacles(OtherArm(request), arm->X_WB, arm->q_start);
-    first_world.obstacles_W.insert(first_world.obstacles_W.end(), second_arm.begin(), second_arm.end());
-  }
-  const PickResult first = PickWithArm(request, first_world);
+  if (request.only_object && *request.only_object >= request.recognition->objects.size())
+    return fail(PickStatus::kInvalidRequest, "only_object is not an index of a recognised object");
+  const PickResult first = PickWithArm(request, ArmWorld(request, 0));
   if (first.status != PickStatus::kNoFeasibleGrasp || !request.world.second_arm) return first;
   return PickWithSecondArm(request, first, start);
 }

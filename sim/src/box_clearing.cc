@@ -21,7 +21,8 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ClearPick, model, detections, present, select
                                    disturbed)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ClearRun, run, objects, cleared, picks, trials_per_object, selection_s, planning_s,
                                    colliding_plans, wrong_objects, failed_trials_at_end, executed, grasp_successes,
-                                   disturbances, lost, stop_reason)
+                                   disturbances, lost, stop_reason, end, left_recognised, left_unrecognised, left,
+                                   blockers)
 namespace {
 
 double Median(std::vector<double> v) {
@@ -69,6 +70,49 @@ Eigen::Isometry3d Perturb(const Eigen::Isometry3d& X, const PoseError& e, std::m
 int Present(const Scene& scene) {
   return int(
       std::count_if(scene.objects().begin(), scene.objects().end(), [](const SceneObject& o) { return o.present; }));
+}
+
+// A run's end when its pick found nothing: which objects left the last
+// scan recognised, and why none of theirs had a feasible grasp (the pick's
+// diagnosis, tallied into `tally` and kept in the run).
+void DiagnoseRunEnd(const Scene& scene, const recognition::RecognitionResult& recognition,
+                    const grasping::PickRequest& request, const grasping::PickResult& pick, double match_distance,
+                    ClearRun* run, grasping::BlockerTally* tally) {
+  std::vector<char> recognised(scene.objects().size(), 0);
+  for (const recognition::RecognizedObject& o : recognition.objects)
+    if (const int t = MatchTruth(scene, o.model, o.X_WO, match_distance); t >= 0) recognised[size_t(t)] = 1;
+  for (size_t i = 0; i < scene.objects().size(); ++i)
+    if (scene.objects()[i].present) {
+      if (recognised[i])
+        ++run->left_recognised;
+      else {
+        ++run->left_unrecognised;
+        run->left.push_back(scene.objects()[i].model->name + ": not recognised");
+      }
+    }
+  if (run->left_recognised == 0) {
+    run->end = kRunEndNoneRecognised;
+    return;
+  }
+  if (pick.status != grasping::PickStatus::kNoFeasibleGrasp) {
+    run->end = kRunEndOther;
+    return;
+  }
+  run->end = kRunEndNoneGraspable;
+  const grasping::PickDiagnosis diagnosis = grasping::DiagnosePick(request, pick);
+  tally->Add(diagnosis);
+  for (const grasping::ObjectDiagnosis& od : diagnosis.objects) {
+    std::string why = od.model + ": ";
+    if (od.best >= 0 && !od.candidates[size_t(od.best)].contacts.empty()) {
+      const grasping::CandidateDiagnosis& best = od.candidates[size_t(od.best)];
+      const grasping::BlockerContact& c = best.contacts.front();
+      why += grasping::StageLabel(best) + ", " + (c.body.empty() ? "" : c.body + " on ") +
+             grasping::BlockerToString(c.blocker);
+    }
+    run->left.push_back(why);
+    for (const grasping::CandidateDiagnosis& d : od.candidates)
+      for (const grasping::BlockerContact& c : d.contacts) ++run->blockers[grasping::BlockerRow(d, c)];
+  }
 }
 
 // An object the arm put down on the table: the truth (its mesh where it
@@ -262,6 +306,7 @@ ClearReport ClearBoxes(const ClearRequest& request) {
       if (!pick) {
         attempt_done(std::string("no pick: ") + grasping::PickStatusToString(pick.status) + ": " + pick.message);
         r.stop_reason = std::string(grasping::PickStatusToString(pick.status)) + ": " + pick.message;
+        DiagnoseRunEnd(*scene, recognition, pr, pick, request.match_distance, &r, &report.blockers);
         if (!request.failure_dir.empty()) {
           PrepareOutputDirectory(request.failure_dir);
           WriteScanFiles(request.failure_dir + "/run_" + std::to_string(run), scan);
@@ -352,6 +397,10 @@ ClearReport ClearBoxes(const ClearRequest& request) {
       trials = 0;
     }
     r.cleared = Present(*scene) == 0;
+    if (r.cleared)
+      r.end = kRunEndBoxEmpty;
+    else if (r.end.empty())
+      r.end = kRunEndOther;
     std::vector<double> selection, planning;
     double trial_sum = 0;
     for (const ClearPick& p : r.picks) {
@@ -384,6 +433,7 @@ struct Summary {
   int colliding_plans = 0, wrong_objects = 0, executed = 0, grasp_successes = 0;
   double grasp_success_rate = 0;
   int disturbances = 0, lost = 0, second_arm_picks = 0;
+  std::map<std::string, int> ends;  // runs by how they ended (ClearRun::end)
 };
 
 Summary Summarise(const ClearReport& report) {
@@ -393,6 +443,7 @@ Summary Summarise(const ClearReport& report) {
   for (const ClearRun& r : report.runs) {
     ++s.runs;
     s.cleared += r.cleared;
+    ++s.ends[r.end];
     s.objects += r.objects;
     s.picked += int(r.picks.size());
     s.colliding_plans += r.colliding_plans;
@@ -422,7 +473,13 @@ Summary Summarise(const ClearReport& report) {
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Summary, runs, cleared, objects, picked, trials, trials_per_object,
                                    detected_per_scan, selection_s_median, planning_s_median, colliding_plans,
                                    wrong_objects, executed, grasp_successes, grasp_success_rate, disturbances, lost,
-                                   second_arm_picks)
+                                   second_arm_picks, ends)
+
+std::string Joined(const std::vector<std::string>& parts, const char* separator) {
+  std::string out;
+  for (const std::string& p : parts) out += (out.empty() ? "" : separator) + p;
+  return out;
+}
 
 // Every value here is finite: medians of none are 0.
 std::string Fixed(double value, int digits) {
@@ -445,7 +502,8 @@ ClearTable MakeClearTable(const ClearReport& report) {
                    "grasp selection (s, median)",
                    "planning (s, median)",
                    "trials per object",
-                   "colliding plans"};
+                   "colliding plans",
+                   "left (the best candidate's first blocker)"};
   if (physics) table.columns.insert(table.columns.end(), {"grasps succeeded / executed", "disturbances", "lost"});
   for (const ClearRun& r : report.runs) {
     std::string detected;
@@ -453,12 +511,13 @@ ClearTable MakeClearTable(const ClearReport& report) {
       detected += (detected.empty() ? "" : " ") + std::to_string(p.detections) + "/" + std::to_string(p.present);
     std::vector<std::string> row = {std::to_string(r.run),
                                     std::to_string(r.objects),
-                                    r.cleared ? "yes" : "no: " + r.stop_reason,
+                                    r.cleared ? "yes" : "no, " + r.end + ": " + r.stop_reason,
                                     detected,
                                     Fixed(r.selection_s, 3),
                                     Fixed(r.planning_s, 3),
                                     Fixed(r.trials_per_object, 2),
-                                    std::to_string(r.colliding_plans)};
+                                    std::to_string(r.colliding_plans),
+                                    Joined(r.left, "; ")};
     if (physics)
       row.insert(row.end(), {std::to_string(r.grasp_successes) + " / " + std::to_string(r.executed),
                              std::to_string(r.disturbances), std::to_string(r.lost)});
@@ -475,6 +534,9 @@ ClearTable MakeClearTable(const ClearReport& report) {
     line << "; " << s.grasp_successes << " of " << s.executed << " executed grasps succeeded ("
          << Fixed(100.0 * s.grasp_success_rate, 1) << " %), " << s.disturbances << " disturbances, " << s.lost
          << " objects lost, " << s.second_arm_picks << " picks by the second arm";
+  line << ". Runs ended: ";
+  bool first = true;
+  for (const auto& [end, count] : s.ends) line << (first ? "" : ", ") << count << " " << end, first = false;
   line << ".";
   table.summary = line.str();
   return table;
@@ -494,6 +556,8 @@ std::string ClearTableMarkdown(const ClearReport& report) {
     md << "\n";
   }
   md << "\n" << table.summary << "\n";
+  md << "\n## Why the objects left could not be grasped (every candidate of each, at the run's end)\n\n"
+     << report.blockers.Markdown();
   return md.str();
 }
 

@@ -40,6 +40,10 @@ report::Document ClearReportBuilder::Finish(const ClearReport& clear) {
   runs.title = "Runs (Table 1 of the paper)";
   runs.columns = table.columns;
   runs.rows = table.rows;
+  report::Table& blockers = doc.tables.emplace_back();
+  blockers.title = "Why the objects left could not be grasped (each candidate's stage and first contacts)";
+  blockers.columns = clear.blockers.Columns();
+  blockers.rows = clear.blockers.Rows();
   report::Table& attempts = doc.tables.emplace_back();
   attempts.title = "Attempts (pick one in the view selector)";
   attempts.columns = {"run", "attempt", "model", "rank", "outcome", "left in the box", "selection ms", "planning ms"};

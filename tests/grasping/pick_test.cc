@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "graspdb/grasping/pick_diagnosis.h"
 #include "graspdb/io/world_file.h"
 #include "graspdb/sim/box_clearing.h"
 #include "graspdb/sim/motion_check.h"
@@ -180,8 +181,7 @@ TEST(PickTest, TheOtherArmAtItsJointsIsAnObstacle) {
   const grasping::PickResult r = grasping::Pick(request);
   EXPECT_EQ(r.status, grasping::PickStatus::kNoFeasibleGrasp) << r.message;
   // The boxes enclose every collision sphere of the arm they stand for.
-  const std::vector<primitives::OrientedBox> boxes =
-      grasping::ArmObstacles(f->robot, standard.X_WB, standard.q_start);
+  const std::vector<primitives::OrientedBox> boxes = grasping::ArmObstacles(f->robot, standard.X_WB, standard.q_start);
   std::vector<Eigen::Isometry3d> X_BL;
   f->robot.BodyPoses(standard.q_start, &X_BL);
   int outside = 0, spheres = 0;
@@ -459,7 +459,8 @@ TEST(PickTest, ObjectsPutDownOnTheTableAreObstaclesOfTheNextPicks) {
     if (a.outcome != "removed (teleport)") return;
     grasping::RobotModel arm = robot;
     arm.AttachGripper(db.artifact().gripper, a.pick->grasp.opening);
-    const Eigen::Vector3d tcp = (a.request->world.X_WB * arm.TcpPose(a.pick->segments.back().joints.back())).translation();
+    const Eigen::Vector3d tcp =
+        (a.request->world.X_WB * arm.TcpPose(a.pick->segments.back().joints.back())).translation();
     picks.push_back({a.request->world.obstacles_W.size(), a.request->world.place_W, tcp});
   };
   const sim::ClearReport report = sim::ClearBoxes(request);
@@ -486,7 +487,7 @@ TEST(PickTest, NoFeasibleGraspIsAnOutcomeWithAReason) {
   request = Request(*f);
   request.world.place_W = Eigen::Vector3d(1.6, 0.0, -0.01);
   request.options.max_seconds = 600;  // every candidate fails late; under ASan that is slow
-  request.options.max_planned = 2;     // two candidates show it (each plans the approach and lift first)
+  request.options.max_planned = 2;    // two candidates show it (each plans the approach and lift first)
   const grasping::PickResult unreachable = grasping::Pick(request);
   EXPECT_EQ(unreachable.status, grasping::PickStatus::kNoFeasibleGrasp);
   EXPECT_NE(unreachable.message.find("above the place"), std::string::npos) << unreachable.message;
@@ -495,6 +496,135 @@ TEST(PickTest, NoFeasibleGraspIsAnOutcomeWithAReason) {
   request = Request(*f);
   request.recognition = &none;
   EXPECT_EQ(grasping::Pick(request).status, grasping::PickStatus::kNoObjects);
+}
+
+// Every true object of a pile at its true pose with its own pixels: a
+// recognition that explains the whole pile.
+recognition::RecognitionResult TrueRecognition(const sim::Scan& scan) {
+  recognition::RecognitionResult all;
+  for (const sim::Scan::Truth& t : scan.truth) {
+    recognition::RecognizedObject o;
+    o.model = t.model;
+    o.X_WO = t.X_WO;
+    o.rank = 1;
+    for (size_t px = 0; px < scan.clean.label.size(); ++px)
+      if (scan.clean.label[px] == uint16_t(t.index + 1)) o.support.push_back(int(px));
+    all.objects.push_back(o);
+  }
+  return all;
+}
+
+// The diagnosis names, for every candidate of an object with no feasible
+// grasp, the stage that removed it and what its test met.
+TEST(PickDiagnosisTest, EveryRemovedCandidateHasAStageAndItsCollisionsAContact) {
+  const auto f = MakeFixture(3, 10);
+  const sim::Scan scan = sim::RenderScan(*f->scene, sim::PlacedCamera::KinectLookingDown(1.0), sim::KinectNoise(), 3);
+  const recognition::ScanCloud cloud = sim::ToScanCloud(scan);
+  const recognition::RecognitionResult all = TrueRecognition(scan);
+  grasping::PickRequest request = Request(*f);
+  request.scan = &cloud;
+  request.recognition = &all;
+  grasping::BlockerTally tally;
+  int infeasible = 0, height_map = 0, ik = 0;
+  for (size_t o = 0; o < all.objects.size(); ++o) {
+    request.only_object = o;
+    const grasping::PickResult r = grasping::Pick(request);
+    const grasping::PickDiagnosis d = grasping::DiagnosePick(request, r);
+    if (r) {
+      EXPECT_TRUE(d.objects.empty()) << "a feasible object is not diagnosed";
+      continue;
+    }
+    ++infeasible;
+    ASSERT_EQ(d.objects.size(), 1u);
+    const grasping::ObjectDiagnosis& od = d.objects[0];
+    EXPECT_EQ(od.object, o);
+    EXPECT_GE(od.best, 0);
+    size_t mine = 0;
+    for (const grasping::GraspCandidate& c : r.all_candidates) mine += c.object == o;
+    EXPECT_EQ(od.candidates.size(), mine) << "every candidate of the object is diagnosed";
+    for (const grasping::CandidateDiagnosis& c : od.candidates) {
+      const grasping::GraspCandidate& candidate = r.all_candidates[c.candidate];
+      EXPECT_EQ(candidate.object, o);
+      ASSERT_TRUE(candidate.removed_by);
+      EXPECT_EQ(c.stage, *candidate.removed_by);
+      ASSERT_FALSE(c.contacts.empty()) << grasping::StageLabel(c);
+      if (c.stage == grasping::PickStage::kHeightMap) {
+        ++height_map;
+        for (const grasping::BlockerContact& b : c.contacts) {
+          EXPECT_EQ(b.body.rfind("gripper_", 0), 0u) << "only the gripper is tested at this stage: " << b.body;
+          EXPECT_NE(b.blocker, grasping::Blocker::kNoIk);
+          EXPECT_NE(b.blocker, grasping::Blocker::kSelf);
+        }
+      }
+      if (c.stage == grasping::PickStage::kIk) ++ik;
+    }
+    tally.Add(d);
+  }
+  EXPECT_GT(infeasible, 0) << "seed 3's pile has objects without a feasible grasp";
+  EXPECT_GT(height_map, 0);
+  EXPECT_EQ(tally.models.at("all").objects, infeasible);
+  EXPECT_NE(tally.Markdown().find("height map and box"), std::string::npos) << tally.Markdown();
+}
+
+// What raised a height-map cell is told apart by the recognition: the same
+// candidate blocked by a recognised neighbour is blocked by unexplained
+// points once that neighbour is not recognised.
+TEST(PickDiagnosisTest, ANeighbourNotRecognisedBecomesUnexplainedPoints) {
+  const auto f = MakeFixture(3, 10);
+  // Every true object at its true pose with its own pixels: a recognition
+  // that explains the whole pile.
+  const sim::Scan scan = sim::RenderScan(*f->scene, sim::PlacedCamera::KinectLookingDown(1.0), sim::KinectNoise(), 3);
+  const recognition::ScanCloud cloud = sim::ToScanCloud(scan);
+  recognition::RecognitionResult all;
+  for (const sim::Scan::Truth& t : scan.truth) {
+    recognition::RecognizedObject o;
+    o.model = t.model;
+    o.X_WO = t.X_WO;
+    o.rank = 1;
+    for (size_t px = 0; px < scan.clean.label.size(); ++px)
+      if (scan.clean.label[px] == uint16_t(t.index + 1)) o.support.push_back(int(px));
+    all.objects.push_back(o);
+  }
+  grasping::PickRequest request = Request(*f);
+  request.scan = &cloud;
+  request.recognition = &all;
+  bool found = false;
+  for (size_t o = 0; o < all.objects.size() && !found; ++o) {
+    request.only_object = o;
+    const grasping::PickResult r = grasping::Pick(request);
+    if (r) continue;
+    const grasping::PickDiagnosis d = grasping::DiagnosePick(request, r);
+    ASSERT_EQ(d.objects.size(), 1u);
+    // The candidates (by their place among the object's) a neighbour blocks.
+    std::vector<size_t> by_neighbour;
+    for (size_t k = 0; k < d.objects[0].candidates.size(); ++k)
+      for (const grasping::BlockerContact& b : d.objects[0].candidates[k].contacts)
+        if (b.blocker == grasping::Blocker::kNeighbour) by_neighbour.push_back(k);
+    if (by_neighbour.empty()) continue;
+    found = true;
+    // The same object alone in the recognition: its candidates are the same
+    // (placed in the same order), and no neighbour is known any more.
+    recognition::RecognitionResult alone;
+    alone.objects = {all.objects[o]};
+    grasping::PickRequest lone = request;
+    lone.recognition = &alone;
+    lone.only_object.reset();
+    const grasping::PickResult r2 = grasping::Pick(lone);
+    ASSERT_FALSE(r2) << "the map is the same, so no grasp is feasible either";
+    const grasping::PickDiagnosis d2 = grasping::DiagnosePick(lone, r2);
+    ASSERT_EQ(d2.objects.size(), 1u);
+    ASSERT_EQ(d2.objects[0].candidates.size(), d.objects[0].candidates.size());
+    for (const grasping::CandidateDiagnosis& c : d2.objects[0].candidates)
+      for (const grasping::BlockerContact& b : c.contacts) EXPECT_NE(b.blocker, grasping::Blocker::kNeighbour);
+    for (size_t k : by_neighbour) {
+      const auto& contacts = d2.objects[0].candidates[k].contacts;
+      EXPECT_TRUE(
+          std::any_of(contacts.begin(), contacts.end(),
+                      [](const grasping::BlockerContact& b) { return b.blocker == grasping::Blocker::kUnexplained; }))
+          << "candidate " << k;
+    }
+  }
+  EXPECT_TRUE(found) << "no object of the pile is blocked by a neighbour";
 }
 
 TEST(PickTest, BadRequestsAreRejected) {

@@ -137,8 +137,8 @@ TEST(RobotModelTest, LoadsTheSharedIiwaAndPandaDescriptions) {
   // with a warning, and motions were planned through it).
   RobotModel primitive;
   std::string error;
-  EXPECT_FALSE(RobotModel::LoadUrdf(robots + "iiwa_description/urdf/iiwa14_primitive_collision.urdf", {}, &primitive,
-                                    &error));
+  EXPECT_FALSE(
+      RobotModel::LoadUrdf(robots + "iiwa_description/urdf/iiwa14_primitive_collision.urdf", {}, &primitive, &error));
   EXPECT_NE(error.find(": link 'iiwa_link_6': mesh collision geometry has not been converted; convert the robot's "
                        "collision meshes with `graspc robot ARM.urdf`"),
             std::string::npos)
@@ -342,6 +342,60 @@ TEST(CollisionWorldTest, TheHeldObjectMayLeaveItsRestButTouchNothingElse) {
   swing.LetHeldObjectLeaveItsRest(q);
   EXPECT_FALSE(swing.RobotCollides(q, false)) << "not touched as grasped";
   EXPECT_TRUE(swing.RobotCollides(q_turned, false)) << "swung into a solid it did not rest on";
+}
+
+// The diagnosis asks what a body meets: the same tests as the boolean
+// checks, so a configuration has contacts exactly when it collides, and
+// each names a body and an obstacle that really are in the scene.
+TEST(CollisionWorldTest, ContactsAreFoundExactlyWhereTheRobotCollidesAndNameWhatIsMet) {
+  RobotModel robot = Load(kOwnArm);
+  robot.AttachGripper(TestGripper(), 0.06);
+  // The box in front of the arm's base, so that many random poses reach it.
+  primitives::TransportBox box;
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+  X_WB.translation() = Eigen::Vector3d(0, -0.62, 0);
+  X_WB.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const std::vector<primitives::OrientedBox> solids = box.Solids();
+  const CollisionWorld world(&robot, X_WB, nullptr, solids, 0.005);
+  std::mt19937 rng(14);
+  int colliding = 0, free = 0;
+  for (int k = 0; k < 400; ++k) {
+    JointVector q(7);
+    for (int j = 0; j < 7; ++j) q[j] = std::uniform_real_distribution<double>(robot.lower()[j], robot.upper()[j])(rng);
+    const bool collides = world.RobotCollides(q, false);
+    const std::vector<Contact> contacts = world.RobotContacts(q, false);
+    ASSERT_EQ(collides, !contacts.empty()) << "configuration " << k;
+    (collides ? colliding : free) += 1;
+    for (const Contact& c : contacts) {
+      ASSERT_GE(c.body, 0);
+      ASSERT_LT(size_t(c.body), robot.bodies().size());
+      if (c.obstacle == Contact::Obstacle::kSolid) {
+        ASSERT_GE(c.index, 0);
+        ASSERT_LT(size_t(c.index), solids.size());
+      }
+      if (c.obstacle == Contact::Obstacle::kSelf) EXPECT_FALSE(robot.SkipPair(c.body, c.index));
+    }
+  }
+  EXPECT_GT(colliding, 20);
+  EXPECT_GT(free, 20);
+
+  // The gripper pushed 2 cm into the floor, pointing down: the fingers
+  // meet the floor (solid 0), the palm above it meets nothing.
+  Eigen::Isometry3d X_WG = Eigen::Isometry3d::Identity();
+  X_WG.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  X_WG.translation() = Eigen::Vector3d(0, 0, -0.02);
+  const std::vector<Contact> down = world.GripperContacts(X_WG, false);
+  EXPECT_TRUE(world.GripperCollides(X_WG, false));
+  bool finger_on_floor = false;
+  for (const Contact& c : down) {
+    const std::string& name = robot.bodies()[size_t(c.body)].name;
+    EXPECT_NE(name, "gripper_palm") << "the palm is above the floor";
+    if (name.rfind("gripper_finger", 0) == 0 && c.obstacle == Contact::Obstacle::kSolid && c.index == 0)
+      finger_on_floor = true;
+  }
+  EXPECT_TRUE(finger_on_floor);
+  X_WG.translation().z() = 0.5;
+  EXPECT_TRUE(world.GripperContacts(X_WG, false).empty());
 }
 
 TEST(CoverWithSpheresTest, EveryPointOfTheShapeIsCovered) {

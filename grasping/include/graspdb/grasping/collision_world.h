@@ -16,6 +16,19 @@ namespace graspdb::grasping {
 bool BoxesOverlap(const primitives::OrientedBox& a, const primitives::OrientedBox& b, double margin);
 bool SphereOverlapsBox(const Eigen::Vector3d& center, double radius, const primitives::OrientedBox& box, double margin);
 
+// What one robot body meets (CollisionWorld::GripperContacts and
+// RobotContacts, for diagnosis: the boolean tests stop at the first).
+struct Contact {
+  enum class Obstacle { kHeightMap, kSolid, kTarget, kSelf };
+  int body = -1;  // index into robot().bodies()
+  Obstacle obstacle = Obstacle::kHeightMap;
+  int index = -1;  // the solid (kSolid: into the solids given) or the other body (kSelf)
+  // The body's shape that meets it, in W: a box, or (sphere_radius > 0) a
+  // sphere of that radius about box_W's centre.
+  primitives::OrientedBox box_W;
+  double sphere_radius = 0;
+};
+
 struct CollisionCounters {
   long robot_checks = 0, gripper_checks = 0;
 };
@@ -42,18 +55,31 @@ class CollisionWorld {
   // The robot's mounted gripper alone at X_WG, jaws as attached.
   bool GripperCollides(const Eigen::Isometry3d& X_WG, bool check_target) const;
 
+  // Every body of the mounted gripper at X_WG, or of the whole arm at q,
+  // that meets something, once per body and obstacle (empty: free). The
+  // same tests as GripperCollides and RobotCollides, which stop at the first.
+  std::vector<Contact> GripperContacts(const Eigen::Isometry3d& X_WG, bool check_target) const;
+  std::vector<Contact> RobotContacts(const JointVector& q, bool allow_gripper_target) const;
+
   const RobotModel& robot() const { return *robot_; }
+  const std::vector<primitives::OrientedBox>& solids() const { return solids_W_; }
   const Eigen::Isometry3d& X_WB() const { return X_WB_; }
   double margin() const { return margin_; }
   const CollisionCounters& counters() const { return counters_; }
 
  private:
-  bool BoxHitsEnvironment(const primitives::OrientedBox& box_W, bool check_target) const;
+  // Each test returns whether the shape meets anything; with `hit` it
+  // fills what (obstacle and index) and goes on to nothing else.
+  bool BoxHitsEnvironment(const primitives::OrientedBox& box_W, bool check_target, Contact* hit = nullptr) const;
   // The held object's box: the solids it may touch are skipped, and the
   // height map too while it leaves its rest.
-  bool HeldBoxHitsEnvironment(const primitives::OrientedBox& box_W) const;
+  bool HeldBoxHitsEnvironment(const primitives::OrientedBox& box_W, Contact* hit = nullptr) const;
   std::vector<primitives::OrientedBox> HeldBoxes(const JointVector& q) const;
-  bool SphereHitsEnvironment(const Eigen::Vector3d& c_W, double r, bool check_target) const;
+  bool SphereHitsEnvironment(const Eigen::Vector3d& c_W, double r, bool check_target, Contact* hit = nullptr) const;
+  bool BoxMeetsTarget(const primitives::OrientedBox& box_W) const;
+  // The arm at q: with `contacts` null, true at the first contact; else
+  // every contact (once per body and obstacle) into it.
+  bool RobotContactsImpl(const JointVector& q, bool allow_gripper_target, std::vector<Contact>* contacts) const;
   // A lower bound on the distance from p_O to the target's surface
   // (negative inside), valid outside its grid too.
   double TargetDistanceLowerBound(const Eigen::Vector3d& p_O) const;

@@ -25,6 +25,10 @@ struct HeightMapOptions {
   double quantum = 0.001;      // heights are rounded up to a multiple of this (m)
   // An unknown cell takes the highest obstacle within this many cells of it.
   int unknown_neighbourhood = 2;
+  // false: a cell no point fell in stays free, so the map holds only what
+  // was measured (the pick diagnosis tells measured obstacles from unseen
+  // space with it). Never for planning.
+  bool fill_unknown = true;
 
   [[nodiscard]] bool IsValid(std::string* error) const;
 };

@@ -147,6 +147,9 @@ struct PickRequest {
   // this and not in the future (beyond 1 s of clock skew), or the pick is
   // refused (kInvalidRequest): the pile may have changed since.
   std::optional<double> max_scan_age;
+  // When set: pick only this recognised object (an index into the
+  // recognition's objects); the others stay in the scene as neighbours.
+  std::optional<std::size_t> only_object;
   std::function<void(const std::string&)> log;
 };
 
@@ -168,6 +171,7 @@ struct GraspCandidate {
   double retreat = 0;  // m backed off along the approach from the stored grasp
   int object_rank = 0;
   std::optional<PickStage> removed_by;  // the stage that removed it; empty while it survives
+  std::string failure;                  // why planning removed it (kPlanning only)
 };
 
 // What each stage removed. Objects are evaluated lazily in rank order, so
@@ -232,6 +236,24 @@ PickResult Pick(const PickRequest& request);
 HeightMap TargetHeightMap(const std::vector<Eigen::Vector3f>& points_W, const recognition::RecognizedObject& object,
                           const recognition::Database& database, const PickWorld& world, const PickOptions& options,
                           std::vector<char>* own_scratch);
+
+// Marks in `own` (one per point) the points that are `object`'s (its
+// support and every point within options.own_point_distance of its placed
+// surface) and the box's (within options.box_point_distance of its solids):
+// what TargetHeightMap leaves out.
+void MarkOwnPoints(const std::vector<Eigen::Vector3f>& points_W, const recognition::RecognizedObject& object,
+                   const recognition::Database& database, const PickWorld& world, const PickOptions& options,
+                   std::vector<char>* own);
+
+// The world one arm of the request plans in (0: the world's arm, 1: its
+// second arm): that arm's base, start and place, the other arm at its
+// start as an obstacle.
+PickWorld ArmWorld(const PickRequest& request, int arm);
+
+// The waypoint over the box (TCP pointing straight down at over_box_height
+// above the floor's centre), collision-free, solved from the start.
+std::optional<JointVector> SolveOverBox(const CollisionWorld& check, const PickWorld& world,
+                                        const PickOptions& options);
 
 // The scan's points in W (NaN stays NaN), into `points_W`.
 void WorldPoints(const recognition::ScanCloud& scan, std::vector<Eigen::Vector3f>* points_W);

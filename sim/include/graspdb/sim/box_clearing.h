@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "graspdb/grasping/pick.h"
+#include "graspdb/grasping/pick_diagnosis.h"
 #include "graspdb/schema/file_format.h"
 #include "graspdb/sim/pick_execution.h"
 #include "graspdb/sim/scene.h"
@@ -90,13 +91,30 @@ struct ClearRun {
   int disturbances = 0;          // neighbours moved more than 2 cm, over all executions
   int lost = 0;                  // objects that left the box without being carried out (dropped, knocked out)
   std::string stop_reason;       // empty when cleared
+  // How the run ended (kRunEndNames): the box empty; objects left of which
+  // the last scan recognised none; objects left, recognised, none with a
+  // feasible grasp; or another stop (attempts used up, a timeout).
+  std::string end;
+  int left_recognised = 0, left_unrecognised = 0;  // objects left, by whether the last scan found them
+  // Of the last pick, when it found no feasible grasp: per object left,
+  // "model: the best candidate's first blocker" (pick_diagnosis.h), and
+  // the blocker rows of all its candidates.
+  std::vector<std::string> left;
+  std::map<std::string, int> blockers;
 };
+
+inline constexpr const char* kRunEndBoxEmpty = "box empty";
+inline constexpr const char* kRunEndNoneRecognised = "objects left, none recognised";
+inline constexpr const char* kRunEndNoneGraspable = "objects left, recognised, none graspable";
+inline constexpr const char* kRunEndOther = "objects left, stopped";
 
 struct ClearReport {
   std::vector<ClearRun> runs;
   std::string objects;  // as given
   std::string execute = "physics";
   std::string errors;  // the injected errors, or empty
+  // Why the objects left at the runs' ends could not be grasped.
+  grasping::BlockerTally blockers;
 };
 
 // Throws SimError on bad requests (no robot, unknown models, no database).
@@ -112,7 +130,9 @@ struct ClearTable {
 };
 ClearTable MakeClearTable(const ClearReport& report);
 
-inline const schema::FileFormat kClearTableFormat{"clear_table", 1, 0};
+// 1.1: runs carry "end", "left_recognised", "left_unrecognised", "left",
+// "blockers"; the summary "ends".
+inline const schema::FileFormat kClearTableFormat{"clear_table", 1, 1};
 
 // The Table-1-style table, and the JSON of every run with a summary
 // (table.json: "format", "objects", "execute", "errors", "runs", "summary";
