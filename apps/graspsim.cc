@@ -121,11 +121,13 @@ int Scene(const SceneArgs& a) {
 struct ClearArgs {
   std::string objects, out, catalog, robot, world, planner = "lbkpiece", keep_failures, execute = "physics";
   std::string joint_limits, collision;  // beside the robot's URDF unless given
+  std::string neighbours = "exact";
   std::string object_error, camera_error, report, log;
   std::vector<std::string> dbs;
   int runs = 10;
   uint64_t seed = 3;
   double finger_force = 40.0;
+  double place_radius = 0.6;
   bool quiet = false;
 };
 
@@ -153,6 +155,14 @@ void AddClear(CLI::App* app, ClearArgs* a) {
   c->add_option("--planner", a->planner, "OMPL planner of the joint-space segments")
       ->check(apps::OneOf(grasping::kPlannerKindNames));
   c->add_option("--catalog", a->catalog, "the catalogue of models (default: the shipped one)");
+  c->add_option("--neighbours", a->neighbours,
+                "recognised neighbours of the target as exact obstacles (their artifacts' shapes), or as height-map "
+                "columns of their points (before issue 14)")
+      ->check(CLI::IsMember({"exact", "columns"}));
+  c->add_option("--place-radius", a->place_radius,
+                "put objects down at the free spot nearest the world's place within this radius (m; what is put "
+                "down stays)")
+      ->check(apps::NumberIn(0.0, 2.0, "m"));
   c->add_option("--keep-failures", a->keep_failures, "write the scan of each run's last, failed pick to DIR/run_N/");
   c->add_option("--execute", a->execute, "execute picks in physics, or remove the picked object by fiat")
       ->check(apps::OneOf(graspdb::sim::kExecuteModeNames));
@@ -196,6 +206,8 @@ int Clear(const ClearArgs& a) {
   if (!a.camera_error.empty()) request.camera_pose_error = ParsePoseError("--camera-error", a.camera_error);
   request.objects = graspdb::sim::ParseObjectList(a.objects);
   graspdb::EnumFromName(grasping::kPlannerKindNames, a.planner, &request.pick.planning.planner);
+  request.pick.exact_neighbours = a.neighbours == "exact";
+  request.place_search_radius = a.place_radius;
   grasping::RobotModel robot;
   std::string error;
   const std::string robot_path = a.robot.empty() ? Shipped("models/robots/iiwa14_graspdb.urdf", "--robot") : a.robot;

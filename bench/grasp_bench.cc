@@ -159,12 +159,12 @@ int main(int argc, char** argv) {
     const recognition::Database& db = *db_ptrs[object.database];
     std::vector<Eigen::Vector3f> points;
     grasping::WorldPoints(scene.cloud, &points);
-    std::vector<char> own;
-    const grasping::HeightMap map = grasping::TargetHeightMap(points, object, db, world, pr.options, &own);
+    grasping::PickWorkspace workspace;
+    const grasping::TargetScene target = grasping::BuildTargetScene(points, pr, size_t(pick.object), world, &workspace);
     grasping::RobotModel robot = arm;
     const Gripper& g = db.artifact().gripper;
     robot.AttachGripper(g, pick.grasp.opening);
-    grasping::CollisionWorld check(&robot, world.X_WB, &map, world.box.Solids(), pr.options.collision_margin);
+    grasping::CollisionWorld check = target.World(&robot, world, pr.options.collision_margin);
     check.SetTarget(db.artifact().distance_grid, object.X_WO);
     const std::vector<std::pair<grasping::JointVector, grasping::JointVector>> queries = {
         {world.q_start, pick.q_over}, {pick.q_over, pick.q_pregrasp}, {world.q_start, pick.q_pregrasp}};

@@ -62,8 +62,10 @@ sim::SceneRequest SceneFor(Setup& s, std::vector<std::pair<std::string, int>> ob
 
 // Coverage on `piles` piles of each kind: every present object at its true
 // pose, its own pixels as support, picked alone.
-void Coverage(Setup& s, int piles) {
-  std::printf("\nCoverage: settled objects (true poses) with at least one feasible grasp\n");
+void Coverage(Setup& s, int piles, bool exact_neighbours) {
+  std::printf("\nCoverage: settled objects (true poses) with at least one feasible grasp; neighbours %s\n",
+              exact_neighbours ? "exact (their artifacts' shapes; PickOptions::exact_neighbours, the default)"
+                               : "as height-map columns of their points (exact_neighbours = false, before issue 14)");
   std::printf("%-28s %8s %9s %9s\n", "piles", "objects", "feasible", "share");
   const std::vector<std::pair<std::string, std::vector<std::pair<std::string, int>>>> kinds = {
       {"10 pipe tees", {{"pipe_tee", 10}}},
@@ -100,6 +102,7 @@ void Coverage(Setup& s, int piles) {
         request.only_object = i;
         request.robot = &s.robot;
         request.world = grasping::DefaultPickWorld(s.robot.dof());
+        request.options.exact_neighbours = exact_neighbours;
         const grasping::PickResult pick = grasping::Pick(request);
         const bool ok = bool(pick);
         if (!ok) blockers.Add(grasping::DiagnosePick(request, pick));
@@ -207,6 +210,8 @@ int main(int argc, char** argv) {
     s.dbs.push_back(std::move(db));
   }
   if (singles > 0) SingleObject(s, singles);
-  Coverage(s, piles);
+  // Before and after in the same run: the neighbours as map columns, then exact.
+  Coverage(s, piles, false);
+  Coverage(s, piles, true);
   return 0;
 }

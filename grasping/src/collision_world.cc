@@ -83,8 +83,11 @@ CollisionWorld::CollisionWorld(const RobotModel* robot, const Eigen::Isometry3d&
 
 void CollisionWorld::SetTarget(const DistanceGridView& grid, const Eigen::Isometry3d& X_WO) {
   has_target_ = grid.values != nullptr && grid.dims.minCoeff() > 0;
-  target_grid_ = grid;
-  X_OW_ = X_WO.inverse();
+  target_ = {grid, X_WO.inverse()};
+}
+
+void CollisionWorld::AddNeighbour(const DistanceGridView& grid, const Eigen::Isometry3d& X_WO) {
+  if (grid.values != nullptr && grid.dims.minCoeff() > 0) neighbours_.push_back({grid, X_WO.inverse()});
 }
 
 std::vector<OrientedBox> CollisionWorld::HeldBoxes(const JointVector& q) const {
@@ -123,6 +126,10 @@ bool CollisionWorld::HeldBoxHitsEnvironment(const OrientedBox& box_W, Contact* h
   for (size_t k = 0; k < solids_W_.size(); ++k)
     if (!(held_leaves_rest_ && held_rests_on_[k]) && BoxesOverlap(box_W, solids_W_[k], margin_))
       return Hit(hit, Contact::Obstacle::kSolid, int(k));
+  // The recognised neighbours are the pile, which it may brush leaving it.
+  if (!held_leaves_rest_)
+    for (size_t k = 0; k < neighbours_.size(); ++k)
+      if (BoxMeetsGrid(neighbours_[k], box_W, margin_)) return Hit(hit, Contact::Obstacle::kNeighbour, int(k));
   return false;
 }
 
@@ -131,19 +138,22 @@ bool CollisionWorld::SphereHitsEnvironment(const Eigen::Vector3d& c_W, double r,
   if (map_ && map_->CollidesSphere(c_W, r, margin_)) return Hit(hit, Contact::Obstacle::kHeightMap);
   for (size_t k = 0; k < solids_W_.size(); ++k)
     if (SphereOverlapsBox(c_W, r, solids_W_[k], margin_)) return Hit(hit, Contact::Obstacle::kSolid, int(k));
-  if (check_target && has_target_ && TargetDistanceLowerBound(X_OW_ * c_W) < r + margin_)
+  for (size_t k = 0; k < neighbours_.size(); ++k)
+    if (DistanceLowerBound(neighbours_[k], c_W) < r + margin_) return Hit(hit, Contact::Obstacle::kNeighbour, int(k));
+  if (check_target && has_target_ && DistanceLowerBound(target_, c_W) < r + margin_)
     return Hit(hit, Contact::Obstacle::kTarget);
   return false;
 }
 
-double CollisionWorld::TargetDistanceLowerBound(const Eigen::Vector3d& p_O) const {
+double DistanceLowerBound(const PlacedGrid& placed, const Eigen::Vector3d& p_W) {
   // Inside the grid: its interpolated distance. Outside it, with b the
   // nearest point of the grid's box: the object lies inside the box, behind
   // the face through b, so for every object point o, |p - o|^2 >=
   // |p - b|^2 + |b - o|^2, and the distance is at least
   // sqrt(|p - b|^2 + d(b)^2). (The grid's own extrapolation, d(b) + |p - b|,
   // is an upper bound, not a lower one.)
-  const DistanceGridView& g = target_grid_;
+  const DistanceGridView& g = placed.grid;
+  const Eigen::Vector3d p_O = placed.X_OW * p_W;
   const Eigen::Vector3d lo = g.origin, hi = g.origin + g.voxel * (g.dims - Eigen::Vector3i::Ones()).cast<double>();
   const Eigen::Vector3d b = p_O.cwiseMax(lo).cwiseMin(hi);
   const double outside = (p_O - b).norm();
@@ -152,23 +162,18 @@ double CollisionWorld::TargetDistanceLowerBound(const Eigen::Vector3d& p_O) cons
   return border >= 0 ? std::hypot(outside, border) : outside;
 }
 
-bool CollisionWorld::BoxHitsEnvironment(const OrientedBox& box_W, bool check_target, Contact* hit) const {
-  if (map_ && map_->Collides(box_W, margin_)) return Hit(hit, Contact::Obstacle::kHeightMap);
-  for (size_t k = 0; k < solids_W_.size(); ++k)
-    if (BoxesOverlap(box_W, solids_W_[k], margin_)) return Hit(hit, Contact::Obstacle::kSolid, int(k));
-  if (check_target && has_target_ && BoxMeetsTarget(box_W)) return Hit(hit, Contact::Obstacle::kTarget);
-  return false;
-}
-
-bool CollisionWorld::BoxMeetsTarget(const OrientedBox& box_W) const {
+bool BoxMeetsGrid(const PlacedGrid& placed, const OrientedBox& box_W, double margin) {
   // The grid's distance is a lower bound outside it, so a box whose centre
-  // is farther than its half diagonal cannot touch the target.
-  const Eigen::Vector3d c_O = X_OW_ * box_W.X_WB.translation();
-  if (TargetDistanceLowerBound(c_O) > box_W.half_extents.norm() + margin_) return false;
+  // is farther than its half diagonal cannot touch the object.
+  if (DistanceLowerBound(placed, box_W.X_WB.translation()) > box_W.half_extents.norm() + margin) return false;
+  // An object swallowed whole (its grid's centre inside the box) meets it.
+  const DistanceGridView& g = placed.grid;
+  const Eigen::Vector3d centre_O = g.origin + 0.5 * g.voxel * (g.dims - Eigen::Vector3i::Ones()).cast<double>();
+  const Eigen::Vector3d centre_B = (placed.X_OW * box_W.X_WB).inverse() * centre_O;
+  if ((centre_B.cwiseAbs() - box_W.half_extents).maxCoeff() <= 0 && g.SignedDistance(centre_O) < 0) return true;
   // Otherwise sample the box's faces at most 5 mm apart; a face point is
   // then within half a sample diagonal of a sample, which the test adds.
   const double spacing = 0.005, slack = 0.5 * std::sqrt(2.0) * spacing;
-  const Eigen::Isometry3d X_OB = X_OW_ * box_W.X_WB;
   const Eigen::Vector3d& h = box_W.half_extents;
   for (int axis = 0; axis < 3; ++axis) {
     const int u = (axis + 1) % 3, v = (axis + 2) % 3;
@@ -181,9 +186,19 @@ bool CollisionWorld::BoxMeetsTarget(const OrientedBox& box_W) const {
           p[axis] = side * h[axis];
           p[u] = -h[u] + 2 * h[u] * i / nu;
           p[v] = -h[v] + 2 * h[v] * j / nv;
-          if (TargetDistanceLowerBound(X_OB * p) < margin_ + slack) return true;
+          if (DistanceLowerBound(placed, box_W.X_WB * p) < margin + slack) return true;
         }
   }
+  return false;
+}
+
+bool CollisionWorld::BoxHitsEnvironment(const OrientedBox& box_W, bool check_target, Contact* hit) const {
+  if (map_ && map_->Collides(box_W, margin_)) return Hit(hit, Contact::Obstacle::kHeightMap);
+  for (size_t k = 0; k < solids_W_.size(); ++k)
+    if (BoxesOverlap(box_W, solids_W_[k], margin_)) return Hit(hit, Contact::Obstacle::kSolid, int(k));
+  for (size_t k = 0; k < neighbours_.size(); ++k)
+    if (BoxMeetsGrid(neighbours_[k], box_W, margin_)) return Hit(hit, Contact::Obstacle::kNeighbour, int(k));
+  if (check_target && has_target_ && BoxMeetsGrid(target_, box_W, margin_)) return Hit(hit, Contact::Obstacle::kTarget);
   return false;
 }
 

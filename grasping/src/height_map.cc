@@ -47,7 +47,7 @@ HeightMap HeightMap::Build(const std::vector<Eigen::Vector3f>& obstacle_points_W
 
 HeightMap HeightMap::Build(const std::vector<Eigen::Vector3f>& points_W, const std::vector<char>& is_target,
                            const Eigen::Vector2d& centre_W, const Eigen::AlignedBox2d& include_xy,
-                           const HeightMapOptions& options) {
+                           const HeightMapOptions& options, const std::vector<float>* bottoms_W) {
   HeightMap map;
   map.options_ = options;
   map.centre_ = centre_W;
@@ -81,25 +81,37 @@ HeightMap HeightMap::Build(const std::vector<Eigen::Vector3f>& points_W, const s
   std::vector<Eigen::Vector2d> origins(options.levels);
   std::vector<double> inverse_width(options.levels);
   for (int l = 0; l < options.levels; ++l) origins[l] = map.Origin(l), inverse_width[l] = 1.0 / map.CellWidth(l);
+  // A cell's occupied band begins at the lowest of its points' bottoms
+  // (-inf, the floor, for a point without one).
+  map.bottoms_.assign(map.heights_.size(), kUnknown);
+  auto lower_bottom = [](float& b, float bottom) { b = std::isnan(b) ? bottom : std::min(b, bottom); };
   for (size_t p = 0; p < points_W.size(); ++p) {
     const Eigen::Vector3f& point = points_W[p];
     if (!point.allFinite()) continue;
-    const float value = p < is_target.size() && is_target[p] ? kKnownFree : point.z();
+    const bool known_free = p < is_target.size() && is_target[p];
+    const float value = known_free ? kKnownFree : point.z();
+    const float bottom = bottoms_W && p < bottoms_W->size() && std::isfinite((*bottoms_W)[p]) ? (*bottoms_W)[p] : kFree;
     const Eigen::Vector2d xy = point.head<2>().cast<double>();
     for (int l = 0; l < options.levels; ++l) {
       const Eigen::Vector2d local = (xy - origins[l]) * inverse_width[l];
       if (!(local.x() >= 0 && local.y() >= 0 && local.x() < M && local.y() < M)) continue;
-      float& h = map.heights_[map.Index(l, int(local.x()), int(local.y()))];
+      const size_t index = map.Index(l, int(local.x()), int(local.y()));
+      float& h = map.heights_[index];
       if (h == kFree) continue;  // not mapped here; perhaps in a coarser grid
       merge(h, value);
+      if (!known_free) lower_bottom(map.bottoms_[index], bottom);
       break;
     }
   }
   for (int l = 0; l + 1 < options.levels; ++l)
     for (int j = 0; j < M; ++j)
       for (int i = 0; i < M; ++i) {
-        float& parent = map.heights_[map.Index(l + 1, M / 4 + i / 2, M / 4 + j / 2)];
-        if (parent != kFree) merge(parent, map.heights_[map.Index(l, i, j)]);
+        const size_t parent_index = map.Index(l + 1, M / 4 + i / 2, M / 4 + j / 2);
+        float& parent = map.heights_[parent_index];
+        if (parent == kFree) continue;
+        merge(parent, map.heights_[map.Index(l, i, j)]);
+        const float child_bottom = map.bottoms_[map.Index(l, i, j)];
+        if (!std::isnan(child_bottom)) lower_bottom(map.bottoms_[parent_index], child_bottom);
       }
   double highest = kFree;
   for (float h : map.heights_)
@@ -128,6 +140,7 @@ HeightMap HeightMap::Build(const std::vector<Eigen::Vector3f>& points_W, const s
             if (n == kKnownFree) known_around = true;
             if (std::isfinite(n) && n != kKnownFree) around = std::max(around, double(n)), known_around = true;
           }
+        map.bottoms_[map.Index(l, i, j)] = kFree;  // unseen: to the floor
         if (std::isfinite(around))
           h = float(around);
         else if (known_around)
@@ -143,6 +156,14 @@ HeightMap HeightMap::Build(const std::vector<Eigen::Vector3f>& points_W, const s
       // Rounded up, so a cell never claims to be lower than what was measured
       // (with slack for the float's own rounding).
       h = float(std::ceil(double(h) / q - 1e-4) * q);
+  }
+  // Cells filled as unseen, and every cell without a band, reach the floor.
+  for (size_t i = 0; i < map.bottoms_.size(); ++i) {
+    float& b = map.bottoms_[i];
+    if (std::isnan(b) || map.heights_[i] == kFree)
+      b = kFree;
+    else if (std::isfinite(b))
+      b = float(std::floor(double(b) / q + 1e-4) * q);  // rounded down: never higher than measured
   }
   map.max_height_ = kFree;
   for (float h : map.heights_) map.max_height_ = std::max(map.max_height_, double(h));
@@ -180,7 +201,8 @@ bool HeightMap::AnyCell(const Eigen::AlignedBox2d& region, F&& f) const {
         const float h = heights_[Index(l, i, j)];
         if (h == kFree) continue;
         const Eigen::Vector2d cell_min = origin + w * Eigen::Vector2d(i, j);
-        if (f(l, h, Eigen::AlignedBox2d(cell_min, cell_min + Eigen::Vector2d::Constant(w)))) return true;
+        if (f(l, h, bottoms_[Index(l, i, j)], Eigen::AlignedBox2d(cell_min, cell_min + Eigen::Vector2d::Constant(w))))
+          return true;
       }
     // Stop once the region lies inside this grid's covered part.
     if (lo.minCoeff() >= 0 && hi.maxCoeff() < M) break;
@@ -197,7 +219,7 @@ bool HeightMap::Collides(const OrientedBox& box_W, double margin) const {
   const Eigen::Vector2d grow = Eigen::Vector2d::Constant(coarsest_growth);
   const Eigen::AlignedBox2d region(c.head<2>() - reach.head<2>() - grow, c.head<2>() + reach.head<2>() + grow);
   const Eigen::Vector3d d = R.transpose().col(2);  // the vertical in the box frame
-  return AnyCell(region, [&](int level, float h, const Eigen::AlignedBox2d& cell) {
+  return AnyCell(region, [&](int level, float h, float bottom, const Eigen::AlignedBox2d& cell) {
     const double e = margin + 0.5 * std::sqrt(2.0) * CellWidth(level);
     const Eigen::Vector2d centre = cell.center();
     const Eigen::Vector3d a = R.transpose() * (Eigen::Vector3d(centre.x(), centre.y(), 0.0) - c);
@@ -214,7 +236,9 @@ bool HeightMap::Collides(const OrientedBox& box_W, double margin) const {
       t_hi = std::min(t_hi, t1);
       if (t_lo > t_hi) return false;
     }
-    return double(h) >= t_lo;  // the column's lowest box point is at or below the cell's top
+    // The box's part over the cell, [t_lo, t_hi], meets the cell's occupied
+    // band [bottom, top] (grown by e).
+    return double(h) >= t_lo && double(bottom) - e <= t_hi;
   });
 }
 
@@ -223,10 +247,11 @@ bool HeightMap::CollidesSphere(const Eigen::Vector3d& center_W, double radius, d
   if (center_W.z() - r > max_height_) return false;
   const Eigen::AlignedBox2d region(center_W.head<2>() - Eigen::Vector2d::Constant(r),
                                    center_W.head<2>() + Eigen::Vector2d::Constant(r));
-  return AnyCell(region, [&](int, float h, const Eigen::AlignedBox2d& cell) {
+  return AnyCell(region, [&](int, float h, float bottom, const Eigen::AlignedBox2d& cell) {
     const double d2 = cell.squaredExteriorDistance(Eigen::Vector2d(center_W.head<2>()));
     if (d2 > r * r) return false;
-    return double(h) >= center_W.z() - std::sqrt(r * r - d2);
+    const double half_chord = std::sqrt(r * r - d2);
+    return double(h) >= center_W.z() - half_chord && double(bottom) <= center_W.z() + half_chord;
   });
 }
 

@@ -108,10 +108,10 @@ std::vector<JointVector> Joined(std::vector<JointVector> a, const std::vector<Jo
 // first back out along the approach (the way it came in) to the pre-grasp,
 // then up, by the same total rise. Sets X_WLift to where the TCP ends.
 bool PlanLift(const RobotModel& lifting, const GraspCandidate& c, const JointVector& q_grasp, double rise,
-              const HeightMap& map, const PickWorld& world, const PickOptions& options, CarryOutcome* out,
+              const TargetScene& scene, const PickWorld& world, const PickOptions& options, CarryOutcome* out,
               Eigen::Isometry3d* X_WLift) {
   const Eigen::Isometry3d X_BW = world.X_WB.inverse();
-  CollisionWorld lift_world(&lifting, world.X_WB, &map, world.Solids(), options.collision_margin);
+  CollisionWorld lift_world = scene.World(&lifting, world, options.collision_margin);
   lift_world.LetHeldObjectLeaveItsRest(q_grasp);
   ReachPlanner planner(&lift_world, options.planning);
   *X_WLift = Eigen::Translation3d(0, 0, rise) * c.X_WG;
@@ -136,10 +136,10 @@ bool PlanLift(const RobotModel& lifting, const GraspCandidate& c, const JointVec
 // onto the table, the object's box riding in the jaws; several turns about
 // the vertical are tried (PickOptions::place_turns).
 bool PlanRetreat(const RobotModel& carrying, const HeldObject& held, const GraspCandidate& c,
-                 const Eigen::Isometry3d& X_WLift, const HeightMap& map, const PickWorld& world,
+                 const Eigen::Isometry3d& X_WLift, const TargetScene& scene, const PickWorld& world,
                  const PickOptions& options, Clock::time_point deadline, CarryOutcome* out) {
   const Eigen::Isometry3d X_BW = world.X_WB.inverse();
-  const CollisionWorld carry_world(&carrying, world.X_WB, &map, world.Solids(), options.collision_margin);
+  const CollisionWorld carry_world = scene.World(&carrying, world, options.collision_margin);
   if (carry_world.RobotCollides(out->q_lift, false)) return out->message = "the lifted object touches something", false;
   Eigen::Isometry3d X_WPlace = X_WLift;
   // The box's lowest corner place_clearance above the table, beyond the margin.
@@ -185,21 +185,23 @@ bool PlanRetreat(const RobotModel& carrying, const HeldObject& held, const Grasp
 // lowest point clears the rim and the pile, then carried to the place.
 CarryOutcome PlanCarry(const RobotModel& arm, const Gripper& gripper, const GraspCandidate& c,
                        const RecognizedObject& object, const schema::ArtifactView& model, const JointVector& q_grasp,
-                       const HeightMap& map, const PickWorld& world, const PickOptions& options,
+                       const TargetScene& scene, const PickWorld& world, const PickOptions& options,
                        Clock::time_point deadline) {
   CarryOutcome out;
   const HeldObject held = DescribeHeld(model, object.X_WO, c.X_WG, options.collision_margin);
-  const double top = std::max(world.box.wall_height, map.max_height());
+  // The pile's top: the map, and the neighbours' tops (their points went
+  // into the map lowered).
+  const double top = std::max({world.box.wall_height, scene.map.max_height(), scene.neighbours_top});
   const double rise = std::max(options.lift_height, top + options.carry_clearance - held.lowest_z_W);
   // From the grasp on the object rides in the jaws: its box is a body of
   // the robot in the lift (leaving its rest) and in the carry.
   RobotModel carrying = arm;
   carrying.AttachGripper(gripper, c.width, {held.box_G});
   Eigen::Isometry3d X_WLift;
-  if (!PlanLift(carrying, c, q_grasp, rise, map, world, options, &out, &X_WLift)) return out;
+  if (!PlanLift(carrying, c, q_grasp, rise, scene, world, options, &out, &X_WLift)) return out;
   out.q_lift = out.lift.joints.back();
   out.failed = Segment::kRetreat;
-  if (!PlanRetreat(carrying, held, c, X_WLift, map, world, options, deadline, &out)) return out;
+  if (!PlanRetreat(carrying, held, c, X_WLift, scene, world, options, deadline, &out)) return out;
   out.ok = true;
   return out;
 }
@@ -385,6 +387,80 @@ HeightMap TargetHeightMap(const std::vector<Eigen::Vector3f>& points_W, const Re
                           options.height_map);
 }
 
+CollisionWorld TargetScene::World(const RobotModel* robot, const PickWorld& world, double margin) const {
+  CollisionWorld check(robot, world.X_WB, &map, world.Solids(), margin);
+  check.AddNeighbours(neighbours);
+  return check;
+}
+
+namespace {
+
+// The smallest bounding-box extent of the thinnest loaded model (m): no
+// object of the catalogue hides in a gap thinner than this.
+double ThinnestModel(const std::vector<const recognition::Database*>& databases) {
+  double thinnest = std::numeric_limits<double>::infinity();
+  for (const recognition::Database* db : databases) {
+    if (!db) continue;
+    Eigen::AlignedBox3d bounds;
+    const auto& surface = db->artifact().surface;
+    for (size_t i = 0; i < surface.size(); ++i) bounds.extend(surface[i].position.cast<double>());
+    if (!bounds.isEmpty()) thinnest = std::min(thinnest, bounds.sizes().minCoeff());
+  }
+  return std::isfinite(thinnest) ? thinnest : 0.0;
+}
+
+}  // namespace
+
+TargetScene BuildTargetScene(const std::vector<Eigen::Vector3f>& points_W, const PickRequest& request, size_t target,
+                             const PickWorld& world, PickWorkspace* workspace) {
+  const PickOptions& options = request.options;
+  const std::vector<RecognizedObject>& objects = request.recognition->objects;
+  const RecognizedObject& object = objects[target];
+  TargetScene scene;
+  std::vector<char>& own = workspace->own;
+  MarkOwnPoints(points_W, object, *request.databases[object.database], world, options, &own);
+  if (!options.exact_neighbours) {
+    scene.map =
+        HeightMap::Build(points_W, own, object.X_WO.translation().head<2>(), world.box.InnerXY(), options.height_map);
+    return scene;
+  }
+  // Each neighbour's points (within the margin of its surface: the gripper
+  // never comes closer to it than that) are the neighbour, which is exact;
+  // in the map each occupies only the unseen space behind the neighbour's
+  // body: from where its column leaves the body downwards, shadow_depth
+  // deep. Every other point's column reaches the floor.
+  scene.shadow_depth = ThinnestModel(request.databases);
+  std::vector<Eigen::Vector3f>& mapped = workspace->mapped_W;
+  std::vector<float>& bottoms = workspace->bottoms_W;
+  mapped = points_W;
+  bottoms.assign(points_W.size(), HeightMap::kFree);
+  for (size_t n = 0; n < objects.size(); ++n) {
+    if (n == target) continue;
+    const DistanceGridView& grid = request.databases[objects[n].database]->artifact().distance_grid;
+    if (!grid.values || grid.dims.minCoeff() <= 0) continue;
+    const PlacedGrid placed{grid, objects[n].X_WO.inverse()};
+    scene.neighbours.push_back(placed);
+    const Eigen::Vector3d pad = Eigen::Vector3d::Constant(options.collision_margin);
+    const Eigen::AlignedBox3d near_grid(
+        grid.origin - pad, grid.origin + grid.voxel * (grid.dims - Eigen::Vector3i::Ones()).cast<double>() + pad);
+    const double depth_limit = grid.voxel * grid.dims.cast<double>().norm();  // no body is thicker than its grid
+    for (size_t i = 0; i < points_W.size(); ++i) {
+      if (own[i] || !points_W[i].allFinite() || std::isfinite(bottoms[i])) continue;
+      const Eigen::Vector3d p_W = points_W[i].cast<double>();
+      if (!near_grid.contains(placed.X_OW * p_W) || !(DistanceLowerBound(placed, p_W) < options.collision_margin))
+        continue;
+      // Down through the body, half a voxel at a time, to its underside.
+      Eigen::Vector3d under = p_W - Eigen::Vector3d(0, 0, 0.5 * grid.voxel);
+      while (DistanceLowerBound(placed, under) <= 0 && p_W.z() - under.z() < depth_limit) under.z() -= 0.5 * grid.voxel;
+      mapped[i].z() = float(under.z());
+      bottoms[i] = float(under.z() - scene.shadow_depth);
+    }
+  }
+  scene.map = HeightMap::Build(mapped, own, object.X_WO.translation().head<2>(), world.box.InnerXY(),
+                               options.height_map, &bottoms);
+  return scene;
+}
+
 namespace {
 
 // `result` with a failure status and message, its total time since `start`.
@@ -457,13 +533,11 @@ class ArmScene {
   const schema::ArtifactView& model(size_t o) const { return request_.databases[object(o).database]->artifact(); }
   bool pruned(size_t o) const { return pruned_[o]; }
 
-  // The height map of everything but object o (built on first use).
-  const HeightMap& MapFor(size_t o) {
-    auto it = maps_.find(o);
-    if (it != maps_.end()) return it->second;
-    HeightMap map = TargetHeightMap(workspace_.points_W, object(o), *request_.databases[object(o).database], world_,
-                                    request_.options, &workspace_.own);
-    return maps_.emplace(o, std::move(map)).first->second;
+  // The scene of everything but object o (built on first use).
+  const TargetScene& SceneFor(size_t o) {
+    auto it = scenes_.find(o);
+    if (it != scenes_.end()) return it->second;
+    return scenes_.emplace(o, BuildTargetScene(workspace_.points_W, request_, o, world_, &workspace_)).first->second;
   }
 
   // The arm with object o's gripper open to `opening`.
@@ -497,7 +571,7 @@ class ArmScene {
   // free at grasp and pre-grasp; false if none is.
   bool FitGripper(GraspCandidate* c) {
     const PickOptions& options = request_.options;
-    const HeightMap& map = MapFor(c->object);
+    const TargetScene& scene = SceneFor(c->object);
     const Gripper& gripper = model(c->object).gripper;
     // The jaws open as wide as the clutter allows: a pose error of more
     // than the clearance (5 mm a side) would put a fingertip on the
@@ -512,7 +586,7 @@ class ArmScene {
     const double max_retreat =
         std::max(0.0, std::min(options.max_grasp_retreat, 0.5 * gripper.pad_length - options.pad_contact_margin));
     for (const double opening : openings) {
-      const CollisionWorld check(&ArmAt(c->object, opening), world_.X_WB, &map, solids_, options.collision_margin);
+      const CollisionWorld check = scene.World(&ArmAt(c->object, opening), world_, options.collision_margin);
       for (double retreat = 0.0; retreat <= max_retreat + 1e-9; retreat += options.grasp_retreat_step) {
         const Eigen::Isometry3d X_WG = c->X_WG * Eigen::Translation3d(0, 0, -retreat);
         const Eigen::Isometry3d X_WPre = c->X_WPre * Eigen::Translation3d(0, 0, -retreat);
@@ -532,7 +606,7 @@ class ArmScene {
   const PickWorld& world_;
   PickWorkspace& workspace_;
   std::vector<OrientedBox> solids_;
-  std::map<size_t, HeightMap> maps_;
+  std::map<size_t, TargetScene> scenes_;
   std::map<std::pair<size_t, double>, std::unique_ptr<RobotModel>> robots_;
   std::vector<char> pruned_;
 };
@@ -683,8 +757,8 @@ PickResult PickWithArm(const PickRequest& request, const PickWorld& world) {
     }
     const RecognizedObject& object = scene.object(c.object);
     const schema::ArtifactView& model = scene.model(c.object);
-    const HeightMap& map = scene.MapFor(c.object);
-    CollisionWorld check(&scene.ArmAt(c.object, c.opening), world.X_WB, &map, scene.solids(), options.collision_margin);
+    const TargetScene& target_scene = scene.SceneFor(c.object);
+    CollisionWorld check = target_scene.World(&scene.ArmAt(c.object, c.opening), world, options.collision_margin);
     check.SetTarget(model.distance_grid, object.X_WO);
 
     const Clock::time_point ik_start = Clock::now();  // stage 3
@@ -721,8 +795,8 @@ PickResult PickWithArm(const PickRequest& request, const PickWorld& world) {
     // planning failure like the others.
     const Clock::time_point carry_start = Clock::now();
     const JointVector q_grasp = segments.back().joints.back();
-    CarryOutcome carry =
-        PlanCarry(*request.robot, model.gripper, c, object, model, q_grasp, map, world, options, request.deadline);
+    CarryOutcome carry = PlanCarry(*request.robot, model.gripper, c, object, model, q_grasp, target_scene, world,
+                                   options, request.deadline);
     failures.Record(Segment::kLift, !carry.ok && carry.failed == Segment::kLift);
     if (carry.ok || carry.failed == Segment::kRetreat) failures.Record(Segment::kRetreat, !carry.ok);
     result.timings.planning_s += SecondsSince(carry_start);

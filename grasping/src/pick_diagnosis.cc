@@ -23,26 +23,34 @@ class ObjectScene {
               size_t o)
       : request_(request), world_(world), object_(request.recognition->objects[o]) {
     const std::vector<RecognizedObject>& objects = request.recognition->objects;
-    const recognition::Database& db = *request.databases[object_.database];
-    std::vector<char> own, other;
-    map_ = TargetHeightMap(points_W, object_, db, world, request.options, &own);
-    // A neighbour's point: one of another recognised object's own points
-    // (not the target's, nor the box's).
-    std::vector<char> not_neighbour(points_W.size(), 1);
-    for (size_t n = 0; n < objects.size(); ++n) {
-      if (n == o) continue;
-      MarkOwnPoints(points_W, objects[n], *request.databases[objects[n].database], world, request.options, &other);
+    PickWorkspace workspace;
+    scene_ = BuildTargetScene(points_W, request, o, world, &workspace);
+    const std::vector<char>& own = workspace.own;
+    const std::vector<float>* bottoms = request.options.exact_neighbours ? &workspace.bottoms_W : nullptr;
+    // A neighbour's point: one the pick lowered as a neighbour's, or (without
+    // exact neighbours) one of another recognised object's own points.
+    std::vector<char> not_neighbour(points_W.size(), 1), other;
+    if (request.options.exact_neighbours) {
       for (size_t i = 0; i < points_W.size(); ++i)
-        if (other[i] && !own[i]) not_neighbour[i] = 0;
+        if (std::isfinite(workspace.bottoms_W[i])) not_neighbour[i] = 0;
+    } else {
+      for (size_t n = 0; n < objects.size(); ++n) {
+        if (n == o) continue;
+        MarkOwnPoints(points_W, objects[n], *request.databases[objects[n].database], world, request.options, &other);
+        for (size_t i = 0; i < points_W.size(); ++i)
+          if (other[i] && !own[i]) not_neighbour[i] = 0;
+      }
     }
     HeightMapOptions measured = request.options.height_map;
     measured.fill_unknown = false;
     const Eigen::Vector2d centre = object_.X_WO.translation().head<2>();
-    neighbours_ = HeightMap::Build(points_W, not_neighbour, centre, world.box.InnerXY(), measured);
-    measured_ = HeightMap::Build(points_W, own, centre, world.box.InnerXY(), measured);
+    const std::vector<Eigen::Vector3f>& mapped = bottoms ? workspace.mapped_W : points_W;
+    neighbours_ = HeightMap::Build(mapped, not_neighbour, centre, world.box.InnerXY(), measured, bottoms);
+    measured_ = HeightMap::Build(mapped, own, centre, world.box.InnerXY(), measured, bottoms);
   }
 
-  const HeightMap& map() const { return map_; }
+  const TargetScene& scene() const { return scene_; }
+  const HeightMap& map() const { return scene_.map; }
   const RecognizedObject& object() const { return object_; }
   const schema::ArtifactView& model() const { return request_.databases[object_.database]->artifact(); }
 
@@ -63,6 +71,8 @@ class ObjectScene {
         return Blocker::kTarget;
       case Contact::Obstacle::kSelf:
         return Blocker::kSelf;
+      case Contact::Obstacle::kNeighbour:
+        return Blocker::kNeighbour;
       case Contact::Obstacle::kSolid: {
         // PickWorld::Solids(): floor, four walls, table, then obstacles_W
         // (the request's, then the other arm's boxes ArmWorld added).
@@ -80,7 +90,7 @@ class ObjectScene {
       return c.sphere_radius > 0 ? m.CollidesSphere(c.box_W.X_WB.translation(), c.sphere_radius, margin)
                                  : m.Collides(c.box_W, margin);
     };
-    if (meets(neighbours_)) return Blocker::kNeighbour;
+    if (meets(neighbours_)) return request_.options.exact_neighbours ? Blocker::kBelowNeighbour : Blocker::kNeighbour;
     if (meets(measured_)) return Blocker::kUnexplained;
     return Blocker::kUnseen;
   }
@@ -100,7 +110,8 @@ class ObjectScene {
   const PickRequest& request_;
   const PickWorld& world_;
   const RecognizedObject& object_;
-  HeightMap map_, neighbours_, measured_;
+  TargetScene scene_;
+  HeightMap neighbours_, measured_;
   std::map<double, std::unique_ptr<RobotModel>> arms_;
 };
 
@@ -109,7 +120,7 @@ class ObjectScene {
 void DiagnoseHeightMap(ObjectScene& scene, const PickWorld& world, const PickOptions& options, const GraspCandidate& c,
                        CandidateDiagnosis* d) {
   const RobotModel& arm = scene.ArmAt(scene.model().gripper.ApproachOpening(c.width));
-  const CollisionWorld check(&arm, world.X_WB, &scene.map(), world.Solids(), options.collision_margin);
+  const CollisionWorld check = scene.scene().World(&arm, world, options.collision_margin);
   d->detail = "grasp";
   std::vector<Contact> contacts = check.GripperContacts(c.X_WG, false);
   if (contacts.empty()) {
@@ -125,7 +136,7 @@ void DiagnoseHeightMap(ObjectScene& scene, const PickWorld& world, const PickOpt
 void DiagnoseIk(ObjectScene& scene, const PickWorld& world, const PickOptions& options, const GraspCandidate& c,
                 const std::optional<JointVector>& q_over, CandidateDiagnosis* d) {
   const RobotModel& arm = scene.ArmAt(c.opening);
-  CollisionWorld check(&arm, world.X_WB, &scene.map(), world.Solids(), options.collision_margin);
+  CollisionWorld check = scene.scene().World(&arm, world, options.collision_margin);
   check.SetTarget(scene.model().distance_grid, scene.object().X_WO);
   const Eigen::Isometry3d X_BW = world.X_WB.inverse();
   std::vector<JointVector> seeds = {world.q_start};
@@ -160,14 +171,18 @@ std::vector<size_t> RankedCandidatesOf(const std::vector<GraspCandidate>& all, s
   return order;
 }
 
-// An object Pick evaluated and found nothing for: it has candidates, none
-// survived, and pruning ran on it (some was removed past "from below", or
-// all approach from below).
+// An object Pick evaluated and found nothing for: it has candidates, and
+// pruning ran on it (some was removed past "from below", or all approach
+// from below). Candidates left standing were not reached: planning stopped
+// at max_planned, or the pick picked another object.
 bool Diagnosable(const std::vector<GraspCandidate>& all, const std::vector<size_t>& mine) {
   if (mine.empty()) return false;
   bool evaluated = false, all_below = true;
   for (size_t i : mine) {
-    if (!all[i].removed_by) return false;
+    if (!all[i].removed_by) {
+      all_below = false;
+      continue;
+    }
     if (*all[i].removed_by != PickStage::kFromBelow) evaluated = true, all_below = false;
   }
   return evaluated || all_below;
@@ -196,6 +211,11 @@ PickDiagnosis DiagnosePick(const PickRequest& request, const PickResult& result)
       const GraspCandidate& c = all[i];
       CandidateDiagnosis d;
       d.candidate = i;
+      if (!c.removed_by) {  // not reached (PickOptions::max_planned)
+        d.evaluated = false;
+        od.candidates.push_back(std::move(d));
+        continue;
+      }
       d.stage = *c.removed_by;
       switch (d.stage) {
         case PickStage::kFromBelow:
@@ -206,8 +226,8 @@ PickDiagnosis DiagnosePick(const PickRequest& request, const PickResult& result)
           break;
         case PickStage::kIk:
           if (!q_over_solved) {
-            const CollisionWorld check(&scene.ArmAt(c.opening), world.X_WB, &scene.map(), world.Solids(),
-                                       request.options.collision_margin);
+            const CollisionWorld check =
+                scene.scene().World(&scene.ArmAt(c.opening), world, request.options.collision_margin);
             q_over = SolveOverBox(check, world, request.options);
             q_over_solved = true;
           }
@@ -228,6 +248,7 @@ PickDiagnosis DiagnosePick(const PickRequest& request, const PickResult& result)
 }
 
 std::string StageLabel(const CandidateDiagnosis& d) {
+  if (!d.evaluated) return "not reached (max_planned candidates planned before)";
   switch (d.stage) {
     case PickStage::kFromBelow:
       return "from below";

@@ -319,11 +319,15 @@ View PickView(const PickReportInput& input, const std::string& name) {
     chosen.AddLegend("grasp (TCP frame G: x red, y green = closing, z blue = approach)", kChosen);
     chosen.AddLegend("pre-grasp", "#5fd068");
 
-    std::vector<char> scratch;
-    const grasping::HeightMap map =
-        grasping::TargetHeightMap(points_W, object, db, request.world, request.options, &scratch);
+    // The map as the pick built it (the neighbours' points lowered when
+    // they are exact obstacles).
+    grasping::PickRequest with = request;
+    with.recognition = &recognition;
+    grasping::PickWorkspace scratch;
+    const grasping::TargetScene target =
+        grasping::BuildTargetScene(points_W, with, std::size_t(pick.object), request.world, &scratch);
     Layer& height = view.AddLayer("height map around the target", false);
-    AddHeightMap(map, 0.0, &height);  // z = 0: the box floor
+    AddHeightMap(target.map, 0.0, &height);  // z = 0: the box floor
     AddArmMotion(input, pick, recognition, &view);
   }
 

@@ -139,7 +139,7 @@ PlacedObject Placed(const SceneObject& o, const Eigen::Isometry3d& X_WO) {
 // down before (their boxes, in x and y), and that the arm reaches pointing
 // down both `clearance` + 15 cm over it and 5 cm over it. Without such a point, the configured place: the planner then
 // finds it blocked and says so.
-Eigen::Vector3d FreePlace(const Eigen::Vector3d& place_W, const primitives::TransportBox& box,
+Eigen::Vector3d FreePlace(const Eigen::Vector3d& place_W, double search_radius, const primitives::TransportBox& box,
                           const std::vector<PlacedObject>& placed, double clearance, const grasping::RobotModel& arm,
                           const Eigen::Isometry3d& X_WB, const grasping::JointVector& q_start) {
   auto free = [&](const Eigen::Vector3d& p) {
@@ -167,10 +167,11 @@ Eigen::Vector3d FreePlace(const Eigen::Vector3d& place_W, const primitives::Tran
   };
   if (placed.empty()) return place_W;
   std::vector<Eigen::Vector3d> candidates;
-  for (int i = -15; i <= 15; ++i)
-    for (int j = -15; j <= 15; ++j) {
+  const int steps = int(std::floor(search_radius / 0.02 + 1e-9));
+  for (int i = -steps; i <= steps; ++i)
+    for (int j = -steps; j <= steps; ++j) {
       const Eigen::Vector3d c = place_W + Eigen::Vector3d(0.02 * i, 0.02 * j, 0);
-      if ((c - place_W).norm() <= 0.3 + 1e-9 && free(c)) candidates.push_back(c);
+      if ((c - place_W).norm() <= search_radius + 1e-9 && free(c)) candidates.push_back(c);
     }
   std::stable_sort(candidates.begin(), candidates.end(), [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
     return (a - place_W).norm() < (b - place_W).norm() - 1e-9;
@@ -279,12 +280,12 @@ ClearReport ClearBoxes(const ClearRequest& request) {
       // next object goes down beside it.
       pr.world = request.world;
       for (const PlacedObject& o : placed) pr.world.obstacles_W.push_back(o.box_W);
-      pr.world.place_W = FreePlace(request.world.place_W, request.world.box, placed, place_clearance, carrying,
-                                   request.world.X_WB, request.world.q_start);
+      pr.world.place_W = FreePlace(request.world.place_W, request.place_search_radius, request.world.box, placed,
+                                   place_clearance, carrying, request.world.X_WB, request.world.q_start);
       if (pr.world.second_arm && pr.world.second_arm->place_W)
         pr.world.second_arm->place_W =
-            FreePlace(*request.world.second_arm->place_W, request.world.box, placed, place_clearance, carrying,
-                      request.world.second_arm->X_WB, request.world.second_arm->q_start);
+            FreePlace(*request.world.second_arm->place_W, request.place_search_radius, request.world.box, placed,
+                      place_clearance, carrying, request.world.second_arm->X_WB, request.world.second_arm->q_start);
       pr.options = request.pick;
       pr.failure_model = &failures;
       pr.workspace = &pick_workspace;

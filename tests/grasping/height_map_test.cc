@@ -49,6 +49,40 @@ TEST(HeightMapTest, NestedGridsHaveThePapersGeometry) {
   EXPECT_DOUBLE_EQ(map.CellWidth(1) * map.CellWidth(1), 4 * map.CellWidth(0) * map.CellWidth(0));
 }
 
+// With bottoms a point occupies only its band (the unseen space behind a
+// surface, to a stated depth): a box under the band is free, one in it or
+// reaching into it is not, in every grid; a column point beside it still
+// reaches the floor.
+TEST(HeightMapTest, APointWithABottomOccupiesOnlyItsBand) {
+  std::vector<Eigen::Vector3f> points = Patch(-0.3, 0.3, -0.3, 0.3, 0.0);
+  std::vector<char> known(points.size(), 1);  // the floor: known, no obstacle
+  const std::vector<Eigen::Vector3f> shelf = Patch(-0.05, 0.05, -0.05, 0.05, 0.20);
+  points.insert(points.end(), shelf.begin(), shelf.end());
+  known.resize(points.size(), 0);
+  points.emplace_back(0.15f, 0.0f, 0.10f);  // a post beside it, a column
+  known.push_back(0);
+  std::vector<float> bottoms(points.size(), HeightMap::kFree);
+  for (size_t i = points.size() - 1 - shelf.size(); i + 1 < points.size(); ++i) bottoms[i] = 0.16f;
+  const HeightMap band = HeightMap::Build(points, known, Eigen::Vector2d(0, 0), kEverywhere, Small(), &bottoms);
+  const HeightMap column = HeightMap::Build(points, known, Eigen::Vector2d(0, 0), kEverywhere, Small());
+  const OrientedBox under = Box({0.0, 0.0, 0.06}, {0.04, 0.04, 0.04});  // up to z = 0.10
+  const OrientedBox into = Box({0.0, 0.0, 0.13}, {0.04, 0.04, 0.04});   // reaches z = 0.17
+  EXPECT_FALSE(band.Collides(under, 0.005)) << "40 mm of known space under the band";
+  EXPECT_TRUE(column.Collides(under, 0.005)) << "the paper's map: the column reaches the floor";
+  EXPECT_TRUE(band.Collides(into, 0.005));
+  EXPECT_FALSE(band.CollidesSphere({0.0, 0.0, 0.06}, 0.04, 0.005));
+  EXPECT_TRUE(band.CollidesSphere({0.0, 0.0, 0.13}, 0.04, 0.005));
+  EXPECT_TRUE(band.Collides(Box({0.15, 0.0, 0.02}, {0.01, 0.01, 0.01}), 0.005)) << "the post is a column";
+  // The coarser grids keep the band: the same boxes far out, where only the
+  // coarsest grid covers them, are decided the same (centred elsewhere).
+  const HeightMap far = HeightMap::Build(points, known, Eigen::Vector2d(-0.25, 0), kEverywhere, Small(), &bottoms);
+  EXPECT_EQ(far.LevelAt({0.0, 0.0}), 2);
+  EXPECT_FALSE(far.Collides(Box({0.0, 0.0, 0.04}, {0.04, 0.04, 0.02}), 0.005));
+  EXPECT_TRUE(far.Collides(into, 0.005));
+  EXPECT_FLOAT_EQ(band.Bottom(0, 8, 8), 0.16f);
+  EXPECT_EQ(band.Bottom(0, 8 + 15 - 8, 8), HeightMap::kFree);
+}
+
 TEST(HeightMapTest, EachCellHoldsTheHighestPointAtItsResolution) {
   std::vector<Eigen::Vector3f> points = Patch(-0.3, 0.3, -0.3, 0.3, 0.0);
   points.emplace_back(0.0345f, 0.0123f, 0.0504f);  // one tall point in grid 0's cell (3, 1) from the centre

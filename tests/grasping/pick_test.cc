@@ -545,7 +545,8 @@ TEST(PickDiagnosisTest, EveryRemovedCandidateHasAStageAndItsCollisionsAContact) 
     for (const grasping::CandidateDiagnosis& c : od.candidates) {
       const grasping::GraspCandidate& candidate = r.all_candidates[c.candidate];
       EXPECT_EQ(candidate.object, o);
-      ASSERT_TRUE(candidate.removed_by);
+      EXPECT_EQ(c.evaluated, bool(candidate.removed_by));
+      if (!c.evaluated) continue;  // planning stopped at max_planned before it
       EXPECT_EQ(c.stage, *candidate.removed_by);
       ASSERT_FALSE(c.contacts.empty()) << grasping::StageLabel(c);
       if (c.stage == grasping::PickStage::kHeightMap) {
@@ -588,6 +589,9 @@ TEST(PickDiagnosisTest, ANeighbourNotRecognisedBecomesUnexplainedPoints) {
   grasping::PickRequest request = Request(*f);
   request.scan = &cloud;
   request.recognition = &all;
+  // Neighbours as map columns: with exact neighbours a neighbour's points
+  // are not the map's, and taking it out of the recognition changes the map.
+  request.options.exact_neighbours = false;
   bool found = false;
   for (size_t o = 0; o < all.objects.size() && !found; ++o) {
     request.only_object = o;
@@ -625,6 +629,70 @@ TEST(PickDiagnosisTest, ANeighbourNotRecognisedBecomesUnexplainedPoints) {
     }
   }
   EXPECT_TRUE(found) << "no object of the pile is blocked by a neighbour";
+}
+
+// Exact neighbours (issue 14): a recognised neighbour is its artifact's
+// shape, not a column of its points down to the floor, so the gripper may
+// go under it where the space is known to be its; a gripper in it is
+// rejected either way.
+TEST(PickDiagnosisTest, TheExactNeighbourKeepsAGraspUnderItAndRejectsOneInIt) {
+  recognition::Database db;
+  ASSERT_TRUE(recognition::Database::Load(kSource + "/databases/pipe_tee.graspdb", &db));
+  const schema::ArtifactView& model = db.artifact();
+  // The target on the floor; a neighbour 25 cm above it (resting on
+  // something out of the map), seen from above.
+  recognition::RecognitionResult recognition;
+  recognition::RecognizedObject target, neighbour;
+  target.model = neighbour.model = db.name();
+  target.X_WO = Eigen::Translation3d(0.0, 0.0, 0.03) * Eigen::Isometry3d::Identity();
+  neighbour.X_WO = Eigen::Translation3d(0.0, 0.0, 0.25) * Eigen::Isometry3d::Identity();
+  std::vector<Eigen::Vector3f> points_W;
+  for (recognition::RecognizedObject* o : {&target, &neighbour})
+    for (size_t i = 0; i < model.surface.size(); ++i)
+      if (model.surface[i].normal.z() > 0.3f) {
+        if (o == &target) o->support.push_back(int(points_W.size()));
+        points_W.push_back((o->X_WO * model.surface[i].position.cast<double>()).cast<float>());
+      }
+  // The box's floor, seen wherever the objects do not hide it.
+  for (double x = -0.3; x <= 0.3; x += 0.003)
+    for (double y = -0.2; y <= 0.2; y += 0.003) {
+      // Hidden where the target's middle (its axis' height) is above it.
+      const Eigen::Vector3d p_O = target.X_WO.inverse() * Eigen::Vector3d(x, y, target.X_WO.translation().z());
+      if (model.distance_grid.SignedDistance(p_O) > 0.0) points_W.emplace_back(float(x), float(y), 0.0f);
+    }
+  recognition.objects = {target, neighbour};
+  grasping::RobotModel robot;
+  std::string error;
+  ASSERT_TRUE(grasping::RobotModel::LoadUrdf(kSource + "/models/robots/iiwa14_graspdb.urdf", {}, &robot, &error));
+  robot.AttachGripper(model.gripper, model.gripper.max_opening);
+  recognition::ScanCloud cloud;
+  grasping::PickRequest request;
+  request.databases = {&db};
+  request.recognition = &recognition;
+  request.scan = &cloud;
+  request.robot = &robot;
+  request.world = grasping::DefaultPickWorld(7);
+  // The gripper approaching sideways at the target's height, under the
+  // neighbour; and the same gripper raised into the neighbour.
+  Eigen::Isometry3d X_WUnder = Eigen::Isometry3d::Identity();
+  X_WUnder.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();  // approach +x
+  X_WUnder.translation() = Eigen::Vector3d(0.0, 0.0, 0.07);
+  const Eigen::Isometry3d X_WInside = Eigen::Translation3d(0, 0, 0.19) * X_WUnder;
+  for (const bool exact : {false, true}) {
+    request.options.exact_neighbours = exact;
+    grasping::PickWorkspace workspace;
+    const grasping::TargetScene scene = grasping::BuildTargetScene(points_W, request, 0, request.world, &workspace);
+    const grasping::CollisionWorld check = scene.World(&robot, request.world, request.options.collision_margin);
+    EXPECT_EQ(check.GripperCollides(X_WUnder, false), !exact)
+        << (exact ? "the exact neighbour leaves the space under it free"
+                  : "the neighbour's column reaches down to the floor");
+    EXPECT_TRUE(check.GripperCollides(X_WInside, false))
+        << "in the neighbour: rejected " << (exact ? "exactly" : "by the map");
+    if (exact) {
+      EXPECT_EQ(scene.neighbours.size(), 1u);
+      EXPECT_GT(scene.shadow_depth, 0.01);
+    }
+  }
 }
 
 TEST(PickTest, BadRequestsAreRejected) {

@@ -19,15 +19,27 @@ bool SphereOverlapsBox(const Eigen::Vector3d& center, double radius, const primi
 // What one robot body meets (CollisionWorld::GripperContacts and
 // RobotContacts, for diagnosis: the boolean tests stop at the first).
 struct Contact {
-  enum class Obstacle { kHeightMap, kSolid, kTarget, kSelf };
+  enum class Obstacle { kHeightMap, kSolid, kTarget, kSelf, kNeighbour };
   int body = -1;  // index into robot().bodies()
   Obstacle obstacle = Obstacle::kHeightMap;
-  int index = -1;  // the solid (kSolid: into the solids given) or the other body (kSelf)
+  int index = -1;  // the solid (kSolid: into the solids given), the other body (kSelf) or the neighbour (kNeighbour)
   // The body's shape that meets it, in W: a box, or (sphere_radius > 0) a
   // sphere of that radius about box_W's centre.
   primitives::OrientedBox box_W;
   double sphere_radius = 0;
 };
+
+// An object's signed-distance grid placed in W (X_OW: W seen from O).
+struct PlacedGrid {
+  DistanceGridView grid;
+  Eigen::Isometry3d X_OW = Eigen::Isometry3d::Identity();
+};
+// A lower bound on the distance from p_W to the object's surface (negative
+// inside), valid outside its grid too.
+double DistanceLowerBound(const PlacedGrid& placed, const Eigen::Vector3d& p_W);
+// Does the box (grown by `margin`) meet the object? Its faces are sampled
+// 5 mm apart against the grid's distance, with the sampling's slack added.
+bool BoxMeetsGrid(const PlacedGrid& placed, const primitives::OrientedBox& box_W, double margin);
 
 struct CollisionCounters {
   long robot_checks = 0, gripper_checks = 0;
@@ -41,6 +53,13 @@ class CollisionWorld {
                  std::vector<primitives::OrientedBox> solids_W, double margin);
   // The target: its signed-distance grid at X_WO.
   void SetTarget(const DistanceGridView& grid, const Eigen::Isometry3d& X_WO);
+  // A recognised neighbour: its artifact's distance grid at its pose X_WO,
+  // an exact obstacle for every body (the held object may brush it while
+  // it leaves its rest, as it may the height map).
+  void AddNeighbour(const DistanceGridView& grid, const Eigen::Isometry3d& X_WO);
+  void AddNeighbours(const std::vector<PlacedGrid>& neighbours) {
+    neighbours_.insert(neighbours_.end(), neighbours.begin(), neighbours.end());
+  }
   // While it is lifted off the pile, the held object (the robot's
   // "held_object" bodies) may touch the height map (the pile it rests among)
   // and the solids it touches as grasped at q (what it rests on); every
@@ -76,13 +95,9 @@ class CollisionWorld {
   bool HeldBoxHitsEnvironment(const primitives::OrientedBox& box_W, Contact* hit = nullptr) const;
   std::vector<primitives::OrientedBox> HeldBoxes(const JointVector& q) const;
   bool SphereHitsEnvironment(const Eigen::Vector3d& c_W, double r, bool check_target, Contact* hit = nullptr) const;
-  bool BoxMeetsTarget(const primitives::OrientedBox& box_W) const;
   // The arm at q: with `contacts` null, true at the first contact; else
   // every contact (once per body and obstacle) into it.
   bool RobotContactsImpl(const JointVector& q, bool allow_gripper_target, std::vector<Contact>* contacts) const;
-  // A lower bound on the distance from p_O to the target's surface
-  // (negative inside), valid outside its grid too.
-  double TargetDistanceLowerBound(const Eigen::Vector3d& p_O) const;
 
   const RobotModel* robot_;
   Eigen::Isometry3d X_WB_;
@@ -92,8 +107,8 @@ class CollisionWorld {
   bool held_leaves_rest_ = false;
   std::vector<bool> held_rests_on_;  // per solid
   bool has_target_ = false;
-  DistanceGridView target_grid_;
-  Eigen::Isometry3d X_OW_ = Eigen::Isometry3d::Identity();
+  PlacedGrid target_;
+  std::vector<PlacedGrid> neighbours_;
   mutable CollisionCounters counters_;
   mutable std::vector<Eigen::Isometry3d> X_BL_;  // scratch
 };

@@ -47,9 +47,14 @@ class HeightMap {
   // around it is known.
   // The target's own points (is_target) make a cell known without raising
   // it: the space the target hides is the target's.
+  // With `bottoms_W` (one per point, m; non-finite: the floor), a point
+  // occupies its column only from its bottom up (the unseen space behind a
+  // surface, to a stated depth), and a cell the band from the lowest of its
+  // points' bottoms to its top; without, every point occupies its column
+  // down to the floor (the paper's map).
   static HeightMap Build(const std::vector<Eigen::Vector3f>& points_W, const std::vector<char>& is_target,
                          const Eigen::Vector2d& centre_W, const Eigen::AlignedBox2d& include_xy,
-                         const HeightMapOptions& options);
+                         const HeightMapOptions& options, const std::vector<float>* bottoms_W = nullptr);
   // The same with the target's points apart.
   static HeightMap Build(const std::vector<Eigen::Vector3f>& obstacle_points_W,
                          const std::vector<Eigen::Vector3f>& known_points_W, const Eigen::Vector2d& centre_W,
@@ -60,6 +65,8 @@ class HeightMap {
   double CellWidth(int level) const { return options_.finest_cell * double(1 << level); }
   // The height of cell (i, j) of grid `level` (kFree where nothing is known to be).
   float Height(int level, int i, int j) const { return heights_[Index(level, i, j)]; }
+  // Where the occupied band of cell (i, j) begins (kFree: at the floor).
+  float Bottom(int level, int i, int j) const { return bottoms_[Index(level, i, j)]; }
   // The finest grid that covers (x, y), or -1 outside the coarsest.
   int LevelAt(const Eigen::Vector2d& p_W) const;
   // The height at (x, y) from the finest grid that covers it (kFree outside).
@@ -87,6 +94,7 @@ class HeightMap {
   HeightMapOptions options_;
   Eigen::Vector2d centre_ = Eigen::Vector2d::Zero();
   std::vector<float> heights_;
+  std::vector<float> bottoms_;  // per cell, the band's lower end (kFree: the floor)
   double max_height_ = kFree;
 };
 

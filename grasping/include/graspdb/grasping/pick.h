@@ -64,6 +64,16 @@ struct PickOptions {
   // dropped as "from below" (the gripper cannot come up or sideways into a pile).
   double max_approach_angle = 70.0 * M_PI / 180.0;
   double collision_margin = 0.005;  // m, on every test against the scene
+  // The recognised neighbours of the target are exact obstacles (their
+  // artifacts' distance grids at their poses) instead of height-map columns
+  // raised by their noisy points: a scan point within collision_margin of a
+  // neighbour's surface is the neighbour's, and occupies in the height map
+  // only the unseen space behind the neighbour's body (from its underside
+  // down), as deep as the thinnest loaded model's smallest bounding-box
+  // extent (what hides under a body touches it, and is at least that
+  // thick); what lies deeper under a neighbour is free.
+  // false: every point but the target's raises its column (before issue 14).
+  bool exact_neighbours = true;
   // Scan points closer than this to the recognised target's surface are its
   // own, not obstacles (m).
   double own_point_distance = 0.01;
@@ -124,6 +134,8 @@ struct PickOptions {
 struct PickWorkspace {
   std::vector<Eigen::Vector3f> points_W;  // the scan in W
   std::vector<char> own;                  // per point: the target's own?
+  std::vector<Eigen::Vector3f> mapped_W;  // the points as the target's map takes them (exact neighbours)
+  std::vector<float> bottoms_W;           // per point, where its occupied band begins (exact neighbours)
 };
 
 // The whole pick in one call: the scan (in C, with X_WC), the databases,
@@ -254,6 +266,20 @@ PickWorld ArmWorld(const PickRequest& request, int arm);
 // above the floor's centre), collision-free, solved from the start.
 std::optional<JointVector> SolveOverBox(const CollisionWorld& check, const PickWorld& world,
                                         const PickOptions& options);
+
+// What the arm must avoid while it picks one target, besides the solids:
+// the height map of the scan's other points and the recognised neighbours
+// as exact obstacles (PickOptions::exact_neighbours).
+struct TargetScene {
+  HeightMap map;
+  std::vector<PlacedGrid> neighbours;
+  double shadow_depth = 0;                   // m: how deep the unseen space behind a neighbour's body is occupied
+  double neighbours_top = HeightMap::kFree;  // m: the neighbours' highest point (the map holds their shadows)
+  // A collision world over this scene (the map and neighbours must outlive it).
+  CollisionWorld World(const RobotModel* robot, const PickWorld& world, double margin) const;
+};
+TargetScene BuildTargetScene(const std::vector<Eigen::Vector3f>& points_W, const PickRequest& request,
+                             std::size_t target, const PickWorld& world, PickWorkspace* workspace);
 
 // The scan's points in W (NaN stays NaN), into `points_W`.
 void WorldPoints(const recognition::ScanCloud& scan, std::vector<Eigen::Vector3f>* points_W);

@@ -20,23 +20,35 @@ namespace graspdb::grasping {
 // them: a recognised neighbour's points, other measured points, or only
 // the fill of a cell no point fell in (HeightMapOptions::fill_unknown).
 enum class Blocker {
-  kFromBelow,    // approach more than max_approach_angle from straight down
-  kFloor,        // the box's floor
-  kWall,         // one of the box's walls
-  kTable,        // the table top
-  kObstacle,     // a solid of PickWorld::obstacles_W (a placed object, a fixture)
-  kOtherArm,     // the other arm, at its start
-  kNeighbour,    // height map: a recognised neighbour's points
-  kUnexplained,  // height map: measured points no recognised object explains
-  kUnseen,       // height map: only unseen space (no point fell in those cells)
-  kTarget,       // the object to be grasped (the palm, or a link)
-  kSelf,         // two of the arm's own bodies
-  kNoIk,         // no IK solution within the joint limits at all
-  kPlanning,     // a planned segment failed (CandidateDiagnosis::detail says which)
+  kFromBelow,       // approach more than max_approach_angle from straight down
+  kFloor,           // the box's floor
+  kWall,            // one of the box's walls
+  kTable,           // the table top
+  kObstacle,        // a solid of PickWorld::obstacles_W (a placed object, a fixture)
+  kOtherArm,        // the other arm, at its start
+  kNeighbour,       // a recognised neighbour: its exact shape, or (without exact neighbours) its points in the map
+  kBelowNeighbour,  // height map: the unseen space below a recognised neighbour (exact neighbours)
+  kUnexplained,     // height map: measured points no recognised object explains
+  kUnseen,          // height map: only unseen space (no point fell in those cells)
+  kTarget,          // the object to be grasped (the palm, or a link)
+  kSelf,            // two of the arm's own bodies
+  kNoIk,            // no IK solution within the joint limits at all
+  kPlanning,        // a planned segment failed (CandidateDiagnosis::detail says which)
 };
-inline constexpr const char* kBlockerNames[] = {
-    "from below",         "floor",        "wall",       "table",          "obstacle", "other arm", "neighbour",
-    "unexplained points", "unseen space", "the object", "the arm itself", "no IK",    "planning"};
+inline constexpr const char* kBlockerNames[] = {"from below",
+                                                "floor",
+                                                "wall",
+                                                "table",
+                                                "obstacle",
+                                                "other arm",
+                                                "neighbour",
+                                                "below a neighbour",
+                                                "unexplained points",
+                                                "unseen space",
+                                                "the object",
+                                                "the arm itself",
+                                                "no IK",
+                                                "planning"};
 inline const char* BlockerToString(Blocker b) { return EnumName(kBlockerNames, b); }
 
 struct BlockerContact {
@@ -46,6 +58,8 @@ struct BlockerContact {
 
 struct CandidateDiagnosis {
   std::size_t candidate = 0;  // index into PickResult::all_candidates
+  // false: no stage removed it; planning stopped (max_planned) before it.
+  bool evaluated = true;
   PickStage stage = PickStage::kFromBelow;
   // Where the test failed: "grasp" or "pre-grasp" (height map and IK),
   // the segment's message (planning), or empty.
@@ -57,7 +71,7 @@ struct ObjectDiagnosis {
   std::size_t object = 0;  // index into the recognition's objects
   std::string model;
   bool feasible = false;                       // a candidate of it survived every stage
-  std::vector<CandidateDiagnosis> candidates;  // its removed candidates, in rank order
+  std::vector<CandidateDiagnosis> candidates;  // all its candidates, in rank order
   // The first-ranked candidate that did not approach from below (or the
   // first of all): the one the report shows with its first contact.
   int best = -1;  // index into `candidates`

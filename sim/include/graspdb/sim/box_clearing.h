@@ -60,6 +60,10 @@ struct ClearRequest {
   // If set, the scan of each run's last, failed pick goes to DIR/run_N/.
   std::string failure_dir;
   double match_distance = 0.02;  // m: a detection or pick is of a true object this close (same model)
+  // What is put down stays on the table; the next object goes down at the
+  // free spot nearest the world's place within this radius (m) that the
+  // arm reaches (0.3 before issue 14: five to seven tees filled it).
+  double place_search_radius = 0.6;
   ExecuteMode execute = ExecuteMode::kPhysics;
   ExecutionOptions execution;
   double finger_force = 40.0;  // N per finger, in physics
