@@ -81,13 +81,23 @@ CollisionWorld::CollisionWorld(const RobotModel* robot, const Eigen::Isometry3d&
                                std::vector<OrientedBox> solids_W, double margin)
     : robot_(robot), X_WB_(X_WB), map_(map), solids_W_(std::move(solids_W)), margin_(margin) {}
 
+PlacedGrid PlacedGrid::At(const DistanceGridView& grid, const Eigen::Isometry3d& X_WO) {
+  PlacedGrid placed;
+  placed.grid = grid;
+  placed.X_OW = X_WO.inverse();
+  const Eigen::Vector3d extent = grid.voxel * (grid.dims - Eigen::Vector3i::Ones()).cast<double>();
+  placed.bounds_W.X_WB = X_WO * Eigen::Translation3d(grid.origin + 0.5 * extent);
+  placed.bounds_W.half_extents = 0.5 * extent;
+  return placed;
+}
+
 void CollisionWorld::SetTarget(const DistanceGridView& grid, const Eigen::Isometry3d& X_WO) {
   has_target_ = grid.values != nullptr && grid.dims.minCoeff() > 0;
-  target_ = {grid, X_WO.inverse()};
+  target_ = PlacedGrid::At(grid, X_WO);
 }
 
 void CollisionWorld::AddNeighbour(const DistanceGridView& grid, const Eigen::Isometry3d& X_WO) {
-  if (grid.values != nullptr && grid.dims.minCoeff() > 0) neighbours_.push_back({grid, X_WO.inverse()});
+  if (grid.values != nullptr && grid.dims.minCoeff() > 0) neighbours_.push_back(PlacedGrid::At(grid, X_WO));
 }
 
 std::vector<OrientedBox> CollisionWorld::HeldBoxes(const JointVector& q) const {
@@ -139,7 +149,9 @@ bool CollisionWorld::SphereHitsEnvironment(const Eigen::Vector3d& c_W, double r,
   for (size_t k = 0; k < solids_W_.size(); ++k)
     if (SphereOverlapsBox(c_W, r, solids_W_[k], margin_)) return Hit(hit, Contact::Obstacle::kSolid, int(k));
   for (size_t k = 0; k < neighbours_.size(); ++k)
-    if (DistanceLowerBound(neighbours_[k], c_W) < r + margin_) return Hit(hit, Contact::Obstacle::kNeighbour, int(k));
+    if (SphereOverlapsBox(c_W, r, neighbours_[k].bounds_W, margin_) &&
+        DistanceLowerBound(neighbours_[k], c_W) < r + margin_)
+      return Hit(hit, Contact::Obstacle::kNeighbour, int(k));
   if (check_target && has_target_ && DistanceLowerBound(target_, c_W) < r + margin_)
     return Hit(hit, Contact::Obstacle::kTarget);
   return false;
@@ -163,6 +175,8 @@ double DistanceLowerBound(const PlacedGrid& placed, const Eigen::Vector3d& p_W) 
 }
 
 bool BoxMeetsGrid(const PlacedGrid& placed, const OrientedBox& box_W, double margin) {
+  // The object lies inside its grid's box: a box clear of that is clear.
+  if (!BoxesOverlap(box_W, placed.bounds_W, margin)) return false;
   // The grid's distance is a lower bound outside it, so a box whose centre
   // is farther than its half diagonal cannot touch the object.
   if (DistanceLowerBound(placed, box_W.X_WB.translation()) > box_W.half_extents.norm() + margin) return false;

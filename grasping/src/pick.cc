@@ -411,8 +411,38 @@ double ThinnestModel(const std::vector<const recognition::Database*>& databases)
 
 }  // namespace
 
+NeighbourShadows ComputeNeighbourShadows(const std::vector<Eigen::Vector3f>& points_W, const PickRequest& request) {
+  const PickOptions& options = request.options;
+  const std::vector<RecognizedObject>& objects = request.recognition->objects;
+  NeighbourShadows shadows;
+  shadows.owner.assign(points_W.size(), -1);
+  shadows.under_z.assign(points_W.size(), 0.0f);
+  for (size_t n = 0; n < objects.size(); ++n) {
+    const DistanceGridView& grid = request.databases[objects[n].database]->artifact().distance_grid;
+    if (!grid.values || grid.dims.minCoeff() <= 0) continue;
+    const PlacedGrid placed = PlacedGrid::At(grid, objects[n].X_WO);
+    const Eigen::Vector3d pad = Eigen::Vector3d::Constant(options.collision_margin);
+    const Eigen::AlignedBox3d near_grid(
+        grid.origin - pad, grid.origin + grid.voxel * (grid.dims - Eigen::Vector3i::Ones()).cast<double>() + pad);
+    const double depth_limit = grid.voxel * grid.dims.cast<double>().norm();  // no body is thicker than its grid
+    for (size_t i = 0; i < points_W.size(); ++i) {
+      if (shadows.owner[i] >= 0 || !points_W[i].allFinite()) continue;
+      const Eigen::Vector3d p_W = points_W[i].cast<double>();
+      if (!near_grid.contains(placed.X_OW * p_W) || !(DistanceLowerBound(placed, p_W) < options.collision_margin))
+        continue;
+      // Down through the body, half a voxel at a time, to its underside.
+      Eigen::Vector3d under = p_W - Eigen::Vector3d(0, 0, 0.5 * grid.voxel);
+      while (DistanceLowerBound(placed, under) <= 0 && p_W.z() - under.z() < depth_limit)
+        under.z() -= 0.5 * grid.voxel;
+      shadows.owner[i] = int(n);
+      shadows.under_z[i] = float(under.z());
+    }
+  }
+  return shadows;
+}
+
 TargetScene BuildTargetScene(const std::vector<Eigen::Vector3f>& points_W, const PickRequest& request, size_t target,
-                             const PickWorld& world, PickWorkspace* workspace) {
+                             const PickWorld& world, PickWorkspace* workspace, const NeighbourShadows* shadows) {
   const PickOptions& options = request.options;
   const std::vector<RecognizedObject>& objects = request.recognition->objects;
   const RecognizedObject& object = objects[target];
@@ -420,41 +450,33 @@ TargetScene BuildTargetScene(const std::vector<Eigen::Vector3f>& points_W, const
   std::vector<char>& own = workspace->own;
   MarkOwnPoints(points_W, object, *request.databases[object.database], world, options, &own);
   if (!options.exact_neighbours) {
-    scene.map =
-        HeightMap::Build(points_W, own, object.X_WO.translation().head<2>(), world.box.InnerXY(), options.height_map);
+    scene.map = HeightMap::Build(points_W, own, object.X_WO.translation().head<2>(), world.box.InnerXY(),
+                                 options.height_map);
     return scene;
+  }
+  for (size_t n = 0; n < objects.size(); ++n) {
+    const DistanceGridView& grid = request.databases[objects[n].database]->artifact().distance_grid;
+    if (n != target && grid.values && grid.dims.minCoeff() > 0)
+      scene.neighbours.push_back(PlacedGrid::At(grid, objects[n].X_WO));
   }
   // Each neighbour's points (within the margin of its surface: the gripper
   // never comes closer to it than that) are the neighbour, which is exact;
   // in the map each occupies only the unseen space behind the neighbour's
   // body: from where its column leaves the body downwards, shadow_depth
   // deep. Every other point's column reaches the floor.
+  NeighbourShadows computed;
+  if (!shadows) computed = ComputeNeighbourShadows(points_W, request), shadows = &computed;
   scene.shadow_depth = ThinnestModel(request.databases);
   std::vector<Eigen::Vector3f>& mapped = workspace->mapped_W;
   std::vector<float>& bottoms = workspace->bottoms_W;
   mapped = points_W;
   bottoms.assign(points_W.size(), HeightMap::kFree);
-  for (size_t n = 0; n < objects.size(); ++n) {
-    if (n == target) continue;
-    const DistanceGridView& grid = request.databases[objects[n].database]->artifact().distance_grid;
-    if (!grid.values || grid.dims.minCoeff() <= 0) continue;
-    const PlacedGrid placed{grid, objects[n].X_WO.inverse()};
-    scene.neighbours.push_back(placed);
-    const Eigen::Vector3d pad = Eigen::Vector3d::Constant(options.collision_margin);
-    const Eigen::AlignedBox3d near_grid(
-        grid.origin - pad, grid.origin + grid.voxel * (grid.dims - Eigen::Vector3i::Ones()).cast<double>() + pad);
-    const double depth_limit = grid.voxel * grid.dims.cast<double>().norm();  // no body is thicker than its grid
-    for (size_t i = 0; i < points_W.size(); ++i) {
-      if (own[i] || !points_W[i].allFinite() || std::isfinite(bottoms[i])) continue;
-      const Eigen::Vector3d p_W = points_W[i].cast<double>();
-      if (!near_grid.contains(placed.X_OW * p_W) || !(DistanceLowerBound(placed, p_W) < options.collision_margin))
-        continue;
-      // Down through the body, half a voxel at a time, to its underside.
-      Eigen::Vector3d under = p_W - Eigen::Vector3d(0, 0, 0.5 * grid.voxel);
-      while (DistanceLowerBound(placed, under) <= 0 && p_W.z() - under.z() < depth_limit) under.z() -= 0.5 * grid.voxel;
-      mapped[i].z() = float(under.z());
-      bottoms[i] = float(under.z() - scene.shadow_depth);
-    }
+  for (size_t i = 0; i < points_W.size(); ++i) {
+    const int owner = shadows->owner[i];
+    if (owner < 0 || size_t(owner) == target || own[i]) continue;
+    scene.neighbours_top = std::max(scene.neighbours_top, double(points_W[i].z()));
+    mapped[i].z() = shadows->under_z[i];
+    bottoms[i] = float(double(shadows->under_z[i]) - scene.shadow_depth);
   }
   scene.map = HeightMap::Build(mapped, own, object.X_WO.translation().head<2>(), world.box.InnerXY(),
                                options.height_map, &bottoms);
@@ -537,7 +559,12 @@ class ArmScene {
   const TargetScene& SceneFor(size_t o) {
     auto it = scenes_.find(o);
     if (it != scenes_.end()) return it->second;
-    return scenes_.emplace(o, BuildTargetScene(workspace_.points_W, request_, o, world_, &workspace_)).first->second;
+    // Which points the recognised objects explain: once per pick, for every target.
+    if (request_.options.exact_neighbours && !shadows_)
+      shadows_ = ComputeNeighbourShadows(workspace_.points_W, request_);
+    const NeighbourShadows* shadows = shadows_ ? &*shadows_ : nullptr;
+    return scenes_.emplace(o, BuildTargetScene(workspace_.points_W, request_, o, world_, &workspace_, shadows))
+        .first->second;
   }
 
   // The arm with object o's gripper open to `opening`.
@@ -607,6 +634,7 @@ class ArmScene {
   PickWorkspace& workspace_;
   std::vector<OrientedBox> solids_;
   std::map<size_t, TargetScene> scenes_;
+  std::optional<NeighbourShadows> shadows_;
   std::map<std::pair<size_t, double>, std::unique_ptr<RobotModel>> robots_;
   std::vector<char> pruned_;
 };

@@ -29,10 +29,13 @@ struct Contact {
   double sphere_radius = 0;
 };
 
-// An object's signed-distance grid placed in W (X_OW: W seen from O).
+// An object's signed-distance grid placed in W (X_OW: W seen from O), with
+// the grid's box in W (nothing of the object lies outside it).
 struct PlacedGrid {
   DistanceGridView grid;
   Eigen::Isometry3d X_OW = Eigen::Isometry3d::Identity();
+  primitives::OrientedBox bounds_W;
+  static PlacedGrid At(const DistanceGridView& grid, const Eigen::Isometry3d& X_WO);
 };
 // A lower bound on the distance from p_W to the object's surface (negative
 // inside), valid outside its grid too.

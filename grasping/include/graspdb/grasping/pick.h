@@ -278,8 +278,19 @@ struct TargetScene {
   // A collision world over this scene (the map and neighbours must outlive it).
   CollisionWorld World(const RobotModel* robot, const PickWorld& world, double margin) const;
 };
+// Per scan point, the recognised object whose surface (within
+// collision_margin) explains it (-1: none) and where the point's column
+// leaves that object's body below it (m, W).
+struct NeighbourShadows {
+  std::vector<int> owner;
+  std::vector<float> under_z;
+};
+NeighbourShadows ComputeNeighbourShadows(const std::vector<Eigen::Vector3f>& points_W, const PickRequest& request);
+// The scene of one target (`shadows`: computed once per scan and reused for
+// every target of a pick; computed here when null).
 TargetScene BuildTargetScene(const std::vector<Eigen::Vector3f>& points_W, const PickRequest& request,
-                             std::size_t target, const PickWorld& world, PickWorkspace* workspace);
+                             std::size_t target, const PickWorld& world, PickWorkspace* workspace,
+                             const NeighbourShadows* shadows = nullptr);
 
 // The scan's points in W (NaN stays NaN), into `points_W`.
 void WorldPoints(const recognition::ScanCloud& scan, std::vector<Eigen::Vector3f>* points_W);
