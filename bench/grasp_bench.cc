@@ -105,6 +105,7 @@ int main(int argc, char** argv) {
   KDL::ChainIkSolverPos_LMA kdl(chain);
 
   Row selection("grasp selection (ms)"), planning("reach planning, all segments (ms)");
+  Row selection_columns("  same, neighbours as map columns (ms)");
   Row planning_fixed("  same, fixed segment order (ms)"), pick_total("pick, recognition excluded (ms)");
   Row lbkpiece("LBKPIECE1 + wrist projection (ms)"), rrt("RRTConnect (ms)");
   Row lbkpiece_default("LBKPIECE1 + OMPL's default projection (ms)");
@@ -135,6 +136,15 @@ int main(int argc, char** argv) {
     fixed.options.fixed_segment_order = true;
     fixed.failure_model = &failures_fixed;
     const grasping::PickResult pick_fixed = grasping::Pick(fixed);
+    // Before issue 14, side by side: the neighbours as height-map columns.
+    grasping::PickRequest columns = pr;
+    columns.options.exact_neighbours = false;
+    grasping::SegmentFailureModel failures_columns = failures;
+    columns.failure_model = &failures_columns;
+    const grasping::PickResult pick_columns = grasping::Pick(columns);
+    selection_columns.ms.push_back(1000 * pick_columns.timings.selection_s);
+    ++selection_columns.total;
+    selection_columns.solved += bool(pick_columns);
     selection.ms.push_back(1000 * pick.timings.selection_s);
     ++selection.total;
     if (!pick) {
@@ -227,7 +237,7 @@ int main(int argc, char** argv) {
       scenes, (unsigned long long)first_seed, (unsigned long long)(first_seed + scenes - 1), picked, no_pick);
   std::printf("| measure | n | solved | median | p95 | p99 |\n|---|---|---|---|---|---|\n");
   for (const Row* r :
-       {&selection, &planning, &planning_fixed, &pick_total, &lbkpiece, &lbkpiece_default, &rrt, &ik_ours, &ik_kdl})
+       {&selection, &selection_columns, &planning, &planning_fixed, &pick_total, &lbkpiece, &lbkpiece_default, &rrt, &ik_ours, &ik_kdl})
     Print(*r);
   std::printf(
       "\nsolved: selection = the pick found a plan; planners = within 2 s (range 0.3 rad for both, straight-move\n"

@@ -180,11 +180,6 @@ bool BoxMeetsGrid(const PlacedGrid& placed, const OrientedBox& box_W, double mar
   // The grid's distance is a lower bound outside it, so a box whose centre
   // is farther than its half diagonal cannot touch the object.
   if (DistanceLowerBound(placed, box_W.X_WB.translation()) > box_W.half_extents.norm() + margin) return false;
-  // An object swallowed whole (its grid's centre inside the box) meets it.
-  const DistanceGridView& g = placed.grid;
-  const Eigen::Vector3d centre_O = g.origin + 0.5 * g.voxel * (g.dims - Eigen::Vector3i::Ones()).cast<double>();
-  const Eigen::Vector3d centre_B = (placed.X_OW * box_W.X_WB).inverse() * centre_O;
-  if ((centre_B.cwiseAbs() - box_W.half_extents).maxCoeff() <= 0 && g.SignedDistance(centre_O) < 0) return true;
   // Otherwise sample the box's faces at most 5 mm apart; a face point is
   // then within half a sample diagonal of a sample, which the test adds.
   const double spacing = 0.005, slack = 0.5 * std::sqrt(2.0) * spacing;
@@ -203,7 +198,12 @@ bool BoxMeetsGrid(const PlacedGrid& placed, const OrientedBox& box_W, double mar
           if (DistanceLowerBound(placed, box_W.X_WB * p) < margin + slack) return true;
         }
   }
-  return false;
+  // An object swallowed whole (its grid's centre, inside it, within the
+  // box) meets it though no face does.
+  const Eigen::Vector3d centre_B =
+      box_W.X_WB.linear().transpose() * (placed.bounds_W.X_WB.translation() - box_W.X_WB.translation());
+  return (centre_B.cwiseAbs() - box_W.half_extents).maxCoeff() <= 0 &&
+         DistanceLowerBound(placed, placed.bounds_W.X_WB.translation()) < 0;
 }
 
 bool CollisionWorld::BoxHitsEnvironment(const OrientedBox& box_W, bool check_target, Contact* hit) const {

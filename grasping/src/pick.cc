@@ -425,15 +425,22 @@ NeighbourShadows ComputeNeighbourShadows(const std::vector<Eigen::Vector3f>& poi
     const Eigen::AlignedBox3d near_grid(
         grid.origin - pad, grid.origin + grid.voxel * (grid.dims - Eigen::Vector3i::Ones()).cast<double>() + pad);
     const double depth_limit = grid.voxel * grid.dims.cast<double>().norm();  // no body is thicker than its grid
+    // The grid box's bounds in W: most points fail this before a transform.
+    const Eigen::Vector3d reach =
+        placed.bounds_W.X_WB.linear().cwiseAbs() * placed.bounds_W.half_extents + pad;
+    const Eigen::AlignedBox3f near_W((placed.bounds_W.X_WB.translation() - reach).cast<float>(),
+                                     (placed.bounds_W.X_WB.translation() + reach).cast<float>());
     for (size_t i = 0; i < points_W.size(); ++i) {
-      if (shadows.owner[i] >= 0 || !points_W[i].allFinite()) continue;
+      if (shadows.owner[i] >= 0 || !near_W.contains(points_W[i])) continue;  // NaN is never contained
       const Eigen::Vector3d p_W = points_W[i].cast<double>();
       if (!near_grid.contains(placed.X_OW * p_W) || !(DistanceLowerBound(placed, p_W) < options.collision_margin))
         continue;
-      // Down through the body, half a voxel at a time, to its underside.
+      // Down through the body to its underside: each step by the distance to
+      // the surface (no closer exit can be skipped), at least half a voxel.
       Eigen::Vector3d under = p_W - Eigen::Vector3d(0, 0, 0.5 * grid.voxel);
-      while (DistanceLowerBound(placed, under) <= 0 && p_W.z() - under.z() < depth_limit)
-        under.z() -= 0.5 * grid.voxel;
+      for (double d = DistanceLowerBound(placed, under); d <= 0 && p_W.z() - under.z() < depth_limit;
+           d = DistanceLowerBound(placed, under))
+        under.z() -= std::max(-d, 0.5 * grid.voxel);
       shadows.owner[i] = int(n);
       shadows.under_z[i] = float(under.z());
     }
