@@ -124,37 +124,54 @@ void CollisionWorld::LetHeldObjectLeaveItsRest(const JointVector& q_grasp) {
 }
 
 namespace {
-// Fills `hit` (when asked for) and says the shape met something.
-bool Hit(Contact* hit, Contact::Obstacle obstacle, int index = -1) {
-  if (hit) hit->obstacle = obstacle, hit->index = index;
-  return true;
+// Adds `c` unless its body already met the same obstacle.
+void AddContact(const Contact& c, std::vector<Contact>* contacts) {
+  for (const Contact& k : *contacts)
+    if (k.body == c.body && k.obstacle == c.obstacle && k.index == c.index) return;
+  contacts->push_back(c);
 }
 }  // namespace
 
-bool CollisionWorld::HeldBoxHitsEnvironment(const OrientedBox& box_W, Contact* hit) const {
-  if (!held_leaves_rest_ && map_ && map_->Collides(box_W, margin_)) return Hit(hit, Contact::Obstacle::kHeightMap);
+bool CollisionWorld::HitSink::Add(Contact::Obstacle obstacle, int index) {
+  Contact c = base;
+  c.obstacle = obstacle;
+  c.index = index;
+  AddContact(c, contacts);
+  any = true;
+  return false;  // go on: every obstacle the shape meets is wanted
+}
+
+bool CollisionWorld::Hit(HitSink* sink, Contact::Obstacle obstacle, int index) {
+  return !sink || sink->Add(obstacle, index);
+}
+
+bool CollisionWorld::HeldBoxHitsEnvironment(const OrientedBox& box_W, HitSink* sink) const {
+  using O = Contact::Obstacle;
+  if (!held_leaves_rest_ && map_ && map_->Collides(box_W, margin_) && Hit(sink, O::kHeightMap, -1)) return true;
   for (size_t k = 0; k < solids_W_.size(); ++k)
-    if (!(held_leaves_rest_ && held_rests_on_[k]) && BoxesOverlap(box_W, solids_W_[k], margin_))
-      return Hit(hit, Contact::Obstacle::kSolid, int(k));
+    if (!(held_leaves_rest_ && held_rests_on_[k]) && BoxesOverlap(box_W, solids_W_[k], margin_) &&
+        Hit(sink, O::kSolid, int(k)))
+      return true;
   // The recognised neighbours are the pile, which it may brush leaving it.
   if (!held_leaves_rest_)
     for (size_t k = 0; k < neighbours_.size(); ++k)
-      if (BoxMeetsGrid(neighbours_[k], box_W, margin_)) return Hit(hit, Contact::Obstacle::kNeighbour, int(k));
-  return false;
+      if (BoxMeetsGrid(neighbours_[k], box_W, margin_) && Hit(sink, O::kNeighbour, int(k))) return true;
+  return sink && sink->any;
 }
 
 bool CollisionWorld::SphereHitsEnvironment(const Eigen::Vector3d& c_W, double r, bool check_target,
-                                           Contact* hit) const {
-  if (map_ && map_->CollidesSphere(c_W, r, margin_)) return Hit(hit, Contact::Obstacle::kHeightMap);
+                                           HitSink* sink) const {
+  using O = Contact::Obstacle;
+  if (map_ && map_->CollidesSphere(c_W, r, margin_) && Hit(sink, O::kHeightMap, -1)) return true;
   for (size_t k = 0; k < solids_W_.size(); ++k)
-    if (SphereOverlapsBox(c_W, r, solids_W_[k], margin_)) return Hit(hit, Contact::Obstacle::kSolid, int(k));
+    if (SphereOverlapsBox(c_W, r, solids_W_[k], margin_) && Hit(sink, O::kSolid, int(k))) return true;
   for (size_t k = 0; k < neighbours_.size(); ++k)
     if (SphereOverlapsBox(c_W, r, neighbours_[k].bounds_W, margin_) &&
-        DistanceLowerBound(neighbours_[k], c_W) < r + margin_)
-      return Hit(hit, Contact::Obstacle::kNeighbour, int(k));
-  if (check_target && has_target_ && DistanceLowerBound(target_, c_W) < r + margin_)
-    return Hit(hit, Contact::Obstacle::kTarget);
-  return false;
+        DistanceLowerBound(neighbours_[k], c_W) < r + margin_ && Hit(sink, O::kNeighbour, int(k)))
+      return true;
+  if (check_target && has_target_ && DistanceLowerBound(target_, c_W) < r + margin_ && Hit(sink, O::kTarget, -1))
+    return true;
+  return sink && sink->any;
 }
 
 double DistanceLowerBound(const PlacedGrid& placed, const Eigen::Vector3d& p_W) {
@@ -206,14 +223,15 @@ bool BoxMeetsGrid(const PlacedGrid& placed, const OrientedBox& box_W, double mar
          DistanceLowerBound(placed, placed.bounds_W.X_WB.translation()) < 0;
 }
 
-bool CollisionWorld::BoxHitsEnvironment(const OrientedBox& box_W, bool check_target, Contact* hit) const {
-  if (map_ && map_->Collides(box_W, margin_)) return Hit(hit, Contact::Obstacle::kHeightMap);
+bool CollisionWorld::BoxHitsEnvironment(const OrientedBox& box_W, bool check_target, HitSink* sink) const {
+  using O = Contact::Obstacle;
+  if (map_ && map_->Collides(box_W, margin_) && Hit(sink, O::kHeightMap, -1)) return true;
   for (size_t k = 0; k < solids_W_.size(); ++k)
-    if (BoxesOverlap(box_W, solids_W_[k], margin_)) return Hit(hit, Contact::Obstacle::kSolid, int(k));
+    if (BoxesOverlap(box_W, solids_W_[k], margin_) && Hit(sink, O::kSolid, int(k))) return true;
   for (size_t k = 0; k < neighbours_.size(); ++k)
-    if (BoxMeetsGrid(neighbours_[k], box_W, margin_)) return Hit(hit, Contact::Obstacle::kNeighbour, int(k));
-  if (check_target && has_target_ && BoxMeetsGrid(target_, box_W, margin_)) return Hit(hit, Contact::Obstacle::kTarget);
-  return false;
+    if (BoxMeetsGrid(neighbours_[k], box_W, margin_) && Hit(sink, O::kNeighbour, int(k))) return true;
+  if (check_target && has_target_ && BoxMeetsGrid(target_, box_W, margin_) && Hit(sink, O::kTarget, -1)) return true;
+  return sink && sink->any;
 }
 
 bool CollisionWorld::GripperCollides(const Eigen::Isometry3d& X_WG, bool check_target) const {
@@ -230,25 +248,16 @@ bool CollisionWorld::GripperCollides(const Eigen::Isometry3d& X_WG, bool check_t
   return false;
 }
 
-namespace {
-// Adds `c` unless its body already met the same obstacle.
-void AddContact(const Contact& c, std::vector<Contact>* contacts) {
-  for (const Contact& k : *contacts)
-    if (k.body == c.body && k.obstacle == c.obstacle && k.index == c.index) return;
-  contacts->push_back(c);
-}
-}  // namespace
-
 std::vector<Contact> CollisionWorld::GripperContacts(const Eigen::Isometry3d& X_WG, bool check_target) const {
   std::vector<Contact> contacts;
   const std::vector<RobotBody>& bodies = robot_->bodies();
   for (size_t i = robot_->gripper_body_begin(); i < bodies.size(); ++i)
     for (const CollisionShape& s : bodies[i].shapes) {
-      Contact c;
-      c.body = int(i);
-      c.box_W.X_WB = X_WG * s.X_LS;
-      c.box_W.half_extents = 0.5 * s.size;
-      if (BoxHitsEnvironment(c.box_W, check_target, &c)) AddContact(c, &contacts);
+      HitSink sink{Contact{}, &contacts};
+      sink.base.body = int(i);
+      sink.base.box_W.X_WB = X_WG * s.X_LS;
+      sink.base.box_W.half_extents = 0.5 * s.size;
+      BoxHitsEnvironment(sink.base.box_W, check_target, &sink);
     }
   return contacts;
 }
@@ -269,14 +278,9 @@ bool CollisionWorld::RobotContactsImpl(const JointVector& q, bool allow_gripper_
   robot_->BodyPoses(q, &X_BL_);
   const std::vector<RobotBody>& bodies = robot_->bodies();
   const int gripper_begin = robot_->gripper_body_begin();
-  Contact c;
-  Contact* hit = contacts ? &c : nullptr;
-  // Records a contact; true when the caller stops at the first.
-  auto met = [&]() {
-    if (!contacts) return true;
-    AddContact(c, contacts);
-    return false;
-  };
+  HitSink collect{Contact{}, contacts};
+  HitSink* sink = contacts ? &collect : nullptr;
+  Contact& c = collect.base;
   for (size_t i = 0; i < bodies.size(); ++i) {
     const Eigen::Isometry3d X_WL = X_WB_ * X_BL_[i];
     c.body = int(i);
@@ -289,9 +293,9 @@ bool CollisionWorld::RobotContactsImpl(const JointVector& q, bool allow_gripper_
       for (const CollisionShape& s : bodies[i].shapes) {
         c.box_W.X_WB = X_WL * s.X_LS;
         c.box_W.half_extents = 0.5 * s.size;
-        const bool collides = held ? HeldBoxHitsEnvironment(c.box_W, hit)
-                                   : BoxHitsEnvironment(c.box_W, !(allow_gripper_target && finger), hit);
-        if (collides && met()) return true;
+        const bool collides = held ? HeldBoxHitsEnvironment(c.box_W, sink)
+                                   : BoxHitsEnvironment(c.box_W, !(allow_gripper_target && finger), sink);
+        if (collides && !contacts) return true;
       }
       continue;
     }
@@ -303,7 +307,7 @@ bool CollisionWorld::RobotContactsImpl(const JointVector& q, bool allow_gripper_
         c.box_W.half_extents = Eigen::Vector3d::Constant(s.radius);
         c.sphere_radius = s.radius;
       }
-      if (SphereHitsEnvironment(c_W, s.radius, true, hit) && met()) return true;
+      if (SphereHitsEnvironment(c_W, s.radius, true, sink) && !contacts) return true;
     }
   }
   // Self-collision between the spheres of non-adjacent bodies. Both bodies
@@ -326,13 +330,12 @@ bool CollisionWorld::RobotContactsImpl(const JointVector& q, bool allow_gripper_
     for (size_t j = i + 1; j < bodies.size(); ++j) {
       if (robot_->SkipPair(int(i), int(j))) continue;
       if (spheres_meet(i, j) && ShapesWithin(bodies[i], X_BL_[i], bodies[j], X_BL_[j], 2 * margin_)) {
+        if (!contacts) return true;
         c.body = int(i);
-        c.obstacle = Contact::Obstacle::kSelf;
-        c.index = int(j);
         c.sphere_radius = 0;
         c.box_W.X_WB = X_WB_ * X_BL_[i];
         c.box_W.half_extents.setZero();
-        if (met()) return true;
+        collect.Add(Contact::Obstacle::kSelf, int(j));
       }
     }
   return contacts && !contacts->empty();

@@ -47,7 +47,8 @@ HeightMap HeightMap::Build(const std::vector<Eigen::Vector3f>& obstacle_points_W
 
 HeightMap HeightMap::Build(const std::vector<Eigen::Vector3f>& points_W, const std::vector<char>& is_target,
                            const Eigen::Vector2d& centre_W, const Eigen::AlignedBox2d& include_xy,
-                           const HeightMapOptions& options, const std::vector<float>* bottoms_W) {
+                           const HeightMapOptions& options, const std::vector<float>* bottoms_W,
+                           const std::vector<float>* tops_W) {
   HeightMap map;
   map.options_ = options;
   map.centre_ = centre_W;
@@ -84,6 +85,9 @@ HeightMap HeightMap::Build(const std::vector<Eigen::Vector3f>& points_W, const s
   // A cell's occupied band begins at the lowest of its points' bottoms
   // (-inf, the floor, for a point without one).
   map.bottoms_.assign(map.heights_.size(), kUnknown);
+  // What was measured in each cell, whatever band a point claims: the fill
+  // of unseen cells takes its heights from these.
+  std::vector<float> measured = map.heights_;
   auto lower_bottom = [](float& b, float bottom) { b = std::isnan(b) ? bottom : std::min(b, bottom); };
   for (size_t p = 0; p < points_W.size(); ++p) {
     const Eigen::Vector3f& point = points_W[p];
@@ -91,6 +95,7 @@ HeightMap HeightMap::Build(const std::vector<Eigen::Vector3f>& points_W, const s
     const bool known_free = p < is_target.size() && is_target[p];
     const float value = known_free ? kKnownFree : point.z();
     const float bottom = bottoms_W && p < bottoms_W->size() && std::isfinite((*bottoms_W)[p]) ? (*bottoms_W)[p] : kFree;
+    const float top = !known_free && tops_W && p < tops_W->size() && std::isfinite((*tops_W)[p]) ? (*tops_W)[p] : value;
     const Eigen::Vector2d xy = point.head<2>().cast<double>();
     for (int l = 0; l < options.levels; ++l) {
       const Eigen::Vector2d local = (xy - origins[l]) * inverse_width[l];
@@ -98,7 +103,8 @@ HeightMap HeightMap::Build(const std::vector<Eigen::Vector3f>& points_W, const s
       const size_t index = map.Index(l, int(local.x()), int(local.y()));
       float& h = map.heights_[index];
       if (h == kFree) continue;  // not mapped here; perhaps in a coarser grid
-      merge(h, value);
+      merge(h, top);
+      merge(measured[index], value);
       if (!known_free) lower_bottom(map.bottoms_[index], bottom);
       break;
     }
@@ -110,16 +116,17 @@ HeightMap HeightMap::Build(const std::vector<Eigen::Vector3f>& points_W, const s
         float& parent = map.heights_[parent_index];
         if (parent == kFree) continue;
         merge(parent, map.heights_[map.Index(l, i, j)]);
+        merge(measured[parent_index], measured[map.Index(l, i, j)]);
         const float child_bottom = map.bottoms_[map.Index(l, i, j)];
         if (!std::isnan(child_bottom)) lower_bottom(map.bottoms_[parent_index], child_bottom);
       }
   double highest = kFree;
-  for (float h : map.heights_)
+  for (float h : measured)
     if (std::isfinite(h) && h != kKnownFree) highest = std::max(highest, double(h));
   // An unmapped return (a Kinect shadow at a depth edge) is cast by a
   // neighbouring surface, so what hides in it is no higher than the highest
   // obstacle around it; with no obstacle around, it is as high as anything seen.
-  const std::vector<float> binned = map.heights_;
+  const std::vector<float>& binned = measured;
   const int k = options.unknown_neighbourhood;
   for (int l = 0; l < options.levels; ++l)
     for (int j = 0; j < M; ++j)

@@ -426,21 +426,29 @@ NeighbourShadows ComputeNeighbourShadows(const std::vector<Eigen::Vector3f>& poi
         grid.origin - pad, grid.origin + grid.voxel * (grid.dims - Eigen::Vector3i::Ones()).cast<double>() + pad);
     const double depth_limit = grid.voxel * grid.dims.cast<double>().norm();  // no body is thicker than its grid
     // The grid box's bounds in W: most points fail this before a transform.
-    const Eigen::Vector3d reach =
-        placed.bounds_W.X_WB.linear().cwiseAbs() * placed.bounds_W.half_extents + pad;
+    const Eigen::Vector3d reach = placed.bounds_W.X_WB.linear().cwiseAbs() * placed.bounds_W.half_extents + pad;
     const Eigen::AlignedBox3f near_W((placed.bounds_W.X_WB.translation() - reach).cast<float>(),
                                      (placed.bounds_W.X_WB.translation() + reach).cast<float>());
     for (size_t i = 0; i < points_W.size(); ++i) {
       if (shadows.owner[i] >= 0 || !near_W.contains(points_W[i])) continue;  // NaN is never contained
       const Eigen::Vector3d p_W = points_W[i].cast<double>();
-      if (!near_grid.contains(placed.X_OW * p_W) || !(DistanceLowerBound(placed, p_W) < options.collision_margin))
-        continue;
-      // Down through the body to its underside: each step by the distance to
-      // the surface (no closer exit can be skipped), at least half a voxel.
-      Eigen::Vector3d under = p_W - Eigen::Vector3d(0, 0, 0.5 * grid.voxel);
+      if (!near_grid.contains(placed.X_OW * p_W)) continue;
+      // Only points near the surface: one deep inside a neighbour is not
+      // explained by it (a mis-posed neighbour, or something else there).
+      const double d0 = DistanceLowerBound(placed, p_W);
+      if (!(std::abs(d0) < options.collision_margin)) continue;
+      // Down to the surface (a point up to the margin above it), then
+      // through the body to its underside: each step by the distance to the
+      // surface (no closer crossing is skipped), at least half a voxel.
+      Eigen::Vector3d under = p_W;
+      const double step = 0.5 * grid.voxel;
+      for (double d = d0; d > 0 && p_W.z() - under.z() < options.collision_margin + grid.voxel;
+           d = DistanceLowerBound(placed, under))
+        under.z() -= std::max(d, step);
+      under.z() -= step;
       for (double d = DistanceLowerBound(placed, under); d <= 0 && p_W.z() - under.z() < depth_limit;
            d = DistanceLowerBound(placed, under))
-        under.z() -= std::max(-d, 0.5 * grid.voxel);
+        under.z() -= std::max(-d, step);
       shadows.owner[i] = int(n);
       shadows.under_z[i] = float(under.z());
     }
@@ -457,8 +465,8 @@ TargetScene BuildTargetScene(const std::vector<Eigen::Vector3f>& points_W, const
   std::vector<char>& own = workspace->own;
   MarkOwnPoints(points_W, object, *request.databases[object.database], world, options, &own);
   if (!options.exact_neighbours) {
-    scene.map = HeightMap::Build(points_W, own, object.X_WO.translation().head<2>(), world.box.InnerXY(),
-                                 options.height_map);
+    scene.map =
+        HeightMap::Build(points_W, own, object.X_WO.translation().head<2>(), world.box.InnerXY(), options.height_map);
     return scene;
   }
   for (size_t n = 0; n < objects.size(); ++n) {
@@ -474,19 +482,19 @@ TargetScene BuildTargetScene(const std::vector<Eigen::Vector3f>& points_W, const
   NeighbourShadows computed;
   if (!shadows) computed = ComputeNeighbourShadows(points_W, request), shadows = &computed;
   scene.shadow_depth = ThinnestModel(request.databases);
-  std::vector<Eigen::Vector3f>& mapped = workspace->mapped_W;
+  std::vector<float>& tops = workspace->tops_W;
   std::vector<float>& bottoms = workspace->bottoms_W;
-  mapped = points_W;
+  tops.assign(points_W.size(), HeightMap::kFree);
   bottoms.assign(points_W.size(), HeightMap::kFree);
   for (size_t i = 0; i < points_W.size(); ++i) {
     const int owner = shadows->owner[i];
     if (owner < 0 || size_t(owner) == target || own[i]) continue;
     scene.neighbours_top = std::max(scene.neighbours_top, double(points_W[i].z()));
-    mapped[i].z() = shadows->under_z[i];
+    tops[i] = shadows->under_z[i];
     bottoms[i] = float(double(shadows->under_z[i]) - scene.shadow_depth);
   }
-  scene.map = HeightMap::Build(mapped, own, object.X_WO.translation().head<2>(), world.box.InnerXY(),
-                               options.height_map, &bottoms);
+  scene.map = HeightMap::Build(points_W, own, object.X_WO.translation().head<2>(), world.box.InnerXY(),
+                               options.height_map, &bottoms, &tops);
   return scene;
 }
 

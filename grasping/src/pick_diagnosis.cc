@@ -26,7 +26,9 @@ class ObjectScene {
     PickWorkspace workspace;
     scene_ = BuildTargetScene(points_W, request, o, world, &workspace);
     const std::vector<char>& own = workspace.own;
-    const std::vector<float>* bottoms = request.options.exact_neighbours ? &workspace.bottoms_W : nullptr;
+    const bool exact = request.options.exact_neighbours;
+    const std::vector<float>* bottoms = exact ? &workspace.bottoms_W : nullptr;
+    const std::vector<float>* tops = exact ? &workspace.tops_W : nullptr;
     // A neighbour's point: one the pick lowered as a neighbour's, or (without
     // exact neighbours) one of another recognised object's own points.
     std::vector<char> not_neighbour(points_W.size(), 1), other;
@@ -44,9 +46,8 @@ class ObjectScene {
     HeightMapOptions measured = request.options.height_map;
     measured.fill_unknown = false;
     const Eigen::Vector2d centre = object_.X_WO.translation().head<2>();
-    const std::vector<Eigen::Vector3f>& mapped = bottoms ? workspace.mapped_W : points_W;
-    neighbours_ = HeightMap::Build(mapped, not_neighbour, centre, world.box.InnerXY(), measured, bottoms);
-    measured_ = HeightMap::Build(mapped, own, centre, world.box.InnerXY(), measured, bottoms);
+    neighbours_ = HeightMap::Build(points_W, not_neighbour, centre, world.box.InnerXY(), measured, bottoms, tops);
+    measured_ = HeightMap::Build(points_W, own, centre, world.box.InnerXY(), measured, bottoms, tops);
   }
 
   const TargetScene& scene() const { return scene_; }

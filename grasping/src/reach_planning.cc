@@ -381,8 +381,8 @@ SegmentOutcome ReachPlanner::PlanJoint(Segment segment, const JointVector& q_fro
         planner->solve(ob::plannerOrTerminationCondition(ob::timedPlannerTerminationCondition(seconds), iterations));
   });
   if (status != ob::PlannerStatus::EXACT_SOLUTION)
-    return out.Finish(SegmentStatus::kNoPath,
-                  std::string(PlannerKindToString(options_.planner)) + " found no path (" + status.asString() + ")");
+    return out.Finish(SegmentStatus::kNoPath, std::string(PlannerKindToString(options_.planner)) + " found no path (" +
+                                                  status.asString() + ")");
   og::PathGeometric path = *pdef->getSolutionPath()->as<og::PathGeometric>();
   if (options_.simplify) {
     SeededSimplifier simplifier(ompl_->si, MixSeed(segment_seed * 4 + 2));
@@ -422,7 +422,8 @@ SegmentOutcome ReachPlanner::PlanLine(Segment segment, const JointVector& q_from
     q = r.q;
     out.joints().push_back(q);
   }
-  if (!PathValid(out.joints(), true)) return out.Finish(SegmentStatus::kInCollision, "the straight line is in collision");
+  if (!PathValid(out.joints(), true))
+    return out.Finish(SegmentStatus::kInCollision, "the straight line is in collision");
   return out.Finish(SegmentStatus::kOk);
 }
 

@@ -214,8 +214,8 @@ bool RobotModel::ParseUrdf(const std::string& xml, const RobotModelOptions& opti
       if (!joint.limits || !(joint.limits->lower < joint.limits->upper) || !(joint.limits->velocity > 0) ||
           !std::isfinite(joint.limits->lower) || !std::isfinite(joint.limits->upper) ||
           !std::isfinite(joint.limits->velocity)) {
-        *error =
-            "joint '" + joint.name + "' needs finite position limits (lower < upper) and a finite positive velocity limit";
+        *error = "joint '" + joint.name +
+                 "' needs finite position limits (lower < upper) and a finite positive velocity limit";
         return false;
       }
       const Eigen::Vector3d axis(joint.axis.x, joint.axis.y, joint.axis.z);
@@ -250,7 +250,7 @@ bool RobotModel::ParseUrdf(const std::string& xml, const RobotModelOptions& opti
 
   // Every link of the tree becomes a body of the nearest chain joint above
   // it, as long as only fixed joints lie between.
-  std::string refusal;  // the first link that cannot be checked
+  std::string refusal;                                  // the first link that cannot be checked
   std::optional<std::vector<ConvertedMesh>> converted;  // options.collision_file, read at the first mesh
   std::function<void(const urdf::Link&, int, const Eigen::Isometry3d&)> visit = [&](const urdf::Link& link, int joint,
                                                                                     const Eigen::Isometry3d& X_J) {

@@ -134,7 +134,7 @@ PlacedObject Placed(const SceneObject& o, const Eigen::Isometry3d& X_WO) {
 }
 
 // Where the next object goes down: the point nearest the configured place,
-// on a 2 cm grid within 30 cm of it, that is off the box, farther than
+// on a 2 cm grid within ClearRequest::place_search_radius of it, that is off the box, farther than
 // `clearance` (the largest object's radius, and 2 cm) from every object put
 // down before (their boxes, in x and y), and that the arm reaches pointing
 // down both `clearance` + 15 cm over it and 5 cm over it. Without such a point, the configured place: the planner then

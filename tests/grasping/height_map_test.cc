@@ -83,6 +83,25 @@ TEST(HeightMapTest, APointWithABottomOccupiesOnlyItsBand) {
   EXPECT_EQ(band.Bottom(0, 8 + 15 - 8, 8), HeightMap::kFree);
 }
 
+// A point whose band ends below it (a neighbour's underside) still fills
+// the unseen cells beside it up to where it was measured.
+TEST(HeightMapTest, UnseenCellsAreFilledFromWhatWasMeasuredNotFromTheBands) {
+  std::vector<Eigen::Vector3f> points;
+  for (const Eigen::Vector3f& p : Patch(-0.3, 0.3, -0.3, 0.3, 0.0))
+    if (!(p.x() > 0.055 && p.x() < 0.075 && std::abs(p.y()) < 0.01)) points.push_back(p);  // a hole: a shadow
+  std::vector<char> known(points.size(), 1);
+  const std::vector<Eigen::Vector3f> shelf = Patch(-0.05, 0.05, -0.05, 0.05, 0.20);
+  points.insert(points.end(), shelf.begin(), shelf.end());
+  known.resize(points.size(), 0);
+  std::vector<float> bottoms(points.size(), HeightMap::kFree), tops(points.size(), HeightMap::kFree);
+  for (size_t i = points.size() - shelf.size(); i < points.size(); ++i) tops[i] = 0.10f, bottoms[i] = 0.06f;
+  const HeightMap map = HeightMap::Build(points, known, Eigen::Vector2d(0, 0), kEverywhere, Small(), &bottoms, &tops);
+  EXPECT_FLOAT_EQ(map.Height(0, 8, 8), 0.10f) << "the band ends at its top";
+  EXPECT_FALSE(map.Collides(Box({0.0, 0.0, 0.15}, {0.02, 0.02, 0.02}), 0.002)) << "above the band";
+  EXPECT_FLOAT_EQ(map.HeightAt({0.065, 0.0}), 0.20f) << "the shadow is as high as what was seen beside it";
+  EXPECT_EQ(map.Bottom(0, 8 + 6, 8), HeightMap::kFree) << "and reaches the floor";
+}
+
 TEST(HeightMapTest, EachCellHoldsTheHighestPointAtItsResolution) {
   std::vector<Eigen::Vector3f> points = Patch(-0.3, 0.3, -0.3, 0.3, 0.0);
   points.emplace_back(0.0345f, 0.0123f, 0.0504f);  // one tall point in grid 0's cell (3, 1) from the centre

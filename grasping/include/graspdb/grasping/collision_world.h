@@ -90,14 +90,25 @@ class CollisionWorld {
   const CollisionCounters& counters() const { return counters_; }
 
  private:
-  // Each test returns whether the shape meets anything; with `hit` it
-  // fills what (obstacle and index) and goes on to nothing else.
-  bool BoxHitsEnvironment(const primitives::OrientedBox& box_W, bool check_target, Contact* hit = nullptr) const;
+  // Where a test's hits go for the diagnosis: every obstacle a shape meets,
+  // as `base` (its body and shape) with that obstacle, into `contacts`.
+  struct HitSink {
+    Contact base;
+    std::vector<Contact>* contacts = nullptr;
+    bool any = false;
+    bool Add(Contact::Obstacle obstacle, int index);  // records; false: go on testing
+  };
+  // Whether a test stops at this hit: always without a sink (the boolean
+  // tests); never with one, which records it.
+  static bool Hit(HitSink* sink, Contact::Obstacle obstacle, int index);
+  // Each test returns whether the shape meets anything; without a sink it
+  // stops at the first obstacle, with one it tests them all.
+  bool BoxHitsEnvironment(const primitives::OrientedBox& box_W, bool check_target, HitSink* sink = nullptr) const;
   // The held object's box: the solids it may touch are skipped, and the
   // height map too while it leaves its rest.
-  bool HeldBoxHitsEnvironment(const primitives::OrientedBox& box_W, Contact* hit = nullptr) const;
+  bool HeldBoxHitsEnvironment(const primitives::OrientedBox& box_W, HitSink* sink = nullptr) const;
   std::vector<primitives::OrientedBox> HeldBoxes(const JointVector& q) const;
-  bool SphereHitsEnvironment(const Eigen::Vector3d& c_W, double r, bool check_target, Contact* hit = nullptr) const;
+  bool SphereHitsEnvironment(const Eigen::Vector3d& c_W, double r, bool check_target, HitSink* sink = nullptr) const;
   // The arm at q: with `contacts` null, true at the first contact; else
   // every contact (once per body and obstacle) into it.
   bool RobotContactsImpl(const JointVector& q, bool allow_gripper_target, std::vector<Contact>* contacts) const;

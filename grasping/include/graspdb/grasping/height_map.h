@@ -51,10 +51,14 @@ class HeightMap {
   // occupies its column only from its bottom up (the unseen space behind a
   // surface, to a stated depth), and a cell the band from the lowest of its
   // points' bottoms to its top; without, every point occupies its column
-  // down to the floor (the paper's map).
+  // down to the floor (the paper's map). With `tops_W` (non-finite: the
+  // point's z) a point's band ends there instead of at the point. Unseen
+  // cells are filled from what was measured (the points' z), whatever band
+  // a point claims.
   static HeightMap Build(const std::vector<Eigen::Vector3f>& points_W, const std::vector<char>& is_target,
                          const Eigen::Vector2d& centre_W, const Eigen::AlignedBox2d& include_xy,
-                         const HeightMapOptions& options, const std::vector<float>* bottoms_W = nullptr);
+                         const HeightMapOptions& options, const std::vector<float>* bottoms_W = nullptr,
+                         const std::vector<float>* tops_W = nullptr);
   // The same with the target's points apart.
   static HeightMap Build(const std::vector<Eigen::Vector3f>& obstacle_points_W,
                          const std::vector<Eigen::Vector3f>& known_points_W, const Eigen::Vector2d& centre_W,

@@ -134,7 +134,7 @@ struct PickOptions {
 struct PickWorkspace {
   std::vector<Eigen::Vector3f> points_W;  // the scan in W
   std::vector<char> own;                  // per point: the target's own?
-  std::vector<Eigen::Vector3f> mapped_W;  // the points as the target's map takes them (exact neighbours)
+  std::vector<float> tops_W;              // per point, where its occupied band ends (exact neighbours)
   std::vector<float> bottoms_W;           // per point, where its occupied band begins (exact neighbours)
 };
 
