@@ -60,8 +60,9 @@ echo
 echo "Clearing a box of the same mix, every pick executed in MuJoCo (the gripper closes on the object,"
 echo "lifts it and carries it out; only what is carried out leaves the box):"
 "$repo/build/bin/graspsim" clear --objects dumbbell:2,pipe_tee:2,pipe_elbow:2,can:2,box:2 --runs 1 --seed 7 \
-  "${dbs[@]}" -o "$repo/out/box_clearing" --report "$repo/out/box_clearing/clear.html" --log "$repo/out/box_clearing.log" | tail -n 1
-echo "(out/box_clearing/table.md and table.json; the log of each attempt in out/box_clearing.log)"
+  "${dbs[@]}" -o "$repo/out/box_clearing" --report "$repo/out/box_clearing/clear.html" --log "$repo/out/box_clearing.log" | grep -E "boxes cleared;"
+echo "(out/box_clearing/table.md and table.json, with why each object left could not be grasped;"
+echo " the log of each attempt in out/box_clearing.log)"
 "$repo/build/bin/graspc" report "$repo/out/databases/pipe_tee.graspdb" -o "$repo/out/databases/pipe_tee.html" --quiet
 echo
 echo "Open these in a browser (self-contained, offline; drag to orbit, toggle layers on the left):"
