@@ -151,6 +151,12 @@ if(NOT GRASPDB_SCHEMA_ONLY)
       TESTS PickTest.TheIndependentCheckCannotBeSteppedOver
             PickTest.ObjectsPutDownOnTheTableAreObstaclesOfTheNextPicks
       LABELS grasping costly)
+    # The diagnosis of a whole pile of ten (every object picked alone and
+    # diagnosed): 2 s, about 40 s under ASan; DiagnosePick runs under ASan
+    # in PickDiagnosisTest.ANeighbourNotRecognisedBecomesUnexplainedPoints.
+    graspdb_discovered_test_properties(pick_test
+      TESTS PickDiagnosisTest.EveryRemovedCandidateHasAStageAndItsCollisionsAContact
+      LABELS grasping costly)
 
     graspdb_add_test(sim_test
       SOURCES sim/sim_test.cc compiler/test_meshes.cc
