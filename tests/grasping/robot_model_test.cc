@@ -373,7 +373,9 @@ TEST(CollisionWorldTest, ContactsAreFoundExactlyWhereTheRobotCollidesAndNameWhat
         ASSERT_GE(c.index, 0);
         ASSERT_LT(size_t(c.index), solids.size());
       }
-      if (c.obstacle == Contact::Obstacle::kSelf) EXPECT_FALSE(robot.SkipPair(c.body, c.index));
+      if (c.obstacle == Contact::Obstacle::kSelf) {
+        EXPECT_FALSE(robot.SkipPair(c.body, c.index));
+      }
     }
   }
   EXPECT_GT(colliding, 20);
