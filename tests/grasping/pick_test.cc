@@ -572,20 +572,9 @@ TEST(PickDiagnosisTest, EveryRemovedCandidateHasAStageAndItsCollisionsAContact) 
 // points once that neighbour is not recognised.
 TEST(PickDiagnosisTest, ANeighbourNotRecognisedBecomesUnexplainedPoints) {
   const auto f = MakeFixture(3, 10);
-  // Every true object at its true pose with its own pixels: a recognition
-  // that explains the whole pile.
   const sim::Scan scan = sim::RenderScan(*f->scene, sim::PlacedCamera::KinectLookingDown(1.0), sim::KinectNoise(), 3);
   const recognition::ScanCloud cloud = sim::ToScanCloud(scan);
-  recognition::RecognitionResult all;
-  for (const sim::Scan::Truth& t : scan.truth) {
-    recognition::RecognizedObject o;
-    o.model = t.model;
-    o.X_WO = t.X_WO;
-    o.rank = 1;
-    for (size_t px = 0; px < scan.clean.label.size(); ++px)
-      if (scan.clean.label[px] == uint16_t(t.index + 1)) o.support.push_back(int(px));
-    all.objects.push_back(o);
-  }
+  const recognition::RecognitionResult all = TrueRecognition(scan);
   grasping::PickRequest request = Request(*f);
   request.scan = &cloud;
   request.recognition = &all;
