@@ -85,6 +85,9 @@ bool CompileOptions::IsValid(std::string* error) const {
     return fail("min_primitive_fraction must be in (0, 0.5)");
   if (!(grasps.cylinder_step > 0 && grasps.plane_step > 0 && grasps.angle_step > 0))
     return fail("grasp steps must be > 0");
+  for (const double tilt : grasps.side_tilts)
+    if (!(std::abs(tilt) > 1e-6 && std::abs(tilt) < M_PI / 2 - 1e-6))
+      return fail("side grasp tilts must be in (-90, 90) degrees and not 0");
   if (!(grasps.pre_grasp_standoff >= 0 && grasps.pre_grasp_standoff <= 1.0))
     return fail("pre-grasp standoff must be in [0, 1] m");
   if (grasps.sphere_directions < 1 || grasps.sphere_directions > 10000 || grasps.sphere_rolls < 1 ||
@@ -108,6 +111,11 @@ std::vector<std::pair<std::string, std::string>> CompileOptions::AsMeta() const 
       {"param.grasp.palm_margin", Exact(grasps.palm_margin)},
       {"param.grasp.plane_directions", std::to_string(grasps.plane_directions)},
       {"param.grasp.plane_step", Exact(grasps.plane_step)},
+      {"param.grasp.side_tilts", [&] {
+         std::string list;
+         for (const double tilt : grasps.side_tilts) list += (list.empty() ? "" : " ") + Exact(tilt);
+         return list;
+       }()},
       {"param.grasp.sphere_directions", std::to_string(grasps.sphere_directions)},
       {"param.grasp.sphere_rolls", std::to_string(grasps.sphere_rolls)},
       {"param.mesh_kind", mesh_kind == MeshKind::kScan ? "scan" : "cad"},

@@ -12,6 +12,9 @@ namespace {
 // cylinder ends (0.5), then spheres (0.4) -- the paper prefers cylinders to
 // spheres; on a cylinder, the central part first.
 constexpr double kCylinderSideBase = 0.6, kCylinderSideCentral = 0.4;
+// A tilted side grasp ranks below the untilted one at the same place: its
+// pads touch the cylinder along a shorter, slanted line.
+constexpr double kCylinderSideTiltPenalty = 0.2;  // per 90 degrees of tilt
 constexpr double kCylinderEnd = 0.5;
 constexpr double kPlanePairBase = 0.45, kPlanePairCentral = 0.1;
 constexpr double kSphere = 0.4;
@@ -83,22 +86,32 @@ void SampleCylinder(const Primitive& p, uint32_t index, const Gripper& gripper, 
   const double depth = RoundDepth(gripper, p.radius, o.palm_margin);
   const size_t n_phi = size_t(std::lround(2 * M_PI / o.angle_step));
   // Side grasps: the finger pads (width along the axis) stay on the cylinder.
+  // Each is also tilted about its closing axis by every angle of
+  // `side_tilts`: the approach leans along the axis, so the palm clears a
+  // wall or an overhang beyond one end; the pads still close across the
+  // diameter, on the same two lines along the axis.
   const double usable = p.half_length - gripper.finger_size.x() / 2;
+  std::vector<double> tilts = {0.0};
+  tilts.insert(tilts.end(), o.side_tilts.begin(), o.side_tilts.end());
   if (usable >= 0) {
     const int n_t = int(std::floor(usable / o.cylinder_step));
-    for (int it = -n_t; it <= n_t; ++it) {
-      const double t = it * o.cylinder_step;
-      const double score =
-          kCylinderSideBase + kCylinderSideCentral * (1.0 - std::abs(t) / std::max(p.half_length, 1e-9));
-      for (size_t k = 0; k < n_phi; ++k) {
-        const double phi = double(k) * 2 * M_PI / double(n_phi);
-        const Eigen::Vector3d radial = std::cos(phi) * r0 + std::sin(phi) * r1;
-        const Eigen::Vector3d z = -radial;
-        const Eigen::Vector3d tcp = p.position + t * a + depth * z;
-        out->push_back(Make(GraspKind::kCylinderSide, index, GraspFrame(z, a.cross(z), tcp), width, score,
-                            Eigen::Vector3d(t, phi, 0), o.pre_grasp_standoff));
+    for (const double tilt : tilts)
+      for (int it = -n_t; it <= n_t; ++it) {
+        const double t = it * o.cylinder_step;
+        const double score = kCylinderSideBase +
+                             kCylinderSideCentral * (1.0 - std::abs(t) / std::max(p.half_length, 1e-9)) -
+                             kCylinderSideTiltPenalty * std::abs(tilt) / (M_PI / 2);
+        for (size_t k = 0; k < n_phi; ++k) {
+          const double phi = double(k) * 2 * M_PI / double(n_phi);
+          const Eigen::Vector3d radial = std::cos(phi) * r0 + std::sin(phi) * r1;
+          const Eigen::Vector3d closing = a.cross(-radial);
+          // Rotating -radial about the closing axis by `tilt` leans it towards +a.
+          const Eigen::Vector3d z = std::cos(tilt) * -radial + std::sin(tilt) * a;
+          const Eigen::Vector3d tcp = p.position + t * a + depth * z;
+          out->push_back(Make(GraspKind::kCylinderSide, index, GraspFrame(z, closing, tcp), width, score,
+                              Eigen::Vector3d(t, phi, tilt), o.pre_grasp_standoff));
+        }
       }
-    }
   }
   // End grasps: approach along the axis onto either end, pads on the side.
   const double end_depth = std::min(gripper.pad_length, p.half_length);

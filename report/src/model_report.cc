@@ -151,15 +151,18 @@ Document ModelReport(const schema::ArtifactView& artifact, const std::string& so
   Table& kinds = doc.tables.emplace_back();
   kinds.title = "Grasp library";
   kinds.columns = {"kind", "grasps", "best score", "median score"};
-  for (GraspKind kind : {GraspKind::kCylinderSide, GraspKind::kCylinderEnd, GraspKind::kSphere, GraspKind::kPlanePair}) {
-    std::vector<double> scores;
-    for (const Grasp& g : artifact.grasps)
-      if (g.kind == kind) scores.push_back(g.score);
-    if (scores.empty()) continue;
-    std::sort(scores.begin(), scores.end());
-    kinds.rows.push_back({GraspKindToString(kind), std::to_string(scores.size()), Fixed(scores.back(), 3),
-                          Fixed(scores[scores.size() / 2], 3)});
-  }
+  // The tilted side grasps (format 1.1) are a family of their own here.
+  for (GraspKind kind : {GraspKind::kCylinderSide, GraspKind::kCylinderEnd, GraspKind::kSphere, GraspKind::kPlanePair})
+    for (const bool tilted : {false, true}) {
+      std::vector<double> scores;
+      for (const Grasp& g : artifact.grasps)
+        if (g.kind == kind && g.Tilted() == tilted) scores.push_back(g.score);
+      if (scores.empty()) continue;
+      std::sort(scores.begin(), scores.end());
+      kinds.rows.push_back({std::string(GraspKindToString(kind)) + (tilted ? " (tilted)" : ""),
+                            std::to_string(scores.size()), Fixed(scores.back(), 3),
+                            Fixed(scores[scores.size() / 2], 3)});
+    }
   Table& meta = doc.tables.emplace_back();
   meta.title = "Meta";
   meta.columns = {"key", "value"};

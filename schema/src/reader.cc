@@ -331,8 +331,8 @@ LoadResult CheckWorkLimits(const std::vector<Symmetry>& symmetries, size_t grasp
   return {};
 }
 
-LoadResult DecodeGrasps(const SectionRef& s, const std::vector<Primitive>& primitives, const Gripper& gripper,
-                        std::vector<Grasp>* out) {
+LoadResult DecodeGrasps(const SectionRef& s, uint16_t minor, const std::vector<Primitive>& primitives,
+                        const Gripper& gripper, std::vector<Grasp>* out) {
   const size_t primitive_count = primitives.size();
   const double max_opening = gripper.max_opening;
   return DecodeEach("GRSP", s, kGraspRecordSize, out, [&](codec::Decoder* d, Grasp* g, uint32_t i) -> LoadResult {
@@ -356,6 +356,11 @@ LoadResult DecodeGrasps(const SectionRef& s, const std::vector<Primitive>& primi
       return BadValue("grasp", i,
                       "secondary primitive must name the opposing plane of a plane pair and be absent otherwise");
     if (!Finite(g->parameters)) return BadValue("grasp", i, "parameters are not finite");
+    // A cylinder side grasp's third parameter is its tilt (format 1.1); 1.0 has none.
+    if (g->kind == GraspKind::kCylinderSide && !(std::abs(g->parameters.z()) < M_PI / 2))
+      return BadValue("grasp", i, "a cylinder side grasp's tilt must be in (-90, 90) degrees");
+    if (g->kind == GraspKind::kCylinderSide && minor == 0 && g->parameters.z() != 0)
+      return BadValue("grasp", i, "a tilted cylinder side grasp in a format 1.0 file (tilts came with 1.1)");
     if (!IsRigid(g->X_OG) || !IsRigid(g->X_OPre))
       return BadValue("grasp", i, "X_OG and X_OPre must be rigid transforms");
     // Each kind samples one primitive type (a plane pair: two distinct planes).
@@ -541,7 +546,7 @@ LoadResult ParseArtifact(const unsigned char* data, std::size_t size, const Read
   if (!(r = DecodePrimitives(sections[kTagPrimitives], sections[kTagPolygons], &view->primitives))) return r;
   if (!(r = DecodeEdges(sections[kTagEdges], view->primitives, &view->edges))) return r;
   if (!(r = DecodeSymmetries(sections[kTagSymmetries], &view->symmetries))) return r;
-  if (!(r = DecodeGrasps(sections[kTagGrasps], view->primitives, view->gripper, &view->grasps))) return r;
+  if (!(r = DecodeGrasps(sections[kTagGrasps], minor, view->primitives, view->gripper, &view->grasps))) return r;
   if (!(r = CheckWorkLimits(view->symmetries, view->grasps.size()))) return r;
   if (!(r = DecodeSurface(sections[kTagSurface], &view->surface))) return r;
   if (!(r = DecodeGrid(sections[kTagGridHeader], sections[kTagGridValues], &view->distance_grid))) return r;

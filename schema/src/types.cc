@@ -70,6 +70,8 @@ std::string Grasp::Key() const {
   switch (kind) {
     case GraspKind::kCylinderSide:
       key += "/t=" + Fixed(parameters.x(), 4, true) + "/phi=" + Fixed(parameters.y() * kRadToDeg, 1, false);
+      // Format 1.1's tilted side grasps; an untilted key is as in 1.0.
+      if (parameters.z() != 0) key += "/tilt=" + Fixed(parameters.z() * kRadToDeg, 1, true);
       break;
     case GraspKind::kCylinderEnd:
       key += "/end=" + Fixed(parameters.x(), 0, true) + "/roll=" + Fixed(parameters.y() * kRadToDeg, 1, false);

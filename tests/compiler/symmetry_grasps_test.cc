@@ -96,11 +96,12 @@ TEST(GraspSamplingTest, CylinderSidesAreEvenlySpacedAroundAndAlongTheAxis) {
   const Gripper g = TestGripper();
   const std::vector<Grasp> grasps = SampleGrasps({Cylinder(0.02, 0.05)}, g, o);
   // Along: the pads stay on the 10 cm cylinder, |t| <= 5 cm less half a
-  // finger's width, every centimetre. Around: 24 angles. Ends: 12 rolls at
-  // either end.
+  // finger's width, every centimetre. Around: 24 angles, each untilted and at
+  // every tilt. Ends: 12 rolls at either end.
   const double reach = 0.05 - g.finger_size.x() / 2;
   const int along = 2 * int(std::floor(reach / o.cylinder_step + 1e-9)) + 1;
-  int sides = 0, ends = 0;
+  std::map<double, int> sides_by_tilt;
+  int ends = 0;
   for (const Grasp& gr : grasps) {
     EXPECT_DOUBLE_EQ(gr.width, 0.04);
     // The pre-grasp is the grasp moved back along the approach (+z of G) by the standoff.
@@ -109,19 +110,26 @@ TEST(GraspSamplingTest, CylinderSidesAreEvenlySpacedAroundAndAlongTheAxis) {
     const Eigen::Vector3d approach = gr.X_OG.linear().col(2), closing = gr.X_OG.linear().col(1);
     EXPECT_NEAR(approach.norm(), 1.0, 1e-12);
     if (gr.kind == GraspKind::kCylinderSide) {
-      ++sides;
-      EXPECT_NEAR(approach.dot(Eigen::Vector3d::UnitZ()), 0.0, 1e-12) << "a side approach is across the axis";
+      // An untilted approach is across the axis; a tilted one leans along it
+      // by its tilt, and the jaws still close across the axis.
+      const double tilt = gr.parameters.z();
+      ++sides_by_tilt[tilt];
+      EXPECT_NEAR(approach.dot(Eigen::Vector3d::UnitZ()), std::sin(tilt), 1e-12);
       EXPECT_NEAR(std::abs(closing.dot(Eigen::Vector3d::UnitZ())), 0.0, 1e-12) << "the jaws close across the axis";
       EXPECT_LE(std::abs(gr.parameters.x()), reach + 1e-12);
-      // The TCP lies past the centre line by the depth that centres the pads.
-      const Eigen::Vector3d radial(gr.X_OG.translation().x(), gr.X_OG.translation().y(), 0);
-      EXPECT_NEAR(radial.norm(), std::min(g.pad_length / 2, g.finger_size.z() - 0.02 - o.palm_margin), 1e-12);
+      // The TCP lies past the centre line, along the approach, by the depth
+      // that centres the pads.
+      const double depth = std::min(g.pad_length / 2, g.finger_size.z() - 0.02 - o.palm_margin);
+      const Eigen::Vector3d on_axis(0, 0, gr.parameters.x());
+      EXPECT_NEAR((gr.X_OG.translation() - on_axis - depth * approach).norm(), 0.0, 1e-12);
     } else if (gr.kind == GraspKind::kCylinderEnd) {
       ++ends;
       EXPECT_NEAR(std::abs(approach.z()), 1.0, 1e-12) << "an end approach is along the axis";
     }
   }
-  EXPECT_EQ(sides, along * 24);
+  ASSERT_EQ(sides_by_tilt.size(), 1 + o.side_tilts.size());
+  for (const double tilt : o.side_tilts) EXPECT_EQ(sides_by_tilt[tilt], along * 24) << tilt;
+  EXPECT_EQ(sides_by_tilt[0.0], along * 24);
   EXPECT_EQ(ends, 2 * 12);
 }
 

@@ -32,6 +32,21 @@ TEST(ConformanceTest, MinimalCaseDumpMatchesTheCorpus) {
   EXPECT_EQ(DumpText(a), testing::ReadFile(kCorpus + "minimal.txt"));
 }
 
+// minimal_1_0.graspdb is the minimal case as the format 1.0 writer wrote it
+// (before tilted side grasps): this reader still reads it, to the same values.
+TEST(ConformanceTest, AFormat10FileIsStillRead) {
+  ArtifactView view;
+  Artifact a;
+  const LoadResult r = ReadArtifactFile(kCorpus + "minimal_1_0.graspdb", &a);
+  ASSERT_TRUE(r) << r.message;
+  const std::string old_bytes = testing::ReadFile(kCorpus + "minimal_1_0.graspdb");
+  ASSERT_TRUE(ParseArtifact(reinterpret_cast<const unsigned char*>(old_bytes.data()), old_bytes.size(), {}, &view));
+  EXPECT_EQ(view.minor_version, 0);
+  // The same facts as today's minimal case, apart from the version line.
+  const std::string now = DumpText(testing::MakeMinimalArtifact()), then = DumpText(a);
+  EXPECT_EQ(then.substr(then.find('\n')), now.substr(now.find('\n')));
+}
+
 // Each damaged case names its expected status in damaged.txt: "FILE STATUS".
 TEST(ConformanceTest, DamagedCasesGiveTheirStatus) {
   std::istringstream list(testing::ReadFile(kCorpus + "damaged.txt"));

@@ -54,7 +54,7 @@ TEST(FormatTest, DecodedValuesEqualTheOriginal) {
   EXPECT_EQ(b.Meta("name"), "test_object");
   EXPECT_EQ(b.gripper.name, "test_gripper");
   EXPECT_EQ(view.major_version, 1);
-  EXPECT_EQ(view.minor_version, 0);
+  EXPECT_EQ(view.minor_version, 1);
 }
 
 TEST(FormatTest, LayoutIsLittleEndianAlignedAndPadded) {
@@ -170,7 +170,7 @@ TEST(FormatTest, FutureMajorVersionIsUnsupported) {
   Reseal(&bytes);
   const LoadResult r = Parse(bytes);
   EXPECT_EQ(r.status, LoadStatus::kUnsupportedVersion);
-  EXPECT_NE(r.message.find("format 2.0"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("format 2.1"), std::string::npos) << r.message;
 }
 
 // A later minor version may append a section this reader does not know.
@@ -204,18 +204,20 @@ std::vector<unsigned char> WithExtraSection(std::vector<unsigned char> bytes, ui
 }
 
 TEST(FormatTest, LaterMinorVersionWithAppendedSectionLoads) {
-  const std::vector<unsigned char> bytes = WithExtraSection(Serialize(MakeMinimalArtifact()), 1);
+  const std::vector<unsigned char> bytes = WithExtraSection(Serialize(MakeMinimalArtifact()), 2);
   ArtifactView view;
   const LoadResult r = ParseArtifact(bytes.data(), bytes.size(), {}, &view);
   ASSERT_TRUE(r) << r.message;
-  EXPECT_EQ(view.minor_version, 1);
+  EXPECT_EQ(view.minor_version, 2);
   EXPECT_EQ(view.grasps.size(), 2u);
 }
 
 TEST(FormatTest, UnknownSectionInThisMinorVersionIsRefused) {
-  const LoadResult r = Parse(WithExtraSection(Serialize(MakeMinimalArtifact()), 0));
-  EXPECT_EQ(r.status, LoadStatus::kBadDirectory);
-  EXPECT_NE(r.message.find("XTRA"), std::string::npos) << r.message;
+  for (const uint16_t minor : {0, 1}) {
+    const LoadResult r = Parse(WithExtraSection(Serialize(MakeMinimalArtifact()), minor));
+    EXPECT_EQ(r.status, LoadStatus::kBadDirectory);
+    EXPECT_NE(r.message.find("XTRA"), std::string::npos) << r.message;
+  }
 }
 
 // The minimal artifact with `value` written at byte `at` of record `record`
@@ -418,6 +420,24 @@ TEST(FormatTest, GraspKindMustMatchItsPrimitive) {
   Artifact a = MakeMinimalArtifact();
   a.grasps[0].primitive = 0;  // a cylinder-side grasp on the plane
   EXPECT_NE(WriteError(a).find("cylinder_side grasp on a plane"), std::string::npos);
+}
+
+// Format 1.1 added tilted cylinder side grasps (the third parameter): a 1.0
+// file has none, a tilt is below 90 degrees either way, and the key names it.
+TEST(FormatTest, ATiltedSideGraspIsRefusedInAFormat10FileAndKeyedByItsTilt) {
+  Artifact a = MakeMinimalArtifact();
+  const std::string untilted = a.grasps[0].Key();
+  a.grasps[0].parameters.z() = M_PI / 6;
+  EXPECT_EQ(a.grasps[0].Key(), untilted + "/tilt=+30.0");
+  std::vector<unsigned char> bytes = Serialize(a);
+  ASSERT_TRUE(Parse(bytes)) << "a 1.1 reader reads its own tilts";
+  testing::Put<uint16_t>(&bytes, testing::kOffMinor, 0);
+  Reseal(&bytes);
+  const LoadResult r = Parse(bytes);
+  EXPECT_EQ(r.status, LoadStatus::kBadValue);
+  EXPECT_NE(r.message.find("tilted cylinder side grasp in a format 1.0 file"), std::string::npos) << r.message;
+  a.grasps[0].parameters.z() = M_PI / 2;
+  EXPECT_NE(WriteError(a).find("tilt must be in (-90, 90) degrees"), std::string::npos);
 }
 
 TEST(FormatTest, PreGraspMustBeTheStandoffBehindTheGrasp) {

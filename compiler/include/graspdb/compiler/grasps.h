@@ -15,6 +15,11 @@ namespace graspdb::compiler {
 struct GraspSamplingOptions {
   double cylinder_step = 0.01;       // spacing of side grasps along an axis (m)
   double angle_step = M_PI / 12;     // around a cylinder axis, and roll steps (rad)
+  // Extra cylinder-side grasps, each side grasp tilted about its closing axis
+  // by these angles (rad, in (-90, 90) degrees, 0 excluded): the approach
+  // leans along the cylinder's axis (issue 14: palms that met a wall or the
+  // unseen space under a neighbour). Empty: the paper's side grasps only.
+  std::vector<double> side_tilts = {-M_PI / 3, -M_PI / 6, M_PI / 6, M_PI / 3};
   size_t sphere_directions = 48;     // approach directions per sphere
   size_t sphere_rolls = 4;           // closing directions per sphere approach
   double plane_step = 0.01;          // grid spacing on plane pairs (m)

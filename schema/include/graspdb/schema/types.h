@@ -88,7 +88,7 @@ inline constexpr uint64_t kMaxGraspCopies = 100000;      // grasps x discrete sy
 std::size_t DiscreteSymmetricPoses(const std::vector<Symmetry>& symmetries);
 
 enum class GraspKind : uint32_t {
-  kCylinderSide = 1,  // approach perpendicular to the axis, close across it
+  kCylinderSide = 1,  // approach perpendicular to the axis (or tilted along it, 1.1), close across it
   kCylinderEnd = 2,   // approach along the axis onto an end, close across it
   kSphere = 3,        // approach towards the centre
   kPlanePair = 4,     // close across two opposing parallel planes
@@ -114,6 +114,9 @@ struct Grasp {
 
   // Stable, human-readable key, e.g. "cylinder_side/p0/t=+0.0200/phi=090.0".
   std::string Key() const;
+  // A cylinder side grasp whose approach leans along the axis (format 1.1:
+  // parameters.z() is the tilt about the closing axis, rad).
+  bool Tilted() const { return kind == GraspKind::kCylinderSide && parameters.z() != 0; }
 };
 
 // An axis-aligned box of the gripper's collision geometry in the G frame.
