@@ -6,7 +6,10 @@
 //    pose, recognised, picked and executed in physics; time to the first
 //    collision-free grasp, to the first reachable one (IK), per successful
 //    reach plan, and the success rate.
-// Usage: pick_physics_bench [--piles N] [--singles N]
+// Usage: pick_physics_bench [--piles N] [--singles N] [--baseline DIR] [--columns]
+//   --baseline DIR: coverage also with the artifacts in DIR (e.g. an earlier
+//     commit's databases/), in the same run, for a before/after;
+//   --columns: coverage also with the neighbours as height-map columns.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -37,8 +40,26 @@ double Quantile(std::vector<double> v, double q) {
   return i + 1 < v.size() ? v[i] + (pos - double(i)) * (v[i + 1] - v[i]) : v[i];
 }
 
-struct Setup {
+// The shipped models' artifacts in `dir`, in kModels' order.
+struct DatabaseSet {
   std::vector<std::unique_ptr<recognition::Database>> dbs;
+  std::vector<const recognition::Database*> list;
+  bool Load(const std::string& dir) {
+    for (const char* m : kModels) {
+      auto db = std::make_unique<recognition::Database>();
+      const auto r = recognition::Database::Load(dir + "/" + m + ".graspdb", db.get());
+      if (!r) {
+        std::fprintf(stderr, "pick_physics_bench: %s\n", r.message.c_str());
+        return false;
+      }
+      list.push_back(db.get());
+      dbs.push_back(std::move(db));
+    }
+    return true;
+  }
+};
+
+struct Setup {
   std::vector<const recognition::Database*> list;
   grasping::RobotModel robot;
   bool quiet = false;  // no progress line
@@ -62,8 +83,10 @@ sim::SceneRequest SceneFor(Setup& s, std::vector<std::pair<std::string, int>> ob
 
 // Coverage on `piles` piles of each kind: every present object at its true
 // pose, its own pixels as support, picked alone.
-void Coverage(Setup& s, int piles, bool exact_neighbours) {
-  std::printf("\nCoverage: settled objects (true poses) with at least one feasible grasp; neighbours %s\n",
+void Coverage(Setup& s, const std::vector<const recognition::Database*>& databases, const std::string& label,
+              int piles, bool exact_neighbours) {
+  std::printf("\nCoverage: settled objects (true poses) with at least one feasible grasp; artifacts %s; neighbours %s\n",
+              label.c_str(),
               exact_neighbours ? "exact (their artifacts' shapes; PickOptions::exact_neighbours, the default)"
                                : "as height-map columns of their points (exact_neighbours = false, before issue 14)");
   std::printf("%-28s %8s %9s %9s\n", "piles", "objects", "feasible", "share");
@@ -96,7 +119,7 @@ void Coverage(Setup& s, int piles, bool exact_neighbours) {
       }
       for (size_t i = 0; i < all.objects.size(); ++i) {
         grasping::PickRequest request;
-        request.databases = s.list;
+        request.databases = databases;
         request.scan = &cloud;
         request.recognition = &all;
         request.only_object = i;
@@ -176,17 +199,26 @@ void SingleObject(Setup& s, int runs) {
 
 int main(int argc, char** argv) {
   const bool quiet = bench::TakeFlag(&argc, argv, "--quiet");
+  const bool columns = bench::TakeFlag(&argc, argv, "--columns");
   int piles = 10, singles = 25;
+  std::string baseline;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
     if (a == "--piles")
       piles = std::atoi(argv[i + 1]);
     else if (a == "--singles")
       singles = std::atoi(argv[i + 1]);
+    else if (a == "--baseline")
+      baseline = argv[i + 1];
     else {
-      std::fprintf(stderr, "usage: pick_physics_bench [--piles N] [--singles N] [--quiet]\n");
+      std::fprintf(stderr,
+                   "usage: pick_physics_bench [--piles N] [--singles N] [--baseline DIR] [--columns] [--quiet]\n");
       return 2;
     }
+  }
+  if (argc % 2 == 0) {
+    std::fprintf(stderr, "pick_physics_bench: %s needs a value\n", argv[argc - 1]);
+    return 2;
   }
   if (piles < 1 || singles < 0) {
     std::fprintf(stderr, "pick_physics_bench: --piles must be at least 1, --singles at least 0\n");
@@ -199,19 +231,15 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "pick_physics_bench: %s\n", error.c_str());
     return 1;
   }
-  for (const char* m : kModels) {
-    auto db = std::make_unique<recognition::Database>();
-    const auto r = recognition::Database::Load(kSource + "/databases/" + m + ".graspdb", db.get());
-    if (!r) {
-      std::fprintf(stderr, "pick_physics_bench: %s\n", r.message.c_str());
-      return 1;
-    }
-    s.list.push_back(db.get());
-    s.dbs.push_back(std::move(db));
-  }
+  DatabaseSet shipped, before;
+  if (!shipped.Load(kSource + "/databases") || (!baseline.empty() && !before.Load(baseline))) return 1;
+  s.list = shipped.list;
   if (singles > 0) SingleObject(s, singles);
-  // Before and after in the same run: the neighbours as map columns, then exact.
-  Coverage(s, piles, false);
-  Coverage(s, piles, true);
+  // Before and after in the same run, as asked: the neighbours as map
+  // columns, the baseline's artifacts, then the shipped ones as the runtime
+  // uses them by default.
+  if (columns) Coverage(s, s.list, "databases/", piles, false);
+  if (!baseline.empty()) Coverage(s, before.list, baseline, piles, true);
+  Coverage(s, s.list, "databases/", piles, true);
   return 0;
 }
