@@ -22,7 +22,24 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ClearPick, model, detections, present, select
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ClearRun, run, objects, cleared, picks, trials_per_object, selection_s, planning_s,
                                    colliding_plans, wrong_objects, failed_trials_at_end, executed, grasp_successes,
                                    disturbances, lost, stop_reason, end, left_recognised, left_unrecognised, left,
-                                   blockers)
+                                   blockers, failures)
+
+std::string FailureCause(const ExecutionResult& done) {
+  switch (done.status) {
+    case ExecutionStatus::kHeld:
+      return "";
+    case ExecutionStatus::kArmTouched:
+      return "the arm touched the scene";
+    case ExecutionStatus::kNotConfirmed:
+      return "no hold reported after closing (backed out)";
+    default:
+      break;
+  }
+  if (!done.hold_confirmed) return "no hold reported after closing";
+  if (done.drop_reported_s >= 0) return "dropped in the " + done.drop_reported_in + " (the jaws reported it)";
+  return std::string(ExecutionStatusToString(done.status)) + ", the jaws holding";
+}
+
 namespace {
 
 double Median(std::vector<double> v) {
@@ -369,6 +386,7 @@ ClearReport ClearBoxes(const ClearRequest& request) {
           if (request.log)
             request.log("run " + std::to_string(run) + ": grasp of " + picked.model + "#" + std::to_string(target) +
                         " failed: " + done.message);
+          ++r.failures[FailureCause(done)];
           attempt_done("grasp failed: " + done.message);
           continue;
         }
@@ -434,7 +452,8 @@ struct Summary {
   int colliding_plans = 0, wrong_objects = 0, executed = 0, grasp_successes = 0;
   double grasp_success_rate = 0;
   int disturbances = 0, lost = 0, second_arm_picks = 0;
-  std::map<std::string, int> ends;  // runs by how they ended (ClearRun::end)
+  std::map<std::string, int> ends;      // runs by how they ended (ClearRun::end)
+  std::map<std::string, int> failures;  // failed executions by cause (ClearRun::failures)
 };
 
 Summary Summarise(const ClearReport& report) {
@@ -445,6 +464,7 @@ Summary Summarise(const ClearReport& report) {
     ++s.runs;
     s.cleared += r.cleared;
     ++s.ends[r.end];
+    for (const auto& [cause, count] : r.failures) s.failures[cause] += count;
     s.objects += r.objects;
     s.picked += int(r.picks.size());
     s.colliding_plans += r.colliding_plans;
@@ -474,7 +494,7 @@ Summary Summarise(const ClearReport& report) {
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Summary, runs, cleared, objects, picked, trials, trials_per_object,
                                    detected_per_scan, selection_s_median, planning_s_median, colliding_plans,
                                    wrong_objects, executed, grasp_successes, grasp_success_rate, disturbances, lost,
-                                   second_arm_picks, ends)
+                                   second_arm_picks, ends, failures)
 
 std::string Joined(const std::vector<std::string>& parts, const char* separator) {
   std::string out;
@@ -535,8 +555,13 @@ ClearTable MakeClearTable(const ClearReport& report) {
     line << "; " << s.grasp_successes << " of " << s.executed << " executed grasps succeeded ("
          << Fixed(100.0 * s.grasp_success_rate, 1) << " %), " << s.disturbances << " disturbances, " << s.lost
          << " objects lost, " << s.second_arm_picks << " picks by the second arm";
-  line << ". Runs ended: ";
   bool first = true;
+  if (!s.failures.empty()) {
+    line << "; failed grasps by cause: ";
+    for (const auto& [cause, count] : s.failures) line << (first ? "" : ", ") << count << " " << cause, first = false;
+  }
+  line << ". Runs ended: ";
+  first = true;
   for (const auto& [end, count] : s.ends) line << (first ? "" : ", ") << count << " " << end, first = false;
   line << ".";
   table.summary = line.str();

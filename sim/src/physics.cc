@@ -203,6 +203,14 @@ void Physics::SetGripperOpening(double opening, bool snap) {
 
 double Physics::GripperOpening() const { return data_->qpos[finger_qpos_[0]] + data_->qpos[finger_qpos_[1]]; }
 
+bool Physics::GripperAtRest() const {
+  constexpr double kStill = 0.002;  // m/s per finger
+  for (int k = 0; k < 2; ++k)
+    if (std::abs(data_->ctrl[k] - opening_goal_ / 2) > 1e-9 || std::abs(data_->qvel[finger_dof_[k]]) > kStill)
+      return false;
+  return true;
+}
+
 std::pair<bool, bool> Physics::FingerContacts(size_t i) const {
   const int object = int(i) + 1;
   bool touch[2] = {false, false};

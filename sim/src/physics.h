@@ -78,6 +78,10 @@ class Physics {
   // The servo target: jaws `opening` apart (m); `snap` also puts the fingers there at once.
   void SetGripperOpening(double opening, bool snap);
   double GripperOpening() const;  // the jaws' distance now (m)
+  // The close or open command is done, as a real gripper reports it: the
+  // servo target has reached its goal and the fingers are still (stopped on
+  // an object, pressing at the force limit, or at the goal).
+  bool GripperAtRest() const;
   // Which fingers (left -y, right +y) touch object i now.
   std::pair<bool, bool> FingerContacts(size_t i) const;
   // Steps the world for `seconds` (rounded to whole time steps).

@@ -21,6 +21,26 @@ const grasping::TimedPath* Find(const std::vector<grasping::TimedPath>& segments
 
 Eigen::Vector3d Centre(const SceneObject& o) { return o.X_WO * o.model->center_O; }
 
+// The part of the plan at time t after the grasp: a segment's name, or
+// "hold" between the lift and the carry.
+std::string PartAt(const std::vector<grasping::TimedPath>& segments, double t) {
+  for (const grasping::TimedPath& s : segments)
+    if (t >= s.start && t < s.start + s.duration()) return grasping::SegmentToString(s.segment);
+  return "hold";
+}
+
+// `path` backwards from its end, starting at `start` on the plan's clock.
+grasping::TimedPath Reversed(const grasping::TimedPath& path, double start) {
+  grasping::TimedPath back;
+  back.segment = path.segment;
+  back.start = start;
+  for (size_t i = path.joints.size(); i-- > 0;) {
+    back.joints.push_back(path.joints[i]);
+    back.times.push_back(path.duration() - path.times[i]);
+  }
+  return back;
+}
+
 // Is a sphere of `radius` about p_W 2 cm clear of every present object's bounding sphere?
 bool Clear(const Scene& scene, const Eigen::Vector3d& p_W, double radius) {
   for (const SceneObject& o : scene.objects())
@@ -32,8 +52,11 @@ bool Clear(const Scene& scene, const Eigen::Vector3d& p_W, double radius) {
 
 bool ExecutionOptions::IsValid(std::string* error) const {
   if (!(lift_required > 0 && hold_required >= 0 && disturbance > 0 && squeeze >= 0 && squeeze < 0.05 &&
-        release_settle >= 0 && arm_check_step > 0 && contact_gap >= 0)) {
-    *error = "execution options: lift, disturbance and arm check step must be positive, squeeze in [0, 0.05) m";
+        release_settle >= 0 && arm_check_step > 0 && contact_gap >= 0 && hold_detect_margin >= 0 &&
+        (!confirm_hold || hold_detect_margin < 2 * squeeze) && max_close_wait >= 0 && max_close_wait <= 10)) {
+    *error =
+        "execution options: lift, disturbance and arm check step must be positive, squeeze in [0, 0.05) m, "
+        "hold_detect_margin in [0, 2 squeeze) to confirm holds, max_close_wait in [0, 10] s";
     return false;
   }
   return true;
@@ -56,12 +79,25 @@ ExecutionResult ExecutePick(Scene* scene, int target, const grasping::RobotModel
 
   ExecutionResult result;
   const double dt = scene->timestep();
+  const grasping::TimedPath* approach = Find(pick.segments, grasping::Segment::kApproach);
+  if (!approach) throw SimError("pick execution needs a plan with an approach segment");
   const double lift_end = lift->start + lift->duration();
   const double release = pick.gripper.back().t;
-  const double end = release + options.release_settle;
-  double close = release;
+  double end = release + options.release_settle;
+  double close = release, close_command = 0;
   for (const grasping::GripperEvent& e : pick.gripper)
-    if (e.command == grasping::GripperCommand::kClose) close = std::min(close, e.t);
+    if (e.command == grasping::GripperCommand::kClose && e.t < close) {
+      close = e.t;
+      close_command = std::max(0.0, e.width - 2 * options.squeeze);
+    }
+  // The path the gripper follows: the plan, or after an unconfirmed hold
+  // the approach backwards.
+  std::vector<grasping::TimedPath> back_out;
+  auto path_end = [&] { return back_out.empty() ? release : back_out.front().start + back_out.front().duration(); };
+  auto joints_at = [&](double t) {
+    return back_out.empty() ? grasping::JointsAt(pick.segments, std::min(t, release))
+                            : grasping::JointsAt(back_out, std::clamp(t, back_out.front().start, path_end()));
+  };
   // A sphere about the TCP that holds the whole gripper, jaws wide open.
   double gripper_radius = 0;
   for (const GripperBox& b : robot.gripper().CollisionBoxes(robot.gripper().max_opening))
@@ -81,28 +117,59 @@ ExecutionResult ExecutePick(Scene* scene, int target, const grasping::RobotModel
   grasping::JointVector q_before = q0;
   double held_since = -1, last_held = -1;
   bool lift_measured = false;
-  for (double t = 0; t < end; t += dt) {
-    const grasping::JointVector q = grasping::JointsAt(pick.segments, std::min(t, release));
+  bool hold_checked = false;
+  double opening_at_check = 0;
+  // Simulated time t runs on; the plan's clock tau = t - waited stands
+  // still while the arm waits at the grasp for the jaws to finish closing.
+  double waited = 0;
+  for (double t = 0; t - waited < end; t += dt) {
+    const double tau = t - waited;
+    const grasping::JointVector q = joints_at(tau);
     const Eigen::Isometry3d X_WG = X_WB * robot.TcpPose(q);
-    for (; next_event < pick.gripper.size() && pick.gripper[next_event].t <= t; ++next_event) {
+    for (; back_out.empty() && next_event < pick.gripper.size() && pick.gripper[next_event].t <= tau; ++next_event) {
       const grasping::GripperEvent& e = pick.gripper[next_event];
-      scene->CommandGripper(e.command == grasping::GripperCommand::kClose ? std::max(0.0, e.width - 2 * options.squeeze)
-                                                                          : e.width);
+      scene->CommandGripper(e.command == grasping::GripperCommand::kClose ? close_command : e.width);
+    }
+    // A real cell lifts when the gripper reports its close done, and reads
+    // its position then: stopped outside the command, the jaws hold something.
+    bool wait_for_jaws = false;
+    const bool jaws_hold = scene->GripperOpening() > close_command + options.hold_detect_margin;
+    if (!hold_checked && back_out.empty() && tau >= lift->start) {
+      wait_for_jaws = !scene->GripperAtRest() && waited < options.max_close_wait;
+      if (!wait_for_jaws) {
+        hold_checked = true;
+        result.hold_confirmed = jaws_hold;
+        opening_at_check = scene->GripperOpening();
+        if (!jaws_hold && options.confirm_hold) {
+          // Open, give the jaws time to, and leave the way the gripper came
+          // (a path the plan and the check already cleared); the arm stands
+          // at the approach's end meanwhile.
+          scene->CommandGripper(pick.gripper.front().width);
+          back_out.push_back(Reversed(*approach, tau + options.release_settle));
+          end = path_end() + options.release_settle;
+        }
+      }
+    }
+    if (hold_checked && result.hold_confirmed && back_out.empty() && tau < release && !jaws_hold &&
+        result.drop_reported_s < 0) {
+      result.drop_reported_s = tau;
+      result.drop_reported_in = PartAt(pick.segments, tau);
     }
     // On the way in, while the gripper is clear of every object, nothing
     // but the gripper moves: the settled pile is not stepped (a third of
     // the simulated time, about).
-    if (t < close && Clear(*scene, X_WG.translation(), gripper_radius)) {
+    if (tau < close && Clear(*scene, X_WG.translation(), gripper_radius)) {
       scene->MoveGripper(X_WG, true);
     } else {
       scene->MoveGripper(X_WG);
       scene->Step(dt);
     }
+    if (wait_for_jaws) waited += dt;
     // The arm (not simulated) against the true geometry, grown by half of
     // arm_check_step, whenever the next step could take some arm point more
     // than arm_check_step from where it was last checked (the levers bound
     // every point's motion): nothing lies between two checks unseen.
-    const grasping::JointVector q_next = grasping::JointsAt(pick.segments, std::min(t + dt, release));
+    const grasping::JointVector q_next = joints_at(t + dt - waited);
     moved_since_check += (q - q_before).cwiseAbs().dot(robot.lever());
     q_before = q;
     if (moved_since_check + (q_next - q).cwiseAbs().dot(robot.lever()) > options.arm_check_step) {
@@ -114,20 +181,20 @@ ExecutionResult ExecutePick(Scene* scene, int target, const grasping::RobotModel
         break;
       }
     }
-    if (t >= lift_end - dt / 2 && !lift_measured) {
+    if (tau >= lift_end - dt / 2 && !lift_measured && back_out.empty()) {
       lift_measured = true;
       result.lifted = Centre(scene->objects()[t_index]).z() - start_z;
     }
-    if (t >= lift_end && t < release) {
+    if (tau >= lift_end && tau < release && back_out.empty()) {
       // Held while both fingers touch it; MuJoCo's contact set flickers for
       // single steps on curved surfaces, so a gap shorter than
       // options.contact_gap does not count as letting go.
       const auto [left, right] = scene->FingerContacts(t_index);
       if (left && right) {
-        if (held_since < 0) held_since = t;
-        last_held = t;
-        result.held_s = std::max(result.held_s, t + dt - held_since);
-      } else if (t - last_held > options.contact_gap) {
+        if (held_since < 0) held_since = tau;
+        last_held = tau;
+        result.held_s = std::max(result.held_s, tau + dt - held_since);
+      } else if (tau - last_held > options.contact_gap) {
         held_since = -1;
       }
     }
@@ -153,7 +220,11 @@ ExecutionResult ExecutePick(Scene* scene, int target, const grasping::RobotModel
   }
   for (size_t i : result.removed) scene->Remove(i);
   if (result.status == ExecutionStatus::kHeld) {
-    if (result.lifted < options.lift_required - 1e-3) {
+    if (!back_out.empty()) {
+      result.status = ExecutionStatus::kNotConfirmed;
+      result.message = "the jaws reported no hold after closing (at " + std::to_string(opening_at_check) +
+                       " m, commanded " + std::to_string(close_command) + " m): opened and backed out";
+    } else if (result.lifted < options.lift_required - 1e-3) {
       result.status = ExecutionStatus::kNotLifted;
       result.message = "the object rose " + std::to_string(result.lifted) + " m, not " +
                        std::to_string(options.lift_required) + " m";

@@ -191,6 +191,8 @@ void Scene::ParkGripper() {
 
 double Scene::GripperOpening() const { return has_gripper() ? physics_->GripperOpening() : 0.0; }
 
+bool Scene::GripperAtRest() const { return !has_gripper() || physics_->GripperAtRest(); }
+
 std::pair<bool, bool> Scene::FingerContacts(size_t i) const {
   return has_gripper() ? physics_->FingerContacts(i) : std::make_pair(false, false);
 }

@@ -68,6 +68,45 @@ TEST(PickExecutionTest, ThePlannedGraspLiftsHoldsAndCarriesTheObjectOut) {
   for (const sim::SceneObject& o : p->scene->objects()) present += o.present;
   EXPECT_EQ(present, 2);
   EXPECT_EQ(r.removed, std::vector<size_t>{size_t(p->target)});
+  // The jaws reported the hold when the lift started, and never its loss.
+  EXPECT_TRUE(r.hold_confirmed);
+  EXPECT_LT(r.drop_reported_s, 0) << r.drop_reported_in;
+}
+
+// The jaws close where the object was, but it is gone (taken out of the
+// scene after planning): they close to their command and report no hold.
+// Confirming, the gripper opens and backs out along the approach without
+// lifting; not confirming (as before issue 14), it lifts nothing.
+TEST(PickExecutionTest, JawsThatCloseOnNothingAreNotConfirmedAndBackOut) {
+  for (const bool confirm : {true, false}) {
+    const auto p = Plan(4, 3, 40.0);
+    ASSERT_GE(p->target, 0);
+    // Nothing may slide in where it lay: every pipe near it goes too, and
+    // the execution is judged on one far from it.
+    const Eigen::Vector3d where = p->scene->objects()[size_t(p->target)].X_WO.translation();
+    int other = -1;
+    for (size_t i = 0; i < p->scene->objects().size(); ++i) {
+      if ((p->scene->objects()[i].X_WO.translation() - where).norm() < 0.15)
+        p->scene->Remove(i);
+      else
+        other = int(i);
+    }
+    ASSERT_GE(other, 0) << "every pipe lies near the target";
+    p->scene->Settle();
+    sim::ExecutionOptions options;
+    options.confirm_hold = confirm;
+    const sim::ExecutionResult r =
+        sim::ExecutePick(p->scene.get(), other, p->robot, grasping::DefaultPickWorld(7).X_WB, p->pick, options);
+    EXPECT_FALSE(r.hold_confirmed) << confirm;
+    EXPECT_EQ(r.status, confirm ? sim::ExecutionStatus::kNotConfirmed : sim::ExecutionStatus::kNotLifted)
+        << r.message;
+    EXPECT_TRUE(r.arm_contact.empty()) << r.arm_contact;
+    // Backing out takes the approach's time, not the lift's, hold's and carry's.
+    const double release = p->pick.gripper.back().t;
+    if (confirm) {
+      EXPECT_LT(r.simulated_s, release) << r.message;
+    }
+  }
 }
 
 TEST(PickExecutionTest, FingersTooWeakToHoldTheObjectFailTheGrasp) {
@@ -82,6 +121,10 @@ TEST(PickExecutionTest, FingersTooWeakToHoldTheObjectFailTheGrasp) {
   EXPECT_FALSE(r.carried_out);
   EXPECT_FALSE(r.message.empty());
   EXPECT_TRUE(p->scene->objects()[size_t(p->target)].present);
+  // The jaws stopped on the pipe (a hold), and reported it slipping out.
+  EXPECT_TRUE(r.hold_confirmed);
+  EXPECT_GE(r.drop_reported_s, p->pick.segments[0].start) << r.message;
+  EXPECT_FALSE(r.drop_reported_in.empty());
 }
 
 TEST(PickExecutionTest, APlanWithoutLiftOrGripperCommandsIsRefused) {

@@ -105,7 +105,14 @@ struct ClearRun {
   // the blocker rows of all its candidates.
   std::vector<std::string> left;
   std::map<std::string, int> blockers;
+  // Failed executions by cause (FailureCause): what the jaws reported (no
+  // hold after closing, a drop and where) or, when they reported holding,
+  // what the truth says went wrong.
+  std::map<std::string, int> failures;
 };
+
+// The cause of a failed execution, as ClearRun::failures counts it.
+std::string FailureCause(const ExecutionResult& done);
 
 inline constexpr const char* kRunEndBoxEmpty = "box empty";
 inline constexpr const char* kRunEndNoneRecognised = "objects left, none recognised";
@@ -135,8 +142,9 @@ struct ClearTable {
 ClearTable MakeClearTable(const ClearReport& report);
 
 // 1.1: runs carry "end", "left_recognised", "left_unrecognised", "left",
-// "blockers"; the summary "ends".
-inline const schema::FileFormat kClearTableFormat{"clear_table", 1, 1};
+// "blockers"; the summary "ends". 1.2: runs and the summary carry
+// "failures" (failed executions by cause).
+inline const schema::FileFormat kClearTableFormat{"clear_table", 1, 2};
 
 // The Table-1-style table, and the JSON of every run with a summary
 // (table.json: "format", "objects", "execute", "errors", "runs", "summary";

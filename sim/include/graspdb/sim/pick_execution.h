@@ -27,6 +27,20 @@ struct ExecutionOptions {
   // the scene (m); the arm is grown by half of it (ArmContactCheck).
   double arm_check_step = 0.004;
   double contact_gap = 0.02;     // s: a shorter break in the fingers' contact is not letting go
+  // The jaws report a hold, as a real gripper's "object detected" does, when
+  // they stand at least this far (m) outside their close command: closing on
+  // nothing they reach it, on the object they stop at its width, a squeeze
+  // (2 x 1 cm) outside. Read when the lift starts and through lift and carry.
+  double hold_detect_margin = 0.005;
+  // A hold not reported when the lift starts: open, back out along the
+  // approach and stop (kNotConfirmed), as a cell that checks its grasp
+  // does, instead of lifting and carrying an empty gripper.
+  bool confirm_hold = true;
+  // The arm waits at the grasp, before the lift, until the gripper reports
+  // its close done (Scene::GripperAtRest), for at most this long (s): the
+  // plan's dwell is for jaws that close from just outside the object, and a
+  // wider approach opening takes longer (0.085 to 0.02 m: 0.65 s at 0.1 m/s).
+  double max_close_wait = 1.0;
   [[nodiscard]] bool IsValid(std::string* error) const;
 };
 
@@ -37,9 +51,10 @@ enum class ExecutionStatus {
   kNotLifted,      // the object did not rise as far as ExecutionOptions::lift_required
   kNotHeld,        // both fingers did not hold it for ExecutionOptions::hold_required
   kNotCarriedOut,  // it did not end outside the box
+  kNotConfirmed,   // the jaws reported no hold when the lift was to start: backed out (confirm_hold)
 };
-inline constexpr const char* kExecutionStatusNames[] = {"held", "arm_touched", "not_lifted", "not_held",
-                                                        "not_carried_out"};
+inline constexpr const char* kExecutionStatusNames[] = {"held",     "arm_touched",     "not_lifted",
+                                                        "not_held", "not_carried_out", "not_confirmed"};
 inline const char* ExecutionStatusToString(ExecutionStatus status) { return EnumName(kExecutionStatusNames, status); }
 
 struct ExecutionResult {
@@ -51,6 +66,12 @@ struct ExecutionResult {
   std::vector<size_t> disturbed;  // other objects that moved more than options.disturbance
   std::vector<size_t> removed;    // objects outside the box afterwards, taken out of the scene (the target too)
   std::string arm_contact;        // the arm's first contact with the true geometry ("" if none)
+  // What the jaws reported (ExecutionOptions::hold_detect_margin): a hold
+  // when the lift started, and when (s on the plan's clock, -1: never) and
+  // in which part ("lift", "hold", "carry") they reported losing it.
+  bool hold_confirmed = false;
+  double drop_reported_s = -1;
+  std::string drop_reported_in;
   double simulated_s = 0, wall_s = 0;
   explicit operator bool() const { return status == ExecutionStatus::kHeld; }
 };

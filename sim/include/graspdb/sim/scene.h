@@ -82,6 +82,9 @@ class Scene {
   void CommandGripper(double opening, bool snap = false);
   void ParkGripper();
   double GripperOpening() const;
+  // The last gripper command is done: the jaws stand still at it, or on
+  // what stopped them (a real gripper's "motion complete").
+  bool GripperAtRest() const;
   // Whether the left (-y) and right (+y) fingers touch object i.
   std::pair<bool, bool> FingerContacts(size_t i) const;
   // Advances the physics by `seconds` and updates the objects' poses.
