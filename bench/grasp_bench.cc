@@ -4,7 +4,9 @@
 //    the same joint-space queries (without the straight-move shortcut);
 //  - our IK beside KDL's ChainIkSolverPos_LMA on the same pre-grasp targets;
 //  - the failure-probability segment order against the fixed path order.
-// Usage: grasp_bench [--scenes N] [--first-seed S]
+// Usage: grasp_bench [--scenes N] [--first-seed S] [--baseline DIR]
+//   --baseline DIR: grasp selection also with the artifacts in DIR (e.g. an
+//     earlier commit's databases/), on the same recognition, in the same run.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -75,16 +77,23 @@ int main(int argc, char** argv) {
   const bool quiet = bench::TakeFlag(&argc, argv, "--quiet");
   int scenes = 30;
   uint64_t first_seed = 1;
+  std::string baseline;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string f = argv[i];
     if (f == "--scenes")
       scenes = std::atoi(argv[i + 1]);
     else if (f == "--first-seed")
       first_seed = std::strtoull(argv[i + 1], nullptr, 10);
+    else if (f == "--baseline")
+      baseline = argv[i + 1];
     else {
-      std::fprintf(stderr, "usage: grasp_bench [--scenes N] [--first-seed S] [--quiet]\n");
+      std::fprintf(stderr, "usage: grasp_bench [--scenes N] [--first-seed S] [--baseline DIR] [--quiet]\n");
       return 2;
     }
+  }
+  if (argc % 2 == 0) {
+    std::fprintf(stderr, "grasp_bench: %s needs a value\n", argv[argc - 1]);
+    return 2;
   }
   const std::string source = GRASPDB_SOURCE_DIR;
   sim::ModelLibrary library(source + "/models/objects/catalog.json");
@@ -93,6 +102,16 @@ int main(int argc, char** argv) {
   for (size_t i = 0; i < dbs.size(); ++i) {
     if (!recognition::Database::Load(source + "/databases/" + bench::ModelNames()[i] + ".graspdb", &dbs[i])) return 1;
     db_ptrs.push_back(&dbs[i]);
+  }
+  std::vector<recognition::Database> baseline_dbs(baseline.empty() ? 0 : dbs.size());
+  std::vector<const recognition::Database*> baseline_ptrs;
+  for (size_t i = 0; i < baseline_dbs.size(); ++i) {
+    const auto r = recognition::Database::Load(baseline + "/" + bench::ModelNames()[i] + ".graspdb", &baseline_dbs[i]);
+    if (!r) {
+      std::fprintf(stderr, "grasp_bench: %s\n", r.message.c_str());
+      return 1;
+    }
+    baseline_ptrs.push_back(&baseline_dbs[i]);
   }
   grasping::RobotModel arm;
   std::string error;
@@ -106,6 +125,7 @@ int main(int argc, char** argv) {
 
   Row selection("grasp selection (ms)"), planning("reach planning, all segments (ms)");
   Row selection_columns("  same, neighbours as map columns (ms)");
+  Row selection_baseline("  same, the --baseline artifacts (ms)");
   Row planning_fixed("  same, fixed segment order (ms)"), pick_total("pick, recognition excluded (ms)");
   Row lbkpiece("LBKPIECE1 + wrist projection (ms)"), rrt("RRTConnect (ms)");
   Row lbkpiece_default("LBKPIECE1 + OMPL's default projection (ms)");
@@ -145,6 +165,16 @@ int main(int argc, char** argv) {
     selection_columns.ms.push_back(1000 * pick_columns.timings.selection_s);
     ++selection_columns.total;
     selection_columns.solved += bool(pick_columns);
+    if (!baseline_ptrs.empty()) {
+      grasping::PickRequest before = pr;
+      before.databases = baseline_ptrs;
+      grasping::SegmentFailureModel failures_before = failures;
+      before.failure_model = &failures_before;
+      const grasping::PickResult pick_before = grasping::Pick(before);
+      selection_baseline.ms.push_back(1000 * pick_before.timings.selection_s);
+      ++selection_baseline.total;
+      selection_baseline.solved += bool(pick_before);
+    }
     selection.ms.push_back(1000 * pick.timings.selection_s);
     ++selection.total;
     if (!pick) {
@@ -237,8 +267,9 @@ int main(int argc, char** argv) {
       scenes, (unsigned long long)first_seed, (unsigned long long)(first_seed + scenes - 1), picked, no_pick);
   std::printf("| measure | n | solved | median | p95 | p99 |\n|---|---|---|---|---|---|\n");
   for (const Row* r :
-       {&selection, &selection_columns, &planning, &planning_fixed, &pick_total, &lbkpiece, &lbkpiece_default, &rrt, &ik_ours, &ik_kdl})
-    Print(*r);
+       {&selection, &selection_baseline, &selection_columns, &planning, &planning_fixed, &pick_total, &lbkpiece,
+        &lbkpiece_default, &rrt, &ik_ours, &ik_kdl})
+    if (r->total > 0) Print(*r);
   std::printf(
       "\nsolved: selection = the pick found a plan; planners = within 2 s (range 0.3 rad for both, straight-move\n"
       "shortcut off, 3 queries per pick: start-over box, over box-pre-grasp, start-pre-grasp); IK = converged\n"

@@ -229,6 +229,28 @@ void ScheduleGripper(const GraspCandidate& c, const PickOptions& options, std::v
 
 }  // namespace
 
+std::optional<Eigen::Isometry3d> BlockedLift(const CollisionWorld& closed, const GraspCandidate& c,
+                                             const PickOptions& options) {
+  constexpr double kStep = 0.01;  // m between tested poses
+  // From the grasp itself: the jaws closed there stand where the open ones
+  // did not (between them and the object), and both ways start there.
+  if (closed.GripperCollides(c.X_WG, false)) return c.X_WG;
+  std::optional<Eigen::Isometry3d> up_blocked;
+  for (double h = kStep; h <= options.lift_height + 1e-9 && !up_blocked; h += kStep) {
+    const Eigen::Isometry3d X_WUp = Eigen::Translation3d(0, 0, h) * c.X_WG;
+    if (closed.GripperCollides(X_WUp, false)) up_blocked = X_WUp;
+  }
+  if (!up_blocked) return std::nullopt;
+  const Eigen::Vector3d back = c.X_WPre.translation() - c.X_WG.translation();
+  const int steps = std::max(1, int(std::ceil(back.norm() / kStep)));
+  for (int k = 1; k <= steps; ++k) {
+    Eigen::Isometry3d X_WBack = c.X_WG;
+    X_WBack.translation() += back * (double(k) / steps);
+    if (closed.GripperCollides(X_WBack, false)) return up_blocked;
+  }
+  return std::nullopt;
+}
+
 std::vector<OrientedBox> PickWorld::Solids() const {
   std::vector<OrientedBox> solids = box.Solids();
   solids.insert(solids.end(), obstacles_W.begin(), obstacles_W.end());
@@ -637,7 +659,10 @@ class ArmScene {
           c->X_WPre = X_WPre;
           c->retreat = retreat;
           c->opening = opening;
-          return true;
+          // The jaws closed on it, the gripper must leave one of the lift's two ways.
+          const CollisionWorld closed =
+              scene.World(&ArmAt(c->object, c->width), world_, options.collision_margin);
+          return !BlockedLift(closed, *c, options);
         }
       }
     }

@@ -120,6 +120,16 @@ class ObjectScene {
 // free), not backed off, at the grasp and then the pre-grasp.
 void DiagnoseHeightMap(ObjectScene& scene, const PickWorld& world, const PickOptions& options, const GraspCandidate& c,
                        CandidateDiagnosis* d) {
+  // The pick set an opening: it found grasp and pre-grasp free (at that
+  // opening and backed-off depth), and the lift removed it (BlockedLift).
+  if (c.opening > 0) {
+    const RobotModel& closed_arm = scene.ArmAt(c.width);
+    const CollisionWorld closed = scene.scene().World(&closed_arm, world, options.collision_margin);
+    d->detail = "lift (straight up and backing out)";
+    if (const std::optional<Eigen::Isometry3d> X_WUp = BlockedLift(closed, c, options))
+      d->contacts = scene.Describe(closed.GripperContacts(*X_WUp, false), closed_arm);
+    return;
+  }
   const RobotModel& arm = scene.ArmAt(scene.model().gripper.ApproachOpening(c.width));
   const CollisionWorld check = scene.scene().World(&arm, world, options.collision_margin);
   d->detail = "grasp";

@@ -191,6 +191,27 @@ int FirstCollidingStep(const CollisionWorld& world, const JointVector& a, const 
   return 0;
 }
 
+// What the first colliding configuration of `joints` (densely, as
+// PathValid tests them) meets: " (link_6 meets solid 2)", for a message.
+std::string DescribeFirstContact(const CollisionWorld& world, const std::vector<JointVector>& joints, double max_step) {
+  static const char* kWhat[] = {"the height map", "solid", "the target", "body", "neighbour"};
+  for (size_t i = 0; i < joints.size(); ++i) {
+    const int n = i == 0 ? 1 : world.robot().DenseSteps(joints[i - 1], joints[i], max_step);
+    for (int k = 1; k <= n; ++k) {
+      const JointVector q = i == 0 ? joints[0] : joints[i - 1] + (double(k) / n) * (joints[i] - joints[i - 1]);
+      const std::vector<Contact> contacts = world.RobotContacts(q, true);
+      if (contacts.empty()) continue;
+      const Contact& c = contacts.front();
+      std::string what = kWhat[int(c.obstacle)];
+      if (c.obstacle == Contact::Obstacle::kSolid || c.obstacle == Contact::Obstacle::kNeighbour)
+        what += " " + std::to_string(c.index);
+      if (c.obstacle == Contact::Obstacle::kSelf) what = world.robot().bodies()[size_t(c.index)].name;
+      return " (" + world.robot().bodies()[size_t(c.body)].name + " meets " + what + ")";
+    }
+  }
+  return "";
+}
+
 // A segment being planned, timed from its construction: Finish fills the
 // outcome's status, message and time, and a successful path gets its times.
 class SegmentInProgress {
@@ -423,7 +444,7 @@ SegmentOutcome ReachPlanner::PlanLine(Segment segment, const JointVector& q_from
     out.joints().push_back(q);
   }
   if (!PathValid(out.joints(), true))
-    return out.Finish(SegmentStatus::kInCollision, "the straight line is in collision");
+    return out.Finish(SegmentStatus::kInCollision, "the straight line is in collision" + DescribeFirstContact(*world_, out.joints(), options_.max_link_step));
   return out.Finish(SegmentStatus::kOk);
 }
 

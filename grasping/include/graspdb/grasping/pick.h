@@ -267,6 +267,17 @@ PickWorld ArmWorld(const PickRequest& request, int arm);
 std::optional<JointVector> SolveOverBox(const CollisionWorld& check, const PickWorld& world,
                                         const PickOptions& options);
 
+// Stage 2's test of the lift, with `closed` holding the gripper at the
+// grasp's width: X_WG itself if the closed gripper meets something there;
+// else the first pose, straight up from X_WG over lift_height in 1 cm steps,
+// at which it does, when backing out along the approach (to X_WPre, 1 cm
+// steps) is blocked too; nullopt when either way is free of the gripper. The planner's lift (PlanLift) takes one of
+// these two straight lines with this gripper on them, so a candidate blocked
+// both ways has no lift (issue 14: tilted grasps under a neighbour's
+// overhang used up max_planned at the lift).
+std::optional<Eigen::Isometry3d> BlockedLift(const CollisionWorld& closed, const GraspCandidate& c,
+                                             const PickOptions& options);
+
 // What the arm must avoid while it picks one target, besides the solids:
 // the height map of the scan's other points and the recognised neighbours
 // as exact obstacles (PickOptions::exact_neighbours).
