@@ -55,6 +55,10 @@ grasping::PickRequest Request(const Fixture& f) {
   r.recognition = &f.recognition;
   r.robot = &f.robot;
   r.world = grasping::DefaultPickWorld(7);
+  // These tests check what a pick finds, not how fast: under the sanitizers
+  // on a loaded machine the 10 s default budget ran out (the budget and
+  // deadline tests set their own).
+  r.options.max_seconds = 600;
   return r;
 }
 

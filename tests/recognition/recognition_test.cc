@@ -37,6 +37,9 @@ class RecognitionTest : public ::testing::Test {
     req.databases = All();
     req.scan = &cloud;
     req.options = options;
+    // What is found, not how fast: under the sanitizers on a loaded machine
+    // the 5 s default budget ran out (PastDeadlineTimesOut sets its own).
+    req.deadline = std::chrono::steady_clock::now() + std::chrono::minutes(10);
     RecognitionWorkspace ws;
     return Recognize(req, &ws);
   }
