@@ -157,6 +157,17 @@ if(NOT GRASPDB_SCHEMA_ONLY)
     graspdb_discovered_test_properties(pick_test
       TESTS PickDiagnosisTest.EveryRemovedCandidateHasAStageAndItsCollisionsAContact
       LABELS grasping costly)
+    # The costliest of the rest under ASan (21-36 s each there, with the
+    # tilted side grasps' larger libraries). What they run, the pick tests
+    # left under ASan run too (the second arm, an arm out of reach, the
+    # planning scene, a whole plan); stage 1 runs them at full speed.
+    graspdb_discovered_test_properties(pick_test
+      TESTS PickTest.TheOtherArmAtItsJointsIsAnObstacle
+            PickWorldTest.AWorldFilesObstaclesAreInThePlanningScene
+            PickTest.NoFeasibleGraspIsAnOutcomeWithAReason
+            PickTest.TooManyCandidatesAreRefusedBeforeAnyIsBuilt
+            PickTest.TheSameInputsGiveTheSamePlan
+      LABELS grasping costly)
 
     graspdb_add_test(sim_test
       SOURCES sim/sim_test.cc compiler/test_meshes.cc

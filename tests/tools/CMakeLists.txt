@@ -45,3 +45,9 @@ graspdb_add_script_tests(report SCRIPT report_test.sh TIMEOUT 600
         progress_on_terminal_only)
 # The browser tests are the longest here: started first (see tests/fuzz/).
 set_tests_properties(report.clear_in_browser report.pick_in_browser report.model_in_browser PROPERTIES COST 15)
+# A clearing run and a pick with their reports in the browser, and a clearing
+# run on a terminal: 28-52 s each under ASan, where graspsim's clear and
+# grasprt's pick run in their own CLI cases too; at full speed in stage 1
+# (scripts/test.sh).
+set_tests_properties(report.clear_in_browser report.pick_in_browser report.progress_on_terminal_only
+                     PROPERTIES LABELS "tools;costly")
