@@ -156,24 +156,24 @@ int main(int argc, char** argv) {
     fixed.options.fixed_segment_order = true;
     fixed.failure_model = &failures_fixed;
     const grasping::PickResult pick_fixed = grasping::Pick(fixed);
+    // The same pick made another way, on a copy of the failure model (so
+    // that it does not teach the main run), timed into `row`.
+    auto select_again = [&](grasping::PickRequest other, Row* row) {
+      grasping::SegmentFailureModel own_failures = failures;
+      other.failure_model = &own_failures;
+      const grasping::PickResult again = grasping::Pick(other);
+      row->ms.push_back(1000 * again.timings.selection_s);
+      ++row->total;
+      row->solved += bool(again);
+    };
     // Before issue 14, side by side: the neighbours as height-map columns.
     grasping::PickRequest columns = pr;
     columns.options.exact_neighbours = false;
-    grasping::SegmentFailureModel failures_columns = failures;
-    columns.failure_model = &failures_columns;
-    const grasping::PickResult pick_columns = grasping::Pick(columns);
-    selection_columns.ms.push_back(1000 * pick_columns.timings.selection_s);
-    ++selection_columns.total;
-    selection_columns.solved += bool(pick_columns);
+    select_again(columns, &selection_columns);
     if (!baseline_ptrs.empty()) {
       grasping::PickRequest before = pr;
       before.databases = baseline_ptrs;
-      grasping::SegmentFailureModel failures_before = failures;
-      before.failure_model = &failures_before;
-      const grasping::PickResult pick_before = grasping::Pick(before);
-      selection_baseline.ms.push_back(1000 * pick_before.timings.selection_s);
-      ++selection_baseline.total;
-      selection_baseline.solved += bool(pick_before);
+      select_again(before, &selection_baseline);
     }
     selection.ms.push_back(1000 * pick.timings.selection_s);
     ++selection.total;

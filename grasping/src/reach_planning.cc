@@ -6,6 +6,7 @@
 #include <exception>
 #include <functional>
 #include <mutex>
+#include <optional>
 
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/ProjectionEvaluator.h>
@@ -191,25 +192,26 @@ int FirstCollidingStep(const CollisionWorld& world, const JointVector& a, const 
   return 0;
 }
 
-// What the first colliding configuration of `joints` (densely, as
-// PathValid tests them) meets: " (link_6 meets solid 2)", for a message.
+// What the first colliding configuration of `joints` meets, found as
+// PathValid finds it (FirstCollidingStep): " (link_6 meets solid 2)".
 std::string DescribeFirstContact(const CollisionWorld& world, const std::vector<JointVector>& joints, double max_step) {
   static const char* kWhat[] = {"the height map", "solid", "the target", "body", "neighbour"};
-  for (size_t i = 0; i < joints.size(); ++i) {
-    const int n = i == 0 ? 1 : world.robot().DenseSteps(joints[i - 1], joints[i], max_step);
-    for (int k = 1; k <= n; ++k) {
-      const JointVector q = i == 0 ? joints[0] : joints[i - 1] + (double(k) / n) * (joints[i] - joints[i - 1]);
-      const std::vector<Contact> contacts = world.RobotContacts(q, true);
-      if (contacts.empty()) continue;
-      const Contact& c = contacts.front();
-      std::string what = kWhat[int(c.obstacle)];
-      if (c.obstacle == Contact::Obstacle::kSolid || c.obstacle == Contact::Obstacle::kNeighbour)
-        what += " " + std::to_string(c.index);
-      if (c.obstacle == Contact::Obstacle::kSelf) what = world.robot().bodies()[size_t(c.index)].name;
-      return " (" + world.robot().bodies()[size_t(c.body)].name + " meets " + what + ")";
-    }
+  std::optional<JointVector> hit;
+  if (!joints.empty() && world.RobotCollides(joints[0], true)) hit = joints[0];
+  for (size_t i = 1; i < joints.size() && !hit; ++i) {
+    int steps = 0;
+    if (const int k = FirstCollidingStep(world, joints[i - 1], joints[i], max_step, true, &steps); k > 0)
+      hit = joints[i - 1] + (double(k) / steps) * (joints[i] - joints[i - 1]);
   }
-  return "";
+  if (!hit) return "";
+  const std::vector<Contact> contacts = world.RobotContacts(*hit, true);
+  if (contacts.empty()) return "";
+  const Contact& c = contacts.front();
+  std::string what = kWhat[int(c.obstacle)];
+  if (c.obstacle == Contact::Obstacle::kSolid || c.obstacle == Contact::Obstacle::kNeighbour)
+    what += " " + std::to_string(c.index);
+  if (c.obstacle == Contact::Obstacle::kSelf) what = world.robot().bodies()[size_t(c.index)].name;
+  return " (" + world.robot().bodies()[size_t(c.body)].name + " meets " + what + ")";
 }
 
 // A segment being planned, timed from its construction: Finish fills the
