@@ -1,6 +1,7 @@
 #include "graspdb/sim/motion_check.h"
 
 #include <cmath>
+#include <limits>
 #include <memory>
 
 #include <fcl/narrowphase/collision.h>
@@ -97,6 +98,8 @@ struct ArmContactCheck::Impl {
   std::vector<Part> parts;
   std::vector<Eigen::Isometry3d> X_BL;
   double inflation = 0;
+  double moved_since_check = std::numeric_limits<double>::infinity();  // bound on any arm point's motion (m)
+  grasping::JointVector q_before;
 };
 
 ArmContactCheck::ArmContactCheck(const Scene& scene, const grasping::RobotModel& robot, const Eigen::Isometry3d& X_WB,
@@ -138,6 +141,16 @@ std::string ArmContactCheck::Contact(const grasping::JointVector& q) {
         return name + " vs " + objects[i].model->name + "#" + std::to_string(i);
   }
   return "";
+}
+
+std::string ArmContactCheck::ContactAlong(const grasping::JointVector& q, const grasping::JointVector& q_next) {
+  Impl& m = *impl_;
+  const grasping::JointVector& lever = m.robot->lever();
+  if (m.q_before.size() == q.size()) m.moved_since_check += (q - m.q_before).cwiseAbs().dot(lever);
+  m.q_before = q;
+  if (m.moved_since_check + (q_next - q).cwiseAbs().dot(lever) <= 2 * m.inflation) return "";
+  m.moved_since_check = 0;
+  return Contact(q);
 }
 
 MotionCheckResult CheckMotion(const Scene& scene, int target, const grasping::RobotModel& robot,
@@ -230,7 +243,10 @@ MotionCheckResult CheckMotion(const Scene& scene, int target, const grasping::Ro
     robot.BodyPoses(q, &X_BL);
     const std::string name = grasping::SegmentToString(segment);
     const bool held = can_attach && (segment == Segment::kLift || segment == Segment::kRetreat);
-    const bool fingers_may_touch = segment == Segment::kApproach || held;
+    // A push's fingers meet the target on the stroke, and stand where it was
+    // (it slid away) when they withdraw.
+    const bool fingers_may_touch =
+        segment == Segment::kApproach || segment == Segment::kPush || segment == Segment::kWithdraw || held;
     if (held) {
       fcl::CollisionObjectd& t = *obstacles[size_t(target_obstacle)].object;
       t.setTransform(X_WB * robot.TcpPose(q) * X_GO);

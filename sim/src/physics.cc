@@ -183,7 +183,66 @@ void Physics::SetGripperPose(const Eigen::Isometry3d& X_WG, bool teleport) {
   mj_forward(model_, data_);
 }
 
+void Physics::LimitGripperForce(double newtons) {
+  force_limit_ = std::max(0.0, newtons);
+  model_->eq_active[0] = force_limit_ > 0 ? 0 : 1;  // the gripper's weld is the only equality
+  last_goal_ = Eigen::Vector3d(data_->mocap_pos[3 * mocap_], data_->mocap_pos[3 * mocap_ + 1],
+                               data_->mocap_pos[3 * mocap_ + 2]);
+  if (force_limit_ > 0) return;
+  for (int k = 0; k < 6; ++k) data_->xfrc_applied[6 * gripper_body_ + k] = 0;
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  const mjtNum* q = data_->mocap_quat + 4 * mocap_;
+  X.linear() = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
+  X.translation() = Eigen::Vector3d(data_->mocap_pos[3 * mocap_], data_->mocap_pos[3 * mocap_ + 1],
+                                    data_->mocap_pos[3 * mocap_ + 2]);
+  SetGripperPose(X, true);
+}
+
+Eigen::Isometry3d Physics::GripperPose() const {
+  const mjtNum* p = data_->qpos + gripper_qpos_;
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = Eigen::Quaterniond(p[3], p[4], p[5], p[6]).normalized().toRotationMatrix();
+  X.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
+  return X;
+}
+
+void Physics::DriveGripper() {
+  // Gains for the gripper's 0.6 kg and about 3e-3 kg m^2: stiff enough to
+  // follow the plan within millimetres, critically damped, stable at 1 ms.
+  constexpr double kStiffness = 3000.0, kTurnStiffness = 50.0, kLever = 0.1;  // N/m, N m/rad, m
+  const double mass = model_->body_subtreemass[gripper_body_];
+  const double damping = 2 * std::sqrt(kStiffness * mass), turn_damping = 2 * std::sqrt(kTurnStiffness * 3e-3);
+  const Eigen::Isometry3d X = GripperPose();
+  const mjtNum* q = data_->mocap_quat + 4 * mocap_;
+  const Eigen::Matrix3d R_goal = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
+  const Eigen::Vector3d p_goal(data_->mocap_pos[3 * mocap_], data_->mocap_pos[3 * mocap_ + 1],
+                               data_->mocap_pos[3 * mocap_ + 2]);
+  const mjtNum* v = data_->qvel + gripper_dof_;  // linear (W), then angular (body frame)
+  const Eigen::Vector3d velocity(v[0], v[1], v[2]);
+  const Eigen::Vector3d spin = X.linear() * Eigen::Vector3d(v[3], v[4], v[5]);
+  auto capped = [](Eigen::Vector3d f, double limit) { return f.norm() > limit ? (f * (limit / f.norm())).eval() : f; };
+  // Damped against the commanded motion, not against motion: following a
+  // moving command costs no force.
+  const Eigen::Vector3d goal_velocity = (p_goal - last_goal_) / model_->opt.timestep;
+  last_goal_ = p_goal;
+  const Eigen::Vector3d drive =
+      capped(kStiffness * (p_goal - X.translation()) + damping * (goal_velocity - velocity), force_limit_);
+  const Eigen::AngleAxisd error(R_goal * X.linear().transpose());
+  const Eigen::Vector3d torque =
+      capped(kTurnStiffness * error.angle() * error.axis() - turn_damping * spin, force_limit_ * kLever);
+  // xfrc_applied acts at the body's centre of mass: the drive acts at the
+  // TCP (its moment about the centre added), its weight is carried there.
+  const Eigen::Vector3d com = Eigen::Map<const Eigen::Vector3d>(data_->xipos + 3 * gripper_body_);
+  const Eigen::Vector3d weight = mass * Eigen::Map<const Eigen::Vector3d>(model_->opt.gravity);
+  const Eigen::Vector3d force = drive - weight, moment = torque + (X.translation() - com).cross(drive);
+  for (int k = 0; k < 3; ++k) {
+    data_->xfrc_applied[6 * gripper_body_ + k] = force[k];
+    data_->xfrc_applied[6 * gripper_body_ + 3 + k] = moment[k];
+  }
+}
+
 void Physics::ParkGripper() {
+  if (force_limit_ > 0) LimitGripperForce(0.0);
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.translation() = kGripperPark;
   SetGripperPose(X, true);
@@ -222,6 +281,19 @@ std::pair<bool, bool> Physics::FingerContacts(size_t i) const {
   return {touch[0], touch[1]};
 }
 
+double Physics::GripperContactForce() const {
+  double total = 0;
+  for (int c = 0; c < data_->ncon; ++c) {
+    const int a = model_->geom_bodyid[data_->contact[c].geom1], b = model_->geom_bodyid[data_->contact[c].geom2];
+    auto gripper = [&](int body) { return body == gripper_body_ || body == finger_body_[0] || body == finger_body_[1]; };
+    if (gripper(a) == gripper(b)) continue;  // neither, or the gripper's own parts
+    mjtNum force[6];
+    mj_contactForce(model_, data_, c, force);  // in the contact frame: normal, then the two tangents
+    total += std::sqrt(force[0] * force[0] + force[1] * force[1] + force[2] * force[2]);
+  }
+  return total;
+}
+
 double Physics::timestep() const { return model_->opt.timestep; }
 
 void Physics::Step(double seconds) {
@@ -236,6 +308,7 @@ void Physics::Step(double seconds) {
         data_->ctrl[k] += std::clamp(goal - data_->ctrl[k], -step, step);
       }
     }
+    if (force_limit_ > 0) DriveGripper();
     mj_step(model_, data_);
   }
 }

@@ -75,6 +75,15 @@ class Physics {
   bool has_gripper() const { return gripper_body_ >= 0; }
   void SetGripperPose(const Eigen::Isometry3d& X_WG, bool teleport);
   void ParkGripper();  // far above the box, touching nothing
+  // newtons > 0: the weld lets go, and the gripper is driven toward its
+  // commanded pose by a spring-damper whose force (beyond carrying its own
+  // weight) is at most `newtons`, its torque at most newtons x 0.1 m: a
+  // compliant arm under a force limit, which pushes on what stops it with
+  // no more than that. 0: the stiff weld again (the gripper is put at its
+  // commanded pose).
+  void LimitGripperForce(double newtons);
+  // The gripper's TCP where it is (W), not where it was commanded.
+  Eigen::Isometry3d GripperPose() const;
   // The servo target: jaws `opening` apart (m); `snap` also puts the fingers there at once.
   void SetGripperOpening(double opening, bool snap);
   double GripperOpening() const;  // the jaws' distance now (m)
@@ -84,6 +93,9 @@ class Physics {
   bool GripperAtRest() const;
   // Which fingers (left -y, right +y) touch object i now.
   std::pair<bool, bool> FingerContacts(size_t i) const;
+  // The magnitude of every contact force on the gripper's palm and fingers
+  // from anything else, summed (N): what a wrist force sensor bounds.
+  double GripperContactForce() const;
   // Steps the world for `seconds` (rounded to whole time steps).
   void Step(double seconds);
   double timestep() const;
@@ -97,6 +109,10 @@ class Physics {
   int mocap_ = -1, gripper_qpos_ = -1, gripper_dof_ = -1;
   double opening_goal_ = 0.0;
   double finger_speed_ = 0.1;  // where the servo target is heading (m between the jaws)
+  double force_limit_ = 0.0;   // N: > 0 while the force-limited drive replaces the weld
+  Eigen::Vector3d last_goal_ = Eigen::Vector3d::Zero();  // the drive's commanded position one step before (W)
+  // Before each step of the force-limited drive: its force and torque on the gripper.
+  void DriveGripper();
 };
 
 }  // namespace graspdb::sim::detail

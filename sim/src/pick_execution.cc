@@ -9,17 +9,18 @@
 
 #include "graspdb/schema/enum_names.h"
 #include "graspdb/sim/motion_check.h"
+#include "outcome.h"
 
 namespace graspdb::sim {
 namespace {
+
+using detail::Centre;
 
 const grasping::TimedPath* Find(const std::vector<grasping::TimedPath>& segments, grasping::Segment segment) {
   for (const grasping::TimedPath& s : segments)
     if (s.segment == segment) return &s;
   return nullptr;
 }
-
-Eigen::Vector3d Centre(const SceneObject& o) { return o.X_WO * o.model->center_O; }
 
 // The part of the plan at time t after the grasp: a segment's name, or
 // "hold" between the lift and the carry.
@@ -102,8 +103,7 @@ ExecutionResult ExecutePick(Scene* scene, int target, const grasping::RobotModel
   double gripper_radius = 0;
   for (const GripperBox& b : robot.gripper().CollisionBoxes(robot.gripper().max_opening))
     gripper_radius = std::max(gripper_radius, (b.center_G.cwiseAbs() + b.half_extents).norm());
-  std::vector<Eigen::Vector3d> start_centre;
-  for (const SceneObject& o : scene->objects()) start_centre.push_back(Centre(o));
+  const std::vector<Eigen::Vector3d> start_centre = detail::Centres(*scene);
   const size_t t_index = size_t(target);
   const double start_z = Centre(scene->objects()[t_index]).z();
 
@@ -112,9 +112,6 @@ ExecutionResult ExecutePick(Scene* scene, int target, const grasping::RobotModel
   scene->MoveGripper(X_WB * robot.TcpPose(q0), true);
   scene->CommandGripper(pick.gripper.front().width, true);
   size_t next_event = 1;
-  // How far (bound) any arm point moved since the arm was last checked.
-  double moved_since_check = std::numeric_limits<double>::infinity();
-  grasping::JointVector q_before = q0;
   double held_since = -1, last_held = -1;
   bool lift_measured = false;
   bool hold_checked = false;
@@ -167,19 +164,12 @@ ExecutionResult ExecutePick(Scene* scene, int target, const grasping::RobotModel
     if (wait_for_jaws) waited += dt;
     // The arm (not simulated) against the true geometry, grown by half of
     // arm_check_step, whenever the next step could take some arm point more
-    // than arm_check_step from where it was last checked (the levers bound
-    // every point's motion): nothing lies between two checks unseen.
-    const grasping::JointVector q_next = joints_at(t + dt - waited);
-    moved_since_check += (q - q_before).cwiseAbs().dot(robot.lever());
-    q_before = q;
-    if (moved_since_check + (q_next - q).cwiseAbs().dot(robot.lever()) > options.arm_check_step) {
-      moved_since_check = 0;
-      result.arm_contact = arm.Contact(q);
-      if (!result.arm_contact.empty()) {
-        result.status = ExecutionStatus::kArmTouched;
-        result.message = "the arm touched the scene (" + result.arm_contact + ") at t = " + std::to_string(t) + " s";
-        break;
-      }
+    // than arm_check_step from where it was last checked.
+    result.arm_contact = arm.ContactAlong(q, joints_at(t + dt - waited));
+    if (!result.arm_contact.empty()) {
+      result.status = ExecutionStatus::kArmTouched;
+      result.message = "the arm touched the scene (" + result.arm_contact + ") at t = " + std::to_string(t) + " s";
+      break;
     }
     if (tau >= lift_end - dt / 2 && !lift_measured && back_out.empty()) {
       lift_measured = true;
@@ -206,19 +196,8 @@ ExecutionResult ExecutePick(Scene* scene, int target, const grasping::RobotModel
   result.simulated_s += scene->last_settle().simulated_seconds;
 
   // What the truth says: what is outside the box leaves the scene.
-  const primitives::TransportBox& box = scene->box();
-  for (size_t i = 0; i < scene->objects().size(); ++i) {
-    const SceneObject& o = scene->objects()[i];
-    if (!o.present) continue;
-    const Eigen::Vector3d c = Centre(o);
-    if (std::abs(c.x()) > box.inner_size.x() / 2 || std::abs(c.y()) > box.inner_size.y() / 2 || c.z() < 0) {
-      result.removed.push_back(i);
-      if (i == t_index) result.carried_out = true;
-    } else if (i != t_index && (c - start_centre[i]).norm() > options.disturbance) {
-      result.disturbed.push_back(i);
-    }
-  }
-  for (size_t i : result.removed) scene->Remove(i);
+  detail::TakeOutWhatLeftTheBox(scene, t_index, start_centre, options.disturbance, &result.removed, &result.disturbed);
+  result.carried_out = std::find(result.removed.begin(), result.removed.end(), t_index) != result.removed.end();
   if (result.status == ExecutionStatus::kHeld) {
     if (!back_out.empty()) {
       result.status = ExecutionStatus::kNotConfirmed;

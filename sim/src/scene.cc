@@ -185,6 +185,14 @@ void Scene::CommandGripper(double opening, bool snap) {
   physics_->SetGripperOpening(opening, snap);
 }
 
+void Scene::LimitGripperForce(double newtons) {
+  if (has_gripper()) physics_->LimitGripperForce(newtons);
+}
+
+Eigen::Isometry3d Scene::GripperPose() const {
+  return has_gripper() ? physics_->GripperPose() : Eigen::Isometry3d::Identity();
+}
+
 void Scene::ParkGripper() {
   if (has_gripper()) physics_->ParkGripper();
 }
@@ -196,6 +204,8 @@ bool Scene::GripperAtRest() const { return !has_gripper() || physics_->GripperAt
 std::pair<bool, bool> Scene::FingerContacts(size_t i) const {
   return has_gripper() ? physics_->FingerContacts(i) : std::make_pair(false, false);
 }
+
+double Scene::GripperContactForce() const { return has_gripper() ? physics_->GripperContactForce() : 0.0; }
 
 void Scene::Step(double seconds) {
   physics_->Step(seconds);
@@ -275,6 +285,23 @@ Scan RenderScan(const Scene& scene, const PlacedCamera& camera, const KinectNois
   }
   scan.truth_seconds = SecondsSince(truth_start);
   return scan;
+}
+
+recognition::RecognitionResult TrueRecognition(const Scan& scan,
+                                               const std::function<size_t(const std::string&)>& database_of) {
+  recognition::RecognitionResult all;
+  for (const Scan::Truth& t : scan.truth) {
+    recognition::RecognizedObject o;
+    o.model = t.model;
+    o.database = database_of ? database_of(t.model) : 0;
+    o.X_WO = t.X_WO;
+    o.score = 1.0;
+    o.rank = 1;
+    for (size_t px = 0; px < scan.clean.label.size(); ++px)
+      if (scan.clean.label[px] == uint16_t(t.index + 1)) o.support.push_back(int(px));
+    all.objects.push_back(o);
+  }
+  return all;
 }
 
 recognition::ScanCloud ToScanCloud(const Scan& scan) {

@@ -502,29 +502,13 @@ TEST(PickTest, NoFeasibleGraspIsAnOutcomeWithAReason) {
   EXPECT_EQ(grasping::Pick(request).status, grasping::PickStatus::kNoObjects);
 }
 
-// Every true object of a pile at its true pose with its own pixels: a
-// recognition that explains the whole pile.
-recognition::RecognitionResult TrueRecognition(const sim::Scan& scan) {
-  recognition::RecognitionResult all;
-  for (const sim::Scan::Truth& t : scan.truth) {
-    recognition::RecognizedObject o;
-    o.model = t.model;
-    o.X_WO = t.X_WO;
-    o.rank = 1;
-    for (size_t px = 0; px < scan.clean.label.size(); ++px)
-      if (scan.clean.label[px] == uint16_t(t.index + 1)) o.support.push_back(int(px));
-    all.objects.push_back(o);
-  }
-  return all;
-}
-
 // The diagnosis names, for every candidate of an object with no feasible
 // grasp, the stage that removed it and what its test met.
 TEST(PickDiagnosisTest, EveryRemovedCandidateHasAStageAndItsCollisionsAContact) {
   const auto f = MakeFixture(3, 10);
   const sim::Scan scan = sim::RenderScan(*f->scene, sim::PlacedCamera::KinectLookingDown(1.0), sim::KinectNoise(), 3);
   const recognition::ScanCloud cloud = sim::ToScanCloud(scan);
-  const recognition::RecognitionResult all = TrueRecognition(scan);
+  const recognition::RecognitionResult all = sim::TrueRecognition(scan);
   grasping::PickRequest request = Request(*f);
   request.scan = &cloud;
   request.recognition = &all;
@@ -578,7 +562,7 @@ TEST(PickDiagnosisTest, ANeighbourNotRecognisedBecomesUnexplainedPoints) {
   const auto f = MakeFixture(3, 10);
   const sim::Scan scan = sim::RenderScan(*f->scene, sim::PlacedCamera::KinectLookingDown(1.0), sim::KinectNoise(), 3);
   const recognition::ScanCloud cloud = sim::ToScanCloud(scan);
-  const recognition::RecognitionResult all = TrueRecognition(scan);
+  const recognition::RecognitionResult all = sim::TrueRecognition(scan);
   grasping::PickRequest request = Request(*f);
   request.scan = &cloud;
   request.recognition = &all;

@@ -22,9 +22,13 @@ inline const char* PlannerKindToString(PlannerKind kind) { return EnumName(kPlan
 
 // The segments of a pick's plan, in path order: to the waypoint over the
 // box, to the pre-grasp, the straight approach to the grasp, the lift out of
-// the pile, and the carry to the place and down onto the table.
-enum class Segment { kOverBox, kToPregrasp, kApproach, kLift, kRetreat };
-inline constexpr const char* kSegmentNames[] = {"over_box", "to_pregrasp", "approach", "lift", "retreat"};
+// the pile, and the carry to the place and down onto the table. A push's
+// plan (push.h) goes over the box and to above its start too, then descends
+// straight down beside the target, pushes it along the floor and withdraws
+// straight up.
+enum class Segment { kOverBox, kToPregrasp, kApproach, kLift, kRetreat, kDescend, kPush, kWithdraw };
+inline constexpr const char* kSegmentNames[] = {"over_box", "to_pregrasp", "approach", "lift",
+                                                "retreat",  "descend",     "push",     "withdraw"};
 inline const char* SegmentToString(Segment segment) { return EnumName(kSegmentNames, segment); }
 
 struct PlanningOptions {

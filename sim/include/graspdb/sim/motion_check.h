@@ -42,7 +42,9 @@ struct CellObstacles {
 // thin, lies between two tested states unseen. (The margin it states: the
 // robot and the held object keep max_step / 2 clear of everything they may
 // not touch; 2 mm at the default 4 mm.) The fingers may touch object
-// `target` in the segment named "approach" (DESIGN.md §4). In "lift" and
+// `target` in the segment named "approach" (DESIGN.md §4), and in a push's
+// "push" and "withdraw" (grasping/push.h: it slid away from where the
+// fingers withdraw). In "lift" and
 // "retreat" the target moves with the gripper as grasped at the end of the
 // approach: the gripper may touch it, the arm may not; lifted off the pile
 // it may brush the pile and what it touched when grasped (what it rests on:
@@ -65,6 +67,11 @@ class ArmContactCheck {
   ~ArmContactCheck();
   // "link vs what" for the first contact at q, or "".
   std::string Contact(const grasping::JointVector& q);
+  // Contact(q) whenever the step to q_next could take some arm point more
+  // than 2 x inflation from where it was last checked (the levers bound
+  // every point's motion; the first call always checks): nothing lies
+  // between two checks unseen. "" when free or not due.
+  std::string ContactAlong(const grasping::JointVector& q, const grasping::JointVector& q_next);
 
  private:
   struct Impl;

@@ -3,12 +3,14 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "graspdb/recognition/recognition.h"
 #include "graspdb/recognition/scan_cloud.h"
 #include "graspdb/sim/depth_render.h"
 #include "graspdb/sim/kinect_noise.h"
@@ -80,13 +82,22 @@ class Scene {
   bool has_gripper() const;
   void MoveGripper(const Eigen::Isometry3d& X_WG, bool teleport = false);
   void CommandGripper(double opening, bool snap = false);
-  void ParkGripper();
+  void ParkGripper();  // also ends a force limit
+  // newtons > 0: the gripper follows its commands as a compliant arm under
+  // a force limit would carry it (a spring-damper toward the commanded pose,
+  // its force beyond the gripper's weight at most `newtons`), not through
+  // the stiff weld; 0: the weld again.
+  void LimitGripperForce(double newtons);
+  Eigen::Isometry3d GripperPose() const;  // where the TCP is (W), not where it was commanded
   double GripperOpening() const;
   // The last gripper command is done: the jaws stand still at it, or on
   // what stopped them (a real gripper's "motion complete").
   bool GripperAtRest() const;
   // Whether the left (-y) and right (+y) fingers touch object i.
   std::pair<bool, bool> FingerContacts(size_t i) const;
+  // The contact forces on the gripper from anything else, their magnitudes
+  // summed (N): what a wrist force sensor would bound.
+  double GripperContactForce() const;
   // Advances the physics by `seconds` and updates the objects' poses.
   void Step(double seconds);
   double timestep() const;
@@ -128,5 +139,12 @@ Scan RenderScan(const Scene& scene, const PlacedCamera& camera, const KinectNois
 
 // The rendered scan as the runtime's cloud (organized, in C, X_WC known).
 recognition::ScanCloud ToScanCloud(const Scan& scan);
+
+// Every object the scan saw, at its true pose with its own pixels as
+// support (score 1, rank 1): a recognition that explains the whole pile,
+// for tests and benchmarks of what comes after recognition. `database_of`
+// gives a model's index among the request's databases (default: 0).
+recognition::RecognitionResult TrueRecognition(const Scan& scan,
+                                               const std::function<size_t(const std::string&)>& database_of = {});
 
 }  // namespace graspdb::sim
