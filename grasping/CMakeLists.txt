@@ -21,6 +21,7 @@ graspdb_add_library(graspdb_grasping EXPORT_NAME grasping SOURCES
   src/inverse_kinematics.cc
   src/pick.cc
   src/pick_diagnosis.cc
+  src/push.cc
   src/reach_planning.cc
   src/robot_collision_file.cc
   src/robot_model.cc

@@ -13,6 +13,7 @@ graspdb_add_library(graspdb_sim EXPORT_NAME sim SOURCES
   src/motion_check.cc
   src/object_model.cc
   src/pick_execution.cc
+  src/push_execution.cc
   src/physics.cc
   src/scan_io.cc
   src/scene.cc

@@ -134,7 +134,7 @@ if(NOT GRASPDB_SCHEMA_ONLY)
     # projection came from Eigen allocating differently under ASan than in
     # Debian's OMPL (cmake/GraspdbBuildFlags.cmake, EIGEN_MALLOC_ALREADY_ALIGNED).
     graspdb_add_test(pick_test
-      SOURCES grasping/pick_test.cc grasping/planner_test.cc sim/pick_execution_test.cc
+      SOURCES grasping/pick_test.cc grasping/planner_test.cc sim/pick_execution_test.cc sim/push_test.cc
       LIBRARIES graspdb::runtime graspdb::io graspdb::sim
       LABELS grasping)
     # The determinism tests plan with OMPL to the end (no straight moves, no
@@ -167,6 +167,12 @@ if(NOT GRASPDB_SCHEMA_ONLY)
             PickTest.NoFeasibleGraspIsAnOutcomeWithAReason
             PickTest.TooManyCandidatesAreRefusedBeforeAnyIsBuilt
             PickTest.TheSameInputsGiveTheSamePlan
+      LABELS grasping costly)
+    # Two pushes executed in physics on a settled pile; the refusals (which
+    # plan a push too) stay under ASan.
+    graspdb_discovered_test_properties(pick_test
+      TESTS PushTest.APlannedPushPassesTheCheckAndSlidesTheObjectUnderTheForceLimit
+            PushTest.TheStrokeStopsWhereTheContactForceReachesItsLimit
       LABELS grasping costly)
 
     graspdb_add_test(sim_test

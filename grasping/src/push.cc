@@ -1,0 +1,330 @@
+// A push when nothing can be grasped, as a list of steps: candidates (object,
+// horizontal direction) ranked by the free way ahead, each one's start,
+// stroke and withdrawal checked with the closed gripper against the target's
+// scene, then IK above the start and the five segments planned like a reach.
+// This planner is graspdb's own (the paper has no push); OMPL plans its
+// joint-space segments.
+#include "graspdb/grasping/push.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+
+#include "graspdb/schema/stopwatch.h"
+
+namespace graspdb::grasping {
+
+using recognition::RecognizedObject;
+
+bool PushOptions::IsValid(std::string* error) const {
+  if (!(directions >= 1 && directions <= 72 && distance > 0 && min_distance > 0 && min_distance <= distance &&
+        start_gap >= 0 && max_start_backoff >= 0 && contact_height_share >= 0 && contact_height_share <= 1 &&
+        floor_clearance >= 0 && above_clearance > 0 && speed > 0 && max_contact_force > 0 && max_planned >= 1)) {
+    *error =
+        "push options: directions in [1, 72], 0 < min_distance <= distance, speed, above_clearance and "
+        "max_contact_force > 0, contact_height_share in [0, 1], max_planned >= 1";
+    return false;
+  }
+  return true;
+}
+
+namespace {
+
+// One way to push one object.
+struct PushCandidate {
+  std::size_t object = 0;
+  Eigen::Vector3d direction_W = Eigen::Vector3d::UnitX();
+  double distance = 0;  // m the object can slide before its surface meets a wall
+  double score = 0;
+  Eigen::Isometry3d X_WStart = Eigen::Isometry3d::Identity(), X_WEnd = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d X_WAbove = Eigen::Isometry3d::Identity(), X_WUp = Eigen::Isometry3d::Identity();
+};
+
+// The object's surface samples in W.
+std::vector<Eigen::Vector3d> SurfaceW(const schema::ArtifactView& model, const Eigen::Isometry3d& X_WO) {
+  std::vector<Eigen::Vector3d> points;
+  points.reserve(model.surface.size());
+  for (std::size_t i = 0; i < model.surface.size(); ++i) points.push_back(X_WO * model.surface[i].position.cast<double>());
+  return points;
+}
+
+// How far the surface `points` can move along horizontal `d` before one
+// leaves the box's inner walls by less than `margin` (m).
+double FreeWayToWalls(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& d,
+                      const primitives::TransportBox& box, double margin) {
+  double free = std::numeric_limits<double>::infinity();
+  for (int axis = 0; axis < 2; ++axis) {
+    if (std::abs(d[axis]) < 1e-9) continue;
+    const double wall = 0.5 * box.inner_size[axis] - margin;
+    for (const Eigen::Vector3d& p : points) free = std::min(free, (wall - std::copysign(1.0, d[axis]) * p[axis]) / std::abs(d[axis]));
+  }
+  return free;
+}
+
+// The share of the surface, slid by `distance` along d, that lands in
+// something: under what the height map holds (unexplained points, the
+// unseen space under neighbours) or within `margin` of a recognised
+// neighbour. At distance 0, how much of the object is held down.
+double ShareIntoClutter(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& d, double distance,
+                        const TargetScene& scene, double margin) {
+  if (points.empty()) return 0;
+  int blocked = 0;
+  for (const Eigen::Vector3d& p : points) {
+    const Eigen::Vector3d q = p + distance * d;
+    bool hit = scene.map.HeightAt(q.head<2>()) > q.z() + margin;
+    for (std::size_t n = 0; n < scene.neighbours.size() && !hit; ++n)
+      hit = DistanceLowerBound(scene.neighbours[n], q) < margin;
+    blocked += hit;
+  }
+  return double(blocked) / double(points.size());
+}
+
+// The TCP pointing straight down, the push along G's x (the palm's
+// narrow side leads: it overhangs the fingers by less) or, `along_closing`,
+// along G's y (the front finger's outer face meets the object).
+Eigen::Isometry3d PushPose(const Eigen::Vector3d& tcp_W, const Eigen::Vector3d& d, bool along_closing) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  const Eigen::Vector3d z = -Eigen::Vector3d::UnitZ(), lead = d.normalized();
+  const Eigen::Vector3d y = along_closing ? lead : z.cross(lead);
+  X.linear().col(0) = y.cross(z);
+  X.linear().col(1) = y;
+  X.linear().col(2) = z;
+  X.translation() = tcp_W;
+  return X;
+}
+
+// Is the gripper free at every pose from a to b (1 cm apart at most)?
+bool LineFree(const CollisionWorld& check, const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, bool check_target) {
+  const int steps = std::max(1, int(std::ceil((b.translation() - a.translation()).norm() / 0.01)));
+  for (int k = 0; k <= steps; ++k) {
+    Eigen::Isometry3d X = a;
+    X.translation() = a.translation() + (b.translation() - a.translation()) * (double(k) / steps);
+    if (check.GripperCollides(X, check_target)) return false;
+  }
+  return true;
+}
+
+// Why a candidate has no stroke, or kFree.
+enum class StrokeBlock { kFree, kStart, kStroke, kWithdrawal };
+
+// The candidate's start, stroke and withdrawal for the closed gripper of
+// `check` (its target set), over the gripper's two ways round and two
+// contact heights (the lower first): the start free of everything and
+// backed off where needed, the descent onto it free of everything, the
+// stroke and the withdrawal free of everything but the target. The
+// furthest any of them came, when none is free.
+StrokeBlock PlaceStroke(const CollisionWorld& check, const std::vector<Eigen::Vector3d>& surface, double lowest,
+                        double highest, double above_z, const Gripper& gripper, const PushOptions& options,
+                        PushCandidate* c) {
+  const Eigen::Vector3d& d = c->direction_W;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& p : surface) centre += p;
+  centre /= double(surface.size());
+  double back = 0;  // the object's extent behind its centre, against the push
+  for (const Eigen::Vector3d& p : surface) back = std::max(back, -(p - centre).dot(d));
+  StrokeBlock furthest = StrokeBlock::kStart;
+  for (const bool along_closing : {false, true}) {
+    // The closed fingers' extent ahead of the TCP.
+    const double front = along_closing ? gripper.finger_size.y() : 0.5 * gripper.finger_size.x();
+    for (const double share : {options.contact_height_share, 2 * options.contact_height_share}) {
+      const double tip_z = std::max(options.floor_clearance, lowest + std::min(share, 0.9) * (highest - lowest));
+      for (double backoff = 0; backoff <= options.max_start_backoff + 1e-9; backoff += 0.005) {
+        Eigen::Vector3d start = centre - (back + front + options.start_gap + backoff) * d;
+        start.z() = tip_z;
+        c->X_WStart = PushPose(start, d, along_closing);
+        c->X_WAbove = PushPose(Eigen::Vector3d(start.x(), start.y(), above_z), d, along_closing);
+        if (!LineFree(check, c->X_WAbove, c->X_WStart, true)) continue;
+        c->X_WEnd = PushPose(start + (options.start_gap + backoff + c->distance) * d, d, along_closing);
+        c->X_WUp = PushPose(Eigen::Vector3d(c->X_WEnd.translation().x(), c->X_WEnd.translation().y(), above_z), d,
+                            along_closing);
+        if (!LineFree(check, c->X_WStart, c->X_WEnd, false)) {
+          furthest = std::max(furthest, StrokeBlock::kStroke);
+          break;
+        }
+        if (LineFree(check, c->X_WEnd, c->X_WUp, false)) return StrokeBlock::kFree;
+        furthest = StrokeBlock::kWithdrawal;
+        break;
+      }
+    }
+  }
+  return furthest;
+}
+
+// Every (object, direction) with room to slide, best first: the longer free
+// way to the walls (up to 10 cm), the less the slid object lands in
+// something and the less of it lies under something (what it would drag or
+// jam against), and towards the box's centre.
+std::vector<PushCandidate> RankCandidates(const PickRequest& request, const std::vector<std::size_t>& objects,
+                                          const std::vector<TargetScene>& scenes, const PushOptions& options) {
+  std::vector<PushCandidate> candidates;
+  std::vector<double> held_down(objects.size(), 0.0);  // per object: its share under something
+  for (std::size_t k = 0; k < objects.size(); ++k) {
+    const RecognizedObject& o = request.recognition->objects[objects[k]];
+    const std::vector<Eigen::Vector3d> surface = SurfaceW(request.databases[o.database]->artifact(), o.X_WO);
+    if (surface.empty()) continue;
+    const Eigen::Vector2d to_centre = -o.X_WO.translation().head<2>();
+    held_down[k] = ShareIntoClutter(surface, Eigen::Vector3d::UnitX(), 0.0, scenes[k], request.options.collision_margin);
+    for (int i = 0; i < options.directions; ++i) {
+      const double angle = 2 * M_PI * i / options.directions;
+      PushCandidate c;
+      c.object = objects[k];
+      c.direction_W = Eigen::Vector3d(std::cos(angle), std::sin(angle), 0);
+      const double free = FreeWayToWalls(surface, c.direction_W, request.world.box, request.options.collision_margin);
+      c.distance = std::min(options.distance, free);
+      if (c.distance < options.min_distance) continue;
+      const double clutter =
+          ShareIntoClutter(surface, c.direction_W, c.distance, scenes[k], request.options.collision_margin);
+      const double centreward = to_centre.norm() > 1e-6 ? c.direction_W.head<2>().dot(to_centre.normalized()) : 0.0;
+      c.score = std::min(free, 0.10) - 0.2 * clutter - 0.2 * held_down[k] + 0.02 * centreward;
+      candidates.push_back(c);
+    }
+  }
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const PushCandidate& a, const PushCandidate& b) { return a.score > b.score; });
+  return candidates;
+}
+
+// The five segments of candidate c, planned for the arm of `check`; false
+// with `message` naming the one that failed.
+bool PlanSegments(const CollisionWorld& check, const PushCandidate& c, const JointVector& q_over,
+                  const PickRequest& request, const PickWorld& world, const PushOptions& options,
+                  std::vector<TimedPath>* segments, std::string* message) {
+  const PickOptions& po = request.options;
+  const Eigen::Isometry3d X_BW = world.X_WB.inverse();
+  const RobotModel& arm = check.robot();
+  // Over the start, in a configuration that reaches the start too without
+  // its links meeting anything (the wrist over a wall would meet it on the
+  // way down).
+  auto reaches_down = [&](const JointVector& q) {
+    if (check.RobotCollides(q, false)) return false;
+    const IkResult down = SolveIk(arm, X_BW * c.X_WStart, q, po.ik);
+    return down && arm.WithinLimits(down.q) && !check.RobotCollides(down.q, true);
+  };
+  const IkResult above = SolveIkFromSeeds(arm, X_BW * c.X_WAbove, {q_over, world.q_start}, po.ik, reaches_down);
+  if (!above) return *message = "no collision-free IK above the push's start", false;
+  ReachPlanner planner(&check, po.planning);
+  SegmentOutcome s = planner.PlanJoint(Segment::kOverBox, world.q_start, q_over, request.deadline);
+  if (s) segments->push_back(std::move(s.path)), s = planner.PlanJoint(Segment::kToPregrasp, q_over, above.q, request.deadline);
+  if (s) segments->push_back(std::move(s.path)), s = planner.PlanLine(Segment::kDescend, above.q, X_BW * c.X_WStart, po.ik);
+  if (s) segments->push_back(std::move(s.path)), s = planner.PlanLine(Segment::kPush, segments->back().joints.back(), X_BW * c.X_WEnd, po.ik);
+  if (s) {
+    // Slow along the stroke: the guarded move reads the force it stops at.
+    const double length = (c.X_WEnd.translation() - c.X_WStart.translation()).norm();
+    const double stretch = std::max(1.0, length / options.speed / std::max(s.path.duration(), 1e-9));
+    for (double& t : s.path.times) t *= stretch;
+    segments->push_back(std::move(s.path));
+    s = planner.PlanLine(Segment::kWithdraw, segments->back().joints.back(), X_BW * c.X_WUp, po.ik);
+  }
+  if (!s) return *message = std::string(SegmentToString(s.path.segment)) + ": " + s.message, false;
+  segments->push_back(std::move(s.path));
+  double t = 0;
+  for (TimedPath& segment : *segments) segment.start = t, t += segment.duration();
+  return true;
+}
+
+PushResult Failed(PushResult result, PushStatus status, std::string message) {
+  result.status = status;
+  result.message = std::move(message);
+  return result;
+}
+
+// One arm's push: `world` is the request's, with that arm's base and start.
+PushResult PushWithArm(const PickRequest& request, const PickWorld& world, const PushOptions& options) {
+  const Clock::time_point start = Clock::now();
+  PushResult result;
+  result.max_contact_force = options.max_contact_force;
+  std::vector<std::size_t> objects;
+  for (std::size_t i = 0; i < request.recognition->objects.size(); ++i)
+    if (!request.only_object || *request.only_object == i) objects.push_back(i);
+  // Step 1: each object's scene (everything but it), as a pick builds it.
+  PickWorkspace local;
+  PickWorkspace& workspace = request.workspace ? *request.workspace : local;
+  WorldPoints(*request.scan, &workspace.points_W);
+  std::optional<NeighbourShadows> shadows;
+  if (request.options.exact_neighbours) shadows = ComputeNeighbourShadows(workspace.points_W, request);
+  std::vector<TargetScene> scenes;
+  for (const std::size_t o : objects)
+    scenes.push_back(BuildTargetScene(workspace.points_W, request, o, world, &workspace, shadows ? &*shadows : nullptr));
+  // Step 2: the candidates, best first.
+  const std::vector<PushCandidate> ranked = RankCandidates(request, objects, scenes, options);
+  std::string last = "none";
+  int blocked[3] = {0, 0, 0};  // no free start (descent), stroke, withdrawal
+  std::optional<JointVector> q_over;
+  for (const PushCandidate& ranked_c : ranked) {
+    if (Clock::now() > request.deadline) return Failed(result, PushStatus::kTimeout, "the deadline passed while planning a push");
+    if (result.planned >= options.max_planned) break;
+    PushCandidate c = ranked_c;
+    const std::size_t k = std::size_t(std::find(objects.begin(), objects.end(), c.object) - objects.begin());
+    const RecognizedObject& o = request.recognition->objects[c.object];
+    const schema::ArtifactView& model = request.databases[o.database]->artifact();
+    // Step 3: the closed gripper's start, stroke and withdrawal.
+    RobotModel arm = *request.robot;
+    arm.AttachGripper(model.gripper, 0.0);
+    CollisionWorld check = scenes[k].World(&arm, world, request.options.collision_margin);
+    check.SetTarget(model.distance_grid, o.X_WO);
+    const std::vector<Eigen::Vector3d> surface = SurfaceW(model, o.X_WO);
+    double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;
+    for (const Eigen::Vector3d& p : surface) lowest = std::min(lowest, p.z()), highest = std::max(highest, p.z());
+    const double top = std::max({world.box.wall_height, scenes[k].map.max_height(), scenes[k].neighbours_top, highest});
+    const StrokeBlock block = PlaceStroke(check, surface, lowest, highest, top + options.above_clearance,
+                                          model.gripper, options, &c);
+    if (block != StrokeBlock::kFree) {
+      ++blocked[int(block) - 1];
+      continue;
+    }
+    ++result.candidates;
+    // Step 4: IK and the five segments.
+    if (!q_over) q_over = SolveOverBox(check, world, request.options);
+    if (!q_over) return Failed(result, PushStatus::kNoPush, "the arm cannot reach its waypoint over the box");
+    ++result.planned;
+    std::vector<TimedPath> segments;
+    if (!PlanSegments(check, c, *q_over, request, world, options, &segments, &last)) continue;
+    result.object = int(c.object);
+    result.direction_W = c.direction_W;
+    result.distance = c.distance;
+    result.X_WStart = c.X_WStart;
+    result.X_WEnd = c.X_WEnd;
+    result.segments = std::move(segments);
+    result.planning_s = SecondsSince(start);
+    return result;
+  }
+  result.planning_s = SecondsSince(start);
+  return Failed(result, PushStatus::kNoPush,
+                "of " + std::to_string(ranked.size()) + " pushes with room to slide, " + std::to_string(blocked[0]) +
+                    " have no free start, " + std::to_string(blocked[1]) + " no free stroke, " +
+                    std::to_string(blocked[2]) + " no free withdrawal; " + std::to_string(result.planned) +
+                    " planned (last failure: " + last + ")");
+}
+
+}  // namespace
+
+PushResult PlanPush(const PickRequest& unbounded, const PushOptions& options) {
+  PickRequest request = unbounded;
+  if (unbounded.deadline == Clock::time_point::max() && unbounded.options.max_seconds > 0 &&
+      unbounded.options.max_seconds <= 3600)
+    request.deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                          std::chrono::duration<double>(unbounded.options.max_seconds));
+  PushResult invalid;
+  std::string error;
+  if (!request.scan || !request.robot || !request.recognition)
+    return Failed(invalid, PushStatus::kInvalidRequest, "a push needs a scan, a robot and the scan's recognition");
+  if (!options.IsValid(&error) || !request.options.IsValid(&error) || !request.world.IsValid(*request.robot, &error))
+    return Failed(invalid, PushStatus::kInvalidRequest, error);
+  if (!request.scan->has_viewpoint)
+    return Failed(invalid, PushStatus::kInvalidRequest, "the scan has no VIEWPOINT (camera pose): pushing needs the world frame");
+  for (const RecognizedObject& o : request.recognition->objects)
+    if (o.database >= request.databases.size() || !request.databases[o.database])
+      return Failed(invalid, PushStatus::kInvalidRequest, "a recognised object refers to a database the request lacks");
+  if (request.only_object && *request.only_object >= request.recognition->objects.size())
+    return Failed(invalid, PushStatus::kInvalidRequest, "only_object is not an index of a recognised object");
+  if (request.recognition->objects.empty()) return Failed(invalid, PushStatus::kNoPush, "no object was recognised to push");
+  PushResult first = PushWithArm(request, ArmWorld(request, 0), options);
+  if (first.status != PushStatus::kNoPush || !request.world.second_arm) return first;
+  PushResult second = PushWithArm(request, ArmWorld(request, 1), options);
+  second.arm = 1;
+  if (!second) second.message = "first arm: " + first.message + "; second arm: " + second.message;
+  return second;
+}
+
+}  // namespace graspdb::grasping

@@ -1,0 +1,141 @@
+// Push execution in MuJoCo: the plan's TCP path drives the closed gripper,
+// the stroke is a guarded move on the gripper's contact force, the arm is
+// checked kinematically, the truth says how far the target went.
+#include "graspdb/sim/push_execution.h"
+
+#include <algorithm>
+#include <chrono>
+
+#include "graspdb/sim/motion_check.h"
+#include "outcome.h"
+
+namespace graspdb::sim {
+namespace {
+
+using grasping::Segment;
+using grasping::TimedPath;
+
+const TimedPath* Find(const std::vector<TimedPath>& segments, Segment segment) {
+  for (const TimedPath& s : segments)
+    if (s.segment == segment) return &s;
+  return nullptr;
+}
+
+// The way back from joints q at time tau of the stroke: the stroke's
+// waypoints already passed, backwards and as slowly as the stroke went in
+// (a fast reversal lets what the push compressed spring back onto the
+// fingers), then the descent backwards; both were planned and checked.
+std::vector<TimedPath> BackOut(const grasping::RobotModel& robot, const TimedPath& push, const TimedPath& descend,
+                               const grasping::JointVector& q, double tau, double start) {
+  TimedPath back, up;
+  back.segment = up.segment = Segment::kWithdraw;
+  back.joints.push_back(q);
+  size_t passed = 0;
+  for (size_t i = push.joints.size(); i-- > 0;)
+    if (push.start + push.times[i] < tau) back.joints.push_back(push.joints[i]), ++passed;
+  grasping::TimeParameterize(robot, &back);
+  // The stroke's own pace over the part passed.
+  const double pace = passed > 0 ? push.times[passed - 1] : 0.0;
+  const double stretch = back.duration() > 0 ? std::max(1.0, pace / back.duration()) : 1.0;
+  for (double& t : back.times) t *= stretch;
+  back.start = start;
+  for (size_t i = descend.joints.size(); i-- > 0;) up.joints.push_back(descend.joints[i]);
+  grasping::TimeParameterize(robot, &up);
+  up.start = start + back.duration();
+  return {back, up};
+}
+
+double Horizontal(const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return (a - b).head<2>().norm(); }
+
+}  // namespace
+
+bool PushExecutionOptions::IsValid(std::string* error) const {
+  if (!(moved_required > 0 && disturbance > 0 && arm_check_step > 0 && stop_force_share > 0 &&
+        stop_force_share <= 1 && max_lag > 0)) {
+    *error =
+        "push execution options: moved_required, disturbance, arm_check_step and max_lag must be positive, "
+        "stop_force_share in (0, 1]";
+    return false;
+  }
+  return true;
+}
+
+PushExecution ExecutePush(Scene* scene, int target, const grasping::RobotModel& robot, const Eigen::Isometry3d& X_WB,
+                          const grasping::PushResult& push, const PushExecutionOptions& options) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  std::string error;
+  if (!options.IsValid(&error)) throw SimError(error);
+  if (!scene->has_gripper()) throw SimError("push execution needs a scene with a gripper");
+  if (target < 0 || size_t(target) >= scene->objects().size() || !scene->objects()[size_t(target)].present)
+    throw SimError("push execution: no object " + std::to_string(target) + " in the box");
+  const TimedPath* stroke = Find(push.segments, Segment::kPush);
+  const TimedPath* descend = Find(push.segments, Segment::kDescend);
+  if (!stroke || !descend || !Find(push.segments, Segment::kWithdraw) || !(push.max_contact_force > 0))
+    throw SimError("push execution needs a plan with descend, push and withdraw segments and a force limit");
+  for (const TimedPath& s : push.segments)
+    if (s.joints.empty() || s.times.size() != s.joints.size()) throw SimError("a plan segment has no waypoints");
+
+  PushExecution result;
+  const double dt = scene->timestep();
+  const size_t t_index = size_t(target);
+  const std::vector<Eigen::Vector3d> start_centre = detail::Centres(*scene);
+  ArmContactCheck arm(*scene, robot, X_WB, options.arm_check_step / 2);
+  // The path the gripper follows: the plan, or from the force limit on the
+  // way back out.
+  std::vector<TimedPath> back_out;
+  const double plan_end = push.segments.back().start + push.segments.back().duration();
+  auto path_end = [&] { return back_out.empty() ? plan_end : back_out.back().start + back_out.back().duration(); };
+  auto joints_at = [&](double t) {
+    return grasping::JointsAt(back_out.empty() ? push.segments : back_out, std::min(t, path_end()));
+  };
+  scene->MoveGripper(X_WB * robot.TcpPose(push.segments.front().joints.front()), true);
+  scene->CommandGripper(0.0, true);
+  bool compliant = false;  // the force-limited drive engaged
+  for (double t = 0; t < path_end(); t += dt) {
+    const grasping::JointVector q = joints_at(t);
+    const Eigen::Isometry3d X_WG = X_WB * robot.TcpPose(q);
+    // Until the descent the gripper is far above the pile: nothing but it
+    // moves. From there on it is driven under the force limit.
+    if (back_out.empty() && t < descend->start) {
+      scene->MoveGripper(X_WG, true);
+    } else {
+      if (!compliant) scene->LimitGripperForce(push.max_contact_force), compliant = true;
+      scene->MoveGripper(X_WG);
+      scene->Step(dt);
+    }
+    const double force = scene->GripperContactForce();
+    const double lag = (scene->GripperPose().translation() - X_WG.translation()).norm();
+    result.peak_force = std::max(result.peak_force, force);
+    result.max_lag = std::max(result.max_lag, lag);
+    // The guarded move: along the stroke, the force or the lag stops it.
+    const bool stroking = back_out.empty() && t >= stroke->start && t < stroke->start + stroke->duration();
+    if (stroking) result.stroke_peak_force = std::max(result.stroke_peak_force, force);
+    if (stroking && (force >= options.stop_force_share * push.max_contact_force || lag > options.max_lag)) {
+      result.force_limited = true;
+      result.stopped_at_s = t;
+      back_out = BackOut(robot, *stroke, *descend, q, t, t + dt);
+    }
+    result.arm_contact = arm.ContactAlong(q, joints_at(t + dt));
+    if (!result.arm_contact.empty()) {
+      result.outcome = PushOutcome::kArmTouched;
+      result.message = "the arm touched the scene (" + result.arm_contact + ") at t = " + std::to_string(t) + " s";
+      break;
+    }
+    result.simulated_s = t + dt;
+  }
+  scene->ParkGripper();
+  scene->Settle();
+  result.simulated_s += scene->last_settle().simulated_seconds;
+  result.moved = Horizontal(detail::Centre(scene->objects()[t_index]), start_centre[t_index]);
+  detail::TakeOutWhatLeftTheBox(scene, t_index, start_centre, options.disturbance, &result.removed, &result.disturbed);
+  if (result.outcome == PushOutcome::kPushed && result.moved < options.moved_required) {
+    result.outcome = PushOutcome::kNotMoved;
+    result.message = "the object moved " + std::to_string(result.moved) + " m, not " +
+                     std::to_string(options.moved_required) + " m" +
+                     (result.force_limited ? " (stopped at the force limit)" : "");
+  }
+  result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return result;
+}
+
+}  // namespace graspdb::sim

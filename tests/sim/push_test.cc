@@ -1,0 +1,128 @@
+// Pushes (issue 14): planned on a pile like a reach, checked against the
+// truth, executed in physics as a guarded move.
+#include "graspdb/grasping/push.h"
+
+#include <gtest/gtest.h>
+
+#include "graspdb/sim/motion_check.h"
+#include "graspdb/sim/push_execution.h"
+
+namespace graspdb {
+namespace {
+
+const std::string kSource = GRASPDB_SOURCE_DIR;
+
+// A pile of pipe tees with a physical gripper, its scan, and every object at
+// its true pose as the recognition (the test is of the push, not of
+// recognition).
+struct Pile {
+  recognition::Database db;
+  grasping::RobotModel robot, closed;  // the arm; with the gripper's jaws closed
+  std::unique_ptr<sim::Scene> scene;
+  recognition::ScanCloud cloud;
+  recognition::RecognitionResult truth;
+  grasping::PickRequest Request() const {
+    grasping::PickRequest request;
+    request.databases = {&db};
+    request.scan = &cloud;
+    request.recognition = &truth;
+    request.robot = &robot;
+    request.world = grasping::DefaultPickWorld(7);
+    return request;
+  }
+};
+
+std::unique_ptr<Pile> MakePile(uint64_t seed, int count) {
+  auto p = std::make_unique<Pile>();
+  EXPECT_TRUE(recognition::Database::Load(kSource + "/databases/pipe_tee.graspdb", &p->db));
+  std::string error;
+  EXPECT_TRUE(grasping::RobotModel::LoadUrdf(kSource + "/models/robots/iiwa14_graspdb.urdf", {}, &p->robot, &error));
+  p->closed = p->robot;
+  p->closed.AttachGripper(p->db.artifact().gripper, 0.0);
+  sim::SceneRequest r;
+  r.objects = {{"pipe_tee", count}};
+  r.seed = seed;
+  r.catalog = kSource + "/models/objects/catalog.json";
+  r.gripper = p->db.artifact().gripper;
+  p->scene = sim::Scene::Create(r);
+  const sim::Scan scan = sim::RenderScan(*p->scene, sim::PlacedCamera::KinectLookingDown(1.0), sim::KinectNoise(), seed);
+  p->cloud = sim::ToScanCloud(scan);
+  p->truth = sim::TrueRecognition(scan);
+  return p;
+}
+
+// Planned on a pile of three tees: the plan's five segments pass the
+// independent check (the fingers touch the target only on the stroke and
+// the withdrawal), and in physics the target slides along the push while
+// the stroke's force stays under the limit (one time step's rise past it
+// at most).
+TEST(PushTest, APlannedPushPassesTheCheckAndSlidesTheObjectUnderTheForceLimit) {
+  const auto p = MakePile(4, 3);
+  const grasping::PushResult push = grasping::PlanPush(p->Request());
+  ASSERT_TRUE(push) << push.message;
+  ASSERT_EQ(push.segments.size(), 5u);
+  EXPECT_EQ(push.segments[3].segment, grasping::Segment::kPush);
+  EXPECT_NEAR(push.direction_W.norm(), 1.0, 1e-9);
+  EXPECT_NEAR(push.direction_W.z(), 0.0, 1e-9);
+  EXPECT_GE(push.distance, grasping::PushOptions().min_distance);
+  const Eigen::Isometry3d X_WB = grasping::DefaultPickWorld(7).X_WB;
+  const int target = push.object;  // the truth is the recognition, in scene order
+  const sim::MotionCheckResult check = sim::CheckMotion(*p->scene, target, p->closed, X_WB, push.segments);
+  EXPECT_FALSE(check.colliding) << check.contact;
+  const Eigen::Vector3d before = p->scene->objects()[size_t(target)].X_WO.translation();
+  const sim::PushExecution done = sim::ExecutePush(p->scene.get(), target, p->closed, X_WB, push);
+  EXPECT_TRUE(done) << done.message;
+  EXPECT_TRUE(done.arm_contact.empty()) << done.arm_contact;
+  EXPECT_GE(done.moved, 0.01);
+  EXPECT_LE(done.stroke_peak_force, push.max_contact_force + 2.0);
+  // It went the way it was pushed.
+  const Eigen::Vector3d after = p->scene->objects()[size_t(target)].X_WO.translation();
+  EXPECT_GT((after - before).head<2>().dot(push.direction_W.head<2>()), 0.5 * done.moved);
+  EXPECT_TRUE(done.removed.empty());
+}
+
+// The same push with a limit the object's friction alone exceeds: the
+// stroke stops at first contact and backs out, and the object moves less
+// than half the planned distance.
+TEST(PushTest, TheStrokeStopsWhereTheContactForceReachesItsLimit) {
+  const auto p = MakePile(4, 3);
+  grasping::PushResult push = grasping::PlanPush(p->Request());
+  ASSERT_TRUE(push) << push.message;
+  push.max_contact_force = 0.3;  // N: a 0.1 kg tee needs about 0.7 N to slide
+  const Eigen::Isometry3d X_WB = grasping::DefaultPickWorld(7).X_WB;
+  const sim::PushExecution done = sim::ExecutePush(p->scene.get(), push.object, p->closed, X_WB, push);
+  EXPECT_TRUE(done.force_limited);
+  EXPECT_GE(done.stopped_at_s, push.segments[3].start);
+  EXPECT_LT(done.stopped_at_s, push.segments[3].start + push.segments[3].duration());
+  // What the drive cannot cap: the gripper's momentum at contact (0.6 kg
+  // at the stroke's few cm/s, stopped within milliseconds).
+  EXPECT_LE(done.stroke_peak_force, 5.0);
+  EXPECT_LT(done.moved, 0.5 * push.distance);
+  EXPECT_TRUE(done.arm_contact.empty()) << done.arm_contact;
+}
+
+TEST(PushTest, BadRequestsAreRefusedWithAReason) {
+  const auto p = MakePile(4, 1);
+  grasping::PickRequest request = p->Request();
+  request.recognition = nullptr;
+  grasping::PushResult r = grasping::PlanPush(request);
+  EXPECT_EQ(r.status, grasping::PushStatus::kInvalidRequest);
+  EXPECT_NE(r.message.find("recognition"), std::string::npos) << r.message;
+  grasping::PushOptions options;
+  options.min_distance = 2 * options.distance;
+  r = grasping::PlanPush(p->Request(), options);
+  EXPECT_EQ(r.status, grasping::PushStatus::kInvalidRequest);
+  EXPECT_NE(r.message.find("min_distance"), std::string::npos) << r.message;
+  request = p->Request();
+  request.only_object = 5;
+  EXPECT_EQ(grasping::PlanPush(request).status, grasping::PushStatus::kInvalidRequest);
+  // Room to slide further than any box allows: nothing to push, and why.
+  options = grasping::PushOptions();
+  options.distance = options.min_distance = 1.0;
+  r = grasping::PlanPush(p->Request(), options);
+  EXPECT_EQ(r.status, grasping::PushStatus::kNoPush);
+  EXPECT_NE(r.message.find("of 0 pushes with room to slide"), std::string::npos) << r.message;
+}
+
+}  // namespace
+}  // namespace graspdb
