@@ -21,8 +21,8 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ClearPick, model, detections, present, select
                                    disturbed)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ClearRun, run, objects, cleared, picks, trials_per_object, selection_s, planning_s,
                                    colliding_plans, wrong_objects, failed_trials_at_end, executed, grasp_successes,
-                                   disturbances, lost, stop_reason, end, left_recognised, left_unrecognised, left,
-                                   blockers, failures)
+                                   disturbances, lost, pushes, pushes_freed, pushes_force_limited, push_stroke_peak_force,
+                                   push_peak_force, stop_reason, end, left_recognised, left_unrecognised, left, blockers, failures)
 
 std::string FailureCause(const ExecutionResult& done) {
   switch (done.status) {
@@ -198,6 +198,67 @@ Eigen::Vector3d FreePlace(const Eigen::Vector3d& place_W, double search_radius, 
   return place_W;
 }
 
+// The rest of the cell as the planner was told it, for the independent
+// check of a motion by arm `arm` (0 or 1; `robot` stands in for the other
+// arm): the world's obstacles, what was put down, the other arm at its start.
+CellObstacles Cell(const ClearRequest& request, const std::vector<PlacedObject>& placed, int arm,
+                   const grasping::RobotModel* robot) {
+  CellObstacles cell;
+  cell.boxes_W = request.world.obstacles_W;
+  for (const PlacedObject& o : placed) cell.meshes_W.push_back({o.mesh, o.X_WO});
+  if (request.world.second_arm) {
+    cell.other_arm = robot;  // the same arm and gripper model
+    cell.X_WB_other = arm == 1 ? request.world.X_WB : request.world.second_arm->X_WB;
+    cell.q_other = arm == 1 ? request.world.q_start : request.world.second_arm->q_start;
+  }
+  return cell;
+}
+
+// What a push attempt did, for the run's log and report.
+struct PushAttempt {
+  bool executed = false;  // the run goes on with a fresh scan
+  std::string outcome;
+};
+
+// The fallback when no recognised object has a feasible grasp: plan a push
+// (grasping/push.h), check it independently against the truth, execute it
+// in physics and count it in the run.
+PushAttempt TryPush(const ClearRequest& request, const grasping::PickRequest& pr, Scene* scene,
+                    const std::vector<PlacedObject>& placed, const Gripper& gripper, ClearRun* r) {
+  PushAttempt a;
+  const grasping::PushResult push = grasping::PlanPush(pr, request.push_options);
+  if (!push) return a.outcome = std::string("no push: ") + grasping::PushStatusToString(push.status) + ": " + push.message, a;
+  const recognition::RecognizedObject& o = pr.recognition->objects[size_t(push.object)];
+  const int target = MatchTruth(*scene, o.model, o.X_WO, request.match_distance);
+  if (target < 0) return a.outcome = "no push: the " + o.model + " to push is not there", a;
+  grasping::RobotModel robot = *request.robot;
+  robot.AttachGripper(gripper, 0.0);
+  const Eigen::Isometry3d X_WB = push.arm == 1 ? request.world.second_arm->X_WB : request.world.X_WB;
+  const CellObstacles cell = Cell(request, placed, push.arm, &robot);
+  const MotionCheckResult check = CheckMotion(*scene, target, robot, X_WB, push.segments, 0.004, -1, &cell);
+  if (check.colliding) {
+    ++r->colliding_plans;
+    return a.outcome = "colliding push plan (" + check.contact + ")", a;
+  }
+  const int before = Present(*scene);
+  const PushExecution done = ExecutePush(scene, target, robot, X_WB, push, request.push_execution);
+  a.executed = true;
+  ++r->pushes;
+  r->pushes_force_limited += done.force_limited;
+  r->push_stroke_peak_force = std::max(r->push_stroke_peak_force, done.stroke_peak_force);
+  r->push_peak_force = std::max(r->push_peak_force, done.peak_force);
+  r->disturbances += int(done.disturbed.size());
+  r->lost += before - Present(*scene);
+  char line[240];
+  std::snprintf(line, sizeof line,
+                "pushed %s#%d %.0f mm along (%.2f, %.2f): moved %.0f mm, peak force %.1f N on the stroke%s, %.1f N in all",
+                o.model.c_str(), target, push.distance * 1000, push.direction_W.x(), push.direction_W.y(),
+                done.moved * 1000, done.stroke_peak_force, done.force_limited ? " (stopped at the limit)" : "",
+                done.peak_force);
+  a.outcome = line + (done ? std::string() : "; " + done.message);
+  return a;
+}
+
 }  // namespace
 
 ClearReport ClearBoxes(const ClearRequest& request) {
@@ -259,6 +320,8 @@ ClearReport ClearBoxes(const ClearRequest& request) {
     r.run = run;
     r.objects = Present(*scene);
     int trials = 0, attempts = 0;
+    int pushes_in_a_row = 0;  // pushes since the last pick found a grasp
+    bool after_push = false;  // the last attempt was a push
     const int max_attempts = 2 * r.objects + 5;
     std::vector<PlacedObject> placed;  // on the table, in this run
     // Objects put down keep the largest one's radius and 2 cm between them:
@@ -321,6 +384,22 @@ ClearReport ClearBoxes(const ClearRequest& request) {
         a.pick = &pick;
         request.on_attempt(a);
       };
+      if (pick && after_push) ++r.pushes_freed;
+      if (pick) pushes_in_a_row = 0;
+      after_push = false;
+      // Nothing graspable among what was recognised: push one and scan again.
+      if (!pick && pick.status == grasping::PickStatus::kNoFeasibleGrasp && physics && request.push &&
+          pushes_in_a_row < request.max_pushes_in_a_row && !recognition.objects.empty()) {
+        const PushAttempt push = TryPush(request, pr, scene.get(), placed, gripper, &r);
+        if (request.log) request.log("run " + std::to_string(run) + ": " + push.outcome);
+        if (push.executed) {
+          ++trials;
+          ++pushes_in_a_row;
+          after_push = true;
+          attempt_done(push.outcome);
+          continue;
+        }
+      }
       if (!pick) {
         attempt_done(std::string("no pick: ") + grasping::PickStatusToString(pick.status) + ": " + pick.message);
         r.stop_reason = std::string(grasping::PickStatusToString(pick.status)) + ": " + pick.message;
@@ -351,16 +430,7 @@ ClearReport ClearBoxes(const ClearRequest& request) {
       grasping::RobotModel robot = *request.robot;
       robot.AttachGripper(gripper, pick.grasp.opening);
       const Eigen::Isometry3d X_WB = pick.arm == 1 ? request.world.second_arm->X_WB : request.world.X_WB;
-      // The rest of the cell as the planner was told it: the world's
-      // obstacles and the other arm, where it waits at its start.
-      CellObstacles cell;
-      cell.boxes_W = request.world.obstacles_W;
-      for (const PlacedObject& o : placed) cell.meshes_W.push_back({o.mesh, o.X_WO});
-      if (request.world.second_arm) {
-        cell.other_arm = &robot;  // the same arm and gripper model
-        cell.X_WB_other = pick.arm == 1 ? request.world.X_WB : request.world.second_arm->X_WB;
-        cell.q_other = pick.arm == 1 ? request.world.q_start : request.world.second_arm->q_start;
-      }
+      const CellObstacles cell = Cell(request, placed, pick.arm, &robot);
       const MotionCheckResult check = CheckMotion(*scene, target, robot, X_WB, pick.segments, 0.004, -1, &cell);
       if (check.colliding) {
         ++r.colliding_plans;
@@ -452,6 +522,8 @@ struct Summary {
   int colliding_plans = 0, wrong_objects = 0, executed = 0, grasp_successes = 0;
   double grasp_success_rate = 0;
   int disturbances = 0, lost = 0, second_arm_picks = 0;
+  int pushes = 0, pushes_freed = 0, pushes_force_limited = 0;
+  double push_stroke_peak_force = 0, push_peak_force = 0;  // N
   std::map<std::string, int> ends;      // runs by how they ended (ClearRun::end)
   std::map<std::string, int> failures;  // failed executions by cause (ClearRun::failures)
 };
@@ -473,6 +545,11 @@ Summary Summarise(const ClearReport& report) {
     s.grasp_successes += r.grasp_successes;
     s.disturbances += r.disturbances;
     s.lost += r.lost;
+    s.pushes += r.pushes;
+    s.pushes_freed += r.pushes_freed;
+    s.pushes_force_limited += r.pushes_force_limited;
+    s.push_stroke_peak_force = std::max(s.push_stroke_peak_force, r.push_stroke_peak_force);
+    s.push_peak_force = std::max(s.push_peak_force, r.push_peak_force);
     for (const ClearPick& p : r.picks) {
       s.second_arm_picks += p.arm == 1;
       selection.push_back(p.selection_s);
@@ -494,7 +571,8 @@ Summary Summarise(const ClearReport& report) {
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Summary, runs, cleared, objects, picked, trials, trials_per_object,
                                    detected_per_scan, selection_s_median, planning_s_median, colliding_plans,
                                    wrong_objects, executed, grasp_successes, grasp_success_rate, disturbances, lost,
-                                   second_arm_picks, ends, failures)
+                                   second_arm_picks, pushes, pushes_freed, pushes_force_limited, push_stroke_peak_force, push_peak_force,
+                                   ends, failures)
 
 std::string Joined(const std::vector<std::string>& parts, const char* separator) {
   std::string out;
@@ -525,7 +603,9 @@ ClearTable MakeClearTable(const ClearReport& report) {
                    "trials per object",
                    "colliding plans",
                    "left (the best candidate's first blocker)"};
-  if (physics) table.columns.insert(table.columns.end(), {"grasps succeeded / executed", "disturbances", "lost"});
+  if (physics)
+    table.columns.insert(table.columns.end(),
+                         {"grasps succeeded / executed", "pushes (freed)", "disturbances", "lost"});
   for (const ClearRun& r : report.runs) {
     std::string detected;
     for (const ClearPick& p : r.picks)
@@ -541,6 +621,7 @@ ClearTable MakeClearTable(const ClearReport& report) {
                                     Joined(r.left, "; ")};
     if (physics)
       row.insert(row.end(), {std::to_string(r.grasp_successes) + " / " + std::to_string(r.executed),
+                             std::to_string(r.pushes) + " (" + std::to_string(r.pushes_freed) + ")",
                              std::to_string(r.disturbances), std::to_string(r.lost)});
     table.rows.push_back(std::move(row));
   }
@@ -554,7 +635,9 @@ ClearTable MakeClearTable(const ClearReport& report) {
   if (physics)
     line << "; " << s.grasp_successes << " of " << s.executed << " executed grasps succeeded ("
          << Fixed(100.0 * s.grasp_success_rate, 1) << " %), " << s.disturbances << " disturbances, " << s.lost
-         << " objects lost, " << s.second_arm_picks << " picks by the second arm";
+         << " objects lost, " << s.second_arm_picks << " picks by the second arm; " << s.pushes << " pushes ("
+         << s.pushes_freed << " freed a grasp, " << s.pushes_force_limited << " stopped at the force limit; peak force "
+         << Fixed(s.push_stroke_peak_force, 1) << " N on the strokes, " << Fixed(s.push_peak_force, 1) << " N in all)";
   bool first = true;
   if (!s.failures.empty()) {
     line << "; failed grasps by cause: ";

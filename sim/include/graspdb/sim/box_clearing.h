@@ -15,7 +15,9 @@
 #include "graspdb/grasping/pick.h"
 #include "graspdb/grasping/pick_diagnosis.h"
 #include "graspdb/schema/file_format.h"
+#include "graspdb/grasping/push.h"
 #include "graspdb/sim/pick_execution.h"
+#include "graspdb/sim/push_execution.h"
 #include "graspdb/sim/scene.h"
 
 namespace graspdb::sim {
@@ -66,6 +68,14 @@ struct ClearRequest {
   double place_search_radius = 0.6;
   ExecuteMode execute = ExecuteMode::kPhysics;
   ExecutionOptions execution;
+  // When the pick finds no feasible grasp on recognised objects (physics
+  // only): push one (grasping/push.h), scan again and go on; at most
+  // max_pushes_in_a_row without a pick between them. A push counts as a
+  // trial. false: the run stops there (before issue 14).
+  bool push = true;
+  grasping::PushOptions push_options;
+  PushExecutionOptions push_execution;
+  int max_pushes_in_a_row = 3;
   double finger_force = 40.0;  // N per finger, in physics
   PoseError object_pose_error, camera_pose_error;
   std::function<void(const std::string&)> log;
@@ -94,6 +104,12 @@ struct ClearRun {
   int grasp_successes = 0;       // of those, the target carried out as required
   int disturbances = 0;          // neighbours moved more than 2 cm, over all executions
   int lost = 0;                  // objects that left the box without being carried out (dropped, knocked out)
+  // Pushes executed, and of those the ones after which the next scan's
+  // pick found a feasible grasp ("freed") and the ones stopped at the force
+  // limit; the largest contact force on a stroke and in a whole push (N,
+  // PushExecution).
+  int pushes = 0, pushes_freed = 0, pushes_force_limited = 0;
+  double push_stroke_peak_force = 0, push_peak_force = 0;
   std::string stop_reason;       // empty when cleared
   // How the run ended (kRunEndNames): the box empty; objects left of which
   // the last scan recognised none; objects left, recognised, none with a
@@ -143,8 +159,10 @@ ClearTable MakeClearTable(const ClearReport& report);
 
 // 1.1: runs carry "end", "left_recognised", "left_unrecognised", "left",
 // "blockers"; the summary "ends". 1.2: runs and the summary carry
-// "failures" (failed executions by cause).
-inline const schema::FileFormat kClearTableFormat{"clear_table", 1, 2};
+// "failures" (failed executions by cause). 1.3: runs and the summary carry
+// "pushes", "pushes_freed", "pushes_force_limited", "push_stroke_peak_force",
+// "push_peak_force".
+inline const schema::FileFormat kClearTableFormat{"clear_table", 1, 3};
 
 // The Table-1-style table, and the JSON of every run with a summary
 // (table.json: "format", "objects", "execute", "errors", "runs", "summary";
