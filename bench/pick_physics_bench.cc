@@ -6,7 +6,11 @@
 //    pose, recognised, picked and executed in physics; time to the first
 //    collision-free grasp, to the first reachable one (IK), per successful
 //    reach plan, and the success rate.
-// Usage: pick_physics_bench [--piles N] [--singles N] [--baseline DIR] [--columns]
+//  - with --push, the share of objects without a feasible grasp that have
+//    one after a single push (planned on the same pile, checked
+//    independently, executed in physics on a fresh copy of it, scanned
+//    again) — issue 14's "after at most one push".
+// Usage: pick_physics_bench [--piles N] [--singles N] [--baseline DIR] [--columns] [--push]
 //   --baseline DIR: coverage also with the artifacts in DIR (e.g. an earlier
 //     commit's databases/), in the same run, for a before/after;
 //   --columns: coverage also with the neighbours as height-map columns.
@@ -22,7 +26,10 @@
 #include "graspdb/grasping/pick_diagnosis.h"
 #include "graspdb/io/joint_limits_file.h"
 #include "graspdb/report/progress.h"
+#include "graspdb/grasping/push.h"
+#include "graspdb/sim/motion_check.h"
 #include "graspdb/sim/pick_execution.h"
+#include "graspdb/sim/push_execution.h"
 #include "graspdb/sim/scene.h"
 
 namespace {
@@ -81,21 +88,86 @@ sim::SceneRequest SceneFor(Setup& s, std::vector<std::pair<std::string, int>> ob
   return r;
 }
 
+// Every object of the scan at its true pose, its own pixels as support:
+// the others are recognised neighbours of the one picked.
+recognition::RecognitionResult TruthAsRecognised(const Setup& s, const sim::Scan& scan) {
+  return sim::TrueRecognition(scan, [&](const std::string& model) { return s.Index(model); });
+}
+
+// The pick of object i alone (the others its neighbours), in the default world.
+grasping::PickRequest PickOf(const Setup& s, const std::vector<const recognition::Database*>& databases,
+                             const recognition::ScanCloud& cloud, const recognition::RecognitionResult& all, size_t i,
+                             bool exact_neighbours) {
+  grasping::PickRequest request;
+  request.databases = databases;
+  request.scan = &cloud;
+  request.recognition = &all;
+  request.only_object = i;
+  request.robot = &s.robot;
+  request.world = grasping::DefaultPickWorld(s.robot.dof());
+  request.options.exact_neighbours = exact_neighbours;
+  return request;
+}
+
+struct PushCounts {
+  int tried = 0, planned = 0, colliding = 0, executed = 0, moved = 0, force_limited = 0, lost = 0;
+  double stroke_peak_force = 0, peak_force = 0;
+};
+
+// One push of the object `request` could not pick (scene object `index`),
+// planned on that scan, checked against the truth and executed on a fresh
+// copy of the pile (`pile` settles as the scan's did); then a new scan at
+// the true poses and the same pick of that object. 1 if it now has a
+// feasible grasp.
+int PushThenPick(Setup& s, const std::vector<const recognition::Database*>& databases, const sim::SceneRequest& pile,
+                 const grasping::PickRequest& request, size_t index, bool exact_neighbours, PushCounts* n) {
+  ++n->tried;
+  const grasping::PushResult push = grasping::PlanPush(request);
+  if (!push) return 0;
+  ++n->planned;
+  const auto scene = sim::Scene::Create(pile);
+  grasping::RobotModel closed = s.robot;
+  closed.AttachGripper(databases.front()->artifact().gripper, 0.0);
+  const Eigen::Isometry3d X_WB = request.world.X_WB;
+  if (sim::CheckMotion(*scene, int(index), closed, X_WB, push.segments).colliding) return ++n->colliding, 0;
+  const int before = int(scene->objects().size());
+  const sim::PushExecution done = sim::ExecutePush(scene.get(), int(index), closed, X_WB, push);
+  ++n->executed;
+  n->moved += bool(done);
+  n->force_limited += done.force_limited;
+  n->stroke_peak_force = std::max(n->stroke_peak_force, done.stroke_peak_force);
+  n->peak_force = std::max(n->peak_force, done.peak_force);
+  int present = 0;
+  for (const sim::SceneObject& o : scene->objects()) present += o.present;
+  n->lost += before - present;
+  if (!scene->objects()[index].present) return 0;
+  const sim::Scan scan = sim::RenderScan(*scene, sim::PlacedCamera::KinectLookingDown(1.0), sim::KinectNoise(), 11);
+  const recognition::ScanCloud cloud = sim::ToScanCloud(scan);
+  const recognition::RecognitionResult all = TruthAsRecognised(s, scan);
+  for (size_t i = 0; i < scan.truth.size(); ++i)
+    if (scan.truth[i].index == index) return bool(grasping::Pick(PickOf(s, databases, cloud, all, i, exact_neighbours)));
+  return 0;
+}
+
 // Coverage on `piles` piles of each kind: every present object at its true
 // pose, its own pixels as support, picked alone.
 void Coverage(Setup& s, const std::vector<const recognition::Database*>& databases, const std::string& label,
-              int piles, bool exact_neighbours) {
+              int piles, bool exact_neighbours, bool push = false) {
   std::printf("\nCoverage: settled objects (true poses) with at least one feasible grasp; artifacts %s; neighbours %s\n",
               label.c_str(),
               exact_neighbours ? "exact (their artifacts' shapes; PickOptions::exact_neighbours, the default)"
                                : "as height-map columns of their points (exact_neighbours = false, before issue 14)");
-  std::printf("%-28s %8s %9s %9s\n", "piles", "objects", "feasible", "share");
+  std::printf("%-28s %8s %9s %9s", "piles", "objects", "feasible", "share");
+  if (push) std::printf(" %9s %9s", "≤1 push", "share");
+  std::printf("\n");
   const std::vector<std::pair<std::string, std::vector<std::pair<std::string, int>>>> kinds = {
       {"10 pipe tees", {{"pipe_tee", 10}}},
       {"mixed (2 of each model)", {{"dumbbell", 2}, {"pipe_tee", 2}, {"pipe_elbow", 2}, {"can", 2}, {"box", 2}}}};
   for (const auto& [name, objects] : kinds) {
     int total = 0, feasible = 0;
     std::map<std::string, std::pair<int, int>> per_model;
+    std::map<std::string, int> freed;  // per model: infeasible objects a push made graspable
+    PushCounts pushes;
     grasping::BlockerTally blockers;  // of the objects without a feasible grasp
     report::Progress progress("coverage: " + name, piles, s.quiet);
     for (int p = 0; p < piles; ++p) {
@@ -103,33 +175,17 @@ void Coverage(Setup& s, const std::vector<const recognition::Database*>& databas
       const auto scene = sim::Scene::Create(SceneFor(s, objects, 9100 + uint64_t(p)));
       const sim::Scan scan = sim::RenderScan(*scene, sim::PlacedCamera::KinectLookingDown(1.0), sim::KinectNoise(), 11);
       const recognition::ScanCloud cloud = sim::ToScanCloud(scan);
-      // Every object at its true pose, its own pixels as support: the
-      // others are recognised neighbours of the one picked.
-      recognition::RecognitionResult all;
-      for (const sim::Scan::Truth& t : scan.truth) {
-        recognition::RecognizedObject o;
-        o.model = t.model;
-        o.database = s.Index(t.model);
-        o.X_WO = t.X_WO;
-        o.score = 1.0;
-        o.rank = 1;
-        for (size_t px = 0; px < scan.clean.label.size(); ++px)
-          if (scan.clean.label[px] == uint16_t(t.index + 1)) o.support.push_back(int(px));
-        all.objects.push_back(o);
-      }
+      const recognition::RecognitionResult all = TruthAsRecognised(s, scan);
       for (size_t i = 0; i < all.objects.size(); ++i) {
-        grasping::PickRequest request;
-        request.databases = databases;
-        request.scan = &cloud;
-        request.recognition = &all;
-        request.only_object = i;
-        request.robot = &s.robot;
-        request.world = grasping::DefaultPickWorld(s.robot.dof());
-        request.options.exact_neighbours = exact_neighbours;
+        const grasping::PickRequest request = PickOf(s, databases, cloud, all, i, exact_neighbours);
         const grasping::PickResult pick = grasping::Pick(request);
         const bool ok = bool(pick);
-        if (!ok) blockers.Add(grasping::DiagnosePick(request, pick));
         const std::string& model = all.objects[i].model;
+        if (!ok) {
+          blockers.Add(grasping::DiagnosePick(request, pick));
+          if (push) freed[model] += PushThenPick(s, databases, SceneFor(s, objects, 9100 + uint64_t(p)), request,
+                                                 scan.truth[i].index, exact_neighbours, &pushes);
+        }
         ++total;
         feasible += ok;
         per_model[model].first += 1;
@@ -137,10 +193,21 @@ void Coverage(Setup& s, const std::vector<const recognition::Database*>& databas
       }
     }
     progress.Clear();
-    std::printf("%-28s %8d %9d %8.1f %%\n", name.c_str(), total, feasible, 100.0 * feasible / std::max(1, total));
-    for (const auto& [model, counts] : per_model)
-      std::printf("  %-26s %8d %9d %8.1f %%\n", model.c_str(), counts.first, counts.second,
-                  100.0 * counts.second / std::max(1, counts.first));
+    int freed_total = 0;
+    for (const auto& [model, n] : freed) freed_total += n;
+    auto row = [&](const std::string& label, int n, int ok, int after) {
+      std::printf("%-28s %8d %9d %8.1f %%", label.c_str(), n, ok, 100.0 * ok / std::max(1, n));
+      if (push) std::printf(" %9d %8.1f %%", ok + after, 100.0 * (ok + after) / std::max(1, n));
+      std::printf("\n");
+    };
+    row(name, total, feasible, freed_total);
+    for (const auto& [model, counts] : per_model) row("  " + model, counts.first, counts.second, freed[model]);
+    if (push)
+      std::printf("pushes: %d planned of %d tried, %d colliding under the independent check, %d executed "
+                  "(%d moved the object, %d stopped at the force limit; peak force %.1f N on the strokes, %.1f N in all), "
+                  "%d objects lost\n",
+                  pushes.planned, pushes.tried, pushes.colliding, pushes.executed, pushes.moved,
+                  pushes.force_limited, pushes.stroke_peak_force, pushes.peak_force, pushes.lost);
     std::printf(
         "\nWhy the %s objects without a feasible grasp have none (every candidate's stage and contacts):\n\n%s\n",
         name.c_str(), blockers.Markdown().c_str());
@@ -200,6 +267,7 @@ void SingleObject(Setup& s, int runs) {
 int main(int argc, char** argv) {
   const bool quiet = bench::TakeFlag(&argc, argv, "--quiet");
   const bool columns = bench::TakeFlag(&argc, argv, "--columns");
+  const bool push = bench::TakeFlag(&argc, argv, "--push");
   int piles = 10, singles = 25;
   std::string baseline;
   for (int i = 1; i + 1 < argc; i += 2) {
@@ -212,7 +280,7 @@ int main(int argc, char** argv) {
       baseline = argv[i + 1];
     else {
       std::fprintf(stderr,
-                   "usage: pick_physics_bench [--piles N] [--singles N] [--baseline DIR] [--columns] [--quiet]\n");
+                   "usage: pick_physics_bench [--piles N] [--singles N] [--baseline DIR] [--columns] [--push] [--quiet]\n");
       return 2;
     }
   }
@@ -240,6 +308,6 @@ int main(int argc, char** argv) {
   // uses them by default.
   if (columns) Coverage(s, s.list, "databases/", piles, false);
   if (!baseline.empty()) Coverage(s, before.list, baseline, piles, true);
-  Coverage(s, s.list, "databases/", piles, true);
+  Coverage(s, s.list, "databases/", piles, true, push);
   return 0;
 }
