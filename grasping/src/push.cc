@@ -35,6 +35,7 @@ namespace {
 struct PushCandidate {
   std::size_t object = 0;
   Eigen::Vector3d direction_W = Eigen::Vector3d::UnitX();
+  Eigen::Vector3d centre_W = Eigen::Vector3d::Zero();  // the object's surface centre
   double distance = 0;  // m the object can slide before its surface meets a wall
   double score = 0;
   Eigen::Isometry3d X_WStart = Eigen::Isometry3d::Identity(), X_WEnd = Eigen::Isometry3d::Identity();
@@ -151,7 +152,7 @@ StrokeBlock PlaceStroke(const CollisionWorld& check, const std::vector<Eigen::Ve
   return furthest;
 }
 
-// Every (object, direction) with room to slide, best first: the longer free
+// Every (object, direction) with room to slide and not failed before, best first: the longer free
 // way to the walls (up to 10 cm), the less the slid object lands in
 // something and the less of it lies under something (what it would drag or
 // jam against), and towards the box's centre.
@@ -163,6 +164,9 @@ std::vector<PushCandidate> RankCandidates(const PickRequest& request, const std:
     const RecognizedObject& o = request.recognition->objects[objects[k]];
     const std::vector<Eigen::Vector3d> surface = SurfaceW(request.databases[o.database]->artifact(), o.X_WO);
     if (surface.empty()) continue;
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (const Eigen::Vector3d& p : surface) centre += p;
+    centre /= double(surface.size());
     const Eigen::Vector2d to_centre = -o.X_WO.translation().head<2>();
     held_down[k] = ShareIntoClutter(surface, Eigen::Vector3d::UnitX(), 0.0, scenes[k], request.options.collision_margin);
     for (int i = 0; i < options.directions; ++i) {
@@ -170,6 +174,11 @@ std::vector<PushCandidate> RankCandidates(const PickRequest& request, const std:
       PushCandidate c;
       c.object = objects[k];
       c.direction_W = Eigen::Vector3d(std::cos(angle), std::sin(angle), 0);
+      c.centre_W = centre;
+      const bool failed_before = std::any_of(options.failed.begin(), options.failed.end(), [&](const auto& f) {
+        return (f.centre_W - centre).norm() < 0.02 && f.direction_W.dot(c.direction_W) > std::cos(M_PI / 6);
+      });
+      if (failed_before) continue;
       const double free = FreeWayToWalls(surface, c.direction_W, request.world.box, request.options.collision_margin);
       c.distance = std::min(options.distance, free);
       if (c.distance < options.min_distance) continue;
@@ -282,6 +291,7 @@ PushResult PushWithArm(const PickRequest& request, const PickWorld& world, const
     if (!PlanSegments(check, c, *q_over, request, world, options, &segments, &last)) continue;
     result.object = int(c.object);
     result.direction_W = c.direction_W;
+    result.centre_W = c.centre_W;
     result.distance = c.distance;
     result.X_WStart = c.X_WStart;
     result.X_WEnd = c.X_WEnd;

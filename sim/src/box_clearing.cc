@@ -224,9 +224,12 @@ struct PushAttempt {
 // (grasping/push.h), check it independently against the truth, execute it
 // in physics and count it in the run.
 PushAttempt TryPush(const ClearRequest& request, const grasping::PickRequest& pr, Scene* scene,
-                    const std::vector<PlacedObject>& placed, const Gripper& gripper, ClearRun* r) {
+                    const std::vector<PlacedObject>& placed, const Gripper& gripper,
+                    std::vector<grasping::PushOptions::Tried>* failed, ClearRun* r) {
   PushAttempt a;
-  const grasping::PushResult push = grasping::PlanPush(pr, request.push_options);
+  grasping::PushOptions options = request.push_options;
+  options.failed.insert(options.failed.end(), failed->begin(), failed->end());
+  const grasping::PushResult push = grasping::PlanPush(pr, options);
   if (!push) return a.outcome = std::string("no push: ") + grasping::PushStatusToString(push.status) + ": " + push.message, a;
   const recognition::RecognizedObject& o = pr.recognition->objects[size_t(push.object)];
   const int target = MatchTruth(*scene, o.model, o.X_WO, request.match_distance);
@@ -249,6 +252,7 @@ PushAttempt TryPush(const ClearRequest& request, const grasping::PickRequest& pr
   r->push_peak_force = std::max(r->push_peak_force, done.peak_force);
   r->disturbances += int(done.disturbed.size());
   r->lost += before - Present(*scene);
+  if (!done) failed->push_back({push.centre_W, push.direction_W});  // not this way again
   char line[240];
   std::snprintf(line, sizeof line,
                 "pushed %s#%d %.0f mm along (%.2f, %.2f): moved %.0f mm, peak force %.1f N on the stroke%s, %.1f N in all",
@@ -322,6 +326,7 @@ ClearReport ClearBoxes(const ClearRequest& request) {
     int trials = 0, attempts = 0;
     int pushes_in_a_row = 0;  // pushes since the last pick found a grasp
     bool after_push = false;  // the last attempt was a push
+    std::vector<grasping::PushOptions::Tried> failed_pushes;  // pushes of this run that moved nothing
     const int max_attempts = 2 * r.objects + 5;
     std::vector<PlacedObject> placed;  // on the table, in this run
     // Objects put down keep the largest one's radius and 2 cm between them:
@@ -390,7 +395,7 @@ ClearReport ClearBoxes(const ClearRequest& request) {
       // Nothing graspable among what was recognised: push one and scan again.
       if (!pick && pick.status == grasping::PickStatus::kNoFeasibleGrasp && physics && request.push &&
           pushes_in_a_row < request.max_pushes_in_a_row && !recognition.objects.empty()) {
-        const PushAttempt push = TryPush(request, pr, scene.get(), placed, gripper, &r);
+        const PushAttempt push = TryPush(request, pr, scene.get(), placed, gripper, &failed_pushes, &r);
         if (request.log) request.log("run " + std::to_string(run) + ": " + push.outcome);
         if (push.executed) {
           ++trials;

@@ -79,6 +79,13 @@ TEST(PushTest, APlannedPushPassesTheCheckAndSlidesTheObjectUnderTheForceLimit) {
   const Eigen::Vector3d after = p->scene->objects()[size_t(target)].X_WO.translation();
   EXPECT_GT((after - before).head<2>().dot(push.direction_W.head<2>()), 0.5 * done.moved);
   EXPECT_TRUE(done.removed.empty());
+  // Had it moved nothing, the caller's memory keeps the same push from
+  // being planned again.
+  grasping::PushOptions options;
+  options.failed.push_back({push.centre_W, push.direction_W});
+  const grasping::PushResult again = grasping::PlanPush(p->Request(), options);
+  if (again && again.object == push.object)
+    EXPECT_LT(again.direction_W.dot(push.direction_W), std::cos(M_PI / 6));
 }
 
 // The same push with a limit the object's friction alone exceeds: the

@@ -46,6 +46,15 @@ struct PushOptions {
   // 40 N the fingers grip with.
   double max_contact_force = 15.0;
   int max_planned = 12;  // candidates that reach the planner before giving up
+  // Pushes tried before that did not move their object (a caller's memory
+  // between scans): a candidate whose object's centre lies within 2 cm of
+  // one's and whose direction is within 30 degrees of its is skipped, so a
+  // jammed object is not pushed the same way again.
+  struct Tried {
+    Eigen::Vector3d centre_W = Eigen::Vector3d::Zero();
+    Eigen::Vector3d direction_W = Eigen::Vector3d::UnitX();
+  };
+  std::vector<Tried> failed;
   [[nodiscard]] bool IsValid(std::string* error) const;
 };
 
@@ -59,6 +68,7 @@ struct PushResult {
   int object = -1;      // index into the request's RecognitionResult::objects
   int arm = 0;          // 0: the world's arm; 1: its second_arm
   Eigen::Vector3d direction_W = Eigen::Vector3d::UnitX();  // horizontal, unit
+  Eigen::Vector3d centre_W = Eigen::Vector3d::Zero();       // the target's surface centre when planned
   double distance = 0;                                      // m the target is to slide
   // The TCP (G, in W) where the stroke begins and ends.
   Eigen::Isometry3d X_WStart = Eigen::Isometry3d::Identity(), X_WEnd = Eigen::Isometry3d::Identity();
