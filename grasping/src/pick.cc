@@ -155,6 +155,10 @@ bool PlanRetreat(const RobotModel& carrying, const HeldObject& held, const Grasp
     if (Clock::now() > deadline) return out->message = "retreat: the deadline passed", false;
     Eigen::Isometry3d X_WTurned = X_WPlace;
     X_WTurned.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * X_WPlace.linear();
+    // The object's centre goes down over the place, not the TCP: a grasp
+    // on one end of a tee holds its centre 5 cm off, which put it onto
+    // what lay beside the place (issue 14: 3 of 7 tee boxes ended there).
+    X_WTurned.translation().head<2>() += world.place_W.head<2>() - (X_WTurned * held.box_G.center_G).head<2>();
     Eigen::Isometry3d X_WAbove = X_WTurned;
     X_WAbove.translation().z() = std::max(X_WPlace.translation().z(), X_WLift.translation().z());
     const IkResult above = SolveIkFromSeeds(carrying, X_BW * X_WAbove, {out->q_lift, world.q_start}, options.ik, free);

@@ -135,8 +135,14 @@ TEST(PickTest, LiftsHoldsAndCarriesTheObjectOutWithGripperCommands) {
   const Eigen::Isometry3d X_WG1 = request.world.X_WB * arm.TcpPose(lift.joints.back());
   EXPECT_GE(X_WG1.translation().z() - X_WG0.translation().z(), 0.10 - 1e-3);
   EXPECT_LT((X_WG1.translation() - X_WG0.translation()).head<2>().norm(), 2e-3);
+  // The held object's centre (of its box in G, as the planner holds it)
+  // ends over the place, not the TCP.
   const Eigen::Isometry3d X_WPlace = request.world.X_WB * arm.TcpPose(retreat.joints.back());
-  EXPECT_LT((X_WPlace.translation() - request.world.place_W).head<2>().norm(), 2e-3);
+  const Eigen::Isometry3d X_GO = X_WG0.inverse() * f->recognition.objects[size_t(r.object)].X_WO;
+  Eigen::AlignedBox3d held_G;
+  const auto& surface = f->db.artifact().surface;
+  for (size_t i = 0; i < surface.size(); ++i) held_G.extend(X_GO * surface[i].position.cast<double>());
+  EXPECT_LT((X_WPlace * held_G.center() - request.world.place_W).head<2>().norm(), 2e-3);
   EXPECT_GT(X_WPlace.translation().z(), request.world.place_W.z());
   EXPECT_TRUE(r.q_place.isApprox(retreat.joints.back()));
 }

@@ -28,7 +28,8 @@ struct PickWorld {
   // centre (m), pointing down.
   double over_box_height = 0.45;
   // Where a picked object is put down: a point on the table outside the box
-  // (W); the object's lowest point goes just above it.
+  // (W); the object's centre (of its box as held) goes down over it, its
+  // lowest point just above it.
   Eigen::Vector3d place_W = Eigen::Vector3d(0.5, -0.35, -0.01);
   // An optional second arm (the same model at another base): planned for
   // when the first finds no feasible reach (the paper's run 5).
