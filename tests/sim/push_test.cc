@@ -84,8 +84,9 @@ TEST(PushTest, APlannedPushPassesTheCheckAndSlidesTheObjectUnderTheForceLimit) {
   grasping::PushOptions options;
   options.failed.push_back({push.centre_W, push.direction_W});
   const grasping::PushResult again = grasping::PlanPush(p->Request(), options);
-  if (again && again.object == push.object)
+  if (again && again.object == push.object) {
     EXPECT_LT(again.direction_W.dot(push.direction_W), std::cos(M_PI / 6));
+  }
 }
 
 // The same push with a limit the object's friction alone exceeds: the
