@@ -119,9 +119,7 @@ StrokeBlock PlaceStroke(const CollisionWorld& check, const std::vector<Eigen::Ve
                         double highest, double above_z, const Gripper& gripper, const PushOptions& options,
                         PushCandidate* c) {
   const Eigen::Vector3d& d = c->direction_W;
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-  for (const Eigen::Vector3d& p : surface) centre += p;
-  centre /= double(surface.size());
+  const Eigen::Vector3d& centre = c->centre_W;  // RankCandidates' surface centre
   double back = 0;  // the object's extent behind its centre, against the push
   for (const Eigen::Vector3d& p : surface) back = std::max(back, -(p - centre).dot(d));
   StrokeBlock furthest = StrokeBlock::kStart;

@@ -3,9 +3,18 @@
 
 #include <vector>
 
+#include "graspdb/grasping/reach_planning.h"
 #include "graspdb/sim/scene.h"
 
 namespace graspdb::sim::detail {
+
+// The plan's first segment of this kind, or null.
+inline const grasping::TimedPath* FindSegment(const std::vector<grasping::TimedPath>& segments,
+                                              grasping::Segment segment) {
+  for (const grasping::TimedPath& s : segments)
+    if (s.segment == segment) return &s;
+  return nullptr;
+}
 
 inline Eigen::Vector3d Centre(const SceneObject& o) { return o.X_WO * o.model->center_O; }
 

@@ -16,12 +16,6 @@ namespace {
 
 using detail::Centre;
 
-const grasping::TimedPath* Find(const std::vector<grasping::TimedPath>& segments, grasping::Segment segment) {
-  for (const grasping::TimedPath& s : segments)
-    if (s.segment == segment) return &s;
-  return nullptr;
-}
-
 // The part of the plan at time t after the grasp: a segment's name, or
 // "hold" between the lift and the carry.
 std::string PartAt(const std::vector<grasping::TimedPath>& segments, double t) {
@@ -71,8 +65,8 @@ ExecutionResult ExecutePick(Scene* scene, int target, const grasping::RobotModel
   if (!scene->has_gripper()) throw SimError("pick execution needs a scene with a gripper");
   if (target < 0 || size_t(target) >= scene->objects().size() || !scene->objects()[size_t(target)].present)
     throw SimError("pick execution: no object " + std::to_string(target) + " in the box");
-  const grasping::TimedPath* lift = Find(pick.segments, grasping::Segment::kLift);
-  const grasping::TimedPath* retreat = Find(pick.segments, grasping::Segment::kRetreat);
+  const grasping::TimedPath* lift = detail::FindSegment(pick.segments, grasping::Segment::kLift);
+  const grasping::TimedPath* retreat = detail::FindSegment(pick.segments, grasping::Segment::kRetreat);
   if (!lift || !retreat || pick.gripper.size() < 3 || pick.gripper.back().command != grasping::GripperCommand::kOpen)
     throw SimError("pick execution needs a plan with lift and retreat segments and open/close/open commands");
   for (const grasping::TimedPath& s : pick.segments)
@@ -80,7 +74,7 @@ ExecutionResult ExecutePick(Scene* scene, int target, const grasping::RobotModel
 
   ExecutionResult result;
   const double dt = scene->timestep();
-  const grasping::TimedPath* approach = Find(pick.segments, grasping::Segment::kApproach);
+  const grasping::TimedPath* approach = detail::FindSegment(pick.segments, grasping::Segment::kApproach);
   if (!approach) throw SimError("pick execution needs a plan with an approach segment");
   const double lift_end = lift->start + lift->duration();
   const double release = pick.gripper.back().t;

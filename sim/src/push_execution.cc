@@ -15,12 +15,6 @@ namespace {
 using grasping::Segment;
 using grasping::TimedPath;
 
-const TimedPath* Find(const std::vector<TimedPath>& segments, Segment segment) {
-  for (const TimedPath& s : segments)
-    if (s.segment == segment) return &s;
-  return nullptr;
-}
-
 // The way back from joints q at time tau of the stroke: the stroke's
 // waypoints already passed, backwards and as slowly as the stroke went in
 // (a fast reversal lets what the push compressed spring back onto the
@@ -68,9 +62,9 @@ PushExecution ExecutePush(Scene* scene, int target, const grasping::RobotModel& 
   if (!scene->has_gripper()) throw SimError("push execution needs a scene with a gripper");
   if (target < 0 || size_t(target) >= scene->objects().size() || !scene->objects()[size_t(target)].present)
     throw SimError("push execution: no object " + std::to_string(target) + " in the box");
-  const TimedPath* stroke = Find(push.segments, Segment::kPush);
-  const TimedPath* descend = Find(push.segments, Segment::kDescend);
-  if (!stroke || !descend || !Find(push.segments, Segment::kWithdraw) || !(push.max_contact_force > 0))
+  const TimedPath* stroke = detail::FindSegment(push.segments, Segment::kPush);
+  const TimedPath* descend = detail::FindSegment(push.segments, Segment::kDescend);
+  if (!stroke || !descend || !detail::FindSegment(push.segments, Segment::kWithdraw) || !(push.max_contact_force > 0))
     throw SimError("push execution needs a plan with descend, push and withdraw segments and a force limit");
   for (const TimedPath& s : push.segments)
     if (s.joints.empty() || s.times.size() != s.joints.size()) throw SimError("a plan segment has no waypoints");
