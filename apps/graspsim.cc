@@ -128,6 +128,7 @@ struct ClearArgs {
   uint64_t seed = 3;
   double finger_force = 40.0;
   double place_radius = 0.6;
+  int places = 4;
   bool quiet = false;
 };
 
@@ -163,6 +164,9 @@ void AddClear(CLI::App* app, ClearArgs* a) {
                 "put objects down at the free spot nearest the world's place within this radius (m; what is put "
                 "down stays)")
       ->check(apps::NumberIn(0.0, 2.0, "m"));
+  c->add_option("--places", a->places,
+                "free spots on the table the pick may put each object down at, nearest first (1: the nearest only)")
+      ->check(apps::WholeNumberIn(1, grasping::PickWorld::kMaxPlaces));
   c->add_option("--keep-failures", a->keep_failures, "write the scan of each run's last, failed pick to DIR/run_N/");
   c->add_option("--execute", a->execute, "execute picks in physics, or remove the picked object by fiat")
       ->check(apps::OneOf(graspdb::sim::kExecuteModeNames));
@@ -208,6 +212,7 @@ int Clear(const ClearArgs& a) {
   graspdb::EnumFromName(grasping::kPlannerKindNames, a.planner, &request.pick.planning.planner);
   request.pick.exact_neighbours = a.neighbours == "exact";
   request.place_search_radius = a.place_radius;
+  request.places = a.places;
   grasping::RobotModel robot;
   std::string error;
   const std::string robot_path = a.robot.empty() ? Shipped("models/robots/iiwa14_graspdb.urdf", "--robot") : a.robot;

@@ -132,52 +132,78 @@ bool PlanLift(const RobotModel& lifting, const GraspCandidate& c, const JointVec
   return true;
 }
 
-// The carry: at the lift's height to above the place, then straight down
-// onto the table, the object's box riding in the jaws; several turns about
-// the vertical are tried (PickOptions::place_turns).
+// The places to try, in order: the world's, then its further ones.
+std::vector<Eigen::Vector3d> Places(const PickWorld& world) {
+  std::vector<Eigen::Vector3d> places = {world.place_W};
+  places.insert(places.end(), world.more_places_W.begin(), world.more_places_W.end());
+  return places;
+}
+
+// The TCP pose that puts the held object down at place_W turned by yaw about
+// the vertical: its box's lowest corner place_clearance above the table,
+// beyond the margin, and its centre over the place, not the TCP (a grasp on
+// one end of a tee holds its centre 5 cm off, which put it onto what lay
+// beside the place: issue 14, 3 of 7 tee boxes ended there).
+Eigen::Isometry3d PutDownPose(const HeldObject& held, const GraspCandidate& c, const Eigen::Isometry3d& X_WLift,
+                              const Eigen::Vector3d& place_W, double yaw, const PickOptions& options) {
+  Eigen::Isometry3d X_WDown = X_WLift;
+  X_WDown.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * X_WLift.linear();
+  X_WDown.translation() = place_W + Eigen::Vector3d(0, 0,
+                                                    c.X_WG.translation().z() - held.lowest_z_W +
+                                                        options.place_clearance + options.collision_margin);
+  X_WDown.translation().head<2>() += place_W.head<2>() - (X_WDown * held.box_G.center_G).head<2>();
+  return X_WDown;
+}
+
+// The carry: at the lift's height to above a place, then straight down onto
+// the table, the object's box riding in the jaws. Every turn
+// (PickOptions::place_turns) at the world's place is tried, then at each
+// further place. Per try the cheap tests come first: IK above, then
+// collision-free IK at the bottom from there (where a neighbour put down
+// before, or a wall under a link, blocks most places), and only then the
+// OMPL carry and the straight line down.
 bool PlanRetreat(const RobotModel& carrying, const HeldObject& held, const GraspCandidate& c,
                  const Eigen::Isometry3d& X_WLift, const TargetScene& scene, const PickWorld& world,
                  const PickOptions& options, Clock::time_point deadline, CarryOutcome* out) {
   const Eigen::Isometry3d X_BW = world.X_WB.inverse();
   const CollisionWorld carry_world = scene.World(&carrying, world, options.collision_margin);
   if (carry_world.RobotCollides(out->q_lift, false)) return out->message = "the lifted object touches something", false;
-  Eigen::Isometry3d X_WPlace = X_WLift;
-  // The box's lowest corner place_clearance above the table, beyond the margin.
-  X_WPlace.translation() = world.place_W + Eigen::Vector3d(0, 0,
-                                                           c.X_WG.translation().z() - held.lowest_z_W +
-                                                               options.place_clearance + options.collision_margin);
   auto free = [&](const JointVector& q) { return !carry_world.RobotCollides(q, false); };
   ReachPlanner planner(&carry_world, options.planning);
   SegmentOutcome carry, down;
   bool found = false;
   std::string message = "retreat: no collision-free IK above the place";
-  for (const double yaw : options.place_turns) {
-    if (Clock::now() > deadline) return out->message = "retreat: the deadline passed", false;
-    Eigen::Isometry3d X_WTurned = X_WPlace;
-    X_WTurned.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * X_WPlace.linear();
-    // The object's centre goes down over the place, not the TCP: a grasp
-    // on one end of a tee holds its centre 5 cm off, which put it onto
-    // what lay beside the place (issue 14: 3 of 7 tee boxes ended there).
-    X_WTurned.translation().head<2>() += world.place_W.head<2>() - (X_WTurned * held.box_G.center_G).head<2>();
-    Eigen::Isometry3d X_WAbove = X_WTurned;
-    X_WAbove.translation().z() = std::max(X_WPlace.translation().z(), X_WLift.translation().z());
-    const IkResult above = SolveIkFromSeeds(carrying, X_BW * X_WAbove, {out->q_lift, world.q_start}, options.ik, free);
-    if (!above) continue;
-    carry = planner.PlanJoint(Segment::kRetreat, out->q_lift, above.q, deadline);
-    if (!carry) {
-      message = "retreat: " + carry.message;
-      continue;
+  const std::vector<Eigen::Vector3d> places = Places(world);
+  for (size_t i = 0; i < places.size() && !found; ++i)
+    for (const double yaw : options.place_turns) {
+      if (Clock::now() > deadline) return out->message = "retreat: the deadline passed", false;
+      const Eigen::Isometry3d X_WDown = PutDownPose(held, c, X_WLift, places[i], yaw, options);
+      Eigen::Isometry3d X_WAbove = X_WDown;
+      X_WAbove.translation().z() = std::max(X_WDown.translation().z(), X_WLift.translation().z());
+      const IkResult above = SolveIkFromSeeds(carrying, X_BW * X_WAbove, {out->q_lift, world.q_start}, options.ik, free);
+      if (!above) continue;
+      if (!SolveIkFromSeeds(carrying, X_BW * X_WDown, {above.q}, options.ik, free)) {
+        message = "retreat: no collision-free IK down on the table";
+        continue;
+      }
+      carry = planner.PlanJoint(Segment::kRetreat, out->q_lift, above.q, deadline);
+      if (!carry) {
+        message = "retreat: " + carry.message;
+        continue;
+      }
+      down = planner.PlanLine(Segment::kRetreat, above.q, X_BW * X_WDown, options.ik);
+      if (down) {
+        found = true;
+        break;
+      }
+      message = "retreat, down onto the table: " + down.message;
     }
-    down = planner.PlanLine(Segment::kRetreat, above.q, X_BW * X_WTurned, options.ik);
-    if (down) {
-      found = true;
-      break;
-    }
-    message = "retreat, down onto the table: " + down.message;
-  }
   // (A default SegmentOutcome says ok: without this flag a place where no
   // turn had IK went on with two empty paths.)
-  if (!found) return out->message = message, false;
+  if (!found) {
+    if (places.size() > 1) message += " (at every one of " + std::to_string(places.size()) + " places)";
+    return out->message = message, false;
+  }
   out->retreat.segment = Segment::kRetreat;
   out->retreat.joints = Joined(carry.path.joints, down.path.joints);
   TimeParameterize(carrying, &out->retreat);
@@ -306,20 +332,36 @@ bool PickWorld::IsValid(const RobotModel& robot, std::string* error) const {
   }
   const Eigen::AlignedBox2d outer(box.InnerXY().min() - Eigen::Vector2d::Constant(box.wall_thickness),
                                   box.InnerXY().max() + Eigen::Vector2d::Constant(box.wall_thickness));
-  if (!place_W.allFinite() || outer.contains(place_W.head<2>())) {
+  auto outside = [&](const Eigen::Vector3d& p) { return p.allFinite() && !outer.contains(p.head<2>()); };
+  if (!outside(place_W)) {
     *error = "the place (where picked objects are put down) must lie outside the box";
     return false;
   }
+  if (more_places_W.size() + 1 > size_t(kMaxPlaces) ||
+      (second_arm && second_arm->more_places_W.size() + 1 > size_t(kMaxPlaces))) {
+    *error = "at most " + std::to_string(kMaxPlaces) + " places (place and more places) per arm";
+    return false;
+  }
+  for (const Eigen::Vector3d& p : more_places_W)
+    if (!outside(p)) {
+      *error = "every further place must lie outside the box";
+      return false;
+    }
   if (second_arm) {
     if (second_arm->q_start.size() != robot.dof() || !robot.WithinLimits(second_arm->q_start) ||
         !second_arm->X_WB.matrix().allFinite()) {
       *error = "the second arm needs a finite base pose and a start configuration within the robot's limits";
       return false;
     }
-    if (second_arm->place_W && (!second_arm->place_W->allFinite() || outer.contains(second_arm->place_W->head<2>()))) {
+    if (second_arm->place_W && !outside(*second_arm->place_W)) {
       *error = "the second arm's place must lie outside the box";
       return false;
     }
+    for (const Eigen::Vector3d& p : second_arm->more_places_W)
+      if (!outside(p)) {
+        *error = "every further place of the second arm must lie outside the box";
+        return false;
+      }
   }
   return true;
 }
@@ -980,6 +1022,7 @@ PickWorld ArmWorld(const PickRequest& request, int arm) {
     world.X_WB = second.X_WB;
     world.q_start = second.q_start;
     world.place_W = second.place_W.value_or(request.world.place_W);
+    if (second.place_W) world.more_places_W = second.more_places_W;
     X_WOther = &request.world.X_WB, q_other = &request.world.q_start;
   } else if (request.world.second_arm) {
     X_WOther = &request.world.second_arm->X_WB, q_other = &request.world.second_arm->q_start;

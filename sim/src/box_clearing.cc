@@ -150,15 +150,19 @@ PlacedObject Placed(const SceneObject& o, const Eigen::Isometry3d& X_WO) {
   return p;
 }
 
-// Where the next object goes down: the point nearest the configured place,
-// on a 2 cm grid within ClearRequest::place_search_radius of it, that is off the box, farther than
-// `clearance` (the largest object's radius, and 2 cm) from every object put
-// down before (their boxes, in x and y), and that the arm reaches pointing
-// down both `clearance` + 15 cm over it and 5 cm over it. Without such a point, the configured place: the planner then
-// finds it blocked and says so.
-Eigen::Vector3d FreePlace(const Eigen::Vector3d& place_W, double search_radius, const primitives::TransportBox& box,
-                          const std::vector<PlacedObject>& placed, double clearance, const grasping::RobotModel& arm,
-                          const Eigen::Isometry3d& X_WB, const grasping::JointVector& q_start) {
+// Where the next object may go down, best first: the points nearest the
+// configured place, on a 2 cm grid within ClearRequest::place_search_radius
+// of it, that are off the box, farther than `clearance` (the largest
+// object's radius, and 2 cm) from every object put down before (their boxes,
+// in x and y), and that the arm reaches pointing down both `clearance` +
+// 15 cm over them and 5 cm over them; at most `count`, each 5 cm or more from
+// the ones before it (the planner tries them in order with the object as
+// held: a place this test passes can still be blocked for it). Without such
+// a point, the configured place: the planner then finds it blocked and says so.
+std::vector<Eigen::Vector3d> FreePlaces(const Eigen::Vector3d& place_W, double search_radius,
+                                        const primitives::TransportBox& box, const std::vector<PlacedObject>& placed,
+                                        double clearance, const grasping::RobotModel& arm,
+                                        const Eigen::Isometry3d& X_WB, const grasping::JointVector& q_start, int count) {
   auto free = [&](const Eigen::Vector3d& p) {
     if (std::abs(p.x()) < box.inner_size.x() / 2 + box.wall_thickness + clearance &&
         std::abs(p.y()) < box.inner_size.y() / 2 + box.wall_thickness + clearance)
@@ -182,7 +186,7 @@ Eigen::Vector3d FreePlace(const Eigen::Vector3d& place_W, double search_radius, 
     }
     return true;
   };
-  if (placed.empty()) return place_W;
+  if (placed.empty()) return {place_W};
   std::vector<Eigen::Vector3d> candidates;
   const int steps = int(std::floor(search_radius / 0.02 + 1e-9));
   for (int i = -steps; i <= steps; ++i)
@@ -193,9 +197,22 @@ Eigen::Vector3d FreePlace(const Eigen::Vector3d& place_W, double search_radius, 
   std::stable_sort(candidates.begin(), candidates.end(), [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
     return (a - place_W).norm() < (b - place_W).norm() - 1e-9;
   });
-  for (const Eigen::Vector3d& c : candidates)
-    if (reachable(c)) return c;
-  return place_W;
+  std::vector<Eigen::Vector3d> places;
+  for (const Eigen::Vector3d& c : candidates) {
+    if (int(places.size()) == count) break;
+    const bool apart = std::all_of(places.begin(), places.end(),
+                                   [&](const Eigen::Vector3d& p) { return (p - c).norm() >= 0.05 - 1e-9; });
+    if (apart && reachable(c)) places.push_back(c);
+  }
+  if (places.empty()) places.push_back(place_W);
+  return places;
+}
+
+// Sets an arm's place and further places from FreePlaces.
+void SetPlaces(const std::vector<Eigen::Vector3d>& places, Eigen::Vector3d* place_W,
+               std::vector<Eigen::Vector3d>* more_places_W) {
+  *place_W = places.front();
+  more_places_W->assign(places.begin() + 1, places.end());
 }
 
 // The rest of the cell as the planner was told it, for the independent
@@ -282,6 +299,8 @@ ClearReport ClearBoxes(const ClearRequest& request) {
   }
   std::string error;
   if (!request.execution.IsValid(&error)) throw SimError(error);
+  if (request.places < 1 || request.places > grasping::PickWorld::kMaxPlaces)
+    throw SimError("places must be in [1, " + std::to_string(grasping::PickWorld::kMaxPlaces) + "]");
   const bool physics = request.execute == ExecuteMode::kPhysics;
   // One gripper for the whole experiment: the physics world holds one.
   const Gripper& gripper = databases.front()->artifact().gripper;
@@ -365,12 +384,14 @@ ClearReport ClearBoxes(const ClearRequest& request) {
       // next object goes down beside it.
       pr.world = request.world;
       for (const PlacedObject& o : placed) pr.world.obstacles_W.push_back(o.box_W);
-      pr.world.place_W = FreePlace(request.world.place_W, request.place_search_radius, request.world.box, placed,
-                                   place_clearance, carrying, request.world.X_WB, request.world.q_start);
+      SetPlaces(FreePlaces(request.world.place_W, request.place_search_radius, request.world.box, placed,
+                           place_clearance, carrying, request.world.X_WB, request.world.q_start, request.places),
+                &pr.world.place_W, &pr.world.more_places_W);
       if (pr.world.second_arm && pr.world.second_arm->place_W)
-        pr.world.second_arm->place_W =
-            FreePlace(*request.world.second_arm->place_W, request.place_search_radius, request.world.box, placed,
-                      place_clearance, carrying, request.world.second_arm->X_WB, request.world.second_arm->q_start);
+        SetPlaces(FreePlaces(*request.world.second_arm->place_W, request.place_search_radius, request.world.box,
+                             placed, place_clearance, carrying, request.world.second_arm->X_WB,
+                             request.world.second_arm->q_start, request.places),
+                  &pr.world.second_arm->place_W.value(), &pr.world.second_arm->more_places_W);
       pr.options = request.pick;
       pr.failure_model = &failures;
       pr.workspace = &pick_workspace;

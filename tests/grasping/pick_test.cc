@@ -147,6 +147,45 @@ TEST(PickTest, LiftsHoldsAndCarriesTheObjectOutWithGripperCommands) {
   EXPECT_TRUE(r.q_place.isApprox(retreat.joints.back()));
 }
 
+// A crate on the world's place blocks every turn of the held object there:
+// the pick puts it down at the next place it is given, and without one it
+// says the retreat failed (issue 14: three tee boxes ended so).
+TEST(PickTest, AnObjectGoesDownAtTheNextPlaceWhenTheFirstIsBlocked) {
+  const auto f = MakeFixture(4, 3);
+  grasping::PickRequest request = Request(*f);
+  primitives::OrientedBox crate;
+  crate.X_WB.translation() = request.world.place_W + Eigen::Vector3d(0, 0, 0.1);
+  crate.half_extents = Eigen::Vector3d(0.08, 0.08, 0.1);
+  request.world.obstacles_W.push_back(crate);
+  request.options.max_planned = 2;  // every candidate fails late; two show it
+  const grasping::PickResult blocked = grasping::Pick(request);
+  EXPECT_EQ(blocked.status, grasping::PickStatus::kNoFeasibleGrasp);
+  EXPECT_NE(blocked.message.find("retreat"), std::string::npos) << blocked.message;
+
+  const Eigen::Vector3d next_W = request.world.place_W + Eigen::Vector3d(0, 0.23, 0);
+  request.world.more_places_W = {next_W};
+  const grasping::PickResult r = grasping::Pick(request);
+  ASSERT_TRUE(r) << r.message;
+  // The held object's centre (its box in G, as the planner holds it) ends
+  // over the next place.
+  grasping::RobotModel arm = f->robot;
+  arm.AttachGripper(f->db.artifact().gripper, r.grasp.width);
+  const grasping::TimedPath& lift = r.segments[3];
+  const Eigen::Isometry3d X_WGrasp = request.world.X_WB * arm.TcpPose(lift.joints.front());
+  const Eigen::Isometry3d X_WDown = request.world.X_WB * arm.TcpPose(r.q_place);
+  const Eigen::Isometry3d X_GO = X_WGrasp.inverse() * f->recognition.objects[size_t(r.object)].X_WO;
+  Eigen::AlignedBox3d held_G;
+  const auto& surface = f->db.artifact().surface;
+  for (size_t i = 0; i < surface.size(); ++i) held_G.extend(X_GO * surface[i].position.cast<double>());
+  EXPECT_LT((X_WDown * held_G.center() - next_W).head<2>().norm(), 2e-3);
+
+  // A further place inside the box, or too many, is a bad request.
+  request.world.more_places_W = {Eigen::Vector3d(0.1, 0.0, 0.0)};
+  EXPECT_EQ(grasping::Pick(request).status, grasping::PickStatus::kInvalidRequest);
+  request.world.more_places_W.assign(grasping::PickWorld::kMaxPlaces, next_W);
+  EXPECT_EQ(grasping::Pick(request).status, grasping::PickStatus::kInvalidRequest);
+}
+
 TEST(PickTest, DetectsAndPicksInOneCall) {
   const auto f = MakeFixture(4, 3);
   grasping::PickRequest request = Request(*f);
@@ -165,7 +204,7 @@ TEST(PickTest, TheSecondArmPicksWhenTheFirstCannotReach) {
   grasping::PickRequest request = Request(*f);
   const grasping::PickWorld standard = grasping::DefaultPickWorld(7);
   request.world.X_WB.translation() = Eigen::Vector3d(0, -3.0, 0);  // far out of reach
-  request.world.second_arm = grasping::PickWorld::Arm{standard.X_WB, standard.q_start, std::nullopt};
+  request.world.second_arm = grasping::PickWorld::Arm{standard.X_WB, standard.q_start, std::nullopt, {}};
   const grasping::PickResult r = grasping::Pick(request);
   ASSERT_TRUE(r) << r.message;
   EXPECT_EQ(r.arm, 1);
@@ -187,7 +226,7 @@ TEST(PickTest, TheOtherArmAtItsJointsIsAnObstacle) {
   const auto no_hurry = std::chrono::steady_clock::now() + std::chrono::minutes(30);
   request.deadline = no_hurry;
   const grasping::PickWorld standard = grasping::DefaultPickWorld(7);
-  request.world.second_arm = grasping::PickWorld::Arm{standard.X_WB, standard.q_start, std::nullopt};
+  request.world.second_arm = grasping::PickWorld::Arm{standard.X_WB, standard.q_start, std::nullopt, {}};
   const grasping::PickResult r = grasping::Pick(request);
   EXPECT_EQ(r.status, grasping::PickStatus::kNoFeasibleGrasp) << r.message;
   // The boxes enclose every collision sphere of the arm they stand for.

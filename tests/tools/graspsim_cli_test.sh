@@ -108,6 +108,8 @@ clear_bad_options)
   one_line_error "--camera-error"
   run 2 "$graspsim" clear --objects pipe_tee:2 -o c --finger-force 0
   one_line_error "--finger-force"
+  run 2 "$graspsim" clear --objects pipe_tee:2 -o c --places 9
+  one_line_error "--places"
   ;;
 bad_option)
   run 2 "$graspsim" scene --objects can:1 -o x --noise maybe

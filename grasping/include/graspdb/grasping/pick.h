@@ -31,12 +31,19 @@ struct PickWorld {
   // (W); the object's centre (of its box as held) goes down over it, its
   // lowest point just above it.
   Eigen::Vector3d place_W = Eigen::Vector3d(0.5, -0.35, -0.01);
+  // Further places on the table (W), tried in this order when the held
+  // object cannot be put down at place_W in any of PickOptions::place_turns
+  // (what lies beside it, or a wall under a link, blocks every turn): e.g.
+  // the free spots beside what was put down before. At most kMaxPlaces in all.
+  std::vector<Eigen::Vector3d> more_places_W;
+  static constexpr int kMaxPlaces = 8;
   // An optional second arm (the same model at another base): planned for
   // when the first finds no feasible reach (the paper's run 5).
   struct Arm {
     Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();  // its base in W
     JointVector q_start;
     std::optional<Eigen::Vector3d> place_W;  // its own place (W); absent: the world's
+    std::vector<Eigen::Vector3d> more_places_W;  // with its own place: its further places
   };
   std::optional<Arm> second_arm;
   // Further solids in W the arm must not touch (m): objects already put down

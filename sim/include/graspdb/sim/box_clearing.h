@@ -66,6 +66,11 @@ struct ClearRequest {
   // free spot nearest the world's place within this radius (m) that the
   // arm reaches (0.3 before issue 14: five to seven tees filled it).
   double place_search_radius = 0.6;
+  // Free spots handed to the pick (its place and more places, nearest
+  // first, 5 cm apart): it puts the object down at the first one where the
+  // arm and the object as held are free. 1: the nearest only (before issue
+  // 14's place search; in [1, PickWorld::kMaxPlaces]).
+  int places = 4;
   ExecuteMode execute = ExecuteMode::kPhysics;
   ExecutionOptions execution;
   // When the pick finds no feasible grasp on recognised objects (physics
