@@ -390,6 +390,11 @@ void RobotModel::AttachGripper(const Gripper& gripper, double opening, const std
 }
 
 bool RobotModel::SkipPair(int i, int j) const {
+  // A held object touches the jaws that hold it, and nothing else by
+  // construction: it is checked against every link, the last two too (a
+  // tee held by one end met link 7 in physics, issue 14).
+  const bool held_i = bodies_[i].name == "held_object", held_j = bodies_[j].name == "held_object";
+  if (held_i || held_j) return std::min(i, j) >= gripper_body_begin();
   // Bodies on one joint, or on neighbouring joints, touch by construction.
   // The gripper's bodies sit on the last joint, so this skips them against
   // the last two links only.

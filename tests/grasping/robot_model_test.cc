@@ -344,6 +344,38 @@ TEST(CollisionWorldTest, TheHeldObjectMayLeaveItsRestButTouchNothingElse) {
   EXPECT_TRUE(swing.RobotCollides(q_turned, false)) << "swung into a solid it did not rest on";
 }
 
+// A held object touches the jaws that hold it and nothing else of the
+// robot: an object reaching back past the palm meets link 7, which the
+// check skipped as the gripper's neighbour (issue 14: a held tee met it in
+// physics); held in the jaws only, it meets nothing.
+TEST(CollisionWorldTest, TheHeldObjectIsCheckedAgainstTheLastLinksToo) {
+  RobotModel robot = Load(kOwnArm);
+  JointVector q(7);
+  q << 0, 0.6, 0, -1.2, 0, 1.0, 0;
+  GripperBox in_the_jaws;
+  in_the_jaws.center_G = Eigen::Vector3d(0, 0, 0.0);
+  in_the_jaws.half_extents = Eigen::Vector3d(0.02, 0.02, 0.03);
+  robot.AttachGripper(TestGripper(), 0.04, {in_the_jaws});
+  const CollisionWorld world(&robot, Eigen::Isometry3d::Identity(), nullptr, {}, 0.0);
+  EXPECT_FALSE(world.RobotCollides(q, false));
+
+  GripperBox reaching_back = in_the_jaws;  // from the jaws back along the palm to the flange
+  reaching_back.center_G = Eigen::Vector3d(0.06, 0, -0.1);
+  reaching_back.half_extents = Eigen::Vector3d(0.02, 0.02, 0.1);
+  robot.AttachGripper(TestGripper(), 0.04, {reaching_back});
+  const CollisionWorld reaching(&robot, Eigen::Isometry3d::Identity(), nullptr, {}, 0.0);
+  EXPECT_TRUE(reaching.RobotCollides(q, false));
+  bool meets_a_link = false;
+  for (const Contact& c : reaching.RobotContacts(q, false)) {
+    const std::string& a = robot.bodies()[size_t(c.body)].name;
+    if (c.obstacle != Contact::Obstacle::kSelf) continue;
+    const std::string& b = robot.bodies()[size_t(c.index)].name;
+    EXPECT_TRUE(a == "held_object" || b == "held_object") << a << " meets " << b;
+    meets_a_link |= (a == "held_object" ? b : a).rfind("gripper", 0) != 0;
+  }
+  EXPECT_TRUE(meets_a_link);
+}
+
 // The diagnosis asks what a body meets: the same tests as the boolean
 // checks, so a configuration has contacts exactly when it collides, and
 // each names a body and an obstacle that really are in the scene.
