@@ -127,7 +127,7 @@ struct ClearArgs {
   int runs = 10;
   uint64_t seed = 3;
   double finger_force = 40.0;
-  double place_radius = 0.6;
+  double place_radius = 1.2;
   int places = 4;
   bool quiet = false;
 };
@@ -161,7 +161,7 @@ void AddClear(CLI::App* app, ClearArgs* a) {
                 "columns of their points (before issue 14)")
       ->check(CLI::IsMember({"exact", "columns"}));
   c->add_option("--place-radius", a->place_radius,
-                "put objects down at the free spot nearest the world's place within this radius (m; what is put "
+                "put objects down at the free spots nearest the world's place within this radius (m; what is put "
                 "down stays)")
       ->check(apps::NumberIn(0.0, 2.0, "m"));
   c->add_option("--places", a->places,

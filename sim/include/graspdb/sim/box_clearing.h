@@ -62,10 +62,12 @@ struct ClearRequest {
   // If set, the scan of each run's last, failed pick goes to DIR/run_N/.
   std::string failure_dir;
   double match_distance = 0.02;  // m: a detection or pick is of a true object this close (same model)
-  // What is put down stays on the table; the next object goes down at the
-  // free spot nearest the world's place within this radius (m) that the
-  // arm reaches (0.3 before issue 14: five to seven tees filled it).
-  double place_search_radius = 0.6;
+  // What is put down stays on the table; the next object goes down at a
+  // free spot near the world's place within this radius (m) that the arm
+  // reaches. 1.2 m takes in the table on the box's other side too: eight
+  // tees filled the reachable part of 0.6 m (0.3 before issue 14: five to
+  // seven tees filled it).
+  double place_search_radius = 1.2;
   // Free spots handed to the pick (its place and more places, nearest
   // first, 5 cm apart): it puts the object down at the first one where the
   // arm and the object as held are free. 1: the nearest only (before issue
