@@ -118,6 +118,7 @@ std::vector<std::pair<std::string, std::string>> CompileOptions::AsMeta() const 
        }()},
       {"param.grasp.sphere_directions", std::to_string(grasps.sphere_directions)},
       {"param.grasp.sphere_rolls", std::to_string(grasps.sphere_rolls)},
+      {"param.grasp.weight_torque", Exact(grasps.weight_torque)},
       {"param.mesh_kind", mesh_kind == MeshKind::kScan ? "scan" : "cad"},
       {"param.min_primitive_fraction", Exact(min_primitive_fraction)},
       {"param.samples", std::to_string(samples)},
@@ -278,6 +279,7 @@ Artifact CompileMesh(const TriangleMesh& mesh, const Gripper& gripper, const Com
   if (options.standoff_from_gripper) grasp_options.pre_grasp_standoff = gripper.pre_grasp_standoff;
   const std::vector<Grasp> candidates = SampleGrasps(a.primitives, gripper, grasp_options);
   a.grasps = PruneGrasps(candidates, mesh, query, gripper, &report->grasps);
+  RankByWeightTorque(mesh.Centroid(), diagonal / 2, grasp_options.weight_torque, &a.grasps);
   if (a.grasps.empty())
     report->warnings.push_back(name + ": no grasp kept: " + std::to_string(report->grasps.too_wide) +
                                " candidates are wider than the gripper opening (" +

@@ -205,4 +205,17 @@ std::vector<Grasp> SampleGrasps(const std::vector<Primitive>& primitives, const 
   return out;
 }
 
+double WeightLever(const Grasp& grasp, const Eigen::Vector3d& com_O) {
+  const Eigen::Vector3d closing = grasp.X_OG.linear().col(1);
+  const Eigen::Vector3d d = com_O - grasp.X_OG.translation();
+  return (d - d.dot(closing) * closing).norm();
+}
+
+void RankByWeightTorque(const Eigen::Vector3d& com_O, double reference_length, double weight,
+                        std::vector<Grasp>* grasps) {
+  if (!(weight > 0) || !(reference_length > 0)) return;
+  for (Grasp& g : *grasps)
+    g.score = std::clamp(g.score - weight * std::min(1.0, WeightLever(g, com_O) / reference_length), 0.0, 1.0);
+}
+
 }  // namespace graspdb::compiler

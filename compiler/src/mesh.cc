@@ -97,6 +97,16 @@ Eigen::AlignedBox3d TriangleMesh::Bounds() const {
   return box;
 }
 
+Eigen::Vector3d TriangleMesh::Centroid() const {
+  SurfaceMesh sm;
+  std::vector<SurfaceMesh::Vertex_index> index;
+  index.reserve(vertices.size());
+  for (const Eigen::Vector3d& v : vertices) index.push_back(sm.add_vertex(Kernel::Point_3(v.x(), v.y(), v.z())));
+  for (const Eigen::Vector3i& f : faces) sm.add_face(index[size_t(f[0])], index[size_t(f[1])], index[size_t(f[2])]);
+  const Kernel::Point_3 c = PMP::centroid(sm);
+  return Eigen::Vector3d(c.x(), c.y(), c.z());
+}
+
 bool UnitScale(const std::string& unit, double* metres_per_unit) {
   static const std::map<std::string, double> kUnits = {{"m", 1.0}, {"cm", 0.01}, {"mm", 0.001}, {"in", 0.0254}};
   const auto it = kUnits.find(unit);

@@ -29,6 +29,21 @@ TEST(MeshTest, ReadsStlObjAndPly) {
   }
 }
 
+// The solid's centroid, against closed forms: a shifted box's centre, and
+// the pipe tee's (main pipe r = 20 mm along x, 150 mm; the branch along +y
+// to 75 mm from the axis). The branch beyond the main pipe has volume
+// pi r^2 (0.075 - 8r/(3 pi)) and its centroid at y = 0.0459 m, so the tee's
+// lies at y = 0.0128 m.
+TEST(MeshTest, TheCentroidIsTheSolidsCentreOfMass) {
+  TriangleMesh box = testing::BoxMesh(Eigen::Vector3d(0.03, 0.02, 0.06));
+  for (Eigen::Vector3d& v : box.vertices) v += Eigen::Vector3d(0.1, -0.2, 0.3);
+  EXPECT_LT((box.Centroid() - Eigen::Vector3d(0.1, -0.2, 0.3)).norm(), 1e-9);
+  const Eigen::Vector3d tee = LoadMesh(SourcePath("models/objects/pipe_tee.obj"), {}).Centroid();
+  EXPECT_NEAR(tee.x(), 0.0, 1e-4);
+  EXPECT_NEAR(tee.y(), 0.0128, 3e-4);
+  EXPECT_NEAR(tee.z(), 0.0, 1e-4);
+}
+
 TEST(MeshTest, MillimetreMeshNeedsItsUnits) {
   const std::string can = SourcePath("models/objects/can_mm.stl");
   const std::string error = LoadError(can);

@@ -2,6 +2,7 @@
 // procedural shapes whose answers are known in closed form.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -142,6 +143,36 @@ TEST(GraspSamplingTest, CentralSideGraspsScoreHigherThanOuterOnes) {
     if (std::abs(g.parameters.x()) > 0.02) outer = std::min(outer, g.score);
   }
   EXPECT_GT(centre, outer);
+}
+
+// The weight's lever is the centre of mass's distance from the closing
+// line. Ranked by it, of two side grasps the primitive scores alike (2 cm
+// either side of the middle), the one nearer a centre of mass 3 cm along
+// the axis comes first, by the lever's share of the weight.
+TEST(GraspSamplingTest, GraspsNearerTheCentreOfMassRankFirst) {
+  Grasp g;  // TCP at the origin, closing along +y
+  EXPECT_NEAR(WeightLever(g, Eigen::Vector3d(0, 0.05, 0)), 0.0, 1e-12);
+  EXPECT_NEAR(WeightLever(g, Eigen::Vector3d(0.03, -0.01, 0.04)), 0.05, 1e-12);
+
+  std::vector<Grasp> grasps = SampleGrasps({Cylinder(0.02, 0.05)}, TestGripper(), GraspSamplingOptions());
+  const std::vector<Grasp> before = grasps;
+  const Eigen::Vector3d com_O(0, 0, 0.03);
+  RankByWeightTorque(com_O, 0.06, 0.25, &grasps);
+  ASSERT_EQ(grasps.size(), before.size());
+  double near = -1, far = -1;  // best untilted side grasp at t = +2 cm and at t = -2 cm
+  for (size_t i = 0; i < grasps.size(); ++i) {
+    const double lever = WeightLever(before[i], com_O);
+    EXPECT_NEAR(grasps[i].score, std::clamp(before[i].score - 0.25 * std::min(1.0, lever / 0.06), 0.0, 1.0), 1e-12);
+    const Grasp& k = grasps[i];
+    if (k.kind != GraspKind::kCylinderSide || k.parameters.z() != 0) continue;
+    if (std::abs(k.parameters.x() - 0.02) < 1e-9) near = std::max(near, k.score);
+    if (std::abs(k.parameters.x() + 0.02) < 1e-9) far = std::max(far, k.score);
+  }
+  EXPECT_GT(near, far + 0.25 * 0.03 / 0.06);
+  // Weight 0: the scores as sampled.
+  std::vector<Grasp> unranked = before;
+  RankByWeightTorque(com_O, 0.06, 0.0, &unranked);
+  for (size_t i = 0; i < unranked.size(); ++i) EXPECT_EQ(unranked[i].score, before[i].score);
 }
 
 TEST(GraspSamplingTest, ACylinderShorterThanAPadHasNoSideGrasps) {

@@ -27,6 +27,10 @@ struct GraspSamplingOptions {
   double palm_margin = 0.005;        // space kept between palm and object (m)
   double face_margin = 0.005;        // plane-pair grasp point inside both faces by (m)
   double pre_grasp_standoff = 0.10;  // pre-grasp distance back along the approach (m)
+  // How much the weight's lever lowers a grasp's score (RankByWeightTorque):
+  // at most this much, for a centre of mass half the object's diagonal or
+  // more off the closing line. 0: scores by primitive only (before issue 14).
+  double weight_torque = 0.25;
 };
 
 // Every candidate from the primitives' parametric forms, before any check.
@@ -35,6 +39,19 @@ struct GraspSamplingOptions {
 // (docs/COMPILER.md).
 std::vector<Grasp> SampleGrasps(const std::vector<Primitive>& primitives, const Gripper& gripper,
                                 const GraspSamplingOptions& options);
+
+// The lever of an object's weight about a grasp: the distance from the
+// centre of mass (com_O, in O) to the closing line, through the TCP along
+// G's +y. Two pads resist a turn about that line by friction alone, so a
+// grasp far from the centre of mass lets the object swing and slip
+// (issue 14: cans and tees held by one end dropped in the carry).
+double WeightLever(const Grasp& grasp, const Eigen::Vector3d& com_O);
+
+// Lowers each grasp's score by weight * min(1, lever / reference_length)
+// and clamps it to [0, 1]: among grasps of one kind, those nearer the centre
+// of mass first. The order of `grasps` is kept (the runtime ranks them).
+void RankByWeightTorque(const Eigen::Vector3d& com_O, double reference_length, double weight,
+                        std::vector<Grasp>* grasps);
 
 struct PruneReport {
   size_t sampled = 0;

@@ -20,6 +20,9 @@ struct TriangleMesh {
   Eigen::Vector3d FaceNormal(size_t f) const;  // unit, outward
   double FaceArea(size_t f) const;
   Eigen::AlignedBox3d Bounds() const;
+  // The centroid of the enclosed solid: its centre of mass at uniform
+  // density (CGAL's Polygon_mesh_processing::centroid).
+  Eigen::Vector3d Centroid() const;
 };
 
 struct MeshLoadOptions {
