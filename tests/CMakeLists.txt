@@ -174,6 +174,16 @@ if(NOT GRASPDB_SCHEMA_ONLY)
       TESTS PushTest.APlannedPushPassesTheCheckAndSlidesTheObjectUnderTheForceLimit
             PushTest.TheStrokeStopsWhereTheContactForceReachesItsLimit
       LABELS grasping costly)
+    # The put-down at a further place plans two failing and one whole pick
+    # (22 s under ASan); detect-and-pick and the jaws closing on nothing (14
+    # and 21 s there). Their retreat, recognition and execution in physics
+    # run under ASan in the other pick tests; stage 1 runs them at full speed
+    # (cold CI 25 min 12 s with them under ASan).
+    graspdb_discovered_test_properties(pick_test
+      TESTS PickTest.AnObjectGoesDownAtTheNextPlaceWhenTheFirstIsBlocked
+            PickTest.DetectsAndPicksInOneCall
+            PickExecutionTest.JawsThatCloseOnNothingAreNotConfirmedAndBackOut
+      LABELS grasping costly)
 
     graspdb_add_test(sim_test
       SOURCES sim/sim_test.cc compiler/test_meshes.cc
