@@ -333,20 +333,21 @@ bool PickWorld::IsValid(const RobotModel& robot, std::string* error) const {
   const Eigen::AlignedBox2d outer(box.InnerXY().min() - Eigen::Vector2d::Constant(box.wall_thickness),
                                   box.InnerXY().max() + Eigen::Vector2d::Constant(box.wall_thickness));
   auto outside = [&](const Eigen::Vector3d& p) { return p.allFinite() && !outer.contains(p.head<2>()); };
+  // An arm's further places: at most kMaxPlaces with its place, each outside the box.
+  auto further_places_valid = [&](const std::vector<Eigen::Vector3d>& places, const std::string& whose) {
+    if (places.size() + 1 > size_t(kMaxPlaces)) {
+      *error = "at most " + std::to_string(kMaxPlaces) + " places (place and more places) per arm";
+      return false;
+    }
+    if (std::all_of(places.begin(), places.end(), outside)) return true;
+    *error = "every further place" + whose + " must lie outside the box";
+    return false;
+  };
   if (!outside(place_W)) {
     *error = "the place (where picked objects are put down) must lie outside the box";
     return false;
   }
-  if (more_places_W.size() + 1 > size_t(kMaxPlaces) ||
-      (second_arm && second_arm->more_places_W.size() + 1 > size_t(kMaxPlaces))) {
-    *error = "at most " + std::to_string(kMaxPlaces) + " places (place and more places) per arm";
-    return false;
-  }
-  for (const Eigen::Vector3d& p : more_places_W)
-    if (!outside(p)) {
-      *error = "every further place must lie outside the box";
-      return false;
-    }
+  if (!further_places_valid(more_places_W, "")) return false;
   if (second_arm) {
     if (second_arm->q_start.size() != robot.dof() || !robot.WithinLimits(second_arm->q_start) ||
         !second_arm->X_WB.matrix().allFinite()) {
@@ -357,11 +358,7 @@ bool PickWorld::IsValid(const RobotModel& robot, std::string* error) const {
       *error = "the second arm's place must lie outside the box";
       return false;
     }
-    for (const Eigen::Vector3d& p : second_arm->more_places_W)
-      if (!outside(p)) {
-        *error = "every further place of the second arm must lie outside the box";
-        return false;
-      }
+    if (!further_places_valid(second_arm->more_places_W, " of the second arm")) return false;
   }
   return true;
 }

@@ -14,6 +14,7 @@
 #include "graspdb/schema/enum_names.h"
 #include "graspdb/sim/motion_check.h"
 #include "graspdb/sim/scan_io.h"
+#include "outcome.h"
 
 namespace graspdb::sim {
 
@@ -496,9 +497,7 @@ ClearReport ClearBoxes(const ClearRequest& request) {
         // Where the plan puts it down: as grasped at the end of the approach,
         // carried to the end of the retreat.
         const SceneObject& o = scene->objects()[size_t(target)];
-        const grasping::TimedPath* approach = nullptr;
-        for (const grasping::TimedPath& segment : pick.segments)
-          if (segment.segment == grasping::Segment::kApproach) approach = &segment;
+        const grasping::TimedPath* approach = detail::FindSegment(pick.segments, grasping::Segment::kApproach);
         if (approach && !approach->joints.empty()) {
           const Eigen::Isometry3d X_GO = (X_WB * robot.TcpPose(approach->joints.back())).inverse() * o.X_WO;
           placed.push_back(Placed(o, X_WB * robot.TcpPose(pick.segments.back().joints.back()) * X_GO));

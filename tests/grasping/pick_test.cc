@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -103,6 +104,26 @@ TEST(PickTest, PlansAPickThatTheIndependentCheckConfirms) {
   EXPECT_GT(check.states, 20);
 }
 
+// Where a pick puts the held object's centre down (W): the centre of its
+// box in G, as the planner holds it from the grasp (the lift's start), at
+// the retreat's last joints.
+Eigen::Vector3d HeldCentreAtPutDown(const Fixture& f, const grasping::PickRequest& request,
+                                    const grasping::PickResult& r) {
+  grasping::RobotModel arm = f.robot;
+  arm.AttachGripper(f.db.artifact().gripper, r.grasp.width);
+  const grasping::TimedPath* lift = nullptr;
+  for (const grasping::TimedPath& s : r.segments)
+    if (s.segment == grasping::Segment::kLift) lift = &s;
+  EXPECT_NE(lift, nullptr);
+  if (!lift) return Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  const Eigen::Isometry3d X_WGrasp = request.world.X_WB * arm.TcpPose(lift->joints.front());
+  const Eigen::Isometry3d X_GO = X_WGrasp.inverse() * f.recognition.objects[size_t(r.object)].X_WO;
+  Eigen::AlignedBox3d held_G;
+  const auto& surface = f.db.artifact().surface;
+  for (size_t i = 0; i < surface.size(); ++i) held_G.extend(X_GO * surface[i].position.cast<double>());
+  return request.world.X_WB * arm.TcpPose(r.q_place) * held_G.center();
+}
+
 TEST(PickTest, LiftsHoldsAndCarriesTheObjectOutWithGripperCommands) {
   const auto f = MakeFixture(4, 3);
   const grasping::PickRequest request = Request(*f);
@@ -138,11 +159,7 @@ TEST(PickTest, LiftsHoldsAndCarriesTheObjectOutWithGripperCommands) {
   // The held object's centre (of its box in G, as the planner holds it)
   // ends over the place, not the TCP.
   const Eigen::Isometry3d X_WPlace = request.world.X_WB * arm.TcpPose(retreat.joints.back());
-  const Eigen::Isometry3d X_GO = X_WG0.inverse() * f->recognition.objects[size_t(r.object)].X_WO;
-  Eigen::AlignedBox3d held_G;
-  const auto& surface = f->db.artifact().surface;
-  for (size_t i = 0; i < surface.size(); ++i) held_G.extend(X_GO * surface[i].position.cast<double>());
-  EXPECT_LT((X_WPlace * held_G.center() - request.world.place_W).head<2>().norm(), 2e-3);
+  EXPECT_LT((HeldCentreAtPutDown(*f, request, r) - request.world.place_W).head<2>().norm(), 2e-3);
   EXPECT_GT(X_WPlace.translation().z(), request.world.place_W.z());
   EXPECT_TRUE(r.q_place.isApprox(retreat.joints.back()));
 }
@@ -168,16 +185,7 @@ TEST(PickTest, AnObjectGoesDownAtTheNextPlaceWhenTheFirstIsBlocked) {
   ASSERT_TRUE(r) << r.message;
   // The held object's centre (its box in G, as the planner holds it) ends
   // over the next place.
-  grasping::RobotModel arm = f->robot;
-  arm.AttachGripper(f->db.artifact().gripper, r.grasp.width);
-  const grasping::TimedPath& lift = r.segments[3];
-  const Eigen::Isometry3d X_WGrasp = request.world.X_WB * arm.TcpPose(lift.joints.front());
-  const Eigen::Isometry3d X_WDown = request.world.X_WB * arm.TcpPose(r.q_place);
-  const Eigen::Isometry3d X_GO = X_WGrasp.inverse() * f->recognition.objects[size_t(r.object)].X_WO;
-  Eigen::AlignedBox3d held_G;
-  const auto& surface = f->db.artifact().surface;
-  for (size_t i = 0; i < surface.size(); ++i) held_G.extend(X_GO * surface[i].position.cast<double>());
-  EXPECT_LT((X_WDown * held_G.center() - next_W).head<2>().norm(), 2e-3);
+  EXPECT_LT((HeldCentreAtPutDown(*f, request, r) - next_W).head<2>().norm(), 2e-3);
 
   // A further place inside the box, or too many, is a bad request.
   request.world.more_places_W = {Eigen::Vector3d(0.1, 0.0, 0.0)};
