@@ -31,6 +31,19 @@ std::string Exact(double v) {
   return buf;
 }
 
+// A list of angles as the meta spells it: each exactly, space-separated.
+std::string ExactList(const std::vector<double>& values) {
+  std::string list;
+  for (const double v : values) list += (list.empty() ? "" : " ") + Exact(v);
+  return list;
+}
+
+// Tilts of extra grasps: nonzero and short of a right angle either way.
+bool TiltsValid(const std::vector<double>& tilts) {
+  return std::all_of(tilts.begin(), tilts.end(),
+                     [](double t) { return std::abs(t) > 1e-6 && std::abs(t) < M_PI / 2 - 1e-6; });
+}
+
 std::string Fixed(double v, int decimals) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
@@ -85,9 +98,8 @@ bool CompileOptions::IsValid(std::string* error) const {
     return fail("min_primitive_fraction must be in (0, 0.5)");
   if (!(grasps.cylinder_step > 0 && grasps.plane_step > 0 && grasps.angle_step > 0))
     return fail("grasp steps must be > 0");
-  for (const double tilt : grasps.side_tilts)
-    if (!(std::abs(tilt) > 1e-6 && std::abs(tilt) < M_PI / 2 - 1e-6))
-      return fail("side grasp tilts must be in (-90, 90) degrees and not 0");
+  if (!TiltsValid(grasps.side_tilts)) return fail("side grasp tilts must be in (-90, 90) degrees and not 0");
+  if (!TiltsValid(grasps.end_tilts)) return fail("end grasp tilts must be in (-90, 90) degrees and not 0");
   if (!(grasps.pre_grasp_standoff >= 0 && grasps.pre_grasp_standoff <= 1.0))
     return fail("pre-grasp standoff must be in [0, 1] m");
   if (grasps.sphere_directions < 1 || grasps.sphere_directions > 10000 || grasps.sphere_rolls < 1 ||
@@ -107,15 +119,12 @@ std::vector<std::pair<std::string, std::string>> CompileOptions::AsMeta() const 
       {"param.distance_grid.padding", std::to_string(distance_grid.padding_cells)},
       {"param.grasp.angle_step", Exact(grasps.angle_step)},
       {"param.grasp.cylinder_step", Exact(grasps.cylinder_step)},
+      {"param.grasp.end_tilts", ExactList(grasps.end_tilts)},
       {"param.grasp.face_margin", Exact(grasps.face_margin)},
       {"param.grasp.palm_margin", Exact(grasps.palm_margin)},
       {"param.grasp.plane_directions", std::to_string(grasps.plane_directions)},
       {"param.grasp.plane_step", Exact(grasps.plane_step)},
-      {"param.grasp.side_tilts", [&] {
-         std::string list;
-         for (const double tilt : grasps.side_tilts) list += (list.empty() ? "" : " ") + Exact(tilt);
-         return list;
-       }()},
+      {"param.grasp.side_tilts", ExactList(grasps.side_tilts)},
       {"param.grasp.sphere_directions", std::to_string(grasps.sphere_directions)},
       {"param.grasp.sphere_rolls", std::to_string(grasps.sphere_rolls)},
       {"param.grasp.weight_torque", Exact(grasps.weight_torque)},

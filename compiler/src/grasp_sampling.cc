@@ -12,8 +12,8 @@ namespace {
 // cylinder ends (0.5), then spheres (0.4) -- the paper prefers cylinders to
 // spheres; on a cylinder, the central part first.
 constexpr double kCylinderSideBase = 0.6, kCylinderSideCentral = 0.4;
-// A tilted side grasp ranks below the untilted one at the same place: its
-// pads touch the cylinder along a shorter, slanted line.
+// A tilted side or end grasp ranks below the untilted one at the same place:
+// its pads touch the cylinder along a shorter, slanted line.
 constexpr double kCylinderSideTiltPenalty = 0.2;  // per 90 degrees of tilt
 constexpr double kCylinderEnd = 0.5;
 constexpr double kPlanePairBase = 0.45, kPlanePairCentral = 0.1;
@@ -114,17 +114,27 @@ void SampleCylinder(const Primitive& p, uint32_t index, const Gripper& gripper, 
       }
   }
   // End grasps: approach along the axis onto either end, pads on the side.
+  // Each is also tilted about its closing axis by every angle of
+  // `end_tilts`: the palm swings off the axis, to one side, so it clears a
+  // wall or a neighbour beside the end; the pads stay in their planes and
+  // still touch the same two lines along the axis, over a shorter stretch.
   const double end_depth = std::min(gripper.pad_length, p.half_length);
   const size_t n_roll = std::max<size_t>(1, n_phi / 2);  // the jaws are symmetric: rolls in [0, pi)
+  std::vector<double> end_tilts = {0.0};
+  end_tilts.insert(end_tilts.end(), o.end_tilts.begin(), o.end_tilts.end());
   for (int end = -1; end <= 1; end += 2) {
-    const Eigen::Vector3d z = -double(end) * a;
+    const Eigen::Vector3d axial = -double(end) * a;
     const Eigen::Vector3d tcp = p.position + double(end) * (p.half_length - end_depth) * a;
-    for (size_t k = 0; k < n_roll; ++k) {
-      const double roll = double(k) * M_PI / double(n_roll);
-      const Eigen::Vector3d y = std::cos(roll) * r0 + std::sin(roll) * r1;
-      out->push_back(Make(GraspKind::kCylinderEnd, index, GraspFrame(z, y, tcp), width, kCylinderEnd,
-                          Eigen::Vector3d(end, roll, 0), o.pre_grasp_standoff));
-    }
+    for (const double tilt : end_tilts)
+      for (size_t k = 0; k < n_roll; ++k) {
+        const double roll = double(k) * M_PI / double(n_roll);
+        const Eigen::Vector3d y = std::cos(roll) * r0 + std::sin(roll) * r1;
+        // Rotating the axial approach about the closing axis y by `tilt`.
+        const Eigen::Vector3d z = std::cos(tilt) * axial + std::sin(tilt) * y.cross(axial);
+        const double score = kCylinderEnd - kCylinderSideTiltPenalty * std::abs(tilt) / (M_PI / 2);
+        out->push_back(Make(GraspKind::kCylinderEnd, index, GraspFrame(z, y, tcp), width, score,
+                            Eigen::Vector3d(end, roll, tilt), o.pre_grasp_standoff));
+      }
   }
 }
 

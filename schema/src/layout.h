@@ -13,7 +13,7 @@ namespace graspdb::schema::layout {
 
 inline constexpr unsigned char kMagic[8] = {0x89, 'G', 'R', 'A', 'S', 'P', 'D', 'B'};
 inline constexpr uint16_t kMajorVersion = 1;
-inline constexpr uint16_t kMinorVersion = 1;  // 1.1: tilted cylinder side grasps
+inline constexpr uint16_t kMinorVersion = 2;  // 1.1: tilted cylinder side grasps; 1.2: tilted end grasps
 
 inline constexpr uint32_t kHeaderSize = 64;
 inline constexpr uint32_t kDirectoryEntrySize = 32;

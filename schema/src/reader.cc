@@ -356,11 +356,19 @@ LoadResult DecodeGrasps(const SectionRef& s, uint16_t minor, const std::vector<P
       return BadValue("grasp", i,
                       "secondary primitive must name the opposing plane of a plane pair and be absent otherwise");
     if (!Finite(g->parameters)) return BadValue("grasp", i, "parameters are not finite");
-    // A cylinder side grasp's third parameter is its tilt (format 1.1); 1.0 has none.
-    if (g->kind == GraspKind::kCylinderSide && !(std::abs(g->parameters.z()) < M_PI / 2))
-      return BadValue("grasp", i, "a cylinder side grasp's tilt must be in (-90, 90) degrees");
-    if (g->kind == GraspKind::kCylinderSide && minor == 0 && g->parameters.z() != 0)
-      return BadValue("grasp", i, "a tilted cylinder side grasp in a format 1.0 file (tilts came with 1.1)");
+    // A cylinder grasp's third parameter is its tilt: a side grasp's since
+    // format 1.1, an end grasp's since 1.2; earlier files have none.
+    if (g->kind == GraspKind::kCylinderSide || g->kind == GraspKind::kCylinderEnd) {
+      const bool side = g->kind == GraspKind::kCylinderSide;
+      const std::string what = side ? "cylinder side grasp" : "cylinder end grasp";
+      if (!(std::abs(g->parameters.z()) < M_PI / 2))
+        return BadValue("grasp", i, "a " + what + "'s tilt must be in (-90, 90) degrees");
+      const uint16_t since = side ? 1 : 2;
+      if (minor < since && g->parameters.z() != 0)
+        return BadValue("grasp", i,
+                        "a tilted " + what + " in a format 1." + std::to_string(minor) + " file (tilts came with 1." +
+                            std::to_string(since) + ")");
+    }
     if (!IsRigid(g->X_OG) || !IsRigid(g->X_OPre))
       return BadValue("grasp", i, "X_OG and X_OPre must be rigid transforms");
     // Each kind samples one primitive type (a plane pair: two distinct planes).

@@ -75,6 +75,8 @@ std::string Grasp::Key() const {
       break;
     case GraspKind::kCylinderEnd:
       key += "/end=" + Fixed(parameters.x(), 0, true) + "/roll=" + Fixed(parameters.y() * kRadToDeg, 1, false);
+      // Format 1.2's tilted end grasps; an untilted key is as in 1.1.
+      if (parameters.z() != 0) key += "/tilt=" + Fixed(parameters.z() * kRadToDeg, 1, true);
       break;
     case GraspKind::kSphere:
       key += "/az=" + Fixed(parameters.x() * kRadToDeg, 1, false) +

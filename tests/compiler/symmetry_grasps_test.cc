@@ -98,11 +98,10 @@ TEST(GraspSamplingTest, CylinderSidesAreEvenlySpacedAroundAndAlongTheAxis) {
   const std::vector<Grasp> grasps = SampleGrasps({Cylinder(0.02, 0.05)}, g, o);
   // Along: the pads stay on the 10 cm cylinder, |t| <= 5 cm less half a
   // finger's width, every centimetre. Around: 24 angles, each untilted and at
-  // every tilt. Ends: 12 rolls at either end.
+  // every tilt. Ends: 12 rolls at either end, each untilted and at every tilt.
   const double reach = 0.05 - g.finger_size.x() / 2;
   const int along = 2 * int(std::floor(reach / o.cylinder_step + 1e-9)) + 1;
-  std::map<double, int> sides_by_tilt;
-  int ends = 0;
+  std::map<double, int> sides_by_tilt, ends_by_tilt;
   for (const Grasp& gr : grasps) {
     EXPECT_DOUBLE_EQ(gr.width, 0.04);
     // The pre-grasp is the grasp moved back along the approach (+z of G) by the standoff.
@@ -124,14 +123,24 @@ TEST(GraspSamplingTest, CylinderSidesAreEvenlySpacedAroundAndAlongTheAxis) {
       const Eigen::Vector3d on_axis(0, 0, gr.parameters.x());
       EXPECT_NEAR((gr.X_OG.translation() - on_axis - depth * approach).norm(), 0.0, 1e-12);
     } else if (gr.kind == GraspKind::kCylinderEnd) {
-      ++ends;
-      EXPECT_NEAR(std::abs(approach.z()), 1.0, 1e-12) << "an end approach is along the axis";
+      // An untilted end approach is along the axis, onto the end named by
+      // the first parameter; a tilted one leans off it by its tilt, about
+      // the closing axis, which stays across the axis. The TCP stays on the
+      // axis, a pad's length inside the end.
+      const double tilt = gr.parameters.z();
+      ++ends_by_tilt[tilt];
+      EXPECT_NEAR(-gr.parameters.x() * approach.z(), std::cos(tilt), 1e-12);
+      EXPECT_NEAR(closing.z(), 0.0, 1e-12) << "the jaws close across the axis";
+      const Eigen::Vector3d tip(0, 0, gr.parameters.x() * (0.05 - g.pad_length));
+      EXPECT_NEAR((gr.X_OG.translation() - tip).norm(), 0.0, 1e-12);
     }
   }
   ASSERT_EQ(sides_by_tilt.size(), 1 + o.side_tilts.size());
   for (const double tilt : o.side_tilts) EXPECT_EQ(sides_by_tilt[tilt], along * 24) << tilt;
   EXPECT_EQ(sides_by_tilt[0.0], along * 24);
-  EXPECT_EQ(ends, 2 * 12);
+  ASSERT_EQ(ends_by_tilt.size(), 1 + o.end_tilts.size());
+  for (const double tilt : o.end_tilts) EXPECT_EQ(ends_by_tilt[tilt], 2 * 12) << tilt;
+  EXPECT_EQ(ends_by_tilt[0.0], 2 * 12);
 }
 
 TEST(GraspSamplingTest, CentralSideGraspsScoreHigherThanOuterOnes) {
@@ -173,6 +182,38 @@ TEST(GraspSamplingTest, GraspsNearerTheCentreOfMassRankFirst) {
   std::vector<Grasp> unranked = before;
   RankByWeightTorque(com_O, 0.06, 0.0, &unranked);
   for (size_t i = 0; i < unranked.size(); ++i) EXPECT_EQ(unranked[i].score, before[i].score);
+}
+
+// The farthest any part of the open gripper reaches along +x of O.
+double ReachAlongX(const Grasp& grasp, const Gripper& gripper) {
+  double reach = -1e9;
+  for (const GripperBox& b : gripper.CollisionBoxes(grasp.width + gripper.clearance))
+    for (int corner = 0; corner < 8; ++corner) {
+      const Eigen::Vector3d sign(corner & 1 ? 1 : -1, corner & 2 ? 1 : -1, corner & 4 ? 1 : -1);
+      reach = std::max(reach, (grasp.X_OG * (b.center_G + b.half_extents.cwiseProduct(sign))).x());
+    }
+  return reach;
+}
+
+// Issue 14: a pipe standing 1 cm from a wall, its end up. The palm is wider
+// than the pipe, so every axial end grasp onto the top reaches into the
+// wall; a tilted one swings the palm away and stays clear.
+TEST(GraspSamplingTest, ATiltedEndGraspClearsAWallThatEveryAxialOneMeets) {
+  const Gripper g = TestGripper();
+  const double wall_x = 0.02 + 0.01;
+  int axial = 0, tilted_clear = 0;
+  for (const Grasp& gr : SampleGrasps({Cylinder(0.02, 0.05)}, g, GraspSamplingOptions())) {
+    if (gr.kind != GraspKind::kCylinderEnd || gr.parameters.x() != 1) continue;
+    if (!gr.Tilted()) {
+      ++axial;
+      EXPECT_GT(ReachAlongX(gr, g), wall_x) << gr.Key();
+    } else if (ReachAlongX(gr, g) < wall_x) {
+      ++tilted_clear;
+      EXPECT_LT(gr.score, 0.5) << "a tilted end grasp ranks below the axial ones";
+    }
+  }
+  EXPECT_EQ(axial, 12);
+  EXPECT_GT(tilted_clear, 0);
 }
 
 TEST(GraspSamplingTest, ACylinderShorterThanAPadHasNoSideGrasps) {

@@ -2,8 +2,9 @@
 //   make_conformance_corpus tests/conformance
 // Run it only when the bytes the writer produces change on purpose (a change
 // of the layout also bumps the format version, FORMAT.md). It leaves
-// minimal_1_0.graspdb alone: the minimal case as the format 1.0 writer wrote
-// it, kept to show that this reader still reads 1.0 files.
+// minimal_1_0.graspdb and minimal_1_1.graspdb alone: the minimal case as the
+// format 1.0 and 1.1 writers wrote it, kept to show that this reader still
+// reads those files.
 #include <fstream>
 #include <iostream>
 

@@ -47,6 +47,16 @@ TEST(ConformanceTest, AFormat10FileIsStillRead) {
   EXPECT_EQ(then.substr(then.find('\n')), now.substr(now.find('\n')));
 }
 
+// minimal_1_1.graspdb is the minimal case as the format 1.1 writer wrote it
+// (before tilted end grasps): read, to the same values.
+TEST(ConformanceTest, AFormat11FileIsStillRead) {
+  Artifact a;
+  const LoadResult r = ReadArtifactFile(kCorpus + "minimal_1_1.graspdb", &a);
+  ASSERT_TRUE(r) << r.message;
+  const std::string then = DumpText(a), now = DumpText(testing::MakeMinimalArtifact());
+  EXPECT_EQ(then.substr(then.find('\n')), now.substr(now.find('\n')));
+}
+
 // Each damaged case names its expected status in damaged.txt: "FILE STATUS".
 TEST(ConformanceTest, DamagedCasesGiveTheirStatus) {
   std::istringstream list(testing::ReadFile(kCorpus + "damaged.txt"));

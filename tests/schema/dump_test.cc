@@ -13,7 +13,7 @@ using testing::MakeMinimalArtifact;
 
 TEST(DumpTextTest, OneFactPerLineInCanonicalOrder) {
   const std::string text = DumpText(MakeMinimalArtifact());
-  EXPECT_EQ(text.rfind("graspdb 1.1\n", 0), 0u);
+  EXPECT_EQ(text.rfind("graspdb 1.2\n", 0), 0u);
   EXPECT_NE(text.find("\nmeta name test_object\n"), std::string::npos);
   EXPECT_NE(text.find("\nprimitive p1 cylinder radius=0.020000 "), std::string::npos);
   EXPECT_NE(text.find("\nedge p0-p1 plane-cylinder "), std::string::npos);

@@ -54,7 +54,7 @@ TEST(FormatTest, DecodedValuesEqualTheOriginal) {
   EXPECT_EQ(b.Meta("name"), "test_object");
   EXPECT_EQ(b.gripper.name, "test_gripper");
   EXPECT_EQ(view.major_version, 1);
-  EXPECT_EQ(view.minor_version, 1);
+  EXPECT_EQ(view.minor_version, 2);
 }
 
 TEST(FormatTest, LayoutIsLittleEndianAlignedAndPadded) {
@@ -170,7 +170,7 @@ TEST(FormatTest, FutureMajorVersionIsUnsupported) {
   Reseal(&bytes);
   const LoadResult r = Parse(bytes);
   EXPECT_EQ(r.status, LoadStatus::kUnsupportedVersion);
-  EXPECT_NE(r.message.find("format 2.1"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("format 2.2"), std::string::npos) << r.message;
 }
 
 // A later minor version may append a section this reader does not know.
@@ -204,16 +204,16 @@ std::vector<unsigned char> WithExtraSection(std::vector<unsigned char> bytes, ui
 }
 
 TEST(FormatTest, LaterMinorVersionWithAppendedSectionLoads) {
-  const std::vector<unsigned char> bytes = WithExtraSection(Serialize(MakeMinimalArtifact()), 2);
+  const std::vector<unsigned char> bytes = WithExtraSection(Serialize(MakeMinimalArtifact()), 3);
   ArtifactView view;
   const LoadResult r = ParseArtifact(bytes.data(), bytes.size(), {}, &view);
   ASSERT_TRUE(r) << r.message;
-  EXPECT_EQ(view.minor_version, 2);
+  EXPECT_EQ(view.minor_version, 3);
   EXPECT_EQ(view.grasps.size(), 2u);
 }
 
 TEST(FormatTest, UnknownSectionInThisMinorVersionIsRefused) {
-  for (const uint16_t minor : {0, 1}) {
+  for (const uint16_t minor : {0, 1, 2}) {
     const LoadResult r = Parse(WithExtraSection(Serialize(MakeMinimalArtifact()), minor));
     EXPECT_EQ(r.status, LoadStatus::kBadDirectory);
     EXPECT_NE(r.message.find("XTRA"), std::string::npos) << r.message;
@@ -438,6 +438,31 @@ TEST(FormatTest, ATiltedSideGraspIsRefusedInAFormat10FileAndKeyedByItsTilt) {
   EXPECT_NE(r.message.find("tilted cylinder side grasp in a format 1.0 file"), std::string::npos) << r.message;
   a.grasps[0].parameters.z() = M_PI / 2;
   EXPECT_NE(WriteError(a).find("tilt must be in (-90, 90) degrees"), std::string::npos);
+}
+
+// Format 1.2 added tilted cylinder end grasps (their third parameter): a 1.1
+// file has none, a tilt is below 90 degrees either way, and the key names it.
+TEST(FormatTest, ATiltedEndGraspIsRefusedInAFormat11FileAndKeyedByItsTilt) {
+  Artifact a = MakeMinimalArtifact();
+  Grasp& end = a.grasps[0];
+  end.kind = GraspKind::kCylinderEnd;
+  end.parameters = Eigen::Vector3d(1, 0, 0);
+  const std::string axial = end.Key();
+  EXPECT_EQ(axial, "cylinder_end/p1/end=+1/roll=0.0");
+  EXPECT_FALSE(end.Tilted());
+  end.parameters.z() = -M_PI / 4;
+  EXPECT_TRUE(end.Tilted());
+  EXPECT_EQ(end.Key(), axial + "/tilt=-45.0");
+  std::vector<unsigned char> bytes = Serialize(a);
+  ASSERT_TRUE(Parse(bytes)) << "a 1.2 reader reads its own tilts";
+  testing::Put<uint16_t>(&bytes, testing::kOffMinor, 1);
+  Reseal(&bytes);
+  const LoadResult r = Parse(bytes);
+  EXPECT_EQ(r.status, LoadStatus::kBadValue);
+  EXPECT_NE(r.message.find("tilted cylinder end grasp in a format 1.1 file (tilts came with 1.2)"), std::string::npos)
+      << r.message;
+  end.parameters.z() = -M_PI / 2;
+  EXPECT_NE(WriteError(a).find("end grasp's tilt must be in (-90, 90) degrees"), std::string::npos);
 }
 
 TEST(FormatTest, PreGraspMustBeTheStandoffBehindTheGrasp) {

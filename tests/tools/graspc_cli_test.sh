@@ -24,7 +24,7 @@ dump_stable)
   cmp -s a.graspdb b.graspdb || fail "two compiles differ"
   run 0 "$graspc" dump a.graspdb; mv out.txt dump1.txt
   run 0 "$graspc" dump a.graspdb; cmp -s out.txt dump1.txt || fail "dump is not stable"
-  head -1 dump1.txt | grep -q "^graspdb 1.1$" || fail "first line: $(head -1 dump1.txt)"
+  head -1 dump1.txt | grep -q "^graspdb 1.2$" || fail "first line: $(head -1 dump1.txt)"
   grep -q "^primitive p0 plane " dump1.txt || fail "no primitive line"
   grep -q "^grasp plane_pair/" dump1.txt || fail "no grasp line"
   ;;
@@ -35,7 +35,7 @@ dump_json)
   python3 - out.txt <<'PY' || fail "JSON contract"
 import json, sys
 j = json.load(open(sys.argv[1]))
-assert j["format"] == "graspdb.artifact_dump/1.0" and j["artifact_version"] == "1.1"
+assert j["format"] == "graspdb.artifact_dump/1.0" and j["artifact_version"] == "1.2"
 assert j["meta"]["name"] == "box"
 assert all(p["type"] in ("plane", "cylinder", "sphere") for p in j["primitives"])
 assert len(j["grasps"]) > 0
@@ -47,7 +47,7 @@ PY
 verify_ok)
   compile_box
   run 0 "$graspc" verify box.graspdb
-  grep -q "valid graspdb 1.1 artifact 'box'" out.txt || fail "$(cat out.txt)"
+  grep -q "valid graspdb 1.2 artifact 'box'" out.txt || fail "$(cat out.txt)"
   ;;
 verify_corrupt)
   compile_box

@@ -17,7 +17,7 @@ namespace graspdb::compiler {
 // Bumped by hand whenever the compiler's output for equal inputs changes on
 // purpose; it is part of every artifact's meta and input hash, so
 // `databases/` goes stale exactly when it should.
-inline constexpr int kAlgorithmVersion = 4;  // 4: scores lowered by the weight's lever
+inline constexpr int kAlgorithmVersion = 5;  // 4: scores lowered by the weight's lever; 5: tilted end grasps
 
 // Where a mesh comes from decides its tolerance (docs/COMPILER.md).
 enum class MeshKind {

@@ -20,6 +20,11 @@ struct GraspSamplingOptions {
   // leans along the cylinder's axis (issue 14: palms that met a wall or the
   // unseen space under a neighbour). Empty: the paper's side grasps only.
   std::vector<double> side_tilts = {-M_PI / 3, -M_PI / 6, M_PI / 6, M_PI / 3};
+  // Extra cylinder-end grasps, each end grasp tilted about its closing axis
+  // by these angles (rad, in (-90, 90) degrees, 0 excluded): the palm swings
+  // off the axis (issue 14: a tee standing by a wall, its branch up, whose
+  // end grasps all met the wall with the palm). Empty: axial end grasps only.
+  std::vector<double> end_tilts = {-M_PI / 4, -M_PI / 6, M_PI / 6, M_PI / 4};
   size_t sphere_directions = 48;     // approach directions per sphere
   size_t sphere_rolls = 4;           // closing directions per sphere approach
   double plane_step = 0.01;          // grid spacing on plane pairs (m)

@@ -89,7 +89,7 @@ std::size_t DiscreteSymmetricPoses(const std::vector<Symmetry>& symmetries);
 
 enum class GraspKind : uint32_t {
   kCylinderSide = 1,  // approach perpendicular to the axis (or tilted along it, 1.1), close across it
-  kCylinderEnd = 2,   // approach along the axis onto an end, close across it
+  kCylinderEnd = 2,   // approach along the axis onto an end (or tilted from it, 1.2), close across it
   kSphere = 3,        // approach towards the centre
   kPlanePair = 4,     // close across two opposing parallel planes
 };
@@ -114,9 +114,12 @@ struct Grasp {
 
   // Stable, human-readable key, e.g. "cylinder_side/p0/t=+0.0200/phi=090.0".
   std::string Key() const;
-  // A cylinder side grasp whose approach leans along the axis (format 1.1:
-  // parameters.z() is the tilt about the closing axis, rad).
-  bool Tilted() const { return kind == GraspKind::kCylinderSide && parameters.z() != 0; }
+  // A cylinder grasp whose approach is tilted about its closing axis
+  // (parameters.z(), rad): a side grasp leaning along the axis (format 1.1)
+  // or an end grasp leaning away from it (format 1.2).
+  bool Tilted() const {
+    return (kind == GraspKind::kCylinderSide || kind == GraspKind::kCylinderEnd) && parameters.z() != 0;
+  }
 };
 
 // An axis-aligned box of the gripper's collision geometry in the G frame.
