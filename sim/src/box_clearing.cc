@@ -482,7 +482,7 @@ ClearReport ClearBoxes(const ClearRequest& request) {
         if (!bool(done)) {
           if (request.log)
             request.log("run " + std::to_string(run) + ": grasp of " + picked.model + "#" + std::to_string(target) +
-                        " failed: " + done.message);
+                        " (" + pick.grasp.key + ") failed: " + done.message);
           ++r.failures[FailureCause(done)];
           attempt_done("grasp failed: " + done.message);
           continue;
