@@ -24,7 +24,9 @@ struct GraspSamplingOptions {
   // by these angles (rad, in (-90, 90) degrees, 0 excluded): the palm swings
   // off the axis (issue 14: a tee standing by a wall, its branch up, whose
   // end grasps all met the wall with the palm). Empty: axial end grasps only.
-  std::vector<double> end_tilts = {-M_PI / 4, -M_PI / 6, M_PI / 6, M_PI / 4};
+  // Not 45 degrees: there the pads touch the pipe over 16 mm, and in physics
+  // the object turned out of them (docs/BENCHMARKS.md, fifth session).
+  std::vector<double> end_tilts = {-M_PI / 6, M_PI / 6};
   size_t sphere_directions = 48;     // approach directions per sphere
   size_t sphere_rolls = 4;           // closing directions per sphere approach
   double plane_step = 0.01;          // grid spacing on plane pairs (m)
