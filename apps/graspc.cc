@@ -323,7 +323,8 @@ int main(int argc, char** argv) {
   CLI::App app{"graspc: compile object models into grasp databases (.graspdb), and inspect them", "graspc"};
   apps::SetUpApp(&app,
                  std::string("graspc ") + GRASPDB_VERSION + " (algorithm " +
-                     std::to_string(graspdb::compiler::kAlgorithmVersion) + ", artifact format 1.0)",
+                     std::to_string(graspdb::compiler::kAlgorithmVersion) + ", artifact format " +
+                     graspdb::schema::ArtifactFormatVersion() + ")",
                  "0 success (diff: the artifacts are the same), 1 diff: they differ, 2 an error (one line on "
                  "stderr; a failed run leaves no partial output).");
   CompileArgs compile;

@@ -38,10 +38,16 @@ std::string ExactList(const std::vector<double>& values) {
   return list;
 }
 
-// Tilts of extra grasps: nonzero and short of a right angle either way.
+// Tilts of extra grasps: at least 0.05 degrees and short of a right angle
+// either way, and distinct at the keys' 0.1 degree (a key names one grasp).
 bool TiltsValid(const std::vector<double>& tilts) {
-  return std::all_of(tilts.begin(), tilts.end(),
-                     [](double t) { return std::abs(t) > 1e-6 && std::abs(t) < M_PI / 2 - 1e-6; });
+  std::vector<long> keyed;
+  for (const double t : tilts) {
+    if (!(std::abs(t) >= 0.05 * M_PI / 180 && std::abs(t) < M_PI / 2 - 1e-6)) return false;
+    keyed.push_back(std::lround(t * 1800 / M_PI));
+  }
+  std::sort(keyed.begin(), keyed.end());
+  return std::adjacent_find(keyed.begin(), keyed.end()) == keyed.end();
 }
 
 std::string Fixed(double v, int decimals) {
@@ -98,8 +104,8 @@ bool CompileOptions::IsValid(std::string* error) const {
     return fail("min_primitive_fraction must be in (0, 0.5)");
   if (!(grasps.cylinder_step > 0 && grasps.plane_step > 0 && grasps.angle_step > 0))
     return fail("grasp steps must be > 0");
-  if (!TiltsValid(grasps.side_tilts)) return fail("side grasp tilts must be in (-90, 90) degrees and not 0");
-  if (!TiltsValid(grasps.end_tilts)) return fail("end grasp tilts must be in (-90, 90) degrees and not 0");
+  if (!TiltsValid(grasps.side_tilts)) return fail("side grasp tilts must be distinct, in (-90, 90) degrees and at least 0.05 from 0");
+  if (!TiltsValid(grasps.end_tilts)) return fail("end grasp tilts must be distinct, in (-90, 90) degrees and at least 0.05 from 0");
   if (!(grasps.pre_grasp_standoff >= 0 && grasps.pre_grasp_standoff <= 1.0))
     return fail("pre-grasp standoff must be in [0, 1] m");
   if (grasps.sphere_directions < 1 || grasps.sphere_directions > 10000 || grasps.sphere_rolls < 1 ||

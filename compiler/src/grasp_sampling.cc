@@ -9,12 +9,12 @@ namespace graspdb::compiler {
 namespace {
 
 // Scores: cylinder sides (0.6-1.0) first, then plane pairs (0.45-0.55) and
-// cylinder ends (0.5), then spheres (0.4) -- the paper prefers cylinders to
+// cylinder ends (0.43-0.5), then spheres (0.4) -- the paper prefers cylinders to
 // spheres; on a cylinder, the central part first.
 constexpr double kCylinderSideBase = 0.6, kCylinderSideCentral = 0.4;
 // A tilted side or end grasp ranks below the untilted one at the same place:
 // its pads touch the cylinder along a shorter, slanted line.
-constexpr double kCylinderSideTiltPenalty = 0.2;  // per 90 degrees of tilt
+constexpr double kCylinderTiltPenalty = 0.2;  // per 90 degrees of tilt
 constexpr double kCylinderEnd = 0.5;
 constexpr double kPlanePairBase = 0.45, kPlanePairCentral = 0.1;
 constexpr double kSphere = 0.4;
@@ -100,7 +100,7 @@ void SampleCylinder(const Primitive& p, uint32_t index, const Gripper& gripper, 
         const double t = it * o.cylinder_step;
         const double score = kCylinderSideBase +
                              kCylinderSideCentral * (1.0 - std::abs(t) / std::max(p.half_length, 1e-9)) -
-                             kCylinderSideTiltPenalty * std::abs(tilt) / (M_PI / 2);
+                             kCylinderTiltPenalty * std::abs(tilt) / (M_PI / 2);
         for (size_t k = 0; k < n_phi; ++k) {
           const double phi = double(k) * 2 * M_PI / double(n_phi);
           const Eigen::Vector3d radial = std::cos(phi) * r0 + std::sin(phi) * r1;
@@ -131,7 +131,7 @@ void SampleCylinder(const Primitive& p, uint32_t index, const Gripper& gripper, 
         const Eigen::Vector3d y = std::cos(roll) * r0 + std::sin(roll) * r1;
         // Rotating the axial approach about the closing axis y by `tilt`.
         const Eigen::Vector3d z = std::cos(tilt) * axial + std::sin(tilt) * y.cross(axial);
-        const double score = kCylinderEnd - kCylinderSideTiltPenalty * std::abs(tilt) / (M_PI / 2);
+        const double score = kCylinderEnd - kCylinderTiltPenalty * std::abs(tilt) / (M_PI / 2);
         out->push_back(Make(GraspKind::kCylinderEnd, index, GraspFrame(z, y, tcp), width, score,
                             Eigen::Vector3d(end, roll, tilt), o.pre_grasp_standoff));
       }

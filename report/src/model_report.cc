@@ -151,7 +151,7 @@ Document ModelReport(const schema::ArtifactView& artifact, const std::string& so
   Table& kinds = doc.tables.emplace_back();
   kinds.title = "Grasp library";
   kinds.columns = {"kind", "grasps", "best score", "median score"};
-  // The tilted side grasps (format 1.1) are a family of their own here.
+  // Tilted side grasps (format 1.1) and tilted end grasps (1.2) are families of their own here.
   for (GraspKind kind : {GraspKind::kCylinderSide, GraspKind::kCylinderEnd, GraspKind::kSphere, GraspKind::kPlanePair})
     for (const bool tilted : {false, true}) {
       std::vector<double> scores;

@@ -358,6 +358,8 @@ LoadResult DecodeGrasps(const SectionRef& s, uint16_t minor, const std::vector<P
     if (!Finite(g->parameters)) return BadValue("grasp", i, "parameters are not finite");
     // A cylinder grasp's third parameter is its tilt: a side grasp's since
     // format 1.1, an end grasp's since 1.2; earlier files have none.
+    if (g->kind == GraspKind::kCylinderEnd && std::abs(g->parameters.x()) != 1)
+      return BadValue("grasp", i, "a cylinder end grasp's end must be +1 or -1");
     if (g->kind == GraspKind::kCylinderSide || g->kind == GraspKind::kCylinderEnd) {
       const bool side = g->kind == GraspKind::kCylinderSide;
       const std::string what = side ? "cylinder side grasp" : "cylinder end grasp";
@@ -366,8 +368,8 @@ LoadResult DecodeGrasps(const SectionRef& s, uint16_t minor, const std::vector<P
       const uint16_t since = side ? 1 : 2;
       if (minor < since && g->parameters.z() != 0)
         return BadValue("grasp", i,
-                        "a tilted " + what + " in a format 1." + std::to_string(minor) + " file (tilts came with 1." +
-                            std::to_string(since) + ")");
+                        "a tilted " + what + " in a format 1." + std::to_string(minor) + " file (" +
+                            (side ? "side" : "end") + " grasp tilts came with 1." + std::to_string(since) + ")");
     }
     if (!IsRigid(g->X_OG) || !IsRigid(g->X_OPre))
       return BadValue("grasp", i, "X_OG and X_OPre must be rigid transforms");
@@ -591,6 +593,8 @@ LoadResult LoadedArtifact::Open(const std::string& path, const ReadOptions& opti
   *artifact = std::move(loaded);
   return r;
 }
+
+std::string ArtifactFormatVersion() { return std::to_string(kMajorVersion) + "." + std::to_string(kMinorVersion); }
 
 LoadResult ReadArtifactFile(const std::string& path, Artifact* artifact, const ReadOptions& options) {
   std::shared_ptr<const LoadedArtifact> loaded;

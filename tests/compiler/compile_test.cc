@@ -257,6 +257,21 @@ TEST(CompileTest, InvalidOptionsAreRefused) {
   EXPECT_NE(error.find("samples"), std::string::npos);
 }
 
+// A grasp's key names its tilt to 0.1 degree, so two tilts that round alike
+// would give two grasps one key; a tilt of almost 0 repeats the untilted one.
+TEST(CompileTest, EndTiltsMustBeDistinctAndAwayFromZero) {
+  std::string error;
+  CompileOptions o;
+  ASSERT_TRUE(o.IsValid(&error)) << error;
+  o.grasps.end_tilts = {M_PI / 6, M_PI / 6 + 1e-4};
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("end grasp tilts must be distinct"), std::string::npos) << error;
+  o.grasps.end_tilts = {1e-4};
+  EXPECT_FALSE(o.IsValid(&error));
+  o.grasps.end_tilts = {-M_PI / 6, M_PI / 6};
+  EXPECT_TRUE(o.IsValid(&error)) << error;
+}
+
 #ifdef GRASPDB_HAVE_SHARED_DATA
 TEST(CompileTest, RealScannedCanBodyIsOneCylinder) {
   // YCB 002 master chef can (../shared/data, metres): body radius about 51 mm.

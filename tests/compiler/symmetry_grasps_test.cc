@@ -129,7 +129,10 @@ TEST(GraspSamplingTest, CylinderSidesAreEvenlySpacedAroundAndAlongTheAxis) {
       // axis, a pad's length inside the end.
       const double tilt = gr.parameters.z();
       ++ends_by_tilt[tilt];
-      EXPECT_NEAR(-gr.parameters.x() * approach.z(), std::cos(tilt), 1e-12);
+      const Eigen::Vector3d axial = -gr.parameters.x() * Eigen::Vector3d::UnitZ();
+      EXPECT_NEAR(approach.dot(axial), std::cos(tilt), 1e-12);
+      // A positive tilt turns the approach towards +x of the untilted frame (y x axial).
+      EXPECT_NEAR(approach.dot(closing.cross(axial)), std::sin(tilt), 1e-12);
       EXPECT_NEAR(closing.z(), 0.0, 1e-12) << "the jaws close across the axis";
       const Eigen::Vector3d tip(0, 0, gr.parameters.x() * (0.05 - g.pad_length));
       EXPECT_NEAR((gr.X_OG.translation() - tip).norm(), 0.0, 1e-12);
@@ -202,18 +205,21 @@ TEST(GraspSamplingTest, ATiltedEndGraspClearsAWallThatEveryAxialOneMeets) {
   const Gripper g = TestGripper();
   const double wall_x = 0.02 + 0.01;
   int axial = 0, tilted_clear = 0;
+  double nearest = 1;  // the least reach towards the wall of any tilted grasp
   for (const Grasp& gr : SampleGrasps({Cylinder(0.02, 0.05)}, g, GraspSamplingOptions())) {
     if (gr.kind != GraspKind::kCylinderEnd || gr.parameters.x() != 1) continue;
     if (!gr.Tilted()) {
       ++axial;
       EXPECT_GT(ReachAlongX(gr, g), wall_x) << gr.Key();
-    } else if (ReachAlongX(gr, g) < wall_x) {
+    } else if (nearest = std::min(nearest, ReachAlongX(gr, g)); ReachAlongX(gr, g) < wall_x) {
       ++tilted_clear;
       EXPECT_LT(gr.score, 0.5) << "a tilted end grasp ranks below the axial ones";
     }
   }
   EXPECT_EQ(axial, 12);
   EXPECT_GT(tilted_clear, 0);
+  // At 30 degrees the fingertips' outer corners reach furthest: 11 mm x cos 30.
+  EXPECT_NEAR(nearest, 0.011 * std::cos(M_PI / 6), 1e-4);
 }
 
 TEST(GraspSamplingTest, ACylinderShorterThanAPadHasNoSideGrasps) {

@@ -53,6 +53,10 @@ TEST(ConformanceTest, AFormat11FileIsStillRead) {
   Artifact a;
   const LoadResult r = ReadArtifactFile(kCorpus + "minimal_1_1.graspdb", &a);
   ASSERT_TRUE(r) << r.message;
+  ArtifactView view;
+  const std::string old_bytes = testing::ReadFile(kCorpus + "minimal_1_1.graspdb");
+  ASSERT_TRUE(ParseArtifact(reinterpret_cast<const unsigned char*>(old_bytes.data()), old_bytes.size(), {}, &view));
+  EXPECT_EQ(view.minor_version, 1);
   const std::string then = DumpText(a), now = DumpText(testing::MakeMinimalArtifact());
   EXPECT_EQ(then.substr(then.find('\n')), now.substr(now.find('\n')));
 }

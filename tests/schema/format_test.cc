@@ -459,10 +459,15 @@ TEST(FormatTest, ATiltedEndGraspIsRefusedInAFormat11FileAndKeyedByItsTilt) {
   Reseal(&bytes);
   const LoadResult r = Parse(bytes);
   EXPECT_EQ(r.status, LoadStatus::kBadValue);
-  EXPECT_NE(r.message.find("tilted cylinder end grasp in a format 1.1 file (tilts came with 1.2)"), std::string::npos)
+  EXPECT_NE(r.message.find("tilted cylinder end grasp in a format 1.1 file (end grasp tilts came with 1.2)"), std::string::npos)
       << r.message;
+  testing::Put<uint16_t>(&bytes, testing::kOffMinor, 0);
+  Reseal(&bytes);
+  EXPECT_NE(Parse(bytes).message.find("in a format 1.0 file (end grasp tilts came with 1.2)"), std::string::npos);
   end.parameters.z() = -M_PI / 2;
   EXPECT_NE(WriteError(a).find("end grasp's tilt must be in (-90, 90) degrees"), std::string::npos);
+  end.parameters = Eigen::Vector3d(0.3, 0, 0);
+  EXPECT_NE(WriteError(a).find("end must be +1 or -1"), std::string::npos);
 }
 
 TEST(FormatTest, PreGraspMustBeTheStandoffBehindTheGrasp) {

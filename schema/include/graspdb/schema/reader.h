@@ -81,4 +81,8 @@ class LoadedArtifact {
 // Reads a whole artifact into owning values (tools and tests).
 LoadResult ReadArtifactFile(const std::string& path, Artifact* artifact, const ReadOptions& options = {});
 
+// The artifact format this library writes, "MAJOR.MINOR" (schema/FORMAT.md);
+// it reads every earlier minor of the same major.
+std::string ArtifactFormatVersion();
+
 }  // namespace graspdb::schema
