@@ -104,8 +104,9 @@ bool CompileOptions::IsValid(std::string* error) const {
     return fail("min_primitive_fraction must be in (0, 0.5)");
   if (!(grasps.cylinder_step > 0 && grasps.plane_step > 0 && grasps.angle_step > 0))
     return fail("grasp steps must be > 0");
-  if (!TiltsValid(grasps.side_tilts)) return fail("side grasp tilts must be distinct, in (-90, 90) degrees and at least 0.05 from 0");
-  if (!TiltsValid(grasps.end_tilts)) return fail("end grasp tilts must be distinct, in (-90, 90) degrees and at least 0.05 from 0");
+  const std::string tilt_rule = " grasp tilts must be distinct, in (-90, 90) degrees and at least 0.05 from 0";
+  if (!TiltsValid(grasps.side_tilts)) return fail("side" + tilt_rule);
+  if (!TiltsValid(grasps.end_tilts)) return fail("end" + tilt_rule);
   if (!(grasps.pre_grasp_standoff >= 0 && grasps.pre_grasp_standoff <= 1.0))
     return fail("pre-grasp standoff must be in [0, 1] m");
   if (grasps.sphere_directions < 1 || grasps.sphere_directions > 10000 || grasps.sphere_rolls < 1 ||

@@ -362,14 +362,14 @@ LoadResult DecodeGrasps(const SectionRef& s, uint16_t minor, const std::vector<P
       return BadValue("grasp", i, "a cylinder end grasp's end must be +1 or -1");
     if (g->kind == GraspKind::kCylinderSide || g->kind == GraspKind::kCylinderEnd) {
       const bool side = g->kind == GraspKind::kCylinderSide;
-      const std::string what = side ? "cylinder side grasp" : "cylinder end grasp";
+      const std::string family = side ? "side" : "end";
       if (!(std::abs(g->parameters.z()) < M_PI / 2))
-        return BadValue("grasp", i, "a " + what + "'s tilt must be in (-90, 90) degrees");
+        return BadValue("grasp", i, "a cylinder " + family + " grasp's tilt must be in (-90, 90) degrees");
       const uint16_t since = side ? 1 : 2;
       if (minor < since && g->parameters.z() != 0)
         return BadValue("grasp", i,
-                        "a tilted " + what + " in a format 1." + std::to_string(minor) + " file (" +
-                            (side ? "side" : "end") + " grasp tilts came with 1." + std::to_string(since) + ")");
+                        "a tilted cylinder " + family + " grasp in a format 1." + std::to_string(minor) + " file (" +
+                            family + " grasp tilts came with 1." + std::to_string(since) + ")");
     }
     if (!IsRigid(g->X_OG) || !IsRigid(g->X_OPre))
       return BadValue("grasp", i, "X_OG and X_OPre must be rigid transforms");

@@ -208,10 +208,14 @@ TEST(GraspSamplingTest, ATiltedEndGraspClearsAWallThatEveryAxialOneMeets) {
   double nearest = 1;  // the least reach towards the wall of any tilted grasp
   for (const Grasp& gr : SampleGrasps({Cylinder(0.02, 0.05)}, g, GraspSamplingOptions())) {
     if (gr.kind != GraspKind::kCylinderEnd || gr.parameters.x() != 1) continue;
+    const double reach = ReachAlongX(gr, g);
     if (!gr.Tilted()) {
       ++axial;
-      EXPECT_GT(ReachAlongX(gr, g), wall_x) << gr.Key();
-    } else if (nearest = std::min(nearest, ReachAlongX(gr, g)); ReachAlongX(gr, g) < wall_x) {
+      EXPECT_GT(reach, wall_x) << gr.Key();
+      continue;
+    }
+    nearest = std::min(nearest, reach);
+    if (reach < wall_x) {
       ++tilted_clear;
       EXPECT_LT(gr.score, 0.5) << "a tilted end grasp ranks below the axial ones";
     }

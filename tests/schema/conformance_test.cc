@@ -32,34 +32,25 @@ TEST(ConformanceTest, MinimalCaseDumpMatchesTheCorpus) {
   EXPECT_EQ(DumpText(a), testing::ReadFile(kCorpus + "minimal.txt"));
 }
 
-// minimal_1_0.graspdb is the minimal case as the format 1.0 writer wrote it
-// (before tilted side grasps): this reader still reads it, to the same values.
-TEST(ConformanceTest, AFormat10FileIsStillRead) {
-  ArtifactView view;
+// An older writer's minimal case: this reader reads it, as a file of its
+// minor version, to today's facts (the dump apart from its version line).
+void ExpectReadAsToday(const std::string& file, uint16_t minor) {
   Artifact a;
-  const LoadResult r = ReadArtifactFile(kCorpus + "minimal_1_0.graspdb", &a);
-  ASSERT_TRUE(r) << r.message;
-  const std::string old_bytes = testing::ReadFile(kCorpus + "minimal_1_0.graspdb");
+  const LoadResult r = ReadArtifactFile(kCorpus + file, &a);
+  ASSERT_TRUE(r) << file << ": " << r.message;
+  ArtifactView view;
+  const std::string old_bytes = testing::ReadFile(kCorpus + file);
   ASSERT_TRUE(ParseArtifact(reinterpret_cast<const unsigned char*>(old_bytes.data()), old_bytes.size(), {}, &view));
-  EXPECT_EQ(view.minor_version, 0);
-  // The same facts as today's minimal case, apart from the version line.
+  EXPECT_EQ(view.minor_version, minor) << file;
   const std::string now = DumpText(testing::MakeMinimalArtifact()), then = DumpText(a);
-  EXPECT_EQ(then.substr(then.find('\n')), now.substr(now.find('\n')));
+  EXPECT_EQ(then.substr(then.find('\n')), now.substr(now.find('\n'))) << file;
 }
 
-// minimal_1_1.graspdb is the minimal case as the format 1.1 writer wrote it
-// (before tilted end grasps): read, to the same values.
-TEST(ConformanceTest, AFormat11FileIsStillRead) {
-  Artifact a;
-  const LoadResult r = ReadArtifactFile(kCorpus + "minimal_1_1.graspdb", &a);
-  ASSERT_TRUE(r) << r.message;
-  ArtifactView view;
-  const std::string old_bytes = testing::ReadFile(kCorpus + "minimal_1_1.graspdb");
-  ASSERT_TRUE(ParseArtifact(reinterpret_cast<const unsigned char*>(old_bytes.data()), old_bytes.size(), {}, &view));
-  EXPECT_EQ(view.minor_version, 1);
-  const std::string then = DumpText(a), now = DumpText(testing::MakeMinimalArtifact());
-  EXPECT_EQ(then.substr(then.find('\n')), now.substr(now.find('\n')));
-}
+// minimal_1_0.graspdb: as the format 1.0 writer wrote it (before tilted side grasps).
+TEST(ConformanceTest, AFormat10FileIsStillRead) { ExpectReadAsToday("minimal_1_0.graspdb", 0); }
+
+// minimal_1_1.graspdb: as the format 1.1 writer wrote it (before tilted end grasps).
+TEST(ConformanceTest, AFormat11FileIsStillRead) { ExpectReadAsToday("minimal_1_1.graspdb", 1); }
 
 // Each damaged case names its expected status in damaged.txt: "FILE STATUS".
 TEST(ConformanceTest, DamagedCasesGiveTheirStatus) {

@@ -422,6 +422,14 @@ TEST(FormatTest, GraspKindMustMatchItsPrimitive) {
   EXPECT_NE(WriteError(a).find("cylinder_side grasp on a plane"), std::string::npos);
 }
 
+// The same bytes, tagged as a file of another minor version (checksums
+// recomputed), parsed: what an older file holding them would give.
+LoadResult ParseAsMinor(std::vector<unsigned char> bytes, uint16_t minor) {
+  testing::Put<uint16_t>(&bytes, testing::kOffMinor, minor);
+  Reseal(&bytes);
+  return Parse(bytes);
+}
+
 // Format 1.1 added tilted cylinder side grasps (the third parameter): a 1.0
 // file has none, a tilt is below 90 degrees either way, and the key names it.
 TEST(FormatTest, ATiltedSideGraspIsRefusedInAFormat10FileAndKeyedByItsTilt) {
@@ -429,11 +437,9 @@ TEST(FormatTest, ATiltedSideGraspIsRefusedInAFormat10FileAndKeyedByItsTilt) {
   const std::string untilted = a.grasps[0].Key();
   a.grasps[0].parameters.z() = M_PI / 6;
   EXPECT_EQ(a.grasps[0].Key(), untilted + "/tilt=+30.0");
-  std::vector<unsigned char> bytes = Serialize(a);
+  const std::vector<unsigned char> bytes = Serialize(a);
   ASSERT_TRUE(Parse(bytes)) << "a 1.1 reader reads its own tilts";
-  testing::Put<uint16_t>(&bytes, testing::kOffMinor, 0);
-  Reseal(&bytes);
-  const LoadResult r = Parse(bytes);
+  const LoadResult r = ParseAsMinor(bytes, 0);
   EXPECT_EQ(r.status, LoadStatus::kBadValue);
   EXPECT_NE(r.message.find("tilted cylinder side grasp in a format 1.0 file"), std::string::npos) << r.message;
   a.grasps[0].parameters.z() = M_PI / 2;
@@ -453,17 +459,14 @@ TEST(FormatTest, ATiltedEndGraspIsRefusedInAFormat11FileAndKeyedByItsTilt) {
   end.parameters.z() = -M_PI / 4;
   EXPECT_TRUE(end.Tilted());
   EXPECT_EQ(end.Key(), axial + "/tilt=-45.0");
-  std::vector<unsigned char> bytes = Serialize(a);
+  const std::vector<unsigned char> bytes = Serialize(a);
   ASSERT_TRUE(Parse(bytes)) << "a 1.2 reader reads its own tilts";
-  testing::Put<uint16_t>(&bytes, testing::kOffMinor, 1);
-  Reseal(&bytes);
-  const LoadResult r = Parse(bytes);
+  const LoadResult r = ParseAsMinor(bytes, 1);
   EXPECT_EQ(r.status, LoadStatus::kBadValue);
   EXPECT_NE(r.message.find("tilted cylinder end grasp in a format 1.1 file (end grasp tilts came with 1.2)"), std::string::npos)
       << r.message;
-  testing::Put<uint16_t>(&bytes, testing::kOffMinor, 0);
-  Reseal(&bytes);
-  EXPECT_NE(Parse(bytes).message.find("in a format 1.0 file (end grasp tilts came with 1.2)"), std::string::npos);
+  EXPECT_NE(ParseAsMinor(bytes, 0).message.find("in a format 1.0 file (end grasp tilts came with 1.2)"),
+            std::string::npos);
   end.parameters.z() = -M_PI / 2;
   EXPECT_NE(WriteError(a).find("end grasp's tilt must be in (-90, 90) degrees"), std::string::npos);
   end.parameters = Eigen::Vector3d(0.3, 0, 0);
