@@ -3,8 +3,9 @@
 # Each test runs once, where it shows most:
 #  1. the main build, warnings as errors: the integration tests (databases,
 #     layering, packaging, fuzzing), the concurrency test, the determinism
-#     tests that plan with OMPL to the end (30-50 s each under ASan) and the
-#     two costly pick tests (label costly: a clearing run, exact sweeps);
+#     tests (picks planned with OMPL to the end, each tool's output files:
+#     7-50 s each under ASan) and the costly pick tests (label costly: a
+#     clearing run, exact sweeps, the reports in a browser);
 #  2. the libraries, tools and tests again under AddressSanitizer +
 #     UndefinedBehaviorSanitizer: the unit tests (label core), the pick tests
 #     (grasping) and the command-line tests (tools, browser included);

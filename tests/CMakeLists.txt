@@ -1,8 +1,9 @@
 # graspdb's test suite. Labels: `core` (unit tests of the libraries),
 # `grasping` (the pick end to end), `tools` (command-line behaviour): these
 # three run under ASan/UBSan in CI; `integration` (databases freshness, the
-# installed package, layering, fuzzing), `concurrency` (also under TSan) and
-# `determinism` (OMPL to the end, too slow under ASan) in the main build.
+# installed package, layering, fuzzing), `concurrency` (also under TSan),
+# `determinism` (OMPL to the end, the tools' output files: results, too slow
+# under ASan) and `costly` run in the main build.
 find_package(GTest REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 include(GoogleTest)

@@ -2,11 +2,14 @@
 // determinism, and models it must refuse or give no grasps.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <iterator>
 #include <map>
 
 #include "graspdb/compiler/compile.h"
 #include "graspdb/compiler/error.h"
 #include "graspdb/compiler/gripper_file.h"
+#include "graspdb/schema/reader.h"
 #include "graspdb/schema/writer.h"
 #include "test_meshes.h"
 #include "tools/shipped_truth.h"
@@ -20,32 +23,28 @@ const std::string kGripper = "models/grippers/parallel_jaw.json";
 
 using models::ShippedModel;
 
-struct Compiled {
-  Artifact artifact;
-  CompileReport report;
-};
-
-const ShippedModel& Model(const std::string& name) {
-  for (const ShippedModel& m : models::ShippedModels())
-    if (m.name == name) return m;
-  throw std::runtime_error("no shipped model " + name);
-}
-
-Compiled CompileShipped(const ShippedModel& m) {
+Artifact CompileShipped(const ShippedModel& m) {
   CompileOptions o;
   o.name = m.name;
   o.mesh.scale = m.scale;
-  Compiled c;
-  c.artifact = CompileModel(SourcePath("models/objects/" + m.file), SourcePath(kGripper), o, &c.report);
-  return c;
+  CompileReport report;
+  return CompileModel(SourcePath("models/objects/" + m.file), SourcePath(kGripper), o, &report);
 }
 
-// Each shipped model compiled once per test process.
-const Compiled& Shipped(const std::string& name) {
-  static std::map<std::string, Compiled> cache;
+std::string ShippedPath(const std::string& name) { return SourcePath("databases/" + name + ".graspdb"); }
+
+// A shipped model's artifact as committed in databases/, which is what users
+// load. CompilesDeterministically shows that compiling the model in this
+// build gives exactly these bytes, so the other tests read them instead of
+// compiling the model in every test process (4-13 s each under ASan).
+const Artifact& Shipped(const std::string& name) {
+  static std::map<std::string, Artifact> cache;
   auto it = cache.find(name);
   if (it != cache.end()) return it->second;
-  return cache[name] = CompileShipped(Model(name));
+  std::shared_ptr<const schema::LoadedArtifact> loaded;
+  const schema::LoadResult r = schema::LoadedArtifact::Open(ShippedPath(name), {}, &loaded);
+  if (!r) throw std::runtime_error(r.AsString());
+  return cache[name] = loaded->view().ToArtifact();
 }
 
 double AxisErrorDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
@@ -79,7 +78,7 @@ class ShippedModelTest : public ::testing::TestWithParam<ShippedModel> {};
 
 TEST_P(ShippedModelTest, FindsEveryPrimitiveAndNoSpuriousOne) {
   const ShippedModel& e = GetParam();
-  const Artifact& a = Shipped(e.name).artifact;
+  const Artifact& a = Shipped(e.name);
   EXPECT_EQ(Count(a, PrimitiveType::kPlane), e.planes);
   EXPECT_EQ(Count(a, PrimitiveType::kCylinder), e.cylinders);
   EXPECT_EQ(Count(a, PrimitiveType::kSphere), e.spheres);
@@ -87,7 +86,7 @@ TEST_P(ShippedModelTest, FindsEveryPrimitiveAndNoSpuriousOne) {
 
 TEST_P(ShippedModelTest, ParametersMatchTheTrueDimensions) {
   const ShippedModel& e = GetParam();
-  const Artifact& a = Shipped(e.name).artifact;
+  const Artifact& a = Shipped(e.name);
   for (const auto& [point, axis, radius] : e.cylinders_at) {
     const Primitive* p = Nearest(a, PrimitiveType::kCylinder, point);
     ASSERT_NE(p, nullptr);
@@ -112,7 +111,7 @@ TEST_P(ShippedModelTest, ParametersMatchTheTrueDimensions) {
 
 TEST_P(ShippedModelTest, SymmetriesAreFoundAndMapTheSurfaceOntoItself) {
   const ShippedModel& e = GetParam();
-  const Artifact& a = Shipped(e.name).artifact;
+  const Artifact& a = Shipped(e.name);
   size_t continuous = 0, discrete = 0;
   const DistanceGridView sdf = a.distance_grid.View();
   for (const Symmetry& s : a.symmetries) {
@@ -130,7 +129,7 @@ TEST_P(ShippedModelTest, SymmetriesAreFoundAndMapTheSurfaceOntoItself) {
 
 TEST_P(ShippedModelTest, GraspsFitTheGripperAndApproachFreely) {
   const ShippedModel& e = GetParam();
-  const Artifact& a = Shipped(e.name).artifact;
+  const Artifact& a = Shipped(e.name);
   ASSERT_FALSE(a.grasps.empty()) << e.name;
   const DistanceGridView sdf = a.distance_grid.View();
   // Trilinear interpolation of the grid is exact at nodes and a fraction of
@@ -139,7 +138,8 @@ TEST_P(ShippedModelTest, GraspsFitTheGripperAndApproachFreely) {
   for (const Grasp& g : a.grasps) {
     EXPECT_LE(g.width + a.gripper.clearance, a.gripper.max_opening + 1e-12);
     const Eigen::Isometry3d expected_pre = g.X_OG * Eigen::Translation3d(0, 0, -a.gripper.pre_grasp_standoff);
-    EXPECT_TRUE(g.X_OPre.isApprox(expected_pre, 1e-12));
+    // The format stores X_OPre within 1e-6 of X_OG moved back (schema/FORMAT.md).
+    EXPECT_TRUE(g.X_OPre.isApprox(expected_pre, 1e-6));
     // Every gripper box, sampled on its surface at five poses from pre-grasp
     // to grasp, stays out of the object (checked against the artifact's
     // distance grid, independently of the FCL pruning).
@@ -164,20 +164,20 @@ TEST_P(ShippedModelTest, GraspsFitTheGripperAndApproachFreely) {
 
 TEST_P(ShippedModelTest, CompilesDeterministically) {
   const ShippedModel& e = GetParam();
-  const Compiled& first = Shipped(e.name);
-  const Compiled again = CompileShipped(e);
-  std::vector<unsigned char> a, b;
+  std::vector<unsigned char> compiled;
   std::string error;
-  ASSERT_TRUE(schema::SerializeArtifact(first.artifact, &a, &error)) << error;
-  ASSERT_TRUE(schema::SerializeArtifact(again.artifact, &b, &error)) << error;
-  EXPECT_EQ(a, b) << e.name << " is not deterministic";
+  ASSERT_TRUE(schema::SerializeArtifact(CompileShipped(e), &compiled, &error)) << error;
+  std::ifstream in(ShippedPath(e.name), std::ios::binary);
+  const std::vector<unsigned char> shipped{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  EXPECT_EQ(compiled, shipped) << e.name << " compiled in this build differs from databases/" << e.name
+                               << ".graspdb (not deterministic, or not refreshed: target refresh_databases)";
 }
 
 INSTANTIATE_TEST_SUITE_P(Models, ShippedModelTest, ::testing::ValuesIn(models::ShippedModels()),
                          [](const auto& info) { return info.param.name; });
 
 TEST(CompileTest, CylindersScoreAboveSpheresAndTheCentreAboveTheEnds) {
-  const Artifact& a = Shipped("dumbbell").artifact;
+  const Artifact& a = Shipped("dumbbell");
   double best_sphere = 0, centre = 0, end = 1;
   for (const Grasp& g : a.grasps) {
     if (g.kind == GraspKind::kSphere) best_sphere = std::max(best_sphere, g.score);
@@ -201,14 +201,14 @@ TEST(CompileTest, ChangingTheSeedChangesSamplesButNotTheModel) {
   EXPECT_EQ(a.primitives.size(), 6u);
   EXPECT_EQ(a.symmetries.size(), 3u);
   EXPECT_EQ(a.Meta("param.seed"), "99");
-  const Artifact& seed1 = Shipped("box").artifact;
+  const Artifact& seed1 = Shipped("box");
   ASSERT_FALSE(a.surface.empty());
   EXPECT_NE(a.surface[0].position, seed1.surface[0].position) << "the seed did not reach the sampler";
-  EXPECT_NE(a.Meta("inputs.sha256"), Shipped("box").artifact.Meta("inputs.sha256"));
+  EXPECT_NE(a.Meta("inputs.sha256"), Shipped("box").Meta("inputs.sha256"));
 }
 
 TEST(CompileTest, MetaRecordsInputsNotTimes) {
-  const Artifact& a = Shipped("pipe_tee").artifact;
+  const Artifact& a = Shipped("pipe_tee");
   EXPECT_EQ(a.Meta("name"), "pipe_tee");
   EXPECT_EQ(a.Meta("algorithm_version"), std::to_string(kAlgorithmVersion));
   EXPECT_EQ(a.Meta("input.model.sha256"), Sha256OfFile(SourcePath("models/objects/pipe_tee.obj")));

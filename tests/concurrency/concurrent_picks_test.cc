@@ -37,9 +37,10 @@ TEST(ConcurrentPicksTest, EightThreadsOfTwentyPicksGiveTheSingleThreadedResults)
   ASSERT_TRUE(recognition::Database::Load(std::string(GRASPDB_SOURCE_DIR) + "/databases/pipe_tee.graspdb", &db));
   grasping::RobotModel robot;
   ASSERT_TRUE(bench::LoadShippedArm(GRASPDB_SOURCE_DIR, &robot));
-  // Each thread's first 2 picks recognise the objects too (recognition is
-  // 90 % of a pick's time, 25 times slower under TSan).
-  const bench::ConcurrentPicksResult r = bench::RunConcurrentPicks(db, robot, scans, 8, 20, 2);
+  // Each thread's first pick recognises the objects too, 8 recognitions at
+  // once, two on each scan (recognition is 90 % of a pick's time, 25 times
+  // slower under TSan).
+  const bench::ConcurrentPicksResult r = bench::RunConcurrentPicks(db, robot, scans, 8, 20, 1);
   EXPECT_EQ(r.picks, 160);
   EXPECT_EQ(r.failures, 0) << "every scene has a pick: a failure would hide most of the work";
   EXPECT_EQ(r.mismatches, 0) << r.first_mismatch;

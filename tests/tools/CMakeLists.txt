@@ -51,3 +51,9 @@ set_tests_properties(report.clear_in_browser report.pick_in_browser report.model
 # (scripts/test.sh).
 set_tests_properties(report.clear_in_browser report.pick_in_browser report.progress_on_terminal_only
                      PROPERTIES LABELS "tools;costly")
+# The determinism of each tool's output files and the catalogue build (every
+# shipped model compiled; the compiler runs under ASan in compile_ok and in
+# compiler_test's CompilesDeterministically): results, not memory, and 7-24 s
+# each under ASan, so in stage 1 with the other determinism tests.
+set_tests_properties(graspc_cli.build_catalog grasprt_cli.deterministic grasprt_cli.pick_deterministic
+                     graspsim_cli.deterministic report.deterministic PROPERTIES LABELS "tools;determinism")
