@@ -219,7 +219,7 @@ if(NOT GRASPDB_SCHEMA_ONLY)
       LABELS concurrency
       INCLUDES ${PROJECT_SOURCE_DIR}/bench)
     graspdb_discovered_test_properties(concurrency_test
-      TESTS ConcurrentPicksTest.EightThreadsOfTwentyPicksGiveTheSingleThreadedResults
+      TESTS ConcurrentPicksTest.EightThreadsOfTenPicksGiveTheSingleThreadedResults
       PROPERTIES FIXTURES_REQUIRED concurrency_scenes ENVIRONMENT GRASPDB_SCENES_DIR=${scenes} COST 20)
   endif()
 

@@ -30,7 +30,7 @@ std::vector<recognition::ScanCloud> LoadScenes() {
   return scans;
 }
 
-TEST(ConcurrentPicksTest, EightThreadsOfTwentyPicksGiveTheSingleThreadedResults) {
+TEST(ConcurrentPicksTest, EightThreadsOfTenPicksGiveTheSingleThreadedResults) {
   const std::vector<recognition::ScanCloud> scans = LoadScenes();
   ASSERT_EQ(scans.size(), 4u);
   recognition::Database db;
@@ -39,9 +39,9 @@ TEST(ConcurrentPicksTest, EightThreadsOfTwentyPicksGiveTheSingleThreadedResults)
   ASSERT_TRUE(bench::LoadShippedArm(GRASPDB_SOURCE_DIR, &robot));
   // Each thread's first pick recognises the objects too, 8 recognitions at
   // once, two on each scan (recognition is 90 % of a pick's time, 25 times
-  // slower under TSan).
-  const bench::ConcurrentPicksResult r = bench::RunConcurrentPicks(db, robot, scans, 8, 20, 1);
-  EXPECT_EQ(r.picks, 160);
+  // slower under TSan); 10 picks per thread (77 s under TSan with 20).
+  const bench::ConcurrentPicksResult r = bench::RunConcurrentPicks(db, robot, scans, 8, 10, 1);
+  EXPECT_EQ(r.picks, 80);
   EXPECT_EQ(r.failures, 0) << "every scene has a pick: a failure would hide most of the work";
   EXPECT_EQ(r.mismatches, 0) << r.first_mismatch;
 }
