@@ -44,3 +44,6 @@ graspdb_add_benchmark(pick_physics_bench SOURCES pick_physics_bench.cc LIBRARIES
 graspdb_add_benchmark(concurrency_bench SOURCES concurrency_bench.cc LIBRARIES graspdb::sim graspdb::runtime)
 # Deadlines from 10 ms to 2 s on 50 simulated piles: how late each pick returns.
 graspdb_add_benchmark(deadline_bench SOURCES deadline_bench.cc LIBRARIES graspdb::sim graspdb::runtime)
+# The camera's pose corrected from the box on simulated piles: the error
+# left after the check for injected errors, outcomes, time per scan.
+graspdb_add_benchmark(camera_correction_bench SOURCES camera_correction_bench.cc LIBRARIES graspdb::sim)

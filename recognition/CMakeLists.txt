@@ -1,10 +1,12 @@
 # graspdb::recognition — an in-memory scan in, recognised objects out:
 # preprocessing (PCL), primitives with the models' radii, the scene graph,
-# matching, poses, verification against the depth image, ICP (PCL), ranking.
+# matching, poses, verification against the depth image, ICP (PCL), ranking;
+# and the camera's pose checked against the transport box in each scan.
 # Takes clouds in memory: files are graspdb::io's.
 find_package(PCL 1.10 REQUIRED COMPONENTS common kdtree search features filters registration)
 
 graspdb_add_library(graspdb_recognition EXPORT_NAME recognition SOURCES
+  src/camera_correction.cc
   src/database.cc
   src/icp_refinement.cc
   src/model_matching.cc

@@ -124,9 +124,10 @@ if(NOT GRASPDB_SCHEMA_ONLY)
 
   if(GRASPDB_BUILD_SIM)
     # Recognition end to end: simulated scans (graspdb::sim) of the shipped
-    # artifacts, scored with the benchmark's own symmetric ADD.
+    # artifacts, scored with the benchmark's own symmetric ADD; the camera's
+    # pose corrected from the box.
     graspdb_add_test(recognition_scene_test
-      SOURCES recognition/recognition_test.cc
+      SOURCES recognition/recognition_test.cc recognition/camera_correction_test.cc
       LIBRARIES graspdb::recognition graspdb::sim
       LABELS core
       INCLUDES ${PROJECT_SOURCE_DIR}/bench)

@@ -1,0 +1,119 @@
+// The camera's pose corrected from the box in simulated scans of piles:
+// a calibration off by 5 mm / 0.5 degrees is found, one off by more than the
+// bound is refused, a scan that cannot fix every direction keeps its pose.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "graspdb/recognition/camera_correction.h"
+#include "recognition_eval.h"  // bench/: scenes
+
+namespace graspdb::recognition {
+namespace {
+
+class CameraCorrectionTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    library_ = new sim::ModelLibrary(std::string(GRASPDB_SOURCE_DIR) + "/models/objects/catalog.json");
+  }
+  static void TearDownTestSuite() { delete library_; }
+  static sim::ModelLibrary* library_;
+};
+sim::ModelLibrary* CameraCorrectionTest::library_ = nullptr;
+
+// X_WC moved by exactly `metres` and `radians` in directions drawn from rng.
+Eigen::Isometry3d Perturbed(const Eigen::Isometry3d& X_WC, double metres, double radians, std::mt19937_64* rng) {
+  std::normal_distribution<double> n;
+  const Eigen::Vector3d t = Eigen::Vector3d(n(*rng), n(*rng), n(*rng)).normalized() * metres;
+  const Eigen::Vector3d axis = Eigen::Vector3d(n(*rng), n(*rng), n(*rng)).normalized();
+  Eigen::Isometry3d X = X_WC;
+  X.linear() = Eigen::AngleAxisd(radians, axis).toRotationMatrix() * X_WC.linear();
+  X.translation() += t;
+  return X;
+}
+
+double AngleBetween(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+  return Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle();
+}
+
+// The error injected in the clearing experiments, in four directions on
+// two piles: every corrected pose is within 1 mm and 0.05 degrees of the
+// camera's true pose, ten times closer than the given one (0.2-0.3 mm and
+// 0.006-0.03 degrees when this was written).
+TEST_F(CameraCorrectionTest, ACameraOffByFiveMillimetresAndHalfADegreeIsCorrected) {
+  std::mt19937_64 rng(7);
+  for (uint64_t seed : {3, 21}) {
+    const bench::EvalScene e = bench::MakeScene(seed, library_, 0.2);
+    const Eigen::Isometry3d X_WC_true = e.cloud.X_WC;
+    for (int k = 0; k < 4; ++k) {
+      ScanCloud cloud = e.cloud;
+      cloud.X_WC = Perturbed(X_WC_true, 0.005, 0.5 * M_PI / 180, &rng);
+      const CameraCorrectionResult r = CorrectCameraPose(cloud, primitives::TransportBox());
+      ASSERT_EQ(r.status, CameraCorrectionStatus::kCorrected) << "seed " << seed << ": " << r.message;
+      EXPECT_LT((r.X_WC.translation() - X_WC_true.translation()).norm(), 0.001) << "seed " << seed << ": " << r.message;
+      EXPECT_LT(AngleBetween(r.X_WC, X_WC_true), 0.05 * M_PI / 180) << "seed " << seed << ": " << r.message;
+      EXPECT_LT(r.rms_after, r.rms_before) << r.message;
+      EXPECT_GT(r.box_points, 2000) << r.message;
+    }
+  }
+}
+
+// Calibrated right: the fit finds less than the tolerance and keeps X_WC as
+// given, bit for bit (an error-free cell plans as it did before).
+TEST_F(CameraCorrectionTest, ACalibratedCameraIsKeptAsGiven) {
+  const bench::EvalScene e = bench::MakeScene(5, library_, 0.2);
+  const CameraCorrectionResult r = CorrectCameraPose(e.cloud, primitives::TransportBox());
+  ASSERT_EQ(r.status, CameraCorrectionStatus::kWithinTolerance) << r.message;
+  EXPECT_TRUE(r.X_WC.matrix() == e.cloud.X_WC.matrix());
+  EXPECT_TRUE(r);
+}
+
+// 25 mm off, beyond the 15 mm bound: refused, with the size in the message.
+TEST_F(CameraCorrectionTest, ACameraBeyondTheBoundIsRefused) {
+  const bench::EvalScene e = bench::MakeScene(3, library_, 0.2);
+  ScanCloud cloud = e.cloud;
+  cloud.X_WC.translation() += Eigen::Vector3d(0.025, 0, 0);
+  const CameraCorrectionResult r = CorrectCameraPose(cloud, primitives::TransportBox());
+  EXPECT_EQ(r.status, CameraCorrectionStatus::kBeyondBound) << r.message;
+  EXPECT_FALSE(r);
+  EXPECT_NE(r.message.find("recalibrate"), std::string::npos) << r.message;
+  EXPECT_NEAR(r.translation, 0.025, 0.002) << r.message;
+}
+
+// Only the middle of the floor in view: height and tilt are fixed, the
+// position across the floor and the yaw are not, so nothing is corrected.
+TEST_F(CameraCorrectionTest, AScanOfTheFloorAloneLeavesThePoseAsGiven) {
+  const bench::EvalScene e = bench::MakeScene(3, library_, 0.2);
+  ScanCloud cloud = e.cloud;
+  for (Eigen::Vector3f& p : cloud.points_C) {
+    const Eigen::Vector3d p_W = e.cloud.X_WC * p.cast<double>();
+    if (std::abs(p_W.x()) > 0.2 || std::abs(p_W.y()) > 0.12) p.setConstant(NAN);
+  }
+  std::mt19937_64 rng(3);
+  cloud.X_WC = Perturbed(cloud.X_WC, 0.005, 0.5 * M_PI / 180, &rng);
+  const CameraCorrectionResult r = CorrectCameraPose(cloud, primitives::TransportBox());
+  EXPECT_EQ(r.status, CameraCorrectionStatus::kUnobservable) << r.message;
+  EXPECT_TRUE(r.X_WC.matrix() == cloud.X_WC.matrix());
+}
+
+TEST_F(CameraCorrectionTest, ScansWithoutTheBoxOrAPoseAndBadOptionsAreSaidSo) {
+  ScanCloud empty;
+  empty.width = 4;
+  empty.height = 1;
+  empty.points_C.assign(4, Eigen::Vector3f::Constant(NAN));
+  empty.has_viewpoint = true;
+  EXPECT_EQ(CorrectCameraPose(empty, primitives::TransportBox()).status, CameraCorrectionStatus::kTooFewBoxPoints);
+  empty.has_viewpoint = false;
+  EXPECT_EQ(CorrectCameraPose(empty, primitives::TransportBox()).status, CameraCorrectionStatus::kBadRequest);
+  CameraCorrectionOptions bad;
+  bad.final_gate = 0;
+  std::string error;
+  EXPECT_FALSE(bad.IsValid(&error));
+  empty.has_viewpoint = true;
+  const CameraCorrectionResult r = CorrectCameraPose(empty, primitives::TransportBox(), bad);
+  EXPECT_EQ(r.status, CameraCorrectionStatus::kBadRequest);
+  EXPECT_NE(r.message.find("final_gate"), std::string::npos) << r.message;
+}
+
+}  // namespace
+}  // namespace graspdb::recognition
