@@ -15,6 +15,7 @@
 #include "graspdb/io/json_output.h"
 #include "graspdb/io/pcd_file.h"
 #include "graspdb/io/world_file.h"
+#include "graspdb/recognition/camera_correction.h"
 #include "graspdb/recognition/database.h"
 #include "graspdb/recognition/recognition.h"
 #include "graspdb/schema/file_io.h"
@@ -35,6 +36,7 @@ namespace recognition = graspdb::recognition;
 struct Args {
   std::vector<std::string> dbs;
   std::string scan, out, background, radius_range, crop = "auto", robot, world, planner = "lbkpiece", report;
+  std::string camera_check = "on";
   std::string joint_limits, collision;  // beside the robot's URDF unless given
   double deadline_ms = 0;
   double max_scan_age = 0, scan_stamp = -1;
@@ -91,6 +93,10 @@ void AddCommands(CLI::App* app, Args* a) {
   pick->add_option("--max-scan-age", a->max_scan_age,
                    "refuse a scan older than this (s; needs --scan-stamp; 0: no check)")
       ->check(apps::NumberIn(0, 3600, "s"));
+  pick->add_option("--camera-check", a->camera_check,
+                   "fit the scan's VIEWPOINT to the world file's box and correct it, refusing a scan more than 15 mm / "
+                   "1.5 deg off (on), or use it as given (off)")
+      ->check(apps::OneOf({"on", "off"}));
 #ifdef GRASPDB_HAVE_REPORT
   pick->add_option("--report", a->report, "also write the pick's HTML report (with the JSON, or neither)");
 #endif
@@ -210,6 +216,20 @@ grasping::PickWorld LoadWorld(const Args& a, const grasping::RobotModel& robot) 
   return world;
 }
 
+// The scan's camera pose checked against the box (recognition/camera_correction.h):
+// corrected, kept, or refused (exit 2) when it is further off than a
+// correction may be.
+// A timeout keeps X_WC: recognition then returns its own timeout at once.
+void CheckCamera(const graspdb::primitives::TransportBox& box, Clock::time_point deadline,
+                 recognition::ScanCloud* scan) {
+  const recognition::CameraCorrectionResult c = recognition::CorrectCameraPose(*scan, box, {}, deadline);
+  if (!c) throw Failure(std::string("camera check: ") + c.message);
+  if (c.status != recognition::CameraCorrectionStatus::kWithinTolerance)
+    std::cerr << "grasprt: camera " << recognition::CameraCorrectionStatusToString(c.status) << ": " << c.message
+              << "\n";
+  scan->X_WC = c.X_WC;
+}
+
 int Pick(const Args& a) {
   const auto start = Clock::now();
   grasping::PlanningOptions planning;
@@ -230,6 +250,7 @@ int Pick(const Args& a) {
     scan.captured_at = std::chrono::system_clock::time_point(std::chrono::duration_cast<std::chrono::system_clock::duration>(
         std::chrono::duration<double>(a.scan_stamp)));
   const auto deadline = Deadline(a, start);
+  if (a.camera_check == "on") CheckCamera(world.box, deadline, &scan);
   grasping::PickRequest req;
   const recognition::RecognitionResult rec = RecognizeScan(a, dbs, scan, deadline, &req.databases);
   req.scan = &scan;

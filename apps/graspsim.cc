@@ -121,7 +121,7 @@ int Scene(const SceneArgs& a) {
 struct ClearArgs {
   std::string objects, out, catalog, robot, world, planner = "lbkpiece", keep_failures, execute = "physics";
   std::string joint_limits, collision;  // beside the robot's URDF unless given
-  std::string neighbours = "exact";
+  std::string neighbours = "exact", camera_check = "on";
   std::string object_error, camera_error, report, log;
   std::vector<std::string> dbs;
   int runs = 10;
@@ -174,6 +174,10 @@ void AddClear(CLI::App* app, ClearArgs* a) {
       ->check(apps::NumberIn(0, 500, "N", /*lo_open=*/true));
   c->add_option("--object-error", a->object_error, "MM,DEG: tell the runtime object poses off by exactly this");
   c->add_option("--camera-error", a->camera_error, "MM,DEG: tell the runtime a camera pose off by exactly this");
+  c->add_option("--camera-check", a->camera_check,
+                "check the camera's pose against the box in every scan and correct it, refusing a scan beyond the "
+                "bound (on), or use it as given (off: before the camera check)")
+      ->check(CLI::IsMember({"on", "off"}));
 #ifdef GRASPDB_HAVE_REPORT
   c->add_option("--report", a->report, "also write the HTML report: the run table and a view of every attempt");
 #endif
@@ -211,6 +215,7 @@ int Clear(const ClearArgs& a) {
   request.objects = graspdb::sim::ParseObjectList(a.objects);
   graspdb::EnumFromName(grasping::kPlannerKindNames, a.planner, &request.pick.planning.planner);
   request.pick.exact_neighbours = a.neighbours == "exact";
+  request.correct_camera = a.camera_check == "on";
   request.place_search_radius = a.place_radius;
   request.places = a.places;
   grasping::RobotModel robot;

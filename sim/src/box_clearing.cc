@@ -22,8 +22,10 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ClearPick, model, detections, present, select
                                    disturbed)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ClearRun, run, objects, cleared, picks, trials_per_object, selection_s, planning_s,
                                    colliding_plans, wrong_objects, failed_trials_at_end, executed, grasp_successes,
-                                   disturbances, lost, pushes, pushes_freed, pushes_force_limited, push_stroke_peak_force,
-                                   push_peak_force, stop_reason, end, left_recognised, left_unrecognised, left, blockers, failures)
+                                   disturbances, lost, pushes, pushes_freed, pushes_force_limited,
+                                   push_stroke_peak_force, push_peak_force, camera_scans, camera_corrected,
+                                   camera_error, camera_error_rad, stop_reason, end, left_recognised, left_unrecognised,
+                                   left, blockers, failures)
 
 std::string FailureCause(const ExecutionResult& done) {
   switch (done.status) {
@@ -281,6 +283,29 @@ PushAttempt TryPush(const ClearRequest& request, const grasping::PickRequest& pr
   return a;
 }
 
+// The camera's pose checked against the box (ClearRequest::correct_camera):
+// cloud.X_WC corrected, or false (the run stops) when it is beyond the bound.
+bool CheckCamera(const ClearRequest& request, const Scan& scan, int run, recognition::ScanCloud* cloud, ClearRun* r) {
+  const recognition::CameraCorrectionResult c =
+      recognition::CorrectCameraPose(*cloud, request.world.box, request.camera_correction);
+  ++r->camera_scans;
+  if (c.status == recognition::CameraCorrectionStatus::kCorrected) ++r->camera_corrected;
+  // Logged unless the box is where the cell says (the table counts every scan).
+  if (request.log && c.status != recognition::CameraCorrectionStatus::kWithinTolerance)
+    request.log("run " + std::to_string(run) + ": camera " + recognition::CameraCorrectionStatusToString(c.status) +
+                ": " + c.message);
+  if (!c) {
+    r->stop_reason = std::string("camera ") + recognition::CameraCorrectionStatusToString(c.status) + ": " + c.message;
+    return false;
+  }
+  cloud->X_WC = c.X_WC;
+  const Eigen::Isometry3d& X_WC_true = scan.camera.X_WC;
+  r->camera_error = std::max(r->camera_error, (c.X_WC.translation() - X_WC_true.translation()).norm());
+  r->camera_error_rad =
+      std::max(r->camera_error_rad, Eigen::AngleAxisd(c.X_WC.linear().transpose() * X_WC_true.linear()).angle());
+  return true;
+}
+
 }  // namespace
 
 ClearReport ClearBoxes(const ClearRequest& request) {
@@ -365,6 +390,7 @@ ClearReport ClearBoxes(const ClearRequest& request) {
       recognition::ScanCloud cloud = ToScanCloud(scan);
       // A camera calibrated wrongly: the runtime is told this X_WC.
       if (request.camera_pose_error.any()) cloud.X_WC = Perturb(cloud.X_WC, request.camera_pose_error, error_rng);
+      if (request.correct_camera && !CheckCamera(request, scan, run, &cloud, &r)) break;
       recognition::RecognitionRequest rr;
       rr.databases = databases;
       rr.scan = &cloud;
@@ -549,6 +575,8 @@ struct Summary {
   int disturbances = 0, lost = 0, second_arm_picks = 0;
   int pushes = 0, pushes_freed = 0, pushes_force_limited = 0;
   double push_stroke_peak_force = 0, push_peak_force = 0;  // N
+  int camera_scans = 0, camera_corrected = 0;
+  double camera_error = 0, camera_error_rad = 0;  // the largest over all runs
   std::map<std::string, int> ends;      // runs by how they ended (ClearRun::end)
   std::map<std::string, int> failures;  // failed executions by cause (ClearRun::failures)
 };
@@ -575,6 +603,10 @@ Summary Summarise(const ClearReport& report) {
     s.pushes_force_limited += r.pushes_force_limited;
     s.push_stroke_peak_force = std::max(s.push_stroke_peak_force, r.push_stroke_peak_force);
     s.push_peak_force = std::max(s.push_peak_force, r.push_peak_force);
+    s.camera_scans += r.camera_scans;
+    s.camera_corrected += r.camera_corrected;
+    s.camera_error = std::max(s.camera_error, r.camera_error);
+    s.camera_error_rad = std::max(s.camera_error_rad, r.camera_error_rad);
     for (const ClearPick& p : r.picks) {
       s.second_arm_picks += p.arm == 1;
       selection.push_back(p.selection_s);
@@ -596,7 +628,8 @@ Summary Summarise(const ClearReport& report) {
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Summary, runs, cleared, objects, picked, trials, trials_per_object,
                                    detected_per_scan, selection_s_median, planning_s_median, colliding_plans,
                                    wrong_objects, executed, grasp_successes, grasp_success_rate, disturbances, lost,
-                                   second_arm_picks, pushes, pushes_freed, pushes_force_limited, push_stroke_peak_force, push_peak_force,
+                                   second_arm_picks, pushes, pushes_freed, pushes_force_limited, push_stroke_peak_force,
+                                   push_peak_force, camera_scans, camera_corrected, camera_error, camera_error_rad,
                                    ends, failures)
 
 std::string Joined(const std::vector<std::string>& parts, const char* separator) {
@@ -663,6 +696,10 @@ ClearTable MakeClearTable(const ClearReport& report) {
          << " objects lost, " << s.second_arm_picks << " picks by the second arm; " << s.pushes << " pushes ("
          << s.pushes_freed << " freed a grasp, " << s.pushes_force_limited << " stopped at the force limit; peak force "
          << Fixed(s.push_stroke_peak_force, 1) << " N on the strokes, " << Fixed(s.push_peak_force, 1) << " N in all)";
+  if (s.camera_scans)
+    line << "; the camera's pose checked against the box in " << s.camera_scans << " scans, corrected in "
+         << s.camera_corrected << ", at most " << Fixed(1000 * s.camera_error, 1) << " mm / "
+         << Fixed(s.camera_error_rad * 180 / M_PI, 2) << " deg from the truth after the check";
   bool first = true;
   if (!s.failures.empty()) {
     line << "; failed grasps by cause: ";

@@ -29,7 +29,7 @@ graspdb_add_script_tests(grasprt_cli SCRIPT grasprt_cli_test.sh TIMEOUT 120
   TOOLS $<TARGET_FILE:grasprt> $<TARGET_FILE:graspsim>
   CASES detect_contract deterministic primitives_db primitives_free_radii no_viewpoint unorganized empty_cloud
         all_nan too_large truncated_scan bad_artifacts keeps_old_output unwritable_output bad_option slim
-        pick_contract pick_deterministic pick_timeout pick_no_grasp pick_bad_inputs)
+        pick_contract pick_deterministic pick_timeout pick_no_grasp pick_camera_check pick_bad_inputs)
 
 # What the three tools share: --help with units and defaults, --version,
 # --key=value, one line naming a bad option or value.

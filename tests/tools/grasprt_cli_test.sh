@@ -268,6 +268,39 @@ assert p['status'] == 'no_feasible_grasp' and p['message'] and p['segments'] == 
     || fail "no-grasp result: $(cat p.json)"
   validate pick p.json
   ;;
+pick_camera_check)
+  scene
+  # The scan's VIEWPOINT moved along x: the box it sees is that far off.
+  moved_scan() {
+    python3 - s/scan.pcd "$1" "$2" <<'PY'
+import sys
+src, dx, dst = sys.argv[1], float(sys.argv[2]), sys.argv[3]
+data = open(src, "rb").read()
+head, sep, body = data.partition(b"\nDATA")
+lines = head.decode().split("\n")
+for i, l in enumerate(lines):
+    if l.startswith("VIEWPOINT"):
+        v = l.split()
+        v[1] = repr(float(v[1]) + dx)
+        lines[i] = " ".join(v)
+open(dst, "wb").write("\n".join(lines).encode() + sep + body)
+PY
+  }
+  args=(pick --db "$db/pipe_tee.graspdb" --robot "$src/models/robots/iiwa14_graspdb.urdf" -o p.json)
+  moved_scan 0.03 far.pcd
+  run 2 "$grasprt" "${args[@]}" --scan far.pcd
+  one_line_error "camera check: by the box it sees, the camera is"
+  grep -qF "beyond the 15 mm / 1.5 deg bound: recalibrate the camera" err.txt || fail "no bound: $(cat err.txt)"
+  [[ -e p.json ]] && fail "a refused scan left p.json"
+  # Off: used as given (a 1 ms deadline: the pick times out at once).
+  run 1 "$grasprt" "${args[@]}" --scan far.pcd --camera-check off --deadline-ms 1
+  moved_scan 0.005 near.pcd
+  "$grasprt" "${args[@]}" --scan near.pcd >out.txt 2>err.txt
+  code=$?
+  ((code <= 1)) || fail "exit $code: $(cat err.txt)"
+  grep -q "^grasprt: camera corrected: by the box it sees, the camera is [45]\.[0-9] mm" err.txt || fail "no correction line: $(cat err.txt)"
+  validate pick p.json
+  ;;
 pick_bad_inputs)
   scene
   args=(pick --db "$db/pipe_tee.graspdb" --scan s/scan.pcd -o p.json)

@@ -14,8 +14,9 @@
 
 #include "graspdb/grasping/pick.h"
 #include "graspdb/grasping/pick_diagnosis.h"
-#include "graspdb/schema/file_format.h"
 #include "graspdb/grasping/push.h"
+#include "graspdb/recognition/camera_correction.h"
+#include "graspdb/schema/file_format.h"
 #include "graspdb/sim/pick_execution.h"
 #include "graspdb/sim/push_execution.h"
 #include "graspdb/sim/scene.h"
@@ -85,6 +86,12 @@ struct ClearRequest {
   int max_pushes_in_a_row = 3;
   double finger_force = 40.0;  // N per finger, in physics
   PoseError object_pose_error, camera_pose_error;
+  // Check the camera's pose against the box in every scan and correct it
+  // (recognition/camera_correction.h) before recognising; a scan that puts
+  // the camera beyond the correction's bound ends the run. false: the scan's
+  // X_WC is used as given (before issue 14's camera check).
+  bool correct_camera = true;
+  recognition::CameraCorrectionOptions camera_correction;
   std::function<void(const std::string&)> log;
   std::function<void(const ClearAttempt&)> on_attempt;  // optional: after every attempt (reports, progress)
 };
@@ -117,7 +124,13 @@ struct ClearRun {
   // PushExecution).
   int pushes = 0, pushes_freed = 0, pushes_force_limited = 0;
   double push_stroke_peak_force = 0, push_peak_force = 0;
-  std::string stop_reason;       // empty when cleared
+  // The camera's pose checked against the box (ClearRequest::correct_camera):
+  // scans checked and corrected, and the largest error of the camera pose
+  // the runtime used, after the check, against the simulator's true one
+  // (m, rad).
+  int camera_scans = 0, camera_corrected = 0;
+  double camera_error = 0, camera_error_rad = 0;
+  std::string stop_reason;  // empty when cleared
   // How the run ended (kRunEndNames): the box empty; objects left of which
   // the last scan recognised none; objects left, recognised, none with a
   // feasible grasp; or another stop (attempts used up, a timeout).
@@ -168,8 +181,9 @@ ClearTable MakeClearTable(const ClearReport& report);
 // "blockers"; the summary "ends". 1.2: runs and the summary carry
 // "failures" (failed executions by cause). 1.3: runs and the summary carry
 // "pushes", "pushes_freed", "pushes_force_limited", "push_stroke_peak_force",
-// "push_peak_force".
-inline const schema::FileFormat kClearTableFormat{"clear_table", 1, 3};
+// "push_peak_force". 1.4: runs and the summary carry "camera_scans",
+// "camera_corrected", "camera_error", "camera_error_rad".
+inline const schema::FileFormat kClearTableFormat{"clear_table", 1, 4};
 
 // The Table-1-style table, and the JSON of every run with a summary
 // (table.json: "format", "objects", "execute", "errors", "runs", "summary";
