@@ -13,7 +13,7 @@
 #include <limits>
 #include <vector>
 
-#include <Eigen/Eigenvalues>
+#include <Eigen/Cholesky>
 
 namespace graspdb::recognition {
 namespace {
@@ -145,6 +145,24 @@ std::vector<Eigen::Vector3d> SamplePoints(const ScanCloud& scan, int stride) {
 
 double RotationAngle(const Eigen::Matrix3d& R) { return Eigen::AngleAxisd(R).angle(); }
 
+// The smallest eigenvalue of the symmetric H, to 1e-12 of its trace: by
+// bisection on where H - lambda I stops being positive definite (the signs
+// of an LDLT's D are the matrix's inertia). Eigen's eigensolver doubled
+// this file's build time, for one number compared with a threshold.
+double SmallestEigenvalue(const Matrix6d& H) {
+  auto positive_definite = [&](double lambda) {
+    const Eigen::LDLT<Matrix6d> ldlt(H - lambda * Matrix6d::Identity());
+    return ldlt.info() == Eigen::Success && (ldlt.vectorD().array() > 0).all();
+  };
+  if (!positive_definite(0)) return 0;
+  double lo = 0, hi = H.trace();
+  for (int i = 0; i < 40; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (positive_definite(mid) ? lo : hi) = mid;
+  }
+  return lo;
+}
+
 // The most X_WWp moves a corner of the box's inner volume, floor to rim.
 double MaxCornerDisplacement(const primitives::TransportBox& box, const Eigen::Isometry3d& X_WWp) {
   double most = 0;
@@ -238,7 +256,7 @@ CameraCorrectionResult CorrectCameraPose(const ScanCloud& scan, const primitives
     result.message = "the scan sees " + std::to_string(ne.points) + " points of the box: camera pose kept";
     return result;
   }
-  result.weakest_information = Eigen::SelfAdjointEigenSolver<Matrix6d>(ne.H).eigenvalues().minCoeff();
+  result.weakest_information = SmallestEigenvalue(ne.H);
   if (result.weakest_information < options.min_information) {
     char line[160];
     std::snprintf(line, sizeof line,

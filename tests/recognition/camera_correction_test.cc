@@ -6,7 +6,7 @@
 #include <random>
 
 #include "graspdb/recognition/camera_correction.h"
-#include "recognition_eval.h"  // bench/: scenes
+#include "graspdb/sim/scene.h"
 
 namespace graspdb::recognition {
 namespace {
@@ -20,6 +20,19 @@ class CameraCorrectionTest : public ::testing::Test {
   static sim::ModelLibrary* library_;
 };
 sim::ModelLibrary* CameraCorrectionTest::library_ = nullptr;
+
+// A scan of four objects settled in the shipped box, with Kinect v1 noise:
+// the floor partly hidden, walls and rim in view (fewer objects than the
+// benchmark's piles, which take 7 s each to settle under ASan).
+ScanCloud SmallPile(uint64_t seed, sim::ModelLibrary* library) {
+  sim::SceneRequest r;
+  r.library = library;
+  r.catalog = library->catalog();
+  r.seed = seed;
+  r.objects = {{"box", 1}, {"can", 1}, {"pipe_tee", 1}, {"dumbbell", 1}};
+  const auto scene = sim::Scene::Create(r);
+  return sim::ToScanCloud(sim::RenderScan(*scene, sim::PlacedCamera::KinectLookingDown(1.0), sim::KinectNoise(), seed));
+}
 
 // X_WC moved by exactly `metres` and `radians` in directions drawn from rng.
 Eigen::Isometry3d Perturbed(const Eigen::Isometry3d& X_WC, double metres, double radians, std::mt19937_64* rng) {
@@ -43,10 +56,10 @@ double AngleBetween(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
 TEST_F(CameraCorrectionTest, ACameraOffByFiveMillimetresAndHalfADegreeIsCorrected) {
   std::mt19937_64 rng(7);
   for (uint64_t seed : {3, 21}) {
-    const bench::EvalScene e = bench::MakeScene(seed, library_, 0.2);
-    const Eigen::Isometry3d X_WC_true = e.cloud.X_WC;
+    const ScanCloud scan = SmallPile(seed, library_);
+    const Eigen::Isometry3d X_WC_true = scan.X_WC;
     for (int k = 0; k < 4; ++k) {
-      ScanCloud cloud = e.cloud;
+      ScanCloud cloud = scan;
       cloud.X_WC = Perturbed(X_WC_true, 0.005, 0.5 * M_PI / 180, &rng);
       const CameraCorrectionResult r = CorrectCameraPose(cloud, primitives::TransportBox());
       ASSERT_EQ(r.status, CameraCorrectionStatus::kCorrected) << "seed " << seed << ": " << r.message;
@@ -54,6 +67,7 @@ TEST_F(CameraCorrectionTest, ACameraOffByFiveMillimetresAndHalfADegreeIsCorrecte
       EXPECT_LT(AngleBetween(r.X_WC, X_WC_true), 0.05 * M_PI / 180) << "seed " << seed << ": " << r.message;
       EXPECT_LT(r.rms_after, r.rms_before) << r.message;
       EXPECT_GT(r.box_points, 2000) << r.message;
+      EXPECT_GT(r.weakest_information, 100) << "every direction fixed by the walls and floor: " << r.message;
     }
   }
 }
@@ -61,17 +75,16 @@ TEST_F(CameraCorrectionTest, ACameraOffByFiveMillimetresAndHalfADegreeIsCorrecte
 // Calibrated right: the fit finds less than the tolerance and keeps X_WC as
 // given, bit for bit (an error-free cell plans as it did before).
 TEST_F(CameraCorrectionTest, ACalibratedCameraIsKeptAsGiven) {
-  const bench::EvalScene e = bench::MakeScene(5, library_, 0.2);
-  const CameraCorrectionResult r = CorrectCameraPose(e.cloud, primitives::TransportBox());
+  const ScanCloud scan = SmallPile(5, library_);
+  const CameraCorrectionResult r = CorrectCameraPose(scan, primitives::TransportBox());
   ASSERT_EQ(r.status, CameraCorrectionStatus::kWithinTolerance) << r.message;
-  EXPECT_TRUE(r.X_WC.matrix() == e.cloud.X_WC.matrix());
+  EXPECT_TRUE(r.X_WC.matrix() == scan.X_WC.matrix());
   EXPECT_TRUE(r);
 }
 
 // 25 mm off, beyond the 15 mm bound: refused, with the size in the message.
 TEST_F(CameraCorrectionTest, ACameraBeyondTheBoundIsRefused) {
-  const bench::EvalScene e = bench::MakeScene(3, library_, 0.2);
-  ScanCloud cloud = e.cloud;
+  ScanCloud cloud = SmallPile(3, library_);
   cloud.X_WC.translation() += Eigen::Vector3d(0.025, 0, 0);
   const CameraCorrectionResult r = CorrectCameraPose(cloud, primitives::TransportBox());
   EXPECT_EQ(r.status, CameraCorrectionStatus::kBeyondBound) << r.message;
@@ -83,10 +96,9 @@ TEST_F(CameraCorrectionTest, ACameraBeyondTheBoundIsRefused) {
 // Only the middle of the floor in view: height and tilt are fixed, the
 // position across the floor and the yaw are not, so nothing is corrected.
 TEST_F(CameraCorrectionTest, AScanOfTheFloorAloneLeavesThePoseAsGiven) {
-  const bench::EvalScene e = bench::MakeScene(3, library_, 0.2);
-  ScanCloud cloud = e.cloud;
+  ScanCloud cloud = SmallPile(3, library_);
   for (Eigen::Vector3f& p : cloud.points_C) {
-    const Eigen::Vector3d p_W = e.cloud.X_WC * p.cast<double>();
+    const Eigen::Vector3d p_W = cloud.X_WC * p.cast<double>();
     if (std::abs(p_W.x()) > 0.2 || std::abs(p_W.y()) > 0.12) p.setConstant(NAN);
   }
   std::mt19937_64 rng(3);
