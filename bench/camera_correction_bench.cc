@@ -15,6 +15,7 @@
 #include <random>
 
 #include "graspdb/recognition/camera_correction.h"
+#include "graspdb/sim/box_clearing.h"
 #include "graspdb/sim/scene.h"
 
 namespace {
@@ -30,16 +31,6 @@ double Percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
   return v[std::min(v.size() - 1, size_t(q * double(v.size() - 1) + 0.5))];
-}
-
-Eigen::Isometry3d Perturbed(const Eigen::Isometry3d& X, const Injected& e, std::mt19937_64* rng) {
-  std::normal_distribution<double> n;
-  const Eigen::Vector3d t = Eigen::Vector3d(n(*rng), n(*rng), n(*rng)).normalized() * e.mm / 1000;
-  const Eigen::Vector3d axis = Eigen::Vector3d(n(*rng), n(*rng), n(*rng)).normalized();
-  Eigen::Isometry3d out = X;
-  out.linear() = Eigen::AngleAxisd(e.deg * M_PI / 180, axis).toRotationMatrix() * X.linear();
-  out.translation() += t;
-  return out;
 }
 
 }  // namespace
@@ -79,7 +70,7 @@ int main(int argc, char** argv) {
       std::map<recognition::CameraCorrectionStatus, int> outcomes;
       for (const recognition::ScanCloud& truth : clouds) {
         recognition::ScanCloud cloud = truth;
-        cloud.X_WC = Perturbed(truth.X_WC, e, &rng);
+        cloud.X_WC = sim::Perturb(truth.X_WC, {e.mm / 1000, e.deg * M_PI / 180}, rng);
         const Clock::time_point start = Clock::now();
         const recognition::CameraCorrectionResult r = recognition::CorrectCameraPose(cloud, primitives::TransportBox());
         ms.push_back(std::chrono::duration<double>(Clock::now() - start).count() * 1000);

@@ -23,7 +23,7 @@ using Vector6d = Eigen::Matrix<double, 6, 1>;
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
 
 // Rotations are weighed as the displacement they cause this far from the
-// pivot (m): about the box's half size, where most box points lie.
+// origin of W (m): about the box's half size, where most box points lie.
 constexpr double kLeverArm = 0.3;
 
 struct SurfacePoint {
@@ -85,7 +85,8 @@ SurfacePoint ClosestOnSolids(const std::vector<Solid>& solids, const Eigen::Vect
 }
 
 // The normal equations of one Gauss-Newton step over the correction
-// (theta = kLeverArm omega about `pivot`, t), p' = p + omega x (p - pivot) + t.
+// (theta = kLeverArm omega, t), p' = p + omega x p + t: about W's origin,
+// the box's centre.
 struct NormalEquations {
   Matrix6d H = Matrix6d::Zero();
   Vector6d g = Vector6d::Zero();
@@ -97,8 +98,7 @@ struct NormalEquations {
 // *kept is their count: the gate only narrows, so the next iteration looks
 // at those alone.
 NormalEquations Accumulate(std::vector<Eigen::Vector3d>* points_W, size_t count, const Eigen::Isometry3d& X_WWp,
-                           const std::vector<Solid>& solids, const Eigen::Vector3d& pivot, double gate, double huber,
-                           size_t* kept = nullptr) {
+                           const std::vector<Solid>& solids, double gate, double huber, size_t* kept = nullptr) {
   NormalEquations ne;
   size_t front = 0;
   for (size_t i = 0; i < count; ++i) {
@@ -109,7 +109,7 @@ NormalEquations Accumulate(std::vector<Eigen::Vector3d>* points_W, size_t count,
     const double r = s.normal_W.dot(p - s.point_W);
     const double w = std::abs(r) <= huber ? 1.0 : huber / std::abs(r);
     Vector6d J;
-    J.head<3>() = (p - pivot).cross(s.normal_W) / kLeverArm;
+    J.head<3>() = p.cross(s.normal_W) / kLeverArm;
     J.tail<3>() = s.normal_W;
     ne.H += w * J * J.transpose();
     ne.g += w * J * r;
@@ -120,11 +120,11 @@ NormalEquations Accumulate(std::vector<Eigen::Vector3d>* points_W, size_t count,
   return ne;
 }
 
-Eigen::Isometry3d StepTransform(const Vector6d& delta, const Eigen::Vector3d& pivot) {
+Eigen::Isometry3d StepTransform(const Vector6d& delta) {
   const Eigen::Vector3d omega = delta.head<3>() / kLeverArm;
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   if (omega.norm() > 0) T.linear() = Eigen::AngleAxisd(omega.norm(), omega.normalized()).toRotationMatrix();
-  T.translation() = pivot - T.linear() * pivot + delta.tail<3>();
+  T.translation() = delta.tail<3>();
   return T;
 }
 
@@ -215,8 +215,8 @@ CameraCorrectionResult CorrectCameraPose(const ScanCloud& scan, const primitives
   }
   const std::vector<Solid> solids = MakeSolids(box.Solids());
   std::vector<Eigen::Vector3d> points_W = SamplePoints(scan, options.stride);
-  const NormalEquations given = Accumulate(&points_W, points_W.size(), Eigen::Isometry3d::Identity(), solids,
-                                           Eigen::Vector3d::Zero(), options.final_gate, options.huber);
+  const NormalEquations given =
+      Accumulate(&points_W, points_W.size(), Eigen::Isometry3d::Identity(), solids, options.final_gate, options.huber);
 
   // Coarse to fine: the gate halves each iteration down to final_gate.
   Eigen::Isometry3d X_WWp = Eigen::Isometry3d::Identity();
@@ -231,18 +231,17 @@ CameraCorrectionResult CorrectCameraPose(const ScanCloud& scan, const primitives
     }
     // The points beyond the previous, wider gate are left out: the last
     // step moved them by far less than the gate narrowed.
-    ne = Accumulate(&points_W, candidates, X_WWp, solids, Eigen::Vector3d::Zero(), gate, options.huber, &candidates);
+    ne = Accumulate(&points_W, candidates, X_WWp, solids, gate, options.huber, &candidates);
     if (ne.points < 6) break;
     const Vector6d delta = -ne.H.ldlt().solve(ne.g);
     if (!delta.allFinite()) break;
-    X_WWp = StepTransform(delta, Eigen::Vector3d::Zero()) * X_WWp;
+    X_WWp = StepTransform(delta) * X_WWp;
     const bool at_final_gate = gate <= options.final_gate;
     gate = std::max(options.final_gate, 0.5 * gate);
     if (at_final_gate && delta.tail<3>().norm() < 1e-6 && delta.head<3>().norm() / kLeverArm < 1e-6) break;
   }
   // The residuals and the spectrum where the fit ended, at the final gate.
-  ne =
-      Accumulate(&points_W, points_W.size(), X_WWp, solids, Eigen::Vector3d::Zero(), options.final_gate, options.huber);
+  ne = Accumulate(&points_W, points_W.size(), X_WWp, solids, options.final_gate, options.huber);
   result.box_points = ne.points;
   result.rms_after = ne.points ? std::sqrt(ne.squared_residuals / ne.points) : 0.0;
   result.rms_before = given.points ? std::sqrt(given.squared_residuals / given.points) : 0.0;

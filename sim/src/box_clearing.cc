@@ -68,25 +68,6 @@ int MatchTruth(const Scene& scene, const std::string& model, const Eigen::Isomet
   return best;
 }
 
-// `X` moved by exactly e.metres in a random direction and turned by exactly
-// e.radians about a random axis (the change applied in W).
-Eigen::Isometry3d Perturb(const Eigen::Isometry3d& X, const PoseError& e, std::mt19937_64& rng) {
-  auto direction = [&]() {
-    std::normal_distribution<double> n(0.0, 1.0);
-    Eigen::Vector3d d;
-    do d = Eigen::Vector3d(n(rng), n(rng), n(rng));
-    while (d.norm() < 1e-6);
-    return d.normalized();
-  };
-  const Eigen::Vector3d shift = e.metres * direction();
-  const Eigen::AngleAxisd turn(e.radians, direction());
-  Eigen::Isometry3d out = X;
-  // Turned about its own origin, then shifted.
-  out.linear() = turn.toRotationMatrix() * X.linear();
-  out.translation() += shift;
-  return out;
-}
-
 int Present(const Scene& scene) {
   return int(
       std::count_if(scene.objects().begin(), scene.objects().end(), [](const SceneObject& o) { return o.present; }));
@@ -290,7 +271,7 @@ bool CheckCamera(const ClearRequest& request, const Scan& scan, int run, recogni
       recognition::CorrectCameraPose(*cloud, request.world.box, request.camera_correction);
   ++r->camera_scans;
   if (c.status == recognition::CameraCorrectionStatus::kCorrected) ++r->camera_corrected;
-  // Logged unless the box is where the cell says (the table counts every scan).
+  // Logged unless the box is where the world says (the table counts every scan).
   if (request.log && c.status != recognition::CameraCorrectionStatus::kWithinTolerance)
     request.log("run " + std::to_string(run) + ": camera " + recognition::CameraCorrectionStatusToString(c.status) +
                 ": " + c.message);
@@ -307,6 +288,23 @@ bool CheckCamera(const ClearRequest& request, const Scan& scan, int run, recogni
 }
 
 }  // namespace
+
+Eigen::Isometry3d Perturb(const Eigen::Isometry3d& X, const PoseError& e, std::mt19937_64& rng) {
+  auto direction = [&]() {
+    std::normal_distribution<double> n(0.0, 1.0);
+    Eigen::Vector3d d;
+    do d = Eigen::Vector3d(n(rng), n(rng), n(rng));
+    while (d.norm() < 1e-6);
+    return d.normalized();
+  };
+  const Eigen::Vector3d shift = e.metres * direction();
+  const Eigen::AngleAxisd turn(e.radians, direction());
+  Eigen::Isometry3d out = X;
+  // Turned about its own origin, then shifted.
+  out.linear() = turn.toRotationMatrix() * X.linear();
+  out.translation() += shift;
+  return out;
+}
 
 ClearReport ClearBoxes(const ClearRequest& request) {
   if (!request.robot) throw SimError("box clearing needs a robot");

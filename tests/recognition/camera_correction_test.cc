@@ -6,6 +6,7 @@
 #include <random>
 
 #include "graspdb/recognition/camera_correction.h"
+#include "graspdb/sim/box_clearing.h"
 #include "graspdb/sim/scene.h"
 
 namespace graspdb::recognition {
@@ -34,17 +35,6 @@ ScanCloud SmallPile(uint64_t seed, sim::ModelLibrary* library) {
   return sim::ToScanCloud(sim::RenderScan(*scene, sim::PlacedCamera::KinectLookingDown(1.0), sim::KinectNoise(), seed));
 }
 
-// X_WC moved by exactly `metres` and `radians` in directions drawn from rng.
-Eigen::Isometry3d Perturbed(const Eigen::Isometry3d& X_WC, double metres, double radians, std::mt19937_64* rng) {
-  std::normal_distribution<double> n;
-  const Eigen::Vector3d t = Eigen::Vector3d(n(*rng), n(*rng), n(*rng)).normalized() * metres;
-  const Eigen::Vector3d axis = Eigen::Vector3d(n(*rng), n(*rng), n(*rng)).normalized();
-  Eigen::Isometry3d X = X_WC;
-  X.linear() = Eigen::AngleAxisd(radians, axis).toRotationMatrix() * X_WC.linear();
-  X.translation() += t;
-  return X;
-}
-
 double AngleBetween(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
   return Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle();
 }
@@ -60,7 +50,7 @@ TEST_F(CameraCorrectionTest, ACameraOffByFiveMillimetresAndHalfADegreeIsCorrecte
     const Eigen::Isometry3d X_WC_true = scan.X_WC;
     for (int k = 0; k < 4; ++k) {
       ScanCloud cloud = scan;
-      cloud.X_WC = Perturbed(X_WC_true, 0.005, 0.5 * M_PI / 180, &rng);
+      cloud.X_WC = sim::Perturb(X_WC_true, {0.005, 0.5 * M_PI / 180}, rng);
       const CameraCorrectionResult r = CorrectCameraPose(cloud, primitives::TransportBox());
       ASSERT_EQ(r.status, CameraCorrectionStatus::kCorrected) << "seed " << seed << ": " << r.message;
       EXPECT_LT((r.X_WC.translation() - X_WC_true.translation()).norm(), 0.001) << "seed " << seed << ": " << r.message;
@@ -102,7 +92,7 @@ TEST_F(CameraCorrectionTest, AScanOfTheFloorAloneLeavesThePoseAsGiven) {
     if (std::abs(p_W.x()) > 0.2 || std::abs(p_W.y()) > 0.12) p.setConstant(NAN);
   }
   std::mt19937_64 rng(3);
-  cloud.X_WC = Perturbed(cloud.X_WC, 0.005, 0.5 * M_PI / 180, &rng);
+  cloud.X_WC = sim::Perturb(cloud.X_WC, {0.005, 0.5 * M_PI / 180}, rng);
   const CameraCorrectionResult r = CorrectCameraPose(cloud, primitives::TransportBox());
   EXPECT_EQ(r.status, CameraCorrectionStatus::kUnobservable) << r.message;
   EXPECT_TRUE(r.X_WC.matrix() == cloud.X_WC.matrix());

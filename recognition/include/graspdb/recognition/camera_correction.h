@@ -96,7 +96,7 @@ struct [[nodiscard]] CameraCorrectionResult {
 
 // Fits the scan's points on the box's solids (box.Solids(): floor, walls,
 // table; W as the box defines it) by a robust point-to-plane Gauss-Newton
-// over the camera's pose, starting at scan.X_WC. 16-28 ms on a 640 x 480
+// over the camera's pose, starting at scan.X_WC. 17-29 ms on a 640 x 480
 // frame; past `deadline` it stops between iterations (kTimeout).
 CameraCorrectionResult CorrectCameraPose(
     const ScanCloud& scan, const primitives::TransportBox& box, const CameraCorrectionOptions& options = {},

@@ -8,6 +8,7 @@
 
 #include <functional>
 #include <map>
+#include <random>
 #include <string>
 #include <utility>
 #include <vector>
@@ -35,6 +36,10 @@ struct PoseError {
   double metres = 0, radians = 0;
   bool any() const { return metres > 0 || radians > 0; }
 };
+
+// `X` moved by exactly e.metres in a random direction and turned by exactly
+// e.radians about a random axis through its origin (the change applied in W).
+Eigen::Isometry3d Perturb(const Eigen::Isometry3d& X, const PoseError& e, std::mt19937_64& rng);
 
 // One attempt of a run, as it ended: the pick as asked for (its scan and
 // recognition included), its result, and what came of it. Handed to
