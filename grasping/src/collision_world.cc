@@ -7,6 +7,7 @@
 #include <fcl/narrowphase/distance.h>
 
 #include <cmath>
+#include <vector>
 
 namespace graspdb::grasping {
 
@@ -197,22 +198,52 @@ bool BoxMeetsGrid(const PlacedGrid& placed, const OrientedBox& box_W, double mar
   // The grid's distance is a lower bound outside it, so a box whose centre
   // is farther than its half diagonal cannot touch the object.
   if (DistanceLowerBound(placed, box_W.X_WB.translation()) > box_W.half_extents.norm() + margin) return false;
-  // Otherwise sample the box's faces at most 5 mm apart; a face point is
-  // then within half a sample diagonal of a sample, which the test adds.
-  const double spacing = 0.005, slack = 0.5 * std::sqrt(2.0) * spacing;
+  // Otherwise test the box's faces cell by cell: a cell's centre farther
+  // than margin plus the cell's half diagonal clears the whole cell (the
+  // distance is 1-Lipschitz); one nearer than the margin meets the object;
+  // one in between is split in four, down to cells of kFinest, where the
+  // half diagonal is added. The test is conservative by at most that (0.35
+  // mm) instead of the 3.5 mm a fixed 5 mm sampling would add, which
+  // rejected a palm the compiler had kept 8 mm clear of a can's side.
+  constexpr double kStart = 0.005, kFinest = 0.0005;
   const Eigen::Vector3d& h = box_W.half_extents;
+  struct Cell {
+    Eigen::Vector3d centre_B;
+    double half_u, half_v;
+  };
+  std::vector<Cell> cells;
   for (int axis = 0; axis < 3; ++axis) {
     const int u = (axis + 1) % 3, v = (axis + 2) % 3;
-    const int nu = std::max(1, int(std::ceil(2 * h[u] / spacing))),
-              nv = std::max(1, int(std::ceil(2 * h[v] / spacing)));
+    const int nu = std::max(1, int(std::ceil(2 * h[u] / kStart))),
+              nv = std::max(1, int(std::ceil(2 * h[v] / kStart)));
     for (int side = -1; side <= 1; side += 2)
-      for (int i = 0; i <= nu; ++i)
-        for (int j = 0; j <= nv; ++j) {
-          Eigen::Vector3d p;
-          p[axis] = side * h[axis];
-          p[u] = -h[u] + 2 * h[u] * i / nu;
-          p[v] = -h[v] + 2 * h[v] * j / nv;
-          if (DistanceLowerBound(placed, box_W.X_WB * p) < margin + slack) return true;
+      for (int i = 0; i < nu; ++i)
+        for (int j = 0; j < nv; ++j) {
+          Cell c;
+          c.centre_B[axis] = side * h[axis];
+          c.centre_B[u] = -h[u] + h[u] * (2 * i + 1) / nu;
+          c.centre_B[v] = -h[v] + h[v] * (2 * j + 1) / nv;
+          c.half_u = h[u] / nu;
+          c.half_v = h[v] / nv;
+          cells.clear();
+          cells.push_back(c);
+          while (!cells.empty()) {
+            const Cell cell = cells.back();
+            cells.pop_back();
+            const double d = DistanceLowerBound(placed, box_W.X_WB * cell.centre_B);
+            const double half_diagonal = std::hypot(cell.half_u, cell.half_v);
+            if (d >= margin + half_diagonal) continue;
+            if (d < margin || 2 * std::max(cell.half_u, cell.half_v) <= kFinest) return true;
+            for (int a = -1; a <= 1; a += 2)
+              for (int b = -1; b <= 1; b += 2) {
+                Cell child = cell;
+                child.half_u = cell.half_u / 2;
+                child.half_v = cell.half_v / 2;
+                child.centre_B[u] += a * child.half_u;
+                child.centre_B[v] += b * child.half_v;
+                cells.push_back(child);
+              }
+          }
         }
   }
   // An object swallowed whole (its grid's centre, inside it, within the

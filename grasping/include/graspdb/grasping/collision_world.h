@@ -40,8 +40,11 @@ struct PlacedGrid {
 // A lower bound on the distance from p_W to the object's surface (negative
 // inside), valid outside its grid too.
 double DistanceLowerBound(const PlacedGrid& placed, const Eigen::Vector3d& p_W);
-// Does the box (grown by `margin`) meet the object? Its faces are sampled
-// 5 mm apart against the grid's distance, with the sampling's slack added.
+// Does the box (grown by `margin`) meet the object? Its faces are tested in
+// cells against the grid's distance, cells near the margin split down to
+// 0.5 mm, so the test is conservative by at most 0.35 mm where the grid
+// reaches (its padding past the object's bounding box) and by the weaker
+// outside bound beyond it.
 bool BoxMeetsGrid(const PlacedGrid& placed, const primitives::OrientedBox& box_W, double margin);
 
 struct CollisionCounters {
