@@ -31,7 +31,12 @@ struct GraspSamplingOptions {
   size_t sphere_rolls = 4;           // closing directions per sphere approach
   double plane_step = 0.01;          // grid spacing on plane pairs (m)
   size_t plane_directions = 8;       // approach directions per plane-pair point
-  double palm_margin = 0.005;        // space kept between palm and object (m)
+  // Space kept between palm and object (m): more than the runtime's
+  // collision margin (PickOptions::collision_margin, 5 mm), or every grasp
+  // whose depth it bounds (a can's side grasps) sits on that margin and is
+  // rejected at run time; 3 mm more leaves room for the distance grid's
+  // bound past its padding.
+  double palm_margin = 0.008;
   double face_margin = 0.005;        // plane-pair grasp point inside both faces by (m)
   double pre_grasp_standoff = 0.10;  // pre-grasp distance back along the approach (m)
   // How much the weight's lever lowers a grasp's score (RankByWeightTorque):
