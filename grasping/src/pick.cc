@@ -604,6 +604,29 @@ std::vector<GraspCandidate> PlaceCandidates(const PickRequest& request) {
   return candidates;
 }
 
+// How far past the line where the pads meet a round primitive (a
+// cylinder's side, a sphere) the fingertips reach in the stored grasp,
+// along its approach (m). A grasp backed off by more no longer closes
+// across the widest line: the fingertips press on the far side of it and
+// squeeze the object out of the jaws (a lying can in physics, issue 14).
+// Empty for the kinds whose contact runs along the approach (cylinder
+// ends, plane pairs), where backing off only shortens the contact.
+std::optional<double> RoundContactDepth(const schema::ArtifactView& model, const Grasp& g) {
+  if (g.primitive >= model.primitives.size()) return std::nullopt;
+  const Primitive& p = model.primitives[g.primitive];
+  const Eigen::Vector3d tcp = g.X_OG.translation();
+  const Eigen::Vector3d x = g.X_OG.linear().col(0), z = g.X_OG.linear().col(2);
+  if (g.kind == GraspKind::kSphere) return (tcp - p.position).dot(z);
+  if (g.kind != GraspKind::kCylinderSide) return std::nullopt;
+  // The pads lie in G's x-z plane and meet the side along a line parallel
+  // to the axis (tilted across the pads for a tilted grasp): its point
+  // level with the TCP across the pad's width.
+  const double across = p.direction.dot(x);
+  if (std::abs(across) < 1e-6) return std::nullopt;
+  const Eigen::Vector3d on_line = p.position + ((tcp - p.position).dot(x) / across) * p.direction;
+  return (tcp - on_line).dot(z);
+}
+
 // Candidates not from below, by object rank, then grasp score, then the
 // artifact's order.
 std::vector<size_t> RankCandidates(const std::vector<GraspCandidate>& candidates) {
@@ -690,8 +713,10 @@ class ArmScene {
     // The stored depth centres the pads on the object; when the fingertips
     // would touch what lies under it, a shallower grasp (backed off along
     // the approach, the contact still on the pads) is the same grasp.
-    const double max_retreat =
-        std::max(0.0, std::min(options.max_grasp_retreat, 0.5 * gripper.pad_length - options.pad_contact_margin));
+    double max_retreat = std::min(options.max_grasp_retreat, 0.5 * gripper.pad_length - options.pad_contact_margin);
+    if (const auto depth = RoundContactDepth(model(c->object), model(c->object).grasps[c->grasp]))
+      max_retreat = std::min(max_retreat, *depth - options.pad_contact_margin);
+    max_retreat = std::max(0.0, max_retreat);
     for (const double opening : openings) {
       const CollisionWorld check = scene.World(&ArmAt(c->object, opening), world_, options.collision_margin);
       for (double retreat = 0.0; retreat <= max_retreat + 1e-9; retreat += options.grasp_retreat_step) {

@@ -555,6 +555,55 @@ TEST(PickTest, NoFeasibleGraspIsAnOutcomeWithAReason) {
   EXPECT_EQ(grasping::Pick(request).status, grasping::PickStatus::kNoObjects);
 }
 
+// A grasp backed off along its approach (its fingertips near the floor)
+// still closes across a round primitive's widest line, with the contact at
+// least pad_contact_margin up the pads: backed off past it, the fingertips
+// pressed on a lying can above that line and squeezed it out of the jaws
+// in physics. Single cans at the settled poses of the single-object
+// experiment (seeds 7003, 7013, 7023: lying, one by a wall).
+TEST(PickTest, ABackedOffSideGraspStillClosesAcrossTheCansWidestLine) {
+  recognition::Database db;
+  ASSERT_TRUE(recognition::Database::Load(kSource + "/databases/can.graspdb", &db));
+  grasping::RobotModel robot;
+  std::string error;
+  ASSERT_TRUE(grasping::RobotModel::LoadUrdf(kSource + "/models/robots/iiwa14_graspdb.urdf", {}, &robot, &error));
+  const grasping::PickOptions defaults;
+  int fitted = 0;
+  for (const uint64_t seed : {7003, 7013, 7023}) {
+    sim::SceneRequest scene_request;
+    scene_request.objects = {{"can", 1}};
+    scene_request.seed = seed;
+    scene_request.catalog = kSource + "/models/objects/catalog.json";
+    const auto scene = sim::Scene::Create(scene_request);
+    const recognition::ScanCloud cloud =
+        sim::ToScanCloud(sim::RenderScan(*scene, sim::PlacedCamera::KinectLookingDown(1.0), sim::KinectNoise(), seed));
+    grasping::PickRequest request;
+    request.databases = {&db};
+    request.scan = &cloud;
+    request.robot = &robot;
+    request.world = grasping::DefaultPickWorld(7);
+    request.options.max_seconds = 600;
+    const grasping::PickResult r = grasping::Pick(request);
+    ASSERT_EQ(r.recognition.objects.size(), 1u) << "seed " << seed;
+    const Eigen::Isometry3d& X_WO = r.recognition.objects[0].X_WO;
+    for (const grasping::GraspCandidate& c : r.all_candidates) {
+      // Candidates the gripper was fitted to (past the height map).
+      if (c.removed_by == grasping::PickStage::kFromBelow || c.removed_by == grasping::PickStage::kHeightMap) continue;
+      const Grasp& g = db.artifact().grasps[c.grasp];
+      if (g.kind != GraspKind::kCylinderSide) continue;
+      const Primitive& p = db.artifact().primitives[g.primitive];
+      const Eigen::Vector3d axis_point = X_WO * p.position, axis = X_WO.linear() * p.direction;
+      const Eigen::Vector3d tcp = c.X_WG.translation(), x = c.X_WG.linear().col(0), z = c.X_WG.linear().col(2);
+      // The line where a pad meets the side, at the TCP's place across the pad.
+      const Eigen::Vector3d on_line = axis_point + ((tcp - axis_point).dot(x) / axis.dot(x)) * axis;
+      EXPECT_GE((tcp - on_line).dot(z), defaults.pad_contact_margin - 1e-6)
+          << "seed " << seed << ", grasp " << g.Key() << " backed off " << c.retreat << " m";
+      ++fitted;
+    }
+  }
+  EXPECT_GT(fitted, 10);
+}
+
 // The diagnosis names, for every candidate of an object with no feasible
 // grasp, the stage that removed it and what its test met.
 TEST(PickDiagnosisTest, EveryRemovedCandidateHasAStageAndItsCollisionsAContact) {

@@ -93,7 +93,10 @@ struct PickOptions {
   // of grasp_retreat_step (m), when its fingertips would touch what lies
   // under the object: the same grasp as long as the contact stays on the
   // pads, at least pad_contact_margin (m) from their end, so by at most half
-  // the pad length less that margin.
+  // the pad length less that margin; on a cylinder's side or a sphere, by at
+  // most how far the fingertips reach past the widest line less that margin
+  // (backed off further, they press on the far side of it and squeeze the
+  // object out of the jaws).
   double max_grasp_retreat = 0.012;
   double grasp_retreat_step = 0.004;
   double pad_contact_margin = 0.005;
