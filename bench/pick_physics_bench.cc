@@ -214,26 +214,73 @@ void Coverage(Setup& s, const std::vector<const recognition::Database*>& databas
   }
 }
 
+// The single object's scan and its pick in the default world.
+struct SinglePick {
+  recognition::ScanCloud cloud;
+  grasping::PickRequest request;
+  grasping::PickResult pick;
+};
+
+void PickSingle(const Setup& s, const sim::Scene& scene, uint64_t noise_seed, SinglePick* out) {
+  out->cloud = sim::ToScanCloud(
+      sim::RenderScan(scene, sim::PlacedCamera::KinectLookingDown(1.0), sim::KinectNoise(), noise_seed));
+  out->request = grasping::PickRequest();
+  out->request.databases = s.list;
+  out->request.scan = &out->cloud;
+  out->request.robot = &s.robot;
+  out->request.world = grasping::DefaultPickWorld(s.robot.dof());
+  out->pick = grasping::Pick(out->request);
+}
+
+// As box clearing does when nothing can be grasped: one push of the object,
+// planned on the scan, checked independently and executed in physics;
+// false (with `why`) if none was planned, checked free and moved it.
+bool PushSingle(const Setup& s, sim::Scene* scene, const SinglePick& failed, std::string* why) {
+  grasping::PickRequest request = failed.request;
+  request.recognition = &failed.pick.recognition;
+  const grasping::PushResult push = grasping::PlanPush(request);
+  if (!push) return *why = "push: " + push.message, false;
+  grasping::RobotModel closed = s.robot;
+  closed.AttachGripper(s.list.front()->artifact().gripper, 0.0);
+  const Eigen::Isometry3d X_WB = request.world.X_WB;
+  if (sim::CheckMotion(*scene, 0, closed, X_WB, push.segments).colliding)
+    return *why = "push: colliding under the independent check", false;
+  const sim::PushExecution done = sim::ExecutePush(scene, 0, closed, X_WB, push);
+  if (!done) return *why = "push: " + done.message, false;
+  return true;
+}
+
 void SingleObject(Setup& s, int runs) {
-  std::printf("\nSingle object at a random settled pose: recognise, pick, execute in physics (%d runs)\n", runs);
+  std::printf("\nSingle object at a random settled pose: recognise, pick (after a push when nothing can be grasped), "
+              "execute in physics (%d runs)\n", runs);
   std::vector<double> collision_free, reachable, per_plan;
-  int picked_ok = 0, executed_ok = 0;
+  int picked_ok = 0, executed_ok = 0, pushes = 0, pushed_then_picked = 0;
   std::vector<std::string> failures;
+  grasping::BlockerTally blockers;  // of the singles without a feasible grasp before any push
   report::Progress progress("single-object picks", runs, s.quiet);
   for (int run = 0; run < runs; ++run) {
     progress.Update(run, kModels[run % 5]);
     const std::string model = kModels[run % 5];
+    const std::string label = model + " (run " + std::to_string(run) + "): ";
     const auto scene = sim::Scene::Create(SceneFor(s, {{model, 1}}, 7000 + uint64_t(run)));
-    const recognition::ScanCloud cloud = sim::ToScanCloud(
-        sim::RenderScan(*scene, sim::PlacedCamera::KinectLookingDown(1.0), sim::KinectNoise(), 100 + uint64_t(run)));
-    grasping::PickRequest request;
-    request.databases = s.list;
-    request.scan = &cloud;
-    request.robot = &s.robot;
-    request.world = grasping::DefaultPickWorld(s.robot.dof());
-    const grasping::PickResult pick = grasping::Pick(request);
+    SinglePick single;
+    PickSingle(s, *scene, 100 + uint64_t(run), &single);
+    if (single.pick.status == grasping::PickStatus::kNoFeasibleGrasp) {
+      grasping::PickRequest diagnosed = single.request;
+      diagnosed.recognition = &single.pick.recognition;
+      blockers.Add(grasping::DiagnosePick(diagnosed, single.pick));
+      ++pushes;
+      std::string why;
+      if (!PushSingle(s, scene.get(), single, &why)) {
+        failures.push_back(label + single.pick.message + "; " + why);
+        continue;
+      }
+      PickSingle(s, *scene, 200 + uint64_t(run), &single);
+      pushed_then_picked += bool(single.pick);
+    }
+    const grasping::PickResult& pick = single.pick;
     if (!pick) {
-      failures.push_back(model + " (run " + std::to_string(run) + "): " + pick.message);
+      failures.push_back(label + pick.message);
       continue;
     }
     ++picked_ok;
@@ -244,9 +291,9 @@ void SingleObject(Setup& s, int runs) {
     const Gripper& gripper = s.list.front()->artifact().gripper;
     arm.AttachGripper(gripper, pick.grasp.opening);
     const sim::ExecutionResult done =
-        sim::ExecutePick(scene.get(), 0, arm, request.world.X_WB, pick, sim::ExecutionOptions());
+        sim::ExecutePick(scene.get(), 0, arm, single.request.world.X_WB, pick, sim::ExecutionOptions());
     executed_ok += bool(done);
-    if (!done) failures.push_back(model + " (run " + std::to_string(run) + "): " + done.message);
+    if (!done) failures.push_back(label + done.message);
   }
   progress.Clear();
   std::printf("%-44s %10s %10s %10s %10s\n", "time (ms, from the start of the pick)", "median", "p95", "max", "paper");
@@ -257,9 +304,12 @@ void SingleObject(Setup& s, int runs) {
   row("to a collision-free grasp (height map, box)", collision_free, "14900");
   row("to a reachable grasp (IK)", reachable, "2450");
   row("per successful reach plan (all segments)", per_plan, "450");
-  std::printf("planned %d of %d; executed successfully %d of %d (%.1f %%)\n", picked_ok, runs, executed_ok, runs,
-              100.0 * executed_ok / std::max(1, runs));
+  std::printf("planned %d of %d (%d after a push; %d pushes tried); executed successfully %d of %d (%.1f %%)\n",
+              picked_ok, runs, pushed_then_picked, pushes, executed_ok, runs, 100.0 * executed_ok / std::max(1, runs));
   for (const std::string& f : failures) std::printf("  failed: %s\n", f.c_str());
+  if (!blockers.models.empty())
+    std::printf("\nWhy the singles without a feasible grasp (before a push) have none (every candidate's stage and contacts):\n\n%s\n",
+                blockers.Markdown().c_str());
 }
 
 }  // namespace
