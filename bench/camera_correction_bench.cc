@@ -46,11 +46,15 @@ int main(int argc, char** argv) {
   }
   const std::string source = GRASPDB_SOURCE_DIR;
   const std::vector<std::string> models = {"box", "can", "dumbbell", "pipe_elbow", "pipe_tee"};
-  const std::vector<Injected> errors = {{0, 0}, {2, 0.2}, {5, 0.5}, {10, 1.0}, {20, 0}, {0, 2.0}};
+  // Within the bound, just beyond it, and gross (a camera knocked, a wrong
+  // cell file): the last must be refused, never "corrected" a little.
+  const std::vector<Injected> errors = {{0, 0},  {2, 0.2}, {5, 0.5},  {10, 1.0}, {20, 0},
+                                        {0, 2.0}, {40, 0},  {100, 0}, {0, 5.0},  {60, 3.0}};
   sim::ModelLibrary library(source + "/models/objects/catalog.json");
   std::printf(
-      "| piles | injected | scans | corrected / kept / refused / not observable | error left (mm): median, p95, max "
-      "| (deg): median, p95, max | ms per scan: median, p95 |\n|---|---|---|---|---|---|---|\n");
+      "| piles | injected | scans | corrected / kept / refused (bound, box not found) / not observable "
+      "| used though over 15 mm or 1.5 deg off | error left (mm): median, p95, max | (deg): median, p95, max "
+      "| ms per scan: median, p95 |\n|---|---|---|---|---|---|---|---|\n");
   for (const double drop_area : {1.0, 0.25}) {
     std::vector<recognition::ScanCloud> clouds;
     for (int s = 0; s < scenes; ++s) {
@@ -68,6 +72,7 @@ int main(int argc, char** argv) {
       std::mt19937_64 rng(first_seed * 31 + uint64_t(e.mm * 10 + e.deg * 100));
       std::vector<double> left_mm, left_deg, ms;
       std::map<recognition::CameraCorrectionStatus, int> outcomes;
+      int unsafe = 0;  // scans the check let through (corrected or kept) with the pose still beyond the bound
       for (const recognition::ScanCloud& truth : clouds) {
         recognition::ScanCloud cloud = truth;
         cloud.X_WC = sim::Perturb(truth.X_WC, {e.mm / 1000, e.deg * M_PI / 180}, rng);
@@ -78,13 +83,16 @@ int main(int argc, char** argv) {
         if (!r) continue;
         left_mm.push_back((r.X_WC.translation() - truth.X_WC.translation()).norm() * 1000);
         left_deg.push_back(Eigen::AngleAxisd(r.X_WC.linear().transpose() * truth.X_WC.linear()).angle() * 180 / M_PI);
+        unsafe += left_mm.back() > 15 || left_deg.back() > 1.5;
       }
       using S = recognition::CameraCorrectionStatus;
       std::printf(
-          "| %s | %.0f mm / %.1f deg | %d | %d / %d / %d / %d | %.2f, %.2f, %.2f | %.3f, %.3f, %.3f | %.0f, %.0f |\n",
+          "| %s | %.0f mm / %.1f deg | %d | %d / %d / %d (%d, %d) / %d | %d | %.2f, %.2f, %.2f | %.3f, %.3f, %.3f "
+          "| %.0f, %.0f |\n",
           drop_area > 0.5 ? "standard" : "dense (a quarter of the floor)", e.mm, e.deg, scenes, outcomes[S::kCorrected],
-          outcomes[S::kWithinTolerance] + outcomes[S::kTooFewBoxPoints], outcomes[S::kBeyondBound],
-          outcomes[S::kUnobservable], Percentile(left_mm, 0.5), Percentile(left_mm, 0.95), Percentile(left_mm, 1.0),
+          outcomes[S::kWithinTolerance] + outcomes[S::kTooFewBoxPoints],
+          outcomes[S::kBeyondBound] + outcomes[S::kBoxNotFound], outcomes[S::kBeyondBound], outcomes[S::kBoxNotFound],
+          outcomes[S::kUnobservable], unsafe, Percentile(left_mm, 0.5), Percentile(left_mm, 0.95), Percentile(left_mm, 1.0),
           Percentile(left_deg, 0.5), Percentile(left_deg, 0.95), Percentile(left_deg, 1.0), Percentile(ms, 0.5),
           Percentile(ms, 0.95));
       std::fflush(stdout);

@@ -175,6 +175,90 @@ double MaxCornerDisplacement(const primitives::TransportBox& box, const Eigen::I
   return most;
 }
 
+// The box's surfaces the camera should see (W), sampled `step` apart and
+// inset by a step from their edges, with their normals: each wall's inner
+// face and its rim, and the floor. Walls show an error across them; a
+// vertical one shifts no depth on a vertical face, only on the rims and
+// the floor.
+struct SurfaceSample {
+  Eigen::Vector3d point_W, normal_W;
+};
+struct SurfaceSamples {
+  std::string name;
+  std::vector<SurfaceSample> samples;
+};
+std::vector<SurfaceSamples> BoxSurfaceSamples(const primitives::TransportBox& box, double step) {
+  std::vector<SurfaceSamples> surfaces;
+  const std::vector<OrientedBox> solids = box.Solids();
+  const char* names[] = {"-x", "+x", "-y", "+y"};
+  for (size_t k = 1; k <= 4; ++k) {
+    const OrientedBox& w = solids[k];
+    const Eigen::Vector3d c = w.X_WB.translation(), h = w.half_extents;
+    const int thin = k <= 2 ? 0 : 1, along = 1 - thin;  // the x walls are thin in x
+    Eigen::Vector3d inward = Eigen::Vector3d::Zero();
+    inward[thin] = c[thin] > 0 ? -1.0 : 1.0;
+    const double half_along = 0.5 * box.inner_size[along] - step;  // the inner face's extent
+    SurfaceSamples face{std::string("the ") + names[k - 1] + " wall", {}};
+    SurfaceSamples rim{std::string("the ") + names[k - 1] + " wall's rim", {}};
+    for (double a = -half_along; a <= half_along + 1e-9; a += step) {
+      for (double z = step; z <= box.wall_height - step + 1e-9; z += step) {
+        Eigen::Vector3d p = c;
+        p[thin] += inward[thin] * h[thin];
+        p[along] = a;
+        p.z() = z;
+        face.samples.push_back({p, inward});
+      }
+      Eigen::Vector3d top = c;
+      top[along] = a;
+      top.z() = box.wall_height;
+      rim.samples.push_back({top, Eigen::Vector3d::UnitZ()});
+    }
+    surfaces.push_back(std::move(face));
+    surfaces.push_back(std::move(rim));
+  }
+  SurfaceSamples floor{"the floor", {}};
+  for (double x = -0.5 * box.inner_size.x() + step; x <= 0.5 * box.inner_size.x() - step + 1e-9; x += 2 * step)
+    for (double y = -0.5 * box.inner_size.y() + step; y <= 0.5 * box.inner_size.y() - step + 1e-9; y += 2 * step)
+      floor.samples.push_back({Eigen::Vector3d(x, y, 0), Eigen::Vector3d::UnitZ()});
+  surfaces.push_back(std::move(floor));
+  return surfaces;
+}
+
+// The box surface the scan sees through most at X_WC (see
+// CameraCorrectionOptions::max_see_through): its name, share and samples
+// in view; no name if the scan has no intrinsics or no surface enough
+// samples in view.
+struct SeeThrough {
+  std::string surface;
+  double share = -1;
+  int samples = 0;
+};
+SeeThrough WorstSeenThroughSurface(const ScanCloud& scan, const primitives::TransportBox& box,
+                                   const Eigen::Isometry3d& X_WC, const CameraCorrectionOptions& options) {
+  SeeThrough worst;
+  primitives::Camera camera;
+  if (!EstimateIntrinsics(scan, &camera)) return worst;
+  const Eigen::Isometry3d X_CW = X_WC.inverse();
+  for (const SurfaceSamples& surface : BoxSurfaceSamples(box, 0.01)) {
+    int in_view = 0, seen_through = 0;
+    for (const SurfaceSample& s : surface.samples) {
+      if (s.normal_W.dot(X_WC.translation() - s.point_W) <= 0) continue;  // faces away
+      const Eigen::Vector3d p_C = X_CW * s.point_W;
+      int u = 0, v = 0;
+      if (!camera.Project(p_C, &u, &v)) continue;
+      const Eigen::Vector3f& m = scan.points_C[size_t(v) * size_t(scan.width) + size_t(u)];
+      if (!m.allFinite()) continue;
+      if (m.z() < p_C.z() - options.see_through_depth) continue;  // something in front of it
+      ++in_view;
+      seen_through += m.z() > p_C.z() + options.see_through_depth;
+    }
+    if (in_view < options.min_wall_samples) continue;
+    const double share = double(seen_through) / in_view;
+    if (share > worst.share) worst = {surface.name, share, in_view};
+  }
+  return worst;
+}
+
 std::string Describe(const CameraCorrectionResult& r) {
   char line[256];
   std::snprintf(line, sizeof line,
@@ -191,11 +275,13 @@ bool CameraCorrectionOptions::IsValid(std::string* error) const {
   const bool ok = stride >= 1 && stride <= 64 && iterations >= 1 && iterations <= 100 && final_gate > 0 &&
                   initial_gate >= final_gate && initial_gate <= 0.5 && huber > 0 && min_information > 0 &&
                   max_translation > 0 && max_rotation > 0 && min_displacement >= 0 &&
-                  min_displacement < max_translation;
+                  min_displacement < max_translation && see_through_depth > 0 && max_see_through > 0 &&
+                  max_see_through <= 1 && min_wall_samples >= 1;
   if (!ok)
     *error =
         "camera correction: stride in [1, 64], iterations in [1, 100], 0 < final_gate <= initial_gate <= 0.5 m, "
-        "huber > 0, min_information > 0, max_rotation > 0, 0 <= min_displacement < max_translation";
+        "huber > 0, min_information > 0, max_rotation > 0, 0 <= min_displacement < max_translation, "
+        "see_through_depth > 0, max_see_through in (0, 1], min_wall_samples >= 1";
   return ok;
 }
 
@@ -250,6 +336,20 @@ CameraCorrectionResult CorrectCameraPose(const ScanCloud& scan, const primitives
   result.translation = (X_WC.translation() - scan.X_WC.translation()).norm();
   result.rotation = RotationAngle(X_WWp.linear());
   result.box_displacement = MaxCornerDisplacement(box, X_WWp);
+  const SeeThrough see_through = WorstSeenThroughSurface(scan, box, X_WC, options);
+  result.worst_see_through = see_through.share;
+  result.worst_surface = see_through.surface;
+  result.worst_surface_samples = see_through.samples;
+  if (!see_through.surface.empty() && see_through.share > options.max_see_through) {
+    char line[320];
+    std::snprintf(line, sizeof line,
+                  "the box is not where the camera pose puts it: the scan sees through %.0f %% of %s (%d points in "
+                  "view); the camera is far off or the box moved: recalibrate",
+                  100 * see_through.share, see_through.surface.c_str(), see_through.samples);
+    result.status = CameraCorrectionStatus::kBoxNotFound;
+    result.message = line;
+    return result;
+  }
   if (ne.points < 6) {
     result.status = CameraCorrectionStatus::kTooFewBoxPoints;
     result.message = "the scan sees " + std::to_string(ne.points) + " points of the box: camera pose kept";

@@ -70,6 +70,34 @@ TEST_F(CameraCorrectionTest, ACalibratedCameraIsKeptAsGiven) {
   ASSERT_EQ(r.status, CameraCorrectionStatus::kWithinTolerance) << r.message;
   EXPECT_TRUE(r.X_WC.matrix() == scan.X_WC.matrix());
   EXPECT_TRUE(r);
+  // Every wall where the pose puts it: the scan sees through almost none.
+  EXPECT_GE(r.worst_surface_samples, 20) << r.message;
+  EXPECT_GE(r.worst_see_through, 0.0) << r.message;
+  EXPECT_LT(r.worst_see_through, 0.05) << r.message;
+}
+
+// Grossly off (a knocked camera, a wrong cell file): 10 cm along either
+// side, 4 cm low or 5 degrees about the vertical, where the walls' own
+// points fall outside the fit's gate or the floor's inside the table's
+// solid. Never used: refused, most by the see-through check (10 cm along x
+// was "corrected" by 13 mm and used without it).
+TEST_F(CameraCorrectionTest, AGrosslyWrongCameraPoseIsRefusedNotCorrectedALittle) {
+  const ScanCloud scan = SmallPile(3, library_);
+  struct Gross {
+    Eigen::Vector3d shift;
+    double yaw;
+  };
+  for (const Gross& g : {Gross{{0.1, 0, 0}, 0}, Gross{{0, -0.1, 0}, 0}, Gross{{-0.07, 0.07, 0}, 0},
+                         Gross{{0, 0, -0.04}, 0}, Gross{{0, 0, 0}, 5 * M_PI / 180}}) {
+    ScanCloud cloud = scan;
+    cloud.X_WC = Eigen::Translation3d(g.shift) * Eigen::AngleAxisd(g.yaw, Eigen::Vector3d::UnitZ()) * scan.X_WC;
+    const CameraCorrectionResult r = CorrectCameraPose(cloud, primitives::TransportBox());
+    EXPECT_FALSE(r) << g.shift.transpose() << ", " << g.yaw << ": " << CameraCorrectionStatusToString(r.status)
+                    << ": " << r.message;
+    if (r.status == CameraCorrectionStatus::kBoxNotFound) {
+      EXPECT_NE(r.message.find("box is not where"), std::string::npos) << r.message;
+    }
+  }
 }
 
 // 25 mm off, beyond the 15 mm bound: refused, with the size in the message.

@@ -292,6 +292,12 @@ PY
   one_line_error "camera check: by the box it sees, the camera is"
   grep -qF "beyond the 15 mm / 1.5 deg bound: recalibrate the camera" err.txt || fail "no bound: $(cat err.txt)"
   [[ -e p.json ]] && fail "a refused scan left p.json"
+  # 10 cm off: the walls' points lie outside the fit's gate; the scan sees
+  # through the box where the pose puts it.
+  moved_scan 0.1 gross.pcd
+  run 2 "$grasprt" "${args[@]}" --scan gross.pcd
+  one_line_error "camera check: the box is not where the camera pose puts it"
+  [[ -e p.json ]] && fail "a refused scan left p.json"
   # Off: used as given (a 1 ms deadline: the pick times out at once).
   run 1 "$grasprt" "${args[@]}" --scan far.pcd --camera-check off --deadline-ms 1
   moved_scan 0.005 near.pcd

@@ -52,6 +52,20 @@ struct CameraCorrectionOptions {
   // degrees on simulated Kinect v1 piles (mostly about the vertical, which
   // moves the corners least), and a grasp does not notice a millimetre.
   double min_displacement = 0.001;  // m
+  // Gross errors (an organized scan; its intrinsics from its own points):
+  // each wall's inner face, each rim and the floor, sampled 1-2 cm apart,
+  // are projected into the scan at the pose the fit ends with. Where a
+  // pixel is measured more than see_through_depth (m) beyond the surface,
+  // the scan sees through where the box should stand; nearer, something
+  // stands in front of it. A surface seen through at more than
+  // max_see_through of at least min_wall_samples such pixels refuses the
+  // scan (kBoxNotFound): 10 cm off, the walls' own points lie outside the
+  // fit's gate and the floor alone once "corrected" a few millimetres and
+  // kept the rest; 4 cm low, the floor's points fell inside the table's
+  // solid and the fit moved the wrong way.
+  double see_through_depth = 0.02;
+  double max_see_through = 0.5;
+  int min_wall_samples = 20;
   [[nodiscard]] bool IsValid(std::string* error) const;
 };
 
@@ -63,9 +77,11 @@ enum class CameraCorrectionStatus {
   kBeyondBound,      // the camera is further off than max_translation / max_rotation: refuse the scan
   kTimeout,          // the deadline passed during the fit: X_WC kept, and the caller is late too
   kBadRequest,       // invalid options, box or scan
+  kBoxNotFound,      // the scan sees through the box where the pose puts it (see max_see_through): refuse
 };
 inline constexpr const char* kCameraCorrectionStatusNames[] = {
-    "corrected", "within tolerance", "too few box points", "unobservable", "beyond bound", "timeout", "bad request"};
+    "corrected", "within tolerance", "too few box points", "unobservable", "beyond bound", "timeout", "bad request",
+    "box not found"};
 inline const char* CameraCorrectionStatusToString(CameraCorrectionStatus s) {
   return EnumName(kCameraCorrectionStatusNames, s);
 }
@@ -86,11 +102,19 @@ struct [[nodiscard]] CameraCorrectionResult {
   double rms_before = 0;           // m: their point-to-plane residual with the given X_WC ...
   double rms_after = 0;            // ... and with the corrected one
   double weakest_information = 0;  // the normal equations' smallest eigenvalue (see min_information)
+  // The box surface (a wall's inner face, a rim, the floor) the scan sees
+  // through most, at the pose the fit ended with: its share of seen-through
+  // samples among those in view and not hidden (-1 and no name: not
+  // checked, an unorganized scan or no surface in view).
+  double worst_see_through = -1;
+  std::string worst_surface;
+  int worst_surface_samples = 0;
   // The scan may be used with X_WC (kCorrected, kWithinTolerance,
   // kTooFewBoxPoints, kUnobservable; kTimeout: as given, though the caller's
   // own deadline has passed too).
   explicit operator bool() const {
-    return status != CameraCorrectionStatus::kBeyondBound && status != CameraCorrectionStatus::kBadRequest;
+    return status != CameraCorrectionStatus::kBeyondBound && status != CameraCorrectionStatus::kBadRequest &&
+           status != CameraCorrectionStatus::kBoxNotFound;
   }
 };
 
