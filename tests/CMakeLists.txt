@@ -170,6 +170,7 @@ if(NOT GRASPDB_SCHEMA_ONLY)
             PickTest.NoFeasibleGraspIsAnOutcomeWithAReason
             PickTest.TooManyCandidatesAreRefusedBeforeAnyIsBuilt
             PickTest.TheSameInputsGiveTheSamePlan
+            PickTest.ABackedOffSideGraspStillClosesAcrossTheCansWidestLine
       LABELS grasping costly)
     # Two pushes executed in physics on a settled pile; the refusals (which
     # plan a push too) stay under ASan.
