@@ -186,6 +186,7 @@ struct SurfaceSample {
 struct SurfaceSamples {
   std::string name;
   std::vector<SurfaceSample> samples;
+  double width = 0;  // m across a rim (its samples lie on its centre line); 0 for a face
 };
 std::vector<SurfaceSamples> BoxSurfaceSamples(const primitives::TransportBox& box, double step) {
   std::vector<SurfaceSamples> surfaces;
@@ -198,8 +199,8 @@ std::vector<SurfaceSamples> BoxSurfaceSamples(const primitives::TransportBox& bo
     Eigen::Vector3d inward = Eigen::Vector3d::Zero();
     inward[thin] = c[thin] > 0 ? -1.0 : 1.0;
     const double half_along = 0.5 * box.inner_size[along] - step;  // the inner face's extent
-    SurfaceSamples face{std::string("the ") + names[k - 1] + " wall", {}};
-    SurfaceSamples rim{std::string("the ") + names[k - 1] + " wall's rim", {}};
+    SurfaceSamples face{std::string("the ") + names[k - 1] + " wall", {}, 0.0};
+    SurfaceSamples rim{std::string("the ") + names[k - 1] + " wall's rim", {}, 2 * h[thin]};
     for (double a = -half_along; a <= half_along + 1e-9; a += step) {
       for (double z = step; z <= box.wall_height - step + 1e-9; z += step) {
         Eigen::Vector3d p = c;
@@ -216,13 +217,15 @@ std::vector<SurfaceSamples> BoxSurfaceSamples(const primitives::TransportBox& bo
     surfaces.push_back(std::move(face));
     surfaces.push_back(std::move(rim));
   }
-  SurfaceSamples floor{"the floor", {}};
+  SurfaceSamples floor{"the floor", {}, 0.0};
   for (double x = -0.5 * box.inner_size.x() + step; x <= 0.5 * box.inner_size.x() - step + 1e-9; x += 2 * step)
     for (double y = -0.5 * box.inner_size.y() + step; y <= 0.5 * box.inner_size.y() - step + 1e-9; y += 2 * step)
       floor.samples.push_back({Eigen::Vector3d(x, y, 0), Eigen::Vector3d::UnitZ()});
   surfaces.push_back(std::move(floor));
   return surfaces;
 }
+
+constexpr double kMinRimPixels = 4.0;
 
 // The box surface the scan sees through most at X_WC (see
 // CameraCorrectionOptions::max_see_through): its name, share and samples
@@ -246,11 +249,17 @@ SeeThrough WorstSeenThroughSurface(const ScanCloud& scan, const primitives::Tran
       const Eigen::Vector3d p_C = X_CW * s.point_W;
       int u = 0, v = 0;
       if (!camera.Project(p_C, &u, &v)) continue;
+      // A rim narrower than a few pixels has the drop beside it in its
+      // pixels (and a real sensor's mixed pixels at that edge).
+      if (surface.width > 0 && camera.fx * surface.width / p_C.z() < kMinRimPixels) continue;
       const Eigen::Vector3f& m = scan.points_C[size_t(v) * size_t(scan.width) + size_t(u)];
       if (!m.allFinite()) continue;
-      if (m.z() < p_C.z() - options.see_through_depth) continue;  // something in front of it
+      // Along the surface's normal, not the depth: a wall seen at a grazing
+      // angle turns a millimetre of error across it into several of depth.
+      const double ahead = s.normal_W.dot(X_WC * m.cast<double>() - s.point_W);
+      if (ahead > options.see_through_depth) continue;  // something in front of it
       ++in_view;
-      seen_through += m.z() > p_C.z() + options.see_through_depth;
+      seen_through += ahead < -options.see_through_depth;
     }
     if (in_view < options.min_wall_samples) continue;
     const double share = double(seen_through) / in_view;
@@ -268,6 +277,46 @@ std::string Describe(const CameraCorrectionResult& r) {
                 r.rms_before * 1000, r.rms_after * 1000);
   return line;
 }
+
+// The outcome of the fit (without the see-through check): status, message
+// and the pose to return, in `result`.
+void DecideOutcome(const NormalEquations& ne, const Eigen::Isometry3d& X_WC_fitted,
+                   const CameraCorrectionOptions& options, CameraCorrectionResult* r) {
+  CameraCorrectionResult& result = *r;
+  if (ne.points < 6) {
+    result.status = CameraCorrectionStatus::kTooFewBoxPoints;
+    result.message = "the scan sees " + std::to_string(ne.points) + " points of the box: camera pose kept";
+    return;
+  }
+  result.weakest_information = SmallestEigenvalue(ne.H);
+  if (result.weakest_information < options.min_information) {
+    char line[160];
+    std::snprintf(line, sizeof line,
+                  "the box points leave the camera pose unconstrained in one direction "
+                  "(information %.0f < %.0f): camera pose kept",
+                  result.weakest_information, options.min_information);
+    result.status = CameraCorrectionStatus::kUnobservable;
+    result.message = line;
+    return;
+  }
+  if (result.translation > options.max_translation || result.rotation > options.max_rotation) {
+    char bound[96];
+    std::snprintf(bound, sizeof bound, "; beyond the %.0f mm / %.1f deg bound: recalibrate the camera",
+                  options.max_translation * 1000, options.max_rotation * 180 / M_PI);
+    result.status = CameraCorrectionStatus::kBeyondBound;
+    result.message = Describe(result) + bound;
+    return;
+  }
+  if (result.box_displacement <= options.min_displacement) {
+    result.status = CameraCorrectionStatus::kWithinTolerance;
+    result.message = Describe(result) + ": within tolerance, camera pose kept";
+    return;
+  }
+  result.status = CameraCorrectionStatus::kCorrected;
+  result.X_WC = X_WC_fitted;
+  result.message = Describe(result) + ": camera pose corrected";
+}
+
 
 }  // namespace
 
@@ -336,7 +385,11 @@ CameraCorrectionResult CorrectCameraPose(const ScanCloud& scan, const primitives
   result.translation = (X_WC.translation() - scan.X_WC.translation()).norm();
   result.rotation = RotationAngle(X_WWp.linear());
   result.box_displacement = MaxCornerDisplacement(box, X_WWp);
-  const SeeThrough see_through = WorstSeenThroughSurface(scan, box, X_WC, options);
+  DecideOutcome(ne, X_WC, options, &result);
+  if (!result || result.status == CameraCorrectionStatus::kTimeout) return result;
+  // Gross errors: the pose to be used, the corrected one or the one kept,
+  // must put the box where the scan sees it.
+  const SeeThrough see_through = WorstSeenThroughSurface(scan, box, result.X_WC, options);
   result.worst_see_through = see_through.share;
   result.worst_surface = see_through.surface;
   result.worst_surface_samples = see_through.samples;
@@ -347,41 +400,9 @@ CameraCorrectionResult CorrectCameraPose(const ScanCloud& scan, const primitives
                   "view); the camera is far off or the box moved: recalibrate",
                   100 * see_through.share, see_through.surface.c_str(), see_through.samples);
     result.status = CameraCorrectionStatus::kBoxNotFound;
+    result.X_WC = scan.X_WC;
     result.message = line;
-    return result;
   }
-  if (ne.points < 6) {
-    result.status = CameraCorrectionStatus::kTooFewBoxPoints;
-    result.message = "the scan sees " + std::to_string(ne.points) + " points of the box: camera pose kept";
-    return result;
-  }
-  result.weakest_information = SmallestEigenvalue(ne.H);
-  if (result.weakest_information < options.min_information) {
-    char line[160];
-    std::snprintf(line, sizeof line,
-                  "the box points leave the camera pose unconstrained in one direction "
-                  "(information %.0f < %.0f): camera pose kept",
-                  result.weakest_information, options.min_information);
-    result.status = CameraCorrectionStatus::kUnobservable;
-    result.message = line;
-    return result;
-  }
-  if (result.translation > options.max_translation || result.rotation > options.max_rotation) {
-    char bound[96];
-    std::snprintf(bound, sizeof bound, "; beyond the %.0f mm / %.1f deg bound: recalibrate the camera",
-                  options.max_translation * 1000, options.max_rotation * 180 / M_PI);
-    result.status = CameraCorrectionStatus::kBeyondBound;
-    result.message = Describe(result) + bound;
-    return result;
-  }
-  if (result.box_displacement <= options.min_displacement) {
-    result.status = CameraCorrectionStatus::kWithinTolerance;
-    result.message = Describe(result) + ": within tolerance, camera pose kept";
-    return result;
-  }
-  result.status = CameraCorrectionStatus::kCorrected;
-  result.X_WC = X_WC;
-  result.message = Describe(result) + ": camera pose corrected";
   return result;
 }
 

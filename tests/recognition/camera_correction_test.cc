@@ -97,6 +97,10 @@ TEST_F(CameraCorrectionTest, AGrosslyWrongCameraPoseIsRefusedNotCorrectedALittle
     if (r.status == CameraCorrectionStatus::kBoxNotFound) {
       EXPECT_NE(r.message.find("box is not where"), std::string::npos) << r.message;
     }
+    // The case the fit alone "corrected" by 13 mm and used.
+    if (g.shift.x() == 0.1) {
+      EXPECT_EQ(r.status, CameraCorrectionStatus::kBoxNotFound) << r.message;
+    }
   }
 }
 

@@ -57,3 +57,6 @@ set_tests_properties(report.clear_in_browser report.pick_in_browser report.progr
 # each under ASan, so in stage 1 with the other determinism tests.
 set_tests_properties(graspc_cli.build_catalog grasprt_cli.deterministic grasprt_cli.pick_deterministic
                      graspsim_cli.deterministic report.deterministic PROPERTIES LABELS "tools;determinism")
+# The clearing table's contract (results, 14 s under ASan, where
+# clear_teleport_and_errors runs a clearing too): at full speed in stage 1.
+set_tests_properties(graspsim_cli.clear_tables PROPERTIES LABELS "tools;costly")

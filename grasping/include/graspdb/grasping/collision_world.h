@@ -42,9 +42,12 @@ struct PlacedGrid {
 double DistanceLowerBound(const PlacedGrid& placed, const Eigen::Vector3d& p_W);
 // Does the box (grown by `margin`) meet the object? Its faces are tested in
 // cells against the grid's distance, cells near the margin split down to
-// 0.5 mm, so the test is conservative by at most 0.35 mm where the grid
-// reaches (its padding past the object's bounding box) and by the weaker
-// outside bound beyond it.
+// 0.5 mm, so the test is conservative by at most 0.35 mm against the grid
+// where it reaches (its padding past the object's bounding box), and by
+// the weaker outside bound beyond it. The grid's trilinear distance itself
+// may exceed the true one near a convex edge (about 0.3 mm at 5 mm from it
+// with 2.5 mm voxels), which the 5 mm sampling's 3.5 mm slack used to hide:
+// the margin is that much smaller there.
 bool BoxMeetsGrid(const PlacedGrid& placed, const primitives::OrientedBox& box_W, double margin);
 
 struct CollisionCounters {

@@ -53,11 +53,12 @@ struct CameraCorrectionOptions {
   // moves the corners least), and a grasp does not notice a millimetre.
   double min_displacement = 0.001;  // m
   // Gross errors (an organized scan; its intrinsics from its own points):
-  // each wall's inner face, each rim and the floor, sampled 1-2 cm apart,
-  // are projected into the scan at the pose the fit ends with. Where a
-  // pixel is measured more than see_through_depth (m) beyond the surface,
-  // the scan sees through where the box should stand; nearer, something
-  // stands in front of it. A surface seen through at more than
+  // each wall's inner face, each rim (where it is at least 4 pixels wide)
+  // and the floor, sampled 1-2 cm apart, are projected into the scan at the
+  // pose to be returned (corrected or kept). Where a pixel's point lies
+  // more than see_through_depth (m) behind the surface, along its normal,
+  // the scan sees through where the box should stand; in front of it,
+  // something stands before it. A surface seen through at more than
   // max_see_through of at least min_wall_samples such pixels refuses the
   // scan (kBoxNotFound): 10 cm off, the walls' own points lie outside the
   // fit's gate and the floor alone once "corrected" a few millimetres and
@@ -103,7 +104,7 @@ struct [[nodiscard]] CameraCorrectionResult {
   double rms_after = 0;            // ... and with the corrected one
   double weakest_information = 0;  // the normal equations' smallest eigenvalue (see min_information)
   // The box surface (a wall's inner face, a rim, the floor) the scan sees
-  // through most, at the pose the fit ended with: its share of seen-through
+  // through most, at the pose to be returned: its share of seen-through
   // samples among those in view and not hidden (-1 and no name: not
   // checked, an unorganized scan or no surface in view).
   double worst_see_through = -1;
