@@ -6,8 +6,8 @@
 #include <fcl/narrowphase/collision_object.h>
 #include <fcl/narrowphase/distance.h>
 
+#include <array>
 #include <cmath>
-#include <vector>
 
 namespace graspdb::grasping {
 
@@ -211,7 +211,11 @@ bool BoxMeetsGrid(const PlacedGrid& placed, const OrientedBox& box_W, double mar
     Eigen::Vector3d centre_B;
     double half_u, half_v;
   };
-  std::vector<Cell> cells;
+  // Depth first: a 5 mm cell splits at most 4 times before 0.5 mm, each
+  // split leaving 3 siblings waiting, so 13 cells at most wait at once (a
+  // fixed stack: this runs for every gripper box near an object).
+  std::array<Cell, 16> cells;
+  size_t waiting = 0;
   for (int axis = 0; axis < 3; ++axis) {
     const int u = (axis + 1) % 3, v = (axis + 2) % 3;
     const int nu = std::max(1, int(std::ceil(2 * h[u] / kStart))),
@@ -225,11 +229,10 @@ bool BoxMeetsGrid(const PlacedGrid& placed, const OrientedBox& box_W, double mar
           c.centre_B[v] = -h[v] + h[v] * (2 * j + 1) / nv;
           c.half_u = h[u] / nu;
           c.half_v = h[v] / nv;
-          cells.clear();
-          cells.push_back(c);
-          while (!cells.empty()) {
-            const Cell cell = cells.back();
-            cells.pop_back();
+          cells[0] = c;
+          waiting = 1;
+          while (waiting > 0) {
+            const Cell cell = cells[--waiting];
             const double d = DistanceLowerBound(placed, box_W.X_WB * cell.centre_B);
             const double half_diagonal = std::hypot(cell.half_u, cell.half_v);
             if (d >= margin + half_diagonal) continue;
@@ -241,7 +244,7 @@ bool BoxMeetsGrid(const PlacedGrid& placed, const OrientedBox& box_W, double mar
                 child.half_v = cell.half_v / 2;
                 child.centre_B[u] += a * child.half_u;
                 child.centre_B[v] += b * child.half_v;
-                cells.push_back(child);
+                cells[waiting++] = child;
               }
           }
         }
