@@ -1,5 +1,6 @@
 // A push when nothing can be grasped, as a list of steps: candidates (object,
-// horizontal direction) ranked by the free way ahead, each one's start,
+// horizontal direction; a slide, or a roll of a lying cylinder) ranked by
+// the free way ahead, each one's start,
 // stroke and withdrawal checked with the closed gripper against the target's
 // scene, then IK above the start and the five segments planned like a reach.
 // This planner is graspdb's own (the paper has no push); OMPL plans its
@@ -20,10 +21,11 @@ using recognition::RecognizedObject;
 bool PushOptions::IsValid(std::string* error) const {
   if (!(directions >= 1 && directions <= 72 && distance > 0 && min_distance > 0 && min_distance <= distance &&
         start_gap >= 0 && max_start_backoff >= 0 && contact_height_share >= 0 && contact_height_share <= 1 &&
-        floor_clearance >= 0 && above_clearance > 0 && speed > 0 && max_contact_force > 0 && max_planned >= 1)) {
+        floor_clearance >= 0 && above_clearance > 0 && speed > 0 && max_contact_force > 0 && roll_press >= 0 &&
+        roll_press <= 0.01 && max_planned >= 1)) {
     *error =
         "push options: directions in [1, 72], 0 < min_distance <= distance, speed, above_clearance and "
-        "max_contact_force > 0, contact_height_share in [0, 1], max_planned >= 1";
+        "max_contact_force > 0, contact_height_share in [0, 1], roll_press in [0, 0.01] m, max_planned >= 1";
     return false;
   }
   return true;
@@ -31,15 +33,27 @@ bool PushOptions::IsValid(std::string* error) const {
 
 namespace {
 
+// A recognised object that rolls: its surface within 2 mm of a cylinder
+// primitive's axis, that axis near horizontal, the cylinder on the floor.
+struct LyingCylinder {
+  Eigen::Vector3d mid_W = Eigen::Vector3d::Zero();  // the axis segment's midpoint
+  Eigen::Vector3d axis_W = Eigen::Vector3d::UnitX();
+  double radius = 0;
+  double half_length = 0;
+};
+
 // One way to push one object.
 struct PushCandidate {
   std::size_t object = 0;
+  std::optional<LyingCylinder> roll;  // set: a roll of this cylinder
+  double lean = 0;                    // a roll: RollPose's lean (rad)
   Eigen::Vector3d direction_W = Eigen::Vector3d::UnitX();
   Eigen::Vector3d centre_W = Eigen::Vector3d::Zero();  // the object's surface centre
   double distance = 0;  // m the object can slide before its surface meets a wall
   double score = 0;
   Eigen::Isometry3d X_WStart = Eigen::Isometry3d::Identity(), X_WEnd = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d X_WAbove = Eigen::Isometry3d::Identity(), X_WUp = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d X_WPress = Eigen::Isometry3d::Identity();  // a roll: the fingertips pressing its top
 };
 
 // The object's surface samples in W.
@@ -48,6 +62,25 @@ std::vector<Eigen::Vector3d> SurfaceW(const schema::ArtifactView& model, const E
   points.reserve(model.surface.size());
   for (std::size_t i = 0; i < model.surface.size(); ++i) points.push_back(X_WO * model.surface[i].position.cast<double>());
   return points;
+}
+
+// The object's cylinder that lets it roll, if it has one.
+std::optional<LyingCylinder> FindLyingCylinder(const schema::ArtifactView& model, const Eigen::Isometry3d& X_WO,
+                                               const std::vector<Eigen::Vector3d>& surface) {
+  constexpr double kProud = 0.002;      // m the surface may stand out of the cylinder
+  constexpr double kOnTheFloor = 0.01;  // m between its lowest line and the floor
+  const double max_axis_z = std::sin(10 * M_PI / 180);
+  for (const Primitive& p : model.primitives) {
+    if (p.type != PrimitiveType::kCylinder) continue;
+    LyingCylinder c{X_WO * p.position, (X_WO.linear() * p.direction).normalized(), p.radius, p.half_length};
+    if (std::abs(c.axis_W.z()) > max_axis_z || c.mid_W.z() - c.radius > kOnTheFloor) continue;
+    const bool round = std::all_of(surface.begin(), surface.end(), [&](const Eigen::Vector3d& q) {
+      const Eigen::Vector3d r = q - c.mid_W;
+      return (r - r.dot(c.axis_W) * c.axis_W).norm() <= c.radius + kProud;
+    });
+    if (round) return c;
+  }
+  return std::nullopt;
 }
 
 // How far the surface `points` can move along horizontal `d` before one
@@ -92,6 +125,15 @@ Eigen::Isometry3d PushPose(const Eigen::Vector3d& tcp_W, const Eigen::Vector3d& 
   X.linear().col(1) = y;
   X.linear().col(2) = z;
   X.translation() = tcp_W;
+  return X;
+}
+
+// A roll's TCP: as PushPose (the closing axis across the push), its
+// approach leaning back against the push by `lean` (rad) so that the wrist
+// and the last links stand further from a wall behind.
+Eigen::Isometry3d RollPose(const Eigen::Vector3d& tcp_W, const Eigen::Vector3d& d, double lean) {
+  Eigen::Isometry3d X = PushPose(tcp_W, d, false);
+  X.linear() = X.linear() * Eigen::AngleAxisd(-lean, Eigen::Vector3d::UnitY()).toRotationMatrix();
   return X;
 }
 
@@ -150,6 +192,50 @@ StrokeBlock PlaceStroke(const CollisionWorld& check, const std::vector<Eigen::Ve
   return furthest;
 }
 
+// A roll's hover, press, travel and withdrawal for the closed gripper of
+// `check`: the fingertips over the top line, shifted along the roll and
+// along the axis where the palm would meet a wall (their width still
+// covering the line, their thickness still on the cylinder), the descent to
+// just above it free of everything, the press, the travel and the
+// withdrawal free of everything but the target.
+StrokeBlock PlaceRoll(const CollisionWorld& check, double above_z, const Gripper& gripper, double margin,
+                      const PushOptions& options, PushCandidate* c) {
+  const LyingCylinder& cyl = *c->roll;
+  const Eigen::Vector3d& d = c->direction_W;
+  const double top_z = cyl.mid_W.z() + cyl.radius, half_width = 0.5 * gripper.finger_size.x();
+  const double travel = c->distance + gripper.finger_size.x();
+  const double max_along = std::max(0.0, cyl.half_length - gripper.finger_size.y());
+  const Eigen::Vector3d axis = Eigen::Vector3d(cyl.axis_W.x(), cyl.axis_W.y(), 0).normalized();
+  // Leaning, the fingertips' front edge is their lowest line: it is the
+  // one placed on the top line.
+  const Eigen::Vector3d edge_W = RollPose(Eigen::Vector3d::Zero(), d, c->lean) * Eigen::Vector3d(half_width, 0, 0);
+  const Eigen::Vector3d contact_offset = c->lean > 0 ? edge_W : Eigen::Vector3d::Zero();
+  auto pose_at = [&](Eigen::Vector3d contact, double z) {
+    contact.z() = z;
+    return RollPose(contact - contact_offset, d, c->lean);
+  };
+  StrokeBlock furthest = StrokeBlock::kStart;
+  for (const double along : {0.0, 0.01, -0.01, 0.02, -0.02, 0.03, -0.03, 0.04, -0.04}) {
+    if (std::abs(along) > max_along + 1e-9) continue;
+    for (const double share : {0.0, 0.4, -0.4, 0.8, -0.8, 0.95, -0.95}) {
+      const Eigen::Vector3d at = cyl.mid_W + share * half_width * d + along * axis;
+      c->X_WStart = pose_at(at, top_z + margin + 0.003);
+      c->X_WAbove = pose_at(at, above_z);
+      if (!LineFree(check, c->X_WAbove, c->X_WStart, true)) continue;
+      c->X_WPress = pose_at(at, top_z - options.roll_press);
+      c->X_WEnd = pose_at(at + travel * d, top_z - options.roll_press);
+      c->X_WUp = pose_at(at + travel * d, above_z);
+      if (!LineFree(check, c->X_WStart, c->X_WPress, false) || !LineFree(check, c->X_WPress, c->X_WEnd, false)) {
+        furthest = std::max(furthest, StrokeBlock::kStroke);
+        continue;
+      }
+      if (LineFree(check, c->X_WEnd, c->X_WUp, false)) return StrokeBlock::kFree;
+      furthest = StrokeBlock::kWithdrawal;
+    }
+  }
+  return furthest;
+}
+
 // Every (object, direction) with room to slide and not failed before, best first: the longer free
 // way to the walls (up to 10 cm), the less the slid object lands in
 // something and the less of it lies under something (what it would drag or
@@ -167,29 +253,66 @@ std::vector<PushCandidate> RankCandidates(const PickRequest& request, const std:
     centre /= double(surface.size());
     const Eigen::Vector2d to_centre = -o.X_WO.translation().head<2>();
     held_down[k] = ShareIntoClutter(surface, Eigen::Vector3d::UnitX(), 0.0, scenes[k], request.options.collision_margin);
-    for (int i = 0; i < options.directions; ++i) {
-      const double angle = 2 * M_PI * i / options.directions;
+    auto add = [&](const Eigen::Vector3d& direction_W, const std::optional<LyingCylinder>& roll, double lean = 0) {
       PushCandidate c;
       c.object = objects[k];
-      c.direction_W = Eigen::Vector3d(std::cos(angle), std::sin(angle), 0);
+      c.roll = roll;
+      c.lean = lean;
+      c.direction_W = direction_W;
       c.centre_W = centre;
       const bool failed_before = std::any_of(options.failed.begin(), options.failed.end(), [&](const auto& f) {
         return (f.centre_W - centre).norm() < 0.02 && f.direction_W.dot(c.direction_W) > std::cos(M_PI / 6);
       });
-      if (failed_before) continue;
+      if (failed_before) return;
       const double free = FreeWayToWalls(surface, c.direction_W, request.world.box, request.options.collision_margin);
       c.distance = std::min(options.distance, free);
-      if (c.distance < options.min_distance) continue;
+      if (c.distance < options.min_distance) return;
       const double clutter =
           ShareIntoClutter(surface, c.direction_W, c.distance, scenes[k], request.options.collision_margin);
       const double centreward = to_centre.norm() > 1e-6 ? c.direction_W.head<2>().dot(to_centre.normalized()) : 0.0;
       c.score = std::min(free, 0.10) - 0.2 * clutter - 0.2 * held_down[k] + 0.02 * centreward;
       candidates.push_back(c);
+    };
+    for (int i = 0; i < options.directions; ++i) {
+      const double angle = 2 * M_PI * i / options.directions;
+      add(Eigen::Vector3d(std::cos(angle), std::sin(angle), 0), std::nullopt);
+    }
+    // A lying cylinder also rolls: either way across its axis, and the
+    // directions within 30 degrees of across, where the component along the
+    // axis drags it off a wall its end is near (it rolls across and slides
+    // along).
+    const std::optional<LyingCylinder> cylinder =
+        options.roll ? FindLyingCylinder(request.databases[o.database]->artifact(), o.X_WO, surface) : std::nullopt;
+    if (cylinder) {
+      const Eigen::Vector3d across = Eigen::Vector3d::UnitZ().cross(cylinder->axis_W).normalized();
+      std::vector<Eigen::Vector3d> ways = {across, -across};
+      for (int i = 0; i < options.directions; ++i) {
+        const double angle = 2 * M_PI * i / options.directions;
+        const Eigen::Vector3d d(std::cos(angle), std::sin(angle), 0);
+        if (std::abs(d.dot(cylinder->axis_W)) <= 0.5) ways.push_back(d);
+      }
+      // Upright first; leaning back where the wrist would meet a wall.
+      for (const Eigen::Vector3d& d : ways)
+        for (const double lean : {0.0, 15 * M_PI / 180, 30 * M_PI / 180}) add(d, cylinder, lean);
     }
   }
   std::stable_sort(candidates.begin(), candidates.end(),
                    [](const PushCandidate& a, const PushCandidate& b) { return a.score > b.score; });
   return candidates;
+}
+
+// The stroke as one straight-line segment, or a roll's two: down onto the
+// top line, then across.
+SegmentOutcome PlanStroke(ReachPlanner& planner, const PushCandidate& c, const JointVector& q_from,
+                          const Eigen::Isometry3d& X_BW, const RobotModel& arm, const IkOptions& ik) {
+  if (!c.roll) return planner.PlanLine(Segment::kPush, q_from, X_BW * c.X_WEnd, ik);
+  SegmentOutcome press = planner.PlanLine(Segment::kPush, q_from, X_BW * c.X_WPress, ik);
+  if (!press) return press;
+  SegmentOutcome travel = planner.PlanLine(Segment::kPush, press.path.joints.back(), X_BW * c.X_WEnd, ik);
+  if (!travel) return travel;
+  press.path.joints.insert(press.path.joints.end(), travel.path.joints.begin() + 1, travel.path.joints.end());
+  TimeParameterize(arm, &press.path);
+  return press;
 }
 
 // The five segments of candidate c, planned for the arm of `check`; false
@@ -214,10 +337,12 @@ bool PlanSegments(const CollisionWorld& check, const PushCandidate& c, const Joi
   SegmentOutcome s = planner.PlanJoint(Segment::kOverBox, world.q_start, q_over, request.deadline);
   if (s) segments->push_back(std::move(s.path)), s = planner.PlanJoint(Segment::kToPregrasp, q_over, above.q, request.deadline);
   if (s) segments->push_back(std::move(s.path)), s = planner.PlanLine(Segment::kDescend, above.q, X_BW * c.X_WStart, po.ik);
-  if (s) segments->push_back(std::move(s.path)), s = planner.PlanLine(Segment::kPush, segments->back().joints.back(), X_BW * c.X_WEnd, po.ik);
+  if (s) segments->push_back(std::move(s.path)), s = PlanStroke(planner, c, segments->back().joints.back(), X_BW, arm, po.ik);
   if (s) {
     // Slow along the stroke: the guarded move reads the force it stops at.
-    const double length = (c.X_WEnd.translation() - c.X_WStart.translation()).norm();
+    const double length = c.roll ? (c.X_WPress.translation() - c.X_WStart.translation()).norm() +
+                                       (c.X_WEnd.translation() - c.X_WPress.translation()).norm()
+                                 : (c.X_WEnd.translation() - c.X_WStart.translation()).norm();
     const double stretch = std::max(1.0, length / options.speed / std::max(s.path.duration(), 1e-9));
     for (double& t : s.path.times) t *= stretch;
     segments->push_back(std::move(s.path));
@@ -274,8 +399,10 @@ PushResult PushWithArm(const PickRequest& request, const PickWorld& world, const
     double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;
     for (const Eigen::Vector3d& p : surface) lowest = std::min(lowest, p.z()), highest = std::max(highest, p.z());
     const double top = std::max({world.box.wall_height, scenes[k].map.max_height(), scenes[k].neighbours_top, highest});
-    const StrokeBlock block = PlaceStroke(check, surface, lowest, highest, top + options.above_clearance,
-                                          model.gripper, options, &c);
+    const StrokeBlock block =
+        c.roll ? PlaceRoll(check, top + options.above_clearance, model.gripper, request.options.collision_margin,
+                           options, &c)
+               : PlaceStroke(check, surface, lowest, highest, top + options.above_clearance, model.gripper, options, &c);
     if (block != StrokeBlock::kFree) {
       ++blocked[int(block) - 1];
       continue;
@@ -288,6 +415,7 @@ PushResult PushWithArm(const PickRequest& request, const PickWorld& world, const
     std::vector<TimedPath> segments;
     if (!PlanSegments(check, c, *q_over, request, world, options, &segments, &last)) continue;
     result.object = int(c.object);
+    result.kind = c.roll ? PushKind::kRoll : PushKind::kSlide;
     result.direction_W = c.direction_W;
     result.centre_W = c.centre_W;
     result.distance = c.distance;

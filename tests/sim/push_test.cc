@@ -109,6 +109,67 @@ TEST(PushTest, TheStrokeStopsWhereTheContactForceReachesItsLimit) {
   EXPECT_TRUE(done.arm_contact.empty()) << done.arm_contact;
 }
 
+// A can lying along a wall (the single-object experiment's run 13): no
+// grasp (the near finger has no room, the palm meets the wall) and no slide
+// (no free start between it and the wall), but a roll: the fingertips press
+// its top and travel away from the wall. The plan passes the independent
+// check, the can rolls at least 1 cm the planned way under the force
+// limit, and the next scan has a feasible grasp on it.
+TEST(PushTest, ACanAlongAWallIsRolledFreeAndThenHasAGrasp) {
+  recognition::Database db;
+  ASSERT_TRUE(recognition::Database::Load(kSource + "/databases/can.graspdb", &db));
+  grasping::RobotModel robot;
+  std::string error;
+  ASSERT_TRUE(grasping::RobotModel::LoadUrdf(kSource + "/models/robots/iiwa14_graspdb.urdf", {}, &robot, &error));
+  sim::SceneRequest r;
+  r.objects = {{"can", 1}};
+  r.seed = 7013;
+  r.catalog = kSource + "/models/objects/catalog.json";
+  r.gripper = db.artifact().gripper;
+  const auto scene = sim::Scene::Create(r);
+  auto scan_and_pick = [&](uint64_t noise_seed, recognition::ScanCloud* cloud, recognition::RecognitionResult* truth) {
+    const sim::Scan scan =
+        sim::RenderScan(*scene, sim::PlacedCamera::KinectLookingDown(1.0), sim::KinectNoise(), noise_seed);
+    *cloud = sim::ToScanCloud(scan);
+    *truth = sim::TrueRecognition(scan);
+    grasping::PickRequest request;
+    request.databases = {&db};
+    request.scan = cloud;
+    request.recognition = truth;
+    request.robot = &robot;
+    request.world = grasping::DefaultPickWorld(7);
+    return request;
+  };
+  recognition::ScanCloud cloud;
+  recognition::RecognitionResult truth;
+  const grasping::PickRequest request = scan_and_pick(113, &cloud, &truth);
+  ASSERT_EQ(truth.objects.size(), 1u);
+  ASSERT_EQ(grasping::Pick(request).status, grasping::PickStatus::kNoFeasibleGrasp) << "the scene is not the one meant";
+  grasping::PushOptions slide_only;
+  slide_only.roll = false;
+  EXPECT_FALSE(grasping::PlanPush(request, slide_only));
+  const grasping::PushResult roll = grasping::PlanPush(request);
+  ASSERT_TRUE(roll) << roll.message;
+  EXPECT_EQ(roll.kind, grasping::PushKind::kRoll);
+  grasping::RobotModel closed = robot;
+  closed.AttachGripper(db.artifact().gripper, 0.0);
+  const Eigen::Isometry3d X_WB = request.world.X_WB;
+  const sim::MotionCheckResult check = sim::CheckMotion(*scene, 0, closed, X_WB, roll.segments);
+  EXPECT_FALSE(check.colliding) << check.contact;
+  const Eigen::Vector3d before = scene->objects()[0].X_WO.translation();
+  const sim::PushExecution done = sim::ExecutePush(scene.get(), 0, closed, X_WB, roll);
+  EXPECT_TRUE(done) << done.message;
+  EXPECT_GE(done.moved, 0.01);
+  EXPECT_LE(done.stroke_peak_force, roll.max_contact_force + 2.0);
+  const Eigen::Vector3d after = scene->objects()[0].X_WO.translation();
+  EXPECT_GT((after - before).head<2>().dot(roll.direction_W.head<2>()), 0.5 * done.moved);
+  EXPECT_TRUE(done.removed.empty());
+  recognition::ScanCloud cloud_after;
+  recognition::RecognitionResult truth_after;
+  const grasping::PickResult again = grasping::Pick(scan_and_pick(213, &cloud_after, &truth_after));
+  EXPECT_TRUE(again) << again.message;
+}
+
 TEST(PushTest, BadRequestsAreRefusedWithAReason) {
   const auto p = MakePile(4, 1);
   grasping::PickRequest request = p->Request();

@@ -7,6 +7,11 @@
 // the other arm; only the fingers may touch the target, and only in the
 // push and the withdrawal. Executing it (sim/push_execution.h) is a guarded
 // move: the push stops where the contact force reaches a stated limit.
+//
+// A lying cylinder (a can) is also rolled: the closed fingertips come down
+// onto its top line, press it by a few millimetres and move across its axis,
+// away from a wall it lies against. A slide cannot start there: the
+// fingers have no room between the cylinder and the wall.
 #pragma once
 
 #include <string>
@@ -45,6 +50,14 @@ struct PushOptions {
   // 0.7; 15 N leaves room for a neighbour riding on it and stays under the
   // 40 N the fingers grip with.
   double max_contact_force = 15.0;
+  // Rolls of lying cylinders (an object whose surface lies within 2 mm of a
+  // cylinder primitive's axis, the axis within 10 degrees of horizontal,
+  // resting on the floor): the fingertips press roll_press (m) below the
+  // top line, which at the simulated drive's 3000 N/m is about 6 N, under
+  // the force limit; then they travel the roll's distance plus their own
+  // width, first over the top and then against its back.
+  bool roll = true;
+  double roll_press = 0.002;
   int max_planned = 12;  // candidates that reach the planner before giving up
   // Pushes tried before that did not move their object (a caller's memory
   // between scans): a candidate whose object's centre lies within 2 cm of
@@ -58,6 +71,10 @@ struct PushOptions {
   [[nodiscard]] bool IsValid(std::string* error) const;
 };
 
+enum class PushKind { kSlide, kRoll };
+inline constexpr const char* kPushKindNames[] = {"slide", "roll"};
+inline const char* PushKindToString(PushKind kind) { return EnumName(kPushKindNames, kind); }
+
 enum class PushStatus { kOk, kNoPush, kTimeout, kInvalidRequest };
 inline constexpr const char* kPushStatusNames[] = {"ok", "no_push", "timeout", "invalid_request"};
 inline const char* PushStatusToString(PushStatus status) { return EnumName(kPushStatusNames, status); }
@@ -67,13 +84,16 @@ struct PushResult {
   std::string message;  // why, unless kOk
   int object = -1;      // index into the request's RecognitionResult::objects
   int arm = 0;          // 0: the world's arm; 1: its second_arm
+  PushKind kind = PushKind::kSlide;
   Eigen::Vector3d direction_W = Eigen::Vector3d::UnitX();  // horizontal, unit
   Eigen::Vector3d centre_W = Eigen::Vector3d::Zero();       // the target's surface centre when planned
   double distance = 0;                                      // m the target is to slide
   // The TCP (G, in W) where the stroke begins and ends.
   Eigen::Isometry3d X_WStart = Eigen::Isometry3d::Identity(), X_WEnd = Eigen::Isometry3d::Identity();
   // over_box, to_pregrasp (above the start), descend, push, withdraw, in
-  // path order on one clock; the jaws stay closed throughout.
+  // path order on one clock; the jaws stay closed throughout. A roll's
+  // descent ends just above the top line; its push segment presses and
+  // then travels.
   std::vector<TimedPath> segments;
   double max_contact_force = 0;  // N: PushOptions::max_contact_force, for the executor
   int candidates = 0;            // (object, direction) pairs with a free start and stroke
