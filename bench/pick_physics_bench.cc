@@ -10,14 +10,18 @@
 //    one after a single push (planned on the same pile, checked
 //    independently, executed in physics on a fresh copy of it, scanned
 //    again) — issue 14's "after at most one push".
-// Usage: pick_physics_bench [--piles N] [--singles N] [--baseline DIR] [--columns] [--push]
+// Usage: pick_physics_bench [--piles N] [--singles N] [--cans N [--cans-first-seed S]] [--baseline DIR] [--columns] [--push]
 //   --baseline DIR: coverage also with the artifacts in DIR (e.g. an earlier
 //     commit's databases/), in the same run, for a before/after;
-//   --columns: coverage also with the neighbours as height-map columns.
+//   --columns: coverage also with the neighbours as height-map columns;
+//   --cans N: N single cans (scene seeds from --cans-first-seed, 7000), the
+//     ones without a grasp pushed (a roll, by a wall) and picked after;
+//   --piles 0: no coverage.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -235,11 +239,13 @@ void PickSingle(const Setup& s, const sim::Scene& scene, uint64_t noise_seed, Si
 // As box clearing does when nothing can be grasped: one push of the object,
 // planned on the scan, checked independently and executed in physics;
 // false (with `why`) if none was planned, checked free and moved it.
-bool PushSingle(const Setup& s, sim::Scene* scene, const SinglePick& failed, std::string* why) {
+bool PushSingle(const Setup& s, sim::Scene* scene, const SinglePick& failed, std::string* why,
+                std::optional<grasping::PushKind>* planned = nullptr) {
   grasping::PickRequest request = failed.request;
   request.recognition = &failed.pick.recognition;
   const grasping::PushResult push = grasping::PlanPush(request);
   if (!push) return *why = "push: " + push.message, false;
+  if (planned) *planned = push.kind;
   grasping::RobotModel closed = s.robot;
   closed.AttachGripper(s.list.front()->artifact().gripper, 0.0);
   const Eigen::Isometry3d X_WB = request.world.X_WB;
@@ -248,6 +254,54 @@ bool PushSingle(const Setup& s, sim::Scene* scene, const SinglePick& failed, std
   const sim::PushExecution done = sim::ExecutePush(scene, 0, closed, X_WB, push);
   if (!done) return *why = "push: " + done.message, false;
   return true;
+}
+
+// Single cans settled at random (scene seeds first_seed...): those without
+// a feasible grasp lie along a wall. Each gets the push box clearing would
+// make (a roll, since the slides have no free start there), checked and
+// executed, then a fresh scan, a pick and its execution in physics.
+void CansByAWall(Setup& s, int scenes, uint64_t first_seed) {
+  std::printf("\nSingle cans (scene seeds %llu-%llu): those without a grasp pushed, scanned again, picked in physics\n",
+              (unsigned long long)first_seed, (unsigned long long)(first_seed + uint64_t(scenes) - 1));
+  int without = 0, rolls = 0, slides = 0, moved = 0, planned_after = 0, held_after = 0;
+  std::vector<std::string> failures;
+  report::Progress progress("cans", scenes, s.quiet);
+  for (int k = 0; k < scenes; ++k) {
+    progress.Update(k, "can");
+    const uint64_t seed = first_seed + uint64_t(k);
+    const auto scene = sim::Scene::Create(SceneFor(s, {{"can", 1}}, seed));
+    SinglePick single;
+    PickSingle(s, *scene, 100 + seed, &single);
+    if (single.pick.status != grasping::PickStatus::kNoFeasibleGrasp) continue;
+    ++without;
+    std::string why;
+    std::optional<grasping::PushKind> kind;
+    const bool pushed = PushSingle(s, scene.get(), single, &why, &kind);
+    if (kind) ++(*kind == grasping::PushKind::kRoll ? rolls : slides);
+    const std::string label = "seed " + std::to_string(seed) + ": ";
+    if (!pushed) {
+      failures.push_back(label + why);
+      continue;
+    }
+    ++moved;
+    PickSingle(s, *scene, 200 + seed, &single);
+    if (!single.pick) {
+      failures.push_back(label + "after the " + grasping::PushKindToString(*kind) + ": " + single.pick.message);
+      continue;
+    }
+    ++planned_after;
+    grasping::RobotModel arm = s.robot;
+    arm.AttachGripper(s.list.front()->artifact().gripper, single.pick.grasp.opening);
+    const sim::ExecutionResult done =
+        sim::ExecutePick(scene.get(), 0, arm, single.request.world.X_WB, single.pick, sim::ExecutionOptions());
+    held_after += bool(done);
+    if (!done) failures.push_back(label + done.message);
+  }
+  progress.Clear();
+  std::printf("| cans | without a grasp | rolls planned | slides planned | pushed (checked, moved >= 1 cm) | "
+              "grasp planned after | picked and held |\n|---|---|---|---|---|---|---|\n");
+  std::printf("| %d | %d | %d | %d | %d | %d | %d |\n", scenes, without, rolls, slides, moved, planned_after, held_after);
+  for (const std::string& f : failures) std::printf("  failed: %s\n", f.c_str());
 }
 
 void SingleObject(Setup& s, int runs) {
@@ -318,7 +372,8 @@ int main(int argc, char** argv) {
   const bool quiet = bench::TakeFlag(&argc, argv, "--quiet");
   const bool columns = bench::TakeFlag(&argc, argv, "--columns");
   const bool push = bench::TakeFlag(&argc, argv, "--push");
-  int piles = 10, singles = 25;
+  int piles = 10, singles = 25, cans = 0;
+  uint64_t cans_first_seed = 7000;
   std::string baseline;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
@@ -326,11 +381,16 @@ int main(int argc, char** argv) {
       piles = std::atoi(argv[i + 1]);
     else if (a == "--singles")
       singles = std::atoi(argv[i + 1]);
+    else if (a == "--cans")
+      cans = std::atoi(argv[i + 1]);
+    else if (a == "--cans-first-seed")
+      cans_first_seed = std::strtoull(argv[i + 1], nullptr, 10);
     else if (a == "--baseline")
       baseline = argv[i + 1];
     else {
       std::fprintf(stderr,
-                   "usage: pick_physics_bench [--piles N] [--singles N] [--baseline DIR] [--columns] [--push] [--quiet]\n");
+                   "usage: pick_physics_bench [--piles N] [--singles N] [--cans N [--cans-first-seed S]] [--baseline DIR] "
+                   "[--columns] [--push] [--quiet]\n");
       return 2;
     }
   }
@@ -338,8 +398,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "pick_physics_bench: %s needs a value\n", argv[argc - 1]);
     return 2;
   }
-  if (piles < 1 || singles < 0) {
-    std::fprintf(stderr, "pick_physics_bench: --piles must be at least 1, --singles at least 0\n");
+  if (piles < 0 || singles < 0 || cans < 0) {
+    std::fprintf(stderr, "pick_physics_bench: --piles, --singles and --cans must be at least 0\n");
     return 2;
   }
   Setup s;
@@ -353,9 +413,11 @@ int main(int argc, char** argv) {
   if (!shipped.Load(kSource + "/databases") || (!baseline.empty() && !before.Load(baseline))) return 1;
   s.list = shipped.list;
   if (singles > 0) SingleObject(s, singles);
+  if (cans > 0) CansByAWall(s, cans, cans_first_seed);
   // Before and after in the same run, as asked: the neighbours as map
   // columns, the baseline's artifacts, then the shipped ones as the runtime
   // uses them by default.
+  if (piles == 0) return 0;
   if (columns) Coverage(s, s.list, "databases/", piles, false);
   if (!baseline.empty()) Coverage(s, before.list, baseline, piles, true);
   Coverage(s, s.list, "databases/", piles, true, push);

@@ -22,10 +22,10 @@ bool PushOptions::IsValid(std::string* error) const {
   if (!(directions >= 1 && directions <= 72 && distance > 0 && min_distance > 0 && min_distance <= distance &&
         start_gap >= 0 && max_start_backoff >= 0 && contact_height_share >= 0 && contact_height_share <= 1 &&
         floor_clearance >= 0 && above_clearance > 0 && speed > 0 && max_contact_force > 0 && roll_press >= 0 &&
-        roll_press <= 0.01 && max_planned >= 1)) {
+        roll_press <= 0.01 && roll_force > 0 && roll_force <= max_contact_force && max_planned >= 1)) {
     *error =
         "push options: directions in [1, 72], 0 < min_distance <= distance, speed, above_clearance and "
-        "max_contact_force > 0, contact_height_share in [0, 1], roll_press in [0, 0.01] m, max_planned >= 1";
+        "max_contact_force > 0, contact_height_share in [0, 1], roll_press in [0, 0.01] m, 0 < roll_force <= max_contact_force, max_planned >= 1";
     return false;
   }
   return true;
@@ -203,7 +203,10 @@ StrokeBlock PlaceRoll(const CollisionWorld& check, double above_z, const Gripper
   const LyingCylinder& cyl = *c->roll;
   const Eigen::Vector3d& d = c->direction_W;
   const double top_z = cyl.mid_W.z() + cyl.radius, half_width = 0.5 * gripper.finger_size.x();
-  const double travel = c->distance + gripper.finger_size.x();
+  // Upright, the can rolls under the flat fingertips at half their speed
+  // until their rear edge pushes it; leaning, their front edge pushes from
+  // behind the top line all the way.
+  const double travel = c->lean > 0 ? c->distance : 2 * c->distance;
   const double max_along = std::max(0.0, cyl.half_length - gripper.finger_size.y());
   const Eigen::Vector3d axis = Eigen::Vector3d(cyl.axis_W.x(), cyl.axis_W.y(), 0).normalized();
   // Leaning, the fingertips' front edge is their lowest line: it is the
@@ -217,13 +220,24 @@ StrokeBlock PlaceRoll(const CollisionWorld& check, double above_z, const Gripper
   StrokeBlock furthest = StrokeBlock::kStart;
   for (const double along : {0.0, 0.01, -0.01, 0.02, -0.02, 0.03, -0.03, 0.04, -0.04}) {
     if (std::abs(along) > max_along + 1e-9) continue;
-    for (const double share : {0.0, 0.4, -0.4, 0.8, -0.8, 0.95, -0.95}) {
-      const Eigen::Vector3d at = cyl.mid_W + share * half_width * d + along * axis;
-      c->X_WStart = pose_at(at, top_z + margin + 0.003);
+    // Upright: the fingertips' centre off the top line by a share of their
+    // half width (they still cover it). Leaning: their front edge behind
+    // the top line by a share of where the leaning face would touch the
+    // circle, so the edge's normal force points along the roll.
+    const std::vector<double> offsets =
+        c->lean > 0 ? std::vector<double>{-0.5, -0.25, -0.75}
+                    : std::vector<double>{0.0, 0.4, -0.4, 0.8, -0.8, 0.95, -0.95};
+    const double unit = c->lean > 0 ? cyl.radius * std::sin(c->lean) : half_width;
+    for (const double share : offsets) {
+      const Eigen::Vector3d at = cyl.mid_W + share * unit * d + along * axis;
+      // The circle's height under the contact.
+      const double surface_z = cyl.mid_W.z() + std::sqrt(std::max(0.0, cyl.radius * cyl.radius - std::pow(share * unit, 2)));
+      const double contact_z = c->lean > 0 ? surface_z : top_z;
+      c->X_WStart = pose_at(at, contact_z + margin + 0.003);
       c->X_WAbove = pose_at(at, above_z);
       if (!LineFree(check, c->X_WAbove, c->X_WStart, true)) continue;
-      c->X_WPress = pose_at(at, top_z - options.roll_press);
-      c->X_WEnd = pose_at(at + travel * d, top_z - options.roll_press);
+      c->X_WPress = pose_at(at, contact_z - options.roll_press);
+      c->X_WEnd = pose_at(at + travel * d, contact_z - options.roll_press);
       c->X_WUp = pose_at(at + travel * d, above_z);
       if (!LineFree(check, c->X_WStart, c->X_WPress, false) || !LineFree(check, c->X_WPress, c->X_WEnd, false)) {
         furthest = std::max(furthest, StrokeBlock::kStroke);
@@ -416,6 +430,7 @@ PushResult PushWithArm(const PickRequest& request, const PickWorld& world, const
     if (!PlanSegments(check, c, *q_over, request, world, options, &segments, &last)) continue;
     result.object = int(c.object);
     result.kind = c.roll ? PushKind::kRoll : PushKind::kSlide;
+    if (c.roll) result.max_contact_force = options.roll_force;
     result.direction_W = c.direction_W;
     result.centre_W = c.centre_W;
     result.distance = c.distance;

@@ -294,6 +294,24 @@ double Physics::GripperContactForce() const {
   return total;
 }
 
+Eigen::Vector3d Physics::GripperContactForceW() const {
+  Eigen::Vector3d total = Eigen::Vector3d::Zero();
+  for (int c = 0; c < data_->ncon; ++c) {
+    const mjContact& contact = data_->contact[c];
+    const int a = model_->geom_bodyid[contact.geom1], b = model_->geom_bodyid[contact.geom2];
+    auto gripper = [&](int body) { return body == gripper_body_ || body == finger_body_[0] || body == finger_body_[1]; };
+    if (gripper(a) == gripper(b)) continue;
+    mjtNum force[6];
+    mj_contactForce(model_, data_, c, force);
+    // The frame's rows are the normal (from geom1 to geom2) and the two
+    // tangents; the force is geom1's on geom2.
+    const Eigen::Matrix3d frame = Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>>(contact.frame);
+    const Eigen::Vector3d on_geom2 = frame.transpose() * Eigen::Vector3d(force[0], force[1], force[2]);
+    total += gripper(b) ? on_geom2 : Eigen::Vector3d(-on_geom2);
+  }
+  return total;
+}
+
 double Physics::timestep() const { return model_->opt.timestep; }
 
 void Physics::Step(double seconds) {

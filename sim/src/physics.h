@@ -96,6 +96,8 @@ class Physics {
   // The magnitude of every contact force on the gripper's palm and fingers
   // from anything else, summed (N): what a wrist force sensor bounds.
   double GripperContactForce() const;
+  // Their vector sum on the gripper, in W (N).
+  Eigen::Vector3d GripperContactForceW() const;
   // Steps the world for `seconds` (rounded to whole time steps).
   void Step(double seconds);
   double timestep() const;

@@ -85,6 +85,11 @@ PushExecution ExecutePush(Scene* scene, int target, const grasping::RobotModel& 
   scene->MoveGripper(X_WB * robot.TcpPose(push.segments.front().joints.front()), true);
   scene->CommandGripper(0.0, true);
   bool compliant = false;  // the force-limited drive engaged
+  // A roll's guard reads the force filtered over kRollGuardWindow: a
+  // rolling can's mesh drops over its facets' edges with one-step contact
+  // spikes that are not a jam.
+  constexpr double kRollGuardWindow = 0.01;  // s
+  double over_since = -1;
   for (double t = 0; t < path_end(); t += dt) {
     const grasping::JointVector q = joints_at(t);
     const Eigen::Isometry3d X_WG = X_WB * robot.TcpPose(q);
@@ -98,13 +103,23 @@ PushExecution ExecutePush(Scene* scene, int target, const grasping::RobotModel& 
       scene->Step(dt);
     }
     const double force = scene->GripperContactForce();
-    const double lag = (scene->GripperPose().translation() - X_WG.translation()).norm();
+    const Eigen::Vector3d lag_W = scene->GripperPose().translation() - X_WG.translation();
+    const double lag = lag_W.norm();
     result.peak_force = std::max(result.peak_force, force);
     result.max_lag = std::max(result.max_lag, lag);
     // The guarded move: along the stroke, the force or the lag stops it.
     const bool stroking = back_out.empty() && t >= stroke->start && t < stroke->start + stroke->duration();
     if (stroking) result.stroke_peak_force = std::max(result.stroke_peak_force, force);
-    if (stroking && (force >= options.stop_force_share * push.max_contact_force || lag > options.max_lag)) {
+    // A roll presses its cylinder on purpose (the drive bounds that): it
+    // is the horizontal force and lag that say it does not roll.
+    const bool roll = push.kind == grasping::PushKind::kRoll;
+    const double guarded_force = roll ? scene->GripperContactForceW().head<2>().norm() : force;
+    const double guarded_lag = roll ? lag_W.head<2>().norm() : lag;
+    const bool over =
+        stroking && (guarded_force >= options.stop_force_share * push.max_contact_force || guarded_lag > options.max_lag);
+    if (!over) over_since = -1;
+    else if (over_since < 0) over_since = t;
+    if (over && (!roll || t - over_since >= kRollGuardWindow - 1e-9)) {
       result.force_limited = true;
       result.stopped_at_s = t;
       back_out = BackOut(robot, *stroke, *descend, q, t, t + dt);

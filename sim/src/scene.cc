@@ -206,6 +206,9 @@ std::pair<bool, bool> Scene::FingerContacts(size_t i) const {
 }
 
 double Scene::GripperContactForce() const { return has_gripper() ? physics_->GripperContactForce() : 0.0; }
+Eigen::Vector3d Scene::GripperContactForceW() const {
+  return has_gripper() ? physics_->GripperContactForceW() : Eigen::Vector3d::Zero();
+}
 
 void Scene::Step(double seconds) {
   physics_->Step(seconds);

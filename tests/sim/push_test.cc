@@ -109,7 +109,7 @@ TEST(PushTest, TheStrokeStopsWhereTheContactForceReachesItsLimit) {
   EXPECT_TRUE(done.arm_contact.empty()) << done.arm_contact;
 }
 
-// A can lying along a wall (the single-object experiment's run 13): no
+// A can lying against a wall (a single can, scene seed 7173): no
 // grasp (the near finger has no room, the palm meets the wall) and no slide
 // (no free start between it and the wall), but a roll: the fingertips press
 // its top and travel away from the wall. The plan passes the independent
@@ -123,7 +123,7 @@ TEST(PushTest, ACanAlongAWallIsRolledFreeAndThenHasAGrasp) {
   ASSERT_TRUE(grasping::RobotModel::LoadUrdf(kSource + "/models/robots/iiwa14_graspdb.urdf", {}, &robot, &error));
   sim::SceneRequest r;
   r.objects = {{"can", 1}};
-  r.seed = 7013;
+  r.seed = 7173;
   r.catalog = kSource + "/models/objects/catalog.json";
   r.gripper = db.artifact().gripper;
   const auto scene = sim::Scene::Create(r);

@@ -52,12 +52,16 @@ struct PushOptions {
   double max_contact_force = 15.0;
   // Rolls of lying cylinders (an object whose surface lies within 2 mm of a
   // cylinder primitive's axis, the axis within 10 degrees of horizontal,
-  // resting on the floor): the fingertips press roll_press (m) below the
-  // top line, which at the simulated drive's 3000 N/m is about 6 N, under
-  // the force limit; then they travel the roll's distance plus their own
-  // width, first over the top and then against its back.
+  // resting on the floor): the fingertips are commanded roll_press (m)
+  // below the top line, deeper than a drive limited to roll_force (N) goes
+  // at the simulated 3000 N/m, so the can is pressed with roll_force
+  // whatever the pose error; then they travel the roll's distance plus
+  // their own width, first over the top and then against its back. A
+  // roll's guarded move watches the horizontal force and lag only: the
+  // press is meant, the drive bounds it.
   bool roll = true;
-  double roll_press = 0.002;
+  double roll_press = 0.005;
+  double roll_force = 8.0;
   int max_planned = 12;  // candidates that reach the planner before giving up
   // Pushes tried before that did not move their object (a caller's memory
   // between scans): a candidate whose object's centre lies within 2 cm of
@@ -95,7 +99,7 @@ struct PushResult {
   // descent ends just above the top line; its push segment presses and
   // then travels.
   std::vector<TimedPath> segments;
-  double max_contact_force = 0;  // N: PushOptions::max_contact_force, for the executor
+  double max_contact_force = 0;  // N: PushOptions::max_contact_force (roll_force for a roll), for the executor
   int candidates = 0;            // (object, direction) pairs with a free start and stroke
   int planned = 0;               // of those, reaching the planner
   double planning_s = 0;

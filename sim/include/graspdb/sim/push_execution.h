@@ -26,7 +26,8 @@ struct PushExecutionOptions {
   // The stroke stops when the contact force reaches this share of the
   // plan's limit (the drive cannot press harder than the limit), or the
   // gripper lags its command by more than max_lag (m): the object does not
-  // give way.
+  // give way. A roll (grasping::PushKind::kRoll) presses its cylinder on
+  // purpose: its force and lag are taken horizontally.
   double stop_force_share = 0.8;
   double max_lag = 0.005;
   [[nodiscard]] bool IsValid(std::string* error) const;

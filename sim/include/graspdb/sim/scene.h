@@ -98,6 +98,9 @@ class Scene {
   // The contact forces on the gripper from anything else, their magnitudes
   // summed (N): what a wrist force sensor would bound.
   double GripperContactForce() const;
+  // Their vector sum on the gripper in W (N): what a wrist force-torque
+  // sensor reads, its weight aside.
+  Eigen::Vector3d GripperContactForceW() const;
   // Advances the physics by `seconds` and updates the objects' poses.
   void Step(double seconds);
   double timestep() const;
