@@ -152,8 +152,9 @@ bool LineFree(const CollisionWorld& check, const Eigen::Isometry3d& a, const Eig
 enum class StrokeBlock { kFree, kStart, kStroke, kWithdrawal };
 
 // The candidate's start, stroke and withdrawal for the closed gripper of
-// `check` (its target set), over the gripper's two ways round and two
-// contact heights (the lower first): the start free of everything and
+// `check` (its target set), over the fingers' lane (behind the centre, then
+// up to 3 cm to either side), the gripper's two ways round and two contact
+// heights (the lower first): the start free of everything and
 // backed off where needed, the descent onto it free of everything, the
 // stroke and the withdrawal free of everything but the target. The
 // furthest any of them came, when none is free.
@@ -162,33 +163,51 @@ StrokeBlock PlaceStroke(const CollisionWorld& check, const std::vector<Eigen::Ve
                         PushCandidate* c) {
   const Eigen::Vector3d& d = c->direction_W;
   const Eigen::Vector3d& centre = c->centre_W;  // RankCandidates' surface centre
-  double back = 0;  // the object's extent behind its centre, against the push
-  for (const Eigen::Vector3d& p : surface) back = std::max(back, -(p - centre).dot(d));
+  const Eigen::Vector3d across = Eigen::Vector3d::UnitZ().cross(d);
   StrokeBlock furthest = StrokeBlock::kStart;
-  for (const bool along_closing : {false, true}) {
-    // The closed fingers' extent ahead of the TCP.
-    const double front = along_closing ? gripper.finger_size.y() : 0.5 * gripper.finger_size.x();
-    for (const double share : {options.contact_height_share, 2 * options.contact_height_share}) {
-      const double tip_z = std::max(options.floor_clearance, lowest + std::min(share, 0.9) * (highest - lowest));
-      for (double backoff = 0; backoff <= options.max_start_backoff + 1e-9; backoff += 0.005) {
-        Eigen::Vector3d start = centre - (back + front + options.start_gap + backoff) * d;
-        start.z() = tip_z;
-        c->X_WStart = PushPose(start, d, along_closing);
-        c->X_WAbove = PushPose(Eigen::Vector3d(start.x(), start.y(), above_z), d, along_closing);
-        if (!LineFree(check, c->X_WAbove, c->X_WStart, true)) continue;
-        c->X_WEnd = PushPose(start + (options.start_gap + backoff + c->distance) * d, d, along_closing);
-        c->X_WUp = PushPose(Eigen::Vector3d(c->X_WEnd.translation().x(), c->X_WEnd.translation().y(), above_z), d,
-                            along_closing);
-        if (!LineFree(check, c->X_WStart, c->X_WEnd, false)) {
-          furthest = std::max(furthest, StrokeBlock::kStroke);
+  // Behind the centre first; then off it to either side, where the object
+  // meets a wall or a neighbour behind its centre but not behind its side:
+  // pushed there it turns away as it slides.
+  for (const double lateral : {0.0, 0.01, -0.01, 0.02, -0.02, 0.03, -0.03})
+    for (const bool along_closing : {false, true}) {
+      // The closed fingers' extent ahead of the TCP and to its sides.
+      const double front = along_closing ? gripper.finger_size.y() : 0.5 * gripper.finger_size.x();
+      const double side = along_closing ? 0.5 * gripper.finger_size.x() : gripper.finger_size.y();
+      for (const double share : {options.contact_height_share, 2 * options.contact_height_share}) {
+        const double tip_z = std::max(options.floor_clearance, lowest + std::min(share, 0.9) * (highest - lowest));
+        // The object's extent behind the fingers' lane, against the push:
+        // behind the centre, all of it; off the centre, what the fingers
+        // would meet (in the lane, from their tips up), which must be a
+        // tenth of the surface at least, or the push would miss it.
+        double back = -std::numeric_limits<double>::infinity();
+        std::size_t met = 0;
+        for (const Eigen::Vector3d& p : surface) {
+          if (lateral != 0 && (std::abs((p - centre).dot(across) - lateral) > side || p.z() < tip_z ||
+                               p.z() > tip_z + gripper.finger_size.z()))
+            continue;
+          back = std::max(back, -(p - centre).dot(d));
+          ++met;
+        }
+        if (10 * met < surface.size()) continue;
+        for (double backoff = 0; backoff <= options.max_start_backoff + 1e-9; backoff += 0.005) {
+          Eigen::Vector3d start = centre + lateral * across - (back + front + options.start_gap + backoff) * d;
+          start.z() = tip_z;
+          c->X_WStart = PushPose(start, d, along_closing);
+          c->X_WAbove = PushPose(Eigen::Vector3d(start.x(), start.y(), above_z), d, along_closing);
+          if (!LineFree(check, c->X_WAbove, c->X_WStart, true)) continue;
+          c->X_WEnd = PushPose(start + (options.start_gap + backoff + c->distance) * d, d, along_closing);
+          c->X_WUp = PushPose(Eigen::Vector3d(c->X_WEnd.translation().x(), c->X_WEnd.translation().y(), above_z), d,
+                              along_closing);
+          if (!LineFree(check, c->X_WStart, c->X_WEnd, false)) {
+            furthest = std::max(furthest, StrokeBlock::kStroke);
+            break;
+          }
+          if (LineFree(check, c->X_WEnd, c->X_WUp, false)) return StrokeBlock::kFree;
+          furthest = StrokeBlock::kWithdrawal;
           break;
         }
-        if (LineFree(check, c->X_WEnd, c->X_WUp, false)) return StrokeBlock::kFree;
-        furthest = StrokeBlock::kWithdrawal;
-        break;
       }
     }
-  }
   return furthest;
 }
 
