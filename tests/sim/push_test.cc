@@ -51,8 +51,8 @@ std::unique_ptr<Pile> MakePile(uint64_t seed, int count) {
   return p;
 }
 
-// Planned on a pile of three tees: the plan's five segments pass the
-// independent check (the fingers touch the target only on the stroke and
+// Planned on a pile of three tees: the fingers' sweep holds part of the
+// target, the plan's five segments pass the independent check (the fingers touch the target only on the stroke and
 // the withdrawal), and in physics the target slides along the push while
 // the stroke's force stays under the limit (one time step's rise past it
 // at most).
@@ -65,6 +65,24 @@ TEST(PushTest, APlannedPushPassesTheCheckAndSlidesTheObjectUnderTheForceLimit) {
   EXPECT_NEAR(push.direction_W.norm(), 1.0, 1e-9);
   EXPECT_NEAR(push.direction_W.z(), 0.0, 1e-9);
   EXPECT_GE(push.distance, grasping::PushOptions().min_distance);
+  // The fingers' sweep (their footprint from the start to the end, from
+  // their tips up by their length) holds some of the target: the push
+  // cannot pass it by.
+  {
+    const Gripper& g = p->db.artifact().gripper;
+    const Eigen::Vector3d a = push.X_WStart.translation(), b = push.X_WEnd.translation();
+    const Eigen::Vector3d d = push.direction_W, across = Eigen::Vector3d::UnitZ().cross(d);
+    const double half_lane = std::max(g.finger_size.y(), 0.5 * g.finger_size.x());
+    const Eigen::Isometry3d& X_WO = p->truth.objects[size_t(push.object)].X_WO;
+    int inside = 0;
+    for (size_t i = 0; i < p->db.artifact().surface.size(); ++i) {
+      const Eigen::Vector3d q = X_WO * p->db.artifact().surface[i].position.cast<double>();
+      const double along = (q - a).dot(d);
+      inside += along >= 0 && along <= (b - a).dot(d) && std::abs((q - a).dot(across)) <= half_lane &&
+                q.z() >= a.z() && q.z() <= a.z() + g.finger_size.z();
+    }
+    EXPECT_GT(inside, 0);
+  }
   const Eigen::Isometry3d X_WB = grasping::DefaultPickWorld(7).X_WB;
   const int target = push.object;  // the truth is the recognition, in scene order
   const sim::MotionCheckResult check = sim::CheckMotion(*p->scene, target, p->closed, X_WB, push.segments);
