@@ -46,7 +46,7 @@ struct LyingCylinder {
 struct PushCandidate {
   std::size_t object = 0;
   std::optional<LyingCylinder> roll;  // set: a roll of this cylinder
-  double lean = 0;                    // a roll: RollPose's lean (rad)
+  double lean = 0;                    // a roll: PushPose's lean (rad)
   Eigen::Vector3d direction_W = Eigen::Vector3d::UnitX();
   Eigen::Vector3d centre_W = Eigen::Vector3d::Zero();  // the object's surface centre
   double distance = 0;  // m the object can slide before its surface meets a wall
@@ -116,25 +116,26 @@ double ShareIntoClutter(const std::vector<Eigen::Vector3d>& points, const Eigen:
 
 // The TCP pointing straight down, the push along G's x (the palm's
 // narrow side leads: it overhangs the fingers by less) or, `along_closing`,
-// along G's y (the front finger's outer face meets the object).
-Eigen::Isometry3d PushPose(const Eigen::Vector3d& tcp_W, const Eigen::Vector3d& d, bool along_closing) {
+// along G's y (the front finger's outer face meets the object). With a
+// `lean` (rad) the approach leans back against the push, about the
+// horizontal axis across it, so that the wrist and the last links stand
+// further from a wall behind the start.
+Eigen::Isometry3d PushPose(const Eigen::Vector3d& tcp_W, const Eigen::Vector3d& d, bool along_closing,
+                           double lean = 0) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   const Eigen::Vector3d z = -Eigen::Vector3d::UnitZ(), lead = d.normalized();
   const Eigen::Vector3d y = along_closing ? lead : z.cross(lead);
   X.linear().col(0) = y.cross(z);
   X.linear().col(1) = y;
   X.linear().col(2) = z;
+  if (lean != 0) X.linear() = Eigen::AngleAxisd(lean, Eigen::Vector3d::UnitZ().cross(lead)).toRotationMatrix() * X.linear();
   X.translation() = tcp_W;
   return X;
 }
 
-// A roll's TCP: as PushPose (the closing axis across the push), its
-// approach leaning back against the push by `lean` (rad) so that the wrist
-// and the last links stand further from a wall behind.
+// A roll's TCP: the closing axis across the roll.
 Eigen::Isometry3d RollPose(const Eigen::Vector3d& tcp_W, const Eigen::Vector3d& d, double lean) {
-  Eigen::Isometry3d X = PushPose(tcp_W, d, false);
-  X.linear() = X.linear() * Eigen::AngleAxisd(-lean, Eigen::Vector3d::UnitY()).toRotationMatrix();
-  return X;
+  return PushPose(tcp_W, d, false, lean);
 }
 
 // Is the gripper free at every pose from a to b (1 cm apart at most)?
@@ -192,12 +193,12 @@ StrokeBlock PlaceStroke(const CollisionWorld& check, const std::vector<Eigen::Ve
         for (double backoff = 0; backoff <= options.max_start_backoff + 1e-9; backoff += 0.005) {
           Eigen::Vector3d start = centre + lateral * across - (back + front + options.start_gap + backoff) * d;
           start.z() = tip_z;
-          c->X_WStart = PushPose(start, d, along_closing);
-          c->X_WAbove = PushPose(Eigen::Vector3d(start.x(), start.y(), above_z), d, along_closing);
+          c->X_WStart = PushPose(start, d, along_closing, c->lean);
+          c->X_WAbove = PushPose(Eigen::Vector3d(start.x(), start.y(), above_z), d, along_closing, c->lean);
           if (!LineFree(check, c->X_WAbove, c->X_WStart, true)) continue;
-          c->X_WEnd = PushPose(start + (options.start_gap + backoff + c->distance) * d, d, along_closing);
+          c->X_WEnd = PushPose(start + (options.start_gap + backoff + c->distance) * d, d, along_closing, c->lean);
           c->X_WUp = PushPose(Eigen::Vector3d(c->X_WEnd.translation().x(), c->X_WEnd.translation().y(), above_z), d,
-                              along_closing);
+                              along_closing, c->lean);
           if (!LineFree(check, c->X_WStart, c->X_WEnd, false)) {
             furthest = std::max(furthest, StrokeBlock::kStroke);
             break;
