@@ -16,6 +16,7 @@
 //   --columns: coverage also with the neighbours as height-map columns;
 //   --cans N: N single cans (scene seeds from --cans-first-seed, 7000), the
 //     ones without a grasp pushed (a roll, by a wall) and picked after;
+//   --no-roll: the singles' and cans' pushes are slides only (the roll's A/B);
 //   --piles 0: no coverage.
 #include <chrono>
 #include <cstdio>
@@ -74,6 +75,7 @@ struct Setup {
   std::vector<const recognition::Database*> list;
   grasping::RobotModel robot;
   bool quiet = false;  // no progress line
+  grasping::PushOptions push;  // the singles' and cans' pushes (--no-roll: slides only)
   sim::ModelLibrary library{kSource + "/models/objects/catalog.json"};
   size_t Index(const std::string& model) const {
     for (size_t i = 0; i < list.size(); ++i)
@@ -243,7 +245,7 @@ bool PushSingle(const Setup& s, sim::Scene* scene, const SinglePick& failed, std
                 std::optional<grasping::PushKind>* planned = nullptr) {
   grasping::PickRequest request = failed.request;
   request.recognition = &failed.pick.recognition;
-  const grasping::PushResult push = grasping::PlanPush(request);
+  const grasping::PushResult push = grasping::PlanPush(request, s.push);
   if (!push) return *why = "push: " + push.message, false;
   if (planned) *planned = push.kind;
   grasping::RobotModel closed = s.robot;
@@ -372,6 +374,7 @@ int main(int argc, char** argv) {
   const bool quiet = bench::TakeFlag(&argc, argv, "--quiet");
   const bool columns = bench::TakeFlag(&argc, argv, "--columns");
   const bool push = bench::TakeFlag(&argc, argv, "--push");
+  const bool no_roll = bench::TakeFlag(&argc, argv, "--no-roll");
   int piles = 10, singles = 25, cans = 0;
   uint64_t cans_first_seed = 7000;
   std::string baseline;
@@ -390,7 +393,7 @@ int main(int argc, char** argv) {
     else {
       std::fprintf(stderr,
                    "usage: pick_physics_bench [--piles N] [--singles N] [--cans N [--cans-first-seed S]] [--baseline DIR] "
-                   "[--columns] [--push] [--quiet]\n");
+                   "[--columns] [--push] [--no-roll] [--quiet]\n");
       return 2;
     }
   }
@@ -404,6 +407,7 @@ int main(int argc, char** argv) {
   }
   Setup s;
   s.quiet = quiet;
+  s.push.roll = !no_roll;
   std::string error;
   if (!io::LoadRobot(kSource + "/models/robots/iiwa14_graspdb.urdf", "", &s.robot, &error)) {
     std::fprintf(stderr, "pick_physics_bench: %s\n", error.c_str());
