@@ -117,7 +117,7 @@ grasping::PickRequest PickOf(const Setup& s, const std::vector<const recognition
 
 struct PushCounts {
   int tried = 0, planned = 0, colliding = 0, executed = 0, moved = 0, force_limited = 0, lost = 0;
-  double stroke_peak_force = 0, peak_force = 0;
+  double stroke_peak_force = 0, peak_force = 0, stroke_sustained_force = 0;
 };
 
 // One push of the object `request` could not pick (scene object `index`),
@@ -128,7 +128,7 @@ struct PushCounts {
 int PushThenPick(Setup& s, const std::vector<const recognition::Database*>& databases, const sim::SceneRequest& pile,
                  const grasping::PickRequest& request, size_t index, bool exact_neighbours, PushCounts* n) {
   ++n->tried;
-  const grasping::PushResult push = grasping::PlanPush(request);
+  const grasping::PushResult push = grasping::PlanPush(request, s.push);
   if (!push) return 0;
   ++n->planned;
   const auto scene = sim::Scene::Create(pile);
@@ -142,6 +142,7 @@ int PushThenPick(Setup& s, const std::vector<const recognition::Database*>& data
   n->moved += bool(done);
   n->force_limited += done.force_limited;
   n->stroke_peak_force = std::max(n->stroke_peak_force, done.stroke_peak_force);
+  n->stroke_sustained_force = std::max(n->stroke_sustained_force, done.stroke_sustained_force);
   n->peak_force = std::max(n->peak_force, done.peak_force);
   int present = 0;
   for (const sim::SceneObject& o : scene->objects()) present += o.present;
@@ -210,10 +211,11 @@ void Coverage(Setup& s, const std::vector<const recognition::Database*>& databas
     for (const auto& [model, counts] : per_model) row("  " + model, counts.first, counts.second, freed[model]);
     if (push)
       std::printf("pushes: %d planned of %d tried, %d colliding under the independent check, %d executed "
-                  "(%d moved the object, %d stopped at the force limit; peak force %.1f N on the strokes, %.1f N in all), "
-                  "%d objects lost\n",
+                  "(%d moved the object, %d stopped at the force limit; peak force %.1f N on the strokes, %.1f N held "
+                  "for 10 ms, %.1f N in all), %d objects lost\n",
                   pushes.planned, pushes.tried, pushes.colliding, pushes.executed, pushes.moved,
-                  pushes.force_limited, pushes.stroke_peak_force, pushes.peak_force, pushes.lost);
+                  pushes.force_limited, pushes.stroke_peak_force, pushes.stroke_sustained_force, pushes.peak_force,
+                  pushes.lost);
     std::printf(
         "\nWhy the %s objects without a feasible grasp have none (every candidate's stage and contacts):\n\n%s\n",
         name.c_str(), blockers.Markdown().c_str());

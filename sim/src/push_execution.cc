@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <deque>
 
 #include "graspdb/sim/motion_check.h"
 #include "outcome.h"
@@ -90,6 +91,8 @@ PushExecution ExecutePush(Scene* scene, int target, const grasping::RobotModel& 
   // spikes that are not a jam.
   constexpr double kRollGuardWindow = 0.01;  // s
   double over_since = -1;
+  constexpr double kSustained = 0.01;  // s: PushExecution::stroke_sustained_force's window
+  std::deque<double> window;           // the stroke's forces over the last kSustained
   for (double t = 0; t < path_end(); t += dt) {
     const grasping::JointVector q = joints_at(t);
     const Eigen::Isometry3d X_WG = X_WB * robot.TcpPose(q);
@@ -109,7 +112,14 @@ PushExecution ExecutePush(Scene* scene, int target, const grasping::RobotModel& 
     result.max_lag = std::max(result.max_lag, lag);
     // The guarded move: along the stroke, the force or the lag stops it.
     const bool stroking = back_out.empty() && t >= stroke->start && t < stroke->start + stroke->duration();
-    if (stroking) result.stroke_peak_force = std::max(result.stroke_peak_force, force);
+    if (stroking) {
+      result.stroke_peak_force = std::max(result.stroke_peak_force, force);
+      window.push_back(force);
+      if (double(window.size()) * dt > kSustained + 1e-9) window.pop_front();
+      if (double(window.size()) * dt >= kSustained - 1e-9)
+        result.stroke_sustained_force =
+            std::max(result.stroke_sustained_force, *std::min_element(window.begin(), window.end()));
+    }
     // A roll presses its cylinder on purpose (the drive bounds that): it
     // is the horizontal force and lag that say it does not roll.
     const bool roll = push.kind == grasping::PushKind::kRoll;

@@ -179,6 +179,8 @@ TEST(PushTest, ACanAlongAWallIsRolledFreeAndThenHasAGrasp) {
   EXPECT_TRUE(done) << done.message;
   EXPECT_GE(done.moved, 0.01);
   EXPECT_LE(done.stroke_peak_force, roll.max_contact_force + 2.0);
+  EXPECT_LE(done.stroke_sustained_force, done.stroke_peak_force);
+  EXPECT_GT(done.stroke_sustained_force, 0.5 * roll.max_contact_force);  // it pressed
   const Eigen::Vector3d after = scene->objects()[0].X_WO.translation();
   EXPECT_GT((after - before).head<2>().dot(roll.direction_W.head<2>()), 0.5 * done.moved);
   EXPECT_TRUE(done.removed.empty());

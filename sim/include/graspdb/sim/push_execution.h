@@ -46,11 +46,16 @@ struct PushExecution {
   std::string message;
   double moved = 0;             // m the target's centre moved, horizontally
   // N: the largest contact force on the gripper (summed over its
-  // contacts) along the stroke until it ended or stopped, which the guard
-  // bounds (to the force of one time step past the limit), and over the
+  // contacts) along the stroke until it ended or stopped, which a slide's
+  // guard bounds (to the force of one time step past the limit; a roll's
+  // guard reads the horizontal force held for 10 ms), and over the
   // whole execution: after a stop, what the push had pressed together can
   // spring back onto the retreating fingers for a few milliseconds.
   double stroke_peak_force = 0, peak_force = 0;
+  // The stroke's peak of the force held for 10 ms (the least over each
+  // 10 ms window), as a sensor filtered at 100 Hz reads it: without the
+  // one-step spikes of a mesh settling on its contacts.
+  double stroke_sustained_force = 0;
   bool force_limited = false;   // the stroke stopped: the force reached its share of the limit, or the lag max_lag
   double max_lag = 0;           // m: the largest distance between the gripper's TCP and its command, from the descent on
   double stopped_at_s = -1;     // when (s on the plan's clock), if it did
