@@ -25,7 +25,8 @@ bool PushOptions::IsValid(std::string* error) const {
         roll_press <= 0.01 && roll_force > 0 && roll_force <= max_contact_force && max_planned >= 1)) {
     *error =
         "push options: directions in [1, 72], 0 < min_distance <= distance, speed, above_clearance and "
-        "max_contact_force > 0, contact_height_share in [0, 1], roll_press in [0, 0.01] m, 0 < roll_force <= max_contact_force, max_planned >= 1";
+        "max_contact_force > 0, contact_height_share in [0, 1], roll_press in [0, 0.01] m, "
+        "0 < roll_force <= max_contact_force, max_planned >= 1";
     return false;
   }
   return true;
@@ -45,8 +46,11 @@ struct LyingCylinder {
 // One way to push one object.
 struct PushCandidate {
   std::size_t object = 0;
-  std::optional<LyingCylinder> roll;  // set: a roll of this cylinder
-  double lean = 0;                    // a roll: PushPose's lean (rad)
+  // A roll of `cylinder`, or a slide. (Not a std::optional: GCC 12 at -O1
+  // warns that a copied optional's members may be uninitialised.)
+  bool roll = false;
+  LyingCylinder cylinder;
+  double lean = 0;  // a roll: PushPose's lean (rad)
   Eigen::Vector3d direction_W = Eigen::Vector3d::UnitX();
   Eigen::Vector3d centre_W = Eigen::Vector3d::Zero();  // the object's surface centre
   double distance = 0;  // m the object can slide before its surface meets a wall
@@ -65,8 +69,8 @@ std::vector<Eigen::Vector3d> SurfaceW(const schema::ArtifactView& model, const E
 }
 
 // The object's cylinder that lets it roll, if it has one.
-std::optional<LyingCylinder> FindLyingCylinder(const schema::ArtifactView& model, const Eigen::Isometry3d& X_WO,
-                                               const std::vector<Eigen::Vector3d>& surface) {
+bool FindLyingCylinder(const schema::ArtifactView& model, const Eigen::Isometry3d& X_WO,
+                       const std::vector<Eigen::Vector3d>& surface, LyingCylinder* cylinder) {
   constexpr double kProud = 0.002;      // m the surface may stand out of the cylinder
   constexpr double kOnTheFloor = 0.01;  // m between its lowest line and the floor
   const double max_axis_z = std::sin(10 * M_PI / 180);
@@ -78,9 +82,9 @@ std::optional<LyingCylinder> FindLyingCylinder(const schema::ArtifactView& model
       const Eigen::Vector3d r = q - c.mid_W;
       return (r - r.dot(c.axis_W) * c.axis_W).norm() <= c.radius + kProud;
     });
-    if (round) return c;
+    if (round) return *cylinder = c, true;
   }
-  return std::nullopt;
+  return false;
 }
 
 // How far the surface `points` can move along horizontal `d` before one
@@ -128,7 +132,7 @@ Eigen::Isometry3d PushPose(const Eigen::Vector3d& tcp_W, const Eigen::Vector3d& 
   X.linear().col(0) = y.cross(z);
   X.linear().col(1) = y;
   X.linear().col(2) = z;
-  if (lean != 0) X.linear() = Eigen::AngleAxisd(lean, Eigen::Vector3d::UnitZ().cross(lead)).toRotationMatrix() * X.linear();
+  if (lean != 0) X.linear() = Eigen::AngleAxisd(lean, Eigen::Vector3d::UnitZ().cross(lead)) * X.linear();
   X.translation() = tcp_W;
   return X;
 }
@@ -193,12 +197,12 @@ StrokeBlock PlaceStroke(const CollisionWorld& check, const std::vector<Eigen::Ve
         for (double backoff = 0; backoff <= options.max_start_backoff + 1e-9; backoff += 0.005) {
           Eigen::Vector3d start = centre + lateral * across - (back + front + options.start_gap + backoff) * d;
           start.z() = tip_z;
-          c->X_WStart = PushPose(start, d, along_closing, c->lean);
-          c->X_WAbove = PushPose(Eigen::Vector3d(start.x(), start.y(), above_z), d, along_closing, c->lean);
+          c->X_WStart = PushPose(start, d, along_closing);
+          c->X_WAbove = PushPose(Eigen::Vector3d(start.x(), start.y(), above_z), d, along_closing);
           if (!LineFree(check, c->X_WAbove, c->X_WStart, true)) continue;
-          c->X_WEnd = PushPose(start + (options.start_gap + backoff + c->distance) * d, d, along_closing, c->lean);
+          c->X_WEnd = PushPose(start + (options.start_gap + backoff + c->distance) * d, d, along_closing);
           c->X_WUp = PushPose(Eigen::Vector3d(c->X_WEnd.translation().x(), c->X_WEnd.translation().y(), above_z), d,
-                              along_closing, c->lean);
+                              along_closing);
           if (!LineFree(check, c->X_WStart, c->X_WEnd, false)) {
             furthest = std::max(furthest, StrokeBlock::kStroke);
             break;
@@ -220,7 +224,7 @@ StrokeBlock PlaceStroke(const CollisionWorld& check, const std::vector<Eigen::Ve
 // withdrawal free of everything but the target.
 StrokeBlock PlaceRoll(const CollisionWorld& check, double above_z, const Gripper& gripper, double margin,
                       const PushOptions& options, PushCandidate* c) {
-  const LyingCylinder& cyl = *c->roll;
+  const LyingCylinder& cyl = c->cylinder;
   const Eigen::Vector3d& d = c->direction_W;
   const double top_z = cyl.mid_W.z() + cyl.radius, half_width = 0.5 * gripper.finger_size.x();
   // Upright, the can rolls under the flat fingertips at half their speed
@@ -251,7 +255,8 @@ StrokeBlock PlaceRoll(const CollisionWorld& check, double above_z, const Gripper
     for (const double share : offsets) {
       const Eigen::Vector3d at = cyl.mid_W + share * unit * d + along * axis;
       // The circle's height under the contact.
-      const double surface_z = cyl.mid_W.z() + std::sqrt(std::max(0.0, cyl.radius * cyl.radius - std::pow(share * unit, 2)));
+      const double off = share * unit;
+      const double surface_z = cyl.mid_W.z() + std::sqrt(std::max(0.0, cyl.radius * cyl.radius - off * off));
       const double contact_z = c->lean > 0 ? surface_z : top_z;
       c->X_WStart = pose_at(at, contact_z + margin + 0.003);
       c->X_WAbove = pose_at(at, above_z);
@@ -287,10 +292,11 @@ std::vector<PushCandidate> RankCandidates(const PickRequest& request, const std:
     centre /= double(surface.size());
     const Eigen::Vector2d to_centre = -o.X_WO.translation().head<2>();
     held_down[k] = ShareIntoClutter(surface, Eigen::Vector3d::UnitX(), 0.0, scenes[k], request.options.collision_margin);
-    auto add = [&](const Eigen::Vector3d& direction_W, const std::optional<LyingCylinder>& roll, double lean = 0) {
+    auto add = [&](const Eigen::Vector3d& direction_W, const LyingCylinder* roll, double lean = 0) {
       PushCandidate c;
       c.object = objects[k];
-      c.roll = roll;
+      c.roll = roll != nullptr;
+      if (roll) c.cylinder = *roll;
       c.lean = lean;
       c.direction_W = direction_W;
       c.centre_W = centre;
@@ -309,25 +315,24 @@ std::vector<PushCandidate> RankCandidates(const PickRequest& request, const std:
     };
     for (int i = 0; i < options.directions; ++i) {
       const double angle = 2 * M_PI * i / options.directions;
-      add(Eigen::Vector3d(std::cos(angle), std::sin(angle), 0), std::nullopt);
+      add(Eigen::Vector3d(std::cos(angle), std::sin(angle), 0), nullptr);
     }
     // A lying cylinder also rolls: either way across its axis, and the
     // directions within 30 degrees of across, where the component along the
     // axis drags it off a wall its end is near (it rolls across and slides
     // along).
-    const std::optional<LyingCylinder> cylinder =
-        options.roll ? FindLyingCylinder(request.databases[o.database]->artifact(), o.X_WO, surface) : std::nullopt;
-    if (cylinder) {
-      const Eigen::Vector3d across = Eigen::Vector3d::UnitZ().cross(cylinder->axis_W).normalized();
+    LyingCylinder lying;
+    if (options.roll && FindLyingCylinder(request.databases[o.database]->artifact(), o.X_WO, surface, &lying)) {
+      const Eigen::Vector3d across = Eigen::Vector3d::UnitZ().cross(lying.axis_W).normalized();
       std::vector<Eigen::Vector3d> ways = {across, -across};
       for (int i = 0; i < options.directions; ++i) {
         const double angle = 2 * M_PI * i / options.directions;
         const Eigen::Vector3d d(std::cos(angle), std::sin(angle), 0);
-        if (std::abs(d.dot(cylinder->axis_W)) <= 0.5) ways.push_back(d);
+        if (std::abs(d.dot(lying.axis_W)) <= 0.5) ways.push_back(d);
       }
       // Upright first; leaning back where the wrist would meet a wall.
       for (const Eigen::Vector3d& d : ways)
-        for (const double lean : {0.0, 15 * M_PI / 180, 30 * M_PI / 180}) add(d, cylinder, lean);
+        for (const double lean : {0.0, 15 * M_PI / 180, 30 * M_PI / 180}) add(d, &lying, lean);
     }
   }
   std::stable_sort(candidates.begin(), candidates.end(),
