@@ -281,36 +281,33 @@ std::pair<bool, bool> Physics::FingerContacts(size_t i) const {
   return {touch[0], touch[1]};
 }
 
-double Physics::GripperContactForce() const {
-  double total = 0;
-  for (int c = 0; c < data_->ncon; ++c) {
-    const int a = model_->geom_bodyid[data_->contact[c].geom1], b = model_->geom_bodyid[data_->contact[c].geom2];
-    auto gripper = [&](int body) { return body == gripper_body_ || body == finger_body_[0] || body == finger_body_[1]; };
-    if (gripper(a) == gripper(b)) continue;  // neither, or the gripper's own parts
-    mjtNum force[6];
-    mj_contactForce(model_, data_, c, force);  // in the contact frame: normal, then the two tangents
-    total += std::sqrt(force[0] * force[0] + force[1] * force[1] + force[2] * force[2]);
-  }
-  return total;
-}
-
-Eigen::Vector3d Physics::GripperContactForceW() const {
+Eigen::Vector3d Physics::SumGripperContacts(double* magnitudes) const {
   Eigen::Vector3d total = Eigen::Vector3d::Zero();
+  if (magnitudes) *magnitudes = 0;
   for (int c = 0; c < data_->ncon; ++c) {
     const mjContact& contact = data_->contact[c];
     const int a = model_->geom_bodyid[contact.geom1], b = model_->geom_bodyid[contact.geom2];
     auto gripper = [&](int body) { return body == gripper_body_ || body == finger_body_[0] || body == finger_body_[1]; };
-    if (gripper(a) == gripper(b)) continue;
+    if (gripper(a) == gripper(b)) continue;  // neither, or the gripper's own parts
     mjtNum force[6];
-    mj_contactForce(model_, data_, c, force);
+    mj_contactForce(model_, data_, c, force);  // in the contact frame: normal, then the two tangents
     // The frame's rows are the normal (from geom1 to geom2) and the two
     // tangents; the force is geom1's on geom2.
     const Eigen::Matrix3d frame = Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>>(contact.frame);
     const Eigen::Vector3d on_geom2 = frame.transpose() * Eigen::Vector3d(force[0], force[1], force[2]);
     total += gripper(b) ? on_geom2 : Eigen::Vector3d(-on_geom2);
+    if (magnitudes) *magnitudes += on_geom2.norm();
   }
   return total;
 }
+
+double Physics::GripperContactForce() const {
+  double magnitudes = 0;
+  SumGripperContacts(&magnitudes);
+  return magnitudes;
+}
+
+Eigen::Vector3d Physics::GripperContactForceW() const { return SumGripperContacts(nullptr); }
 
 double Physics::timestep() const { return model_->opt.timestep; }
 

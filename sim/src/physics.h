@@ -103,6 +103,9 @@ class Physics {
   double timestep() const;
 
  private:
+  // The gripper's contacts with anything else: their forces on it summed as
+  // vectors in W (returned) and, if asked, as magnitudes.
+  Eigen::Vector3d SumGripperContacts(double* magnitudes) const;
   mjModel_* model_ = nullptr;
   mjData_* data_ = nullptr;
   size_t count_ = 0;
