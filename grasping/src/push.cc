@@ -156,6 +156,18 @@ bool LineFree(const CollisionWorld& check, const Eigen::Isometry3d& a, const Eig
 // Why a candidate has no stroke, or kFree.
 enum class StrokeBlock { kFree, kStart, kStroke, kWithdrawal };
 
+// Candidate c's poses checked in path order for the closed gripper of
+// `check`: the descent onto the start free of everything, the target
+// included; the stroke (a roll's press, then its travel) and the
+// withdrawal free of everything but the target. The first that is not.
+StrokeBlock CheckStroke(const CollisionWorld& check, const PushCandidate& c) {
+  if (!LineFree(check, c.X_WAbove, c.X_WStart, true)) return StrokeBlock::kStart;
+  if (c.roll && !LineFree(check, c.X_WStart, c.X_WPress, false)) return StrokeBlock::kStroke;
+  if (!LineFree(check, c.roll ? c.X_WPress : c.X_WStart, c.X_WEnd, false)) return StrokeBlock::kStroke;
+  if (!LineFree(check, c.X_WEnd, c.X_WUp, false)) return StrokeBlock::kWithdrawal;
+  return StrokeBlock::kFree;
+}
+
 // The candidate's start, stroke and withdrawal for the closed gripper of
 // `check` (its target set), over the fingers' lane (behind the centre, then
 // up to 3 cm to either side), the gripper's two ways round and two contact
@@ -199,16 +211,13 @@ StrokeBlock PlaceStroke(const CollisionWorld& check, const std::vector<Eigen::Ve
           start.z() = tip_z;
           c->X_WStart = PushPose(start, d, along_closing);
           c->X_WAbove = PushPose(Eigen::Vector3d(start.x(), start.y(), above_z), d, along_closing);
-          if (!LineFree(check, c->X_WAbove, c->X_WStart, true)) continue;
           c->X_WEnd = PushPose(start + (options.start_gap + backoff + c->distance) * d, d, along_closing);
           c->X_WUp = PushPose(Eigen::Vector3d(c->X_WEnd.translation().x(), c->X_WEnd.translation().y(), above_z), d,
                               along_closing);
-          if (!LineFree(check, c->X_WStart, c->X_WEnd, false)) {
-            furthest = std::max(furthest, StrokeBlock::kStroke);
-            break;
-          }
-          if (LineFree(check, c->X_WEnd, c->X_WUp, false)) return StrokeBlock::kFree;
-          furthest = StrokeBlock::kWithdrawal;
+          const StrokeBlock block = CheckStroke(check, *c);
+          if (block == StrokeBlock::kStart) continue;  // backed off further
+          if (block == StrokeBlock::kFree) return block;
+          furthest = std::max(furthest, block);
           break;
         }
       }
@@ -260,16 +269,12 @@ StrokeBlock PlaceRoll(const CollisionWorld& check, double above_z, const Gripper
       const double contact_z = c->lean > 0 ? surface_z : top_z;
       c->X_WStart = pose_at(at, contact_z + margin + 0.003);
       c->X_WAbove = pose_at(at, above_z);
-      if (!LineFree(check, c->X_WAbove, c->X_WStart, true)) continue;
       c->X_WPress = pose_at(at, contact_z - options.roll_press);
       c->X_WEnd = pose_at(at + travel * d, contact_z - options.roll_press);
       c->X_WUp = pose_at(at + travel * d, above_z);
-      if (!LineFree(check, c->X_WStart, c->X_WPress, false) || !LineFree(check, c->X_WPress, c->X_WEnd, false)) {
-        furthest = std::max(furthest, StrokeBlock::kStroke);
-        continue;
-      }
-      if (LineFree(check, c->X_WEnd, c->X_WUp, false)) return StrokeBlock::kFree;
-      furthest = StrokeBlock::kWithdrawal;
+      const StrokeBlock block = CheckStroke(check, *c);
+      if (block == StrokeBlock::kFree) return block;
+      furthest = std::max(furthest, block);
     }
   }
   return furthest;

@@ -55,8 +55,9 @@ struct PushOptions {
   // resting on the floor): the fingertips are commanded roll_press (m)
   // below the top line, deeper than a drive limited to roll_force (N) goes
   // at the simulated 3000 N/m, so the can is pressed with roll_force
-  // whatever the pose error; then they travel the roll's distance plus
-  // their own width, first over the top and then against its back. A
+  // whatever the pose error; then they travel across the axis: twice the
+  // roll's distance upright (the can rolls under them at half their speed),
+  // the distance leaning (their front edge pushes it from behind). A
   // roll's guarded move watches the horizontal force and lag only: the
   // press is meant, the drive bounds it.
   bool roll = true;
