@@ -240,6 +240,13 @@ void PickSingle(const Setup& s, const sim::Scene& scene, uint64_t noise_seed, Si
   out->pick = grasping::Pick(out->request);
 }
 
+// The single's planned pick executed in physics (the object is scene object 0).
+sim::ExecutionResult ExecuteSingle(const Setup& s, sim::Scene* scene, const SinglePick& single) {
+  grasping::RobotModel arm = s.robot;
+  arm.AttachGripper(s.list.front()->artifact().gripper, single.pick.grasp.opening);
+  return sim::ExecutePick(scene, 0, arm, single.request.world.X_WB, single.pick, sim::ExecutionOptions());
+}
+
 // As box clearing does when nothing can be grasped: one push of the object,
 // planned on the scan, checked independently and executed in physics;
 // false (with `why`) if none was planned, checked free and moved it.
@@ -294,10 +301,7 @@ void CansByAWall(Setup& s, int scenes, uint64_t first_seed) {
       continue;
     }
     ++planned_after;
-    grasping::RobotModel arm = s.robot;
-    arm.AttachGripper(s.list.front()->artifact().gripper, single.pick.grasp.opening);
-    const sim::ExecutionResult done =
-        sim::ExecutePick(scene.get(), 0, arm, single.request.world.X_WB, single.pick, sim::ExecutionOptions());
+    const sim::ExecutionResult done = ExecuteSingle(s, scene.get(), single);
     held_after += bool(done);
     if (!done) failures.push_back(label + done.message);
   }
@@ -345,11 +349,7 @@ void SingleObject(Setup& s, int runs) {
     collision_free.push_back(1000 * pick.timings.collision_free_s);  // ms
     reachable.push_back(1000 * pick.timings.selection_s);
     per_plan.push_back(1000 * pick.timings.planning_s / double(pick.candidates.planning + 1));
-    grasping::RobotModel arm = s.robot;
-    const Gripper& gripper = s.list.front()->artifact().gripper;
-    arm.AttachGripper(gripper, pick.grasp.opening);
-    const sim::ExecutionResult done =
-        sim::ExecutePick(scene.get(), 0, arm, single.request.world.X_WB, pick, sim::ExecutionOptions());
+    const sim::ExecutionResult done = ExecuteSingle(s, scene.get(), single);
     executed_ok += bool(done);
     if (!done) failures.push_back(label + done.message);
   }

@@ -257,7 +257,8 @@ PushAttempt TryPush(const ClearRequest& request, const grasping::PickRequest& pr
   char line[240];
   std::snprintf(line, sizeof line,
                 "%s %s#%d %.0f mm along (%.2f, %.2f): moved %.0f mm, peak force %.1f N on the stroke%s, %.1f N in all",
-                push.kind == grasping::PushKind::kRoll ? "rolled" : "pushed", o.model.c_str(), target, push.distance * 1000, push.direction_W.x(), push.direction_W.y(),
+                push.kind == grasping::PushKind::kRoll ? "rolled" : "pushed", o.model.c_str(), target,
+                push.distance * 1000, push.direction_W.x(), push.direction_W.y(),
                 done.moved * 1000, done.stroke_peak_force, done.force_limited ? " (stopped at the limit)" : "",
                 done.peak_force);
   a.outcome = line + (done ? std::string() : "; " + done.message);
