@@ -2,6 +2,8 @@
 // truth, executed in physics as a guarded move.
 #include "graspdb/grasping/push.h"
 
+#include <optional>
+
 #include <gtest/gtest.h>
 
 #include "graspdb/sim/motion_check.h"
@@ -12,8 +14,8 @@ namespace {
 
 const std::string kSource = GRASPDB_SOURCE_DIR;
 
-// A pile of pipe tees with a physical gripper, its scan, and every object at
-// its true pose as the recognition (the test is of the push, not of
+// A pile of one model with a physical gripper, its scan, and every object
+// at its true pose as the recognition (the test is of the push, not of
 // recognition).
 struct Pile {
   recognition::Database db;
@@ -30,24 +32,32 @@ struct Pile {
     request.world = grasping::DefaultPickWorld(7);
     return request;
   }
+  // A new scan of the scene as it is now, with its truth.
+  void Rescan(uint64_t noise_seed) {
+    const sim::Scan scan =
+        sim::RenderScan(*scene, sim::PlacedCamera::KinectLookingDown(1.0), sim::KinectNoise(), noise_seed);
+    cloud = sim::ToScanCloud(scan);
+    truth = sim::TrueRecognition(scan);
+  }
 };
 
-std::unique_ptr<Pile> MakePile(uint64_t seed, int count) {
+// `count` objects of `model` dropped with scene seed `seed`, scanned with
+// noise seed `noise_seed` (by default the scene's).
+std::unique_ptr<Pile> MakePile(uint64_t seed, int count, const std::string& model = "pipe_tee",
+                               std::optional<uint64_t> noise_seed = std::nullopt) {
   auto p = std::make_unique<Pile>();
-  EXPECT_TRUE(recognition::Database::Load(kSource + "/databases/pipe_tee.graspdb", &p->db));
+  EXPECT_TRUE(recognition::Database::Load(kSource + "/databases/" + model + ".graspdb", &p->db));
   std::string error;
   EXPECT_TRUE(grasping::RobotModel::LoadUrdf(kSource + "/models/robots/iiwa14_graspdb.urdf", {}, &p->robot, &error));
   p->closed = p->robot;
   p->closed.AttachGripper(p->db.artifact().gripper, 0.0);
   sim::SceneRequest r;
-  r.objects = {{"pipe_tee", count}};
+  r.objects = {{model, count}};
   r.seed = seed;
   r.catalog = kSource + "/models/objects/catalog.json";
   r.gripper = p->db.artifact().gripper;
   p->scene = sim::Scene::Create(r);
-  const sim::Scan scan = sim::RenderScan(*p->scene, sim::PlacedCamera::KinectLookingDown(1.0), sim::KinectNoise(), seed);
-  p->cloud = sim::ToScanCloud(scan);
-  p->truth = sim::TrueRecognition(scan);
+  p->Rescan(noise_seed.value_or(seed));
   return p;
 }
 
@@ -134,34 +144,9 @@ TEST(PushTest, TheStrokeStopsWhereTheContactForceReachesItsLimit) {
 // check, the can rolls at least 1 cm the planned way under the force
 // limit, and the next scan has a feasible grasp on it.
 TEST(PushTest, ACanAlongAWallIsRolledFreeAndThenHasAGrasp) {
-  recognition::Database db;
-  ASSERT_TRUE(recognition::Database::Load(kSource + "/databases/can.graspdb", &db));
-  grasping::RobotModel robot;
-  std::string error;
-  ASSERT_TRUE(grasping::RobotModel::LoadUrdf(kSource + "/models/robots/iiwa14_graspdb.urdf", {}, &robot, &error));
-  sim::SceneRequest r;
-  r.objects = {{"can", 1}};
-  r.seed = 7173;
-  r.catalog = kSource + "/models/objects/catalog.json";
-  r.gripper = db.artifact().gripper;
-  const auto scene = sim::Scene::Create(r);
-  auto scan_and_pick = [&](uint64_t noise_seed, recognition::ScanCloud* cloud, recognition::RecognitionResult* truth) {
-    const sim::Scan scan =
-        sim::RenderScan(*scene, sim::PlacedCamera::KinectLookingDown(1.0), sim::KinectNoise(), noise_seed);
-    *cloud = sim::ToScanCloud(scan);
-    *truth = sim::TrueRecognition(scan);
-    grasping::PickRequest request;
-    request.databases = {&db};
-    request.scan = cloud;
-    request.recognition = truth;
-    request.robot = &robot;
-    request.world = grasping::DefaultPickWorld(7);
-    return request;
-  };
-  recognition::ScanCloud cloud;
-  recognition::RecognitionResult truth;
-  const grasping::PickRequest request = scan_and_pick(113, &cloud, &truth);
-  ASSERT_EQ(truth.objects.size(), 1u);
+  const auto p = MakePile(7173, 1, "can", 113);
+  const grasping::PickRequest request = p->Request();
+  ASSERT_EQ(p->truth.objects.size(), 1u);
   ASSERT_EQ(grasping::Pick(request).status, grasping::PickStatus::kNoFeasibleGrasp) << "the scene is not the one meant";
   grasping::PushOptions slide_only;
   slide_only.roll = false;
@@ -169,24 +154,21 @@ TEST(PushTest, ACanAlongAWallIsRolledFreeAndThenHasAGrasp) {
   const grasping::PushResult roll = grasping::PlanPush(request);
   ASSERT_TRUE(roll) << roll.message;
   EXPECT_EQ(roll.kind, grasping::PushKind::kRoll);
-  grasping::RobotModel closed = robot;
-  closed.AttachGripper(db.artifact().gripper, 0.0);
   const Eigen::Isometry3d X_WB = request.world.X_WB;
-  const sim::MotionCheckResult check = sim::CheckMotion(*scene, 0, closed, X_WB, roll.segments);
+  const sim::MotionCheckResult check = sim::CheckMotion(*p->scene, 0, p->closed, X_WB, roll.segments);
   EXPECT_FALSE(check.colliding) << check.contact;
-  const Eigen::Vector3d before = scene->objects()[0].X_WO.translation();
-  const sim::PushExecution done = sim::ExecutePush(scene.get(), 0, closed, X_WB, roll);
+  const Eigen::Vector3d before = p->scene->objects()[0].X_WO.translation();
+  const sim::PushExecution done = sim::ExecutePush(p->scene.get(), 0, p->closed, X_WB, roll);
   EXPECT_TRUE(done) << done.message;
   EXPECT_GE(done.moved, 0.01);
   EXPECT_LE(done.stroke_peak_force, roll.max_contact_force + 2.0);
   EXPECT_LE(done.stroke_sustained_force, done.stroke_peak_force);
   EXPECT_GT(done.stroke_sustained_force, 0.5 * roll.max_contact_force);  // it pressed
-  const Eigen::Vector3d after = scene->objects()[0].X_WO.translation();
+  const Eigen::Vector3d after = p->scene->objects()[0].X_WO.translation();
   EXPECT_GT((after - before).head<2>().dot(roll.direction_W.head<2>()), 0.5 * done.moved);
   EXPECT_TRUE(done.removed.empty());
-  recognition::ScanCloud cloud_after;
-  recognition::RecognitionResult truth_after;
-  const grasping::PickResult again = grasping::Pick(scan_and_pick(213, &cloud_after, &truth_after));
+  p->Rescan(213);
+  const grasping::PickResult again = grasping::Pick(p->Request());
   EXPECT_TRUE(again) << again.message;
 }
 
