@@ -26,7 +26,7 @@ graspdb_add_benchmark(artifact_load_bench SOURCES artifact_load_bench.cc
                       LIBRARIES graspdb::compiler benchmark::benchmark)
 graspdb_add_benchmark(scene_bench SOURCES scene_bench.cc LIBRARIES graspdb::sim)
 graspdb_add_benchmark(recognition_bench SOURCES recognition_bench.cc ppf_peer.cc
-                      LIBRARIES graspdb::report graspdb::sim graspdb::runtime ${OPENCV_SURFACE_MATCHING_LIBRARY}
+                      LIBRARIES graspdb::report graspdb::sim graspdb::compiler graspdb::runtime ${OPENCV_SURFACE_MATCHING_LIBRARY}
                                 ${OPENCV_CORE_LIBRARY}
                       INCLUDES ${OPENCV_INCLUDE_DIR})
 graspdb_add_benchmark(real_scans_bench SOURCES real_scans_bench.cc

@@ -6,13 +6,24 @@
 //   recognition_bench [--scenes N] [--first-seed S] [--drop-area A] [--repeats R]
 //                     [--ppf-scenes N] [--ppf-sampling F] [--ppf-scene-step F] [--ppf-time-limit S]
 //                     [--stride N] [--noise-off] [--verbose]
+//                     [--catalog FILE [--with-shipped]] [--diagnose]
+// --catalog: piles mixed from that catalogue's models (e.g. the untuned
+// models/test_objects/catalog.json), recognised with artifacts compiled from
+// it here; --with-shipped loads the five shipped artifacts beside them.
+// --diagnose: why each missed object was missed, and false detections by model.
 #include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <iostream>
 #include <map>
 
+#include <unistd.h>
+
 #include "bench_cli.h"
+#include "graspdb/compiler/catalog.h"
+#include "graspdb/compiler/compile.h"
+#include "graspdb/compiler/error.h"
+#include "graspdb/schema/writer.h"
 #include "graspdb/recognition/preprocess.h"
 #include "graspdb/recognition/recognition.h"
 #include "graspdb/report/progress.h"
@@ -34,6 +45,9 @@ struct Args {
   bench::PpfParams ppf;
   int stride = 2;
   bool noise = true, verbose = false;
+  std::string catalog;  // empty: the shipped models
+  bool with_shipped = false;
+  bool diagnose = false;
 };
 
 bool Parse(int argc, char** argv, Args* a) {
@@ -45,6 +59,10 @@ bool Parse(int argc, char** argv, Args* a) {
       a->noise = false;
     else if (!std::strcmp(f, "--verbose"))
       a->verbose = true;
+    else if (!std::strcmp(f, "--with-shipped"))
+      a->with_shipped = true;
+    else if (!std::strcmp(f, "--diagnose"))
+      a->diagnose = true;
     else if (!(v = value())) {
       std::cerr << "recognition_bench: " << f << " needs a value\n";
       return false;
@@ -71,6 +89,8 @@ bool Parse(int argc, char** argv, Args* a) {
       a->ppf.time_limit_s = std::atof(v);
     else if (!std::strcmp(f, "--stride"))
       a->stride = std::atoi(v);
+    else if (!std::strcmp(f, "--catalog"))
+      a->catalog = v;
     else {
       std::cerr << "recognition_bench: unknown flag " << f << "\n";
       return false;
@@ -84,39 +104,112 @@ struct PrimitiveStats {
   int found = 0, spurious = 0;
 };
 
-// A scene primitive is genuine when it lies on a primitive of a true object
-// (same type; axis, centre or plane within 5 mm and 10 degrees).
+// Does scene primitive p lie on a primitive of model m placed at X_WO
+// (same type; axis, centre or plane within 5 mm and 10 degrees)? Its
+// radius error when it does (0 for a plane), else -1.
+double OnModelPrimitive(const Primitive& p, const schema::ArtifactView& model, const Eigen::Isometry3d& X_WO) {
+  double best = -1;
+  for (const Primitive& m : model.primitives) {
+    if (m.type != p.type) continue;
+    const Eigen::Vector3d c = X_WO * m.position, a = X_WO.linear() * m.direction;
+    bool close = false;
+    if (p.type == PrimitiveType::kCylinder)
+      close = (p.position - c).cross(a).norm() < 0.005 && std::abs(p.direction.dot(a)) > std::cos(10 * M_PI / 180);
+    if (p.type == PrimitiveType::kSphere) close = (p.position - c).norm() < 0.005;
+    if (p.type == PrimitiveType::kPlane)
+      close = p.direction.dot(a) > std::cos(10 * M_PI / 180) && std::abs((p.position - c).dot(a)) < 0.005;
+    if (!close) continue;
+    const double e = p.type == PrimitiveType::kPlane ? 0.0 : std::abs(p.radius - m.radius);
+    best = best < 0 ? e : std::min(best, e);
+  }
+  return best;
+}
+
+const recognition::Database* DatabaseNamed(const std::vector<const recognition::Database*>& dbs,
+                                           const std::string& name) {
+  for (const auto* x : dbs)
+    if (x->name() == name) return x;
+  return nullptr;
+}
+
+// A scene primitive is genuine when it lies on a primitive of a true object.
 void ScorePrimitives(const bench::EvalScene& e, const std::vector<primitives::DetectedPrimitive>& found,
                      const std::vector<const recognition::Database*>& dbs, double ms, PrimitiveStats* s) {
   s->ms.push_back(ms);
   for (const auto& d : found) {
-    const Primitive& p = d.primitive;
     double best_err = INFINITY;
     bool genuine = false;
     for (const auto& t : e.scan.truth) {
-      const recognition::Database* db = nullptr;
-      for (const auto* x : dbs)
-        if (x->name() == t.model) db = x;
+      const recognition::Database* db = DatabaseNamed(dbs, t.model);
       if (!db) continue;
-      for (const Primitive& m : db->artifact().primitives) {
-        if (m.type != p.type) continue;
-        const Eigen::Vector3d c = t.X_WO * m.position, a = t.X_WO.linear() * m.direction;
-        bool close = false;
-        if (p.type == PrimitiveType::kCylinder)
-          close = (p.position - c).cross(a).norm() < 0.005 && std::abs(p.direction.dot(a)) > std::cos(10 * M_PI / 180);
-        if (p.type == PrimitiveType::kSphere) close = (p.position - c).norm() < 0.005;
-        if (p.type == PrimitiveType::kPlane)
-          close = p.direction.dot(a) > std::cos(10 * M_PI / 180) && std::abs((p.position - c).dot(a)) < 0.005;
-        if (close) {
-          genuine = true;
-          if (p.type != PrimitiveType::kPlane) best_err = std::min(best_err, std::abs(p.radius - m.radius));
-        }
-      }
+      const double err = OnModelPrimitive(d.primitive, db->artifact(), t.X_WO);
+      if (err < 0) continue;
+      genuine = true;
+      if (d.primitive.type != PrimitiveType::kPlane) best_err = std::min(best_err, err);
     }
     ++s->found;
     if (!genuine) ++s->spurious;
     if (genuine && std::isfinite(best_err)) s->radius_error.push_back(best_err);
   }
+}
+
+// Why each object >= 50 % visible was missed (--diagnose): per model, the
+// first stage that lost it. "Near the truth" is the scoring's own test
+// (ADD within 10 % of the diameter).
+struct MissDiagnosis {
+  // model -> reason -> objects
+  std::map<std::string, std::map<std::string, int>> reasons;
+  std::map<std::string, int> false_detections;  // model -> detections matching no object
+};
+
+void DiagnoseScene(const bench::EvalScene& e, const recognition::RecognitionResult& r,
+                   const std::vector<const recognition::Database*>& dbs, MissDiagnosis* d) {
+  bench::Score one;
+  std::vector<bench::Detection> detections;
+  for (const auto& o : r.objects) detections.push_back({o.model, o.X_WO});
+  std::vector<bool> found, correct;
+  bench::ScoreScene(e, detections, dbs, &one, &found, &correct);
+  for (size_t i = 0; i < e.scan.truth.size(); ++i) {
+    const auto& t = e.scan.truth[i];
+    if (t.visible_fraction < 0.5 || found[i]) continue;
+    const recognition::Database* db = DatabaseNamed(dbs, t.model);
+    if (!db) continue;
+    const double limit = 0.1 * bench::Diameter(db->artifact());
+    int on_object = 0;
+    for (const auto& p : r.scene_primitives) on_object += OnModelPrimitive(p.primitive, db->artifact(), t.X_WO) >= 0;
+    std::string reason;
+    if (on_object == 0) {
+      reason = "no primitive of it detected";
+    } else {
+      const recognition::CandidateReport* nearest = nullptr;
+      double nearest_add = INFINITY;
+      bool matched_near = false;
+      for (const auto& c : r.candidates) {
+        if (dbs[c.database] != db) continue;
+        matched_near |= bench::SymmetricAdd(db->artifact(), c.X_WO_matched, t.X_WO) <= limit;
+        const double add = bench::SymmetricAdd(db->artifact(), c.X_WO, t.X_WO);
+        if (add < nearest_add) nearest_add = add, nearest = &c;
+      }
+      if (!nearest || nearest_add > limit)
+        reason = std::string(matched_near ? "a matched pose near it, ICP moved it off"
+                                          : "primitives detected (" + std::string(on_object == 1 ? "1" : "2+") +
+                                                "), no pose near it");
+      else
+        reason = std::string("pose near it refused: ") + recognition::HypothesisOutcomeToString(nearest->outcome);
+    }
+    ++d->reasons[t.model][reason];
+  }
+  for (size_t k = 0; k < detections.size(); ++k)
+    if (!correct[k]) ++d->false_detections[detections[k].model];
+}
+
+void PrintDiagnosis(const MissDiagnosis& d) {
+  std::cout << "\nWhy objects >= 50 % visible were missed (objects; the first stage that lost each):\n\n"
+               "| model | reason | objects |\n|---|---|---|\n";
+  for (const auto& [model, reasons] : d.reasons)
+    for (const auto& [reason, n] : reasons) std::cout << "| " << model << " | " << reason << " | " << n << " |\n";
+  std::cout << "\nFalse detections by model:\n\n| model | false detections |\n|---|---|\n";
+  for (const auto& [model, n] : d.false_detections) std::cout << "| " << model << " | " << n << " |\n";
 }
 
 std::string F(double v, int decimals = 1) {
@@ -164,6 +257,50 @@ void PrintRecallByVisibility(const std::vector<std::pair<const char*, const benc
   }
 }
 
+// The artifacts' paths: the shipped ones, or every model of `catalog`
+// compiled into a temporary directory as `graspc build` compiles it (plus
+// the shipped ones with `with_shipped`). `names`: the models the piles mix.
+bool ArtifactPaths(const Args& args, const std::string& source, std::vector<std::string>* paths,
+                   std::vector<std::string>* names) {
+  if (args.catalog.empty() || args.with_shipped)
+    for (const std::string& name : bench::ModelNames()) paths->push_back(source + "/databases/" + name + ".graspdb");
+  if (args.catalog.empty()) {
+    *names = bench::ModelNames();
+    return true;
+  }
+  char tmpl[] = "/tmp/graspdb_recognition_XXXXXX";
+  if (!::mkdtemp(tmpl)) {
+    std::cerr << "recognition_bench: cannot create a temporary directory\n";
+    return false;
+  }
+  try {
+    const compiler::Catalog catalog = compiler::LoadCatalog(args.catalog);
+    for (const compiler::CatalogEntry& m : catalog.models) {
+      compiler::CompileOptions o;
+      o.name = m.name;
+      compiler::UnitScale(m.units, &o.mesh.scale);
+      if (m.scanned) o.mesh_kind = compiler::MeshKind::kScan;
+      compiler::CompileReport report;
+      const Artifact a = compiler::CompileModel(m.mesh_path, catalog.gripper_path, o, &report);
+      const std::string path = std::string(tmpl) + "/" + m.name + ".graspdb";
+      std::string error;
+      if (!schema::WriteArtifactFile(path, a, &error)) throw compiler::CompileError(error);
+      paths->push_back(path);
+      names->push_back(m.name);
+    }
+  } catch (const compiler::CompileError& e) {
+    std::cerr << "recognition_bench: " << e.what() << "\n";
+    return false;
+  }
+  return true;
+}
+
+void PrintRecallByModel(const bench::Score& s) {
+  std::cout << "\nRecall by model (objects >= 50 % visible):\n\n| model | recall |\n|---|---|\n";
+  for (const auto& [model, counts] : s.visible_by_model)
+    std::cout << "| " << model << " | " << Percent(counts.second, counts.first) << " |\n";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -171,12 +308,13 @@ int main(int argc, char** argv) {
   Args args;
   if (!Parse(argc, argv, &args)) return 2;
   const std::string source = GRASPDB_SOURCE_DIR;
-  sim::ModelLibrary library(source + "/models/objects/catalog.json");
-  std::vector<recognition::Database> databases(bench::ModelNames().size());
+  sim::ModelLibrary library(args.catalog.empty() ? source + "/models/objects/catalog.json" : args.catalog);
+  std::vector<std::string> paths, names;
+  if (!ArtifactPaths(args, source, &paths, &names)) return 2;
+  std::vector<recognition::Database> databases(paths.size());
   std::vector<const recognition::Database*> dbs;
   for (size_t i = 0; i < databases.size(); ++i) {
-    const auto r =
-        recognition::Database::Load(source + "/databases/" + bench::ModelNames()[i] + ".graspdb", &databases[i]);
+    const auto r = recognition::Database::Load(paths[i], &databases[i]);
     if (!r) {
       std::cerr << r.message << "\n";
       return 2;
@@ -192,7 +330,7 @@ int main(int argc, char** argv) {
   const auto g0 = Clock::now();
   for (uint64_t seed = args.first; seed < args.first + uint64_t(args.scenes); ++seed) {
     try {
-      scenes.push_back(bench::MakeScene(seed, &library, args.drop_area, args.noise, args.box));
+      scenes.push_back(bench::MakeScene(seed, &library, args.drop_area, args.noise, args.box, names));
     } catch (const sim::SimError& err) {
       std::cerr << "seed " << seed << ": " << err.what() << " (skipped)\n";
       ++skipped;
@@ -207,6 +345,8 @@ int main(int argc, char** argv) {
 
   recognition::RecognitionOptions options;
   options.preprocess.stride = args.stride;
+  options.report_candidates = args.diagnose;
+  MissDiagnosis diagnosis;
   bench::Score ours;
   PrimitiveStats our_primitives, free_radii;
   std::vector<double> total, preprocess, primitives, graph, matching, verification, icp;
@@ -250,6 +390,7 @@ int main(int argc, char** argv) {
     const int before = ours.correct, truth_before = ours.truth_visible, found_before = ours.found_visible;
     bench::ScoreScene(e, detections, dbs, &ours);
     ScorePrimitives(e, r.scene_primitives, dbs, primitives.back(), &our_primitives);
+    if (args.diagnose) DiagnoseScene(e, r, dbs, &diagnosis);
     // The primitive stage's peer: Efficient RANSAC with free radii (10-100
     // mm) on the same preprocessed points, same tolerances; its time
     // without the preprocessing, as ours is reported.
@@ -336,6 +477,8 @@ int main(int argc, char** argv) {
   for (const auto& [name, v] : stages)
     std::cout << "| " << name << " | " << F(Median(*v)) << " | " << F(bench::Quantile(*v, 0.95)) << " |\n";
   PrintRecallByVisibility({{"ours", &ours}, {"PPF", &ppf}});
+  PrintRecallByModel(ours);
+  if (args.diagnose) PrintDiagnosis(diagnosis);
   std::cout
       << "\nPrimitive stage, same scenes and preprocessing:\n\n| detector | time median (ms) | primitives | spurious | "
          "radius error median (mm) |\n|---|---|---|---|---|\n";

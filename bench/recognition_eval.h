@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <memory>
 #include <random>
 #include <string>
@@ -30,11 +31,13 @@ struct EvalScene {
   recognition::ScanCloud cloud;
 };
 
+// `names`: the models to mix (the library's catalogue must hold them).
 inline EvalScene MakeScene(uint64_t seed, sim::ModelLibrary* library, double drop_area, bool noise = true,
-                           Eigen::Vector2d box_inner = primitives::TransportBox().inner_size) {
+                           Eigen::Vector2d box_inner = primitives::TransportBox().inner_size,
+                           const std::vector<std::string>& names = ModelNames()) {
   std::mt19937_64 rng(seed * 104729 + 7);
   const int count = 5 + int(rng() % 6);
-  std::vector<int> per_model(ModelNames().size(), 0);
+  std::vector<int> per_model(names.size(), 0);
   for (int i = 0; i < count; ++i) ++per_model[rng() % per_model.size()];
   sim::SceneRequest r;
   r.library = library;
@@ -43,7 +46,7 @@ inline EvalScene MakeScene(uint64_t seed, sim::ModelLibrary* library, double dro
   r.drop_area = drop_area;
   r.box.inner_size = box_inner;
   for (size_t m = 0; m < per_model.size(); ++m)
-    if (per_model[m] > 0) r.objects.emplace_back(ModelNames()[m], per_model[m]);
+    if (per_model[m] > 0) r.objects.emplace_back(names[m], per_model[m]);
   EvalScene e;
   e.seed = seed;
   e.scene = sim::Scene::Create(r);
@@ -165,12 +168,16 @@ struct Score {
   int detections = 0, correct = 0;
   std::vector<double> add, rotation;                   // of correct detections
   std::vector<std::pair<double, bool>> by_visibility;  // (visible fraction, found)
+  // Per model: objects >= 50 % visible and those found correctly.
+  std::map<std::string, std::pair<int, int>> visible_by_model;
 };
 
 // A detection is correct when its symmetric ADD is within 10 % of the object's diameter
 // (the BOP convention); each true object matches at most one detection.
+// Optionally, which true objects were found and which detections correct.
 inline void ScoreScene(const EvalScene& e, const std::vector<Detection>& detections,
-                       const std::vector<const recognition::Database*>& databases, Score* score) {
+                       const std::vector<const recognition::Database*>& databases, Score* score,
+                       std::vector<bool>* found = nullptr, std::vector<bool>* correct = nullptr) {
   auto database_of = [&](const std::string& name) -> const recognition::Database* {
     for (const recognition::Database* d : databases)
       if (d->name() == name) return d;
@@ -178,6 +185,7 @@ inline void ScoreScene(const EvalScene& e, const std::vector<Detection>& detecti
   };
   std::vector<bool> matched(e.scan.truth.size(), false);
   score->detections += int(detections.size());
+  if (correct) correct->assign(detections.size(), false);
   for (const Detection& d : detections) {
     const recognition::Database* db = database_of(d.model);
     if (!db) continue;
@@ -198,6 +206,7 @@ inline void ScoreScene(const EvalScene& e, const std::vector<Detection>& detecti
     if (best <= 0.1 * Diameter(db->artifact())) {
       matched[best_i] = true;
       ++score->correct;
+      if (correct) (*correct)[size_t(&d - detections.data())] = true;
       score->add.push_back(best);
       score->rotation.push_back(RotationError(db->artifact(), d.X_WO, e.scan.truth[best_i].X_WO));
     }
@@ -209,9 +218,13 @@ inline void ScoreScene(const EvalScene& e, const std::vector<Detection>& detecti
     if (v >= 0.5) {
       ++score->truth_visible;
       score->found_visible += matched[i];
+      auto& [truth, found] = score->visible_by_model[e.scan.truth[i].model];
+      ++truth;
+      found += matched[i];
     }
     score->by_visibility.emplace_back(v, matched[i]);
   }
+  if (found) *found = matched;
 }
 
 inline double Quantile(std::vector<double> v, double q) {

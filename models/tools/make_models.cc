@@ -288,9 +288,8 @@ TriangleMesh PipeElbow() {
   return b.Take();
 }
 
-// Box: 60 x 40 x 120 mm, centred on the origin.
-TriangleMesh Box() {
-  const Vector3d h(0.03, 0.02, 0.06);
+// A cuboid of half extents h, centred on the origin.
+TriangleMesh Cuboid(const Vector3d& h) {
   Builder b;
   for (int axis = 0; axis < 3; ++axis) {
     for (int sign = -1; sign <= 1; sign += 2) {
@@ -305,6 +304,128 @@ TriangleMesh Box() {
       b.Triangle(corner(-1, -1), corner(1, -1), corner(1, 1));
       b.Triangle(corner(-1, -1), corner(1, 1), corner(-1, 1));
     }
+  }
+  return b.Take();
+}
+
+// Box: 60 x 40 x 120 mm, centred on the origin.
+TriangleMesh Box() { return Cuboid(Vector3d(0.03, 0.02, 0.06)); }
+
+// ---- Test models (models/test_objects/): primitives in proportions the
+// recognition parameters were not tuned on (issue 17). Nothing is tuned on
+// them; they measure whether recognition finds a user's own model.
+
+// Cylinder side along x from `from` to `to`, with rows every kRowStep.
+void BarSide(Builder* b, double r, double from, double to) {
+  CylinderSide(
+      b, 0, r, [from](int) { return from; }, [to](int) { return to; });
+}
+
+// Rod: a thin cylinder of radius 10 mm, 160 mm long, along x, centred.
+TriangleMesh Rod() {
+  const double r = 0.01, half = 0.08;
+  Builder b;
+  BarSide(&b, r, -half, half);
+  Cap(&b, 0, r, -half);
+  Cap(&b, 0, r, half);
+  return b.Take();
+}
+
+// Knob: a sphere of radius 35 mm with a stem of radius 10 mm along +x, its
+// flat end 85 mm from the sphere's centre. The sphere is the main feature.
+TriangleMesh Knob() {
+  const double R = 0.035, r = 0.01, end = 0.085;
+  const double junction = std::sqrt(R * R - r * r);
+  const double beta_end = std::acos(-junction / R);  // polar angle of the junction from the -x pole
+  std::vector<std::pair<double, double>> profile;
+  const int arc = 64;
+  for (int i = 0; i <= arc; ++i) {
+    const double beta = beta_end * i / arc;
+    profile.emplace_back(-R * std::cos(beta), i == 0 ? 0.0 : R * std::sin(beta));
+  }
+  profile.back() = {junction, r};
+  for (double x : Rows(junction, end))
+    if (x > junction) profile.emplace_back(x, r);
+  profile.emplace_back(end, 0.0);
+  return Revolve(profile);
+}
+
+// Shaft: a stepped shaft along +x, radius 22 mm for 60 mm, then radius
+// 12 mm for 80 mm (two coaxial cylinders, two end faces, an annular step).
+TriangleMesh Shaft() {
+  const double R = 0.022, r = 0.012, step = 0.06, end = 0.14;
+  std::vector<std::pair<double, double>> profile = {{0.0, 0.0}};
+  for (double x : Rows(0.0, step)) profile.emplace_back(x, R);
+  for (double x : Rows(step, end)) profile.emplace_back(x, r);
+  profile.emplace_back(end, 0.0);
+  return Revolve(profile);
+}
+
+// Cross: two cylinders of radius 15 mm crossing at right angles, along x
+// and y, each 140 mm long, centred on the origin.
+TriangleMesh Cross() {
+  const double r = 0.015, half = 0.07;
+  Builder b;
+  // The x bar's point (x, r c, r s) is inside the y bar where |x| < r |c|.
+  auto hole = [r](int k) { return r * std::abs(kCircle.C(k)); };
+  CylinderSide(
+      &b, 0, r, [half](int) { return -half; }, [&](int k) { return -hole(k); });
+  CylinderSide(
+      &b, 0, r, [&](int k) { return hole(k); }, [half](int) { return half; });
+  // The y bar's two halves, points (r c, ±t, r s) for t from r |c| out: the
+  // first point is written with the x bar's formula so both share it.
+  for (int side = 1; side >= -1; side -= 2) {
+    auto col = [&](int kk) {
+      const double c = kCircle.C(kk), s = kCircle.S(kk);
+      std::vector<double> t = Rows(r * std::abs(c), half);
+      std::vector<Vector3d> pts;
+      for (double u : t) {
+        if (u == t.front()) {
+          // x-bar column with cos = side |c| and the same sin.
+          const bool same = (side > 0) == (c >= 0);
+          const int km = same ? kk : kCircle.Wrap(kAround / 2 - kk);
+          pts.emplace_back(c >= 0 ? hole(km) : -hole(km), r * kCircle.C(km), r * kCircle.S(km));
+        } else {
+          pts.emplace_back(r * c, side * u, r * s);
+        }
+      }
+      return std::make_pair(t, pts);
+    };
+    for (int k = 0; k < kAround; ++k) {
+      const auto [ta, a] = col(k);
+      const auto [tb, c] = col(k + 1);
+      if (side > 0)
+        b.Zipper(a, c, ta, tb);
+      else
+        b.Zipper(c, a, tb, ta);  // mirrored: the other winding
+    }
+    const Vector3d centre(0, side * half, 0);
+    for (int k = 0; k < kAround; ++k)
+      b.Triangle(centre, Vector3d(r * kCircle.C(k), side * half, r * kCircle.S(k)),
+                 Vector3d(r * kCircle.C(k + 1), side * half, r * kCircle.S(k + 1)));
+  }
+  Cap(&b, 0, r, -half);
+  Cap(&b, 0, r, half);
+  return b.Take();
+}
+
+// Plate: a long flat plate, 240 x 80 x 12 mm, centred.
+TriangleMesh Plate() { return Cuboid(Vector3d(0.12, 0.04, 0.006)); }
+
+// Hex bar: a hexagonal prism along x, 30 mm across the flats (faces
+// 17.3 mm wide), 140 mm long, centred: many narrow planes.
+TriangleMesh HexBar() {
+  const double half = 0.07, R = 0.015 / std::cos(M_PI / 6);
+  Builder b;
+  auto corner = [&](int k, double x) {
+    const double a = M_PI / 3 * (k % 6);  // corner 6 is corner 0, bit for bit
+    return Vector3d(x, R * std::cos(a), R * std::sin(a));
+  };
+  for (int k = 0; k < 6; ++k) {
+    b.Triangle(corner(k, -half), corner(k + 1, -half), corner(k + 1, half));
+    b.Triangle(corner(k, -half), corner(k + 1, half), corner(k, half));
+    b.Triangle(Vector3d(-half, 0, 0), corner(k + 1, -half), corner(k, -half));
+    b.Triangle(Vector3d(half, 0, 0), corner(k, half), corner(k + 1, half));
   }
   return b.Take();
 }
@@ -346,8 +467,8 @@ TriangleMesh Checked(const TriangleMesh& m, const std::string& name) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::cerr << "usage: graspdb_make_models OUTPUT_DIR\n";
+  if (argc != 2 && argc != 3) {
+    std::cerr << "usage: graspdb_make_models OBJECTS_DIR [TEST_OBJECTS_DIR]\n";
     return 2;
   }
   const std::string dir = argv[1];
@@ -360,6 +481,15 @@ int main(int argc, char** argv) {
     for (auto& v : can.vertices) v *= 1000.0;  // shipped in millimetres, to exercise --units mm
     graspdb::compiler::WriteStl(can, dir + "/can_mm.stl");
     WriteObj(Checked(Box(), "box"), dir + "/box.obj", note + "; metres");
+    if (argc == 3) {
+      const std::string test_dir = argv[2];
+      WriteObj(Checked(Rod(), "rod"), test_dir + "/rod.obj", note + "; metres");
+      WriteObj(Checked(Knob(), "knob"), test_dir + "/knob.obj", note + "; metres");
+      WriteObj(Checked(Shaft(), "shaft"), test_dir + "/shaft.obj", note + "; metres");
+      WriteObj(Checked(Cross(), "cross"), test_dir + "/cross.obj", note + "; metres");
+      WriteObj(Checked(Plate(), "plate"), test_dir + "/plate.obj", note + "; metres");
+      WriteObj(Checked(HexBar(), "hex_bar"), test_dir + "/hex_bar.obj", note + "; metres");
+    }
   } catch (const std::exception& e) {
     std::cerr << "graspdb_make_models: " << e.what() << "\n";
     return 2;
