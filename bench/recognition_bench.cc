@@ -23,10 +23,10 @@
 #include "graspdb/compiler/catalog.h"
 #include "graspdb/compiler/compile.h"
 #include "graspdb/compiler/error.h"
-#include "graspdb/schema/writer.h"
 #include "graspdb/recognition/preprocess.h"
 #include "graspdb/recognition/recognition.h"
 #include "graspdb/report/progress.h"
+#include "graspdb/schema/writer.h"
 #include "ppf_peer.h"
 #include "recognition_eval.h"
 
@@ -48,6 +48,9 @@ struct Args {
   std::string catalog;  // empty: the shipped models
   bool with_shipped = false;
   bool diagnose = false;
+  double normal_smoothing = -1, normal_depth_change = -1;  // < 0: the options' defaults
+  double normal_angle_deg = -1, radius_tolerance = -1;
+  int min_points = -1;
 };
 
 bool Parse(int argc, char** argv, Args* a) {
@@ -91,6 +94,16 @@ bool Parse(int argc, char** argv, Args* a) {
       a->stride = std::atoi(v);
     else if (!std::strcmp(f, "--catalog"))
       a->catalog = v;
+    else if (!std::strcmp(f, "--normal-smoothing"))
+      a->normal_smoothing = std::atof(v);
+    else if (!std::strcmp(f, "--normal-depth-change"))
+      a->normal_depth_change = std::atof(v);
+    else if (!std::strcmp(f, "--normal-angle"))
+      a->normal_angle_deg = std::atof(v);
+    else if (!std::strcmp(f, "--radius-tolerance"))
+      a->radius_tolerance = std::atof(v);
+    else if (!std::strcmp(f, "--min-points"))
+      a->min_points = std::atoi(v);
     else {
       std::cerr << "recognition_bench: unknown flag " << f << "\n";
       return false;
@@ -103,6 +116,16 @@ struct PrimitiveStats {
   std::vector<double> ms, radius_error;
   int found = 0, spurious = 0;
 };
+
+std::string F(double v, int decimals = 1) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
+std::string Percent(int n, int of) {
+  return F(100.0 * n / std::max(1, of)) + " % (" + std::to_string(n) + "/" + std::to_string(of) + ")";
+}
 
 // Does scene primitive p lie on a primitive of model m placed at X_WO
 // (same type; axis, centre or plane within 5 mm and 10 degrees)? Its
@@ -159,7 +182,7 @@ void ScorePrimitives(const bench::EvalScene& e, const std::vector<primitives::De
 struct MissDiagnosis {
   // model -> reason -> objects
   std::map<std::string, std::map<std::string, int>> reasons;
-  std::map<std::string, int> false_detections;  // model -> detections matching no object
+  std::map<std::string, int> false_detections;  // "model on model" -> detections matching no object
 };
 
 void DiagnoseScene(const bench::EvalScene& e, const recognition::RecognitionResult& r,
@@ -199,8 +222,99 @@ void DiagnoseScene(const bench::EvalScene& e, const recognition::RecognitionResu
     }
     ++d->reasons[t.model][reason];
   }
-  for (size_t k = 0; k < detections.size(); ++k)
-    if (!correct[k]) ++d->false_detections[detections[k].model];
+  // A false detection, by the true object whose centroid is nearest its own.
+  for (size_t k = 0; k < detections.size(); ++k) {
+    if (correct[k]) continue;
+    const recognition::Database* db = DatabaseNamed(dbs, detections[k].model);
+    const Eigen::Vector3d c = detections[k].X_WO * bench::Centroid(db->artifact());
+    std::string on = "nothing";
+    double nearest = 0.1;  // m
+    for (const auto& t : e.scan.truth) {
+      const recognition::Database* tdb = DatabaseNamed(dbs, t.model);
+      if (!tdb) continue;
+      const double dist = (t.X_WO * bench::Centroid(tdb->artifact()) - c).norm();
+      if (dist < nearest) nearest = dist, on = t.model;
+    }
+    ++d->false_detections[detections[k].model + " on " + on];
+  }
+}
+
+// The primitive stage's evidence on each true round primitive of an object
+// >= 50 % visible (--diagnose): the prepared points within the inlier band
+// of it, the share of those whose normal is within the normal angle, and
+// whether a scene primitive lies on it. Keyed by model and primitive.
+struct PrimitiveEvidence {
+  std::vector<double> points, good_normals, angle_p50, angle_p80;  // angles: normal errors (rad)
+  int instances = 0, detected = 0;
+};
+using EvidenceTable = std::map<std::string, PrimitiveEvidence>;
+
+void CollectEvidence(const bench::EvalScene& e, const recognition::RecognitionResult& r,
+                     const recognition::PreparedCloud& prepared, const recognition::RecognitionOptions& o,
+                     const std::vector<const recognition::Database*>& dbs, EvidenceTable* table) {
+  const double eps = o.epsilon_sigmas * primitives::KinectAxialSigma(1.0) + o.epsilon_extra;  // camera at 1 m
+  for (const auto& t : e.scan.truth) {
+    const recognition::Database* db = DatabaseNamed(dbs, t.model);
+    if (!db || t.visible_fraction < 0.5) continue;
+    const auto& prims = db->artifact().primitives;
+    for (size_t k = 0; k < prims.size(); ++k) {
+      const Primitive& m = prims[k];
+      if (m.type == PrimitiveType::kPlane) continue;
+      const Eigen::Vector3d c = t.X_WO * m.position, a = t.X_WO.linear() * m.direction;
+      int near = 0, good = 0;
+      std::vector<double> angles;
+      for (size_t i = 0; i < prepared.points_W.size(); ++i) {
+        const Eigen::Vector3d p = prepared.points_W.positions[i].cast<double>();
+        Eigen::Vector3d radial = p - c;
+        if (m.type == PrimitiveType::kCylinder) {
+          const double along = radial.dot(a);
+          if (std::abs(along) > m.half_length) continue;
+          radial -= along * a;
+        }
+        if (std::abs(radial.norm() - m.radius) > eps) continue;
+        ++near;
+        const double cosine = std::abs(prepared.points_W.normals[i].cast<double>().dot(radial.normalized()));
+        good += cosine > std::cos(o.normal_angle);
+        angles.push_back(std::acos(std::min(1.0, cosine)));
+      }
+      bool detected = false;
+      for (const auto& d : r.scene_primitives) {
+        const Primitive& p = d.primitive;
+        if (p.type != m.type) continue;
+        if (m.type == PrimitiveType::kSphere) detected |= (p.position - c).norm() < 0.005;
+        if (m.type == PrimitiveType::kCylinder)
+          detected |=
+              (p.position - c).cross(a).norm() < 0.005 && std::abs(p.direction.dot(a)) > std::cos(10 * M_PI / 180);
+      }
+      char key[96];
+      std::snprintf(key, sizeof key, "%s p%zu %s r=%.0f mm", t.model.c_str(), k,
+                    m.type == PrimitiveType::kSphere ? "sphere" : "cylinder", 1000 * m.radius);
+      PrimitiveEvidence& ev = (*table)[key];
+      ++ev.instances;
+      ev.detected += detected;
+      ev.points.push_back(near);
+      ev.good_normals.push_back(near ? double(good) / near : 0.0);
+      if (!angles.empty()) {
+        ev.angle_p50.push_back(bench::Quantile(angles, 0.5));
+        ev.angle_p80.push_back(bench::Quantile(angles, 0.8));
+      }
+    }
+  }
+}
+
+void PrintEvidence(const EvidenceTable& table, const recognition::RecognitionOptions& o) {
+  std::cout << "\nRound primitives of objects >= 50 % visible: the prepared points within the inlier band, the "
+               "share of them with normals within "
+            << F(o.normal_angle * 180 / M_PI, 0) << " deg, detected:\n\n"
+            << "| primitive | instances | points median / p10 | good normals median / p10 | normal error p50 / p80 "
+               "(deg, medians) | detected |\n|---|---|---|---|---|---|\n";
+  for (const auto& [key, ev] : table)
+    std::cout << "| " << key << " | " << ev.instances << " | " << F(bench::Quantile(ev.points, 0.5), 0) << " / "
+              << F(bench::Quantile(ev.points, 0.1), 0) << " | " << F(100 * bench::Quantile(ev.good_normals, 0.5), 0)
+              << " % / " << F(100 * bench::Quantile(ev.good_normals, 0.1), 0) << " % | "
+              << F(bench::Quantile(ev.angle_p50, 0.5) * 180 / M_PI, 0) << " / "
+              << F(bench::Quantile(ev.angle_p80, 0.5) * 180 / M_PI, 0) << " | " << Percent(ev.detected, ev.instances)
+              << " |\n";
 }
 
 void PrintDiagnosis(const MissDiagnosis& d) {
@@ -208,18 +322,9 @@ void PrintDiagnosis(const MissDiagnosis& d) {
                "| model | reason | objects |\n|---|---|---|\n";
   for (const auto& [model, reasons] : d.reasons)
     for (const auto& [reason, n] : reasons) std::cout << "| " << model << " | " << reason << " | " << n << " |\n";
-  std::cout << "\nFalse detections by model:\n\n| model | false detections |\n|---|---|\n";
+  std::cout << "\nFalse detections, by the true object nearest each (centroids within 10 cm):\n\n"
+               "| detected model on | false detections |\n|---|---|\n";
   for (const auto& [model, n] : d.false_detections) std::cout << "| " << model << " | " << n << " |\n";
-}
-
-std::string F(double v, int decimals = 1) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
-}
-
-std::string Percent(int n, int of) {
-  return F(100.0 * n / std::max(1, of)) + " % (" + std::to_string(n) + "/" + std::to_string(of) + ")";
 }
 
 double Median(std::vector<double> v) { return bench::Quantile(std::move(v), 0.5); }
@@ -346,7 +451,13 @@ int main(int argc, char** argv) {
   recognition::RecognitionOptions options;
   options.preprocess.stride = args.stride;
   options.report_candidates = args.diagnose;
+  if (args.normal_smoothing >= 0) options.preprocess.normal_smoothing = args.normal_smoothing;
+  if (args.normal_depth_change >= 0) options.preprocess.normal_depth_change = args.normal_depth_change;
+  if (args.normal_angle_deg >= 0) options.normal_angle = args.normal_angle_deg * M_PI / 180;
+  if (args.radius_tolerance >= 0) options.radius_tolerance = args.radius_tolerance;
+  if (args.min_points >= 0) options.min_points = size_t(args.min_points);
   MissDiagnosis diagnosis;
+  EvidenceTable evidence;
   bench::Score ours;
   PrimitiveStats our_primitives, free_radii;
   std::vector<double> total, preprocess, primitives, graph, matching, verification, icp;
@@ -390,7 +501,10 @@ int main(int argc, char** argv) {
     const int before = ours.correct, truth_before = ours.truth_visible, found_before = ours.found_visible;
     bench::ScoreScene(e, detections, dbs, &ours);
     ScorePrimitives(e, r.scene_primitives, dbs, primitives.back(), &our_primitives);
-    if (args.diagnose) DiagnoseScene(e, r, dbs, &diagnosis);
+    if (args.diagnose) {
+      DiagnoseScene(e, r, dbs, &diagnosis);
+      CollectEvidence(e, r, recognition::Preprocess(e.cloud, options.preprocess), options, dbs, &evidence);
+    }
     // The primitive stage's peer: Efficient RANSAC with free radii (10-100
     // mm) on the same preprocessed points, same tolerances; its time
     // without the preprocessing, as ours is reported.
@@ -478,7 +592,7 @@ int main(int argc, char** argv) {
     std::cout << "| " << name << " | " << F(Median(*v)) << " | " << F(bench::Quantile(*v, 0.95)) << " |\n";
   PrintRecallByVisibility({{"ours", &ours}, {"PPF", &ppf}});
   PrintRecallByModel(ours);
-  if (args.diagnose) PrintDiagnosis(diagnosis);
+  if (args.diagnose) PrintDiagnosis(diagnosis), PrintEvidence(evidence, options);
   std::cout
       << "\nPrimitive stage, same scenes and preprocessing:\n\n| detector | time median (ms) | primitives | spurious | "
          "radius error median (mm) |\n|---|---|---|---|---|\n";
