@@ -6,11 +6,12 @@
 //   recognition_bench [--scenes N] [--first-seed S] [--drop-area A] [--repeats R]
 //                     [--ppf-scenes N] [--ppf-sampling F] [--ppf-scene-step F] [--ppf-time-limit S]
 //                     [--stride N] [--noise-off] [--verbose]
-//                     [--catalog FILE [--with-shipped]] [--diagnose]
+//                     [--catalog FILE [--with-shipped]] [--diagnose] [--before-issue17]
 // --catalog: piles mixed from that catalogue's models (e.g. the untuned
 // models/test_objects/catalog.json), recognised with artifacts compiled from
 // it here; --with-shipped loads the five shipped artifacts beside them.
 // --diagnose: why each missed object was missed, and false detections by model.
+// --before-issue17: the recognition options as they were before issue 17.
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -51,6 +52,8 @@ struct Args {
   double normal_smoothing = -1, normal_depth_change = -1;  // < 0: the options' defaults
   double normal_angle_deg = -1, radius_tolerance = -1;
   int min_points = -1;
+  bool before_issue17 = false;
+  bool planes_after_round = false, no_lone_sphere_rotations = false;  // one change of issue 17 off  // the round pass's points hidden from planes, no lone-sphere rotations, 40 points
 };
 
 bool Parse(int argc, char** argv, Args* a) {
@@ -62,6 +65,12 @@ bool Parse(int argc, char** argv, Args* a) {
       a->noise = false;
     else if (!std::strcmp(f, "--verbose"))
       a->verbose = true;
+    else if (!std::strcmp(f, "--before-issue17"))
+      a->before_issue17 = true;
+    else if (!std::strcmp(f, "--planes-after-round"))
+      a->planes_after_round = true;
+    else if (!std::strcmp(f, "--no-lone-sphere-rotations"))
+      a->no_lone_sphere_rotations = true;
     else if (!std::strcmp(f, "--with-shipped"))
       a->with_shipped = true;
     else if (!std::strcmp(f, "--diagnose"))
@@ -453,6 +462,13 @@ int main(int argc, char** argv) {
   options.report_candidates = args.diagnose;
   if (args.normal_smoothing >= 0) options.preprocess.normal_smoothing = args.normal_smoothing;
   if (args.normal_depth_change >= 0) options.preprocess.normal_depth_change = args.normal_depth_change;
+  if (args.before_issue17) {
+    options.planes_see_round_points = false;
+    options.sample_lone_sphere_rotations = false;
+    options.min_points = 40;
+  }
+  if (args.planes_after_round) options.planes_see_round_points = false;
+  if (args.no_lone_sphere_rotations) options.sample_lone_sphere_rotations = false;
   if (args.normal_angle_deg >= 0) options.normal_angle = args.normal_angle_deg * M_PI / 180;
   if (args.radius_tolerance >= 0) options.radius_tolerance = args.radius_tolerance;
   if (args.min_points >= 0) options.min_points = size_t(args.min_points);

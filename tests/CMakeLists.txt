@@ -132,6 +132,14 @@ if(NOT GRASPDB_SCHEMA_ONLY)
       LIBRARIES graspdb::recognition graspdb::sim
       LABELS core
       INCLUDES ${PROJECT_SOURCE_DIR}/bench)
+    # Models the parameters were not tuned on (models/test_objects/),
+    # compiled in the test; 20 piles recognised twice (15 s), so in the main
+    # build (costly), not under ASan.
+    graspdb_add_test(untuned_models_test
+      SOURCES recognition/untuned_models_test.cc
+      LIBRARIES graspdb::recognition graspdb::sim graspdb::compiler
+      LABELS costly
+      INCLUDES ${PROJECT_SOURCE_DIR}/bench)
 
     # Under ASan in CI (scripts/test.sh). Its "bad free" inside OMPL's random
     # projection came from Eigen allocating differently under ASan than in

@@ -192,8 +192,7 @@ TriangleMesh Can() {
 
 // T-shaped pipe connector: a main pipe of radius 20 mm and length 150 mm
 // along x, and a branch of the same radius along +y, 75 mm from the main axis.
-TriangleMesh PipeTee() {
-  const double r = 0.02, half = 0.075, branch = 0.075;
+TriangleMesh PipeTee(double r = 0.02, double half = 0.075, double branch = 0.075) {
   Builder b;
   // Main side minus the hole the branch covers: |x| < r cos(theta) where cos > 0.
   auto hole = [r](int k) { return std::max(0.0, r * kCircle.C(k)); };
@@ -322,8 +321,7 @@ void BarSide(Builder* b, double r, double from, double to) {
 }
 
 // Rod: a thin cylinder of radius 10 mm, 160 mm long, along x, centred.
-TriangleMesh Rod() {
-  const double r = 0.01, half = 0.08;
+TriangleMesh Rod(double r = 0.01, double half = 0.08) {
   Builder b;
   BarSide(&b, r, -half, half);
   Cap(&b, 0, r, -half);
@@ -333,8 +331,7 @@ TriangleMesh Rod() {
 
 // Knob: a sphere of radius 35 mm with a stem of radius 10 mm along +x, its
 // flat end 85 mm from the sphere's centre. The sphere is the main feature.
-TriangleMesh Knob() {
-  const double R = 0.035, r = 0.01, end = 0.085;
+TriangleMesh Knob(double R = 0.035, double r = 0.01, double end = 0.085) {
   const double junction = std::sqrt(R * R - r * r);
   const double beta_end = std::acos(-junction / R);  // polar angle of the junction from the -x pole
   std::vector<std::pair<double, double>> profile;
@@ -412,22 +409,34 @@ TriangleMesh Cross() {
 // Plate: a long flat plate, 240 x 80 x 12 mm, centred.
 TriangleMesh Plate() { return Cuboid(Vector3d(0.12, 0.04, 0.006)); }
 
-// Hex bar: a hexagonal prism along x, 30 mm across the flats (faces
+// A prism of `sides` faces along x, centred. Hex bar: a hexagonal prism along x, 30 mm across the flats (faces
 // 17.3 mm wide), 140 mm long, centred: many narrow planes.
-TriangleMesh HexBar() {
-  const double half = 0.07, R = 0.015 / std::cos(M_PI / 6);
+TriangleMesh Prism(int sides, double across_flats, double length) {
+  const double half = 0.5 * length, R = 0.5 * across_flats / std::cos(M_PI / sides);
   Builder b;
   auto corner = [&](int k, double x) {
-    const double a = M_PI / 3 * (k % 6);  // corner 6 is corner 0, bit for bit
+    const double a = 2 * M_PI / sides * (k % sides);  // corner `sides` is corner 0, bit for bit
     return Vector3d(x, R * std::cos(a), R * std::sin(a));
   };
-  for (int k = 0; k < 6; ++k) {
+  for (int k = 0; k < sides; ++k) {
     b.Triangle(corner(k, -half), corner(k + 1, -half), corner(k + 1, half));
     b.Triangle(corner(k, -half), corner(k + 1, half), corner(k, half));
     b.Triangle(Vector3d(-half, 0, 0), corner(k + 1, -half), corner(k, -half));
     b.Triangle(Vector3d(half, 0, 0), corner(k, half), corner(k + 1, half));
   }
   return b.Take();
+}
+TriangleMesh HexBar() { return Prism(6, 0.03, 0.14); }
+
+// Flange: a disc of radius 40 mm, 15 mm thick, with a coaxial hub of
+// radius 15 mm standing 30 mm out of it, along +x from x = 0.
+TriangleMesh Flange() {
+  const double R = 0.04, t = 0.015, r = 0.015, end = 0.045;
+  std::vector<std::pair<double, double>> profile = {{0.0, 0.0}};
+  for (double x : Rows(0.0, t)) profile.emplace_back(x, R);
+  for (double x : Rows(t, end)) profile.emplace_back(x, r);
+  profile.emplace_back(end, 0.0);
+  return Revolve(profile);
 }
 
 void WriteText(const std::string& path, const std::string& text) {
@@ -489,6 +498,14 @@ int main(int argc, char** argv) {
       WriteObj(Checked(Cross(), "cross"), test_dir + "/cross.obj", note + "; metres");
       WriteObj(Checked(Plate(), "plate"), test_dir + "/plate.obj", note + "; metres");
       WriteObj(Checked(HexBar(), "hex_bar"), test_dir + "/hex_bar.obj", note + "; metres");
+      // Held out (models/README.md): made before any result on them was seen.
+      const std::string held = test_dir + "/held_out";
+      WriteObj(Checked(Rod(0.013, 0.1), "tube"), held + "/tube.obj", note + "; metres");
+      WriteObj(Checked(Knob(0.028, 0.012, 0.09), "ball_joint"), held + "/ball_joint.obj", note + "; metres");
+      WriteObj(Checked(PipeTee(0.011, 0.06, 0.08), "t_handle"), held + "/t_handle.obj", note + "; metres");
+      WriteObj(Checked(Cuboid(Vector3d(0.08, 0.06, 0.01)), "slab"), held + "/slab.obj", note + "; metres");
+      WriteObj(Checked(Prism(8, 0.036, 0.12), "octagon_bar"), held + "/octagon_bar.obj", note + "; metres");
+      WriteObj(Checked(Flange(), "flange"), held + "/flange.obj", note + "; metres");
     }
   } catch (const std::exception& e) {
     std::cerr << "graspdb_make_models: " << e.what() << "\n";

@@ -144,6 +144,38 @@ FaceExtent ExtentOf(const Primitive& p, const Eigen::Vector3d& major) {
   return e;
 }
 
+// Is the model one sphere (or spheres about one centre): no rotation to find?
+bool SphereAlone(const std::vector<Primitive>& model) {
+  for (const Primitive& p : model)
+    if (p.type != T::kSphere || (p.position - model[0].position).norm() > 1e-3) return false;
+  return true;
+}
+
+// Rotations for a model seen only as one sphere centred at c_O (model
+// frame), when a continuous symmetry axis passes through c_O: two degrees
+// of freedom are left, and that axis is sent to each of kSphereDirections
+// directions spread evenly over the sphere (a Fibonacci lattice, ~18
+// degrees apart, within ICP's reach). Empty without such an axis: three
+// free degrees would take ~1500 poses per sphere (an elbow's corner).
+std::vector<Eigen::Matrix3d> SampledRotations(const Eigen::Vector3d& c_O, const std::vector<Symmetry>& symmetries) {
+  constexpr int kSphereDirections = 128;
+  std::vector<Eigen::Matrix3d> rotations;
+  for (const Symmetry& s : symmetries) {
+    if (s.kind != SymmetryKind::kContinuousRotation) continue;
+    const Eigen::Vector3d axis = s.axis.normalized();
+    const Eigen::Vector3d off = (c_O - s.point) - (c_O - s.point).dot(axis) * axis;
+    if (off.norm() > 2e-3) continue;
+    const double golden = M_PI * (3.0 - std::sqrt(5.0));
+    for (int k = 0; k < kSphereDirections; ++k) {
+      const double z = 1.0 - 2.0 * (k + 0.5) / kSphereDirections, rho = std::sqrt(1.0 - z * z);
+      rotations.push_back(
+          RotationTaking(axis, Eigen::Vector3d(rho * std::cos(golden * k), rho * std::sin(golden * k), z)));
+    }
+    break;
+  }
+  return rotations;
+}
+
 }  // namespace
 
 bool Compatible(const Primitive& m, const Primitive& s, const MatchOptions& o) {
@@ -206,10 +238,17 @@ std::vector<MatchHypothesis> MatchModel(const std::vector<Primitive>& model,
     double& best = found[key];
     best = std::max(best, score);
   }
-  // Single primitives: an object seen as one cylinder, sphere or face.
+  // Single primitives: an object seen as one cylinder, sphere or face. A
+  // lone sphere's rotation is sampled (PosesFromCorrespondences), ~100
+  // poses: not for a sphere already matched with its neighbours.
+  std::vector<bool> in_larger_match(scene.size(), false);
+  for (const auto& [pairs, score] : found)
+    if (pairs.size() >= 2)
+      for (const auto& [m, s] : pairs) in_larger_match[s] = true;
   for (uint32_t j = 0; j < scene.size(); ++j)
     for (uint32_t i = 0; i < model.size(); ++i)
-      if (Compatible(model[i], scene[j], o)) {
+      if (Compatible(model[i], scene[j], o) &&
+          !(o.sample_lone_sphere_rotations && scene[j].type == T::kSphere && in_larger_match[j])) {
         double& best = found[{{i, j}}];
         best = std::max(best, 0.25);
       }
@@ -229,7 +268,8 @@ std::vector<MatchHypothesis> MatchModel(const std::vector<Primitive>& model,
 std::vector<Eigen::Isometry3d> PosesFromCorrespondences(const std::vector<Primitive>& model,
                                                         const std::vector<Primitive>& scene,
                                                         const std::vector<Correspondence>& pairs,
-                                                        const std::vector<Symmetry>& symmetries) {
+                                                        const std::vector<Symmetry>& symmetries,
+                                                        bool sample_lone_sphere) {
   // Direction correspondences: normals are signed (outward), cylinder axes
   // are not; sphere pairs give the direction between their centres.
   struct Dir {
@@ -339,8 +379,14 @@ std::vector<Eigen::Isometry3d> PosesFromCorrespondences(const std::vector<Primit
       }
       return poses;
     }
+  } else if (sample_lone_sphere && pairs.size() == 1 && !SphereAlone(model)) {
+    // A lone sphere of a model that is more than the sphere (a knob's head,
+    // a dumbbell's end) fixes only the position: the rotation is sampled,
+    // and verification against free space picks it.
+    rotations = SampledRotations(model[pairs[0].model].position, symmetries);
+    if (rotations.empty()) rotations.push_back(Eigen::Matrix3d::Identity());
   } else {
-    // Spheres only: a lone sphere's rotation is free (it is symmetric).
+    // Spheres only, about one centre: the rotation is free.
     rotations.push_back(Eigen::Matrix3d::Identity());
   }
 

@@ -20,6 +20,10 @@ struct MatchOptions {
   double distance_sigma = 0.006;  // m
   double radius_tolerance = 0.002;
   double length_slack = 0.015;  // a scene cylinder may look this much longer than the model's (m)
+  // RecognitionOptions::sample_lone_sphere_rotations: then no lone-sphere
+  // hypothesis for a sphere already matched with its neighbours (its ~128
+  // sampled poses would add nothing).
+  bool sample_lone_sphere_rotations = true;
   // Seeds are expanded until this passes; the hypotheses found so far are
   // returned (the caller sees the deadline itself).
   std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
@@ -49,12 +53,14 @@ std::vector<MatchHypothesis> MatchModel(const std::vector<Primitive>& model,
 // Candidate poses X_WO (scene frame W, model frame O) that map the matched
 // model primitives onto the scene primitives. Where the correspondences
 // leave degrees of freedom open (a single cylinder: rotation about and
-// shift along its axis), they are sampled, except about axes of continuous
-// symmetry.
+// shift along its axis; with `sample_lone_sphere`, a lone sphere of a model
+// that is more than it: its rotation), they are sampled, except about axes
+// of continuous symmetry.
 std::vector<Eigen::Isometry3d> PosesFromCorrespondences(const std::vector<Primitive>& model,
                                                         const std::vector<Primitive>& scene,
                                                         const std::vector<Correspondence>& pairs,
-                                                        const std::vector<Symmetry>& symmetries);
+                                                        const std::vector<Symmetry>& symmetries,
+                                                        bool sample_lone_sphere = true);
 
 // Node compatibility: same type, radius, and not larger in the scene.
 bool Compatible(const Primitive& model, const Primitive& scene, const MatchOptions& options);

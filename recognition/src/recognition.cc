@@ -116,7 +116,7 @@ detail::DepthView MakeDepthView(const RecognitionRequest& req, RecognitionWorksp
 DetectionResult DetectScenePrimitives(const RecognitionRequest& req, const PreparedCloud& prepared) {
   DetectionOptions det = detail::SceneDetectionOptions(req.options, prepared.points_W, req.scan->X_WC);
   detail::UseModelRadii(req.databases, req.options, &det);
-  return detail::DetectRoundFirst(prepared.points_W, det);
+  return detail::DetectRoundFirst(prepared.points_W, det, req.options.planes_see_round_points);
 }
 
 // Step 3: the graph of spatially close scene primitives.
@@ -176,8 +176,8 @@ bool VerifyHypothesis(const Pipeline& p, size_t d, const std::vector<Primitive>&
   const RecognitionOptions& o = p.options;
   const schema::ArtifactView& model = p.request.databases[d]->artifact();
   const Eigen::AlignedBox3d& workspace = o.preprocess.workspace_W;
-  const std::vector<Eigen::Isometry3d> poses =
-      detail::PosesFromCorrespondences(model.primitives, scene_for_model, h.pairs, model.symmetries);
+  const std::vector<Eigen::Isometry3d> poses = detail::PosesFromCorrespondences(
+      model.primitives, scene_for_model, h.pairs, model.symmetries, o.sample_lone_sphere_rotations);
   *best = Candidate{d, Eigen::Isometry3d::Identity(), {}, {}, p.models.area_per_sample[d]};
   bool any = false;
   for (Eigen::Isometry3d X : poses) {
@@ -214,6 +214,7 @@ bool MatchAndVerifyModels(const Pipeline& p, const DetectionResult& detected, co
   detail::MatchOptions mo;
   mo.angle_sigma = o.angle_sigma;
   mo.distance_sigma = o.distance_sigma;
+  mo.sample_lone_sphere_rotations = o.sample_lone_sphere_rotations;
   mo.deadline = p.deadline;
   bool in_time = true;
   for (size_t d = 0; d < p.request.databases.size() && in_time; ++d) {
@@ -478,7 +479,7 @@ RecognitionResult Recognize(const RecognitionRequest& req, RecognitionWorkspace*
       req.deadline != Clock::time_point::max()
           ? req.deadline
           : start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(req.options.max_seconds));
-  const Pipeline p{req,  req.options,           scan,    prepared, view, scan.X_WC.inverse(), DescribeModels(req.databases),
+  const Pipeline p{req,     req.options, scan, prepared, view, scan.X_WC.inverse(), DescribeModels(req.databases),
                    deadline};
   if (prepared.points_W.empty()) {
     if (req.log) req.log("no scan point lies in the workspace");
@@ -536,7 +537,7 @@ PrimitivesResult DetectScanPrimitives(const PrimitivesRequest& req) {
     det.max_radius = req.max_radius;
   }
   const auto detection_start = Clock::now();
-  DetectionResult detected = detail::DetectRoundFirst(prepared.points_W, det);
+  DetectionResult detected = detail::DetectRoundFirst(prepared.points_W, det, req.options.planes_see_round_points);
   result.detection_s = SecondsSince(detection_start);
   for (const DetectedPrimitive& d : detected.primitives)
     result.primitives.push_back(detail::InScanIndices(d, prepared));

@@ -68,7 +68,8 @@ DetectionOptions SceneDetectionOptions(const RecognitionOptions& o, const Orient
   return d;
 }
 
-DetectionResult DetectRoundFirst(const OrientedPoints& points, const DetectionOptions& options) {
+DetectionResult DetectRoundFirst(const OrientedPoints& points, const DetectionOptions& options,
+                                 bool planes_see_round_points) {
   DetectionOptions round = options;
   round.planes = false;
   DetectionResult result;
@@ -82,7 +83,7 @@ DetectionResult DetectRoundFirst(const OrientedPoints& points, const DetectionOp
   OrientedPoints rest;
   std::vector<int> index;
   for (size_t i = 0; i < points.size(); ++i)
-    if (!taken[i]) {
+    if (!taken[i] || planes_see_round_points) {
       rest.positions.push_back(points.positions[i]);
       rest.normals.push_back(points.normals[i]);
       index.push_back(int(i));

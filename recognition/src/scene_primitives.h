@@ -28,11 +28,13 @@ primitives::DetectionOptions SceneDetectionOptions(const RecognitionOptions& opt
 void UseModelRadii(const std::vector<const Database*>& databases, const RecognitionOptions& options,
                    primitives::DetectionOptions* detection);
 
-// Cylinders and spheres first, then planes on what is left: within a
-// scan's noise the top of a lying cylinder is flat enough to pass for a
-// plane, and RANSAC takes the largest shape first.
+// Cylinders and spheres first, then planes: within a scan's noise the top
+// of a lying cylinder is flat enough to pass for a plane, and RANSAC takes
+// the largest shape first. The plane pass runs on what the round pass left,
+// or with `planes_see_round_points` on every point, since a faceted part
+// passes for a cylinder too (RecognitionOptions::planes_see_round_points).
 primitives::DetectionResult DetectRoundFirst(const primitives::OrientedPoints& points,
-                                             const primitives::DetectionOptions& options);
+                                             const primitives::DetectionOptions& options, bool planes_see_round_points);
 
 // A detected primitive with its support as indices into the scan, not into
 // the prepared points.

@@ -29,14 +29,24 @@ struct RecognitionOptions {
   double epsilon_extra = 0.001;               // m added to it: quantisation and fit error on top of the noise
   double normal_angle = 18.0 * M_PI / 180.0;  // rad between a point's normal and the surface's
   double cluster_epsilon = 0.012;             // m: points closer are connected (3 px at 1 m, stride 2)
-  std::size_t min_points = 40;                // smallest support of a scene primitive
-  double radius_tolerance = 0.004;            // m a sample pair may miss a model radius by
+  // Smallest support of a scene primitive. 40 before issue 17 lost thin
+  // cylinders: a 10 mm rod at 1 m has ~50 points whose normals are within
+  // normal_angle (recognition_bench --diagnose); on the shipped models' piles
+  // 20 gives the same precision.
+  std::size_t min_points = 20;
+  double radius_tolerance = 0.004;  // m a sample pair may miss a model radius by
   // RANSAC's chance of missing the largest remaining shape: 5 %, not the
   // compiler's 1 %, as a scan has many candidates and a deadline.
   double ransac_probability = 0.05;
   double merge_distance_epsilons = 2.0;     // fragments within this many epsilon are one primitive
   double merge_angle = 5.0 * M_PI / 180.0;  // rad: ... and within this angle
   double same_radius = 5e-4;                // m: two models' radii this close are one radius to detect
+  // The plane pass also sees the points the round pass took. Within the
+  // noise a faceted part (a hex bar) passes for a cylinder, and its faces
+  // would otherwise never be found; both stay, and verification decides
+  // which explains the scan. false: planes only on what the round pass
+  // left (before issue 17).
+  bool planes_see_round_points = true;
 
   // The scene graph: primitives whose supports come this close are
   // neighbours (m; a scan's edges are ragged, so wider than the compiler's
@@ -47,6 +57,12 @@ struct RecognitionOptions {
   // Matching: attribute tolerances of graph edges (1 sigma of the score).
   double angle_sigma = 8.0 * M_PI / 180.0;  // rad
   double distance_sigma = 0.006;            // m
+  // A model seen as one sphere, when it is more than that sphere (a knob's
+  // head, a dumbbell's end) and symmetric about an axis through it: that
+  // axis' direction is sampled (128 directions) and verification picks one.
+  // Without such an axis, and when false, the identity rotation only (as
+  // before issue 17).
+  bool sample_lone_sphere_rotations = true;
 
   // Verification against the depth image: a model surface sample agrees
   // with the scan when their depths differ by at most tau = tau_sigmas
