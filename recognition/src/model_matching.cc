@@ -239,7 +239,7 @@ std::vector<MatchHypothesis> MatchModel(const std::vector<Primitive>& model,
     best = std::max(best, score);
   }
   // Single primitives: an object seen as one cylinder, sphere or face. A
-  // lone sphere's rotation is sampled (PosesFromCorrespondences), ~100
+  // lone sphere's rotation is sampled (PosesFromCorrespondences), 128
   // poses: not for a sphere already matched with its neighbours.
   std::vector<bool> in_larger_match(scene.size(), false);
   for (const auto& [pairs, score] : found)
