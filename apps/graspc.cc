@@ -154,10 +154,7 @@ int Build(const BuildArgs& a) {
 #ifdef GRASPDB_HAVE_REPORT
     progress.Update(double(i), m.name);
 #endif
-    graspdb::compiler::CompileOptions o;
-    o.name = m.name;
-    graspdb::compiler::UnitScale(m.units, &o.mesh.scale);
-    if (m.scanned) o.mesh_kind = graspdb::compiler::MeshKind::kScan;
+    const graspdb::compiler::CompileOptions o = graspdb::compiler::CatalogEntryOptions(m);
     const std::string out = a.dir + "/" + m.name + ".graspdb";
     std::string line;
     try {

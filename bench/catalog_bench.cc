@@ -72,8 +72,8 @@ int main(int argc, char** argv) {
   for (double f : factors)
     for (const compiler::CatalogEntry& m : catalog.models) {
       if (int(paths.size()) >= largest) break;
-      compiler::CompileOptions o;
-      o.mesh.scale = (m.units == "mm" ? 0.001 : m.units == "cm" ? 0.01 : 1.0) * f;
+      compiler::CompileOptions o = compiler::CatalogEntryOptions(m);
+      o.mesh.scale *= f;
       char suffix[16];
       std::snprintf(suffix, sizeof suffix, "_x%.1f", f);
       o.name = m.name + suffix;

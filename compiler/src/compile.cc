@@ -341,6 +341,14 @@ Artifact CompileMesh(const TriangleMesh& mesh, const Gripper& gripper, const Com
   return a;
 }
 
+CompileOptions CatalogEntryOptions(const CatalogEntry& entry) {
+  CompileOptions o;
+  o.name = entry.name;
+  UnitScale(entry.units, &o.mesh.scale);  // LoadCatalog checked the unit
+  if (entry.scanned) o.mesh_kind = MeshKind::kScan;
+  return o;
+}
+
 Artifact CompileModel(const std::string& mesh_path, const std::string& gripper_path, const CompileOptions& options,
                       CompileReport* report) {
   const auto start = std::chrono::steady_clock::now();

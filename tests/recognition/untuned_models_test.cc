@@ -30,11 +30,9 @@ class UntunedModelsTest : public ::testing::Test {
     databases_ = new std::vector<Database>(catalog.models.size());
     for (size_t i = 0; i < catalog.models.size(); ++i) {
       const compiler::CatalogEntry& m = catalog.models[i];
-      compiler::CompileOptions o;
-      o.name = m.name;
-      compiler::UnitScale(m.units, &o.mesh.scale);
       compiler::CompileReport report;
-      const Artifact a = compiler::CompileModel(m.mesh_path, catalog.gripper_path, o, &report);
+      const Artifact a =
+          compiler::CompileModel(m.mesh_path, catalog.gripper_path, compiler::CatalogEntryOptions(m), &report);
       const std::string path = std::string(dir) + "/" + m.name + ".graspdb";
       std::string error;
       ASSERT_TRUE(schema::WriteArtifactFile(path, a, &error)) << error;

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "graspdb/compiler/catalog.h"
 #include "graspdb/compiler/distance_grid.h"
 #include "graspdb/compiler/grasps.h"
 #include "graspdb/compiler/mesh.h"
@@ -78,6 +79,10 @@ struct ModelPrimitives {
   double diagonal = 0.0;                   // bounding-box diagonal (m)
 };
 ModelPrimitives DetectModelPrimitives(const TriangleMesh& mesh, const CompileOptions& options, CompileReport* report);
+
+// The options `graspc build` compiles a catalogue entry with: its name,
+// its units' scale and its mesh kind; every other option at its default.
+CompileOptions CatalogEntryOptions(const CatalogEntry& entry);
 
 // Compiles; throws CompileError (one line naming the file and the problem).
 Artifact CompileModel(const std::string& mesh_path, const std::string& gripper_path, const CompileOptions& options,
