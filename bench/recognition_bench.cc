@@ -7,11 +7,16 @@
 //                     [--ppf-scenes N] [--ppf-sampling F] [--ppf-scene-step F] [--ppf-time-limit S]
 //                     [--stride N] [--noise-off] [--verbose]
 //                     [--catalog FILE [--with-shipped]] [--diagnose] [--before-issue17]
+//                     [--planes-after-round] [--no-lone-sphere-rotations]
+//                     [--min-points N] [--normal-angle DEG] [--radius-tolerance M]
+//                     [--normal-smoothing PX] [--normal-depth-change F]
 // --catalog: piles mixed from that catalogue's models (e.g. the untuned
 // models/test_objects/catalog.json), recognised with artifacts compiled from
 // it here; --with-shipped loads the five shipped artifacts beside them.
 // --diagnose: why each missed object was missed, and false detections by model.
-// --before-issue17: the recognition options as they were before issue 17.
+// --before-issue17: the recognition options as they were before issue 17
+// (--planes-after-round, --no-lone-sphere-rotations: one of them). The
+// other flags set one recognition option, for experiments.
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -52,8 +57,10 @@ struct Args {
   double normal_smoothing = -1, normal_depth_change = -1;  // < 0: the options' defaults
   double normal_angle_deg = -1, radius_tolerance = -1;
   int min_points = -1;
+  // The three options issue 17 changed, as before: the round pass's points
+  // hidden from planes, no lone-sphere rotations, 40 points a primitive.
   bool before_issue17 = false;
-  bool planes_after_round = false, no_lone_sphere_rotations = false;  // one change of issue 17 off  // the round pass's points hidden from planes, no lone-sphere rotations, 40 points
+  bool planes_after_round = false, no_lone_sphere_rotations = false;  // one of them as before
 };
 
 bool Parse(int argc, char** argv, Args* a) {
@@ -136,21 +143,23 @@ std::string Percent(int n, int of) {
   return F(100.0 * n / std::max(1, of)) + " % (" + std::to_string(n) + "/" + std::to_string(of) + ")";
 }
 
-// Does scene primitive p lie on a primitive of model m placed at X_WO
-// (same type; axis, centre or plane within 5 mm and 10 degrees)? Its
+// Does scene primitive p lie on model primitive m placed at X_WO (same
+// type; axis, centre or plane within 5 mm and 10 degrees)?
+bool OnPrimitive(const Primitive& p, const Primitive& m, const Eigen::Isometry3d& X_WO) {
+  if (m.type != p.type) return false;
+  const Eigen::Vector3d c = X_WO * m.position, a = X_WO.linear() * m.direction;
+  if (p.type == PrimitiveType::kCylinder)
+    return (p.position - c).cross(a).norm() < 0.005 && std::abs(p.direction.dot(a)) > std::cos(10 * M_PI / 180);
+  if (p.type == PrimitiveType::kSphere) return (p.position - c).norm() < 0.005;
+  return p.direction.dot(a) > std::cos(10 * M_PI / 180) && std::abs((p.position - c).dot(a)) < 0.005;
+}
+
+// Does scene primitive p lie on a primitive of `model` placed at X_WO? Its
 // radius error when it does (0 for a plane), else -1.
 double OnModelPrimitive(const Primitive& p, const schema::ArtifactView& model, const Eigen::Isometry3d& X_WO) {
   double best = -1;
   for (const Primitive& m : model.primitives) {
-    if (m.type != p.type) continue;
-    const Eigen::Vector3d c = X_WO * m.position, a = X_WO.linear() * m.direction;
-    bool close = false;
-    if (p.type == PrimitiveType::kCylinder)
-      close = (p.position - c).cross(a).norm() < 0.005 && std::abs(p.direction.dot(a)) > std::cos(10 * M_PI / 180);
-    if (p.type == PrimitiveType::kSphere) close = (p.position - c).norm() < 0.005;
-    if (p.type == PrimitiveType::kPlane)
-      close = p.direction.dot(a) > std::cos(10 * M_PI / 180) && std::abs((p.position - c).dot(a)) < 0.005;
-    if (!close) continue;
+    if (!OnPrimitive(p, m, X_WO)) continue;
     const double e = p.type == PrimitiveType::kPlane ? 0.0 : std::abs(p.radius - m.radius);
     best = best < 0 ? e : std::min(best, e);
   }
@@ -287,14 +296,7 @@ void CollectEvidence(const bench::EvalScene& e, const recognition::RecognitionRe
         angles.push_back(std::acos(std::min(1.0, cosine)));
       }
       bool detected = false;
-      for (const auto& d : r.scene_primitives) {
-        const Primitive& p = d.primitive;
-        if (p.type != m.type) continue;
-        if (m.type == PrimitiveType::kSphere) detected |= (p.position - c).norm() < 0.005;
-        if (m.type == PrimitiveType::kCylinder)
-          detected |=
-              (p.position - c).cross(a).norm() < 0.005 && std::abs(p.direction.dot(a)) > std::cos(10 * M_PI / 180);
-      }
+      for (const auto& d : r.scene_primitives) detected |= OnPrimitive(d.primitive, m, t.X_WO);
       char key[96];
       std::snprintf(key, sizeof key, "%s p%zu %s r=%.0f mm", t.model.c_str(), k,
                     m.type == PrimitiveType::kSphere ? "sphere" : "cylinder", 1000 * m.radius);
@@ -390,12 +392,9 @@ bool ArtifactPaths(const Args& args, const std::string& source, std::vector<std:
   try {
     const compiler::Catalog catalog = compiler::LoadCatalog(args.catalog);
     for (const compiler::CatalogEntry& m : catalog.models) {
-      compiler::CompileOptions o;
-      o.name = m.name;
-      compiler::UnitScale(m.units, &o.mesh.scale);
-      if (m.scanned) o.mesh_kind = compiler::MeshKind::kScan;
       compiler::CompileReport report;
-      const Artifact a = compiler::CompileModel(m.mesh_path, catalog.gripper_path, o, &report);
+      const Artifact a =
+          compiler::CompileModel(m.mesh_path, catalog.gripper_path, compiler::CatalogEntryOptions(m), &report);
       const std::string path = std::string(tmpl) + "/" + m.name + ".graspdb";
       std::string error;
       if (!schema::WriteArtifactFile(path, a, &error)) throw compiler::CompileError(error);

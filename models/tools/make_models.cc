@@ -347,16 +347,18 @@ TriangleMesh Knob(double R = 0.035, double r = 0.01, double end = 0.085) {
   return Revolve(profile);
 }
 
-// Shaft: a stepped shaft along +x, radius 22 mm for 60 mm, then radius
-// 12 mm for 80 mm (two coaxial cylinders, two end faces, an annular step).
-TriangleMesh Shaft() {
-  const double R = 0.022, r = 0.012, step = 0.06, end = 0.14;
+// Two coaxial cylinders along +x from x = 0: radius R up to `step`, then
+// radius r up to `end` (two end faces and an annular step between them).
+TriangleMesh SteppedShaft(double R, double step, double r, double end) {
   std::vector<std::pair<double, double>> profile = {{0.0, 0.0}};
   for (double x : Rows(0.0, step)) profile.emplace_back(x, R);
   for (double x : Rows(step, end)) profile.emplace_back(x, r);
   profile.emplace_back(end, 0.0);
   return Revolve(profile);
 }
+
+// Shaft: a stepped shaft, radius 22 mm for 60 mm, then radius 12 mm for 80 mm.
+TriangleMesh Shaft() { return SteppedShaft(0.022, 0.06, 0.012, 0.14); }
 
 // Cross: two cylinders of radius 15 mm crossing at right angles, along x
 // and y, each 140 mm long, centred on the origin.
@@ -429,15 +431,8 @@ TriangleMesh Prism(int sides, double across_flats, double length) {
 TriangleMesh HexBar() { return Prism(6, 0.03, 0.14); }
 
 // Flange: a disc of radius 40 mm, 15 mm thick, with a coaxial hub of
-// radius 15 mm standing 30 mm out of it, along +x from x = 0.
-TriangleMesh Flange() {
-  const double R = 0.04, t = 0.015, r = 0.015, end = 0.045;
-  std::vector<std::pair<double, double>> profile = {{0.0, 0.0}};
-  for (double x : Rows(0.0, t)) profile.emplace_back(x, R);
-  for (double x : Rows(t, end)) profile.emplace_back(x, r);
-  profile.emplace_back(end, 0.0);
-  return Revolve(profile);
-}
+// radius 15 mm standing 30 mm out of it.
+TriangleMesh Flange() { return SteppedShaft(0.04, 0.015, 0.015, 0.045); }
 
 void WriteText(const std::string& path, const std::string& text) {
   std::string error;

@@ -73,26 +73,29 @@ DetectionResult DetectRoundFirst(const OrientedPoints& points, const DetectionOp
   DetectionOptions round = options;
   round.planes = false;
   DetectionResult result;
-  std::vector<bool> taken(points.size(), false);
-  if (round.cylinders || round.spheres) {
-    result = DetectPrimitives(points, round);
-    for (const DetectedPrimitive& d : result.primitives)
-      for (int i : d.support) taken[size_t(i)] = true;
-  }
+  if (round.cylinders || round.spheres) result = DetectPrimitives(points, round);
   if (!options.planes) return result;
+  // The plane pass's input: every point, or what the round pass left (then
+  // with each point's index in `points`).
   OrientedPoints rest;
   std::vector<int> index;
-  for (size_t i = 0; i < points.size(); ++i)
-    if (!taken[i] || planes_see_round_points) {
-      rest.positions.push_back(points.positions[i]);
-      rest.normals.push_back(points.normals[i]);
-      index.push_back(int(i));
-    }
+  if (!planes_see_round_points) {
+    std::vector<bool> taken(points.size(), false);
+    for (const DetectedPrimitive& d : result.primitives)
+      for (int i : d.support) taken[size_t(i)] = true;
+    for (size_t i = 0; i < points.size(); ++i)
+      if (!taken[i]) {
+        rest.positions.push_back(points.positions[i]);
+        rest.normals.push_back(points.normals[i]);
+        index.push_back(int(i));
+      }
+  }
   DetectionOptions flat = options;
   flat.cylinders = flat.spheres = false;
-  DetectionResult planes = DetectPrimitives(rest, flat);
+  DetectionResult planes = DetectPrimitives(planes_see_round_points ? points : rest, flat);
   for (DetectedPrimitive& d : planes.primitives) {
-    for (int& i : d.support) i = index[size_t(i)];
+    if (!planes_see_round_points)
+      for (int& i : d.support) i = index[size_t(i)];
     result.primitives.push_back(std::move(d));
   }
   result.unassigned_points = planes.unassigned_points;
