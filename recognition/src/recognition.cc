@@ -298,20 +298,13 @@ class PointOwners {
   std::vector<float>& distance_;
 };
 
-// Step 6b for one candidate close to acceptance: ICP, then every test a
-// confirmed pose must pass, against the scan and the objects accepted so
-// far. Fills `report` and returns the outcome; on acceptance X_WO and
-// `verified` hold the pose kept.
-HypothesisOutcome RefineAndTest(const Pipeline& p, const SceneGraph& scene, const Candidate& c,
-                                const PointOwners& owners, const std::vector<RecognizedObject>& accepted, double* icp_s,
-                                CandidateReport* report, Eigen::Isometry3d* X_WO, detail::Verification* verified) {
+// Step 6b, alone: ICP for a candidate close to acceptance, then every test
+// a confirmed pose must pass against the scan. Fills `report`; on kAccepted
+// `refined` holds the pose kept and its verification.
+HypothesisOutcome RefineAlone(const Pipeline& p, const SceneGraph& scene, const Candidate& c, double* icp_s,
+                              CandidateReport* report, Candidate* refined) {
   const RecognitionOptions& o = p.options;
-  // Only candidates close to acceptance are worth an ICP run.
-  if (c.check.overlap < o.refine_overlap_factor * o.min_overlap ||
-      c.check.free_space > o.refine_free_space_factor * o.max_free_space)
-    return HypothesisOutcome::kTooFarToRefine;
   const schema::ArtifactView& model = p.request.databases[c.database]->artifact();
-  if (owners.TakenShare(c.check.pixels, model, c.X_WO) > o.max_taken_share) return HypothesisOutcome::kPointsTaken;
   const auto i0 = Clock::now();
   const double radius = p.models.bounding_radius[c.database];
   Eigen::Isometry3d X = detail::RefineIcp(model, c.X_WO, p.prepared.points_W, radius + o.search_margin, o);
@@ -339,58 +332,90 @@ HypothesisOutcome RefineAndTest(const Pipeline& p, const SceneGraph& scene, cons
   if (v.free_space > o.max_free_space) return HypothesisOutcome::kSeenThrough;
   if (inside > o.max_inside) return HypothesisOutcome::kPointsInside;
   if (v.supported < o.min_supported_samples) return HypothesisOutcome::kTooFewSamples;
-  if (owners.TakenShare(v.pixels, model, X) > o.max_taken_share) return HypothesisOutcome::kPointsTakenAfterIcp;
-  // Solid objects do not interpenetrate. A pose from one primitive can
-  // hide its unseen part behind a neighbour in front, where the depth image
-  // cannot object to it, but not inside an accepted neighbour.
-  if (detail::PenetratesAccepted(model, X, radius, accepted, p.request.databases, p.models.bounding_radius,
-                                 o.penetration_depth) > o.max_penetration)
-    return HypothesisOutcome::kPenetrates;
-  *X_WO = X;
-  *verified = std::move(v);
+  *refined = c;
+  refined->X_WO = X;
+  refined->check = std::move(v);
   return HypothesisOutcome::kAccepted;
 }
 
-// Step 6b: refine the promising candidates and accept greedily, best
-// first, not claiming what an accepted object already explains. False when
-// the deadline passed.
+// Step 6b, against the objects accepted so far: a refined candidate may
+// neither claim what they explain nor pass through them. `taken` is the
+// outcome to name when its points are taken.
+HypothesisOutcome TestAgainstAccepted(const Pipeline& p, const Candidate& c, const PointOwners& owners,
+                                      const std::vector<RecognizedObject>& accepted, HypothesisOutcome taken) {
+  const RecognitionOptions& o = p.options;
+  const schema::ArtifactView& model = p.request.databases[c.database]->artifact();
+  if (owners.TakenShare(c.check.pixels, model, c.X_WO) > o.max_taken_share) return taken;
+  // Solid objects do not interpenetrate. A pose from one primitive can
+  // hide its unseen part behind a neighbour in front, where the depth image
+  // cannot object to it, but not inside an accepted neighbour.
+  if (detail::PenetratesAccepted(model, c.X_WO, p.models.bounding_radius[c.database], accepted, p.request.databases,
+                                 p.models.bounding_radius, o.penetration_depth) > o.max_penetration)
+    return HypothesisOutcome::kPenetrates;
+  return HypothesisOutcome::kAccepted;
+}
+
+// Only candidates close to acceptance are worth an ICP run.
+bool CloseToAcceptance(const RecognitionOptions& o, const Candidate& c) {
+  return c.check.overlap >= o.refine_overlap_factor * o.min_overlap &&
+         c.check.free_space <= o.refine_free_space_factor * o.max_free_space;
+}
+
+CandidateReport ReportOf(const Candidate& c) {
+  CandidateReport report;
+  report.database = c.database;
+  report.X_WO_matched = report.X_WO = c.X_WO;
+  report.overlap = c.check.overlap;
+  report.free_space = c.check.free_space;
+  report.supported = c.check.supported;
+  report.primitives = c.scene_primitives.size();
+  return report;
+}
+
+// Accepts a refined candidate as the next object: its support at full
+// resolution, the scan points on its placed surface.
+void Accept(const Pipeline& p, const Candidate& c, PointOwners* owners, RecognitionResult* result) {
+  const schema::ArtifactView& model = p.request.databases[c.database]->artifact();
+  RecognizedObject object;
+  object.model = model.Meta("name");
+  object.database = c.database;
+  object.X_WO = c.X_WO;
+  object.score = c.check.overlap;
+  owners->Claim(int(result->objects.size()), model, p.models.bounding_radius[c.database], &object);
+  object.visible_points = int(object.support.size());
+  result->objects.push_back(std::move(object));
+}
+
+// Step 6b: ranked by value, each candidate close to acceptance refined
+// and tested in turn, against the scan and the objects accepted so far,
+// none claiming what an accepted object already explains. False when the
+// deadline passed.
 bool AcceptBestFirst(const Pipeline& p, const SceneGraph& scene, std::vector<Candidate>* candidates,
                      RecognitionWorkspace* ws, RecognitionResult* result) {
   const RecognitionOptions& o = p.options;
   const auto t0 = Clock::now();
-  std::stable_sort(candidates->begin(), candidates->end(), [&](const Candidate& a, const Candidate& b) {
-    return a.Value(o.unexplained_cost) > b.Value(o.unexplained_cost);
-  });
   PointOwners owners(p, ws);
   double icp_s = 0.0;
   bool in_time = true;
+  std::stable_sort(candidates->begin(), candidates->end(), [&](const Candidate& a, const Candidate& b) {
+    return a.Value(o.unexplained_cost) > b.Value(o.unexplained_cost);
+  });
   for (const Candidate& c : *candidates) {
     if (p.Late()) {
       in_time = false;
       break;
     }
-    CandidateReport report;
-    report.database = c.database;
-    report.X_WO_matched = report.X_WO = c.X_WO;
-    report.overlap = c.check.overlap;
-    report.free_space = c.check.free_space;
-    report.supported = c.check.supported;
-    report.primitives = c.scene_primitives.size();
-    Eigen::Isometry3d X_WO;
-    detail::Verification verified;
-    report.outcome = RefineAndTest(p, scene, c, owners, result->objects, &icp_s, &report, &X_WO, &verified);
+    CandidateReport report = ReportOf(c);
+    Candidate refined;
+    if (!CloseToAcceptance(o, c))
+      report.outcome = HypothesisOutcome::kTooFarToRefine;
+    else if (TestAgainstAccepted(p, c, owners, {}, HypothesisOutcome::kPointsTaken) != HypothesisOutcome::kAccepted)
+      report.outcome = HypothesisOutcome::kPointsTaken;  // not worth an ICP run either
+    else if ((report.outcome = RefineAlone(p, scene, c, &icp_s, &report, &refined)) == HypothesisOutcome::kAccepted)
+      report.outcome =
+          TestAgainstAccepted(p, refined, owners, result->objects, HypothesisOutcome::kPointsTakenAfterIcp);
     if (o.report_candidates) result->candidates.push_back(report);
-    if (report.outcome != HypothesisOutcome::kAccepted) continue;
-    const schema::ArtifactView& model = p.request.databases[c.database]->artifact();
-    RecognizedObject object;
-    object.model = model.Meta("name");
-    object.database = c.database;
-    object.X_WO = X_WO;
-    object.score = verified.overlap;
-    // Its support at full resolution: scan points on the placed surface.
-    owners.Claim(int(result->objects.size()), model, p.models.bounding_radius[c.database], &object);
-    object.visible_points = int(object.support.size());
-    result->objects.push_back(std::move(object));
+    if (report.outcome == HypothesisOutcome::kAccepted) Accept(p, refined, &owners, result);
   }
   result->timings.icp_s += icp_s;
   result->timings.verification_s += SecondsSince(t0) - icp_s;
