@@ -247,12 +247,15 @@ void DiagnoseScene(const bench::EvalScene& e, const recognition::RecognitionResu
     const Eigen::Vector3d c = detections[k].X_WO * bench::Centroid(db->artifact());
     std::string on = "nothing";
     double nearest = 0.1;  // m
-    for (const auto& t : e.scan.truth) {
+    size_t nearest_truth = e.scan.truth.size();
+    for (size_t i = 0; i < e.scan.truth.size(); ++i) {
+      const auto& t = e.scan.truth[i];
       const recognition::Database* tdb = DatabaseNamed(dbs, t.model);
       if (!tdb) continue;
       const double dist = (t.X_WO * bench::Centroid(tdb->artifact()) - c).norm();
-      if (dist < nearest) nearest = dist, on = t.model;
+      if (dist < nearest) nearest = dist, on = t.model, nearest_truth = i;
     }
+    if (nearest_truth < e.scan.truth.size()) on += found[nearest_truth] ? " (found as well)" : " (not found)";
     ++d->false_detections[detections[k].model + " on " + on];
   }
 }
