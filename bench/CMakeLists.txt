@@ -1,7 +1,9 @@
 # Benchmarks (not part of ctest): see docs/BENCHMARKS.md for how to run them.
 find_package(benchmark REQUIRED)
-# The PCD files of ../shared/data: PCL reads the mOSD labels the runtime ignores.
-find_package(PCL 1.13 REQUIRED COMPONENTS common io)
+# The PCD files of ../shared/data: PCL reads the mOSD labels the runtime
+# ignores. PCL's GlobalHypothesesVerification is recognition_bench's peer of
+# our acceptance (recognition).
+find_package(PCL 1.13 REQUIRED COMPONENTS common io recognition)
 # Peers: OpenCV's surface_matching (PPF, libopencv-contrib-dev, which Debian
 # ships without a CMake package unless the whole of libopencv-dev comes too)
 # and KDL's ChainIkSolverPos_LMA (liborocos-kdl-dev).
@@ -25,10 +27,10 @@ graspdb_add_benchmark(compile_bench SOURCES compile_bench.cc LIBRARIES graspdb::
 graspdb_add_benchmark(artifact_load_bench SOURCES artifact_load_bench.cc
                       LIBRARIES graspdb::compiler benchmark::benchmark)
 graspdb_add_benchmark(scene_bench SOURCES scene_bench.cc LIBRARIES graspdb::sim)
-graspdb_add_benchmark(recognition_bench SOURCES recognition_bench.cc ppf_peer.cc
+graspdb_add_benchmark(recognition_bench SOURCES recognition_bench.cc ppf_peer.cc ghv_peer.cc
                       LIBRARIES graspdb::report graspdb::sim graspdb::compiler graspdb::runtime ${OPENCV_SURFACE_MATCHING_LIBRARY}
-                                ${OPENCV_CORE_LIBRARY}
-                      INCLUDES ${OPENCV_INCLUDE_DIR})
+                                ${OPENCV_CORE_LIBRARY} ${PCL_LIBRARIES}
+                      INCLUDES ${OPENCV_INCLUDE_DIR} ${PCL_INCLUDE_DIRS})
 graspdb_add_benchmark(real_scans_bench SOURCES real_scans_bench.cc
                       LIBRARIES graspdb::runtime graspdb::io ${PCL_LIBRARIES} INCLUDES ${PCL_INCLUDE_DIRS})
 # Recognition time against catalogue size (variants compiled at run time).

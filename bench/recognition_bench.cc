@@ -8,6 +8,8 @@
 //                     [--stride N] [--noise-off] [--verbose]
 //                     [--catalog FILE [--with-shipped]] [--diagnose] [--before-issue17]
 //                     [--planes-after-round] [--no-lone-sphere-rotations]
+//                     [--pcl-ghv] [--ghv-inlier M] [--ghv-regularizer F] [--ghv-clutter F]
+//                     [--ghv-normal-radius M] [--ghv-no-clutter] [--ghv-on-accepted]
 //                     [--min-points N] [--normal-angle DEG] [--radius-tolerance M]
 //                     [--normal-smoothing PX] [--normal-depth-change F]
 // --catalog: piles mixed from that catalogue's models (e.g. the untuned
@@ -15,7 +17,12 @@
 // it here; --with-shipped loads the five shipped artifacts beside them.
 // --diagnose: why each missed object was missed, and false detections by model.
 // --before-issue17: the recognition options as they were before issue 17
-// (--planes-after-round, --no-lone-sphere-rotations: one of them). The
+// (--planes-after-round, --no-lone-sphere-rotations: one of them).
+// --pcl-ghv: beside ours, PCL's GlobalHypothesesVerification deciding
+// between every pose that passes verification alone (ghv_peer.h), with
+// its inlier threshold, outlier and clutter weights; --ghv-on-accepted:
+// GHV given only the objects our acceptance kept (a check of the set-up:
+// it should keep them). The
 // other flags set one recognition option, for experiments.
 #include <chrono>
 #include <cstdio>
@@ -26,6 +33,7 @@
 #include <unistd.h>
 
 #include "bench_cli.h"
+#include "ghv_peer.h"
 #include "graspdb/compiler/catalog.h"
 #include "graspdb/compiler/compile.h"
 #include "graspdb/compiler/error.h"
@@ -54,6 +62,8 @@ struct Args {
   std::string catalog;  // empty: the shipped models
   bool with_shipped = false;
   bool diagnose = false;
+  bool pcl_ghv = false, ghv_on_accepted = false;
+  bench::GhvParams ghv;
   double normal_smoothing = -1, normal_depth_change = -1;  // < 0: the options' defaults
   double normal_angle_deg = -1, radius_tolerance = -1;
   int min_points = -1;
@@ -78,6 +88,20 @@ bool Parse(int argc, char** argv, Args* a) {
       a->planes_after_round = true;
     else if (!std::strcmp(f, "--no-lone-sphere-rotations"))
       a->no_lone_sphere_rotations = true;
+    else if (!std::strcmp(f, "--pcl-ghv"))
+      a->pcl_ghv = true;
+    else if (!std::strcmp(f, "--ghv-inlier") && i + 1 < argc)
+      a->ghv.inlier_threshold = float(std::atof(argv[++i]));
+    else if (!std::strcmp(f, "--ghv-regularizer") && i + 1 < argc)
+      a->ghv.regularizer = float(std::atof(argv[++i]));
+    else if (!std::strcmp(f, "--ghv-on-accepted"))
+      a->ghv_on_accepted = true;
+    else if (!std::strcmp(f, "--ghv-no-clutter"))
+      a->ghv.detect_clutter = false;
+    else if (!std::strcmp(f, "--ghv-normal-radius") && i + 1 < argc)
+      a->ghv.normal_radius = float(std::atof(argv[++i]));
+    else if (!std::strcmp(f, "--ghv-clutter") && i + 1 < argc)
+      a->ghv.clutter_regularizer = float(std::atof(argv[++i]));
     else if (!std::strcmp(f, "--with-shipped"))
       a->with_shipped = true;
     else if (!std::strcmp(f, "--diagnose"))
@@ -490,6 +514,9 @@ int main(int argc, char** argv) {
     req.options = options;
     (void)recognition::Recognize(req, &ws);
   }
+  bench::Score ghv_score;  // --pcl-ghv
+  int ghv_candidates = 0;
+  std::vector<double> ghv_ms;
   report::Progress progress("recognition_bench scenes", double(scenes.size()), quiet);
   for (const bench::EvalScene& e : scenes) {
     progress.Update(double(&e - scenes.data()), "seed " + std::to_string(e.seed));
@@ -532,6 +559,21 @@ int main(int argc, char** argv) {
       pr.options = options;
       const recognition::PrimitivesResult p = recognition::DetectScanPrimitives(pr);
       ScorePrimitives(e, p.primitives, dbs, 1000 * p.detection_s, &free_radii);
+    }
+    if (args.pcl_ghv) {
+      // Every pose that passes verification alone: nothing taken, nothing
+      // refused for passing through another.
+      recognition::RecognitionRequest all = req;
+      all.options.max_taken_share = 1.0;
+      all.options.max_penetration = 1.0;
+      const recognition::RecognitionResult candidates = recognition::Recognize(all, &ws);
+      double ms = 0;
+      const std::vector<bench::Detection> kept =
+          bench::DecideWithPclGhv(e.cloud, options.preprocess.workspace_W, dbs,
+                                  args.ghv_on_accepted ? r.objects : candidates.objects, args.ghv, &ms);
+      bench::ScoreScene(e, kept, dbs, &ghv_score);
+      ghv_candidates += int(candidates.objects.size());
+      ghv_ms.push_back(ms);
     }
     if (args.verbose)
       std::cout << "seed " << e.seed << ": " << e.scan.truth.size() << " objects, " << detections.size()
@@ -598,6 +640,20 @@ int main(int argc, char** argv) {
   std::cout << "| time per scan median / p95 | " << F(Median(total)) << " / " << F(bench::Quantile(total, 0.95))
             << " ms | " << F(Median(ppf_ms)) << " / " << F(bench::Quantile(ppf_ms, 0.95))
             << " ms (+ our preprocessing; training " << F(ppf_training_ms / 1000, 1) << " s) | <= 300 ms | 5 s |\n\n";
+  if (args.pcl_ghv) {
+    std::cout << "The decision between hypotheses: ours (greedy, above) against PCL's GlobalHypothesesVerification on "
+              << (args.ghv_on_accepted ? "the objects our acceptance kept ("
+                                       : "every pose that passes verification alone (")
+              << ghv_candidates << " in all; inlier " << args.ghv.inlier_threshold << " m, regularizer "
+              << args.ghv.regularizer << ", clutter " << args.ghv.clutter_regularizer << "):\n\n"
+              << "| decision | recall, >= 50 % visible | precision | time of the decision median / p95 |\n"
+                 "|---|---|---|---|\n"
+              << "| ours | " << Percent(ours.found_visible, ours.truth_visible) << " | "
+              << Percent(ours.correct, ours.detections) << " | (in the verification stage) |\n"
+              << "| PCL GHV | " << Percent(ghv_score.found_visible, ghv_score.truth_visible) << " | "
+              << Percent(ghv_score.correct, ghv_score.detections) << " | " << F(Median(ghv_ms)) << " / "
+              << F(bench::Quantile(ghv_ms, 0.95)) << " ms |\n\n";
+  }
   std::cout << "| stage (ours) | median (ms) | p95 (ms) |\n|---|---|---|\n";
   const std::pair<const char*, std::vector<double>*> stages[] = {{"preprocess", &preprocess},
                                                                  {"primitives", &primitives},
