@@ -29,13 +29,15 @@ Cloud::Ptr SceneCloud(const recognition::ScanCloud& scan, const Eigen::AlignedBo
 // so the visible part is found here, with the scan's intrinsics.
 void PlaceModel(const schema::ArtifactView& model, const Eigen::Isometry3d& X_CO, const recognition::ScanCloud& scan,
                 const primitives::Camera& K, float occlusion_threshold, Cloud::Ptr complete, Cloud::Ptr visible) {
+  // The scan is an image only when organized at the camera's size.
+  const bool organized_as_K = scan.organized() && scan.width == K.width && scan.height == K.height;
   for (size_t i = 0; i < model.surface.size(); ++i) {
     const Eigen::Vector3d p = X_CO * model.surface[i].position.cast<double>();
     const Eigen::Vector3d n = X_CO.linear() * model.surface[i].normal.cast<double>();
     complete->push_back(ToPcl(p.cast<float>()));
     int u, v;
     if (n.dot(p) >= 0 || !K.Project(p, &u, &v)) continue;
-    if (!scan.organized()) {  // no image to be hidden behind
+    if (!organized_as_K) {  // no image to be hidden behind
       visible->push_back(ToPcl(p.cast<float>()));
       continue;
     }

@@ -4,9 +4,9 @@
 // annealing over which hypotheses to keep, with its own cues: scene points
 // explained, model points without a scene point (outliers), points
 // explained twice, and clutter (unexplained points beside a hypothesis).
-// It is given every pose that passes our verification alone, which our
-// greedy acceptance decides between, so the two decisions are compared on
-// the same candidates (issue 17, item 2).
+// recognition_bench gives it every pose that passes our verification
+// alone, which our greedy acceptance decides between, so the two decisions
+// are compared on the same candidates (issue 17, item 2).
 #pragma once
 
 #include <vector>

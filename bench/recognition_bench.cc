@@ -561,18 +561,26 @@ int main(int argc, char** argv) {
       ScorePrimitives(e, p.primitives, dbs, 1000 * p.detection_s, &free_radii);
     }
     if (args.pcl_ghv) {
-      // Every pose that passes verification alone: nothing taken, nothing
-      // refused for passing through another.
-      recognition::RecognitionRequest all = req;
-      all.options.max_taken_share = 1.0;
-      all.options.max_penetration = 1.0;
-      const recognition::RecognitionResult candidates = recognition::Recognize(all, &ws);
+      // Every pose that passes verification alone: no points taken, and
+      // none refused for passing through another (but for a pose inside
+      // several at once: the share is summed over the accepted objects).
+      recognition::RecognitionResult all_candidates;
+      if (!args.ghv_on_accepted) {
+        recognition::RecognitionRequest all = req;
+        all.options.max_taken_share = 1.0;
+        all.options.max_penetration = 1.0;
+        all_candidates = recognition::Recognize(all, &ws);
+        if (all_candidates.status != recognition::RecognitionStatus::kOk)
+          std::cerr << "seed " << e.seed << ": the candidates' run ended "
+                    << recognition::RecognitionStatusToString(all_candidates.status) << "\n";
+      }
+      const std::vector<recognition::RecognizedObject>& given =
+          args.ghv_on_accepted ? r.objects : all_candidates.objects;
       double ms = 0;
       const std::vector<bench::Detection> kept =
-          bench::DecideWithPclGhv(e.cloud, options.preprocess.workspace_W, dbs,
-                                  args.ghv_on_accepted ? r.objects : candidates.objects, args.ghv, &ms);
+          bench::DecideWithPclGhv(e.cloud, options.preprocess.workspace_W, dbs, given, args.ghv, &ms);
       bench::ScoreScene(e, kept, dbs, &ghv_score);
-      ghv_candidates += int(candidates.objects.size());
+      ghv_candidates += int(given.size());
       ghv_ms.push_back(ms);
     }
     if (args.verbose)

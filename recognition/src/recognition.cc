@@ -299,8 +299,9 @@ class PointOwners {
 };
 
 // Step 6b, alone: ICP for a candidate close to acceptance, then every test
-// a confirmed pose must pass against the scan. Fills `report`; on kAccepted
-// `refined` holds the pose kept and its verification.
+// a confirmed pose must pass against the scan. Fills `report`. kAccepted
+// here means it passed them all, and `refined` holds the pose kept and its
+// verification; the tests against the accepted objects come next.
 HypothesisOutcome RefineAlone(const Pipeline& p, const SceneGraph& scene, const Candidate& c, double* icp_s,
                               CandidateReport* report, Candidate* refined) {
   const RecognitionOptions& o = p.options;
@@ -338,14 +339,20 @@ HypothesisOutcome RefineAlone(const Pipeline& p, const SceneGraph& scene, const 
   return HypothesisOutcome::kAccepted;
 }
 
+// Are too many of the candidate's confirmed points an accepted object's?
+bool PointsTaken(const Pipeline& p, const Candidate& c, const PointOwners& owners) {
+  const schema::ArtifactView& model = p.request.databases[c.database]->artifact();
+  return owners.TakenShare(c.check.pixels, model, c.X_WO) > p.options.max_taken_share;
+}
+
 // Step 6b, against the objects accepted so far: a refined candidate may
-// neither claim what they explain nor pass through them. `taken` is the
-// outcome to name when its points are taken.
+// neither claim what they explain nor pass through them. kAccepted: it is
+// the next object.
 HypothesisOutcome TestAgainstAccepted(const Pipeline& p, const Candidate& c, const PointOwners& owners,
-                                      const std::vector<RecognizedObject>& accepted, HypothesisOutcome taken) {
+                                      const std::vector<RecognizedObject>& accepted) {
   const RecognitionOptions& o = p.options;
   const schema::ArtifactView& model = p.request.databases[c.database]->artifact();
-  if (owners.TakenShare(c.check.pixels, model, c.X_WO) > o.max_taken_share) return taken;
+  if (PointsTaken(p, c, owners)) return HypothesisOutcome::kPointsTakenAfterIcp;
   // Solid objects do not interpenetrate. A pose from one primitive can
   // hide its unseen part behind a neighbour in front, where the depth image
   // cannot object to it, but not inside an accepted neighbour.
@@ -407,13 +414,15 @@ bool AcceptBestFirst(const Pipeline& p, const SceneGraph& scene, std::vector<Can
     }
     CandidateReport report = ReportOf(c);
     Candidate refined;
-    if (!CloseToAcceptance(o, c))
+    if (!CloseToAcceptance(o, c)) {
       report.outcome = HypothesisOutcome::kTooFarToRefine;
-    else if (TestAgainstAccepted(p, c, owners, {}, HypothesisOutcome::kPointsTaken) != HypothesisOutcome::kAccepted)
+    } else if (PointsTaken(p, c, owners)) {
       report.outcome = HypothesisOutcome::kPointsTaken;  // not worth an ICP run either
-    else if ((report.outcome = RefineAlone(p, scene, c, &icp_s, &report, &refined)) == HypothesisOutcome::kAccepted)
-      report.outcome =
-          TestAgainstAccepted(p, refined, owners, result->objects, HypothesisOutcome::kPointsTakenAfterIcp);
+    } else {
+      report.outcome = RefineAlone(p, scene, c, &icp_s, &report, &refined);
+      if (report.outcome == HypothesisOutcome::kAccepted)
+        report.outcome = TestAgainstAccepted(p, refined, owners, result->objects);
+    }
     if (o.report_candidates) result->candidates.push_back(report);
     if (report.outcome == HypothesisOutcome::kAccepted) Accept(p, refined, &owners, result);
   }
