@@ -90,18 +90,10 @@ bool Parse(int argc, char** argv, Args* a) {
       a->no_lone_sphere_rotations = true;
     else if (!std::strcmp(f, "--pcl-ghv"))
       a->pcl_ghv = true;
-    else if (!std::strcmp(f, "--ghv-inlier") && i + 1 < argc)
-      a->ghv.inlier_threshold = float(std::atof(argv[++i]));
-    else if (!std::strcmp(f, "--ghv-regularizer") && i + 1 < argc)
-      a->ghv.regularizer = float(std::atof(argv[++i]));
     else if (!std::strcmp(f, "--ghv-on-accepted"))
       a->ghv_on_accepted = true;
     else if (!std::strcmp(f, "--ghv-no-clutter"))
       a->ghv.detect_clutter = false;
-    else if (!std::strcmp(f, "--ghv-normal-radius") && i + 1 < argc)
-      a->ghv.normal_radius = float(std::atof(argv[++i]));
-    else if (!std::strcmp(f, "--ghv-clutter") && i + 1 < argc)
-      a->ghv.clutter_regularizer = float(std::atof(argv[++i]));
     else if (!std::strcmp(f, "--with-shipped"))
       a->with_shipped = true;
     else if (!std::strcmp(f, "--diagnose"))
@@ -144,6 +136,14 @@ bool Parse(int argc, char** argv, Args* a) {
       a->radius_tolerance = std::atof(v);
     else if (!std::strcmp(f, "--min-points"))
       a->min_points = std::atoi(v);
+    else if (!std::strcmp(f, "--ghv-inlier"))
+      a->ghv.inlier_threshold = float(std::atof(v));
+    else if (!std::strcmp(f, "--ghv-regularizer"))
+      a->ghv.regularizer = float(std::atof(v));
+    else if (!std::strcmp(f, "--ghv-normal-radius"))
+      a->ghv.normal_radius = float(std::atof(v));
+    else if (!std::strcmp(f, "--ghv-clutter"))
+      a->ghv.clutter_regularizer = float(std::atof(v));
     else {
       std::cerr << "recognition_bench: unknown flag " << f << "\n";
       return false;
