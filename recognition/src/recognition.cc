@@ -333,9 +333,7 @@ HypothesisOutcome RefineAlone(const Pipeline& p, const SceneGraph& scene, const 
   if (v.free_space > o.max_free_space) return HypothesisOutcome::kSeenThrough;
   if (inside > o.max_inside) return HypothesisOutcome::kPointsInside;
   if (v.supported < o.min_supported_samples) return HypothesisOutcome::kTooFewSamples;
-  *refined = c;
-  refined->X_WO = X;
-  refined->check = std::move(v);
+  *refined = Candidate{c.database, X, std::move(v), c.scene_primitives, c.area_per_sample};  // not c's samples again
   return HypothesisOutcome::kAccepted;
 }
 
