@@ -67,8 +67,10 @@ struct Args {
   double normal_smoothing = -1, normal_depth_change = -1;  // < 0: the options' defaults
   double normal_angle_deg = -1, radius_tolerance = -1;
   int min_points = -1;
-  // The three options issue 17 changed, as before: the round pass's points
-  // hidden from planes, no lone-sphere rotations, 40 points a primitive.
+  double face_oversize = -1;  // < 0: the options' default
+  // The options issue 17 changed, as before: the round pass's points hidden
+  // from planes, no lone-sphere rotations, 40 points a primitive, no scene
+  // face larger than the model's.
   bool before_issue17 = false;
   bool planes_after_round = false, no_lone_sphere_rotations = false;  // one of them as before
 };
@@ -136,6 +138,8 @@ bool Parse(int argc, char** argv, Args* a) {
       a->radius_tolerance = std::atof(v);
     else if (!std::strcmp(f, "--min-points"))
       a->min_points = std::atoi(v);
+    else if (!std::strcmp(f, "--face-oversize"))
+      a->face_oversize = std::atof(v);
     else if (!std::strcmp(f, "--ghv-inlier"))
       a->ghv.inlier_threshold = float(std::atof(v));
     else if (!std::strcmp(f, "--ghv-regularizer"))
@@ -492,12 +496,14 @@ int main(int argc, char** argv) {
     options.planes_see_round_points = false;
     options.sample_lone_sphere_rotations = false;
     options.min_points = 40;
+    options.face_oversize = 1.0;
   }
   if (args.planes_after_round) options.planes_see_round_points = false;
   if (args.no_lone_sphere_rotations) options.sample_lone_sphere_rotations = false;
   if (args.normal_angle_deg >= 0) options.normal_angle = args.normal_angle_deg * M_PI / 180;
   if (args.radius_tolerance >= 0) options.radius_tolerance = args.radius_tolerance;
   if (args.min_points >= 0) options.min_points = size_t(args.min_points);
+  if (args.face_oversize >= 0) options.face_oversize = args.face_oversize;
   MissDiagnosis diagnosis;
   EvidenceTable evidence;
   bench::Score ours;

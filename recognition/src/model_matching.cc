@@ -144,6 +144,41 @@ FaceExtent ExtentOf(const Primitive& p, const Eigen::Vector3d& major) {
   return e;
 }
 
+// Poses that put model face `pm` on scene face `ps`: the polygons'
+// principal axes aligned, both ways. Along each axis in turn, the centroids
+// together, and where the scene face is shorter or longer than the model's
+// by 1 cm or more, its lo (hi) edge on the model face's: a partly hidden
+// face's visible edge, or the outer edge of one run into a coplanar
+// neighbour's (MatchOptions::face_oversize).
+std::vector<Eigen::Isometry3d> SingleFacePoses(const Primitive& pm, const Primitive& ps) {
+  std::vector<Eigen::Isometry3d> poses;
+  const FaceExtent es = ExtentOf(ps, PolygonAxis(ps));
+  const Eigen::Vector3d axes[2] = {es.axis_major, es.axis_minor};
+  for (int flip = 0; flip < 2; ++flip) {
+    const Eigen::Vector3d am = PolygonAxis(pm), as = (flip ? -1.0 : 1.0) * PolygonAxis(ps);
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.linear() = Kabsch({pm.direction, am}, {ps.direction, as});
+    X.translation() = ps.position - X.linear() * pm.position;  // centroids together
+    poses.push_back(X);
+    // The model face's extent along the scene face's axes.
+    Primitive placed = pm;
+    placed.direction = X.linear() * pm.direction;
+    placed.reference = X.linear() * pm.reference;
+    const FaceExtent em = ExtentOf(placed, es.axis_major);
+    for (int k = 0; k < 2; ++k) {
+      if (std::abs(em.Size(k) - es.Size(k)) < 0.01) continue;
+      for (int end = 0; end < 2; ++end) {
+        // Shift so the scene's lo (hi) edge meets the model's lo (hi) edge.
+        const double shift = end == 0 ? es.lo[k] - em.lo[k] : es.hi[k] - em.hi[k];
+        Eigen::Isometry3d Y = X;
+        Y.translation() += axes[k] * shift;
+        poses.push_back(Y);
+      }
+    }
+  }
+  return poses;
+}
+
 // Is the model one sphere (or spheres about one centre): no rotation to find?
 bool SphereAlone(const std::vector<Primitive>& model) {
   for (const Primitive& p : model)
@@ -182,12 +217,14 @@ bool Compatible(const Primitive& m, const Primitive& s, const MatchOptions& o) {
   if (m.type != s.type) return false;
   if (m.type != T::kPlane && std::abs(m.radius - s.radius) > o.radius_tolerance) return false;
   if (m.type == T::kCylinder && s.half_length > m.half_length + o.length_slack) return false;
-  // A face seen larger than the model's face (either way round) is another face.
+  // A face seen larger than face_oversize times the model's face (either
+  // way round), plus length_slack, is another face.
   if (m.type == T::kPlane && m.polygon.size() >= 3 && s.polygon.size() >= 3) {
     const FaceExtent em = ExtentOf(m, PolygonAxis(m)), es = ExtentOf(s, PolygonAxis(s));
     const double m_long = std::max(em.Size(0), em.Size(1)), m_short = std::min(em.Size(0), em.Size(1));
     const double s_long = std::max(es.Size(0), es.Size(1)), s_short = std::min(es.Size(0), es.Size(1));
-    if (s_long > m_long + o.length_slack || s_short > m_short + o.length_slack) return false;
+    const double k = o.face_oversize;
+    if (s_long > k * m_long + o.length_slack || s_short > k * m_short + o.length_slack) return false;
   }
   return true;
 }
@@ -195,8 +232,12 @@ bool Compatible(const Primitive& m, const Primitive& s, const MatchOptions& o) {
 std::vector<MatchHypothesis> MatchModel(const std::vector<Primitive>& model,
                                         const std::vector<PrimitiveEdge>& model_edges,
                                         const std::vector<Primitive>& scene,
-                                        const std::vector<PrimitiveEdge>& scene_edges, const MatchOptions& o) {
+                                        const std::vector<PrimitiveEdge>& scene_edges, const MatchOptions& options) {
   const Graph mg(model.size(), model_edges), sg(scene.size(), scene_edges);
+  // Matches of two or more primitives keep to faces no larger than the
+  // model's: a larger face only adds seeds (measured: no object more found).
+  MatchOptions o = options;
+  o.face_oversize = 1.0;
   struct Seed {
     double score;
     uint32_t a, s, b, t;
@@ -247,7 +288,7 @@ std::vector<MatchHypothesis> MatchModel(const std::vector<Primitive>& model,
       for (const auto& [m, s] : pairs) in_larger_match[s] = true;
   for (uint32_t j = 0; j < scene.size(); ++j)
     for (uint32_t i = 0; i < model.size(); ++i)
-      if (Compatible(model[i], scene[j], o) &&
+      if (Compatible(model[i], scene[j], options) &&
           !(o.sample_lone_sphere_rotations && scene[j].type == T::kSphere && in_larger_match[j])) {
         double& best = found[{{i, j}}];
         best = std::max(best, 0.25);
@@ -340,45 +381,9 @@ std::vector<Eigen::Isometry3d> PosesFromCorrespondences(const std::vector<Primit
       for (int k = 0; k < steps; ++k)
         rotations.push_back(Eigen::AngleAxisd(2 * M_PI * k / steps, sign * dirs[0].s).toRotationMatrix() * R0);
     }
-    // A single face: align the polygons' principal axes instead of sampling.
-    if (pairs.size() == 1 && model[pairs[0].model].type == T::kPlane) {
-      rotations.clear();
-      const Primitive &pm = model[pairs[0].model], &ps = scene[pairs[0].scene];
-      for (int flip = 0; flip < 2; ++flip) {
-        const Eigen::Vector3d am = PolygonAxis(pm), as = (flip ? -1.0 : 1.0) * PolygonAxis(ps);
-        rotations.push_back(Kabsch({pm.direction, am}, {ps.direction, as}));
-      }
-      // A partly hidden face: its visible part's centroid is not the face's.
-      // Besides the centroids, align the visible part's edge with the face's
-      // edge, on either end of either axis where the scene face is shorter.
-      std::vector<Eigen::Isometry3d> poses;
-      const FaceExtent es = ExtentOf(ps, PolygonAxis(ps));
-      for (const Eigen::Matrix3d& R : rotations) {
-        Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-        X.linear() = R;
-        const Eigen::Vector3d normal_offset = ps.direction * ps.direction.dot(ps.position - R * pm.position);
-        const Eigen::Vector3d in_plane = (ps.position - R * pm.position) - normal_offset;
-        X.translation() = normal_offset + in_plane;  // centroids together
-        poses.push_back(X);
-        // The model face's extent along the scene face's axes.
-        Primitive placed = pm;
-        placed.direction = R * pm.direction;
-        placed.reference = R * pm.reference;
-        const FaceExtent em = ExtentOf(placed, es.axis_major);
-        const Eigen::Vector3d axes[2] = {es.axis_major, es.axis_minor};
-        for (int k = 0; k < 2; ++k) {
-          if (em.Size(k) - es.Size(k) < 0.01) continue;
-          for (int end = 0; end < 2; ++end) {
-            // Shift so the scene's lo (hi) edge meets the model's lo (hi) edge.
-            const double shift = end == 0 ? es.lo[k] - em.lo[k] : es.hi[k] - em.hi[k];
-            Eigen::Isometry3d Y = X;
-            Y.translation() += axes[k] * shift;
-            poses.push_back(Y);
-          }
-        }
-      }
-      return poses;
-    }
+    // A single face: align the polygons' axes instead of sampling.
+    if (pairs.size() == 1 && model[pairs[0].model].type == T::kPlane)
+      return SingleFacePoses(model[pairs[0].model], scene[pairs[0].scene]);
   } else if (sample_lone_sphere && pairs.size() == 1 && !SphereAlone(model)) {
     // A lone sphere of a model that is more than the sphere (a knob's head,
     // a dumbbell's end) fixes only the position: the rotation is sampled,

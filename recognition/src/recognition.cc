@@ -215,6 +215,7 @@ bool MatchAndVerifyModels(const Pipeline& p, const DetectionResult& detected, co
   mo.angle_sigma = o.angle_sigma;
   mo.distance_sigma = o.distance_sigma;
   mo.sample_lone_sphere_rotations = o.sample_lone_sphere_rotations;
+  mo.face_oversize = o.face_oversize;
   mo.deadline = p.deadline;
   bool in_time = true;
   for (size_t d = 0; d < p.request.databases.size() && in_time; ++d) {
@@ -465,6 +466,7 @@ bool RecognitionOptions::IsValid(std::string* error) const {
       {ransac_probability > 0 && ransac_probability < 1, "ransac_probability must be in (0, 1)"},
       {merge_distance_epsilons > 0 && merge_angle > 0, "merge_distance_epsilons and merge_angle must be > 0"},
       {same_radius > 0, "same_radius must be > 0 m"},
+      {face_oversize >= 1, "face_oversize must be >= 1"},
       {adjacency_distance > 0 && parallel_angle > 0, "adjacency_distance and parallel_angle must be > 0"},
       {tau_sigmas > 0, "tau_sigmas must be > 0"},
       {facing_cosine >= 0 && facing_cosine < 1, "facing_cosine must be in [0, 1)"},

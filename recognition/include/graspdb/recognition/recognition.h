@@ -57,6 +57,12 @@ struct RecognitionOptions {
   // Matching: attribute tolerances of graph edges (1 sigma of the score).
   double angle_sigma = 8.0 * M_PI / 180.0;  // rad
   double distance_sigma = 0.006;            // m
+  // An object seen as one face may show a face up to this many times the
+  // model face's size (+ 15 mm): objects lying side by side at one height
+  // (two plates, two boxes) give one scene plane, and the pose puts the
+  // model's face at either end of it. 1: no larger than the model's face
+  // (before issue 17's third session).
+  double face_oversize = 2.0;
   // A model seen as one sphere, when it is more than that sphere (a knob's
   // head, a dumbbell's end) and symmetric about an axis through it: that
   // axis' direction is sampled (128 directions) and verification picks one.
