@@ -42,15 +42,18 @@ double P95(std::vector<double> v) {
 int main(int argc, char** argv) {
   int scene_count = 10;
   std::vector<int> sizes = {1, 5, 10, 50};
+  recognition::RecognitionOptions options;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--scenes") && i + 1 < argc) {
       scene_count = std::atoi(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--face-oversize") && i + 1 < argc) {
+      options.face_oversize = std::atof(argv[++i]);
     } else if (!std::strcmp(argv[i], "--sizes") && i + 1 < argc) {
       sizes.clear();
       std::stringstream list(argv[++i]);
       for (std::string item; std::getline(list, item, ',');) sizes.push_back(std::atoi(item.c_str()));
     } else {
-      std::cerr << "usage: catalog_bench [--scenes N] [--sizes 1,5,10,50]\n";
+      std::cerr << "usage: catalog_bench [--scenes N] [--sizes 1,5,10,50] [--face-oversize K]\n";
       return 2;
     }
   }
@@ -118,6 +121,7 @@ int main(int argc, char** argv) {
       recognition::RecognitionRequest req;
       req.databases = dbs;
       req.scan = &e.cloud;
+      req.options = options;
       (void)recognition::Recognize(req, &ws);  // warm-up
       const recognition::RecognitionResult r = recognition::Recognize(req, &ws);
       total.push_back(1000 * r.timings.total_s);  // ms
