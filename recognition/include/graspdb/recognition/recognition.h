@@ -126,8 +126,8 @@ struct RecognitionOptions {
 
   // A finite time budget (s) for a request without a deadline: Recognize
   // returns kTimeout at its start + max_seconds. A deadline replaces it. The slowest
-  // benchmarked recognition, 50 artifacts on a simulated pile, takes 0.94 s;
-  // the real mOSD scans 0.6-0.72 s.
+  // benchmarked recognition, 50 artifacts on a simulated pile, takes 1.1 s
+  // (median; p95 1.4 s); the real mOSD scans 0.6-0.72 s.
   double max_seconds = 5.0;
   uint32_t seed = 1;               // of RANSAC (reseeded every call)
   bool report_candidates = false;  // fill RecognitionResult::candidates (for diagnosis)
