@@ -27,6 +27,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <iostream>
 #include <map>
 
@@ -405,10 +406,11 @@ void PrintRecallByVisibility(const std::vector<std::pair<const char*, const benc
 }
 
 // The artifacts' paths: the shipped ones, or every model of `catalog`
-// compiled into a temporary directory as `graspc build` compiles it (plus
-// the shipped ones with `with_shipped`). `names`: the models the piles mix.
+// compiled into a temporary directory `temp_dir` as `graspc build` compiles
+// it (plus the shipped ones with `with_shipped`). `names`: the models the
+// piles mix. The caller removes `temp_dir` once the artifacts are loaded.
 bool ArtifactPaths(const Args& args, const std::string& source, std::vector<std::string>* paths,
-                   std::vector<std::string>* names) {
+                   std::vector<std::string>* names, std::string* temp_dir) {
   if (args.catalog.empty() || args.with_shipped)
     for (const std::string& name : bench::ModelNames()) paths->push_back(source + "/databases/" + name + ".graspdb");
   if (args.catalog.empty()) {
@@ -420,6 +422,7 @@ bool ArtifactPaths(const Args& args, const std::string& source, std::vector<std:
     std::cerr << "recognition_bench: cannot create a temporary directory\n";
     return false;
   }
+  *temp_dir = tmpl;
   try {
     const compiler::Catalog catalog = compiler::LoadCatalog(args.catalog);
     for (const compiler::CatalogEntry& m : catalog.models) {
@@ -454,17 +457,21 @@ int main(int argc, char** argv) {
   const std::string source = GRASPDB_SOURCE_DIR;
   sim::ModelLibrary library(args.catalog.empty() ? source + "/models/objects/catalog.json" : args.catalog);
   std::vector<std::string> paths, names;
-  if (!ArtifactPaths(args, source, &paths, &names)) return 2;
+  std::string temp_dir;
+  const bool compiled = ArtifactPaths(args, source, &paths, &names, &temp_dir);
   std::vector<recognition::Database> databases(paths.size());
   std::vector<const recognition::Database*> dbs;
-  for (size_t i = 0; i < databases.size(); ++i) {
+  bool loaded = compiled;
+  for (size_t i = 0; i < databases.size() && loaded; ++i) {
     const auto r = recognition::Database::Load(paths[i], &databases[i]);
-    if (!r) {
-      std::cerr << r.message << "\n";
-      return 2;
-    }
+    if (!r) std::cerr << r.message << "\n";
+    loaded = bool(r);
     dbs.push_back(&databases[i]);
   }
+  // Loaded databases keep what they read, so the compiled files can go.
+  std::error_code ignored;
+  if (!temp_dir.empty()) std::filesystem::remove_all(temp_dir, ignored);
+  if (!loaded) return 2;
 
   // All scenes first: the timed runs below see a warm process, as a robot's
   // recognition service would, and no simulator state in between.
