@@ -154,8 +154,9 @@ std::vector<Eigen::Isometry3d> SingleFacePoses(const Primitive& pm, const Primit
   std::vector<Eigen::Isometry3d> poses;
   const FaceExtent es = ExtentOf(ps, PolygonAxis(ps));
   const Eigen::Vector3d axes[2] = {es.axis_major, es.axis_minor};
+  const Eigen::Vector3d am = PolygonAxis(pm);
   for (int flip = 0; flip < 2; ++flip) {
-    const Eigen::Vector3d am = PolygonAxis(pm), as = (flip ? -1.0 : 1.0) * PolygonAxis(ps);
+    const Eigen::Vector3d as = (flip ? -1.0 : 1.0) * es.axis_major;
     Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
     X.linear() = Kabsch({pm.direction, am}, {ps.direction, as});
     X.translation() = ps.position - X.linear() * pm.position;  // centroids together
@@ -213,17 +214,18 @@ std::vector<Eigen::Matrix3d> SampledRotations(const Eigen::Vector3d& c_O, const 
 
 }  // namespace
 
-bool Compatible(const Primitive& m, const Primitive& s, const MatchOptions& o) {
+bool Compatible(const Primitive& m, const Primitive& s, const MatchOptions& o, bool alone) {
   if (m.type != s.type) return false;
   if (m.type != T::kPlane && std::abs(m.radius - s.radius) > o.radius_tolerance) return false;
   if (m.type == T::kCylinder && s.half_length > m.half_length + o.length_slack) return false;
-  // A face seen larger than face_oversize times the model's face (either
-  // way round), plus length_slack, is another face.
+  // A face seen larger than the model's face (either way round), plus
+  // length_slack, is another face; face_oversize times it when the face is
+  // the whole match.
   if (m.type == T::kPlane && m.polygon.size() >= 3 && s.polygon.size() >= 3) {
     const FaceExtent em = ExtentOf(m, PolygonAxis(m)), es = ExtentOf(s, PolygonAxis(s));
     const double m_long = std::max(em.Size(0), em.Size(1)), m_short = std::min(em.Size(0), em.Size(1));
     const double s_long = std::max(es.Size(0), es.Size(1)), s_short = std::min(es.Size(0), es.Size(1));
-    const double k = o.face_oversize;
+    const double k = alone ? o.face_oversize : 1.0;
     if (s_long > k * m_long + o.length_slack || s_short > k * m_short + o.length_slack) return false;
   }
   return true;
@@ -232,12 +234,8 @@ bool Compatible(const Primitive& m, const Primitive& s, const MatchOptions& o) {
 std::vector<MatchHypothesis> MatchModel(const std::vector<Primitive>& model,
                                         const std::vector<PrimitiveEdge>& model_edges,
                                         const std::vector<Primitive>& scene,
-                                        const std::vector<PrimitiveEdge>& scene_edges, const MatchOptions& options) {
+                                        const std::vector<PrimitiveEdge>& scene_edges, const MatchOptions& o) {
   const Graph mg(model.size(), model_edges), sg(scene.size(), scene_edges);
-  // Matches of two or more primitives keep to faces no larger than the
-  // model's: a larger face only adds seeds (measured: no object more found).
-  MatchOptions o = options;
-  o.face_oversize = 1.0;
   struct Seed {
     double score;
     uint32_t a, s, b, t;
@@ -288,7 +286,7 @@ std::vector<MatchHypothesis> MatchModel(const std::vector<Primitive>& model,
       for (const auto& [m, s] : pairs) in_larger_match[s] = true;
   for (uint32_t j = 0; j < scene.size(); ++j)
     for (uint32_t i = 0; i < model.size(); ++i)
-      if (Compatible(model[i], scene[j], options) &&
+      if (Compatible(model[i], scene[j], o, /*alone=*/true) &&
           !(o.sample_lone_sphere_rotations && scene[j].type == T::kSphere && in_larger_match[j])) {
         double& best = found[{{i, j}}];
         best = std::max(best, 0.25);
@@ -311,6 +309,9 @@ std::vector<Eigen::Isometry3d> PosesFromCorrespondences(const std::vector<Primit
                                                         const std::vector<Correspondence>& pairs,
                                                         const std::vector<Symmetry>& symmetries,
                                                         bool sample_lone_sphere) {
+  // A single face: its polygon's axes, not a sampled rotation.
+  if (pairs.size() == 1 && model[pairs[0].model].type == T::kPlane)
+    return SingleFacePoses(model[pairs[0].model], scene[pairs[0].scene]);
   // Direction correspondences: normals are signed (outward), cylinder axes
   // are not; sphere pairs give the direction between their centres.
   struct Dir {
@@ -381,9 +382,6 @@ std::vector<Eigen::Isometry3d> PosesFromCorrespondences(const std::vector<Primit
       for (int k = 0; k < steps; ++k)
         rotations.push_back(Eigen::AngleAxisd(2 * M_PI * k / steps, sign * dirs[0].s).toRotationMatrix() * R0);
     }
-    // A single face: align the polygons' axes instead of sampling.
-    if (pairs.size() == 1 && model[pairs[0].model].type == T::kPlane)
-      return SingleFacePoses(model[pairs[0].model], scene[pairs[0].scene]);
   } else if (sample_lone_sphere && pairs.size() == 1 && !SphereAlone(model)) {
     // A lone sphere of a model that is more than the sphere (a knob's head,
     // a dumbbell's end) fixes only the position: the rotation is sampled,

@@ -20,10 +20,7 @@ struct MatchOptions {
   double distance_sigma = 0.006;  // m
   double radius_tolerance = 0.002;
   double length_slack = 0.015;  // a scene cylinder may look this much longer than the model's (m)
-  // A scene face up to this many times the model face's size (+
-  // length_slack) may be that face, in a single-face match
-  // (RecognitionOptions::face_oversize).
-  double face_oversize = 1.0;
+  double face_oversize = 1.0;  // RecognitionOptions::face_oversize; see Compatible
   // RecognitionOptions::sample_lone_sphere_rotations: then no lone-sphere
   // hypothesis for a sphere already matched with its neighbours (its ~128
   // sampled poses would add nothing).
@@ -66,8 +63,10 @@ std::vector<Eigen::Isometry3d> PosesFromCorrespondences(const std::vector<Primit
                                                         const std::vector<Symmetry>& symmetries,
                                                         bool sample_lone_sphere = true);
 
-// Node compatibility: same type, radius, and not larger in the scene (a
-// face: not larger than face_oversize times the model's).
-bool Compatible(const Primitive& model, const Primitive& scene, const MatchOptions& options);
+// Node compatibility: same type, radius, and not larger in the scene. A
+// face that is the whole match (`alone`) may be up to face_oversize times
+// the model's: in a match of several primitives a larger face only added
+// seeds (measured: no object more found).
+bool Compatible(const Primitive& model, const Primitive& scene, const MatchOptions& options, bool alone = false);
 
 }  // namespace graspdb::recognition::detail
