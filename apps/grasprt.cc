@@ -278,6 +278,7 @@ int Pick(const Args& a) {
   json.recognition = &rec;
   json.joint_names = robot.joint_names();
   json.planner = planning.planner;
+  json.sample_period = planning.timing.sample_period;
   json.total_s = std::chrono::duration<double>(Clock::now() - start).count();
   // pick.json and the report are written together, or neither.
   std::vector<std::pair<std::string, std::string>> files = {{a.out, graspdb::io::PickJson(json)}};

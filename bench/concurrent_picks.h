@@ -58,6 +58,10 @@ inline std::string PickFingerprint(const grasping::PickResult& r, bool with_reco
     for (const auto& q : p.joints)
       for (int k = 0; k < q.size(); ++k) add(q[k]);
     for (const double t : p.times) add(t);
+    for (const double t : p.samples.t) add(t);
+    for (const auto* rows : {&p.samples.q, &p.samples.qd, &p.samples.qdd})
+      for (const auto& q : *rows)
+        for (int k = 0; k < q.size(); ++k) add(q[k]);
   }
   return s;
 }

@@ -4,9 +4,15 @@
 //    the same joint-space queries (without the straight-move shortcut);
 //  - our IK beside KDL's ChainIkSolverPos_LMA on the same pre-grasp targets;
 //  - the failure-probability segment order against the fixed path order.
-// Usage: grasp_bench [--scenes N] [--first-seed S] [--baseline DIR]
+//  - the pick's motion (issue 16, item 5): time-optimal along blended paths
+//    against the previous timing (a stop at every waypoint) on the same
+//    plans, the limits' largest shares, the blends used, the TCP's distance
+//    from the approach line.
+// Usage: grasp_bench [--scenes N] [--first-seed S] [--baseline DIR] [--motion-only]
 //   --baseline DIR: grasp selection also with the artifacts in DIR (e.g. an
 //     earlier commit's databases/), on the same recognition, in the same run.
+//   --motion-only: the picks and their motion only (no planner, IK or
+//     selection peers).
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -65,6 +71,51 @@ struct Row {
   int solved = 0, total = 0;
 };
 
+// A pick's motion: what its segments take, and how close they come to the limits.
+struct Motion {
+  double total_s = 0, reach_s = 0, approach_s = 0, lift_s = 0, retreat_s = 0;
+  double velocity_share = 0, acceleration_share = 0;  // largest |qd| / vmax, |qdd| / amax over the samples
+  double approach_off_line = 0;                        // m: the TCP's largest distance from the approach's line
+  // Segments at the full deviation, smaller, none (stopping at every
+  // waypoint), and single straight moves (two waypoints: nothing to blend).
+  int blended = 0, reduced = 0, stopping = 0, straight = 0;
+};
+
+Motion Measure(const grasping::PickResult& pick, const grasping::RobotModel& arm, double full_deviation,
+               double line_deviation) {
+  Motion m;
+  for (const grasping::TimedPath& p : pick.segments) {
+    const double d = p.duration();
+    m.total_s += d;
+    switch (p.segment) {
+      case grasping::Segment::kApproach: m.approach_s += d; break;
+      case grasping::Segment::kLift: m.lift_s += d; break;
+      case grasping::Segment::kRetreat: m.retreat_s += d; break;
+      default: m.reach_s += d;
+    }
+    const bool line = p.segment == grasping::Segment::kApproach || p.segment == grasping::Segment::kLift;
+    const double full = line ? line_deviation : full_deviation;
+    if (p.joints.size() <= 2) ++m.straight;
+    else if (p.max_deviation >= full && full > 0) ++m.blended;
+    else if (p.max_deviation > 0) ++m.reduced;
+    else ++m.stopping;
+    for (size_t i = 0; i < p.samples.t.size(); ++i)
+      for (int k = 0; k < arm.dof(); ++k) {
+        m.velocity_share = std::max(m.velocity_share, std::abs(p.samples.qd[i][k]) / arm.max_velocity()[k]);
+        m.acceleration_share = std::max(m.acceleration_share, std::abs(p.samples.qdd[i][k]) / arm.max_acceleration()[k]);
+      }
+    if (p.segment == grasping::Segment::kApproach && !p.joints.empty()) {
+      const Eigen::Vector3d a = arm.TcpPose(p.joints.front()).translation(), b = arm.TcpPose(p.joints.back()).translation();
+      for (double t = 0; t <= d; t += 0.002) {
+        const Eigen::Vector3d x = arm.TcpPose(grasping::JointsAt(p, t)).translation();
+        const double u = std::clamp((x - a).dot(b - a) / std::max((b - a).squaredNorm(), 1e-12), 0.0, 1.0);
+        m.approach_off_line = std::max(m.approach_off_line, (x - a - u * (b - a)).norm());
+      }
+    }
+  }
+  return m;
+}
+
 void Print(const Row& r) {
   std::printf("| %-42s | %5d | %6.1f %% | %9.2f | %9.2f | %9.2f |\n", r.name.c_str(), r.total,
               r.total ? 100.0 * r.solved / r.total : 0.0, Quantile(r.ms, 0.5), Quantile(r.ms, 0.95),
@@ -75,6 +126,7 @@ void Print(const Row& r) {
 
 int main(int argc, char** argv) {
   const bool quiet = bench::TakeFlag(&argc, argv, "--quiet");
+  const bool motion_only = bench::TakeFlag(&argc, argv, "--motion-only");
   int scenes = 30;
   uint64_t first_seed = 1;
   std::string baseline;
@@ -87,7 +139,8 @@ int main(int argc, char** argv) {
     else if (f == "--baseline")
       baseline = argv[i + 1];
     else {
-      std::fprintf(stderr, "usage: grasp_bench [--scenes N] [--first-seed S] [--baseline DIR] [--quiet]\n");
+      std::fprintf(stderr,
+                   "usage: grasp_bench [--scenes N] [--first-seed S] [--baseline DIR] [--motion-only] [--quiet]\n");
       return 2;
     }
   }
@@ -130,7 +183,9 @@ int main(int argc, char** argv) {
   Row lbkpiece("LBKPIECE1 + wrist projection (ms)"), rrt("RRTConnect (ms)");
   Row lbkpiece_default("LBKPIECE1 + OMPL's default projection (ms)");
   Row ik_ours("IK: ours, DLS + 12 restarts (ms)"), ik_kdl("IK: KDL ChainIkSolverPos_LMA (ms)");
-  int picked = 0, no_pick = 0;
+  int picked = 0, no_pick = 0, same_paths = 0;
+  std::vector<Motion> motion_now, motion_before;
+  Row planning_before("  reach planning, previous timing (ms)");
   recognition::RecognitionWorkspace rws;
   grasping::PickWorkspace pws;
   grasping::SegmentFailureModel failures, failures_fixed;
@@ -155,7 +210,7 @@ int main(int argc, char** argv) {
     grasping::PickRequest fixed = pr;
     fixed.options.fixed_segment_order = true;
     fixed.failure_model = &failures_fixed;
-    const grasping::PickResult pick_fixed = grasping::Pick(fixed);
+    const grasping::PickResult pick_fixed = motion_only ? grasping::PickResult() : grasping::Pick(fixed);
     // The same pick made another way, on a copy of the failure model (so
     // that it does not teach the main run), timed into `row`.
     auto select_again = [&](grasping::PickRequest other, Row* row) {
@@ -166,11 +221,18 @@ int main(int argc, char** argv) {
       ++row->total;
       row->solved += bool(again);
     };
+    // The previous timing on the same request (a copy of the failure model,
+    // so the same segment order): the same paths, stopping at every waypoint.
+    grasping::PickRequest previous = pr;
+    previous.options.planning.timing.time_optimal = false;
+    grasping::SegmentFailureModel previous_failures = failures;
+    previous.failure_model = &previous_failures;
+    const grasping::PickResult pick_previous = grasping::Pick(previous);
     // Before issue 14, side by side: the neighbours as height-map columns.
     grasping::PickRequest columns = pr;
     columns.options.exact_neighbours = false;
-    select_again(columns, &selection_columns);
-    if (!baseline_ptrs.empty()) {
+    if (!motion_only) select_again(columns, &selection_columns);
+    if (!baseline_ptrs.empty() && !motion_only) {
       grasping::PickRequest before = pr;
       before.databases = baseline_ptrs;
       select_again(before, &selection_baseline);
@@ -193,6 +255,18 @@ int main(int argc, char** argv) {
       ++planning_fixed.solved;
     }
     ++planning_fixed.total;
+    if (pick_previous) {
+      const grasping::TimingOptions& timing = pr.options.planning.timing;
+      motion_now.push_back(Measure(pick, arm, timing.max_deviation, timing.line_max_deviation));
+      motion_before.push_back(Measure(pick_previous, arm, 0, 0));
+      planning_before.ms.push_back(1000 * pick_previous.timings.planning_s);
+      planning_before.total = ++planning_before.solved;
+      bool same = pick.segments.size() == pick_previous.segments.size();
+      for (size_t i = 0; same && i < pick.segments.size(); ++i)
+        same = pick.segments[i].joints == pick_previous.segments[i].joints;
+      same_paths += same;
+    }
+    if (motion_only) continue;
 
     // The same collision world as the pick's, for the peers.
     const recognition::RecognizedObject& object = rec.objects[pick.object];
@@ -267,12 +341,44 @@ int main(int argc, char** argv) {
       scenes, (unsigned long long)first_seed, (unsigned long long)(first_seed + scenes - 1), picked, no_pick);
   std::printf("| measure | n | solved | median | p95 | p99 |\n|---|---|---|---|---|---|\n");
   for (const Row* r :
-       {&selection, &selection_baseline, &selection_columns, &planning, &planning_fixed, &pick_total, &lbkpiece,
+       {&selection, &selection_baseline, &selection_columns, &planning, &planning_before, &planning_fixed, &pick_total, &lbkpiece,
         &lbkpiece_default, &rrt, &ik_ours, &ik_kdl})
     if (r->total > 0) Print(*r);
   std::printf(
       "\nsolved: selection = the pick found a plan; planners = within 2 s (range 0.3 rad for both, straight-move\n"
       "shortcut off, 3 queries per pick: start-over box, over box-pre-grasp, start-pre-grasp); IK = converged\n"
       "within the joint limits, from the over-box configuration and then the same 12 random seeds.\n");
+  if (!motion_before.empty()) {
+    auto column = [](const std::vector<Motion>& v, double Motion::*field) {
+      std::vector<double> out;
+      for (const Motion& m : v) out.push_back(m.*field);
+      return out;
+    };
+    std::printf("\nMotion of the %zu picks planned both ways (%d with the same waypoints), s:\n\n",
+                motion_now.size(), same_paths);
+    std::printf("| part | previous: median | p95 | time-optimal: median | p95 | ratio of medians |\n|---|---|---|---|---|---|\n");
+    for (const auto& [name, field] : std::vector<std::pair<const char*, double Motion::*>>{
+             {"whole pick (reach + approach + lift + retreat)", &Motion::total_s},
+             {"reach (over the box, to the pre-grasp)", &Motion::reach_s},
+             {"approach", &Motion::approach_s},
+             {"lift", &Motion::lift_s},
+             {"retreat (carry and down)", &Motion::retreat_s}}) {
+      const std::vector<double> b = column(motion_before, field), n = column(motion_now, field);
+      std::printf("| %s | %.2f | %.2f | %.2f | %.2f | %.2f |\n", name, Quantile(b, 0.5), Quantile(b, 0.95),
+                  Quantile(n, 0.5), Quantile(n, 0.95), Quantile(n, 0.5) / std::max(Quantile(b, 0.5), 1e-9));
+    }
+    int blended = 0, reduced = 0, stopping = 0, straight = 0;
+    for (const Motion& m : motion_now)
+      blended += m.blended, reduced += m.reduced, stopping += m.stopping, straight += m.straight;
+    const std::vector<double> v = column(motion_now, &Motion::velocity_share),
+                              a = column(motion_now, &Motion::acceleration_share),
+                              off = column(motion_now, &Motion::approach_off_line);
+    std::printf(
+        "\nTime-optimal segments: %d single straight moves, %d blended at the full deviation, %d with smaller "
+        "blends, %d stopping at every waypoint.\nLargest share of a joint's limit over all samples: velocity %.4f, acceleration %.4f.\n"
+        "The TCP's largest distance from the approach's straight line: median %.2f mm, max %.2f mm.\n",
+        straight, blended, reduced, stopping, *std::max_element(v.begin(), v.end()), *std::max_element(a.begin(), a.end()),
+        1000 * Quantile(off, 0.5), 1000 * *std::max_element(off.begin(), off.end()));
+  }
   return 0;
 }

@@ -25,6 +25,7 @@ graspdb_add_library(graspdb_grasping EXPORT_NAME grasping SOURCES
   src/reach_planning.cc
   src/robot_collision_file.cc
   src/robot_model.cc
+  src/trajectory.cc
 )
 target_link_libraries(graspdb_grasping
   PUBLIC graspdb::recognition graspdb::primitives graspdb::schema Eigen3::Eigen

@@ -99,7 +99,7 @@ if(NOT GRASPDB_SCHEMA_ONLY)
 
   # Height map, robot model, IK and collision: no simulator needed.
   graspdb_add_test(grasping_test
-    SOURCES grasping/height_map_test.cc grasping/robot_model_test.cc grasping/reach_planning_test.cc
+    SOURCES grasping/height_map_test.cc grasping/robot_model_test.cc grasping/reach_planning_test.cc grasping/trajectory_test.cc
             grasping/collision_world_test.cc
     LIBRARIES graspdb::grasping
     LABELS core)

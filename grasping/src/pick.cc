@@ -128,7 +128,8 @@ bool PlanLift(const RobotModel& lifting, const GraspCandidate& c, const JointVec
   if (!up) return out->message = "lift: " + straight.message + "; up from the pre-grasp: " + up.message, false;
   out->lift.segment = Segment::kLift;
   out->lift.joints = Joined(back.path.joints, up.path.joints);
-  TimeParameterize(lifting, &out->lift);
+  TimeParameterize(lifting, &out->lift, options.planning.timing, options.planning.timing.line_max_deviation,
+                   [&](const std::vector<JointVector>& q) { return planner.PathValid(q, true); });
   return true;
 }
 
@@ -206,7 +207,11 @@ bool PlanRetreat(const RobotModel& carrying, const HeldObject& held, const Grasp
   }
   out->retreat.segment = Segment::kRetreat;
   out->retreat.joints = Joined(carry.path.joints, down.path.joints);
-  TimeParameterize(carrying, &out->retreat);
+  // Checked as the carry was (the held object may touch nothing), which is
+  // stricter than the line down; where that refuses the blends, the motion
+  // stops at every waypoint of the two checked paths.
+  TimeParameterize(carrying, &out->retreat, options.planning.timing, options.planning.timing.max_deviation,
+                   [&](const std::vector<JointVector>& q) { return planner.PathValid(q, false); });
   out->q_place = out->retreat.joints.back();
   return true;
 }

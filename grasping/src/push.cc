@@ -347,15 +347,24 @@ std::vector<PushCandidate> RankCandidates(const PickRequest& request, const std:
 
 // The stroke as one straight-line segment, or a roll's two: down onto the
 // top line, then across.
+//
+// The stroke keeps the timing from before issue 16 (a stop at every
+// waypoint): at a constant 3 cm/s the rolling can's mesh facets gave
+// one-step contact peaks of 16 N under the 8 N drive cap, against at most
+// 10 N stopping and going (PushTest.ACanAlongAWallIsRolledFreeAndThenHasAGrasp).
+// A guarded move at a few cm/s gains little from not stopping.
 SegmentOutcome PlanStroke(ReachPlanner& planner, const PushCandidate& c, const JointVector& q_from,
                           const Eigen::Isometry3d& X_BW, const RobotModel& arm, const IkOptions& ik) {
-  if (!c.roll) return planner.PlanLine(Segment::kPush, q_from, X_BW * c.X_WEnd, ik);
-  SegmentOutcome press = planner.PlanLine(Segment::kPush, q_from, X_BW * c.X_WPress, ik);
+  SegmentOutcome press = planner.PlanLine(Segment::kPush, q_from, X_BW * (c.roll ? c.X_WPress : c.X_WEnd), ik);
   if (!press) return press;
-  SegmentOutcome travel = planner.PlanLine(Segment::kPush, press.path.joints.back(), X_BW * c.X_WEnd, ik);
-  if (!travel) return travel;
-  press.path.joints.insert(press.path.joints.end(), travel.path.joints.begin() + 1, travel.path.joints.end());
-  TimeParameterize(arm, &press.path);
+  if (c.roll) {
+    SegmentOutcome travel = planner.PlanLine(Segment::kPush, press.path.joints.back(), X_BW * c.X_WEnd, ik);
+    if (!travel) return travel;
+    press.path.joints.insert(press.path.joints.end(), travel.path.joints.begin() + 1, travel.path.joints.end());
+  }
+  TimingOptions previous;
+  previous.time_optimal = false;
+  TimeParameterize(arm, &press.path, previous);
   return press;
 }
 
@@ -388,7 +397,7 @@ bool PlanSegments(const CollisionWorld& check, const PushCandidate& c, const Joi
                                        (c.X_WEnd.translation() - c.X_WPress.translation()).norm()
                                  : (c.X_WEnd.translation() - c.X_WStart.translation()).norm();
     const double stretch = std::max(1.0, length / options.speed / std::max(s.path.duration(), 1e-9));
-    for (double& t : s.path.times) t *= stretch;
+    StretchTime(stretch, &s.path);
     segments->push_back(std::move(s.path));
     s = planner.PlanLine(Segment::kWithdraw, segments->back().joints.back(), X_BW * c.X_WUp, po.ik);
   }

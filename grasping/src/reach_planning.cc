@@ -27,16 +27,101 @@ namespace graspdb::grasping {
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
 
+bool TimingOptions::IsValid(std::string* error) const {
+  if (!(max_deviation >= 0 && max_deviation < 1) || !(line_max_deviation >= 0 && line_max_deviation < 1) ||
+      !(sample_period >= 1e-3 && sample_period <= 0.1))
+    return *error = "timing options need deviations in [0, 1) rad and sample_period in [0.001, 0.1] s", false;
+  return trajectory.IsValid(error);
+}
+
 bool PlanningOptions::IsValid(std::string* error) const {
   if (!(segment_time_limit > 0 && segment_time_limit <= 600) || max_iterations < 1 || !(max_link_step > 1e-4) ||
       !(projection_cell > 1e-3) || !(range >= 0) || !(line_step > 1e-4) || !(max_joint_jump > 0)) {
     *error = "planning options need segment_time_limit in (0, 600] s, max_iterations >= 1 and positive steps";
     return false;
   }
+  return timing.IsValid(error);
+}
+
+namespace {
+
+// The quintic between samples a and b (h apart) that matches both's
+// position, velocity and acceleration, at u = (t - t_a) / h.
+JointVector Quintic(const JointSamples& s, size_t a, double u, double h) {
+  const size_t b = a + 1;
+  const double u2 = u * u, u3 = u2 * u, u4 = u3 * u, u5 = u4 * u;
+  const double h0 = 1 - 10 * u3 + 15 * u4 - 6 * u5, h5 = 1 - h0;
+  const double h1 = u - 6 * u3 + 8 * u4 - 3 * u5, h4 = -4 * u3 + 7 * u4 - 3 * u5;
+  const double h2 = 0.5 * (u2 - 3 * u3 + 3 * u4 - u5), h3 = 0.5 * (u3 - 2 * u4 + u5);
+  return h0 * s.q[a] + h1 * h * s.qd[a] + h2 * h * h * s.qdd[a] + h3 * h * h * s.qdd[b] + h4 * h * s.qd[b] +
+         h5 * s.q[b];
+}
+
+// The previous timing (before issue 16): rest to rest between waypoints,
+// each step as long as its slowest joint's trapezoid.
+void StopAtEveryWaypointTrapezoids(const RobotModel& robot, TimedPath* path) {
+  path->times.assign(path->joints.size(), 0.0);
+  path->samples = {};
+  path->max_deviation = 0;
+  for (size_t i = 1; i < path->joints.size(); ++i) {
+    double slowest = 0.0;
+    for (int k = 0; k < robot.dof(); ++k) {
+      const double d = std::abs(path->joints[i][k] - path->joints[i - 1][k]);
+      const double v = robot.max_velocity()[k], a = robot.max_acceleration()[k];
+      slowest = std::max(slowest, d >= v * v / a ? d / v + v / a : 2.0 * std::sqrt(d / a));
+    }
+    path->times[i] = path->times[i - 1] + slowest;
+  }
+}
+
+// Appends the trajectory's samples, shifted by `offset` s: every `period`
+// and at its end (the first skipped when `skip_first`, a repeat of the last
+// one already there).
+void AppendSamples(const TimeOptimalTrajectory& trajectory, double period, double offset, bool skip_first,
+                   JointSamples* out) {
+  const double duration = trajectory.duration();
+  auto add = [&](double t) {
+    out->t.push_back(offset + t);
+    out->q.push_back(trajectory.Position(t));
+    out->qd.push_back(trajectory.Velocity(t));
+    out->qdd.push_back(trajectory.Acceleration(t));
+  };
+  const long n = long(std::floor(duration / period - 1e-9));
+  for (long k = skip_first ? 1 : 0; k <= n; ++k) add(double(k) * period);
+  if (duration > 0 || out->t.empty()) add(duration);
+}
+
+// Rest to rest along each straight step: on the polyline a planner checked.
+bool StopAtEveryWaypoint(const RobotModel& robot, const TimingOptions& options, TimedPath* path) {
+  TrajectoryOptions line = options.trajectory;
+  line.max_deviation = 0;
+  JointSamples samples;
+  std::vector<double> times{0.0};
+  for (size_t i = 1; i < path->joints.size(); ++i) {
+    const TimeOptimalTrajectory step = TimeOptimalTrajectory::Compute(
+        {path->joints[i - 1], path->joints[i]}, robot.max_velocity(), robot.max_acceleration(), line);
+    if (!step) return false;
+    AppendSamples(step, options.sample_period, times.back(), i > 1, &samples);
+    times.push_back(times.back() + step.duration());
+  }
+  if (path->joints.size() == 1) samples = {{0.0}, {path->joints[0]}, {JointVector::Zero(robot.dof())}, {JointVector::Zero(robot.dof())}};
+  path->times = std::move(times);
+  path->samples = std::move(samples);
+  path->max_deviation = 0;
   return true;
 }
 
+}  // namespace
+
 JointVector JointsAt(const TimedPath& path, double t) {
+  const JointSamples& s = path.samples;
+  if (!s.empty()) {
+    if (t <= s.t.front()) return s.q.front();
+    if (t >= s.t.back()) return s.q.back();
+    const size_t b = size_t(std::upper_bound(s.t.begin(), s.t.end(), t) - s.t.begin());
+    const double h = s.t[b] - s.t[b - 1];
+    return h > 0 ? Quintic(s, b - 1, (t - s.t[b - 1]) / h, h) : s.q[b];
+  }
   if (t <= 0) return path.joints.front();
   if (t >= path.duration()) return path.joints.back();
   const size_t k = size_t(std::upper_bound(path.times.begin(), path.times.end(), t) - path.times.begin());
@@ -52,17 +137,76 @@ JointVector JointsAt(const std::vector<TimedPath>& segments, double t) {
   return JointsAt(*current, t - current->start);
 }
 
-void TimeParameterize(const RobotModel& robot, TimedPath* path) {
-  path->times.assign(path->joints.size(), 0.0);
-  for (size_t i = 1; i < path->joints.size(); ++i) {
-    double slowest = 0.0;
-    for (int k = 0; k < robot.dof(); ++k) {
-      const double d = std::abs(path->joints[i][k] - path->joints[i - 1][k]);
-      const double v = robot.max_velocity()[k], a = robot.max_acceleration()[k];
-      slowest = std::max(slowest, d >= v * v / a ? d / v + v / a : 2.0 * std::sqrt(d / a));
+void TimeParameterize(const RobotModel& robot, TimedPath* path, const TimingOptions& options, double max_deviation,
+                      const PathCheck& path_free) {
+  if (!options.time_optimal || path->joints.empty()) return StopAtEveryWaypointTrapezoids(robot, path);
+  if (path_free && max_deviation > 0 && path->joints.size() > 2) {
+    // Smaller blends where the blended path collides; slower where the
+    // integration's own check refuses the motion (on a straight line's many
+    // small blends at the velocity limit, its steps overshoot the
+    // acceleration limits by up to 30 %).
+    constexpr std::pair<double, double> kTries[] = {{1.0, 1.0}, {0.25, 1.0}, {0.0625, 1.0}, {1.0, 0.8}, {1.0, 0.6}};
+    for (const auto& [deviation_share, speed_share] : kTries) {
+      TrajectoryOptions blended = options.trajectory;
+      blended.max_deviation = deviation_share * max_deviation;
+      blended.velocity_share *= speed_share;
+      const TimeOptimalTrajectory motion = TimeOptimalTrajectory::Compute(path->joints, robot.max_velocity(),
+                                                                          robot.max_acceleration(), blended);
+      if (!motion) continue;
+      JointSamples samples;
+      AppendSamples(motion, options.sample_period, 0.0, false, &samples);
+      if (!path_free(samples.q)) continue;
+      path->times = motion.waypoint_times();
+      path->samples = std::move(samples);
+      path->max_deviation = blended.max_deviation;
+      return;
     }
-    path->times[i] = path->times[i - 1] + slowest;
   }
+  if (!StopAtEveryWaypoint(robot, options, path)) StopAtEveryWaypointTrapezoids(robot, path);
+}
+
+void StretchTime(double factor, TimedPath* path) {
+  for (double& t : path->times) t *= factor;
+  for (double& t : path->samples.t) t *= factor;
+  for (JointVector& v : path->samples.qd) v /= factor;
+  for (JointVector& a : path->samples.qdd) a /= factor * factor;
+}
+
+void AppendWithStop(const TimedPath& next, TimedPath* path) {
+  const double offset = path->duration();
+  for (size_t i = 1; i < next.joints.size(); ++i) {
+    path->joints.push_back(next.joints[i]);
+    path->times.push_back(offset + next.times[i]);
+  }
+  const JointSamples& s = next.samples;
+  for (size_t i = path->samples.empty() ? 0 : 1; i < s.t.size(); ++i) {
+    path->samples.t.push_back(offset + s.t[i]);
+    path->samples.q.push_back(s.q[i]);
+    path->samples.qd.push_back(s.qd[i]);
+    path->samples.qdd.push_back(s.qdd[i]);
+  }
+  path->max_deviation = std::max(path->max_deviation, next.max_deviation);
+}
+
+TimedPath Reversed(const TimedPath& path, double start) {
+  TimedPath back;
+  back.segment = path.segment;
+  back.start = start;
+  back.max_deviation = path.max_deviation;
+  const double end = path.duration();
+  for (size_t i = path.joints.size(); i-- > 0;) {
+    back.joints.push_back(path.joints[i]);
+    back.times.push_back(end - path.times[i]);
+  }
+  const JointSamples& s = path.samples;
+  const double samples_end = s.empty() ? 0.0 : s.t.back();
+  for (size_t i = s.t.size(); i-- > 0;) {
+    back.samples.t.push_back(samples_end - s.t[i]);
+    back.samples.q.push_back(s.q[i]);
+    back.samples.qd.push_back(-s.qd[i]);
+    back.samples.qdd.push_back(s.qdd[i]);
+  }
+  return back;
 }
 
 SegmentFailureModel::SegmentFailureModel() {
@@ -218,8 +362,15 @@ std::string DescribeFirstContact(const CollisionWorld& world, const std::vector<
 // outcome's status, message and time, and a successful path gets its times.
 class SegmentInProgress {
  public:
-  SegmentInProgress(Segment segment, const RobotModel& robot)
-      : robot_(robot), start_(std::chrono::steady_clock::now()) {
+  // The blended motion is checked like the path (`allow_gripper_target`).
+  SegmentInProgress(Segment segment, const ReachPlanner& planner, const RobotModel& robot,
+                    const TimingOptions& timing, double max_deviation, bool allow_gripper_target)
+      : planner_(planner),
+        robot_(robot),
+        timing_(timing),
+        max_deviation_(max_deviation),
+        allow_gripper_target_(allow_gripper_target),
+        start_(std::chrono::steady_clock::now()) {
     out_.path.segment = segment;
   }
   std::vector<JointVector>& joints() { return out_.path.joints; }
@@ -227,12 +378,21 @@ class SegmentInProgress {
     out_.status = status;
     out_.message = std::move(message);
     out_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    if (status == SegmentStatus::kOk) TimeParameterize(robot_, &out_.path);
+    if (status == SegmentStatus::kOk)
+      TimeParameterize(robot_, &out_.path, timing_, max_deviation_, [this](const std::vector<JointVector>& q) {
+        return planner_.PathValid(q, allow_gripper_target_);
+      });
+    // The check of the blended motion counts as planning time.
+    out_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     return std::move(out_);
   }
 
  private:
+  const ReachPlanner& planner_;
   const RobotModel& robot_;
+  const TimingOptions& timing_;
+  const double max_deviation_;
+  const bool allow_gripper_target_;
   std::chrono::steady_clock::time_point start_;
   SegmentOutcome out_;
 };
@@ -363,7 +523,7 @@ SegmentOutcome ReachPlanner::PlanJoint(Segment segment, const JointVector& q_fro
                                        std::chrono::steady_clock::time_point deadline) {
   const auto start = std::chrono::steady_clock::now();
   const RobotModel& robot = world_->robot();
-  SegmentInProgress out(segment, robot);
+  SegmentInProgress out(segment, *this, robot, options_.timing, options_.timing.max_deviation, false);
   if (world_->RobotCollides(q_from, false))
     return out.Finish(SegmentStatus::kStartInCollision, "the segment's start is in collision");
   if (world_->RobotCollides(q_to, false))
@@ -423,7 +583,7 @@ SegmentOutcome ReachPlanner::PlanJoint(Segment segment, const JointVector& q_fro
 SegmentOutcome ReachPlanner::PlanLine(Segment segment, const JointVector& q_from, const Eigen::Isometry3d& X_BG_to,
                                       const IkOptions& ik) {
   const RobotModel& robot = world_->robot();
-  SegmentInProgress out(segment, robot);
+  SegmentInProgress out(segment, *this, robot, options_.timing, options_.timing.line_max_deviation, true);
   const Eigen::Isometry3d X_BG_from = robot.TcpPose(q_from);
   const Eigen::Quaterniond r0(X_BG_from.linear()), r1(X_BG_to.linear());
   const double angle = r0.angularDistance(r1);

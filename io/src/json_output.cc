@@ -109,10 +109,23 @@ std::string PickJson(const PickJsonInput& in) {
   out["planning_order"] = order;
   json segments = json::array();
   for (const grasping::TimedPath& p : r.segments) {
-    json joints = json::array();
-    for (const auto& q : p.joints) joints.push_back(Joints(q));
-    segments.push_back(
-        {{"name", grasping::SegmentToString(p.segment)}, {"start_s", p.start}, {"joints", joints}, {"t_s", p.times}});
+    auto rows = [](const std::vector<grasping::JointVector>& values) {
+      json list = json::array();
+      for (const auto& q : values) list.push_back(Joints(q));
+      return list;
+    };
+    json segment = {{"name", grasping::SegmentToString(p.segment)},
+                    {"start_s", p.start},
+                    {"joints", rows(p.joints)},
+                    {"t_s", p.times},
+                    {"max_deviation", p.max_deviation}};
+    if (!p.samples.empty())
+      segment["samples"] = {{"period_s", in.sample_period},
+                            {"t_s", p.samples.t},
+                            {"q", rows(p.samples.q)},
+                            {"qd", rows(p.samples.qd)},
+                            {"qdd", rows(p.samples.qdd)}};
+    segments.push_back(segment);
   }
   out["segments"] = segments;
   json gripper = json::array();

@@ -24,18 +24,6 @@ std::string PartAt(const std::vector<grasping::TimedPath>& segments, double t) {
   return "hold";
 }
 
-// `path` backwards from its end, starting at `start` on the plan's clock.
-grasping::TimedPath Reversed(const grasping::TimedPath& path, double start) {
-  grasping::TimedPath back;
-  back.segment = path.segment;
-  back.start = start;
-  for (size_t i = path.joints.size(); i-- > 0;) {
-    back.joints.push_back(path.joints[i]);
-    back.times.push_back(path.duration() - path.times[i]);
-  }
-  return back;
-}
-
 // Is a sphere of `radius` about p_W 2 cm clear of every present object's bounding sphere?
 bool Clear(const Scene& scene, const Eigen::Vector3d& p_W, double radius) {
   for (const SceneObject& o : scene.objects())
@@ -136,7 +124,7 @@ ExecutionResult ExecutePick(Scene* scene, int target, const grasping::RobotModel
           // (a path the plan and the check already cleared); the arm stands
           // at the approach's end meanwhile.
           scene->CommandGripper(pick.gripper.front().width);
-          back_out.push_back(Reversed(*approach, tau + options.release_settle));
+          back_out.push_back(grasping::Reversed(*approach, tau + options.release_settle));
           end = path_end() + options.release_settle;
         }
       }

@@ -32,7 +32,7 @@ std::vector<TimedPath> BackOut(const grasping::RobotModel& robot, const TimedPat
   // The stroke's own pace over the part passed.
   const double pace = passed > 0 ? push.times[passed - 1] : 0.0;
   const double stretch = back.duration() > 0 ? std::max(1.0, pace / back.duration()) : 1.0;
-  for (double& t : back.times) t *= stretch;
+  grasping::StretchTime(stretch, &back);
   back.start = start;
   for (size_t i = descend.joints.size(); i-- > 0;) up.joints.push_back(descend.joints[i]);
   grasping::TimeParameterize(robot, &up);

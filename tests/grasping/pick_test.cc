@@ -301,7 +301,10 @@ TEST(PickTest, TheSameInputsGiveTheSamePlan) {
 bool SamePlan(const grasping::PickResult& a, const grasping::PickResult& b) {
   if (a.grasp.key != b.grasp.key || a.segments.size() != b.segments.size()) return false;
   for (size_t s = 0; s < a.segments.size(); ++s)
-    if (a.segments[s].joints != b.segments[s].joints || a.segments[s].times != b.segments[s].times) return false;
+    if (a.segments[s].joints != b.segments[s].joints || a.segments[s].times != b.segments[s].times ||
+        a.segments[s].samples.t != b.segments[s].samples.t || a.segments[s].samples.q != b.segments[s].samples.q ||
+        a.segments[s].samples.qd != b.segments[s].samples.qd)
+      return false;
   return true;
 }
 

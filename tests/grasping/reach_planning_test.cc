@@ -23,15 +23,19 @@ JointVector Q(std::initializer_list<double> values) {
 // The time of a rest-to-rest move of `d` rad under velocity v and acceleration a.
 double Trapezoid(double d, double v, double a) { return d >= v * v / a ? d / v + v / a : 2 * std::sqrt(d / a); }
 
-TEST(TimeParameterizeTest, EachStepTakesItsSlowestJointsTrapezoid) {
+// The previous timing, kept to compare against (TimingOptions::time_optimal off).
+TEST(TimeParameterizeTest, ThePreviousTimingGivesEachStepItsSlowestJointsTrapezoid) {
   const RobotModel robot = Arm();
+  TimingOptions previous;
+  previous.time_optimal = false;
   TimedPath path;
   const JointVector zero = JointVector::Zero(7);
   JointVector big = zero, small = zero;
   big[0] = 1.5;    // long enough to cruise at the velocity limit
   small[3] = 0.01;  // too short: a triangle
   path.joints = {zero, big, big + small};
-  TimeParameterize(robot, &path);
+  TimeParameterize(robot, &path, previous);
+  EXPECT_TRUE(path.samples.empty());
   ASSERT_EQ(path.times.size(), 3u);
   EXPECT_EQ(path.times[0], 0.0);
   const double v0 = robot.max_velocity()[0], a0 = robot.max_acceleration()[0];
@@ -45,7 +49,7 @@ TEST(TimeParameterizeTest, EachStepTakesItsSlowestJointsTrapezoid) {
   two[0] = 1.5;
   two[3] = 0.01;
   both.joints = {zero, two};
-  TimeParameterize(robot, &both);
+  TimeParameterize(robot, &both, previous);
   EXPECT_NEAR(both.duration(), std::max(Trapezoid(1.5, v0, a0), Trapezoid(0.01, v3, a3)), 1e-12);
   // Acceleration limits follow RobotModelOptions::acceleration_time.
   EXPECT_NEAR(a0, v0 / RobotModelOptions().acceleration_time, 1e-12);

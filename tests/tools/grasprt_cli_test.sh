@@ -201,7 +201,7 @@ pick_contract)
   python3 - p.json <<'PY' || fail "pick.json contract"
 import json, sys
 p = json.load(open(sys.argv[1]))
-assert next(iter(p)) == "format" and p["format"] == "graspdb.pick/1.0"
+assert next(iter(p)) == "format" and p["format"] == "graspdb.pick/1.1"
 assert p["status"] == "ok" and p["message"] == ""
 assert set(p["frames"]) == {"W", "O", "G", "Pre"}
 assert [s["name"] for s in p["segments"]] == ["over_box", "to_pregrasp", "approach", "lift", "retreat"]
@@ -209,6 +209,16 @@ assert sorted(p["planning_order"]) == sorted(["over_box", "to_pregrasp", "approa
 for s in p["segments"]:
     assert all(len(q) == 7 for q in s["joints"]) and len(s["t_s"]) == len(s["joints"])
     assert s["t_s"] == sorted(s["t_s"])
+    # The motion (1.1): samples every period_s and at the end, from rest at
+    # the first waypoint to rest at the last.
+    m = s["samples"]
+    n = len(m["t_s"])
+    assert n >= 1 and len(m["q"]) == len(m["qd"]) == len(m["qdd"]) == n
+    assert m["t_s"][0] == 0 and abs(m["t_s"][-1] - s["t_s"][-1]) < 1e-12
+    assert all(0 < b - a <= m["period_s"] + 1e-12 for a, b in zip(m["t_s"], m["t_s"][1:]))
+    assert max(abs(x - y) for x, y in zip(m["q"][0], s["joints"][0])) < 1e-9
+    assert max(abs(x - y) for x, y in zip(m["q"][-1], s["joints"][-1])) < 1e-6
+    assert max(map(abs, m["qd"][0] + m["qd"][-1])) < 1e-6
 # One clock: segments back to back or later, the gripper closing at the grasp.
 for a, b in zip(p["segments"], p["segments"][1:]):
     assert b["start_s"] >= a["start_s"] + a["t_s"][-1] - 1e-9

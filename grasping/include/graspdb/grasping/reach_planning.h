@@ -5,6 +5,7 @@
 #pragma once
 
 #include <chrono>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -12,6 +13,7 @@
 
 #include "graspdb/grasping/collision_world.h"
 #include "graspdb/grasping/inverse_kinematics.h"
+#include "graspdb/grasping/trajectory.h"
 #include "graspdb/schema/enum_names.h"
 
 namespace graspdb::grasping {
@@ -30,6 +32,26 @@ enum class Segment { kOverBox, kToPregrasp, kApproach, kLift, kRetreat, kDescend
 inline constexpr const char* kSegmentNames[] = {"over_box", "to_pregrasp", "approach", "lift",
                                                 "retreat",  "descend",     "push",     "withdraw"};
 inline const char* SegmentToString(Segment segment) { return EnumName(kSegmentNames, segment); }
+
+// How a segment's waypoints become a motion (TimeParameterize).
+struct TimingOptions {
+  // false: the timing before issue 16, kept to compare against: a stop at
+  // every waypoint, each step the slowest joint's trapezoid, and JointsAt
+  // linear between waypoints.
+  bool time_optimal = true;
+  // rad: how far the blends of a joint-space segment (planned by OMPL) may
+  // cut a corner. The blended path is checked again; where it collides, the
+  // blends shrink (a quarter, a sixteenth), and at last the motion stops at
+  // every waypoint.
+  double max_deviation = 0.05;
+  // rad, for the straight lines (approach, lift, descend, push, withdraw):
+  // about a millimetre at the TCP, so that the gripper keeps to its line
+  // where it may touch the target.
+  double line_max_deviation = 0.001;
+  double sample_period = 0.01;  // s between the samples a plan carries (pick.json's rate)
+  TrajectoryOptions trajectory;  // the integration (its max_deviation is set from the two above)
+  [[nodiscard]] bool IsValid(std::string* error) const;
+};
 
 struct PlanningOptions {
   PlannerKind planner = PlannerKind::kLbkpiece;
@@ -55,28 +77,71 @@ struct PlanningOptions {
   // Try the straight joint-space move before the planner (a planner would
   // only add detours to a free straight move); off to compare planners.
   bool straight_first = true;
+  TimingOptions timing;
   [[nodiscard]] bool IsValid(std::string* error) const;
 };
 
-// A joint path with the time (s, from the segment's start) of each waypoint.
+// The motion along a segment, sampled (TimeParameterize): every
+// sample_period from the segment's start and at its end, with the joints'
+// velocities and accelerations there.
+struct JointSamples {
+  std::vector<double> t;                // s from the segment's start
+  std::vector<JointVector> q, qd, qdd;  // rad, rad/s, rad/s²
+  bool empty() const { return t.empty(); }
+};
+
+// A joint path: its waypoints as planned and checked, when the motion passes
+// each, and the motion itself.
 struct TimedPath {
   Segment segment = Segment::kOverBox;
-  std::vector<JointVector> joints;  // rad
-  std::vector<double> times;        // s from the segment's start
-  double start = 0;                 // s: when the segment begins on its plan's clock
+  std::vector<JointVector> joints;  // rad: the waypoints
+  // s from the segment's start: when the motion passes each waypoint, or the
+  // middle of the blend that cuts its corner.
+  std::vector<double> times;
+  // The motion; empty with TimingOptions::time_optimal off (then JointsAt is
+  // linear between waypoints).
+  JointSamples samples;
+  // rad: how far its blends may cut a corner (0: it stops at every waypoint).
+  double max_deviation = 0;
+  double start = 0;  // s: when the segment begins on its plan's clock
   double duration() const { return times.empty() ? 0.0 : times.back(); }
 };
 
-// The joints a plan commands at time t: linear between waypoints (close to
-// the trapezoidal profile below for waypoints a few degrees apart). For one
-// path, t is from its own start; for a plan's segments, on the plan's clock,
-// standing at a segment's last waypoint until the next segment begins.
+// The joints a plan commands at time t: between two samples the quintic
+// that matches their positions, velocities and accelerations (so positions
+// and velocities are continuous), or linear between waypoints for a path
+// without samples. For one path, t is from its own start; for a plan's
+// segments, on the plan's clock, standing at a segment's last waypoint until
+// the next segment begins.
 JointVector JointsAt(const TimedPath& path, double t);
 JointVector JointsAt(const std::vector<TimedPath>& segments, double t);
 
-// Stops at every waypoint; between two, each joint follows a trapezoidal
-// (or triangular) velocity profile stretched to the slowest joint's time.
-void TimeParameterize(const RobotModel& robot, TimedPath* path);
+// The check a blended path must pass before it is used (a planner's dense
+// check of the joints, PathValid).
+using PathCheck = std::function<bool(const std::vector<JointVector>& joints)>;
+
+// Times path->joints under the robot's joint velocity and acceleration
+// limits and fills times and samples. Time-optimal along the waypoints with
+// blends of at most `max_deviation` rad where `path_free` accepts the
+// blended path (tried at the deviation, a quarter and a sixteenth of it,
+// then at the deviation under 80 % and 60 % of the velocity limits where the
+// integration refused its own motion); otherwise, and without a check, rest
+// to rest along each straight step, on the checked polyline itself. With options.time_optimal off, the previous
+// timing (no samples).
+void TimeParameterize(const RobotModel& robot, TimedPath* path, const TimingOptions& options = {},
+                      double max_deviation = 0, const PathCheck& path_free = {});
+
+// The same motion at 1/factor its speed (factor >= 1: slower): times scaled,
+// velocities divided by factor and accelerations by its square.
+void StretchTime(double factor, TimedPath* path);
+
+// `next` after `path`, with a stop between (where the motion changes what
+// it does: a roll's press, then its travel); next starts where path ends.
+void AppendWithStop(const TimedPath& next, TimedPath* path);
+
+// The path backwards from its end (the same joints and limits), beginning at
+// `start` on the plan's clock.
+TimedPath Reversed(const TimedPath& path, double start);
 
 // The failure probability of each segment kind: a Beta prior updated by the
 // outcomes seen so far (what a caller keeps between picks).

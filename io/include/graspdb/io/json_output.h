@@ -18,7 +18,9 @@ namespace graspdb::io {
 
 inline const schema::FileFormat kRecognitionFormat{"recognition", 1, 0};
 inline const schema::FileFormat kPrimitivesFormat{"primitives", 1, 0};
-inline const schema::FileFormat kPickFormat{"pick", 1, 0};
+// pick 1.1: each segment's motion as samples (t, q, qd, qdd) and its
+// blends' max_deviation (docs/FILES.md, history).
+inline const schema::FileFormat kPickFormat{"pick", 1, 1};
 
 // The meaning of each named frame (a pose X_AB is frame B in frame A), for
 // a file's "frames": W world, C camera, O object, G gripper TCP, Pre the TCP
@@ -42,6 +44,7 @@ struct PickJsonInput {
   const recognition::RecognitionResult* recognition = nullptr;
   std::vector<std::string> joint_names;
   grasping::PlannerKind planner = grasping::PlannerKind::kLbkpiece;
+  double sample_period = 0.01;  // s: the samples' period (TimingOptions::sample_period)
   double total_s = 0;
 };
 std::string PickJson(const PickJsonInput& input);
