@@ -132,6 +132,12 @@ if(NOT GRASPDB_SCHEMA_ONLY)
       LIBRARIES graspdb::recognition graspdb::sim
       LABELS core
       INCLUDES ${PROJECT_SOURCE_DIR}/bench)
+    # The time-optimal trajectory over 300 random paths (2.5 s here), in the
+    # main build.
+    graspdb_add_test(trajectory_property_test
+      SOURCES grasping/trajectory_property_test.cc
+      LIBRARIES graspdb::grasping
+      LABELS costly)
     # Models the parameters were not tuned on (models/test_objects/),
     # compiled in the test; 20 piles recognised twice (15 s), so in the main
     # build (costly), not under ASan.

@@ -101,6 +101,14 @@ std::vector<JointVector> Joined(std::vector<JointVector> a, const std::vector<Jo
   return a;
 }
 
+// The planning of the segments that carry the object (the lift, the
+// retreat): their motion under TimingOptions::holding_acceleration_share of
+// the acceleration limits.
+PlanningOptions HoldingPlanning(PlanningOptions planning) {
+  planning.timing.trajectory.acceleration_share *= planning.timing.holding_acceleration_share;
+  return planning;
+}
+
 // The lift: the jaws closed on the object, which is not in the map and
 // rides in them (CollisionWorld::LetHeldObjectLeaveItsRest: it may brush the
 // pile it leaves, not a wall, the table or an obstacle it did not rest on).
@@ -113,7 +121,8 @@ bool PlanLift(const RobotModel& lifting, const GraspCandidate& c, const JointVec
   const Eigen::Isometry3d X_BW = world.X_WB.inverse();
   CollisionWorld lift_world = scene.World(&lifting, world, options.collision_margin);
   lift_world.LetHeldObjectLeaveItsRest(q_grasp);
-  ReachPlanner planner(&lift_world, options.planning);
+  const PlanningOptions holding = HoldingPlanning(options.planning);
+  ReachPlanner planner(&lift_world, holding);
   *X_WLift = Eigen::Translation3d(0, 0, rise) * c.X_WG;
   SegmentOutcome straight = planner.PlanLine(Segment::kLift, q_grasp, X_BW * *X_WLift, options.ik);
   if (straight) {
@@ -128,7 +137,7 @@ bool PlanLift(const RobotModel& lifting, const GraspCandidate& c, const JointVec
   if (!up) return out->message = "lift: " + straight.message + "; up from the pre-grasp: " + up.message, false;
   out->lift.segment = Segment::kLift;
   out->lift.joints = Joined(back.path.joints, up.path.joints);
-  TimeParameterize(lifting, &out->lift, options.planning.timing, options.planning.timing.line_max_deviation,
+  TimeParameterize(lifting, &out->lift, holding.timing, holding.timing.line_max_deviation,
                    [&](const std::vector<JointVector>& q) { return planner.PathValid(q, true); });
   return true;
 }
@@ -170,7 +179,8 @@ bool PlanRetreat(const RobotModel& carrying, const HeldObject& held, const Grasp
   const CollisionWorld carry_world = scene.World(&carrying, world, options.collision_margin);
   if (carry_world.RobotCollides(out->q_lift, false)) return out->message = "the lifted object touches something", false;
   auto free = [&](const JointVector& q) { return !carry_world.RobotCollides(q, false); };
-  ReachPlanner planner(&carry_world, options.planning);
+  const PlanningOptions holding = HoldingPlanning(options.planning);
+  ReachPlanner planner(&carry_world, holding);
   SegmentOutcome carry, down;
   bool found = false;
   std::string message = "retreat: no collision-free IK above the place";
@@ -210,7 +220,7 @@ bool PlanRetreat(const RobotModel& carrying, const HeldObject& held, const Grasp
   // Checked as the carry was (the held object may touch nothing), which is
   // stricter than the line down; where that refuses the blends, the motion
   // stops at every waypoint of the two checked paths.
-  TimeParameterize(carrying, &out->retreat, options.planning.timing, options.planning.timing.max_deviation,
+  TimeParameterize(carrying, &out->retreat, holding.timing, holding.timing.max_deviation,
                    [&](const std::vector<JointVector>& q) { return planner.PathValid(q, false); });
   out->q_place = out->retreat.joints.back();
   return true;

@@ -29,8 +29,12 @@ namespace og = ompl::geometric;
 
 bool TimingOptions::IsValid(std::string* error) const {
   if (!(max_deviation >= 0 && max_deviation < 1) || !(line_max_deviation >= 0 && line_max_deviation < 1) ||
-      !(sample_period >= 1e-3 && sample_period <= 0.1))
-    return *error = "timing options need deviations in [0, 1) rad and sample_period in [0.001, 0.1] s", false;
+      !(sample_period >= 1e-3 && sample_period <= 0.1) ||
+      !(holding_acceleration_share > 0 && holding_acceleration_share <= 1))
+    return *error =
+               "timing options need deviations in [0, 1) rad, sample_period in [0.001, 0.1] s and "
+               "holding_acceleration_share in (0, 1]",
+           false;
   return trajectory.IsValid(error);
 }
 

@@ -285,13 +285,17 @@ MotionCheckResult CheckMotion(const Scene& scene, int target, const grasping::Ro
   for (const grasping::TimedPath& segment : segments) {
     const bool held = can_attach && (segment.segment == Segment::kLift || segment.segment == Segment::kRetreat);
     const grasping::RobotModel& moving = held ? carrying : robot;
-    for (size_t i = 0; i < segment.joints.size(); ++i) {
+    // The motion the arm follows: its samples (10 ms apart, a blend's chord
+    // between two lies within qdd dt² / 8 of it, under 0.1 mm at the TCP),
+    // or the waypoints of a plan timed the previous way.
+    const std::vector<grasping::JointVector>& path = segment.samples.empty() ? segment.joints : segment.samples.q;
+    for (size_t i = 0; i < path.size(); ++i) {
       if (i == 0) {
-        if (collides(segment.joints[0], segment.segment)) return result.colliding = true, result;
+        if (collides(path[0], segment.segment)) return result.colliding = true, result;
         continue;
       }
-      const grasping::JointVector& a = segment.joints[i - 1];
-      const grasping::JointVector& b = segment.joints[i];
+      const grasping::JointVector& a = path[i - 1];
+      const grasping::JointVector& b = path[i];
       const int n = moving.DenseSteps(a, b, max_step);
       for (int s = 1; s <= n; ++s)
         if (collides(a + (double(s) / n) * (b - a), segment.segment)) return result.colliding = true, result;

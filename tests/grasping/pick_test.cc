@@ -84,6 +84,21 @@ TEST(PickTest, PlansAPickThatTheIndependentCheckConfirms) {
     ASSERT_EQ(p.times.size(), p.joints.size());
     for (size_t i = 1; i < p.times.size(); ++i) EXPECT_GT(p.times[i], p.times[i - 1]);
     for (const auto& q : p.joints) EXPECT_TRUE(f->robot.WithinLimits(q));
+    // The motion: from rest at the first waypoint to rest at the last, within
+    // the limits (the carrying segments within their lower acceleration share).
+    const grasping::JointSamples& m = p.samples;
+    ASSERT_FALSE(m.empty());
+    EXPECT_EQ(m.t.back(), p.duration());
+    EXPECT_LT((m.q.front() - p.joints.front()).norm(), 1e-9);
+    EXPECT_LT((m.q.back() - p.joints.back()).norm(), 1e-6);
+    EXPECT_LT(m.qd.front().norm() + m.qd.back().norm(), 1e-6);
+    const bool holding = p.segment == Segment::kLift || p.segment == Segment::kRetreat;
+    const double a_share = holding ? grasping::TimingOptions().holding_acceleration_share : 1.0;
+    for (size_t i = 0; i < m.t.size(); ++i) {
+      EXPECT_TRUE(f->robot.WithinLimits(m.q[i]));
+      EXPECT_LE((m.qd[i].cwiseAbs().array() / f->robot.max_velocity().array()).maxCoeff(), 1.0);
+      EXPECT_LE((m.qdd[i].cwiseAbs().array() / f->robot.max_acceleration().array()).maxCoeff(), a_share + 1e-9);
+    }
   }
   // The arm ends at the grasp, with the gripper mounted as the artifact says.
   grasping::RobotModel arm = f->robot;

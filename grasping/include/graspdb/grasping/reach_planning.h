@@ -49,6 +49,11 @@ struct TimingOptions {
   // where it may touch the target.
   double line_max_deviation = 0.001;
   double sample_period = 0.01;  // s between the samples a plan carries (pick.json's rate)
+  // While the jaws hold the object (the lift, the retreat), the joints
+  // accelerate at most this share of their limits: at the full limits, in
+  // physics, a can slipped out in a carry and a tee turned in the jaws onto
+  // link 7 (docs/BENCHMARKS.md, "Pick motion").
+  double holding_acceleration_share = 0.5;
   TrajectoryOptions trajectory;  // the integration (its max_deviation is set from the two above)
   [[nodiscard]] bool IsValid(std::string* error) const;
 };
