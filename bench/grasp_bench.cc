@@ -254,7 +254,7 @@ int main(int argc, char** argv) {
       planning_fixed.ms.push_back(1000 * pick_fixed.timings.planning_s);
       ++planning_fixed.solved;
     }
-    ++planning_fixed.total;
+    planning_fixed.total += !motion_only;
     if (pick_previous) {
       const grasping::TimingOptions& timing = pr.options.planning.timing;
       motion_now.push_back(Measure(pick, arm, timing.max_deviation, timing.line_max_deviation));
