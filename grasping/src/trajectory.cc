@@ -16,28 +16,33 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kEps = 1e-6;           // path positions closer than this are the same
 constexpr double kSearchStep = 1e-3;    // along s, when searching velocity switching points
 constexpr long kMaxIntegrationSteps = 20000000;
+// Joint vectors with their storage inline: the integration evaluates the
+// path's tangent and curvature tens of thousands of times per segment, and
+// a heap allocation each time was most of its cost.
+constexpr int kMaxJoints = 16;
+using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxJoints, 1>;
 
 // One piece of the path (§III): a straight line, or a circular blend in the
 // plane of its corner's two lines.
 struct Piece {
   double start = 0, length = 0;  // s along the whole path
   bool circular = false;
-  JointVector from, to;          // a line's ends
-  JointVector centre, x, y;      // a blend: centre + r (x cos(s/r) + y sin(s/r))
+  Vec from, to;          // a line's ends
+  Vec centre, x, y;      // a blend: centre + r (x cos(s/r) + y sin(s/r))
   double radius = 0;
 
-  JointVector Config(double s) const {
+  Vec Config(double s) const {
     if (!circular) return from + (s / length) * (to - from);
     const double a = s / radius;
     return centre + radius * (x * std::cos(a) + y * std::sin(a));
   }
-  JointVector Tangent(double s) const {
+  Vec Tangent(double s) const {
     if (!circular) return (to - from) / length;
     const double a = s / radius;
     return -x * std::sin(a) + y * std::cos(a);
   }
-  JointVector Curvature(double s) const {
-    if (!circular) return JointVector::Zero(from.size());
+  Vec Curvature(double s) const {
+    if (!circular) return Vec::Zero(from.size());
     const double a = s / radius;
     return -(x * std::cos(a) + y * std::sin(a)) / radius;
   }
@@ -56,7 +61,7 @@ struct Piece {
   }
 };
 
-Piece Line(const JointVector& from, const JointVector& to) {
+Piece Line(const Vec& from, const Vec& to) {
   Piece p;
   p.from = from;
   p.to = to;
@@ -67,11 +72,11 @@ Piece Line(const JointVector& from, const JointVector& to) {
 // The blend of the corner at `corner` between the lines from `in` and to
 // `out` (§III-B), at most `deviation` from the corner; false where the lines
 // go on straight (no blend needed) or turn back on themselves (none possible).
-bool Blend(const JointVector& in, const JointVector& corner, const JointVector& out, double deviation, Piece* blend,
+bool Blend(const Vec& in, const Vec& corner, const Vec& out, double deviation, Piece* blend,
            bool* straight) {
   *straight = false;
-  const JointVector d_in = corner - in, d_out = out - corner;
-  const JointVector u_in = d_in.normalized(), u_out = d_out.normalized();
+  const Vec d_in = corner - in, d_out = out - corner;
+  const Vec u_in = d_in.normalized(), u_out = d_out.normalized();
   const double angle = std::acos(std::clamp(u_in.dot(u_out), -1.0, 1.0));
   if (angle < 1e-9) return *straight = true, false;
   if (angle > M_PI - 1e-6 || deviation <= 0) return false;
@@ -101,11 +106,11 @@ class Path {
     for (size_t i = 1; i < n; ++i)
       if ((waypoints[i] - waypoints[kept.back()]).norm() > 1e-9) kept.push_back(i);
     std::vector<double> kept_s(kept.size(), 0.0);
-    JointVector start = waypoints[0];
+    Vec start = waypoints[0];
     for (size_t k = 1; k + 1 < kept.size(); ++k) {
-      const JointVector& prev = waypoints[kept[k - 1]];
-      const JointVector& corner = waypoints[kept[k]];
-      const JointVector& next = waypoints[kept[k + 1]];
+      const Vec& prev = waypoints[kept[k - 1]];
+      const Vec& corner = waypoints[kept[k]];
+      const Vec& next = waypoints[kept[k + 1]];
       Piece blend;
       bool straight = false;
       // Each blend uses at most half of its two lines, so blends never overlap.
@@ -138,15 +143,15 @@ class Path {
   const std::vector<std::pair<double, bool>>& switching_points() const { return switching_; }
   int dof() const { return dof_; }
 
-  JointVector Config(double s) const {
+  Vec Config(double s) const {
     const Piece& p = At(&s);
     return p.Config(s);
   }
-  JointVector Tangent(double s) const {
+  Vec Tangent(double s) const {
     const Piece& p = At(&s);
     return p.Tangent(s);
   }
-  JointVector Curvature(double s) const {
+  Vec Curvature(double s) const {
     const Piece& p = At(&s);
     return p.Curvature(s);
   }
@@ -199,7 +204,7 @@ struct Step {
 // The phase-plane integration (§IV–VI) of one path under the limits.
 class Integrator {
  public:
-  Integrator(const Path& path, const JointVector& vmax, const JointVector& amax, double dt)
+  Integrator(const Path& path, const Vec& vmax, const Vec& amax, double dt)
       : path_(path), vmax_(vmax), amax_(amax), dt_(dt) {}
 
   // The steps from (0, 0) to (length, 0); false with `error` if it fails.
@@ -269,7 +274,7 @@ class Integrator {
   // The largest (or smallest) path acceleration at (s, sd) that keeps every
   // joint's acceleration f'(s) s̈ + f''(s) ṡ² within its limit (§IV).
   double PathAcceleration(double s, double sd, bool max) const {
-    const JointVector d = path_.Tangent(s), dd = path_.Curvature(s);
+    const Vec d = path_.Tangent(s), dd = path_.Curvature(s);
     const double sign = max ? 1.0 : -1.0;
     double best = std::numeric_limits<double>::max();
     for (int i = 0; i < d.size(); ++i)
@@ -281,7 +286,7 @@ class Integrator {
   // The largest ṡ at which some s̈ still satisfies every joint's
   // acceleration limit: the acceleration limit curve (§V-A).
   double AccelerationLimitSpeed(double s) const {
-    const JointVector d = path_.Tangent(s), dd = path_.Curvature(s);
+    const Vec d = path_.Tangent(s), dd = path_.Curvature(s);
     double best = kInf;
     for (int i = 0; i < d.size(); ++i) {
       if (d[i] != 0) {
@@ -303,13 +308,13 @@ class Integrator {
   }
   // The velocity limit curve (§V-B) and its slope.
   double VelocityLimitSpeed(double s) const {
-    const JointVector d = path_.Tangent(s);
+    const Vec d = path_.Tangent(s);
     double best = kInf;
     for (int i = 0; i < d.size(); ++i) best = std::min(best, vmax_[i] / std::abs(d[i]));
     return best;
   }
   double VelocityLimitSlope(double s) const {
-    const JointVector d = path_.Tangent(s), dd = path_.Curvature(s);
+    const Vec d = path_.Tangent(s), dd = path_.Curvature(s);
     double best = kInf;
     int active = 0;
     for (int i = 0; i < d.size(); ++i) {
@@ -520,7 +525,7 @@ class Integrator {
   }
 
   const Path& path_;
-  const JointVector vmax_, amax_;
+  const Vec vmax_, amax_;
   const double dt_;
   std::vector<Step> steps_;
   bool valid_ = true;
@@ -533,7 +538,7 @@ struct TimeOptimalTrajectory::Motion {
   Path path;
   std::vector<Step> steps;
   std::vector<double> waypoint_times;
-  JointVector single;  // the only configuration of a path without length
+  Vec single;  // the only configuration of a path without length
 
   // s, ṡ and s̈ at time t: each step has a constant s̈ (the integration's).
   void PathState(double t, double* s, double* sd, double* sdd) const {
@@ -578,6 +583,9 @@ TimeOptimalTrajectory TimeOptimalTrajectory::Compute(const std::vector<JointVect
   if (!options.IsValid(&error)) return fail(TrajectoryStatus::kBadInput, error);
   if (waypoints.empty()) return fail(TrajectoryStatus::kBadInput, "a trajectory needs at least one waypoint");
   const long dof = max_velocity.size();
+  if (dof < 1 || dof > kMaxJoints)
+    return fail(TrajectoryStatus::kBadInput, "a trajectory takes 1 to " + std::to_string(kMaxJoints) + " joints, not " +
+                                                 std::to_string(dof));
   if (max_acceleration.size() != dof || !(max_velocity.array() > 0).all() ||
       !(max_acceleration.array() > 0).all() || !max_velocity.allFinite() || !max_acceleration.allFinite())
     return fail(TrajectoryStatus::kBadInput, "velocity and acceleration limits must be positive, one per joint");
@@ -604,8 +612,8 @@ TimeOptimalTrajectory TimeOptimalTrajectory::Compute(const std::vector<JointVect
     for (const double u : {0.0, 0.25, 0.5, 0.75, 1.0}) {
       double s, sd, sdd;
       motion->PathState(t0 + u * h, &s, &sd, &sdd);
-      const JointVector tangent = motion->path.Tangent(s);
-      const JointVector qd = tangent * sd, qdd = tangent * sdd + motion->path.Curvature(s) * (sd * sd);
+      const Vec tangent = motion->path.Tangent(s);
+      const Vec qd = tangent * sd, qdd = tangent * sdd + motion->path.Curvature(s) * (sd * sd);
       for (long k = 0; k < dof; ++k)
         if (std::abs(qd[k]) > max_velocity[k] * (1 + 1e-9) || std::abs(qdd[k]) > max_acceleration[k] * (1 + 1e-9)) {
           return fail(TrajectoryStatus::kIntegrationFailed,

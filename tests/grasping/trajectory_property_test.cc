@@ -7,22 +7,13 @@
 #include <random>
 
 #include "graspdb/grasping/trajectory.h"
+#include "polyline_distance.h"
 #include "shipped_arm.h"
 
 namespace graspdb::grasping {
 namespace {
 
-// The distance from q to the polyline through `waypoints`.
-double DistanceToPolyline(const JointVector& q, const std::vector<JointVector>& waypoints) {
-  double best = (q - waypoints.front()).norm();
-  for (size_t i = 1; i < waypoints.size(); ++i) {
-    const JointVector d = waypoints[i] - waypoints[i - 1];
-    const double len2 = d.squaredNorm();
-    const double u = len2 > 0 ? std::clamp((q - waypoints[i - 1]).dot(d) / len2, 0.0, 1.0) : 0.0;
-    best = std::min(best, (q - waypoints[i - 1] - u * d).norm());
-  }
-  return best;
-}
+using testing::DistanceToPolyline;
 
 struct RandomPath {
   std::vector<JointVector> waypoints;
