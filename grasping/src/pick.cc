@@ -180,7 +180,12 @@ bool PlanRetreat(const RobotModel& carrying, const HeldObject& held, const Grasp
   if (carry_world.RobotCollides(out->q_lift, false)) return out->message = "the lifted object touches something", false;
   auto free = [&](const JointVector& q) { return !carry_world.RobotCollides(q, false); };
   const PlanningOptions holding = HoldingPlanning(options.planning);
-  ReachPlanner planner(&carry_world, holding);
+  // The carry and the line down are timed once, joined (below): planned
+  // with the previous timing, so that neither is integrated and checked
+  // again on its own first.
+  PlanningOptions untimed = holding;
+  untimed.timing.time_optimal = false;
+  ReachPlanner planner(&carry_world, untimed);
   SegmentOutcome carry, down;
   bool found = false;
   std::string message = "retreat: no collision-free IK above the place";

@@ -176,22 +176,6 @@ void StretchTime(double factor, TimedPath* path) {
   for (JointVector& a : path->samples.qdd) a /= factor * factor;
 }
 
-void AppendWithStop(const TimedPath& next, TimedPath* path) {
-  const double offset = path->duration();
-  for (size_t i = 1; i < next.joints.size(); ++i) {
-    path->joints.push_back(next.joints[i]);
-    path->times.push_back(offset + next.times[i]);
-  }
-  const JointSamples& s = next.samples;
-  for (size_t i = path->samples.empty() ? 0 : 1; i < s.t.size(); ++i) {
-    path->samples.t.push_back(offset + s.t[i]);
-    path->samples.q.push_back(s.q[i]);
-    path->samples.qd.push_back(s.qd[i]);
-    path->samples.qdd.push_back(s.qdd[i]);
-  }
-  path->max_deviation = std::max(path->max_deviation, next.max_deviation);
-}
-
 TimedPath Reversed(const TimedPath& path, double start) {
   TimedPath back;
   back.segment = path.segment;
@@ -381,7 +365,6 @@ class SegmentInProgress {
   SegmentOutcome Finish(SegmentStatus status, std::string message = "") {
     out_.status = status;
     out_.message = std::move(message);
-    out_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     if (status == SegmentStatus::kOk)
       TimeParameterize(robot_, &out_.path, timing_, max_deviation_, [this](const std::vector<JointVector>& q) {
         return planner_.PathValid(q, allow_gripper_target_);

@@ -140,10 +140,6 @@ void TimeParameterize(const RobotModel& robot, TimedPath* path, const TimingOpti
 // velocities divided by factor and accelerations by its square.
 void StretchTime(double factor, TimedPath* path);
 
-// `next` after `path`, with a stop between (where the motion changes what
-// it does: a roll's press, then its travel); next starts where path ends.
-void AppendWithStop(const TimedPath& next, TimedPath* path);
-
 // The path backwards from its end (the same joints and limits), beginning at
 // `start` on the plan's clock.
 TimedPath Reversed(const TimedPath& path, double start);
