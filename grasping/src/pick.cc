@@ -137,8 +137,12 @@ bool PlanLift(const RobotModel& lifting, const GraspCandidate& c, const JointVec
   if (!up) return out->message = "lift: " + straight.message + "; up from the pre-grasp: " + up.message, false;
   out->lift.segment = Segment::kLift;
   out->lift.joints = Joined(back.path.joints, up.path.joints);
-  TimeParameterize(lifting, &out->lift, holding.timing, holding.timing.line_max_deviation,
-                   [&](const std::vector<JointVector>& q) { return planner.PathValid(q, true); });
+  // Each line's motion was checked, not its polyline: the joined motion is
+  // checked where it goes.
+  if (!TimeParameterize(lifting, &out->lift, holding.timing, holding.timing.line_max_deviation,
+                        [&](const std::vector<JointVector>& q) { return planner.PathValid(q, true); },
+                        PolylineCheck::kLeftToTiming))
+    return out->message = "lift: " + straight.message + "; backing out and up: in collision", false;
   return true;
 }
 

@@ -352,7 +352,9 @@ std::vector<PushCandidate> RankCandidates(const PickRequest& request, const std:
 // waypoint): at a constant 3 cm/s the rolling can's mesh facets gave
 // one-step contact peaks of 16 N under the 8 N drive cap, against at most
 // 10 N stopping and going (PushTest.ACanAlongAWallIsRolledFreeAndThenHasAGrasp).
-// A guarded move at a few cm/s gains little from not stopping.
+// A guarded move at a few cm/s gains little from not stopping. `planner`
+// times with the previous timing, so that it checks the polyline the
+// stroke follows.
 SegmentOutcome PlanStroke(ReachPlanner& planner, const PushCandidate& c, const JointVector& q_from,
                           const Eigen::Isometry3d& X_BW, const RobotModel& arm, const IkOptions& ik) {
   SegmentOutcome press = planner.PlanLine(Segment::kPush, q_from, X_BW * (c.roll ? c.X_WPress : c.X_WEnd), ik);
@@ -387,10 +389,13 @@ bool PlanSegments(const CollisionWorld& check, const PushCandidate& c, const Joi
   const IkResult above = SolveIkFromSeeds(arm, X_BW * c.X_WAbove, {q_over, world.q_start}, po.ik, reaches_down);
   if (!above) return *message = "no collision-free IK above the push's start", false;
   ReachPlanner planner(&check, po.planning);
+  PlanningOptions stroke_planning = po.planning;
+  stroke_planning.timing.time_optimal = false;
+  ReachPlanner stroke_planner(&check, stroke_planning);
   SegmentOutcome s = planner.PlanJoint(Segment::kOverBox, world.q_start, q_over, request.deadline);
   if (s) segments->push_back(std::move(s.path)), s = planner.PlanJoint(Segment::kToPregrasp, q_over, above.q, request.deadline);
   if (s) segments->push_back(std::move(s.path)), s = planner.PlanLine(Segment::kDescend, above.q, X_BW * c.X_WStart, po.ik);
-  if (s) segments->push_back(std::move(s.path)), s = PlanStroke(planner, c, segments->back().joints.back(), X_BW, arm, po.ik);
+  if (s) segments->push_back(std::move(s.path)), s = PlanStroke(stroke_planner, c, segments->back().joints.back(), X_BW, arm, po.ik);
   if (s) {
     // Slow along the stroke: the guarded move reads the force it stops at.
     const double length = c.roll ? (c.X_WPress.translation() - c.X_WStart.translation()).norm() +

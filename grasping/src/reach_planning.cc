@@ -30,10 +30,11 @@ namespace og = ompl::geometric;
 bool TimingOptions::IsValid(std::string* error) const {
   if (!(max_deviation >= 0 && max_deviation < 1) || !(line_max_deviation >= 0 && line_max_deviation < 1) ||
       !(sample_period >= 1e-3 && sample_period <= 0.1) ||
-      !(holding_acceleration_share > 0 && holding_acceleration_share <= 1))
+      !(holding_acceleration_share > 0 && holding_acceleration_share <= 1) ||
+      !(check_sagitta >= 1e-6 && check_sagitta <= 0.01))
     return *error =
-               "timing options need deviations in [0, 1) rad, sample_period in [0.001, 0.1] s and "
-               "holding_acceleration_share in (0, 1]",
+               "timing options need deviations in [0, 1) rad, sample_period in [0.001, 0.1] s, "
+               "holding_acceleration_share in (0, 1] and check_sagitta in [1e-6, 0.01] rad",
            false;
   return trajectory.IsValid(error);
 }
@@ -95,6 +96,19 @@ void AppendSamples(const TimeOptimalTrajectory& trajectory, double period, doubl
   if (duration > 0 || out->t.empty()) add(duration);
 }
 
+// Whether `path_free` accepts the path the motion follows: where its blends
+// leave the polyline (each blend from where it leaves its line to where it
+// rejoins the next), or all of it (`whole_path`, for a polyline nobody
+// checked). The polylines are the path's own, not the motion's samples: a
+// slow motion has many samples per link step, and checking the lines
+// between them was most of a pick's planning time.
+bool MotionPathFree(const TimeOptimalTrajectory& motion, double max_sagitta, bool whole_path,
+                    const PathCheck& path_free) {
+  for (const std::vector<JointVector>& line : motion.PathPolylines(max_sagitta, whole_path))
+    if (!path_free(line)) return false;
+  return true;
+}
+
 // Rest to rest along each straight step: on the polyline a planner checked.
 bool StopAtEveryWaypoint(const RobotModel& robot, const TimingOptions& options, TimedPath* path) {
   TrajectoryOptions line = options.trajectory;
@@ -141,9 +155,18 @@ JointVector JointsAt(const std::vector<TimedPath>& segments, double t) {
   return JointsAt(*current, t - current->start);
 }
 
-void TimeParameterize(const RobotModel& robot, TimedPath* path, const TimingOptions& options, double max_deviation,
-                      const PathCheck& path_free) {
-  if (!options.time_optimal || path->joints.empty()) return StopAtEveryWaypointTrapezoids(robot, path);
+bool TimeParameterize(const RobotModel& robot, TimedPath* path, const TimingOptions& options, double max_deviation,
+                      const PathCheck& path_free, PolylineCheck polyline) {
+  bool polyline_free = polyline == PolylineCheck::kDone;
+  // The polyline itself, checked once, and only when needed.
+  const auto polyline_checked = [&] {
+    if (!polyline_free) polyline_free = path_free && path_free(path->joints);
+    return polyline_free;
+  };
+  if (!options.time_optimal || path->joints.empty()) {
+    if (!polyline_checked()) return false;
+    return StopAtEveryWaypointTrapezoids(robot, path), true;
+  }
   if (path_free && max_deviation > 0 && path->joints.size() > 2) {
     // Smaller blends where the blended path collides; slower where the
     // integration's own check refuses the motion (on a straight line's many
@@ -157,16 +180,22 @@ void TimeParameterize(const RobotModel& robot, TimedPath* path, const TimingOpti
       const TimeOptimalTrajectory motion = TimeOptimalTrajectory::Compute(path->joints, robot.max_velocity(),
                                                                           robot.max_acceleration(), blended);
       if (!motion) continue;
-      JointSamples samples;
-      AppendSamples(motion, options.sample_period, 0.0, false, &samples);
-      if (!path_free(samples.q)) continue;
+      if (!MotionPathFree(motion, options.check_sagitta, !polyline_free, path_free)) {
+        // Where the whole blended path collides, the polyline may too: then
+        // no smaller blend helps.
+        if (!polyline_checked()) return false;
+        continue;
+      }
       path->times = motion.waypoint_times();
-      path->samples = std::move(samples);
+      path->samples = {};
+      AppendSamples(motion, options.sample_period, 0.0, false, &path->samples);
       path->max_deviation = blended.max_deviation;
-      return;
+      return true;
     }
   }
+  if (!polyline_checked()) return false;
   if (!StopAtEveryWaypoint(robot, options, path)) StopAtEveryWaypointTrapezoids(robot, path);
+  return true;
 }
 
 void StretchTime(double factor, TimedPath* path) {
@@ -362,13 +391,20 @@ class SegmentInProgress {
     out_.path.segment = segment;
   }
   std::vector<JointVector>& joints() { return out_.path.joints; }
-  SegmentOutcome Finish(SegmentStatus status, std::string message = "") {
+  // With PolylineCheck::kLeftToTiming, an ok path whose polyline collides
+  // finishes kInCollision with `collision_message`.
+  SegmentOutcome Finish(SegmentStatus status, std::string message = "",
+                        PolylineCheck polyline = PolylineCheck::kDone, const std::string& collision_message = "") {
     out_.status = status;
     out_.message = std::move(message);
-    if (status == SegmentStatus::kOk)
-      TimeParameterize(robot_, &out_.path, timing_, max_deviation_, [this](const std::vector<JointVector>& q) {
-        return planner_.PathValid(q, allow_gripper_target_);
-      });
+    if (status == SegmentStatus::kOk &&
+        !TimeParameterize(robot_, &out_.path, timing_, max_deviation_,
+                          [this](const std::vector<JointVector>& q) { return planner_.PathValid(q, allow_gripper_target_); },
+                          polyline)) {
+      out_.status = SegmentStatus::kInCollision;
+      out_.message =
+          collision_message + DescribeFirstContact(planner_.world(), out_.path.joints, planner_.options().max_link_step);
+    }
     // The check of the blended motion counts as planning time.
     out_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     return std::move(out_);
@@ -592,9 +628,9 @@ SegmentOutcome ReachPlanner::PlanLine(Segment segment, const JointVector& q_from
     q = r.q;
     out.joints().push_back(q);
   }
-  if (!PathValid(out.joints(), true))
-    return out.Finish(SegmentStatus::kInCollision, "the straight line is in collision" + DescribeFirstContact(*world_, out.joints(), options_.max_link_step));
-  return out.Finish(SegmentStatus::kOk);
+  // Checked where the motion goes: the blended line, or the polyline where
+  // the blends are refused (one check, not the polyline and then its blends).
+  return out.Finish(SegmentStatus::kOk, "", PolylineCheck::kLeftToTiming, "the straight line is in collision");
 }
 
 }  // namespace graspdb::grasping

@@ -140,6 +140,25 @@ class Path {
 
   double length() const { return length_; }
   const std::vector<double>& waypoint_s() const { return waypoint_s_; }
+  // Points along the blends (each from where it leaves its line to where it
+  // rejoins the next) or along the whole path, as polylines whose chords
+  // stay within `max_sagitta` of the arcs they cut.
+  std::vector<std::vector<JointVector>> Polylines(double max_sagitta, bool whole_path) const {
+    std::vector<std::vector<JointVector>> out;
+    if (whole_path) out.emplace_back();
+    for (const Piece& p : pieces_) {
+      if (!p.circular && !whole_path) continue;
+      std::vector<JointVector>& line = whole_path ? out.back() : out.emplace_back();
+      int n = 1;
+      if (p.circular) {
+        // A chord of angle a departs from its arc by r (1 - cos(a / 2)).
+        const double angle = max_sagitta < p.radius ? 2 * std::acos(1 - max_sagitta / p.radius) : M_PI;
+        n = std::max(1, int(std::ceil(p.length / (angle * p.radius))));
+      }
+      for (int i = line.empty() ? 0 : 1; i <= n; ++i) line.push_back(p.Config(p.length * i / n));
+    }
+    return out;
+  }
   const std::vector<std::pair<double, bool>>& switching_points() const { return switching_; }
   int dof() const { return dof_; }
 
@@ -626,21 +645,16 @@ TimeOptimalTrajectory TimeOptimalTrajectory::Compute(const std::vector<JointVect
   }
   // Each waypoint's time: the first step at or past its s (steps are
   // increasing in s and t), refined within that step.
-  for (const double s_i : motion->path.waypoint_s()) {
-    double t = 0;
-    if (motion->steps.size() >= 2) {
-      auto it = std::lower_bound(motion->steps.begin(), motion->steps.end(), s_i,
-                                 [](const Step& p, double v) { return p.s < v; });
-      if (it == motion->steps.end()) {
-        t = motion->steps.back().t;
-      } else if (it != motion->steps.begin()) {
-        const Step& a = *(it - 1);
-        const double span = it->s - a.s;
-        t = a.t + (span > 0 ? (s_i - a.s) / span : 1.0) * (it->t - a.t);
-      }
-    }
-    motion->waypoint_times.push_back(t);
-  }
+  const auto time_at = [&steps = motion->steps](double s_i) {
+    if (steps.size() < 2) return 0.0;
+    auto it = std::lower_bound(steps.begin(), steps.end(), s_i, [](const Step& p, double v) { return p.s < v; });
+    if (it == steps.end()) return steps.back().t;
+    if (it == steps.begin()) return 0.0;
+    const Step& a = *(it - 1);
+    const double span = it->s - a.s;
+    return a.t + (span > 0 ? (s_i - a.s) / span : 1.0) * (it->t - a.t);
+  };
+  for (const double s_i : motion->path.waypoint_s()) motion->waypoint_times.push_back(time_at(s_i));
   out.status_ = TrajectoryStatus::kOk;
   out.motion_ = std::move(motion);
   return out;
@@ -672,5 +686,10 @@ JointVector TimeOptimalTrajectory::Acceleration(double t) const {
 }
 
 const std::vector<double>& TimeOptimalTrajectory::waypoint_times() const { return motion_->waypoint_times; }
+
+std::vector<std::vector<JointVector>> TimeOptimalTrajectory::PathPolylines(double max_sagitta, bool whole_path) const {
+  if (motion_->steps.size() < 2) return {{JointVector(motion_->single)}};
+  return motion_->path.Polylines(max_sagitta, whole_path);
+}
 
 }  // namespace graspdb::grasping

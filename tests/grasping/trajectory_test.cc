@@ -146,5 +146,91 @@ TEST(TimeParameterizeTest, StretchedAndReversedMotionsKeepTheirShape) {
   EXPECT_TRUE(back.samples.qd[k].isApprox(-path.samples.qd[path.samples.t.size() - 1 - k]));
 }
 
+// The smallest distance from q to any of the polylines.
+double DistanceToAny(const JointVector& q, const std::vector<std::vector<JointVector>>& polylines) {
+  double best = 1e9;
+  for (const std::vector<JointVector>& p : polylines) best = std::min(best, DistanceToPolyline(q, p));
+  return best;
+}
+
+// With the polyline checked, the check sees the blends alone, each from the
+// line it leaves to the line it rejoins, and the motion never strays more
+// than check_sagitta from what was checked (the polyline or a blend's chords).
+TEST(TimeParameterizeTest, OnlyTheBlendsAreCheckedAgainAndTheMotionKeepsToWhatWasChecked) {
+  const RobotModel arm = testing::LoadArm();
+  TimingOptions timing;
+  TimedPath path;
+  path.joints = BentPath();
+  std::vector<std::vector<JointVector>> checked;
+  ASSERT_TRUE(TimeParameterize(arm, &path, timing, timing.max_deviation, [&](const std::vector<JointVector>& q) {
+    return checked.push_back(q), true;
+  }));
+  ASSERT_EQ(checked.size(), path.joints.size() - 2);  // one per corner
+  for (const std::vector<JointVector>& blend : checked) {
+    ASSERT_GE(blend.size(), 3u);
+    EXPECT_LT(DistanceToPolyline(blend.front(), path.joints), 1e-9);
+    EXPECT_LT(DistanceToPolyline(blend.back(), path.joints), 1e-9);
+    EXPECT_GT(DistanceToPolyline(blend[blend.size() / 2], path.joints), 0.5 * timing.max_deviation);
+  }
+  checked.push_back(path.joints);
+  double worst = 0;
+  for (double t = 0; t <= path.duration(); t += 2e-3) worst = std::max(worst, DistanceToAny(JointsAt(path, t), checked));
+  EXPECT_LT(worst, timing.check_sagitta + 2e-5);  // JointsAt is within 1e-5 rad of the trajectory
+}
+
+// A polyline nobody checked: the check follows the whole blended path in
+// one go; where it refuses that, the polyline is checked, once, and a free
+// polyline is followed with a stop at every waypoint; a colliding one is
+// refused, the path left untimed.
+TEST(TimeParameterizeTest, AnUncheckedPolylineIsCheckedWhereTheMotionGoes) {
+  const RobotModel arm = testing::LoadArm();
+  TimingOptions timing;
+  const std::vector<JointVector> polyline = BentPath();
+  {
+    TimedPath path;
+    path.joints = polyline;
+    std::vector<std::vector<JointVector>> checked;
+    ASSERT_TRUE(TimeParameterize(
+        arm, &path, timing, timing.max_deviation,
+        [&](const std::vector<JointVector>& q) { return checked.push_back(q), true; }, PolylineCheck::kLeftToTiming));
+    ASSERT_EQ(checked.size(), 1u);
+    EXPECT_EQ(checked[0].front(), polyline.front());
+    EXPECT_EQ(checked[0].back(), polyline.back());
+    EXPECT_EQ(path.max_deviation, timing.max_deviation);
+    double worst = 0;
+    for (double t = 0; t <= path.duration(); t += 2e-3) worst = std::max(worst, DistanceToAny(JointsAt(path, t), checked));
+    EXPECT_LT(worst, timing.check_sagitta + 2e-5);
+  }
+  {
+    // Free only on the polyline itself.
+    TimedPath path;
+    path.joints = polyline;
+    int polyline_checks = 0, other_checks = 0;
+    const PathCheck on_polyline = [&](const std::vector<JointVector>& q) {
+      if (q == polyline) return ++polyline_checks, true;
+      return ++other_checks, false;
+    };
+    ASSERT_TRUE(TimeParameterize(arm, &path, timing, timing.max_deviation, on_polyline, PolylineCheck::kLeftToTiming));
+    EXPECT_EQ(polyline_checks, 1);
+    EXPECT_EQ(other_checks, 5);  // the whole blended path, then the blends alone at four more tries
+    EXPECT_EQ(path.max_deviation, 0.0);
+    for (const JointVector& q : path.samples.q) EXPECT_LT(DistanceToPolyline(q, polyline), 1e-9);
+  }
+  for (const bool time_optimal : {true, false}) {
+    TimedPath path;
+    path.joints = polyline;
+    TimingOptions options = timing;
+    options.time_optimal = time_optimal;
+    int checks = 0;
+    EXPECT_FALSE(TimeParameterize(
+        arm, &path, options, timing.max_deviation, [&](const std::vector<JointVector>&) { return ++checks, false; },
+        PolylineCheck::kLeftToTiming));
+    EXPECT_EQ(checks, time_optimal ? 2 : 1);  // the blended path and the polyline; the polyline alone
+    EXPECT_TRUE(path.samples.empty() && path.times.empty());
+    // Nothing to check with: refused as well.
+    EXPECT_FALSE(TimeParameterize(arm, &path, options, timing.max_deviation, {}, PolylineCheck::kLeftToTiming));
+  }
+}
+
 }  // namespace
 }  // namespace graspdb::grasping

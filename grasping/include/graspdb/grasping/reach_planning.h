@@ -49,6 +49,9 @@ struct TimingOptions {
   // where it may touch the target.
   double line_max_deviation = 0.001;
   double sample_period = 0.01;  // s between the samples a plan carries (pick.json's rate)
+  // rad: how far the chords the collision check follows along a blend may
+  // depart from its arc (about 0.3 mm at a point 2.5 m of levers away).
+  double check_sagitta = 1e-4;
   // While the jaws hold the object (the lift, the retreat), the joints
   // accelerate at most this share of their limits: at the full limits, in
   // physics, a can slipped out in a carry and a tee turned in the jaws onto
@@ -125,16 +128,28 @@ JointVector JointsAt(const std::vector<TimedPath>& segments, double t);
 // check of the joints, PathValid).
 using PathCheck = std::function<bool(const std::vector<JointVector>& joints)>;
 
+// What the caller checked of path->joints before timing it.
+enum class PolylineCheck {
+  kDone,          // every straight step between waypoints is free: only the blends are checked
+  kLeftToTiming,  // nothing: the path the motion follows is checked where it goes
+};
+
 // Times path->joints under the robot's joint velocity and acceleration
 // limits and fills times and samples. Time-optimal along the waypoints with
-// blends of at most `max_deviation` rad where `path_free` accepts the
-// blended path (tried at the deviation, a quarter and a sixteenth of it,
-// then at the deviation under 80 % and 60 % of the velocity limits where the
-// integration refused its own motion); otherwise, and without a check, rest
-// to rest along each straight step, on the checked polyline itself. With options.time_optimal off, the previous
-// timing (no samples).
-void TimeParameterize(const RobotModel& robot, TimedPath* path, const TimingOptions& options = {},
-                      double max_deviation = 0, const PathCheck& path_free = {});
+// blends of at most `max_deviation` rad where `path_free` accepts the path
+// the motion follows (tried at the deviation, a quarter and a sixteenth of
+// it, then at the deviation under 80 % and 60 % of the velocity limits where
+// the integration refused its own motion); otherwise rest to rest along each
+// straight step, on the polyline itself. With options.time_optimal off, the
+// previous timing (no samples).
+//
+// With kDone, the blends alone are checked (between them the motion lies on
+// the polyline). With kLeftToTiming, the whole blended path is checked, and
+// the polyline only where that is refused: false, path untimed, when the
+// polyline collides too (or there is no `path_free` to check it with).
+bool TimeParameterize(const RobotModel& robot, TimedPath* path, const TimingOptions& options = {},
+                      double max_deviation = 0, const PathCheck& path_free = {},
+                      PolylineCheck polyline = PolylineCheck::kDone);
 
 // The same motion at 1/factor its speed (factor >= 1: slower): times scaled,
 // velocities divided by factor and accelerations by its square.
@@ -200,6 +215,8 @@ class ReachPlanner {
   // than options.max_link_step.
   bool PathValid(const std::vector<JointVector>& joints, bool allow_gripper_target) const;
   long states_checked() const;
+  const CollisionWorld& world() const { return *world_; }
+  const PlanningOptions& options() const { return options_; }
 
  private:
   struct Ompl;

@@ -68,6 +68,11 @@ class TimeOptimalTrajectory {
   // When the motion passes waypoint i, or the middle of the blend that cuts
   // its corner (non-decreasing; 0 for the first, duration() for the last).
   const std::vector<double>& waypoint_times() const;
+  // The path the motion follows, as polylines for a collision check: one
+  // per blend (from where it leaves its line to where it rejoins the next),
+  // or with whole_path one through all of it, with chords no further than
+  // max_sagitta (rad) from the arcs they cut.
+  std::vector<std::vector<JointVector>> PathPolylines(double max_sagitta, bool whole_path) const;
 
  private:
   struct Motion;
