@@ -44,6 +44,11 @@ graspdb_add_benchmark(pick_physics_bench SOURCES pick_physics_bench.cc LIBRARIES
 # Whole picks on several threads sharing one database (issue 15): results
 # against one thread, time per pick, throughput.
 graspdb_add_benchmark(concurrency_bench SOURCES concurrency_bench.cc LIBRARIES graspdb::sim graspdb::runtime)
+# A whole pick's latency by stage, with 1-50 artifacts (issue 16); --compare
+# puts another build's figures beside this one's.
+find_package(nlohmann_json 3 REQUIRED)
+graspdb_add_benchmark(pick_latency_bench SOURCES pick_latency_bench.cc
+                      LIBRARIES graspdb::report graspdb::sim graspdb::compiler graspdb::runtime nlohmann_json::nlohmann_json)
 # Deadlines from 10 ms to 2 s on 50 simulated piles: how late each pick returns.
 graspdb_add_benchmark(deadline_bench SOURCES deadline_bench.cc LIBRARIES graspdb::sim graspdb::runtime)
 # The camera's pose corrected from the box on simulated piles: the error

@@ -1,25 +1,18 @@
 // Recognition time against catalogue size (DESIGN.md, Benchmarks): the same
 // simulated piles (shipped models only) recognised with catalogues of 1, 5,
-// 10 and 50 artifacts. The catalogue beyond the five shipped models holds
-// scaled variants of them (x0.6 ... x1.5), compiled here with graspc's
-// library: parts of the same families in other sizes, as a real catalogue
-// of pipe fittings would hold. A detection of a variant is a false positive.
+// 10 and 50 artifacts (catalog_variants.h: the shipped models, then scaled
+// variants of them). A detection of a variant is a false positive.
 //   catalog_bench [--scenes N] [--sizes 1,5,10,50]
-#include <unistd.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
 #include <iostream>
 #include <set>
 #include <sstream>
 
-#include "graspdb/compiler/catalog.h"
-#include "graspdb/compiler/compile.h"
+#include "catalog_variants.h"
 #include "graspdb/recognition/recognition.h"
-#include "graspdb/schema/writer.h"
 #include "recognition_eval.h"
 
 namespace {
@@ -61,36 +54,13 @@ int main(int argc, char** argv) {
   const std::string source = GRASPDB_SOURCE_DIR;
   const compiler::Catalog catalog = compiler::LoadCatalog(source + "/models/objects/catalog.json");
 
-  // The artifacts: the shipped ones, then variants, model by model.
-  char tmpl[] = "/tmp/graspdb_catalog_XXXXXX";
-  if (!::mkdtemp(tmpl)) {
-    std::cerr << "catalog_bench: cannot create a temporary directory\n";
+  bench::CatalogVariants variants;
+  std::string error;
+  if (!variants.Compile(source, largest, &error)) {
+    std::cerr << "catalog_bench: " << error << "\n";
     return 1;
   }
-  const std::string dir = tmpl;
-  std::vector<std::string> paths;
-  for (const std::string& name : bench::ModelNames()) paths.push_back(source + "/databases/" + name + ".graspdb");
-  const double factors[] = {0.6, 0.7, 0.8, 0.9, 1.1, 1.2, 1.3, 1.4, 1.5};
-  const auto c0 = std::chrono::steady_clock::now();
-  for (double f : factors)
-    for (const compiler::CatalogEntry& m : catalog.models) {
-      if (int(paths.size()) >= largest) break;
-      compiler::CompileOptions o = compiler::CatalogEntryOptions(m);
-      o.mesh.scale *= f;
-      char suffix[16];
-      std::snprintf(suffix, sizeof suffix, "_x%.1f", f);
-      o.name = m.name + suffix;
-      compiler::CompileReport report;
-      const Artifact a = compiler::CompileModel(m.mesh_path, catalog.gripper_path, o, &report);
-      std::string error;
-      const std::string path = dir + "/" + o.name + ".graspdb";
-      if (!schema::WriteArtifactFile(path, a, &error)) {
-        std::cerr << "catalog_bench: " << error << "\n";
-        return 1;
-      }
-      paths.push_back(path);
-    }
-  const double compile_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
+  const std::vector<std::string>& paths = variants.paths();
   std::vector<recognition::Database> databases(paths.size());
   for (size_t i = 0; i < paths.size(); ++i) {
     const auto r = recognition::Database::Load(paths[i], &databases[i]);
@@ -104,8 +74,8 @@ int main(int argc, char** argv) {
   std::vector<bench::EvalScene> scenes;
   for (int s = 1; s <= scene_count; ++s) scenes.push_back(bench::MakeScene(uint64_t(s), &library, 0.2, true));
 
-  std::printf("%d scenes (seeds 1..%d, standard box, noise on); %zu variants compiled in %.1f s.\n\n", scene_count,
-              scene_count, paths.size() - bench::ModelNames().size(), compile_s);
+  std::printf("%d scenes (seeds 1..%d, standard box, noise on); %d variants compiled in %.1f s.\n\n", scene_count,
+              scene_count, variants.variants(), variants.compile_s());
   std::printf(
       "| artifacts | distinct cylinder radii | time median / p95 (ms) | primitives | matching | verification | icp "
       "| recall of its shipped models (>= 50 %% visible) | detections of variants |\n");
@@ -154,6 +124,5 @@ int main(int argc, char** argv) {
                 100.0 * score.found_visible / std::max(1, score.truth_visible), score.found_visible,
                 score.truth_visible, variants);
   }
-  std::filesystem::remove_all(dir);
   return 0;
 }

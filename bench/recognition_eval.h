@@ -22,7 +22,7 @@ inline const std::vector<std::string>& ModelNames() {
   return names;
 }
 
-// A benchmark scene: 5-10 objects mixed from the shipped models, dropped
+// A benchmark scene: 5-10 objects (or a stated number) mixed from the shipped models, dropped
 // over part of the box so they pile.
 struct EvalScene {
   uint64_t seed = 0;
@@ -31,12 +31,14 @@ struct EvalScene {
   recognition::ScanCloud cloud;
 };
 
-// `names`: the models to mix (the library's catalogue must hold them).
+// `names`: the models to mix (the library's catalogue must hold them);
+// `objects`: how many (0: 5-10, drawn from the seed).
 inline EvalScene MakeScene(uint64_t seed, sim::ModelLibrary* library, double drop_area, bool noise = true,
                            Eigen::Vector2d box_inner = primitives::TransportBox().inner_size,
-                           const std::vector<std::string>& names = ModelNames()) {
+                           const std::vector<std::string>& names = ModelNames(), int objects = 0) {
   std::mt19937_64 rng(seed * 104729 + 7);
-  const int count = 5 + int(rng() % 6);
+  const int drawn = 5 + int(rng() % 6);  // drawn either way: the models' draws stay the same
+  const int count = objects > 0 ? objects : drawn;
   std::vector<int> per_model(names.size(), 0);
   for (int i = 0; i < count; ++i) ++per_model[rng() % per_model.size()];
   sim::SceneRequest r;
