@@ -41,6 +41,7 @@ struct Args {
   double deadline_ms = 0;
   double max_scan_age = 0, scan_stamp = -1;
   uint32_t seed = 1;
+  int threads = 0;
 };
 
 void AddScanOptions(CLI::App* c, Args* a) {
@@ -58,6 +59,10 @@ void AddRecognitionOptions(CLI::App* c, Args* a) {
       ->check(apps::NumberIn(0, 3.6e6, "ms"));
   c->add_option("--seed", a->seed, "seed of RANSAC (and of IK and planning for pick)")
       ->check(apps::WholeNumberIn(0, 4294967295));
+  c->add_option("--threads", a->threads,
+                "threads for the hypotheses' verification (and for pick the candidates' tests); 0: the machine's. "
+                "The output is the same whatever the count")
+      ->check(apps::WholeNumberIn(0, 256));
 }
 
 void AddCommands(CLI::App* app, Args* a) {
@@ -139,6 +144,7 @@ recognition::RecognitionResult RecognizeScan(const Args& a, const std::vector<Da
   *pointers = req.databases;
   req.scan = &scan;
   req.options.seed = a.seed;
+  req.options.threads = a.threads;
   req.options.preprocess.crop = Crop(a, scan);
   req.deadline = deadline;
   req.log = [](const std::string& m) { std::cerr << "grasprt: " << m << "\n"; };
@@ -261,6 +267,7 @@ int Pick(const Args& a) {
   if (a.max_scan_age > 0) req.max_scan_age = a.max_scan_age;
   req.options.planning.seed = a.seed;
   req.options.ik.seed = a.seed;
+  req.options.threads = a.threads;
   req.deadline = deadline;
   grasping::PickResult r;
   if (rec) {

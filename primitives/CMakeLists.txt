@@ -13,14 +13,17 @@ target_include_directories(graspdb_pcl_detail INTERFACE ${CMAKE_CURRENT_SOURCE_D
 
 graspdb_add_library(graspdb_primitives EXPORT_NAME primitives SOURCES
   src/camera.cc
+  src/parallel.cc
   src/point_index.cc
   src/primitive_detection.cc
   src/primitive_fit.cc
   src/primitive_graph.cc
   src/transport_box.cc
 )
+find_package(Threads REQUIRED)
 target_link_libraries(graspdb_primitives
   PUBLIC graspdb::schema Eigen3::Eigen
+  PRIVATE Threads::Threads
   PRIVATE CGAL::CGAL ${PCL_LIBRARIES} $<BUILD_INTERFACE:graspdb_pcl_detail>)
 target_include_directories(graspdb_primitives SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 # PointIndex instantiates PCL's k-d tree on graspdb's own point type,

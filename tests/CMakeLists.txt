@@ -86,7 +86,7 @@ graspdb_target_defaults(make_conformance_corpus)
 if(NOT GRASPDB_SCHEMA_ONLY)
   graspdb_add_test(primitives_test
     SOURCES primitives/primitive_fit_test.cc primitives/primitive_detection_test.cc
-            primitives/primitive_graph_test.cc
+            primitives/primitive_graph_test.cc primitives/parallel_test.cc
     LIBRARIES graspdb::primitives
     LABELS core)
 

@@ -13,6 +13,7 @@
 #include <memory>
 #include <optional>
 
+#include "graspdb/primitives/parallel.h"
 #include "graspdb/schema/enum_names.h"
 #include "graspdb/schema/stopwatch.h"
 
@@ -409,12 +410,13 @@ bool PickOptions::IsValid(std::string* error) const {
       !(lift_height >= 0.1 && lift_height < 1.0) || !(carry_clearance >= 0 && carry_clearance < 0.5) ||
       !(place_clearance >= 0 && place_clearance < 0.2) || place_turns.empty() ||
       !(gripper_dwell >= 0 && gripper_dwell < 10) || !(min_hold_time >= 0 && min_hold_time < 60) ||
-      !(max_seconds > 0 && max_seconds <= 3600)) {
+      !(max_seconds > 0 && max_seconds <= 3600) || threads < 0 || threads > 256) {
     *error =
         "pick options need max_approach_angle in (0, pi], collision_margin and own_point_distance in [0, 0.1) m, "
         "a positive grasp_retreat_step, continuous_symmetry_copies in [1, 36], max_candidates and max_planned >= 1, "
         "lift_height in [0.1, 1) m, "
-        "at least one place turn, gripper_dwell and min_hold_time >= 0 s, max_seconds in (0, 3600] s";
+        "at least one place turn, gripper_dwell and min_hold_time >= 0 s, max_seconds in (0, 3600] s, "
+        "threads in [0, 256]";
     return false;
   }
   return true;
@@ -694,7 +696,7 @@ class ArmScene {
         .first->second;
   }
 
-  // The arm with object o's gripper open to `opening`.
+  // The arm with object o's gripper open to `opening` (built on first use).
   const RobotModel& ArmAt(size_t o, double opening) {
     auto& slot = robots_[{o, opening}];
     if (!slot) {
@@ -708,32 +710,59 @@ class ArmScene {
   // pre-grasp against the object's height map (everything but it) and the
   // box. Objects are pruned lazily, in rank order: a pick that succeeds on
   // the first object never builds the others' height maps.
+  //
+  // The candidates are tested on PickOptions::threads threads: each on its
+  // own (what they share, the object's scene and the arm at each opening,
+  // is built first), the counts made after in the candidates' order.
   void PruneObject(size_t o, std::vector<GraspCandidate>* candidates, CandidateCounts* counts) {
     if (pruned_[o]) return;
     pruned_[o] = 1;
-    for (GraspCandidate& c : *candidates) {
-      if (c.object != o || c.removed_by) continue;
-      if (!FitGripper(&c)) {
-        c.removed_by = PickStage::kHeightMap;
+    std::vector<GraspCandidate*> open;
+    for (GraspCandidate& c : *candidates)
+      if (c.object == o && !c.removed_by) open.push_back(&c);
+    if (open.empty()) return;
+    SceneFor(o);
+    for (const GraspCandidate* c : open)
+      for (const double opening : CandidateOpenings(*c)) ArmAt(o, opening);
+    std::vector<char> fits(open.size(), 0);
+    primitives::ParallelFor(request_.options.threads, open.size(), [&](size_t i) { fits[i] = FitGripper(open[i]); });
+    for (size_t i = 0; i < open.size(); ++i)
+      if (!fits[i]) {
+        open[i]->removed_by = PickStage::kHeightMap;
         ++counts->height_map;
       }
-    }
   }
 
  private:
-  // The widest opening and the shallowest retreat at which the gripper is
-  // free at grasp and pre-grasp; false if none is.
-  bool FitGripper(GraspCandidate* c) {
-    const PickOptions& options = request_.options;
-    const TargetScene& scene = SceneFor(c->object);
-    const Gripper& gripper = model(c->object).gripper;
-    // The jaws open as wide as the clutter allows: a pose error of more
-    // than the clearance (5 mm a side) would put a fingertip on the
-    // object; wide open there is room for more. Else the grasp width plus
-    // the clearance, as the compiler kept it.
-    std::vector<double> openings = {gripper.ApproachOpening(c->width)};
-    if (options.open_wide && gripper.max_opening > openings.front() + 1e-9)
+  // The jaws open as wide as the clutter allows: a pose error of more than
+  // the clearance (5 mm a side) would put a fingertip on the object; wide
+  // open there is room for more. Else the grasp width plus the clearance,
+  // as the compiler kept it.
+  std::vector<double> ApproachOpenings(const GraspCandidate& c) const {
+    const Gripper& gripper = model(c.object).gripper;
+    std::vector<double> openings = {gripper.ApproachOpening(c.width)};
+    if (request_.options.open_wide && gripper.max_opening > openings.front() + 1e-9)
       openings.insert(openings.begin(), gripper.max_opening);
+    return openings;
+  }
+  // Every opening FitGripper may mount: the approach's, and closed on the object.
+  std::vector<double> CandidateOpenings(const GraspCandidate& c) const {
+    std::vector<double> openings = ApproachOpenings(c);
+    openings.push_back(c.width);
+    return openings;
+  }
+  // What PruneObject built already (FitGripper runs on several threads
+  // and must not insert into the caches).
+  const TargetScene& BuiltScene(size_t o) const { return scenes_.at(o); }
+  const RobotModel& BuiltArm(size_t o, double opening) const { return *robots_.at({o, opening}); }
+
+  // The widest opening and the shallowest retreat at which the gripper is
+  // free at grasp and pre-grasp; false if none is. Writes only *c.
+  bool FitGripper(GraspCandidate* c) const {
+    const PickOptions& options = request_.options;
+    const TargetScene& scene = BuiltScene(c->object);
+    const Gripper& gripper = model(c->object).gripper;
+    const std::vector<double> openings = ApproachOpenings(*c);
     // The stored depth centres the pads on the object; when the fingertips
     // would touch what lies under it, a shallower grasp (backed off along
     // the approach, the contact still on the pads) is the same grasp.
@@ -742,7 +771,7 @@ class ArmScene {
       max_retreat = std::min(max_retreat, *depth - options.pad_contact_margin);
     max_retreat = std::max(0.0, max_retreat);
     for (const double opening : openings) {
-      const CollisionWorld check = scene.World(&ArmAt(c->object, opening), world_, options.collision_margin);
+      const CollisionWorld check = scene.World(&BuiltArm(c->object, opening), world_, options.collision_margin);
       for (double retreat = 0.0; retreat <= max_retreat + 1e-9; retreat += options.grasp_retreat_step) {
         const Eigen::Isometry3d X_WG = c->X_WG * Eigen::Translation3d(0, 0, -retreat);
         const Eigen::Isometry3d X_WPre = c->X_WPre * Eigen::Translation3d(0, 0, -retreat);
@@ -753,7 +782,7 @@ class ArmScene {
           c->opening = opening;
           // The jaws closed on it, the gripper must leave one of the lift's two ways.
           const CollisionWorld closed =
-              scene.World(&ArmAt(c->object, c->width), world_, options.collision_margin);
+              scene.World(&BuiltArm(c->object, c->width), world_, options.collision_margin);
           return !BlockedLift(closed, *c, options);
         }
       }

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 
+#include "graspdb/primitives/parallel.h"
 #include "graspdb/primitives/primitive_graph.h"
 #include "graspdb/schema/enum_names.h"
 #include "graspdb/schema/stopwatch.h"
@@ -172,7 +173,7 @@ struct MatchTimes {
 // short cylinder strip tilts by degrees and sinks the far end of the
 // object), so ICP gets one chance to fix it.
 bool VerifyHypothesis(const Pipeline& p, size_t d, const std::vector<Primitive>& scene_for_model,
-                      const detail::MatchHypothesis& h, MatchTimes* times, RecognitionResult* result, Candidate* best) {
+                      const detail::MatchHypothesis& h, MatchTimes* times, std::size_t* verified, Candidate* best) {
   const RecognitionOptions& o = p.options;
   const schema::ArtifactView& model = p.request.databases[d]->artifact();
   const Eigen::AlignedBox3d& workspace = o.preprocess.workspace_W;
@@ -191,7 +192,7 @@ bool VerifyHypothesis(const Pipeline& p, size_t d, const std::vector<Primitive>&
       if (detail::OutsideWorkspace(model, X, workspace, o.workspace_slack) > o.max_outside) continue;
     }
     detail::Verification v = detail::Verify(model, X, p.X_CW, p.view, o);
-    ++result->hypotheses;
+    ++*verified;
     if (v.supported < o.min_supported_samples) continue;
     if (!any || v.Score() * v.supported > best->check.Score() * best->check.supported) {
       best->X_WO = X;
@@ -204,13 +205,24 @@ bool VerifyHypothesis(const Pipeline& p, size_t d, const std::vector<Primitive>&
   return any;
 }
 
+// One hypothesis verified on its own (VerifyHypothesis): what it gives.
+struct VerifiedHypothesis {
+  bool confirmed = false;
+  bool skipped = false;  // the deadline had passed
+  std::size_t verified = 0;
+  MatchTimes times;
+  Candidate best{};
+};
+
 // Steps 4 to 6a: each model's graph matched into the scene's, every
-// hypothesis' poses verified. False when the deadline passed.
+// hypothesis' poses verified, the hypotheses of a model split over
+// RecognitionOptions::threads (each verified on its own, the results kept
+// in the hypotheses' order: the same whatever the thread count). False
+// when the deadline passed.
 bool MatchAndVerifyModels(const Pipeline& p, const DetectionResult& detected, const SceneGraph& scene,
                           std::vector<Candidate>* candidates, RecognitionResult* result) {
   const RecognitionOptions& o = p.options;
   const auto t0 = Clock::now();
-  MatchTimes times;
   detail::MatchOptions mo;
   mo.angle_sigma = o.angle_sigma;
   mo.distance_sigma = o.distance_sigma;
@@ -218,6 +230,7 @@ bool MatchAndVerifyModels(const Pipeline& p, const DetectionResult& detected, co
   mo.face_oversize = o.face_oversize;
   mo.deadline = p.deadline;
   bool in_time = true;
+  double verify_wall_s = 0, verify_cpu_s = 0, rescue_cpu_s = 0;
   for (size_t d = 0; d < p.request.databases.size() && in_time; ++d) {
     const schema::ArtifactView& model = p.request.databases[d]->artifact();
     std::vector<Primitive> scene_for_model;
@@ -225,21 +238,30 @@ bool MatchAndVerifyModels(const Pipeline& p, const DetectionResult& detected, co
     SceneForModel(model, detected, scene, p, &scene_for_model, &edges_for_model);
     const std::vector<detail::MatchHypothesis> hyps =
         detail::MatchModel(model.primitives, model.edges, scene_for_model, edges_for_model, mo);
-    for (const detail::MatchHypothesis& h : hyps) {
-      if (p.Late()) {
-        in_time = false;
-        break;
-      }
-      const auto v0 = Clock::now();
-      Candidate best{};
-      const bool confirmed = VerifyHypothesis(p, d, scene_for_model, h, &times, result, &best);
-      times.verify_s += SecondsSince(v0);
-      if (confirmed) candidates->push_back(std::move(best));
+    std::vector<VerifiedHypothesis> verified(hyps.size());
+    const auto v0 = Clock::now();
+    primitives::ParallelFor(o.threads, hyps.size(), [&](size_t i) {
+      VerifiedHypothesis& out = verified[i];
+      if (p.Late()) return void(out.skipped = true);
+      const auto start = Clock::now();
+      out.confirmed = VerifyHypothesis(p, d, scene_for_model, hyps[i], &out.times, &out.verified, &out.best);
+      out.times.verify_s = SecondsSince(start);
+    });
+    verify_wall_s += SecondsSince(v0);
+    for (VerifiedHypothesis& v : verified) {
+      in_time = in_time && !v.skipped;
+      result->hypotheses += v.verified;
+      verify_cpu_s += v.times.verify_s;
+      rescue_cpu_s += v.times.rescue_s;
+      if (v.confirmed) candidates->push_back(std::move(v.best));
     }
   }
-  result->timings.verification_s = times.verify_s - times.rescue_s;
-  result->timings.matching_s = SecondsSince(t0) - times.verify_s;
-  result->timings.icp_s = times.rescue_s;
+  // Wall time, split between verification and the rescue ICP inside it in
+  // the proportion of their thread time.
+  const double rescue_s = verify_cpu_s > 0 ? verify_wall_s * rescue_cpu_s / verify_cpu_s : 0.0;
+  result->timings.verification_s = verify_wall_s - rescue_s;
+  result->timings.matching_s = SecondsSince(t0) - verify_wall_s;
+  result->timings.icp_s = rescue_s;
   return in_time;
 }
 
@@ -482,6 +504,7 @@ bool RecognitionOptions::IsValid(std::string* error) const {
       {icp_gate_factor > 0 && search_margin >= 0 && icp_score_slack >= 0,
        "icp_gate_factor must be > 0, search_margin and icp_score_slack >= 0"},
       {max_seconds > 0 && max_seconds <= 3600, "max_seconds must be in (0, 3600] s"},
+      {threads >= 0 && threads <= 256, "threads must be in [0, 256] (0: the machine's)"},
   };
   for (const auto& [ok, rule] : rules)
     if (!ok) {

@@ -299,20 +299,6 @@ TEST(PickTest, AStaleOrUnstampedScanIsRefused) {
   EXPECT_TRUE(grasping::Pick(request)) << "a fresh scan is picked from";
 }
 
-TEST(PickTest, TheSameInputsGiveTheSamePlan) {
-  const auto f = MakeFixture(4, 3);
-  const grasping::PickResult a = grasping::Pick(Request(*f));
-  const grasping::PickResult b = grasping::Pick(Request(*f));
-  ASSERT_TRUE(a && b);
-  EXPECT_EQ(a.grasp.key, b.grasp.key);
-  ASSERT_EQ(a.segments.size(), b.segments.size());
-  for (size_t s = 0; s < a.segments.size(); ++s) {
-    ASSERT_EQ(a.segments[s].joints.size(), b.segments[s].joints.size());
-    for (size_t i = 0; i < a.segments[s].joints.size(); ++i)
-      EXPECT_EQ(a.segments[s].joints[i], b.segments[s].joints[i]);
-  }
-}
-
 bool SamePlan(const grasping::PickResult& a, const grasping::PickResult& b) {
   if (a.grasp.key != b.grasp.key || a.segments.size() != b.segments.size()) return false;
   for (size_t s = 0; s < a.segments.size(); ++s)
@@ -321,6 +307,26 @@ bool SamePlan(const grasping::PickResult& a, const grasping::PickResult& b) {
         a.segments[s].samples.qd != b.segments[s].samples.qd)
       return false;
   return true;
+}
+
+// The same plan, and the same fate for every candidate, on one thread and
+// on three (more than the machine's two cores, so the candidates' tests
+// interleave).
+TEST(PickTest, TheSameInputsGiveTheSamePlanWhateverTheThreadCount) {
+  const auto f = MakeFixture(4, 3);
+  grasping::PickRequest one = Request(*f), three = Request(*f);
+  one.options.threads = 1;
+  three.options.threads = 3;
+  const grasping::PickResult a = grasping::Pick(one);
+  const grasping::PickResult b = grasping::Pick(three);
+  ASSERT_TRUE(a && b);
+  EXPECT_TRUE(SamePlan(a, b));
+  ASSERT_EQ(a.all_candidates.size(), b.all_candidates.size());
+  for (size_t i = 0; i < a.all_candidates.size(); ++i) {
+    EXPECT_EQ(a.all_candidates[i].removed_by, b.all_candidates[i].removed_by) << "candidate " << i;
+    EXPECT_TRUE(a.all_candidates[i].X_WG.matrix() == b.all_candidates[i].X_WG.matrix()) << "candidate " << i;
+  }
+  EXPECT_EQ(a.candidates.height_map, b.candidates.height_map);
 }
 
 // With the straight joint moves and the simplification (which often ends

@@ -101,10 +101,16 @@ TEST_F(RecognitionTest, NoisyScanFindsTheVisibleObjects) {
   EXPECT_LT(add[add.size() / 2], 0.003);
 }
 
-TEST_F(RecognitionTest, SameInputAndSeedGiveIdenticalResults) {
+// Bitwise the same on one thread and on three (more than the machine's two
+// cores, so that the hypotheses' verification interleaves).
+TEST_F(RecognitionTest, SameInputAndSeedGiveIdenticalResultsWhateverTheThreadCount) {
   const bench::EvalScene e = bench::MakeScene(11, library_, 0.2, true);
-  const RecognitionResult a = Run(e.cloud), b = Run(e.cloud);
+  RecognitionOptions one, three;
+  one.threads = 1;
+  three.threads = 3;
+  const RecognitionResult a = Run(e.cloud, one), b = Run(e.cloud, three);
   ASSERT_TRUE(a && b);
+  EXPECT_EQ(a.hypotheses, b.hypotheses);
   ASSERT_EQ(a.objects.size(), b.objects.size());
   for (size_t i = 0; i < a.objects.size(); ++i) {
     EXPECT_EQ(a.objects[i].model, b.objects[i].model);

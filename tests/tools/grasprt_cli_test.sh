@@ -183,6 +183,8 @@ bad_option)
   one_line_error "excludes"
   run 2 "$grasprt" detect --db "$db/can.graspdb" --scan x.pcd -o r.json --deadline-ms=-5
   one_line_error "--deadline-ms"
+  run 2 "$grasprt" detect --db "$db/can.graspdb" --scan x.pcd -o r.json --threads 1000
+  one_line_error "--threads"
   run 2 "$grasprt" detect --db "$db/can.graspdb" --scan x.pcd
   one_line_error "-o"
   run 2 "$grasprt" teleport
@@ -237,14 +239,16 @@ PY
   ;;
 pick_deterministic)
   scene
-  for f in a b; do
-    run 0 "$grasprt" pick --db "$db/pipe_tee.graspdb" --scan s/scan.pcd --robot "$src/models/robots/iiwa14_graspdb.urdf" -o $f.json
+  # On one thread and on three: the same pick (the threads only split the work).
+  for t in 1 3; do
+    run 0 "$grasprt" pick --db "$db/pipe_tee.graspdb" --scan s/scan.pcd --robot "$src/models/robots/iiwa14_graspdb.urdf" \
+      --threads $t -o t$t.json
   done
   python3 -c "
 import json, sys
 a, b = (json.load(open(f)) for f in sys.argv[1:])
-assert a['grasp'] == b['grasp'] and a['segments'] == b['segments'] and a['candidates'] == b['candidates']" a.json b.json \
-    || fail "two picks on the same scan differ"
+assert a['grasp'] == b['grasp'] and a['segments'] == b['segments'] and a['candidates'] == b['candidates']" t1.json t3.json \
+    || fail "two picks on the same scan, on 1 and 3 threads, differ"
   ;;
 pick_timeout)
   scene

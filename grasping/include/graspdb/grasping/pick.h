@@ -135,6 +135,11 @@ struct PickOptions {
   // (recognition inside Pick shares it). A deadline replaces it. A benchmarked pick's p99 is under
   // 1 s; the README's demo pick takes 0.27 s.
   double max_seconds = 10.0;
+  // Threads for the grasp candidates' gripper tests (stage 2; 0: the
+  // machine's, std::thread::hardware_concurrency). The plan is the same
+  // whatever the count. Recognition inside Pick has its own
+  // (recognition_options.threads).
+  int threads = 0;
   // A pick's random numbers come from ik.seed (IK restarts) and
   // planning.seed (every planned segment) only.
   [[nodiscard]] bool IsValid(std::string* error) const;

@@ -130,6 +130,10 @@ struct RecognitionOptions {
   // (median; p95 1.4 s); the real mOSD scans 0.6-0.72 s.
   double max_seconds = 5.0;
   uint32_t seed = 1;               // of RANSAC (reseeded every call)
+  // Threads for the hypotheses' verification (0: the machine's,
+  // std::thread::hardware_concurrency). The result is the same whatever
+  // the count, unless the deadline cuts the work short.
+  int threads = 0;
   bool report_candidates = false;  // fill RecognitionResult::candidates (for diagnosis)
 
   [[nodiscard]] bool IsValid(std::string* error) const;
