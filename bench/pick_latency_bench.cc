@@ -4,16 +4,18 @@
 // planning and the whole pick, median / p95 / p99 over every pick (failures
 // and timeouts included), with catalogues of 1, 5, 10 and 50 artifacts
 // (catalog_variants.h). Every scene starts cold: fresh recognition and pick
-// workspaces. One failure model is kept across the scenes of a catalogue, as
-// a robot keeps it between picks. The pick runs on one thread (a thread
-// count is item 2).
+// workspaces (--warm: one pair kept across the scenes, as a robot's loop
+// keeps them, to measure what they save). One failure model is kept across the scenes of a catalogue, as
+// a robot keeps it between picks. --threads N: recognition's and the
+// pick's (RecognitionOptions::threads, PickOptions::threads; default 1, as
+// the build before them ran).
 //
 // Today's figures first: --json FILE writes every pick's times; --compare
 // FILE (written by another build, e.g. a worktree of the previous main, on
 // the same scenes) prints that build's rows first and the ratios of this
 // one's to them.
-//   pick_latency_bench [--scenes 50] [--first-seed 1] [--sizes 1,5,10,50]
-//                      [--label NAME] [--json FILE] [--compare FILE] [--quiet]
+//   pick_latency_bench [--scenes 50] [--first-seed 1] [--sizes 1,5,10,50] [--threads 1]
+//                      [--label NAME] [--json FILE] [--compare FILE] [--warm] [--quiet]
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -70,6 +72,19 @@ Run FromJson(const json& j) {
 
 double Median(const Run& r, const std::string& stage) { return bench::Quantile(r.ms.at(stage), 0.5); }
 
+// Recognition's own steps (RecognitionTimings), medians.
+const std::vector<std::string>& RecognitionSteps() {
+  static const std::vector<std::string> steps = {"preprocess", "primitives", "graph", "matching", "verification",
+                                                 "icp"};
+  return steps;
+}
+
+void PrintRecognitionSteps(const std::string& label, const Run& r) {
+  std::printf("| %s | %d |", label.c_str(), r.artifacts);
+  for (const std::string& s : RecognitionSteps()) std::printf(" %.1f |", Median(r, "recognition." + s));
+  std::printf("\n");
+}
+
 void PrintHeader() {
   std::printf("| build | artifacts | picks | ok | timeouts |");
   for (const std::string& s : Stages()) std::printf(" %s ms: median / p95 / p99 |", s.c_str());
@@ -103,9 +118,11 @@ void PrintRatio(const Run& now, const Run& before) {
 
 int main(int argc, char** argv) {
   const bool quiet = bench::TakeFlag(&argc, argv, "--quiet");
+  const bool warm = bench::TakeFlag(&argc, argv, "--warm");
   int scene_count = 50;
   uint64_t first_seed = 1;
   std::vector<int> sizes = {1, 5, 10, 50};
+  int threads = 1;
   std::string label = "this build", json_out, compare;
   for (int i = 1; i < argc; i += 2) {
     const std::string f = argv[i];
@@ -122,6 +139,8 @@ int main(int argc, char** argv) {
       sizes.clear();
       std::stringstream list(v);
       for (std::string item; std::getline(list, item, ',');) sizes.push_back(std::atoi(item.c_str()));
+    } else if (f == "--threads") {
+      threads = std::atoi(v.c_str());
     } else if (f == "--label") {
       label = v;
     } else if (f == "--json") {
@@ -130,13 +149,13 @@ int main(int argc, char** argv) {
       compare = v;
     } else {
       std::fprintf(stderr,
-                   "usage: pick_latency_bench [--scenes 50] [--first-seed 1] [--sizes 1,5,10,50] [--label NAME] "
-                   "[--json FILE] [--compare FILE] [--quiet]\n");
+                   "usage: pick_latency_bench [--scenes 50] [--first-seed 1] [--sizes 1,5,10,50] [--threads 1] [--label NAME] "
+                   "[--json FILE] [--compare FILE] [--warm] [--quiet]\n");
       return 2;
     }
   }
-  if (scene_count < 1 || sizes.empty() || *std::min_element(sizes.begin(), sizes.end()) < 1) {
-    std::fprintf(stderr, "pick_latency_bench: --scenes and every --sizes entry must be at least 1\n");
+  if (scene_count < 1 || threads < 1 || sizes.empty() || *std::min_element(sizes.begin(), sizes.end()) < 1) {
+    std::fprintf(stderr, "pick_latency_bench: --scenes, --threads and every --sizes entry must be at least 1\n");
     return 2;
   }
   // The other build's runs, checked to be on the same scenes.
@@ -152,6 +171,11 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "pick_latency_bench: %s has %d scenes from seed %llu, not %d from %llu\n", compare.c_str(),
                    before.value("scenes", 0), (unsigned long long)before.value("first_seed", uint64_t(0)),
                    scene_count, (unsigned long long)first_seed);
+      return 2;
+    }
+    if (before.value("warm", false) != warm) {
+      std::fprintf(stderr, "pick_latency_bench: %s was run %s --warm; run this one the same way\n", compare.c_str(),
+                   warm ? "without" : "with");
       return 2;
     }
   }
@@ -192,14 +216,21 @@ int main(int argc, char** argv) {
     for (int i = 0; i < sizes[k] && i < int(databases.size()); ++i) dbs.push_back(&databases[size_t(i)]);
     run.artifacts = int(dbs.size());
     grasping::SegmentFailureModel failures;
+    recognition::RecognitionWorkspace kept_recognition_workspace;
+    grasping::PickWorkspace kept_pick_workspace;
     for (size_t s = 0; s < scenes.size(); ++s) {
       progress.Update(double(k * scenes.size() + s), std::to_string(run.artifacts) + " artifacts");
-      recognition::RecognitionWorkspace recognition_workspace;
-      grasping::PickWorkspace pick_workspace;
+      recognition::RecognitionWorkspace fresh_recognition_workspace;
+      grasping::PickWorkspace fresh_pick_workspace;
+      recognition::RecognitionWorkspace& recognition_workspace =
+          warm ? kept_recognition_workspace : fresh_recognition_workspace;
+      grasping::PickWorkspace& pick_workspace = warm ? kept_pick_workspace : fresh_pick_workspace;
       grasping::PickRequest request;
       request.databases = dbs;
       request.scan = &scenes[s].cloud;
       request.recognition_options.preprocess.crop = true;
+      request.recognition_options.threads = threads;
+      request.options.threads = threads;
       request.recognition_workspace = &recognition_workspace;
       request.robot = &robot;
       request.world = grasping::DefaultPickWorld(robot.dof());
@@ -214,6 +245,10 @@ int main(int argc, char** argv) {
       run.ms["ik"].push_back(1000 * pick.timings.ik_s);
       run.ms["planning"].push_back(1000 * pick.timings.planning_s);
       run.ms["pick"].push_back(1000 * pick.timings.total_s);
+      const recognition::RecognitionTimings& rt = pick.recognition.timings;
+      const double steps_s[] = {rt.preprocess_s, rt.primitives_s, rt.graph_s, rt.matching_s, rt.verification_s, rt.icp_s};
+      for (size_t i = 0; i < RecognitionSteps().size(); ++i)
+        run.ms["recognition." + RecognitionSteps()[i]].push_back(1000 * steps_s[i]);
       // Recall of the catalogue's models, and detections that match no object.
       std::vector<bench::Detection> detections;
       for (const auto& o : pick.recognition.objects) detections.push_back({o.model, o.X_WO});
@@ -234,9 +269,9 @@ int main(int argc, char** argv) {
 
   std::printf(
       "pick_latency_bench: %d box scenes of 10 objects (seeds %llu-%llu, mixed from the shipped models, Kinect noise), "
-      "the shipped arm and world, 1 thread, cold workspaces per scene; %d variants compiled in %.1f s\n\n",
+      "the shipped arm and world, %d thread(s), %s; %d variants compiled in %.1f s\n\n",
       scene_count, (unsigned long long)first_seed, (unsigned long long)(first_seed + uint64_t(scene_count) - 1),
-      catalogue.variants(), catalogue.compile_s());
+      threads, warm ? "workspaces kept across the scenes (--warm)" : "cold workspaces per scene", catalogue.variants(), catalogue.compile_s());
   PrintHeader();
   std::map<int, Run> previous;
   if (!compare.empty()) {
@@ -246,6 +281,14 @@ int main(int argc, char** argv) {
   for (const Run& r : runs) PrintRow(label, r);
   for (const Run& r : runs)
     if (previous.count(r.artifacts)) PrintRatio(r, previous.at(r.artifacts));
+  std::printf("\nRecognition's steps, medians (ms):\n\n| build | artifacts |");
+  for (const std::string& s : RecognitionSteps()) std::printf(" %s |", s.c_str());
+  std::printf("\n|---|---|");
+  for (size_t i = 0; i < RecognitionSteps().size(); ++i) std::printf("---|");
+  std::printf("\n");
+  for (const auto& [artifacts, r] : previous)
+    if (r.ms.count("recognition.verification")) PrintRecognitionSteps(before.value("label", compare), r);
+  for (const Run& r : runs) PrintRecognitionSteps(label, r);
   // How the catalogue scales, in this build.
   std::map<int, const Run*> by_size;
   for (const Run& r : runs) by_size[r.artifacts] = &r;
@@ -259,7 +302,7 @@ int main(int argc, char** argv) {
 
   if (!json_out.empty()) {
     json out = {{"label", label}, {"scenes", scene_count}, {"first_seed", first_seed}, {"objects", 10},
-                {"threads", 1}, {"runs", json::array()}};
+                {"threads", threads}, {"warm", warm}, {"runs", json::array()}};
     for (const Run& r : runs) out["runs"].push_back(ToJson(r));
     const std::string tmp = json_out + ".tmp";
     std::ofstream file(tmp);
