@@ -147,10 +147,16 @@ TEST(TimeParameterizeTest, StretchedAndReversedMotionsKeepTheirShape) {
 }
 
 // The smallest distance from q to any of the polylines.
-double DistanceToAny(const JointVector& q, const std::vector<std::vector<JointVector>>& polylines) {
-  double best = 1e9;
-  for (const std::vector<JointVector>& p : polylines) best = std::min(best, DistanceToPolyline(q, p));
-  return best;
+// How far the motion (JointsAt every 2 ms) strays from the nearest of the
+// checked polylines.
+double LargestDistanceFromChecked(const TimedPath& path, const std::vector<std::vector<JointVector>>& checked) {
+  double worst = 0;
+  for (double t = 0; t <= path.duration(); t += 2e-3) {
+    double nearest = 1e9;
+    for (const std::vector<JointVector>& p : checked) nearest = std::min(nearest, DistanceToPolyline(JointsAt(path, t), p));
+    worst = std::max(worst, nearest);
+  }
+  return worst;
 }
 
 // With the polyline checked, the check sees the blends alone, each from the
@@ -173,9 +179,8 @@ TEST(TimeParameterizeTest, OnlyTheBlendsAreCheckedAgainAndTheMotionKeepsToWhatWa
     EXPECT_GT(DistanceToPolyline(blend[blend.size() / 2], path.joints), 0.5 * timing.max_deviation);
   }
   checked.push_back(path.joints);
-  double worst = 0;
-  for (double t = 0; t <= path.duration(); t += 2e-3) worst = std::max(worst, DistanceToAny(JointsAt(path, t), checked));
-  EXPECT_LT(worst, timing.check_sagitta + 2e-5);  // JointsAt is within 1e-5 rad of the trajectory
+  // JointsAt is within 1e-5 rad of the trajectory.
+  EXPECT_LT(LargestDistanceFromChecked(path, checked), timing.check_sagitta + 2e-5);
 }
 
 // A polyline nobody checked: the check follows the whole blended path in
@@ -197,9 +202,7 @@ TEST(TimeParameterizeTest, AnUncheckedPolylineIsCheckedWhereTheMotionGoes) {
     EXPECT_EQ(checked[0].front(), polyline.front());
     EXPECT_EQ(checked[0].back(), polyline.back());
     EXPECT_EQ(path.max_deviation, timing.max_deviation);
-    double worst = 0;
-    for (double t = 0; t <= path.duration(); t += 2e-3) worst = std::max(worst, DistanceToAny(JointsAt(path, t), checked));
-    EXPECT_LT(worst, timing.check_sagitta + 2e-5);
+    EXPECT_LT(LargestDistanceFromChecked(path, checked), timing.check_sagitta + 2e-5);
   }
   {
     // Free only on the polyline itself.
