@@ -27,15 +27,17 @@ inline bool LoadShippedArm(const std::string& source_dir, grasping::RobotModel* 
 }
 
 // The request every pick makes: Pick recognises the objects itself, cropped
-// to the default world's box, as grasprt pick does.
+// to the default world's box, as grasprt pick does, each pick's own work
+// on `inner_threads` threads (RecognitionOptions / PickOptions::threads).
 inline grasping::PickRequest ConcurrentPickRequest(const recognition::Database& db, const grasping::RobotModel& robot,
-                                                   const recognition::ScanCloud& scan) {
+                                                   const recognition::ScanCloud& scan, int inner_threads) {
   grasping::PickRequest r;
   r.databases = {&db};
   r.scan = &scan;
   r.robot = &robot;
   r.world = grasping::DefaultPickWorld(robot.dof());
   r.recognition_options.preprocess.crop = true;
+  r.recognition_options.threads = r.options.threads = inner_threads;
   // Results are compared, not times: 8 threads on 2 cores under TSan take
   // longer than the 10 s default budget, and a timeout would differ.
   r.deadline = std::chrono::steady_clock::now() + std::chrono::hours(1);
@@ -75,20 +77,21 @@ struct ConcurrentPicksResult {
   double single_s = 0, threaded_s = 0;  // wall time: the reference picks, all threaded picks
 };
 
-// One pick per scan on this thread (the reference), then `threads` threads
-// of `per_thread` picks each, thread t's pick i on scan (t + i) mod n. The
+// One pick per scan on this thread (the reference, one thread inside the
+// pick too), then `threads` threads of `per_thread` picks each (each pick
+// on `inner_threads` threads: the same results whatever the count), thread t's pick i on scan (t + i) mod n. The
 // first `recognising` picks of each thread recognise the objects themselves
 // (compared with the reference's poses too); the others are given the
 // reference's recognition, which keeps the test short under TSan.
 inline ConcurrentPicksResult RunConcurrentPicks(const recognition::Database& db, const grasping::RobotModel& robot,
                                                 const std::vector<recognition::ScanCloud>& scans, int threads,
-                                                int per_thread, int recognising) {
+                                                int per_thread, int recognising, int inner_threads = 1) {
   using Clock = std::chrono::steady_clock;
   ConcurrentPicksResult out;
   std::vector<grasping::PickResult> reference;
   const auto single_start = Clock::now();
   for (const recognition::ScanCloud& scan : scans) {
-    reference.push_back(grasping::Pick(ConcurrentPickRequest(db, robot, scan)));
+    reference.push_back(grasping::Pick(ConcurrentPickRequest(db, robot, scan, 1)));
     out.failures += !reference.back();
   }
   out.single_s = std::chrono::duration<double>(Clock::now() - single_start).count();
@@ -100,7 +103,7 @@ inline ConcurrentPicksResult RunConcurrentPicks(const recognition::Database& db,
       for (int i = 0; i < per_thread; ++i) {
         const size_t k = size_t(t + i) % scans.size();
         const bool recognise = i < recognising;
-        grasping::PickRequest request = ConcurrentPickRequest(db, robot, scans[k]);
+        grasping::PickRequest request = ConcurrentPickRequest(db, robot, scans[k], inner_threads);
         if (!recognise) request.recognition = &reference[k].recognition;
         const auto start = Clock::now();
         const std::string fingerprint = PickFingerprint(grasping::Pick(request), recognise);

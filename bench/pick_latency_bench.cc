@@ -16,11 +16,13 @@
 // one's to them.
 //   pick_latency_bench [--scenes 50] [--first-seed 1] [--sizes 1,5,10,50] [--threads 1]
 //                      [--label NAME] [--json FILE] [--compare FILE] [--warm] [--quiet]
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -160,6 +162,7 @@ int main(int argc, char** argv) {
   }
   // The other build's runs, checked to be on the same scenes.
   json before;
+  std::map<int, Run> previous;
   if (!compare.empty()) {
     std::ifstream in(compare);
     before = json::parse(in, nullptr, false);
@@ -171,6 +174,18 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "pick_latency_bench: %s has %d scenes from seed %llu, not %d from %llu\n", compare.c_str(),
                    before.value("scenes", 0), (unsigned long long)before.value("first_seed", uint64_t(0)),
                    scene_count, (unsigned long long)first_seed);
+      return 2;
+    }
+    try {
+      for (const json& j : before.at("runs")) {
+        Run r = FromJson(j);
+        for (const std::string& stage : Stages())
+          if (!r.ms.count(stage)) throw std::runtime_error("a run has no " + stage + " times");
+        const int artifacts = r.artifacts;
+        previous[artifacts] = std::move(r);
+      }
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "pick_latency_bench: %s: %s\n", compare.c_str(), e.what());
       return 2;
     }
     if (before.value("warm", false) != warm) {
@@ -272,12 +287,11 @@ int main(int argc, char** argv) {
       "the shipped arm and world, %d thread(s), %s; %d variants compiled in %.1f s\n\n",
       scene_count, (unsigned long long)first_seed, (unsigned long long)(first_seed + uint64_t(scene_count) - 1),
       threads, warm ? "workspaces kept across the scenes (--warm)" : "cold workspaces per scene", catalogue.variants(), catalogue.compile_s());
+  if (!compare.empty())
+    std::printf("Beside: %s (%s), %d thread(s).\n\n", before.value("label", compare).c_str(), compare.c_str(),
+                before.value("threads", 1));
   PrintHeader();
-  std::map<int, Run> previous;
-  if (!compare.empty()) {
-    for (const json& j : before.at("runs")) previous[j.at("artifacts").get<int>()] = FromJson(j);
-    for (const auto& [artifacts, r] : previous) PrintRow(before.value("label", compare), r);
-  }
+  for (const auto& [artifacts, r] : previous) PrintRow(before.value("label", compare), r);
   for (const Run& r : runs) PrintRow(label, r);
   for (const Run& r : runs)
     if (previous.count(r.artifacts)) PrintRatio(r, previous.at(r.artifacts));
@@ -286,8 +300,11 @@ int main(int argc, char** argv) {
   std::printf("\n|---|---|");
   for (size_t i = 0; i < RecognitionSteps().size(); ++i) std::printf("---|");
   std::printf("\n");
-  for (const auto& [artifacts, r] : previous)
-    if (r.ms.count("recognition.verification")) PrintRecognitionSteps(before.value("label", compare), r);
+  for (const auto& [artifacts, r] : previous) {
+    bool all = true;
+    for (const std::string& step : RecognitionSteps()) all = all && r.ms.count("recognition." + step);
+    if (all) PrintRecognitionSteps(before.value("label", compare), r);
+  }
   for (const Run& r : runs) PrintRecognitionSteps(label, r);
   // How the catalogue scales, in this build.
   std::map<int, const Run*> by_size;

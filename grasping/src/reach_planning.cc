@@ -181,8 +181,9 @@ bool TimeParameterize(const RobotModel& robot, TimedPath* path, const TimingOpti
                                                                           robot.max_acceleration(), blended);
       if (!motion) continue;
       if (!MotionPathFree(motion, options.check_sagitta, !polyline_free, path_free)) {
-        // Where the whole blended path collides, the polyline may too: then
-        // no smaller blend helps.
+        // Refused: is the polyline itself free? If not, the path fails, as
+        // a line whose polyline collided always did (a smaller blend might
+        // cut around the collision, but would not be the line asked for).
         if (!polyline_checked()) return false;
         continue;
       }

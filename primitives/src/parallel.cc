@@ -4,6 +4,7 @@
 #include <atomic>
 #include <exception>
 #include <mutex>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -36,7 +37,12 @@ void ParallelFor(int threads, std::size_t n, const std::function<void(std::size_
   };
   std::vector<std::thread> helpers;
   helpers.reserve(workers - 1);
-  for (std::size_t t = 1; t < workers; ++t) helpers.emplace_back(work);
+  // A thread that cannot start (a process or cgroup limit) leaves its
+  // share to the others: fewer threads, the same items.
+  try {
+    for (std::size_t t = 1; t < workers; ++t) helpers.emplace_back(work);
+  } catch (const std::system_error&) {
+  }
   work();
   for (std::thread& t : helpers) t.join();
   if (first_error) std::rethrow_exception(first_error);

@@ -173,7 +173,8 @@ struct MatchTimes {
 // short cylinder strip tilts by degrees and sinks the far end of the
 // object), so ICP gets one chance to fix it.
 bool VerifyHypothesis(const Pipeline& p, size_t d, const std::vector<Primitive>& scene_for_model,
-                      const detail::MatchHypothesis& h, MatchTimes* times, std::size_t* verified, Candidate* best) {
+                      const detail::MatchHypothesis& h, MatchTimes* times, std::size_t* verified, bool* cut_short,
+                      Candidate* best) {
   const RecognitionOptions& o = p.options;
   const schema::ArtifactView& model = p.request.databases[d]->artifact();
   const Eigen::AlignedBox3d& workspace = o.preprocess.workspace_W;
@@ -182,7 +183,10 @@ bool VerifyHypothesis(const Pipeline& p, size_t d, const std::vector<Primitive>&
   *best = Candidate{d, Eigen::Isometry3d::Identity(), {}, {}, p.models.area_per_sample[d]};
   bool any = false;
   for (Eigen::Isometry3d X : poses) {
-    if (p.Late()) break;  // the caller sees it too
+    if (p.Late()) {
+      *cut_short = true;
+      break;
+    }
     const double outside = o.preprocess.crop ? detail::OutsideWorkspace(model, X, workspace, o.workspace_slack) : 0.0;
     if (outside > o.max_outside) {
       if (h.pairs.size() < 2 || outside > o.rescue_max_outside) continue;  // far off: not a tilt
@@ -208,7 +212,7 @@ bool VerifyHypothesis(const Pipeline& p, size_t d, const std::vector<Primitive>&
 // One hypothesis verified on its own (VerifyHypothesis): what it gives.
 struct VerifiedHypothesis {
   bool confirmed = false;
-  bool skipped = false;  // the deadline had passed
+  bool cut_short = false;  // the deadline passed before or while it was verified
   std::size_t verified = 0;
   MatchTimes times;
   Candidate best{};
@@ -242,14 +246,15 @@ bool MatchAndVerifyModels(const Pipeline& p, const DetectionResult& detected, co
     const auto v0 = Clock::now();
     primitives::ParallelFor(o.threads, hyps.size(), [&](size_t i) {
       VerifiedHypothesis& out = verified[i];
-      if (p.Late()) return void(out.skipped = true);
+      if (p.Late()) return void(out.cut_short = true);
       const auto start = Clock::now();
-      out.confirmed = VerifyHypothesis(p, d, scene_for_model, hyps[i], &out.times, &out.verified, &out.best);
+      out.confirmed =
+          VerifyHypothesis(p, d, scene_for_model, hyps[i], &out.times, &out.verified, &out.cut_short, &out.best);
       out.times.verify_s = SecondsSince(start);
     });
     verify_wall_s += SecondsSince(v0);
     for (VerifiedHypothesis& v : verified) {
-      in_time = in_time && !v.skipped;
+      in_time = in_time && !v.cut_short;
       result->hypotheses += v.verified;
       verify_cpu_s += v.times.verify_s;
       rescue_cpu_s += v.times.rescue_s;

@@ -19,11 +19,15 @@ using grasping::TimedPath;
 // The way back from joints q at time tau of the stroke: the stroke's
 // waypoints already passed, backwards and as slowly as the stroke went in
 // (a fast reversal lets what the push compressed spring back onto the
-// fingers), then the descent backwards; both were planned and checked.
+// fingers), then the descent's motion backwards. Both are motions that
+// were checked: the stroke's polyline (planned with the previous timing),
+// and the descent's blended motion (its polyline may not have been:
+// PolylineCheck::kLeftToTiming), so the way up reverses the motion, not
+// the waypoints.
 std::vector<TimedPath> BackOut(const grasping::RobotModel& robot, const TimedPath& push, const TimedPath& descend,
                                const grasping::JointVector& q, double tau, double start) {
-  TimedPath back, up;
-  back.segment = up.segment = Segment::kWithdraw;
+  TimedPath back;
+  back.segment = Segment::kWithdraw;
   back.joints.push_back(q);
   size_t passed = 0;
   for (size_t i = push.joints.size(); i-- > 0;)
@@ -34,9 +38,8 @@ std::vector<TimedPath> BackOut(const grasping::RobotModel& robot, const TimedPat
   const double stretch = back.duration() > 0 ? std::max(1.0, pace / back.duration()) : 1.0;
   grasping::StretchTime(stretch, &back);
   back.start = start;
-  for (size_t i = descend.joints.size(); i-- > 0;) up.joints.push_back(descend.joints[i]);
-  grasping::TimeParameterize(robot, &up);
-  up.start = start + back.duration();
+  TimedPath up = grasping::Reversed(descend, start + back.duration());
+  up.segment = Segment::kWithdraw;
   return {back, up};
 }
 

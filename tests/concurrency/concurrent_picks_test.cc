@@ -39,8 +39,10 @@ TEST(ConcurrentPicksTest, EightThreadsOfTenPicksGiveTheSingleThreadedResults) {
   ASSERT_TRUE(bench::LoadShippedArm(GRASPDB_SOURCE_DIR, &robot));
   // Each thread's first pick recognises the objects too, 8 recognitions at
   // once, two on each scan (recognition is 90 % of a pick's time, 25 times
-  // slower under TSan); 10 picks per thread (77 s under TSan with 20).
-  const bench::ConcurrentPicksResult r = bench::RunConcurrentPicks(db, robot, scans, 8, 10, 1);
+  // slower under TSan); 10 picks per thread (77 s under TSan with 20). Each
+  // of those picks splits its own work over 2 threads (the reference runs
+  // on one), so TSan sees ParallelFor inside concurrent picks too.
+  const bench::ConcurrentPicksResult r = bench::RunConcurrentPicks(db, robot, scans, 8, 10, 1, 2);
   EXPECT_EQ(r.picks, 80);
   EXPECT_EQ(r.failures, 0) << "every scene has a pick: a failure would hide most of the work";
   EXPECT_EQ(r.mismatches, 0) << r.first_mismatch;

@@ -146,7 +146,6 @@ TEST(TimeParameterizeTest, StretchedAndReversedMotionsKeepTheirShape) {
   EXPECT_TRUE(back.samples.qd[k].isApprox(-path.samples.qd[path.samples.t.size() - 1 - k]));
 }
 
-// The smallest distance from q to any of the polylines.
 // How far the motion (JointsAt every 2 ms) strays from the nearest of the
 // checked polylines.
 double LargestDistanceFromChecked(const TimedPath& path, const std::vector<std::vector<JointVector>>& checked) {

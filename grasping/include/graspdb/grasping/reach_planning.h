@@ -98,8 +98,11 @@ struct JointSamples {
   bool empty() const { return t.empty(); }
 };
 
-// A joint path: its waypoints as planned and checked, when the motion passes
-// each, and the motion itself.
+// A joint path: its waypoints as planned, when the motion passes each, and
+// the motion itself. What was checked for collision is the motion: with
+// samples, the path they follow (a straight line's polyline itself may
+// never have been checked: PolylineCheck::kLeftToTiming); without samples,
+// the polyline. Execute the samples (JointsAt), not the waypoints.
 struct TimedPath {
   Segment segment = Segment::kOverBox;
   std::vector<JointVector> joints;  // rad: the waypoints

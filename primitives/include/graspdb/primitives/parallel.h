@@ -19,7 +19,8 @@ int ResolveThreads(int requested);
 // Runs fn(i) once for every i in [0, n), on up to ResolveThreads(threads)
 // threads, the calling one among them, in no stated order. Returns when all
 // have run. If fn throws, the items not yet started are skipped and the
-// first exception is rethrown here.
+// first exception is rethrown here. A thread that cannot be started leaves
+// its share to the others.
 void ParallelFor(int threads, std::size_t n, const std::function<void(std::size_t)>& fn);
 
 }  // namespace graspdb::primitives
