@@ -107,13 +107,7 @@ int main(int argc, char** argv) {
       // Recall over the objects whose model is in this catalogue.
       bench::Score s;
       bench::ScoreScene(e, detections, dbs, &s);
-      for (size_t t = 0; t < e.scan.truth.size(); ++t) {
-        bool in_catalogue = false;
-        for (const auto* d : dbs) in_catalogue = in_catalogue || d->name() == e.scan.truth[t].model;
-        if (!in_catalogue || e.scan.truth[t].visible_fraction < 0.5) continue;
-        ++score.truth_visible;
-        score.found_visible += s.by_visibility[t].second;
-      }
+      bench::AddCatalogueRecall(e, s, dbs, &score.truth_visible, &score.found_visible);
     }
     std::set<long> radii;
     for (const auto* d : dbs)

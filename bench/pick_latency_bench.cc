@@ -270,13 +270,7 @@ int main(int argc, char** argv) {
       bench::Score score;
       bench::ScoreScene(scenes[s], detections, dbs, &score);
       run.false_detections += score.detections - score.correct;
-      for (size_t t = 0; t < scenes[s].scan.truth.size(); ++t) {
-        bool in_catalogue = false;
-        for (const recognition::Database* d : dbs) in_catalogue = in_catalogue || d->name() == scenes[s].scan.truth[t].model;
-        if (!in_catalogue || scenes[s].scan.truth[t].visible_fraction < 0.5) continue;
-        ++run.truth_visible;
-        run.found_visible += score.by_visibility[t].second;
-      }
+      bench::AddCatalogueRecall(scenes[s], score, dbs, &run.truth_visible, &run.found_visible);
     }
     runs.push_back(std::move(run));
   }

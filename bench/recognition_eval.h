@@ -229,6 +229,20 @@ inline void ScoreScene(const EvalScene& e, const std::vector<Detection>& detecti
   if (found) *found = matched;
 }
 
+// Adds to *truth the scene's objects >= 50 % visible whose model is in the
+// catalogue, and to *found those of them `s` (ScoreScene of this scene)
+// found: recall over the models a catalogue holds.
+inline void AddCatalogueRecall(const EvalScene& e, const Score& s,
+                               const std::vector<const recognition::Database*>& catalogue, int* truth, int* found) {
+  for (size_t t = 0; t < e.scan.truth.size(); ++t) {
+    bool in_catalogue = false;
+    for (const recognition::Database* d : catalogue) in_catalogue = in_catalogue || d->name() == e.scan.truth[t].model;
+    if (!in_catalogue || e.scan.truth[t].visible_fraction < 0.5) continue;
+    ++*truth;
+    *found += s.by_visibility[t].second;
+  }
+}
+
 inline double Quantile(std::vector<double> v, double q) {
   if (v.empty()) return NAN;
   std::sort(v.begin(), v.end());

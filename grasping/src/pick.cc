@@ -188,9 +188,7 @@ bool PlanRetreat(const RobotModel& carrying, const HeldObject& held, const Grasp
   // The carry and the line down are timed once, joined (below): planned
   // with the previous timing, so that neither is integrated and checked
   // again on its own first.
-  PlanningOptions untimed = holding;
-  untimed.timing.time_optimal = false;
-  ReachPlanner planner(&carry_world, untimed);
+  ReachPlanner planner(&carry_world, holding.WithPreviousTiming());
   SegmentOutcome carry, down;
   bool found = false;
   std::string message = "retreat: no collision-free IK above the place";

@@ -363,10 +363,9 @@ SegmentOutcome PlanStroke(ReachPlanner& planner, const PushCandidate& c, const J
     SegmentOutcome travel = planner.PlanLine(Segment::kPush, press.path.joints.back(), X_BW * c.X_WEnd, ik);
     if (!travel) return travel;
     press.path.joints.insert(press.path.joints.end(), travel.path.joints.begin() + 1, travel.path.joints.end());
+    // The two checked lines joined, timed again as one (the planner's timing).
+    TimeParameterize(arm, &press.path, planner.options().timing);
   }
-  TimingOptions previous;
-  previous.time_optimal = false;
-  TimeParameterize(arm, &press.path, previous);
   return press;
 }
 
@@ -389,9 +388,7 @@ bool PlanSegments(const CollisionWorld& check, const PushCandidate& c, const Joi
   const IkResult above = SolveIkFromSeeds(arm, X_BW * c.X_WAbove, {q_over, world.q_start}, po.ik, reaches_down);
   if (!above) return *message = "no collision-free IK above the push's start", false;
   ReachPlanner planner(&check, po.planning);
-  PlanningOptions stroke_planning = po.planning;
-  stroke_planning.timing.time_optimal = false;
-  ReachPlanner stroke_planner(&check, stroke_planning);
+  ReachPlanner stroke_planner(&check, po.planning.WithPreviousTiming());
   SegmentOutcome s = planner.PlanJoint(Segment::kOverBox, world.q_start, q_over, request.deadline);
   if (s) segments->push_back(std::move(s.path)), s = planner.PlanJoint(Segment::kToPregrasp, q_over, above.q, request.deadline);
   if (s) segments->push_back(std::move(s.path)), s = planner.PlanLine(Segment::kDescend, above.q, X_BW * c.X_WStart, po.ik);

@@ -87,6 +87,13 @@ struct PlanningOptions {
   bool straight_first = true;
   TimingOptions timing;
   [[nodiscard]] bool IsValid(std::string* error) const;
+  // The same, timed the previous way (TimingOptions::time_optimal off): its
+  // segments' polylines are what is checked and followed.
+  PlanningOptions WithPreviousTiming() const {
+    PlanningOptions untimed = *this;
+    untimed.timing.time_optimal = false;
+    return untimed;
+  }
 };
 
 // The motion along a segment, sampled (TimeParameterize): every
