@@ -229,6 +229,8 @@ bool RobotModel::ParseUrdf(const std::string& xml, const RobotModelOptions& opti
       r.lower_.conservativeResize(r.dof());
       r.upper_.conservativeResize(r.dof());
       r.velocity_.conservativeResize(r.dof());
+      r.effort_.conservativeResize(r.dof());
+      r.effort_[r.dof() - 1] = std::isfinite(joint.limits->effort) ? std::max(0.0, joint.limits->effort) : 0.0;
       r.lower_[r.dof() - 1] = joint.limits->lower;
       r.upper_[r.dof() - 1] = joint.limits->upper;
       r.velocity_[r.dof() - 1] = joint.limits->velocity;
@@ -258,6 +260,17 @@ bool RobotModel::ParseUrdf(const std::string& xml, const RobotModelOptions& opti
     body.name = link.name;
     body.joint = joint;
     body.X_JL = X_J;
+    if (link.inertial && std::isfinite(link.inertial->mass) && link.inertial->mass > 0) {
+      const urdf::Inertial& in = *link.inertial;
+      const Eigen::Isometry3d X_LI = ToIsometry(in.origin);
+      Eigen::Matrix3d I;
+      I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+      if (X_LI.matrix().allFinite() && I.allFinite()) {
+        body.mass = in.mass;
+        body.com_L = X_LI.translation();
+        body.inertia_L = X_LI.linear() * I * X_LI.linear().transpose();
+      }
+    }
     for (const auto& c : link.collision_array) {
       if (!c || !c->geometry) continue;
       CollisionShape s;

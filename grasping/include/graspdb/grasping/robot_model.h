@@ -46,6 +46,12 @@ struct RobotBody {
   Eigen::Isometry3d X_JL = Eigen::Isometry3d::Identity();  // body frame in the joint's frame
   std::vector<CollisionShape> shapes;
   std::vector<CollisionSphere> spheres;
+  // The URDF link's <inertial> (mass 0: none given; the gripper's bodies
+  // have none): its centre of mass and its inertia about it, in L. Only the
+  // simulated arm uses them (sim/, issue 16); planning is kinematic.
+  double mass = 0.0;                                       // kg
+  Eigen::Vector3d com_L = Eigen::Vector3d::Zero();         // m
+  Eigen::Matrix3d inertia_L = Eigen::Matrix3d::Zero();     // kg m^2
 };
 
 struct RobotModelOptions {
@@ -102,6 +108,8 @@ class RobotModel {
   const JointVector& upper() const { return upper_; }
   const JointVector& max_velocity() const { return velocity_; }
   const JointVector& max_acceleration() const { return acceleration_; }
+  // The URDF's effort limits (N m per joint): what a simulated joint drive may apply.
+  const JointVector& max_effort() const { return effort_; }
   const std::vector<RobotBody>& bodies() const { return bodies_; }
   const std::vector<std::string>& warnings() const { return warnings_; }
   bool has_gripper() const { return gripper_bodies_ > 0; }
@@ -150,7 +158,7 @@ class RobotModel {
   std::vector<Eigen::Vector3d> axis_;
   Eigen::Isometry3d X_JF_ = Eigen::Isometry3d::Identity();  // flange in the last joint's frame
   Eigen::Isometry3d X_FG_ = Eigen::Isometry3d::Identity();
-  JointVector lower_, upper_, velocity_, acceleration_, lever_;
+  JointVector lower_, upper_, velocity_, acceleration_, effort_, lever_;
   std::vector<RobotBody> bodies_;
   int gripper_bodies_ = 0;
   std::vector<std::pair<int, int>> always_close_;  // (i < j), sorted
