@@ -187,10 +187,14 @@ if(NOT GRASPDB_SCHEMA_ONLY)
             PickTest.ABackedOffSideGraspStillClosesAcrossTheCansWidestLine
       LABELS grasping costly)
     # Two pushes executed in physics on a settled pile; the refusals (which
-    # plan a push too) stay under ASan.
+    # plan a push too) stay under ASan. With the arm simulated, a pick and
+    # a push planned and executed (1 s each here); the arm's servo and link
+    # contacts run under ASan in SimulatedArmTest.ALinkDrivenIntoTheBox...
     graspdb_discovered_test_properties(pick_test
       TESTS PushTest.APlannedPushPassesTheCheckAndSlidesTheObjectUnderTheForceLimit
             PushTest.TheStrokeStopsWhereTheContactForceReachesItsLimit
+            PushTest.WithTheArmSimulatedThePushSlidesTheObjectUnderTheForceLimit
+            SimulatedArmTest.TheArmFollowsThePlanAndItsGripperCarriesTheObjectOut
       LABELS grasping costly)
     # The put-down at a further place plans two failing and one whole pick
     # (22 s under ASan); detect-and-pick and the jaws closing on nothing (14

@@ -1,6 +1,8 @@
 // What an execution left behind, judged on the truth. Internal to graspdb::sim.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "graspdb/grasping/reach_planning.h"
@@ -17,6 +19,45 @@ inline const grasping::TimedPath* FindSegment(const std::vector<grasping::TimedP
 }
 
 inline Eigen::Vector3d Centre(const SceneObject& o) { return o.X_WO * o.model->center_O; }
+
+// The simulated arm's servo reference at plan time t (issue 16, item 6):
+// the joints `at(t)` gives, their velocities and accelerations by central
+// differences over h. A plan is a quintic through its samples (JointsAt),
+// smooth within h = 1 ms but where a segment ends at rest. `still`: the
+// plan's clock stands (the arm waits), so the reference is at rest.
+struct ArmReference {
+  grasping::JointVector q, qd, qdd;
+};
+template <typename At>
+ArmReference ReferenceAt(At&& at, double t, double h, bool still) {
+  ArmReference r;
+  r.q = at(t);
+  if (still) {
+    r.qd = r.qdd = grasping::JointVector::Zero(r.q.size());
+    return r;
+  }
+  const grasping::JointVector before = at(t - h), after = at(t + h);
+  r.qd = (after - before) / (2 * h);
+  r.qdd = (after - 2 * r.q + before) / (h * h);
+  return r;
+}
+
+// How closely the simulated arm followed its reference over an execution.
+struct TrackingStats {
+  double joint_max = 0;  // rad: the largest joint error
+  double tcp_max = 0;    // m: the largest TCP position error
+  double tcp_sum_sq = 0;
+  long samples = 0;
+  double torque_share = 0;  // the largest |torque| / effort of any joint
+  void Add(const grasping::RobotModel& robot, const grasping::JointVector& q_ref, const grasping::JointVector& q) {
+    joint_max = std::max(joint_max, (q - q_ref).cwiseAbs().maxCoeff());
+    const double e = (robot.TcpPose(q).translation() - robot.TcpPose(q_ref).translation()).norm();
+    tcp_max = std::max(tcp_max, e);
+    tcp_sum_sq += e * e;
+    ++samples;
+  }
+  double tcp_rms() const { return samples ? std::sqrt(tcp_sum_sq / double(samples)) : 0.0; }
+};
 
 // Every object's centre now (W), to compare with afterwards.
 inline std::vector<Eigen::Vector3d> Centres(const Scene& scene) {

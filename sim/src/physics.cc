@@ -26,62 +26,192 @@ std::string Quat(const Eigen::Matrix3d& R) {
   return Num(q.w()) + " " + Num(q.x()) + " " + Num(q.y()) + " " + Num(q.z());
 }
 
-std::string StaticBox(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
-  return "    <geom type=\"box\" pos=\"" + Vec((lo + hi) / 2) + "\" size=\"" + Vec((hi - lo) / 2) + "\"/>\n";
+std::string StaticBox(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const std::string& name) {
+  return "    <geom name=\"" + name + "\" type=\"box\" pos=\"" + Vec((lo + hi) / 2) + "\" size=\"" +
+         Vec((hi - lo) / 2) + "\"/>\n";
 }
+
+// Arm and gripper geoms on the arm collide with everything but each other
+// (contype 2 meets conaffinity 1 only; the default geoms are 1 and 1).
+const char* kArmContact = " contype=\"2\" conaffinity=\"1\"";
 
 // The gripper's parking place: far above the box, touching nothing.
 const Eigen::Vector3d kGripperPark(0.0, 0.0, 3.0);
 
-std::string GripperXml(const PhysicsGripper& g) {
+// The gripper's bodies: without `X_JG` a free body welded to a mocap
+// target; with it, a child of the arm's last link at X_JG (its TCP frame G
+// in that joint's frame J), indented by `indent`.
+std::string GripperXml(const PhysicsGripper& g, const Eigen::Isometry3d* X_JG = nullptr,
+                       const std::string& indent = "    ") {
   const Gripper& s = g.gripper;
   const double length = s.finger_size.z(), half_stroke = s.max_opening / 2;
-  // Where the arm puts the TCP: a mocap body (moved kinematically, no
-  // geometry). The gripper itself is a free body welded to it, so it has a
-  // real velocity and friction on the fingers can carry what they hold (a
-  // mocap body's contacts see no slip).
-  std::string x = "    <body name=\"gripper_target\" mocap=\"true\" pos=\"" + Vec(kGripperPark) + "\"/>\n";
-  x += "    <body name=\"gripper\" pos=\"" + Vec(kGripperPark) + "\">\n      <freejoint name=\"gripper\"/>\n";
-  x += "      <geom name=\"gripper_palm\" type=\"box\" pos=\"" + Vec({0, 0, -length - s.palm_size.z() / 2}) +
-       "\" size=\"" + Vec(s.palm_size / 2) + "\"/>\n";
+  const std::string contact = X_JG ? kArmContact : "";
+  std::string x;
+  if (X_JG) {
+    x = indent + "<body name=\"gripper\" pos=\"" + Vec(X_JG->translation()) + "\" quat=\"" + Quat(X_JG->linear()) +
+        "\">\n";
+  } else {
+    // Where the arm puts the TCP: a mocap body (moved kinematically, no
+    // geometry). The gripper itself is a free body welded to it, so it has a
+    // real velocity and friction on the fingers can carry what they hold (a
+    // mocap body's contacts see no slip).
+    x = indent + "<body name=\"gripper_target\" mocap=\"true\" pos=\"" + Vec(kGripperPark) + "\"/>\n";
+    x += indent + "<body name=\"gripper\" pos=\"" + Vec(kGripperPark) + "\">\n" + indent +
+         "  <freejoint name=\"gripper\"/>\n";
+  }
+  x += indent + "  <geom name=\"gripper_palm\" type=\"box\" pos=\"" + Vec({0, 0, -length - s.palm_size.z() / 2}) +
+       "\" size=\"" + Vec(s.palm_size / 2) + "\"" + contact + "/>\n";
   // Finger k slides along -y (left) or +y (right); its joint value is half
   // the jaws' opening, so its inner face sits at y = -+q.
   for (int k = 0; k < 2; ++k) {
     const double sign = k == 0 ? -1.0 : 1.0;
     const std::string name = k == 0 ? "finger_left" : "finger_right";
-    x += "      <body name=\"" + name + "\" pos=\"" + Vec({0, 0, -length / 2}) + "\">\n";
-    x += "        <joint name=\"" + name + "\" type=\"slide\" axis=\"" + Vec({0, sign, 0}) +
+    x += indent + "  <body name=\"" + name + "\" pos=\"" + Vec({0, 0, -length / 2}) + "\">\n";
+    x += indent + "    <joint name=\"" + name + "\" type=\"slide\" axis=\"" + Vec({0, sign, 0}) +
          "\" limited=\"true\" range=\"0 " + Num(half_stroke) + "\" damping=\"" + Num(g.finger_damping) + "\"/>\n";
-    x += "        <geom name=\"" + name + "\" type=\"box\" mass=\"" + Num(g.finger_mass) + "\" pos=\"" +
-         Vec({0, sign * s.finger_size.y() / 2, 0}) + "\" size=\"" + Vec(s.finger_size / 2) + "\"/>\n";
-    x += "      </body>\n";
+    x += indent + "    <geom name=\"" + name + "\" type=\"box\" mass=\"" + Num(g.finger_mass) + "\" pos=\"" +
+         Vec({0, sign * s.finger_size.y() / 2, 0}) + "\" size=\"" + Vec(s.finger_size / 2) + "\"" + contact + "/>\n";
+    x += indent + "  </body>\n";
   }
-  x += "    </body>\n";
+  x += indent + "</body>\n";
   return x;
 }
 
-std::string ActuatorXml(const PhysicsGripper& g) {
+// The mass, centre of mass and inertia about it (in J) of the bodies that
+// joint `joint` moves (-1: the base), from their URDF inertials.
+struct JointInertial {
+  double mass = 0;
+  Eigen::Vector3d com_J = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d inertia_J = Eigen::Matrix3d::Zero();
+};
+JointInertial InertialOf(const grasping::RobotModel& robot, int joint, int body_end) {
+  JointInertial in;
+  for (int b = 0; b < body_end; ++b) {
+    const grasping::RobotBody& body = robot.bodies()[size_t(b)];
+    if (body.joint != joint || body.mass <= 0) continue;
+    in.com_J = (in.mass * in.com_J + body.mass * (body.X_JL * body.com_L)) / (in.mass + body.mass);
+    in.mass += body.mass;
+  }
+  for (int b = 0; b < body_end; ++b) {
+    const grasping::RobotBody& body = robot.bodies()[size_t(b)];
+    if (body.joint != joint || body.mass <= 0) continue;
+    const Eigen::Matrix3d R = body.X_JL.linear();
+    const Eigen::Vector3d d = body.X_JL * body.com_L - in.com_J;  // parallel axes
+    in.inertia_J += R * body.inertia_L * R.transpose() +
+                    body.mass * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
+  }
+  return in;
+}
+
+// One link shape as a geom in the frame J of its joint's body (a convex
+// hull as a mesh asset `mesh`, its vertices put in J: MuJoCo re-centres a
+// mesh geom that is given a pose).
+std::string ShapeGeom(const grasping::CollisionShape& shape, const Eigen::Isometry3d& X_JS, const std::string& name,
+                      const std::string& mesh, const std::string& indent, std::string* assets) {
+  using Type = grasping::CollisionShape::Type;
+  const std::string head = indent + "<geom name=\"" + name + "\"" + kArmContact;
+  const std::string pose = " pos=\"" + Vec(X_JS.translation()) + "\" quat=\"" + Quat(X_JS.linear()) + "\"";
+  switch (shape.type) {
+    case Type::kSphere:
+      return head + " type=\"sphere\" size=\"" + Num(shape.size.x()) + "\"" + pose + "/>\n";
+    case Type::kCylinder:
+      return head + " type=\"cylinder\" size=\"" + Num(shape.size.x()) + " " + Num(shape.size.y() / 2) + "\"" + pose +
+             "/>\n";
+    case Type::kBox:
+      return head + " type=\"box\" size=\"" + Vec(shape.size / 2) + "\"" + pose + "/>\n";
+    case Type::kConvex: {
+      *assets += "    <mesh name=\"" + mesh + "\" vertex=\"";
+      for (const Eigen::Vector3d& v : shape.hull_S) *assets += Vec(X_JS * v) + " ";
+      *assets += "\"/>\n";
+      return head + " type=\"mesh\" mesh=\"" + mesh + "\"/>\n";
+    }
+  }
+  return "";
+}
+
+// The arm's chain as nested bodies from its base at X_WB, the gripper on
+// the flange; its mesh assets go to `assets`.
+std::string ArmXml(const PhysicsArm& arm, const grasping::RobotModel& robot, const PhysicsGripper& gripper,
+                   std::string* assets) {
+  const int body_end = robot.has_gripper() ? robot.gripper_body_begin() : int(robot.bodies().size());
+  std::string x;
+  auto geoms = [&](int joint, const Eigen::Isometry3d& X_FJ, const std::string& indent) {
+    std::string g;
+    for (int b = 0; b < body_end; ++b) {
+      const grasping::RobotBody& body = robot.bodies()[size_t(b)];
+      if (body.joint != joint) continue;
+      for (size_t k = 0; k < body.shapes.size(); ++k) {
+        const std::string name = "arm:" + body.name + ":" + std::to_string(k);
+        g += ShapeGeom(body.shapes[k], X_FJ * body.X_JL * body.shapes[k].X_LS, name, "hull_" + name, indent, assets);
+      }
+    }
+    return g;
+  };
+  // The base's links stand in the world (static, at X_WB).
+  x += geoms(-1, arm.X_WB, "    ");
+  std::string indent = "    ", closing;
+  for (int k = 0; k < robot.dof(); ++k) {
+    const Eigen::Isometry3d X = k == 0 ? arm.X_WB * robot.joint_origins()[0] : robot.joint_origins()[size_t(k)];
+    const std::string joint = robot.joint_names()[size_t(k)];
+    const JointInertial in = InertialOf(robot, k, body_end);
+    if (!(in.mass > 0))
+      throw SimError("the simulated arm needs the masses of the links joint '" + joint +
+                     "' moves (URDF <inertial>); none is given");
+    if (!(robot.max_effort()[k] > 0))
+      throw SimError("the simulated arm needs joint '" + joint + "''s effort limit (URDF <limit effort>)");
+    x += indent + "<body name=\"arm:" + joint + "\" pos=\"" + Vec(X.translation()) + "\" quat=\"" + Quat(X.linear()) +
+         "\">\n";
+    x += indent + "  <joint name=\"arm:" + joint + "\" type=\"hinge\" axis=\"" + Vec(robot.joint_axes()[size_t(k)]) +
+         "\" limited=\"true\" range=\"" + Num(robot.lower()[k]) + " " + Num(robot.upper()[k]) + "\" armature=\"" +
+         Num(arm.armature) + "\"/>\n";
+    const Eigen::Matrix3d& I = in.inertia_J;
+    x += indent + "  <inertial pos=\"" + Vec(in.com_J) + "\" mass=\"" + Num(in.mass) + "\" fullinertia=\"" +
+         Num(I(0, 0)) + " " + Num(I(1, 1)) + " " + Num(I(2, 2)) + " " + Num(I(0, 1)) + " " + Num(I(0, 2)) + " " +
+         Num(I(1, 2)) + "\"/>\n";
+    x += geoms(k, Eigen::Isometry3d::Identity(), indent + "  ");
+    closing = indent + "</body>\n" + closing;
+    indent += "  ";
+  }
+  const Eigen::Isometry3d X_JG = robot.X_JF() * robot.X_FG();
+  x += GripperXml(gripper, &X_JG, indent);
+  return x + closing;
+}
+
+std::string ActuatorXml(const PhysicsGripper& g, const grasping::RobotModel* arm) {
+  std::string x;
   // A stiff weld: the gripper follows the TCP within a fraction of a millimetre.
-  std::string x = "  <equality>\n    <weld body1=\"gripper_target\" body2=\"gripper\" solref=\"" +
-                  Num(g.weld_timeconst) + " 1\" solimp=\"0.99 0.999 0.001 0.5 2\"/>\n  </equality>\n";
+  if (!arm)
+    x = "  <equality>\n    <weld body1=\"gripper_target\" body2=\"gripper\" solref=\"" + Num(g.weld_timeconst) +
+        " 1\" solimp=\"0.99 0.999 0.001 0.5 2\"/>\n  </equality>\n";
   x += "  <actuator>\n";
   for (const char* name : {"finger_left", "finger_right"})
     x += std::string("    <position joint=\"") + name + "\" kp=\"" + Num(g.finger_gain) +
          "\" ctrllimited=\"true\" ctrlrange=\"0 " + Num(g.gripper.max_opening / 2) +
          "\" forcelimited=\"true\" forcerange=\"" + Num(-g.finger_force) + " " + Num(g.finger_force) + "\"/>\n";
+  // The arm's joint torques, which its servo computes (Physics::DriveArm),
+  // within the URDF's effort limits.
+  for (int k = 0; arm && k < arm->dof(); ++k) {
+    const std::string effort = Num(arm->max_effort()[k]);
+    x += "    <motor joint=\"arm:" + arm->joint_names()[size_t(k)] + "\" ctrllimited=\"true\" ctrlrange=\"-" + effort +
+         " " + effort + "\"/>\n";
+  }
   return x + "  </actuator>\n";
 }
 
 std::string SceneXml(const primitives::TransportBox& box, const std::vector<const ObjectModel*>& objects,
                      const std::vector<Eigen::Isometry3d>& X_WO, const PhysicsOptions& o,
-                     const PhysicsGripper* gripper) {
-  std::string x = "<mujoco model=\"graspdb_box\">\n  <compiler angle=\"radian\" inertiafromgeom=\"true\"/>\n";
+                     const PhysicsGripper* gripper, const PhysicsArm* arm, const grasping::RobotModel* arm_robot) {
+  // Inertias from the geoms where a body states none (the objects, the
+  // gripper), the arm's links from their URDF inertials.
+  std::string x = "<mujoco model=\"graspdb_box\">\n  <compiler angle=\"radian\" inertiafromgeom=\"auto\"/>\n";
   x += "  <option timestep=\"" + Num(o.timestep) + "\" gravity=\"0 0 -9.81\" cone=\"elliptic\">\n";
   // Several contact points between convex shapes, or cylinders on a floor rock.
   x += "    <flag multiccd=\"enable\"/>\n  </option>\n";
   x += "  <default><geom solref=\"" + Num(o.solref_timeconst) + " 1\" solimp=\"0.99 0.999 0.0005 0.5 2\" friction=\"" +
        Num(o.friction) + " 0.005 0.0005\" density=\"" + Num(o.density) + "\" condim=\"6\"/></default>\n";
-  x += "  <asset>\n";
+  std::string assets, arm_bodies;
+  if (gripper && arm) arm_bodies = ArmXml(*arm, *arm_robot, *gripper, &assets);
+  x += "  <asset>\n" + assets;
   for (size_t i = 0; i < objects.size(); ++i)
     for (const CollisionShape& s : objects[i]->shapes)
       if (s.type == CollisionShape::Type::kConvexHull) {
@@ -92,13 +222,13 @@ std::string SceneXml(const primitives::TransportBox& box, const std::vector<cons
   x += "  </asset>\n  <worldbody>\n";
   // The box: thicker than drawn, outward only, so nothing tunnels through.
   const double hx = box.inner_size.x() / 2, hy = box.inner_size.y() / 2, h = box.wall_height, t = 0.05;
-  x += StaticBox({-hx - t, -hy - t, -0.1}, {hx + t, hy + t, 0.0});
-  x += StaticBox({-hx - t, -hy - t, 0.0}, {-hx, hy + t, h});
-  x += StaticBox({hx, -hy - t, 0.0}, {hx + t, hy + t, h});
-  x += StaticBox({-hx, -hy - t, 0.0}, {hx, -hy, h});
-  x += StaticBox({-hx, hy, 0.0}, {hx, hy + t, h});
+  x += StaticBox({-hx - t, -hy - t, -0.1}, {hx + t, hy + t, 0.0}, "the box's floor");
+  x += StaticBox({-hx - t, -hy - t, 0.0}, {-hx, hy + t, h}, "the box's -x wall");
+  x += StaticBox({hx, -hy - t, 0.0}, {hx + t, hy + t, h}, "the box's +x wall");
+  x += StaticBox({-hx, -hy - t, 0.0}, {hx, -hy, h}, "the box's -y wall");
+  x += StaticBox({-hx, hy, 0.0}, {hx, hy + t, h}, "the box's +y wall");
   // The table the box stands on, where picked objects are put down.
-  x += StaticBox({-1.5, -1.5, -box.floor_thickness - 0.05}, {1.5, 1.5, -box.floor_thickness});
+  x += StaticBox({-1.5, -1.5, -box.floor_thickness - 0.05}, {1.5, 1.5, -box.floor_thickness}, "the table");
   for (size_t i = 0; i < objects.size(); ++i) {
     x += "    <body name=\"o" + std::to_string(i) + "\" pos=\"" + Vec(X_WO[i].translation()) + "\" quat=\"" +
          Quat(X_WO[i].linear()) + "\">\n      <freejoint/>\n";
@@ -119,9 +249,10 @@ std::string SceneXml(const primitives::TransportBox& box, const std::vector<cons
     }
     x += "    </body>\n";
   }
-  if (gripper) x += GripperXml(*gripper);
+  // After the objects, whose bodies are 1..n.
+  if (gripper) x += arm ? arm_bodies : GripperXml(*gripper);
   x += "  </worldbody>\n";
-  if (gripper) x += ActuatorXml(*gripper);
+  if (gripper) x += ActuatorXml(*gripper, arm ? arm_robot : nullptr);
   return x + "</mujoco>\n";
 }
 
@@ -129,9 +260,21 @@ std::string SceneXml(const primitives::TransportBox& box, const std::vector<cons
 
 Physics::Physics(const primitives::TransportBox& box, const std::vector<const ObjectModel*>& objects,
                  const std::vector<Eigen::Isometry3d>& X_WO, const PhysicsOptions& options,
-                 const PhysicsGripper* gripper)
+                 const PhysicsGripper* gripper, const PhysicsArm* arm)
     : count_(objects.size()), options_(options) {
-  const std::string xml = SceneXml(box, objects, X_WO, options, gripper);
+  if (arm) {
+    if (!gripper) throw SimError("MuJoCo: an arm needs the gripper it carries");
+    if (!arm->robot) throw SimError("MuJoCo: the arm has no robot model");
+    if (arm->q_start.size() != arm->robot->dof() || !arm->robot->WithinLimits(arm->q_start))
+      throw SimError("MuJoCo: the arm's start joints are not " + std::to_string(arm->robot->dof()) +
+                     " values within its limits");
+    if (!(arm->servo_frequency > 0 && arm->servo_frequency <= 100 && arm->damping_ratio > 0 && arm->armature >= 0))
+      throw SimError("MuJoCo: the arm's servo needs a frequency in (0, 100] Hz, a positive damping ratio and armature >= 0");
+    arm_ = *arm;
+    arm_robot_ = *arm->robot;
+    arm_robot_->AttachGripper(gripper->gripper, gripper->gripper.max_opening);
+  }
+  const std::string xml = SceneXml(box, objects, X_WO, options, gripper, arm, arm ? &*arm_robot_ : nullptr);
   // MuJoCo loads from files only; its virtual file system holds the text.
   auto vfs = std::make_unique<mjVFS>();
   mj_defaultVFS(vfs.get());
@@ -147,11 +290,13 @@ Physics::Physics(const primitives::TransportBox& box, const std::vector<const Ob
   data_ = mj_makeData(model_);
   if (gripper) {
     gripper_body_ = mj_name2id(model_, mjOBJ_BODY, "gripper");
-    const int target = mj_name2id(model_, mjOBJ_BODY, "gripper_target");
-    mocap_ = target < 0 ? -1 : model_->body_mocapid[target];
-    const int free = mj_name2id(model_, mjOBJ_JOINT, "gripper");
-    gripper_qpos_ = model_->jnt_qposadr[free];
-    gripper_dof_ = model_->jnt_dofadr[free];
+    if (!arm) {
+      const int target = mj_name2id(model_, mjOBJ_BODY, "gripper_target");
+      mocap_ = target < 0 ? -1 : model_->body_mocapid[target];
+      const int free = mj_name2id(model_, mjOBJ_JOINT, "gripper");
+      gripper_qpos_ = free < 0 ? -1 : model_->jnt_qposadr[free];
+      gripper_dof_ = free < 0 ? -1 : model_->jnt_dofadr[free];
+    }
     const char* fingers[] = {"finger_left", "finger_right"};
     for (int k = 0; k < 2; ++k) {
       finger_body_[k] = mj_name2id(model_, mjOBJ_BODY, fingers[k]);
@@ -159,15 +304,122 @@ Physics::Physics(const primitives::TransportBox& box, const std::vector<const Ob
       finger_qpos_[k] = model_->jnt_qposadr[joint];
       finger_dof_[k] = model_->jnt_dofadr[joint];
     }
-    if (gripper_body_ < 0 || mocap_ < 0 || finger_body_[0] < 0 || finger_body_[1] < 0)
+    if (gripper_body_ < 0 || (!arm && (mocap_ < 0 || gripper_qpos_ < 0)) || finger_body_[0] < 0 ||
+        finger_body_[1] < 0)
       throw SimError("MuJoCo: the gripper did not build");
     finger_speed_ = gripper->finger_speed;
     SetGripperOpening(gripper->gripper.max_opening, true);
   }
+  if (arm) FindArm();
   mj_forward(model_, data_);
 }
 
+void Physics::FindArm() {
+  const grasping::RobotModel& robot = *arm_robot_;
+  for (int k = 0; k < robot.dof(); ++k) {
+    const int joint = mj_name2id(model_, mjOBJ_JOINT, ("arm:" + robot.joint_names()[size_t(k)]).c_str());
+    if (joint < 0) throw SimError("MuJoCo: the arm did not build");
+    arm_qpos_.push_back(model_->jnt_qposadr[joint]);
+    arm_dofs_.push_back(model_->jnt_dofadr[joint]);
+    arm_actuators_.push_back(2 + k);  // after the two fingers'
+  }
+  arm_geom_link_.assign(size_t(model_->ngeom), "");
+  for (int g = 0; g < model_->ngeom; ++g) {
+    const char* name = mj_id2name(model_, mjOBJ_GEOM, g);
+    if (!name || std::strncmp(name, "arm:", 4) != 0) continue;
+    const std::string link(name + 4);
+    arm_geom_link_[size_t(g)] = link.substr(0, link.rfind(':'));
+    arm_geoms_.push_back(g);
+  }
+  arm_effort_ = robot.max_effort();
+  // Computed torque: the error obeys e'' + kd e' + kp e = 0 per joint.
+  const double omega = 2 * M_PI * arm_.servo_frequency;
+  arm_kp_ = omega * omega;
+  arm_kd_ = 2 * arm_.damping_ratio * omega;
+  PutArm(arm_.q_start);
+}
+
+void Physics::PutArm(const grasping::JointVector& q) {
+  if (!has_arm()) throw SimError("MuJoCo: this world has no arm");
+  if (q.size() != arm_robot_->dof()) throw SimError("MuJoCo: the arm has " + std::to_string(arm_robot_->dof()) + " joints");
+  for (size_t k = 0; k < arm_dofs_.size(); ++k) {
+    data_->qpos[arm_qpos_[k]] = q[int(k)];
+    data_->qvel[arm_dofs_[k]] = 0;
+  }
+  // The fingers ride along at rest.
+  for (int k = 0; k < 2; ++k) data_->qvel[finger_dof_[k]] = 0;
+  arm_q_ = q;
+  arm_qd_ = arm_qdd_ = grasping::JointVector::Zero(q.size());
+  arm_commanded_ = false;
+  mj_forward(model_, data_);
+}
+
+void Physics::CommandArm(const grasping::JointVector& q, const grasping::JointVector& qd,
+                         const grasping::JointVector& qdd) {
+  if (!has_arm()) throw SimError("MuJoCo: this world has no arm");
+  const int n = arm_robot_->dof();
+  if (q.size() != n || qd.size() != n || qdd.size() != n || !q.allFinite() || !qd.allFinite() || !qdd.allFinite())
+    throw SimError("MuJoCo: an arm command needs " + std::to_string(n) + " finite joints, velocities, accelerations");
+  arm_q_ = q, arm_qd_ = qd, arm_qdd_ = qdd;
+  arm_commanded_ = true;
+}
+
+grasping::JointVector Physics::ArmJoints() const {
+  grasping::JointVector q(int(arm_qpos_.size()));
+  for (size_t k = 0; k < arm_qpos_.size(); ++k) q[int(k)] = data_->qpos[arm_qpos_[k]];
+  return q;
+}
+
+double Physics::TakeArmTorqueShare() {
+  const double share = arm_torque_share_;
+  arm_torque_share_ = 0;
+  return share;
+}
+
+std::string Physics::ArmLinkContact() const {
+  for (int c = 0; c < data_->ncon; ++c) {
+    const int g1 = data_->contact[c].geom1, g2 = data_->contact[c].geom2;
+    const std::string& l1 = arm_geom_link_[size_t(g1)];
+    const std::string& l2 = arm_geom_link_[size_t(g2)];
+    if (l1.empty() == l2.empty()) continue;  // neither is a link, or both (never: they do not collide)
+    const int other = l1.empty() ? g1 : g2;
+    const int body = model_->geom_bodyid[other];
+    std::string what;
+    if (body == 0) {
+      const char* name = mj_id2name(model_, mjOBJ_GEOM, other);
+      what = name ? name : "the world";
+    } else if (body <= int(count_)) {
+      what = "object " + std::to_string(body - 1);
+    } else {
+      what = "the gripper";
+    }
+    return (l1.empty() ? l2 : l1) + " on " + what;
+  }
+  return "";
+}
+
+void Physics::DriveArm() {
+  // After mj_step1: qM and qfrc_bias (gravity, Coriolis) are those of the
+  // state this step integrates from.
+  const int nv = model_->nv;
+  std::vector<mjtNum> acceleration(size_t(nv), 0.0), torque(size_t(nv), 0.0);
+  for (size_t k = 0; k < arm_dofs_.size(); ++k) {
+    const int i = int(k);
+    const double e = arm_q_[i] - data_->qpos[arm_qpos_[k]], e_dot = arm_qd_[i] - data_->qvel[arm_dofs_[k]];
+    acceleration[size_t(arm_dofs_[k])] = arm_qdd_[i] + arm_kp_ * e + arm_kd_ * e_dot;
+  }
+  mj_mulM(model_, data_, torque.data(), acceleration.data());
+  for (size_t k = 0; k < arm_dofs_.size(); ++k) {
+    const int dof = arm_dofs_[k];
+    const double limit = arm_effort_[int(k)];
+    const double tau = torque[size_t(dof)] + data_->qfrc_bias[dof];
+    arm_torque_share_ = std::max(arm_torque_share_, std::abs(tau) / limit);
+    data_->ctrl[arm_actuators_[k]] = std::clamp(tau, -limit, limit);
+  }
+}
+
 void Physics::SetGripperPose(const Eigen::Isometry3d& X_WG, bool teleport) {
+  if (has_arm()) throw SimError("the gripper rides on the arm: command the arm's joints");
   const Eigen::Quaterniond q(X_WG.linear());
   for (int k = 0; k < 3; ++k) data_->mocap_pos[3 * mocap_ + k] = X_WG.translation()[k];
   data_->mocap_quat[4 * mocap_ + 0] = q.w();
@@ -184,6 +436,11 @@ void Physics::SetGripperPose(const Eigen::Isometry3d& X_WG, bool teleport) {
 }
 
 void Physics::LimitGripperForce(double newtons) {
+  if (has_arm()) {  // the arm's servo turns into a force-limited drive of its TCP (DriveArmCompliant)
+    force_limit_ = std::max(0.0, newtons);
+    last_goal_ = (arm_.X_WB * arm_robot_->TcpPose(arm_q_)).translation();
+    return;
+  }
   force_limit_ = std::max(0.0, newtons);
   model_->eq_active[0] = force_limit_ > 0 ? 0 : 1;  // the gripper's weld is the only equality
   last_goal_ = Eigen::Vector3d(data_->mocap_pos[3 * mocap_], data_->mocap_pos[3 * mocap_ + 1],
@@ -199,6 +456,14 @@ void Physics::LimitGripperForce(double newtons) {
 }
 
 Eigen::Isometry3d Physics::GripperPose() const {
+  if (has_arm()) {  // the body's frame is G; where the last step's kinematics put it
+    const mjtNum* p = data_->xpos + 3 * gripper_body_;
+    const mjtNum* q = data_->xquat + 4 * gripper_body_;
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.linear() = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
+    X.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
+    return X;
+  }
   const mjtNum* p = data_->qpos + gripper_qpos_;
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.linear() = Eigen::Quaterniond(p[3], p[4], p[5], p[6]).normalized().toRotationMatrix();
@@ -241,7 +506,71 @@ void Physics::DriveGripper() {
   }
 }
 
+void Physics::DriveArmCompliant() {
+  // An impedance at the TCP, as DriveGripper gives the free gripper: a
+  // spring-damper toward the commanded TCP (FK of the commanded joints)
+  // whose force is capped at force_limit_ and torque at force_limit_ x
+  // 0.1 m, so nothing the TCP meets is pushed harder than that. The arm's
+  // own motion along the plan is fed forward in joint space (M qdd_ref,
+  // gravity and Coriolis), which costs no contact force; a joint servo
+  // acts only in the null space of the TCP (the seventh joint's freedom),
+  // through the dynamically consistent projection.
+  constexpr double kStiffness = 3000.0, kTurnStiffness = 50.0, kLever = 0.1;  // N/m, N m/rad, m
+  const int nv = model_->nv;
+  const Eigen::Isometry3d X = GripperPose();
+  const Eigen::Isometry3d X_goal = arm_.X_WB * arm_robot_->TcpPose(arm_q_);
+  std::vector<mjtNum> jacp(size_t(3 * nv)), jacr(size_t(3 * nv));
+  Eigen::Vector3d tcp = X.translation();
+  mj_jac(model_, data_, jacp.data(), jacr.data(), tcp.data(), gripper_body_);
+  Eigen::MatrixXd J(6, nv);
+  for (int c = 0; c < nv; ++c)
+    for (int r = 0; r < 3; ++r) J(r, c) = jacp[size_t(r * nv + c)], J(r + 3, c) = jacr[size_t(r * nv + c)];
+  Eigen::MatrixXd JT = J.transpose(), MinvJT(nv, 6);
+  mj_solveM(model_, data_, MinvJT.data(), JT.data(), 6);  // column-major: 6 vectors of nv
+  // The TCP's apparent inertia, damped near singularities.
+  const Eigen::Matrix<double, 6, 6> inertia =
+      (J * MinvJT + 1e-6 * Eigen::Matrix<double, 6, 6>::Identity()).inverse();
+  const double mass = inertia.topLeftCorner<3, 3>().trace() / 3, turn_inertia = inertia.bottomRightCorner<3, 3>().trace() / 3;
+  Eigen::VectorXd qvel = Eigen::Map<const Eigen::VectorXd>(data_->qvel, nv), qd_ref = Eigen::VectorXd::Zero(nv),
+                  qdd_ref = Eigen::VectorXd::Zero(nv), servo = Eigen::VectorXd::Zero(nv);
+  for (size_t k = 0; k < arm_dofs_.size(); ++k) {
+    const int dof = arm_dofs_[k], i = int(k);
+    qd_ref[dof] = arm_qd_[i];
+    qdd_ref[dof] = arm_qdd_[i];
+    servo[dof] = arm_kp_ * (arm_q_[i] - data_->qpos[arm_qpos_[k]]) + arm_kd_ * (arm_qd_[i] - qvel[dof]);
+  }
+  const Eigen::Matrix<double, 6, 1> twist = J * qvel, goal_twist = J * qd_ref;
+  auto cap = [](Eigen::Vector3d v, double limit) { return v.norm() > limit ? Eigen::Vector3d(v * (limit / v.norm())) : v; };
+  const Eigen::AngleAxisd error(X_goal.linear() * X.linear().transpose());
+  Eigen::Matrix<double, 6, 1> wrench;
+  wrench.head<3>() = cap(kStiffness * (X_goal.translation() - X.translation()) +
+                             2 * std::sqrt(kStiffness * mass) * (goal_twist.head<3>() - twist.head<3>()),
+                         force_limit_);
+  wrench.tail<3>() = cap(kTurnStiffness * error.angle() * error.axis() -
+                             2 * std::sqrt(kTurnStiffness * turn_inertia) * twist.tail<3>(),
+                         force_limit_ * kLever);
+  // M qdd_ref and M servo, the latter projected off the TCP: N^T = I - J^T Jbar^T, Jbar = M^-1 J^T inertia.
+  std::vector<mjtNum> feedforward(static_cast<size_t>(nv)), servo_torque(static_cast<size_t>(nv));
+  mj_mulM(model_, data_, feedforward.data(), qdd_ref.data());
+  mj_mulM(model_, data_, servo_torque.data(), servo.data());
+  const Eigen::VectorXd servo_tau = Eigen::Map<const Eigen::VectorXd>(servo_torque.data(), nv);
+  const Eigen::VectorXd null_tau = servo_tau - J.transpose() * (inertia * (MinvJT.transpose() * servo_tau));
+  const Eigen::VectorXd torque = J.transpose() * wrench + null_tau;
+  for (size_t k = 0; k < arm_dofs_.size(); ++k) {
+    const int dof = arm_dofs_[k];
+    const double limit = arm_effort_[int(k)];
+    const double tau = feedforward[size_t(dof)] + torque[dof] + data_->qfrc_bias[dof];
+    arm_torque_share_ = std::max(arm_torque_share_, std::abs(tau) / limit);
+    data_->ctrl[arm_actuators_[k]] = std::clamp(tau, -limit, limit);
+  }
+}
+
 void Physics::ParkGripper() {
+  if (has_arm()) {
+    force_limit_ = 0;
+    PutArm(arm_.q_start);
+    return;
+  }
   if (force_limit_ > 0) LimitGripperForce(0.0);
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.translation() = kGripperPark;
@@ -314,18 +643,31 @@ double Physics::timestep() const { return model_->opt.timestep; }
 void Physics::Step(double seconds) {
   const double dt = model_->opt.timestep;
   const int steps = std::max(0, int(std::lround(seconds / dt)));
-  for (int s = 0; s < steps; ++s) {
-    if (has_gripper()) {
-      // The servo target walks toward the goal at the gripper's speed.
-      const double step = 0.5 * finger_speed_ * dt;  // per jaw
-      for (int k = 0; k < 2; ++k) {
-        const double goal = opening_goal_ / 2;
-        data_->ctrl[k] += std::clamp(goal - data_->ctrl[k], -step, step);
-      }
+  for (int s = 0; s < steps; ++s) StepOnce(true);
+}
+
+void Physics::StepOnce(bool fingers) {
+  const double dt = model_->opt.timestep;
+  if (fingers && has_gripper()) {
+    // The servo target walks toward the goal at the gripper's speed.
+    const double step = 0.5 * finger_speed_ * dt;  // per jaw
+    for (int k = 0; k < 2; ++k) {
+      const double goal = opening_goal_ / 2;
+      data_->ctrl[k] += std::clamp(goal - data_->ctrl[k], -step, step);
     }
-    if (force_limit_ > 0) DriveGripper();
-    mj_step(model_, data_);
   }
+  if (!has_arm()) {
+    if (fingers && force_limit_ > 0) DriveGripper();
+    mj_step(model_, data_);
+    return;
+  }
+  // The arm's torques depend on the state the step starts from.
+  mj_step1(model_, data_);
+  if (force_limit_ > 0) DriveArmCompliant();
+  else DriveArm();
+  mj_step2(model_, data_);
+  // A command holds for one step: without a new one the arm stays where it was sent.
+  if (arm_commanded_) arm_qd_.setZero(), arm_qdd_.setZero();
 }
 
 Physics::~Physics() {
@@ -348,7 +690,7 @@ double Physics::Settle(bool* at_rest) {
   *at_rest = false;
   while (t < options_.time_limit) {
     for (size_t i = 0; i < count_; ++i) start[i] = Pose(i);
-    for (int k = 0; k < window_steps; ++k) mj_step(model_, data_);
+    for (int k = 0; k < window_steps; ++k) StepOnce(false);
     t += window_steps * dt;
     double moved = 0.0, turned = 0.0;
     for (size_t i = 0; i < count_; ++i) {

@@ -2,12 +2,14 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include <Eigen/Geometry>
 
+#include "graspdb/grasping/robot_model.h"
 #include "graspdb/schema/types.h"
 #include "graspdb/sim/object_model.h"
 #include "graspdb/sim/world.h"
@@ -50,13 +52,37 @@ struct PhysicsGripper {
   double weld_timeconst = 0.005;  // s: how stiffly the gripper body follows the commanded TCP
 };
 
+// The arm as physical bodies (issue 16, item 6): the robot model's chain
+// (from its URDF: link shapes, masses and inertias, joint axes and limits,
+// efforts) as nested MuJoCo bodies on hinges, based at X_WB, with the
+// gripper riding on its flange at the mount the artifact's gripper states.
+// Each joint is driven by a position-velocity servo toward the commanded
+// (q, qd) with the commanded qdd and the model's gravity and Coriolis
+// torques fed forward (computed torque), its torque capped at the URDF
+// effort: what an industrial arm's joint controllers do. Its links collide
+// with the box, the table and the objects, not with each other (the planner
+// checks that).
+struct PhysicsArm {
+  const grasping::RobotModel* robot = nullptr;  // the chain; a gripper attached to it is ignored
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+  grasping::JointVector q_start;  // where it stands, at rest, when built and when parked
+  // Hz: each joint's closed-loop bandwidth (critically damped). 20 Hz is
+  // within what a 1 ms explicit step keeps stable (omega dt = 0.13).
+  double servo_frequency = 20.0;
+  double damping_ratio = 1.0;
+  // kg m^2 per joint: the geared motors' reflected inertia (an iiwa's is of
+  // this order), which also steadies the wrist's small links under contact.
+  double armature = 0.02;
+};
+
 class Physics {
  public:
   // One free body per object, at its initial pose X_WO; with `gripper`, also
-  // the gripper, parked far above the box.
+  // the gripper, parked far above the box, or with `arm` too, on the arm's
+  // flange with the arm at its start.
   Physics(const primitives::TransportBox& box, const std::vector<const ObjectModel*>& objects,
           const std::vector<Eigen::Isometry3d>& X_WO, const PhysicsOptions& options,
-          const PhysicsGripper* gripper = nullptr);
+          const PhysicsGripper* gripper = nullptr, const PhysicsArm* arm = nullptr);
   ~Physics();
   Physics(const Physics&) = delete;
   Physics& operator=(const Physics&) = delete;
@@ -84,6 +110,21 @@ class Physics {
   void LimitGripperForce(double newtons);
   // The gripper's TCP where it is (W), not where it was commanded.
   Eigen::Isometry3d GripperPose() const;
+
+  // The arm (only when built with one; then SetGripperPose is refused and
+  // the gripper moves with the arm). Its servo's command: joints, their
+  // velocities and accelerations.
+  bool has_arm() const { return !arm_dofs_.empty(); }
+  void CommandArm(const grasping::JointVector& q, const grasping::JointVector& qd, const grasping::JointVector& qdd);
+  // Puts the arm at q, at rest, commanded to stay there.
+  void PutArm(const grasping::JointVector& q);
+  grasping::JointVector ArmJoints() const;  // where the joints are (rad)
+  // The first contact of an arm link (not the gripper) with anything, named
+  // ("link_3 on the box's +x wall"), or "" when none touches.
+  std::string ArmLinkContact() const;
+  // The largest share of its effort limit any joint's torque reached since
+  // the last call (1: saturated).
+  double TakeArmTorqueShare();
   // The servo target: jaws `opening` apart (m); `snap` also puts the fingers there at once.
   void SetGripperOpening(double opening, bool snap);
   double GripperOpening() const;  // the jaws' distance now (m)
@@ -118,6 +159,24 @@ class Physics {
   Eigen::Vector3d last_goal_ = Eigen::Vector3d::Zero();  // the drive's commanded position one step before (W)
   // Before each step of the force-limited drive: its force and torque on the gripper.
   void DriveGripper();
+  // One time step: the finger servos' targets, the force-limited drive and
+  // the arm's servo (fingers: only when `fingers`), then the physics.
+  void StepOnce(bool fingers);
+  // The arm servo's torques for the state mj_step1 left (computed torque).
+  void DriveArm();
+  // With a force limit: the arm's torques that drive its TCP as DriveGripper
+  // drives the free gripper.
+  void DriveArmCompliant();
+  void FindArm();  // the arm's joints, actuators and link geoms in the built model
+
+  std::vector<int> arm_dofs_, arm_qpos_, arm_actuators_;  // per joint
+  std::vector<int> arm_geoms_;                            // the links' geoms (not the gripper's)
+  std::vector<std::string> arm_geom_link_;                // their link names, by geom id (others empty)
+  grasping::JointVector arm_q_, arm_qd_, arm_qdd_, arm_effort_;
+  double arm_kp_ = 0, arm_kd_ = 0, arm_torque_share_ = 0;
+  std::optional<grasping::RobotModel> arm_robot_;  // the chain with the gripper mounted (its TCP)
+  PhysicsArm arm_;
+  bool arm_commanded_ = false;  // CommandArm since the last PutArm (qd, qdd as commanded; else at rest)
 };
 
 }  // namespace graspdb::sim::detail

@@ -91,7 +91,15 @@ ExecutionResult ExecutePick(Scene* scene, int target, const grasping::RobotModel
 
   ArmContactCheck arm(*scene, robot, X_WB, options.arm_check_step / 2);
   const grasping::JointVector q0 = pick.segments.front().joints.front();
-  scene->MoveGripper(X_WB * robot.TcpPose(q0), true);
+  const bool simulated_arm = scene->has_arm();
+  result.arm_simulated = simulated_arm;
+  detail::TrackingStats tracking;
+  if (simulated_arm) {
+    scene->PutArm(q0);
+    scene->TakeArmTorqueShare();
+  } else {
+    scene->MoveGripper(X_WB * robot.TcpPose(q0), true);
+  }
   scene->CommandGripper(pick.gripper.front().width, true);
   size_t next_event = 1;
   double held_since = -1, last_held = -1;
@@ -134,20 +142,33 @@ ExecutionResult ExecutePick(Scene* scene, int target, const grasping::RobotModel
       result.drop_reported_s = tau;
       result.drop_reported_in = PartAt(pick.segments, tau);
     }
-    // On the way in, while the gripper is clear of every object, nothing
-    // but the gripper moves: the settled pile is not stepped (a third of
-    // the simulated time, about).
-    if (tau < close && Clear(*scene, X_WG.translation(), gripper_radius)) {
+    grasping::JointVector q_arm = q;  // where the arm is after this step
+    if (simulated_arm) {
+      // The joints' servos follow the motion; the whole world steps.
+      const detail::ArmReference ref = detail::ReferenceAt(joints_at, tau, dt, wait_for_jaws);
+      scene->CommandArm(ref.q, ref.qd, ref.qdd);
+      scene->Step(dt);
+      q_arm = scene->ArmJoints();
+      tracking.Add(robot, joints_at(wait_for_jaws ? tau : tau + dt), q_arm);
+      result.arm_contact = scene->ArmLinkContact();
+    } else if (tau < close && Clear(*scene, X_WG.translation(), gripper_radius)) {
+      // On the way in, while the gripper is clear of every object, nothing
+      // but the gripper moves: the settled pile is not stepped (a third of
+      // the simulated time, about).
       scene->MoveGripper(X_WG, true);
     } else {
       scene->MoveGripper(X_WG);
       scene->Step(dt);
     }
     if (wait_for_jaws) waited += dt;
-    // The arm (not simulated) against the true geometry, grown by half of
+    const grasping::JointVector next = joints_at(t + dt - waited);
+    const grasping::JointVector q_arm_next = simulated_arm ? grasping::JointVector(q_arm + (next - q)) : next;
+    // The arm, where it is, against the true geometry, grown by half of
     // arm_check_step, whenever the next step could take some arm point more
-    // than arm_check_step from where it was last checked.
-    result.arm_contact = arm.ContactAlong(q, joints_at(t + dt - waited));
+    // than arm_check_step from where it was last checked: the simulated
+    // arm's contacts cover the box, the table and the objects; this also
+    // covers what is not physical (objects put down, the cell's obstacles).
+    if (result.arm_contact.empty()) result.arm_contact = arm.ContactAlong(q_arm, q_arm_next);
     if (!result.arm_contact.empty()) {
       result.status = ExecutionStatus::kArmTouched;
       result.message = "the arm touched the scene (" + result.arm_contact + ") at t = " + std::to_string(t) + " s";
@@ -171,6 +192,12 @@ ExecutionResult ExecutePick(Scene* scene, int target, const grasping::RobotModel
       }
     }
     result.simulated_s = t + dt;
+  }
+  if (simulated_arm) {
+    result.tracking_joint_max = tracking.joint_max;
+    result.tracking_tcp_max = tracking.tcp_max;
+    result.tracking_tcp_rms = tracking.tcp_rms();
+    result.arm_torque_share = scene->TakeArmTorqueShare();
   }
   scene->CommandGripper(pick.gripper.back().width);
   scene->ParkGripper();

@@ -86,13 +86,15 @@ PushExecution ExecutePush(Scene* scene, int target, const grasping::RobotModel& 
   auto joints_at = [&](double t) {
     return grasping::JointsAt(back_out.empty() ? push.segments : back_out, std::min(t, path_end()));
   };
-  scene->MoveGripper(X_WB * robot.TcpPose(push.segments.front().joints.front()), true);
+  const bool simulated_arm = scene->has_arm();
+  if (simulated_arm) scene->PutArm(push.segments.front().joints.front());
+  else scene->MoveGripper(X_WB * robot.TcpPose(push.segments.front().joints.front()), true);
   scene->CommandGripper(0.0, true);
   bool compliant = false;  // the force-limited drive engaged
-  // A roll's guard reads the force filtered over kRollGuardWindow: a
+  // A roll's guard reads the force filtered over kGuardWindow: a
   // rolling can's mesh drops over its facets' edges with one-step contact
   // spikes that are not a jam.
-  constexpr double kRollGuardWindow = 0.01;  // s
+  constexpr double kGuardWindow = 0.01;  // s
   double over_since = -1;
   constexpr double kSustained = 0.01;  // s: PushExecution::stroke_sustained_force's window
   std::deque<double> window;           // the stroke's forces over the last kSustained
@@ -101,7 +103,16 @@ PushExecution ExecutePush(Scene* scene, int target, const grasping::RobotModel& 
     const Eigen::Isometry3d X_WG = X_WB * robot.TcpPose(q);
     // Until the descent the gripper is far above the pile: nothing but it
     // moves. From there on it is driven under the force limit.
-    if (back_out.empty() && t < descend->start) {
+    // A simulated arm follows the motion on its joint servos down to the
+    // descent, then is driven at its TCP under the force limit.
+    if (simulated_arm) {
+      if (!compliant && !(back_out.empty() && t < descend->start))
+        scene->LimitGripperForce(push.max_contact_force), compliant = true;
+      const detail::ArmReference ref = detail::ReferenceAt(joints_at, t, dt, false);
+      scene->CommandArm(ref.q, ref.qd, ref.qdd);
+      scene->Step(dt);
+      result.arm_contact = scene->ArmLinkContact();
+    } else if (back_out.empty() && t < descend->start) {
       scene->MoveGripper(X_WG, true);
     } else {
       if (!compliant) scene->LimitGripperForce(push.max_contact_force), compliant = true;
@@ -132,12 +143,21 @@ PushExecution ExecutePush(Scene* scene, int target, const grasping::RobotModel& 
         stroking && (guarded_force >= options.stop_force_share * push.max_contact_force || guarded_lag > options.max_lag);
     if (!over) over_since = -1;
     else if (over_since < 0) over_since = t;
-    if (over && (!roll || t - over_since >= kRollGuardWindow - 1e-9)) {
+    // With the simulated arm every stroke's guard is filtered so: the arm's
+    // reflected inertia meets a light object in 1 ms impacts (10-12 N every
+    // 7 ms on a tee, the force held over 10 ms near 1 N), which a wrist
+    // sensor filtered at 100 Hz does not read as a jam.
+    const bool filtered = roll || simulated_arm;
+    if (over && (!filtered || t - over_since >= kGuardWindow - 1e-9)) {
       result.force_limited = true;
       result.stopped_at_s = t;
       back_out = BackOut(robot, *stroke, *descend, q, t, t + dt);
     }
-    result.arm_contact = arm.ContactAlong(q, joints_at(t + dt));
+    if (result.arm_contact.empty()) {
+      const grasping::JointVector next = joints_at(t + dt);
+      result.arm_contact = simulated_arm ? arm.ContactAlong(scene->ArmJoints(), scene->ArmJoints() + (next - q))
+                                         : arm.ContactAlong(q, next);
+    }
     if (!result.arm_contact.empty()) {
       result.outcome = PushOutcome::kArmTouched;
       result.message = "the arm touched the scene (" + result.arm_contact + ") at t = " + std::to_string(t) + " s";

@@ -71,6 +71,10 @@ bool SceneRequest::IsValid(std::string* error) const {
     *error = "the gripper needs a finger force in (0, 1000] N and a positive opening";
     return false;
   }
+  if (arm && (!gripper || !arm->robot)) {
+    *error = "a simulated arm needs its robot model and the gripper it carries";
+    return false;
+  }
   if (!(scale > 0 && std::isfinite(scale))) {
     *error = "scale must be a positive number";
     return false;
@@ -141,8 +145,15 @@ std::unique_ptr<Scene> Scene::Create(const SceneRequest& request) {
     gripper->gripper = *request.gripper;
     gripper->finger_force = request.finger_force;
   }
-  scene->physics_ =
-      std::make_unique<detail::Physics>(box, raw, X_WO, detail::PhysicsOptions{}, gripper ? &*gripper : nullptr);
+  std::optional<detail::PhysicsArm> arm;
+  if (request.arm) {
+    arm.emplace();
+    arm->robot = request.arm->robot;
+    arm->X_WB = request.arm->X_WB;
+    arm->q_start = request.arm->q_start;
+  }
+  scene->physics_ = std::make_unique<detail::Physics>(box, raw, X_WO, detail::PhysicsOptions{},
+                                                      gripper ? &*gripper : nullptr, arm ? &*arm : nullptr);
   for (size_t i = 0; i < list.size(); ++i) scene->objects_.push_back(SceneObject{list[i], X_WO[i], true});
   scene->Settle();
   for (size_t i = 0; i < scene->objects_.size(); ++i) {
@@ -204,6 +215,24 @@ bool Scene::GripperAtRest() const { return !has_gripper() || physics_->GripperAt
 std::pair<bool, bool> Scene::FingerContacts(size_t i) const {
   return has_gripper() ? physics_->FingerContacts(i) : std::make_pair(false, false);
 }
+
+bool Scene::has_arm() const { return physics_->has_arm(); }
+
+void Scene::CommandArm(const grasping::JointVector& q, const grasping::JointVector& qd,
+                       const grasping::JointVector& qdd) {
+  physics_->CommandArm(q, qd, qdd);
+}
+
+void Scene::PutArm(const grasping::JointVector& q) { physics_->PutArm(q); }
+
+grasping::JointVector Scene::ArmJoints() const {
+  if (!has_arm()) throw SimError("this scene has no arm");
+  return physics_->ArmJoints();
+}
+
+std::string Scene::ArmLinkContact() const { return has_arm() ? physics_->ArmLinkContact() : std::string(); }
+
+double Scene::TakeArmTorqueShare() { return has_arm() ? physics_->TakeArmTorqueShare() : 0.0; }
 
 double Scene::GripperContactForce() const { return has_gripper() ? physics_->GripperContactForce() : 0.0; }
 Eigen::Vector3d Scene::GripperContactForceW() const {

@@ -19,9 +19,10 @@ struct PhysicalPick {
   int target = -1;
 };
 
-// A pile of pipe tees with a physical gripper of `finger_force`, and the
-// runtime's pick of it (recognised on a rendered scan).
-std::unique_ptr<PhysicalPick> Plan(uint64_t seed, int count, double finger_force) {
+// A pile of pipe tees with a physical gripper of `finger_force` (on the
+// simulated arm with `simulate_arm`), and the runtime's pick of it
+// (recognised on a rendered scan).
+std::unique_ptr<PhysicalPick> Plan(uint64_t seed, int count, double finger_force, bool simulate_arm = false) {
   auto p = std::make_unique<PhysicalPick>();
   EXPECT_TRUE(recognition::Database::Load(kSource + "/databases/pipe_tee.graspdb", &p->db));
   std::string error;
@@ -32,6 +33,8 @@ std::unique_ptr<PhysicalPick> Plan(uint64_t seed, int count, double finger_force
   r.catalog = kSource + "/models/objects/catalog.json";
   r.gripper = p->db.artifact().gripper;
   r.finger_force = finger_force;
+  const grasping::PickWorld world = grasping::DefaultPickWorld(7);
+  if (simulate_arm) r.arm = sim::SceneRequest::Arm{&p->robot, world.X_WB, world.q_start};
   p->scene = sim::Scene::Create(r);
   const recognition::ScanCloud cloud =
       sim::ToScanCloud(sim::RenderScan(*p->scene, sim::PlacedCamera::KinectLookingDown(1.0), sim::KinectNoise(), seed));
@@ -125,6 +128,106 @@ TEST(PickExecutionTest, FingersTooWeakToHoldTheObjectFailTheGrasp) {
   EXPECT_TRUE(r.hold_confirmed);
   EXPECT_GE(r.drop_reported_s, p->pick.segments[0].start) << r.message;
   EXPECT_FALSE(r.drop_reported_in.empty());
+}
+
+// The arm in physics (issue 16, item 6): its joints' servos follow the
+// plan, the gripper rides on the flange, and the pick is judged as before.
+TEST(SimulatedArmTest, TheArmFollowsThePlanAndItsGripperCarriesTheObjectOut) {
+  const auto p = Plan(4, 3, 40.0, /*simulate_arm=*/true);
+  ASSERT_GE(p->target, 0);
+  ASSERT_TRUE(p->scene->has_arm());
+  // The gripper is where the arm's joints put it, not a body of its own.
+  EXPECT_THROW(p->scene->MoveGripper(Eigen::Isometry3d::Identity()), sim::SimError);
+  const grasping::PickWorld world = grasping::DefaultPickWorld(7);
+  const sim::ExecutionResult r = sim::ExecutePick(p->scene.get(), p->target, p->robot, world.X_WB, p->pick);
+  EXPECT_TRUE(r) << r.message;
+  EXPECT_TRUE(r.arm_simulated);
+  EXPECT_TRUE(r.carried_out);
+  EXPECT_TRUE(r.arm_contact.empty()) << r.arm_contact;
+  // Followed within 2 mm at the TCP all along (what a pad's contact
+  // tolerates), without a joint torque at its limit.
+  EXPECT_GT(r.tracking_tcp_max, 0.0);
+  EXPECT_LT(r.tracking_tcp_max, 0.002);
+  EXPECT_LE(r.tracking_tcp_rms, r.tracking_tcp_max);
+  EXPECT_LT(r.arm_torque_share, 1.0);
+  EXPECT_GT(r.arm_torque_share, 0.01);  // it carries its own weight
+  // Parked: back at its start, at rest.
+  EXPECT_LT((p->scene->ArmJoints() - world.q_start).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+// A link driven into the box is a contact in physics, named, and an arm
+// standing still holds its joints against gravity.
+TEST(SimulatedArmTest, ALinkDrivenIntoTheBoxIsAContactAndAnArmAtRestHoldsItsJoints) {
+  grasping::RobotModel robot;
+  std::string error;
+  ASSERT_TRUE(grasping::RobotModel::LoadUrdf(kSource + "/models/robots/iiwa14_graspdb.urdf", {}, &robot, &error));
+  recognition::Database db;
+  ASSERT_TRUE(recognition::Database::Load(kSource + "/databases/pipe_tee.graspdb", &db));
+  const grasping::PickWorld world = grasping::DefaultPickWorld(7);
+  sim::SceneRequest r;
+  r.objects = {{"pipe_tee", 1}};
+  r.catalog = kSource + "/models/objects/catalog.json";
+  r.gripper = db.artifact().gripper;
+  r.arm = sim::SceneRequest::Arm{&robot, world.X_WB, world.q_start};
+  const auto scene = sim::Scene::Create(r);
+  scene->TakeArmTorqueShare();
+  scene->Step(1.0);  // held where it was put, commanded to stay
+  EXPECT_LT((scene->ArmJoints() - world.q_start).cwiseAbs().maxCoeff(), 1e-4);
+  EXPECT_EQ(scene->ArmLinkContact(), "");
+  EXPECT_GT(scene->TakeArmTorqueShare(), 0.01);
+  // The shoulder (joint 2) leaning the arm over the box at 0.5 rad/s: some
+  // link meets the box, the table or the tee before it reaches its limit.
+  grasping::JointVector q = world.q_start, qd = grasping::JointVector::Zero(robot.dof());
+  const Eigen::Vector3d base_to_box = world.X_WB.inverse() * Eigen::Vector3d::Zero();
+  const double toward = std::atan2(base_to_box.y(), base_to_box.x());
+  q[0] = toward;
+  scene->PutArm(q);
+  std::string contact;
+  for (double t = 0; t < 6.0 && contact.empty(); t += scene->timestep()) {
+    qd.setZero();
+    qd[1] = 0.5;
+    q += qd * scene->timestep();
+    if (!robot.WithinLimits(q)) break;
+    scene->CommandArm(q, qd, grasping::JointVector::Zero(robot.dof()));
+    scene->Step(scene->timestep());
+    contact = scene->ArmLinkContact();
+  }
+  EXPECT_NE(contact.find("link_"), std::string::npos) << contact;
+  EXPECT_TRUE(contact.find("box") != std::string::npos || contact.find("table") != std::string::npos ||
+              contact.find("object") != std::string::npos)
+      << contact;
+}
+
+// An arm without masses or effort limits cannot be simulated: refused,
+// naming the joint.
+TEST(SimulatedArmTest, AnArmWithoutInertialsIsRefusedNamingTheJoint) {
+  const std::string urdf =
+      "<robot name=\"bare\"><link name=\"base\"><collision><geometry><box size=\"0.1 0.1 0.1\"/></geometry>"
+      "</collision></link><joint name=\"j1\" type=\"revolute\"><parent link=\"base\"/><child link=\"l1\"/>"
+      "<origin xyz=\"0 0 0.1\"/><axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" velocity=\"1\" "
+      "effort=\"10\"/></joint><link name=\"l1\"><collision><geometry><cylinder radius=\"0.03\" length=\"0.2\"/>"
+      "</geometry></collision></link></robot>";
+  grasping::RobotModel robot;
+  std::string error;
+  ASSERT_TRUE(grasping::RobotModel::ParseUrdf(urdf, {}, &robot, &error)) << error;
+  recognition::Database db;
+  ASSERT_TRUE(recognition::Database::Load(kSource + "/databases/pipe_tee.graspdb", &db));
+  sim::SceneRequest r;
+  r.objects = {{"pipe_tee", 1}};
+  r.catalog = kSource + "/models/objects/catalog.json";
+  r.gripper = db.artifact().gripper;
+  grasping::JointVector q0 = grasping::JointVector::Zero(1);
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+  X_WB.translation() = Eigen::Vector3d(0.8, 0, 0);
+  r.arm = sim::SceneRequest::Arm{&robot, X_WB, q0};
+  try {
+    sim::Scene::Create(r);
+    ADD_FAILURE() << "an arm without masses was simulated";
+  } catch (const sim::SimError& e) {
+    EXPECT_NE(std::string(e.what()).find("'j1'"), std::string::npos) << e.what();
+  }
+  r.arm->q_start = grasping::JointVector::Constant(1, 2.0);  // outside its limits
+  EXPECT_THROW(sim::Scene::Create(r), sim::SimError);
 }
 
 TEST(PickExecutionTest, APlanWithoutLiftOrGripperCommandsIsRefused) {

@@ -44,7 +44,7 @@ struct Pile {
 // `count` objects of `model` dropped with scene seed `seed`, scanned with
 // noise seed `noise_seed` (by default the scene's).
 std::unique_ptr<Pile> MakePile(uint64_t seed, int count, const std::string& model = "pipe_tee",
-                               std::optional<uint64_t> noise_seed = std::nullopt) {
+                               std::optional<uint64_t> noise_seed = std::nullopt, bool simulate_arm = false) {
   auto p = std::make_unique<Pile>();
   EXPECT_TRUE(recognition::Database::Load(kSource + "/databases/" + model + ".graspdb", &p->db));
   std::string error;
@@ -56,6 +56,8 @@ std::unique_ptr<Pile> MakePile(uint64_t seed, int count, const std::string& mode
   r.seed = seed;
   r.catalog = kSource + "/models/objects/catalog.json";
   r.gripper = p->db.artifact().gripper;
+  const grasping::PickWorld world = grasping::DefaultPickWorld(7);
+  if (simulate_arm) r.arm = sim::SceneRequest::Arm{&p->robot, world.X_WB, world.q_start};
   p->scene = sim::Scene::Create(r);
   p->Rescan(noise_seed.value_or(seed));
   return p;
@@ -115,6 +117,27 @@ TEST(PushTest, APlannedPushPassesTheCheckAndSlidesTheObjectUnderTheForceLimit) {
   if (again && again.object == push.object) {
     EXPECT_LT(again.direction_W.dot(push.direction_W), std::cos(M_PI / 6));
   }
+}
+
+// The same push with the arm simulated (issue 16, item 6): its joints'
+// servos follow the plan down, then its TCP is driven under the force
+// limit through its Jacobian; the stroke stays under the limit and slides
+// the tee as with the gripper alone.
+TEST(PushTest, WithTheArmSimulatedThePushSlidesTheObjectUnderTheForceLimit) {
+  const auto p = MakePile(4, 3, "pipe_tee", std::nullopt, /*simulate_arm=*/true);
+  const grasping::PushResult push = grasping::PlanPush(p->Request());
+  ASSERT_TRUE(push) << push.message;
+  const Eigen::Isometry3d X_WB = grasping::DefaultPickWorld(7).X_WB;
+  const int target = push.object;
+  const Eigen::Vector3d before = p->scene->objects()[size_t(target)].X_WO.translation();
+  const sim::PushExecution done = sim::ExecutePush(p->scene.get(), target, p->closed, X_WB, push);
+  EXPECT_TRUE(done) << done.message;
+  EXPECT_TRUE(done.arm_contact.empty()) << done.arm_contact;
+  EXPECT_GE(done.moved, 0.01);
+  EXPECT_LE(done.stroke_peak_force, push.max_contact_force + 2.0);
+  EXPECT_LE(done.stroke_sustained_force, push.max_contact_force);
+  const Eigen::Vector3d after = p->scene->objects()[size_t(target)].X_WO.translation();
+  EXPECT_GT((after - before).head<2>().dot(push.direction_W.head<2>()), 0.5 * done.moved);
 }
 
 // The same push with a limit the object's friction alone exceeds: the

@@ -1,9 +1,12 @@
 // A planned pick executed in the physics engine (DESIGN.md §4, issue 7):
 // the gripper is a physical body driven along the plan's TCP path, its
 // fingers close with contact physics and a force limit, and the result is
-// judged on the simulated truth. The arm itself is not simulated: it is
-// checked kinematically against the true geometry at every step (see
-// docs/SIMULATOR.md for why).
+// judged on the simulated truth. In a scene with a simulated arm
+// (SceneRequest::arm) the arm's joints follow the plan's motion through
+// their servos and the gripper rides on its flange; otherwise the gripper
+// body follows the plan's TCP path. Either way the arm is also checked
+// kinematically against the true geometry (the put-down objects and cell
+// obstacles are not physical bodies), where it is at every step.
 #pragma once
 
 #include <string>
@@ -47,7 +50,7 @@ struct ExecutionOptions {
 // How an executed pick ended, judged on the truth.
 enum class ExecutionStatus {
   kHeld,           // lifted, held and carried out of the box as required
-  kArmTouched,     // the arm (not simulated) touched the scene's true geometry
+  kArmTouched,     // an arm link touched the scene: in physics, or (kinematically) the true geometry
   kNotLifted,      // the object did not rise as far as ExecutionOptions::lift_required
   kNotHeld,        // both fingers did not hold it for ExecutionOptions::hold_required
   kNotCarriedOut,  // it did not end outside the box
@@ -66,6 +69,12 @@ struct ExecutionResult {
   std::vector<size_t> disturbed;  // other objects that moved more than options.disturbance
   std::vector<size_t> removed;    // objects outside the box afterwards, taken out of the scene (the target too)
   std::string arm_contact;        // the arm's first contact with the true geometry ("" if none)
+  // With the simulated arm (Scene::has_arm): how closely it followed the
+  // plan (largest joint error, rad; largest and RMS TCP position error, m,
+  // every time step), and the largest share of a joint's effort limit its
+  // servo asked for (> 1: saturated, the torque was capped).
+  bool arm_simulated = false;
+  double tracking_joint_max = 0, tracking_tcp_max = 0, tracking_tcp_rms = 0, arm_torque_share = 0;
   // What the jaws reported (ExecutionOptions::hold_detect_margin): a hold
   // when the lift started, and when (s on the plan's clock, -1: never) and
   // in which part ("lift", "hold", "carry") they reported losing it.

@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "graspdb/grasping/robot_model.h"
 #include "graspdb/recognition/recognition.h"
 #include "graspdb/recognition/scan_cloud.h"
 #include "graspdb/sim/depth_render.h"
@@ -40,6 +41,18 @@ struct SceneRequest {
   // finger's force (N).
   std::optional<Gripper> gripper;
   double finger_force = 40.0;
+  // With a gripper and an arm, the gripper rides on the arm's flange and
+  // the arm is simulated: its links from the URDF (shapes, masses, joint
+  // limits, efforts), at rest at q_start, each joint driven by a
+  // position-velocity servo (issue 16, item 6). Without, the gripper is a
+  // body moved along the commanded TCP path and the arm is only checked
+  // kinematically (docs/SIMULATOR.md).
+  struct Arm {
+    const grasping::RobotModel* robot = nullptr;  // must outlive the scene's creation only
+    Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+    grasping::JointVector q_start;
+  };
+  std::optional<Arm> arm;
 
   [[nodiscard]] bool IsValid(std::string* error) const;
 };
@@ -101,6 +114,19 @@ class Scene {
   // Their vector sum on the gripper in W (N): what a wrist force-torque
   // sensor reads, its weight aside.
   Eigen::Vector3d GripperContactForceW() const;
+  // The simulated arm (only with SceneRequest::arm; then MoveGripper is
+  // refused). CommandArm sets the joint servo's reference for the next
+  // step: joints (rad), their velocities and accelerations. PutArm puts the
+  // arm at q at rest (ParkGripper: at its start).
+  bool has_arm() const;
+  void CommandArm(const grasping::JointVector& q, const grasping::JointVector& qd, const grasping::JointVector& qdd);
+  void PutArm(const grasping::JointVector& q);
+  grasping::JointVector ArmJoints() const;  // where the joints are now
+  // The first contact of an arm link (not the gripper) with the box, the
+  // table or an object, as "link_3 on the box's +x wall"; "" if none.
+  std::string ArmLinkContact() const;
+  // The largest share of its effort limit a joint's torque reached since the last call.
+  double TakeArmTorqueShare();
   // Advances the physics by `seconds` and updates the objects' poses.
   void Step(double seconds);
   double timestep() const;
