@@ -121,7 +121,7 @@ int Scene(const SceneArgs& a) {
 struct ClearArgs {
   std::string objects, out, catalog, robot, world, planner = "lbkpiece", keep_failures, execute = "physics";
   std::string joint_limits, collision;  // beside the robot's URDF unless given
-  std::string neighbours = "exact", camera_check = "on";
+  std::string neighbours = "exact", camera_check = "on", arm = "kinematic";
   std::string object_error, camera_error, report, log;
   std::vector<std::string> dbs;
   int runs = 10;
@@ -170,6 +170,11 @@ void AddClear(CLI::App* app, ClearArgs* a) {
   c->add_option("--keep-failures", a->keep_failures, "write the scan of each run's last, failed pick to DIR/run_N/");
   c->add_option("--execute", a->execute, "execute picks in physics, or remove the picked object by fiat")
       ->check(apps::OneOf(graspdb::sim::kExecuteModeNames));
+  c->add_option("--arm", a->arm,
+                "in physics, simulate the arm (its URDF links and joints, servos following the plan, the gripper on "
+                "its flange; link contacts fail an execution) or move the gripper along the TCP path and check the "
+                "arm kinematically")
+      ->check(CLI::IsMember({"kinematic", "simulated"}));
   c->add_option("--finger-force", a->finger_force, "force limit of each finger in physics")
       ->check(apps::NumberIn(0, 500, "N", /*lo_open=*/true));
   c->add_option("--object-error", a->object_error, "MM,DEG: tell the runtime object poses off by exactly this");
@@ -216,6 +221,7 @@ int Clear(const ClearArgs& a) {
   graspdb::EnumFromName(grasping::kPlannerKindNames, a.planner, &request.pick.planning.planner);
   request.pick.exact_neighbours = a.neighbours == "exact";
   request.correct_camera = a.camera_check == "on";
+  request.simulate_arm = a.arm == "simulated";
   request.place_search_radius = a.place_radius;
   request.places = a.places;
   grasping::RobotModel robot;

@@ -24,8 +24,9 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ClearRun, run, objects, cleared, picks, trial
                                    colliding_plans, wrong_objects, failed_trials_at_end, executed, grasp_successes,
                                    disturbances, lost, pushes, pushes_freed, pushes_force_limited,
                                    push_stroke_peak_force, push_peak_force, camera_scans, camera_corrected,
-                                   camera_error, camera_error_rad, stop_reason, end, left_recognised, left_unrecognised,
-                                   left, blockers, failures)
+                                   camera_error, camera_error_rad, link_contacts, tracking_tcp_max, tracking_joint_max,
+                                   arm_torque_share, stop_reason, end, left_recognised, left_unrecognised, left,
+                                   blockers, failures)
 
 std::string FailureCause(const ExecutionResult& done) {
   switch (done.status) {
@@ -247,6 +248,7 @@ PushAttempt TryPush(const ClearRequest& request, const grasping::PickRequest& pr
   const int before = Present(*scene);
   const PushExecution done = ExecutePush(scene, target, robot, X_WB, push, request.push_execution);
   a.executed = true;
+  if (done.outcome == PushOutcome::kArmTouched && scene->has_arm()) ++r->link_contacts;
   ++r->pushes;
   r->pushes_force_limited += done.force_limited;
   r->push_stroke_peak_force = std::max(r->push_stroke_peak_force, done.stroke_peak_force);
@@ -333,8 +335,12 @@ ClearReport ClearBoxes(const ClearRequest& request) {
     if (d->artifact().gripper.name != gripper.name)
       throw SimError("the databases were compiled for different grippers ('" + gripper.name + "', '" +
                      d->artifact().gripper.name + "'); one box-clearing run uses one");
+  if (request.simulate_arm && !physics) throw SimError("a simulated arm needs execution in physics");
+  if (request.simulate_arm && request.world.second_arm)
+    throw SimError("the simulated arm is one arm: this world has a second one (simulate it kinematically)");
   ClearReport report;
   report.execute = ExecuteModeToString(request.execute);
+  report.arm = request.simulate_arm ? "simulated" : "kinematic";
   auto describe = [](const char* what, const PoseError& e) {
     return e.any() ? std::string(what) + " off by " + std::to_string(e.metres * 1000).substr(0, 4) + " mm / " +
                          std::to_string(e.radians * 180 / M_PI).substr(0, 4) + " deg"
@@ -362,6 +368,7 @@ ClearReport ClearBoxes(const ClearRequest& request) {
       scene_request.gripper = gripper;
       scene_request.finger_force = request.finger_force;
     }
+    if (request.simulate_arm) scene_request.arm = SceneRequest::Arm{request.robot, request.world.X_WB, request.world.q_start};
     std::mt19937_64 error_rng(scene_request.seed * 31 + 17);
     std::unique_ptr<Scene> scene = Scene::Create(scene_request);
     ClearRun r;
@@ -500,6 +507,13 @@ ClearReport ClearBoxes(const ClearRequest& request) {
         const int before = Present(*scene);
         const ExecutionResult done = ExecutePick(scene.get(), target, robot, X_WB, pick, request.execution);
         ++r.executed;
+        if (done.arm_simulated) {
+          r.link_contacts += done.status == ExecutionStatus::kArmTouched;
+          r.tracking_tcp_max = std::max(r.tracking_tcp_max, done.tracking_tcp_max);
+          r.tracking_joint_max = std::max(r.tracking_joint_max, done.tracking_joint_max);
+          r.arm_torque_share = std::max(r.arm_torque_share, done.arm_torque_share);
+          r.tracking_tcp_per_pick.push_back(done.tracking_tcp_max);
+        }
         p.disturbed = int(done.disturbed.size());
         r.disturbances += p.disturbed;
         const int left = before - Present(*scene);
@@ -576,13 +590,16 @@ struct Summary {
   double push_stroke_peak_force = 0, push_peak_force = 0;  // N
   int camera_scans = 0, camera_corrected = 0;
   double camera_error = 0, camera_error_rad = 0;  // the largest over all runs
+  int link_contacts = 0;
+  double tracking_tcp_max = 0, tracking_joint_max = 0, arm_torque_share = 0;  // the largest over all runs
+  double tracking_tcp_median = 0;  // m: the median over executed picks of each one's largest TCP error
   std::map<std::string, int> ends;      // runs by how they ended (ClearRun::end)
   std::map<std::string, int> failures;  // failed executions by cause (ClearRun::failures)
 };
 
 Summary Summarise(const ClearReport& report) {
   Summary s;
-  std::vector<double> selection, planning;
+  std::vector<double> selection, planning, tracking;
   int detections = 0, present = 0;
   for (const ClearRun& r : report.runs) {
     ++s.runs;
@@ -606,6 +623,11 @@ Summary Summarise(const ClearReport& report) {
     s.camera_corrected += r.camera_corrected;
     s.camera_error = std::max(s.camera_error, r.camera_error);
     s.camera_error_rad = std::max(s.camera_error_rad, r.camera_error_rad);
+    s.link_contacts += r.link_contacts;
+    s.tracking_tcp_max = std::max(s.tracking_tcp_max, r.tracking_tcp_max);
+    s.tracking_joint_max = std::max(s.tracking_joint_max, r.tracking_joint_max);
+    s.arm_torque_share = std::max(s.arm_torque_share, r.arm_torque_share);
+    tracking.insert(tracking.end(), r.tracking_tcp_per_pick.begin(), r.tracking_tcp_per_pick.end());
     for (const ClearPick& p : r.picks) {
       s.second_arm_picks += p.arm == 1;
       selection.push_back(p.selection_s);
@@ -620,6 +642,7 @@ Summary Summarise(const ClearReport& report) {
   s.detected_per_scan = present ? double(detections) / present : 0.0;
   s.selection_s_median = Median(selection);
   s.planning_s_median = Median(planning);
+  s.tracking_tcp_median = Median(tracking);
   s.grasp_success_rate = s.executed ? double(s.grasp_successes) / s.executed : 0.0;
   return s;
 }
@@ -629,7 +652,8 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Summary, runs, cleared, objects, picked, tria
                                    wrong_objects, executed, grasp_successes, grasp_success_rate, disturbances, lost,
                                    second_arm_picks, pushes, pushes_freed, pushes_force_limited, push_stroke_peak_force,
                                    push_peak_force, camera_scans, camera_corrected, camera_error, camera_error_rad,
-                                   ends, failures)
+                                   link_contacts, tracking_tcp_max, tracking_joint_max, arm_torque_share,
+                                   tracking_tcp_median, ends, failures)
 
 std::string Joined(const std::vector<std::string>& parts, const char* separator) {
   std::string out;
@@ -650,6 +674,7 @@ ClearTable MakeClearTable(const ClearReport& report) {
   const bool physics = report.execute == "physics";
   ClearTable table;
   table.title = "Box clearing: " + report.objects + " (execution: " + report.execute +
+                (report.arm == "simulated" ? ", the arm simulated" : "") +
                 (report.errors.empty() ? "" : "; injected errors: " + report.errors) + ")";
   table.columns = {"run",
                    "objects",
@@ -695,6 +720,11 @@ ClearTable MakeClearTable(const ClearReport& report) {
          << " objects lost, " << s.second_arm_picks << " picks by the second arm; " << s.pushes << " pushes ("
          << s.pushes_freed << " freed a grasp, " << s.pushes_force_limited << " stopped at the force limit; peak force "
          << Fixed(s.push_stroke_peak_force, 1) << " N on the strokes, " << Fixed(s.push_peak_force, 1) << " N in all)";
+  if (report.arm == "simulated")
+    line << "; the arm simulated: " << s.link_contacts << " executions ended by a link's contact, TCP tracking error "
+         << Fixed(1000 * s.tracking_tcp_median, 2) << " mm (median of each pick's largest), at most "
+         << Fixed(1000 * s.tracking_tcp_max, 2) << " mm, joints at most " << Fixed(1000 * s.tracking_joint_max, 2)
+         << " mrad, torques at most " << Fixed(100 * s.arm_torque_share, 0) << " % of the effort limits";
   if (s.camera_scans)
     line << "; the camera's pose checked against the box in " << s.camera_scans << " scans, corrected in "
          << s.camera_corrected << ", at most " << Fixed(1000 * s.camera_error, 1) << " mm / "
@@ -739,6 +769,7 @@ std::string ClearTableJson(const ClearReport& report) {
   table["format"] = kClearTableFormat.ToString();
   table["objects"] = report.objects;
   table["execute"] = report.execute;
+  table["arm"] = report.arm;
   table["errors"] = report.errors;
   table["runs"] = nlohmann::ordered_json(runs);
   table["summary"] = nlohmann::ordered_json(summary);

@@ -80,6 +80,13 @@ struct ClearRequest {
   // 14's place search; in [1, PickWorld::kMaxPlaces]).
   int places = 4;
   ExecuteMode execute = ExecuteMode::kPhysics;
+  // Physics only: the arm is simulated (SceneRequest::arm: its links from
+  // the URDF, joint servos following the plan, the gripper on its flange),
+  // its links' contacts with the box, the table and the objects fail the
+  // execution, and its tracking error is reported. false: the gripper body
+  // follows the plan's TCP path and the arm is checked kinematically (before
+  // issue 16). One arm only: a world with a second arm is refused.
+  bool simulate_arm = false;
   ExecutionOptions execution;
   // When the pick finds no feasible grasp on recognised objects (physics
   // only): push one (grasping/push.h), scan again and go on; at most
@@ -135,6 +142,13 @@ struct ClearRun {
   // (m, rad).
   int camera_scans = 0, camera_corrected = 0;
   double camera_error = 0, camera_error_rad = 0;
+  // With the simulated arm (ClearRequest::simulate_arm): executions (picks
+  // and pushes) that an arm link's contact ended, and over the run's picks
+  // the largest TCP (m) and joint (rad) tracking errors and the largest
+  // share of a joint's effort limit its servo asked for.
+  int link_contacts = 0;
+  double tracking_tcp_max = 0, tracking_joint_max = 0, arm_torque_share = 0;
+  std::vector<double> tracking_tcp_per_pick;  // each executed pick's largest TCP error (m); not in table.json
   std::string stop_reason;  // empty when cleared
   // How the run ended (kRunEndNames): the box empty; objects left of which
   // the last scan recognised none; objects left, recognised, none with a
@@ -164,6 +178,7 @@ struct ClearReport {
   std::vector<ClearRun> runs;
   std::string objects;  // as given
   std::string execute = "physics";
+  std::string arm = "kinematic";  // "simulated" with ClearRequest::simulate_arm
   std::string errors;  // the injected errors, or empty
   // Why the objects left at the runs' ends could not be grasped.
   grasping::BlockerTally blockers;
@@ -187,11 +202,14 @@ ClearTable MakeClearTable(const ClearReport& report);
 // "failures" (failed executions by cause). 1.3: runs and the summary carry
 // "pushes", "pushes_freed", "pushes_force_limited", "push_stroke_peak_force",
 // "push_peak_force". 1.4: runs and the summary carry "camera_scans",
-// "camera_corrected", "camera_error", "camera_error_rad".
-inline const schema::FileFormat kClearTableFormat{"clear_table", 1, 4};
+// "camera_corrected", "camera_error", "camera_error_rad". 1.5: the top level
+// carries "arm" ("kinematic", "simulated"); runs and the summary carry
+// "link_contacts", "tracking_tcp_max", "tracking_joint_max",
+// "arm_torque_share", the summary also "tracking_tcp_median".
+inline const schema::FileFormat kClearTableFormat{"clear_table", 1, 5};
 
 // The Table-1-style table, and the JSON of every run with a summary
-// (table.json: "format", "objects", "execute", "errors", "runs", "summary";
+// (table.json: "format", "objects", "execute", "arm", "errors", "runs", "summary";
 // times in seconds, *_s).
 std::string ClearTableMarkdown(const ClearReport& report);
 std::string ClearTableJson(const ClearReport& report);
