@@ -174,7 +174,7 @@ void AddClear(CLI::App* app, ClearArgs* a) {
                 "in physics, simulate the arm (its URDF links and joints, servos following the plan, the gripper on "
                 "its flange; link contacts fail an execution) or move the gripper along the TCP path and check the "
                 "arm kinematically")
-      ->check(CLI::IsMember({"kinematic", "simulated"}));
+      ->check(apps::OneOf({"kinematic", "simulated"}));
   c->add_option("--finger-force", a->finger_force, "force limit of each finger in physics")
       ->check(apps::NumberIn(0, 500, "N", /*lo_open=*/true));
   c->add_option("--object-error", a->object_error, "MM,DEG: tell the runtime object poses off by exactly this");

@@ -77,6 +77,8 @@ assert "summary" in t and t["summary"]["runs"] == 1
 # Executed in physics by default: every pick counted is an executed grasp that held.
 assert t["execute"] == "physics" and r["executed"] >= len(r["picks"]) and r["grasp_successes"] == len(r["picks"])
 assert {"disturbances", "lost"} <= set(r) and t["summary"]["executed"] == r["executed"]
+# The arm is checked kinematically by default (--arm simulated simulates it).
+assert t["arm"] == "kinematic" and r["link_contacts"] == 0 and r["tracking_tcp_max"] == 0
 PY
   grep -q "execution: physics" c/table.md || fail "table.md title: $(head -1 c/table.md)"
   ;;
@@ -110,6 +112,12 @@ clear_bad_options)
   one_line_error "--finger-force"
   run 2 "$graspsim" clear --objects pipe_tee:2 -o c --places 9
   one_line_error "--places"
+  run 2 "$graspsim" clear --objects pipe_tee:2 -o c --arm wobbly
+  one_line_error "--arm: expects kinematic|simulated, got 'wobbly'"
+  run 2 "$graspsim" clear --objects pipe_tee:2 -o c --arm simulated --execute teleport
+  one_line_error "a simulated arm needs execution in physics"
+  run 2 "$graspsim" clear --objects pipe_tee:2 -o c --arm simulated --world "$src/models/worlds/two_arms.json"
+  one_line_error "the simulated arm is one arm"
   ;;
 bad_option)
   run 2 "$graspsim" scene --objects can:1 -o x --noise maybe
