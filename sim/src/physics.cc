@@ -455,15 +455,18 @@ void Physics::LimitGripperForce(double newtons) {
   SetGripperPose(X, true);
 }
 
+Eigen::Isometry3d Physics::BodyPose(int body) const {
+  const mjtNum* p = data_->xpos + 3 * body;
+  const mjtNum* q = data_->xquat + 4 * body;
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
+  X.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
+  return X;
+}
+
 Eigen::Isometry3d Physics::GripperPose() const {
-  if (has_arm()) {  // the body's frame is G; where the last step's kinematics put it
-    const mjtNum* p = data_->xpos + 3 * gripper_body_;
-    const mjtNum* q = data_->xquat + 4 * gripper_body_;
-    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-    X.linear() = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
-    X.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
-    return X;
-  }
+  // On the arm the body's frame is G, where the last step's kinematics put it.
+  if (has_arm()) return BodyPose(gripper_body_);
   const mjtNum* p = data_->qpos + gripper_qpos_;
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.linear() = Eigen::Quaterniond(p[3], p[4], p[5], p[6]).normalized().toRotationMatrix();
@@ -707,15 +710,7 @@ double Physics::Settle(bool* at_rest) {
   return t;
 }
 
-Eigen::Isometry3d Physics::Pose(size_t i) const {
-  const int body = int(i) + 1;
-  const mjtNum* p = data_->xpos + 3 * body;
-  const mjtNum* q = data_->xquat + 4 * body;
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
-  X.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
-  return X;
-}
+Eigen::Isometry3d Physics::Pose(size_t i) const { return BodyPose(int(i) + 1); }
 
 void Physics::Remove(size_t i) {
   const int body = int(i) + 1;

@@ -168,6 +168,7 @@ class Physics {
   // drives the free gripper.
   void DriveArmCompliant();
   void FindArm();  // the arm's joints, actuators and link geoms in the built model
+  Eigen::Isometry3d BodyPose(int body) const;  // in W, from the last kinematics
 
   std::vector<int> arm_dofs_, arm_qpos_, arm_actuators_;  // per joint
   std::vector<int> arm_geoms_;                            // the links' geoms (not the gripper's)

@@ -63,6 +63,25 @@ std::unique_ptr<Pile> MakePile(uint64_t seed, int count, const std::string& mode
   return p;
 }
 
+// Executes `push` of the pile's object in physics and expects it to slide
+// at least 1 cm the way it was pushed, the arm touching nothing and the
+// stroke's force under the limit (one time step's rise past it at most, the
+// force held over 10 ms under it).
+sim::PushExecution ExpectSlidUnderTheLimit(Pile* p, const grasping::PushResult& push) {
+  const Eigen::Isometry3d X_WB = grasping::DefaultPickWorld(7).X_WB;
+  const int target = push.object;  // the truth is the recognition, in scene order
+  const Eigen::Vector3d before = p->scene->objects()[size_t(target)].X_WO.translation();
+  const sim::PushExecution done = sim::ExecutePush(p->scene.get(), target, p->closed, X_WB, push);
+  EXPECT_TRUE(done) << done.message;
+  EXPECT_TRUE(done.arm_contact.empty()) << done.arm_contact;
+  EXPECT_GE(done.moved, 0.01);
+  EXPECT_LE(done.stroke_peak_force, push.max_contact_force + 2.0);
+  EXPECT_LE(done.stroke_sustained_force, push.max_contact_force);
+  const Eigen::Vector3d after = p->scene->objects()[size_t(target)].X_WO.translation();
+  EXPECT_GT((after - before).head<2>().dot(push.direction_W.head<2>()), 0.5 * done.moved);
+  return done;
+}
+
 // Planned on a pile of three tees: the fingers' sweep holds part of the
 // target, the plan's five segments pass the independent check (the fingers touch the target only on the stroke and
 // the withdrawal), and in physics the target slides along the push while
@@ -99,15 +118,7 @@ TEST(PushTest, APlannedPushPassesTheCheckAndSlidesTheObjectUnderTheForceLimit) {
   const int target = push.object;  // the truth is the recognition, in scene order
   const sim::MotionCheckResult check = sim::CheckMotion(*p->scene, target, p->closed, X_WB, push.segments);
   EXPECT_FALSE(check.colliding) << check.contact;
-  const Eigen::Vector3d before = p->scene->objects()[size_t(target)].X_WO.translation();
-  const sim::PushExecution done = sim::ExecutePush(p->scene.get(), target, p->closed, X_WB, push);
-  EXPECT_TRUE(done) << done.message;
-  EXPECT_TRUE(done.arm_contact.empty()) << done.arm_contact;
-  EXPECT_GE(done.moved, 0.01);
-  EXPECT_LE(done.stroke_peak_force, push.max_contact_force + 2.0);
-  // It went the way it was pushed.
-  const Eigen::Vector3d after = p->scene->objects()[size_t(target)].X_WO.translation();
-  EXPECT_GT((after - before).head<2>().dot(push.direction_W.head<2>()), 0.5 * done.moved);
+  const sim::PushExecution done = ExpectSlidUnderTheLimit(p.get(), push);
   EXPECT_TRUE(done.removed.empty());
   // Had it moved nothing, the caller's memory keeps the same push from
   // being planned again.
@@ -127,17 +138,7 @@ TEST(PushTest, WithTheArmSimulatedThePushSlidesTheObjectUnderTheForceLimit) {
   const auto p = MakePile(4, 3, "pipe_tee", std::nullopt, /*simulate_arm=*/true);
   const grasping::PushResult push = grasping::PlanPush(p->Request());
   ASSERT_TRUE(push) << push.message;
-  const Eigen::Isometry3d X_WB = grasping::DefaultPickWorld(7).X_WB;
-  const int target = push.object;
-  const Eigen::Vector3d before = p->scene->objects()[size_t(target)].X_WO.translation();
-  const sim::PushExecution done = sim::ExecutePush(p->scene.get(), target, p->closed, X_WB, push);
-  EXPECT_TRUE(done) << done.message;
-  EXPECT_TRUE(done.arm_contact.empty()) << done.arm_contact;
-  EXPECT_GE(done.moved, 0.01);
-  EXPECT_LE(done.stroke_peak_force, push.max_contact_force + 2.0);
-  EXPECT_LE(done.stroke_sustained_force, push.max_contact_force);
-  const Eigen::Vector3d after = p->scene->objects()[size_t(target)].X_WO.translation();
-  EXPECT_GT((after - before).head<2>().dot(push.direction_W.head<2>()), 0.5 * done.moved);
+  ExpectSlidUnderTheLimit(p.get(), push);
 }
 
 // The same push with a limit the object's friction alone exceeds: the
