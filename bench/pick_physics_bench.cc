@@ -11,12 +11,15 @@
 //    independently, executed in physics on a fresh copy of it, scanned
 //    again) — issue 14's "after at most one push".
 // Usage: pick_physics_bench [--piles N] [--singles N] [--cans N [--cans-first-seed S]] [--baseline DIR] [--columns] [--push]
+//                           [--no-roll] [--arm kinematic|simulated]
 //   --baseline DIR: coverage also with the artifacts in DIR (e.g. an earlier
 //     commit's databases/), in the same run, for a before/after;
 //   --columns: coverage also with the neighbours as height-map columns;
 //   --cans N: N single cans (scene seeds from --cans-first-seed, 7000), the
 //     ones without a grasp pushed (a roll, by a wall) and picked after;
 //   --no-roll: the singles' and cans' pushes are slides only (the roll's A/B);
+//   --arm simulated: picks and pushes executed by the simulated arm
+//     (sim::SceneRequest::arm), not the gripper moved along the TCP path;
 //   --piles 0: no coverage.
 #include <chrono>
 #include <cstdio>
@@ -75,6 +78,7 @@ struct Setup {
   std::vector<const recognition::Database*> list;
   grasping::RobotModel robot;
   bool quiet = false;  // no progress line
+  bool simulate_arm = false;  // --arm simulated
   grasping::PushOptions push;  // the singles' and cans' pushes (--no-roll: slides only)
   sim::ModelLibrary library{kSource + "/models/objects/catalog.json"};
   size_t Index(const std::string& model) const {
@@ -91,6 +95,10 @@ sim::SceneRequest SceneFor(Setup& s, std::vector<std::pair<std::string, int>> ob
   r.catalog = kSource + "/models/objects/catalog.json";
   r.library = &s.library;
   r.gripper = s.list.front()->artifact().gripper;
+  if (s.simulate_arm) {
+    const grasping::PickWorld world = grasping::DefaultPickWorld(s.robot.dof());
+    r.arm = sim::SceneRequest::Arm{&s.robot, world.X_WB, world.q_start};
+  }
   return r;
 }
 
@@ -379,7 +387,7 @@ int main(int argc, char** argv) {
   const bool no_roll = bench::TakeFlag(&argc, argv, "--no-roll");
   int piles = 10, singles = 25, cans = 0;
   uint64_t cans_first_seed = 7000;
-  std::string baseline;
+  std::string baseline, arm = "kinematic";
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
     if (a == "--piles")
@@ -392,10 +400,12 @@ int main(int argc, char** argv) {
       cans_first_seed = std::strtoull(argv[i + 1], nullptr, 10);
     else if (a == "--baseline")
       baseline = argv[i + 1];
+    else if (a == "--arm" && (std::string(argv[i + 1]) == "kinematic" || std::string(argv[i + 1]) == "simulated"))
+      arm = argv[i + 1];
     else {
       std::fprintf(stderr,
                    "usage: pick_physics_bench [--piles N] [--singles N] [--cans N [--cans-first-seed S]] [--baseline DIR] "
-                   "[--columns] [--push] [--no-roll] [--quiet]\n");
+                   "[--columns] [--push] [--no-roll] [--arm kinematic|simulated] [--quiet]\n");
       return 2;
     }
   }
@@ -410,6 +420,7 @@ int main(int argc, char** argv) {
   Setup s;
   s.quiet = quiet;
   s.push.roll = !no_roll;
+  s.simulate_arm = arm == "simulated";
   std::string error;
   if (!io::LoadRobot(kSource + "/models/robots/iiwa14_graspdb.urdf", "", &s.robot, &error)) {
     std::fprintf(stderr, "pick_physics_bench: %s\n", error.c_str());
