@@ -513,6 +513,16 @@ ClearReport ClearBoxes(const ClearRequest& request) {
           r.tracking_joint_max = std::max(r.tracking_joint_max, done.tracking_joint_max);
           r.arm_torque_share = std::max(r.arm_torque_share, done.arm_torque_share);
           r.tracking_tcp_per_pick.push_back(done.tracking_tcp_max);
+          // A lag beyond what a pad's contact tolerates is worth a line: where, and what held the arm back.
+          if (request.log && done.tracking_tcp_max > 0.002)
+            request.log("run " + std::to_string(run) + ": the arm lagged " +
+                        std::to_string(done.tracking_tcp_max * 1000).substr(0, 5) + " mm behind its plan in the " +
+                        done.tracking_worst_in + " at t = " + std::to_string(done.tracking_worst_s).substr(0, 5) +
+                        " s (" + (done.tracking_worst_contact.empty() ? "the gripper touching nothing but the target"
+                                                                      : done.tracking_worst_contact) +
+                        "); 2 mm first in the " + done.tracking_lag_in + " at t = " +
+                        std::to_string(done.tracking_lag_s).substr(0, 5) + " s (" +
+                        (done.tracking_lag_contact.empty() ? "nothing but the target" : done.tracking_lag_contact) + ")");
         }
         p.disturbed = int(done.disturbed.size());
         r.disturbances += p.disturbed;

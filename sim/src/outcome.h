@@ -44,17 +44,25 @@ ArmReference ReferenceAt(At&& at, double t, double h, bool still) {
 
 // How closely the simulated arm followed its reference over an execution.
 struct TrackingStats {
+  static constexpr double kLag = 0.002;  // m: more than a pad's contact tolerates
   double joint_max = 0;  // rad: the largest joint error
   double tcp_max = 0;    // m: the largest TCP position error
   double tcp_sum_sq = 0;
   long samples = 0;
   double torque_share = 0;  // the largest |torque| / effort of any joint
-  void Add(const grasping::RobotModel& robot, const grasping::JointVector& q_ref, const grasping::JointVector& q) {
+  double worst_t = -1;       // s on the plan's clock: where the TCP error was largest
+  double first_over_t = -1;  // s: where it first exceeded kLag
+  // Adds one step's error; true when it is the largest so far.
+  bool Add(const grasping::RobotModel& robot, const grasping::JointVector& q_ref, const grasping::JointVector& q,
+           double t) {
     joint_max = std::max(joint_max, (q - q_ref).cwiseAbs().maxCoeff());
     const double e = (robot.TcpPose(q).translation() - robot.TcpPose(q_ref).translation()).norm();
-    tcp_max = std::max(tcp_max, e);
+    const bool worst = e > tcp_max;
+    if (e > kLag && first_over_t < 0) first_over_t = t;
+    if (worst) tcp_max = e, worst_t = t;
     tcp_sum_sq += e * e;
     ++samples;
+    return worst;
   }
   double tcp_rms() const { return samples ? std::sqrt(tcp_sum_sq / double(samples)) : 0.0; }
 };

@@ -220,9 +220,15 @@ std::string SceneXml(const primitives::TransportBox& box, const std::vector<cons
         x += "\"/>\n";
       }
   x += "  </asset>\n  <worldbody>\n";
-  // The box: thicker than drawn, outward only, so nothing tunnels through.
-  const double hx = box.inner_size.x() / 2, hy = box.inner_size.y() / 2, h = box.wall_height, t = 0.05;
-  x += StaticBox({-hx - t, -hy - t, -0.1}, {hx + t, hy + t, 0.0}, "the box's floor");
+  // The box as the truth and the planner know it (walls and floor of their
+  // true thickness): until issue 16 the walls were 5 cm thick outward and
+  // the floor a 5 cm ledge around the box, which the gripper (welded to
+  // its path) was dragged through unnoticed where it passed outside a
+  // wall; the simulated arm stopped there. At 1 ms steps nothing moving
+  // slower than 10 m/s crosses a 1 cm wall in one step.
+  const double hx = box.inner_size.x() / 2, hy = box.inner_size.y() / 2, h = box.wall_height,
+               t = box.wall_thickness, f = box.floor_thickness;
+  x += StaticBox({-hx - t, -hy - t, -f}, {hx + t, hy + t, 0.0}, "the box's floor");
   x += StaticBox({-hx - t, -hy - t, 0.0}, {-hx, hy + t, h}, "the box's -x wall");
   x += StaticBox({hx, -hy - t, 0.0}, {hx + t, hy + t, h}, "the box's +x wall");
   x += StaticBox({-hx, -hy - t, 0.0}, {hx, -hy, h}, "the box's -y wall");
@@ -376,24 +382,37 @@ double Physics::TakeArmTorqueShare() {
   return share;
 }
 
-std::string Physics::ArmLinkContact() const {
+std::string Physics::ArmLinkContact() const { return ArmContact(false, -1); }
+
+std::string Physics::GripperContact(int except_object) const { return ArmContact(true, except_object); }
+
+std::string Physics::ArmContact(bool gripper, int except_object) const {
+  auto part = [&](int geom) -> std::string {  // the arm link or gripper part a geom belongs to, or ""
+    if (!arm_geom_link_[size_t(geom)].empty()) return gripper ? "" : arm_geom_link_[size_t(geom)];
+    if (!gripper) return "";
+    const int body = model_->geom_bodyid[geom];
+    if (body == gripper_body_) return "the palm";
+    if (body == finger_body_[0]) return "the left finger";
+    if (body == finger_body_[1]) return "the right finger";
+    return "";
+  };
   for (int c = 0; c < data_->ncon; ++c) {
     const int g1 = data_->contact[c].geom1, g2 = data_->contact[c].geom2;
-    const std::string& l1 = arm_geom_link_[size_t(g1)];
-    const std::string& l2 = arm_geom_link_[size_t(g2)];
-    if (l1.empty() == l2.empty()) continue;  // neither is a link, or both (never: they do not collide)
-    const int other = l1.empty() ? g1 : g2;
+    const std::string p1 = part(g1), p2 = part(g2);
+    if (p1.empty() == p2.empty()) continue;  // neither is ours, or both (never: they do not collide)
+    const int other = p1.empty() ? g1 : g2;
     const int body = model_->geom_bodyid[other];
     std::string what;
     if (body == 0) {
       const char* name = mj_id2name(model_, mjOBJ_GEOM, other);
       what = name ? name : "the world";
     } else if (body <= int(count_)) {
+      if (body - 1 == except_object) continue;
       what = "object " + std::to_string(body - 1);
     } else {
-      what = "the gripper";
+      continue;  // the arm and the gripper on each other
     }
-    return (l1.empty() ? l2 : l1) + " on " + what;
+    return (p1.empty() ? p2 : p1) + " on " + what;
   }
   return "";
 }

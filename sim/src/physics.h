@@ -122,6 +122,9 @@ class Physics {
   // The first contact of an arm link (not the gripper) with anything, named
   // ("link_3 on the box's +x wall"), or "" when none touches.
   std::string ArmLinkContact() const;
+  // The same for the gripper's palm and fingers ("the palm on object 3"),
+  // contacts with object `except_object` aside.
+  std::string GripperContact(int except_object) const;
   // The largest share of its effort limit any joint's torque reached since
   // the last call (1: saturated).
   double TakeArmTorqueShare();
@@ -167,6 +170,7 @@ class Physics {
   // With a force limit: the arm's torques that drive its TCP as DriveGripper
   // drives the free gripper.
   void DriveArmCompliant();
+  std::string ArmContact(bool gripper, int except_object) const;  // ArmLinkContact, GripperContact
   void FindArm();  // the arm's joints, actuators and link geoms in the built model
   Eigen::Isometry3d BodyPose(int body) const;  // in W, from the last kinematics
 

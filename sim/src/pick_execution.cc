@@ -149,7 +149,13 @@ ExecutionResult ExecutePick(Scene* scene, int target, const grasping::RobotModel
       scene->CommandArm(ref.q, ref.qd, ref.qdd);
       scene->Step(dt);
       q_arm = scene->ArmJoints();
-      tracking.Add(robot, joints_at(wait_for_jaws ? tau : tau + dt), q_arm);
+      const bool lagging = tracking.first_over_t >= 0;
+      const bool worst = tracking.Add(robot, joints_at(wait_for_jaws ? tau : tau + dt), q_arm, tau);
+      const std::string part = back_out.empty() ? PartAt(pick.segments, tau) : "back-out";
+      if (worst) result.tracking_worst_in = part, result.tracking_worst_contact = scene->GripperContact(target);
+      if (!lagging && tracking.first_over_t >= 0)
+        result.tracking_lag_in = part, result.tracking_lag_contact = scene->GripperContact(target),
+        result.tracking_lag_s = tau;
       result.arm_contact = scene->ArmLinkContact();
     } else if (tau < close && Clear(*scene, X_WG.translation(), gripper_radius)) {
       // On the way in, while the gripper is clear of every object, nothing
@@ -197,6 +203,7 @@ ExecutionResult ExecutePick(Scene* scene, int target, const grasping::RobotModel
     result.tracking_joint_max = tracking.joint_max;
     result.tracking_tcp_max = tracking.tcp_max;
     result.tracking_tcp_rms = tracking.tcp_rms();
+    result.tracking_worst_s = tracking.worst_t;
     result.arm_torque_share = scene->TakeArmTorqueShare();
   }
   scene->CommandGripper(pick.gripper.back().width);

@@ -232,6 +232,10 @@ grasping::JointVector Scene::ArmJoints() const {
 
 std::string Scene::ArmLinkContact() const { return has_arm() ? physics_->ArmLinkContact() : std::string(); }
 
+std::string Scene::GripperContact(int except_object) const {
+  return has_arm() ? physics_->GripperContact(except_object) : std::string();
+}
+
 double Scene::TakeArmTorqueShare() { return has_arm() ? physics_->TakeArmTorqueShare() : 0.0; }
 
 double Scene::GripperContactForce() const { return has_gripper() ? physics_->GripperContactForce() : 0.0; }

@@ -75,6 +75,14 @@ struct ExecutionResult {
   // servo asked for (> 1: saturated, the torque was capped).
   bool arm_simulated = false;
   double tracking_joint_max = 0, tracking_tcp_max = 0, tracking_tcp_rms = 0, arm_torque_share = 0;
+  // Where the TCP error was largest: the plan's part ("approach", "lift",
+  // "hold", ...), when (s on the plan's clock), and what the gripper
+  // touched then besides the target ("" if nothing).
+  std::string tracking_worst_in, tracking_worst_contact;
+  double tracking_worst_s = -1;
+  // The same where the TCP error first exceeded 2 mm ("" and -1: never).
+  std::string tracking_lag_in, tracking_lag_contact;
+  double tracking_lag_s = -1;
   // What the jaws reported (ExecutionOptions::hold_detect_margin): a hold
   // when the lift started, and when (s on the plan's clock, -1: never) and
   // in which part ("lift", "hold", "carry") they reported losing it.

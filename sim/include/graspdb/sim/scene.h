@@ -125,6 +125,9 @@ class Scene {
   // The first contact of an arm link (not the gripper) with the box, the
   // table or an object, as "link_3 on the box's +x wall"; "" if none.
   std::string ArmLinkContact() const;
+  // The same for the gripper on the arm: "the palm on the box's -x wall",
+  // its contacts with object `except_object` (e.g. what it holds) aside.
+  std::string GripperContact(int except_object = -1) const;
   // The largest share of its effort limit a joint's torque reached since the last call.
   double TakeArmTorqueShare();
   // Advances the physics by `seconds` and updates the objects' poses.
