@@ -26,14 +26,20 @@ std::string Quat(const Eigen::Matrix3d& R) {
   return Num(q.w()) + " " + Num(q.x()) + " " + Num(q.y()) + " " + Num(q.z());
 }
 
-std::string StaticBox(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const std::string& name) {
-  return "    <geom name=\"" + name + "\" type=\"box\" pos=\"" + Vec((lo + hi) / 2) + "\" size=\"" +
-         Vec((hi - lo) / 2) + "\"/>\n";
-}
-
-// Arm and gripper geoms on the arm collide with everything but each other
-// (contype 2 meets conaffinity 1 only; the default geoms are 1 and 1).
+// Who meets whom (MuJoCo: geoms a, b collide when contype_a & conaffinity_b
+// or contype_b & conaffinity_a). Objects, the table and the free gripper
+// are 1/1. The arm and the gripper on it (2/1) meet those but not each
+// other; the objects' box (4/1) meets the objects and the free gripper, not
+// the arm; the arm's box (8/2) meets the arm only.
 const char* kArmContact = " contype=\"2\" conaffinity=\"1\"";
+const char* kObjectBox = " contype=\"4\" conaffinity=\"1\"";
+const char* kArmBox = " contype=\"8\" conaffinity=\"2\"";
+
+std::string StaticBox(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const std::string& name,
+                      const char* contact = "") {
+  return "    <geom name=\"" + name + "\" type=\"box\" pos=\"" + Vec((lo + hi) / 2) + "\" size=\"" +
+         Vec((hi - lo) / 2) + "\"" + contact + "/>\n";
+}
 
 // The gripper's parking place: far above the box, touching nothing.
 const Eigen::Vector3d kGripperPark(0.0, 0.0, 3.0);
@@ -220,19 +226,27 @@ std::string SceneXml(const primitives::TransportBox& box, const std::vector<cons
         x += "\"/>\n";
       }
   x += "  </asset>\n  <worldbody>\n";
-  // The box as the truth and the planner know it (walls and floor of their
-  // true thickness): until issue 16 the walls were 5 cm thick outward and
-  // the floor a 5 cm ledge around the box, which the gripper (welded to
-  // its path) was dragged through unnoticed where it passed outside a
-  // wall; the simulated arm stopped there. At 1 ms steps nothing moving
-  // slower than 10 m/s crosses a 1 cm wall in one step.
-  const double hx = box.inner_size.x() / 2, hy = box.inner_size.y() / 2, h = box.wall_height,
-               t = box.wall_thickness, f = box.floor_thickness;
-  x += StaticBox({-hx - t, -hy - t, -f}, {hx + t, hy + t, 0.0}, "the box's floor");
-  x += StaticBox({-hx - t, -hy - t, 0.0}, {-hx, hy + t, h}, "the box's -x wall");
-  x += StaticBox({hx, -hy - t, 0.0}, {hx + t, hy + t, h}, "the box's +x wall");
-  x += StaticBox({-hx, -hy - t, 0.0}, {hx, -hy, h}, "the box's -y wall");
-  x += StaticBox({-hx, hy, 0.0}, {hx, hy + t, h}, "the box's +y wall");
+  // The box the objects meet: thicker than drawn, outward only, so nothing
+  // tunnels through in a drop (1 cm walls let a box jitter on the rim).
+  // Contype 4: the free gripper meets it too, the arm does not.
+  const double hx = box.inner_size.x() / 2, hy = box.inner_size.y() / 2, h = box.wall_height, t = 0.05;
+  x += StaticBox({-hx - t, -hy - t, -0.1}, {hx + t, hy + t, 0.0}, "the box's floor (for the objects)", kObjectBox);
+  x += StaticBox({-hx - t, -hy - t, 0.0}, {-hx, hy + t, h}, "the box's -x wall (for the objects)", kObjectBox);
+  x += StaticBox({hx, -hy - t, 0.0}, {hx + t, hy + t, h}, "the box's +x wall (for the objects)", kObjectBox);
+  x += StaticBox({-hx, -hy - t, 0.0}, {hx, -hy, h}, "the box's -y wall (for the objects)", kObjectBox);
+  x += StaticBox({-hx, hy, 0.0}, {hx, hy + t, h}, "the box's +y wall (for the objects)", kObjectBox);
+  // The box the arm meets: as the truth and the planner have it, 1 cm
+  // walls and floor. Against the thick one, the simulated arm's palm stopped
+  // on the phantom 4 cm outside a wall in the retreat (the welded gripper
+  // was dragged through it unnoticed). Contype 8 meets the arm's geoms only.
+  if (arm) {
+    const double w = box.wall_thickness, f = box.floor_thickness;
+    x += StaticBox({-hx - w, -hy - w, -f}, {hx + w, hy + w, 0.0}, "the box's floor", kArmBox);
+    x += StaticBox({-hx - w, -hy - w, 0.0}, {-hx, hy + w, h}, "the box's -x wall", kArmBox);
+    x += StaticBox({hx, -hy - w, 0.0}, {hx + w, hy + w, h}, "the box's +x wall", kArmBox);
+    x += StaticBox({-hx, -hy - w, 0.0}, {hx, -hy, h}, "the box's -y wall", kArmBox);
+    x += StaticBox({-hx, hy, 0.0}, {hx, hy + w, h}, "the box's +y wall", kArmBox);
+  }
   // The table the box stands on, where picked objects are put down.
   x += StaticBox({-1.5, -1.5, -box.floor_thickness - 0.05}, {1.5, 1.5, -box.floor_thickness}, "the table");
   for (size_t i = 0; i < objects.size(); ++i) {

@@ -169,8 +169,10 @@ std::unique_ptr<Scene> Scene::Create(const SceneRequest& request) {
       throw SimError("object " + std::to_string(i) + " (" + o.model->name +
                      ") left the box while settling; try another seed");
     if (top > box.wall_height + 0.05)
-      throw SimError("the pile rises " + std::to_string(top - box.wall_height) +
-                     " m above the walls: request fewer objects");
+      throw SimError("the pile rises " + std::to_string(top - box.wall_height) + " m above the walls (object " +
+                     std::to_string(i) + ", " + o.model->name + ", at z = " +
+                     std::to_string(o.X_WO.translation().z()).substr(0, 5) + " m" +
+                     (scene->last_settle_.at_rest ? "" : ", not at rest") + "): request fewer objects");
   }
   return scene;
 }
