@@ -349,7 +349,6 @@ void Physics::FindArm() {
     if (!name || std::strncmp(name, "arm:", 4) != 0) continue;
     const std::string link(name + 4);
     arm_geom_link_[size_t(g)] = link.substr(0, link.rfind(':'));
-    arm_geoms_.push_back(g);
   }
   arm_effort_ = robot.max_effort();
   // Computed torque: the error obeys e'' + kd e' + kp e = 0 per joint.
@@ -370,7 +369,6 @@ void Physics::PutArm(const grasping::JointVector& q) {
   for (int k = 0; k < 2; ++k) data_->qvel[finger_dof_[k]] = 0;
   arm_q_ = q;
   arm_qd_ = arm_qdd_ = grasping::JointVector::Zero(q.size());
-  arm_commanded_ = false;
   mj_forward(model_, data_);
 }
 
@@ -381,7 +379,6 @@ void Physics::CommandArm(const grasping::JointVector& q, const grasping::JointVe
   if (q.size() != n || qd.size() != n || qdd.size() != n || !q.allFinite() || !qd.allFinite() || !qdd.allFinite())
     throw SimError("MuJoCo: an arm command needs " + std::to_string(n) + " finite joints, velocities, accelerations");
   arm_q_ = q, arm_qd_ = qd, arm_qdd_ = qdd;
-  arm_commanded_ = true;
 }
 
 grasping::JointVector Physics::ArmJoints() const {
@@ -702,8 +699,9 @@ void Physics::StepOnce(bool fingers) {
   if (force_limit_ > 0) DriveArmCompliant();
   else DriveArm();
   mj_step2(model_, data_);
-  // A command holds for one step: without a new one the arm stays where it was sent.
-  if (arm_commanded_) arm_qd_.setZero(), arm_qdd_.setZero();
+  // A command's velocity and acceleration hold for one step: without a new
+  // command the arm stays where it was last sent.
+  arm_qd_.setZero(), arm_qdd_.setZero();
 }
 
 Physics::~Physics() {

@@ -175,13 +175,11 @@ class Physics {
   Eigen::Isometry3d BodyPose(int body) const;  // in W, from the last kinematics
 
   std::vector<int> arm_dofs_, arm_qpos_, arm_actuators_;  // per joint
-  std::vector<int> arm_geoms_;                            // the links' geoms (not the gripper's)
-  std::vector<std::string> arm_geom_link_;                // their link names, by geom id (others empty)
+  std::vector<std::string> arm_geom_link_;                // by geom id: its arm link's name, or empty
   grasping::JointVector arm_q_, arm_qd_, arm_qdd_, arm_effort_;
   double arm_kp_ = 0, arm_kd_ = 0, arm_torque_share_ = 0;
   std::optional<grasping::RobotModel> arm_robot_;  // the chain with the gripper mounted (its TCP)
   PhysicsArm arm_;
-  bool arm_commanded_ = false;  // CommandArm since the last PutArm (qd, qdd as commanded; else at rest)
 };
 
 }  // namespace graspdb::sim::detail
