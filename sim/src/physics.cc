@@ -13,6 +13,20 @@
 namespace graspdb::sim::detail {
 namespace {
 
+// The force-limited drive, of the free gripper (DriveGripper) and of the
+// arm's TCP (DriveArmCompliant): gains for the gripper's 0.6 kg and about
+// 3e-3 kg m^2, stiff enough to follow the plan within millimetres,
+// critically damped, stable at 1 ms. Its torque is capped at the force
+// limit times the lever.
+constexpr double kDriveStiffness = 3000.0;   // N/m
+constexpr double kDriveTurnStiffness = 50.0;  // N m/rad
+constexpr double kDriveLever = 0.1;           // m
+
+Eigen::Vector3d Capped(const Eigen::Vector3d& v, double limit) {
+  const double norm = v.norm();
+  return norm > limit ? Eigen::Vector3d(v * (limit / norm)) : v;
+}
+
 std::string Num(double v) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.17g", v);
@@ -351,6 +365,19 @@ void Physics::FindArm() {
     arm_geom_link_[size_t(g)] = link.substr(0, link.rfind(':'));
   }
   arm_effort_ = robot.max_effort();
+  const int nv = model_->nv;
+  for (Eigen::VectorXd* v : {&arm_scratch_.acceleration, &arm_scratch_.torque, &arm_scratch_.qvel, &arm_scratch_.qd_ref,
+                             &arm_scratch_.qdd_ref, &arm_scratch_.servo, &arm_scratch_.feedforward,
+                             &arm_scratch_.servo_torque, &arm_scratch_.null_torque})
+    v->setZero(nv);
+  arm_scratch_.jacp.setZero(3 * nv);
+  arm_scratch_.jacr.setZero(3 * nv);
+  arm_scratch_.J.setZero(6, nv);
+  arm_scratch_.JT.setZero(nv, 6);
+  arm_scratch_.MinvJT.setZero(nv, 6);
+  arm_scratch_.JMinvJT.setZero(6, 6);
+  arm_scratch_.six.setZero(6);
+  arm_scratch_.six_b.setZero(6);
   // Computed torque: the error obeys e'' + kd e' + kp e = 0 per joint.
   const double omega = 2 * M_PI * arm_.servo_frequency;
   arm_kp_ = omega * omega;
@@ -431,18 +458,22 @@ std::string Physics::ArmContact(bool gripper, int except_object) const {
 void Physics::DriveArm() {
   // After mj_step1: qM and qfrc_bias (gravity, Coriolis) are those of the
   // state this step integrates from.
-  const int nv = model_->nv;
-  std::vector<mjtNum> acceleration(size_t(nv), 0.0), torque(size_t(nv), 0.0);
+  ArmScratch& w = arm_scratch_;
+  w.acceleration.setZero();
   for (size_t k = 0; k < arm_dofs_.size(); ++k) {
     const int i = int(k);
     const double e = arm_q_[i] - data_->qpos[arm_qpos_[k]], e_dot = arm_qd_[i] - data_->qvel[arm_dofs_[k]];
-    acceleration[size_t(arm_dofs_[k])] = arm_qdd_[i] + arm_kp_ * e + arm_kd_ * e_dot;
+    w.acceleration[arm_dofs_[k]] = arm_qdd_[i] + arm_kp_ * e + arm_kd_ * e_dot;
   }
-  mj_mulM(model_, data_, torque.data(), acceleration.data());
+  mj_mulM(model_, data_, w.torque.data(), w.acceleration.data());
+  ApplyArmTorques(w.torque);
+}
+
+void Physics::ApplyArmTorques(const Eigen::VectorXd& torque) {
   for (size_t k = 0; k < arm_dofs_.size(); ++k) {
     const int dof = arm_dofs_[k];
     const double limit = arm_effort_[int(k)];
-    const double tau = torque[size_t(dof)] + data_->qfrc_bias[dof];
+    const double tau = torque[dof] + data_->qfrc_bias[dof];
     arm_torque_share_ = std::max(arm_torque_share_, std::abs(tau) / limit);
     data_->ctrl[arm_actuators_[k]] = std::clamp(tau, -limit, limit);
   }
@@ -505,11 +536,8 @@ Eigen::Isometry3d Physics::GripperPose() const {
 }
 
 void Physics::DriveGripper() {
-  // Gains for the gripper's 0.6 kg and about 3e-3 kg m^2: stiff enough to
-  // follow the plan within millimetres, critically damped, stable at 1 ms.
-  constexpr double kStiffness = 3000.0, kTurnStiffness = 50.0, kLever = 0.1;  // N/m, N m/rad, m
   const double mass = model_->body_subtreemass[gripper_body_];
-  const double damping = 2 * std::sqrt(kStiffness * mass), turn_damping = 2 * std::sqrt(kTurnStiffness * 3e-3);
+  const double damping = 2 * std::sqrt(kDriveStiffness * mass), turn_damping = 2 * std::sqrt(kDriveTurnStiffness * 3e-3);
   const Eigen::Isometry3d X = GripperPose();
   const mjtNum* q = data_->mocap_quat + 4 * mocap_;
   const Eigen::Matrix3d R_goal = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
@@ -518,16 +546,15 @@ void Physics::DriveGripper() {
   const mjtNum* v = data_->qvel + gripper_dof_;  // linear (W), then angular (body frame)
   const Eigen::Vector3d velocity(v[0], v[1], v[2]);
   const Eigen::Vector3d spin = X.linear() * Eigen::Vector3d(v[3], v[4], v[5]);
-  auto capped = [](Eigen::Vector3d f, double limit) { return f.norm() > limit ? (f * (limit / f.norm())).eval() : f; };
   // Damped against the commanded motion, not against motion: following a
   // moving command costs no force.
   const Eigen::Vector3d goal_velocity = (p_goal - last_goal_) / model_->opt.timestep;
   last_goal_ = p_goal;
   const Eigen::Vector3d drive =
-      capped(kStiffness * (p_goal - X.translation()) + damping * (goal_velocity - velocity), force_limit_);
+      Capped(kDriveStiffness * (p_goal - X.translation()) + damping * (goal_velocity - velocity), force_limit_);
   const Eigen::AngleAxisd error(R_goal * X.linear().transpose());
   const Eigen::Vector3d torque =
-      capped(kTurnStiffness * error.angle() * error.axis() - turn_damping * spin, force_limit_ * kLever);
+      Capped(kDriveTurnStiffness * error.angle() * error.axis() - turn_damping * spin, force_limit_ * kDriveLever);
   // xfrc_applied acts at the body's centre of mass: the drive acts at the
   // TCP (its moment about the centre added), its weight is carried there.
   const Eigen::Vector3d com = Eigen::Map<const Eigen::Vector3d>(data_->xipos + 3 * gripper_body_);
@@ -548,54 +575,53 @@ void Physics::DriveArmCompliant() {
   // gravity and Coriolis), which costs no contact force; a joint servo
   // acts only in the null space of the TCP (the seventh joint's freedom),
   // through the dynamically consistent projection.
-  constexpr double kStiffness = 3000.0, kTurnStiffness = 50.0, kLever = 0.1;  // N/m, N m/rad, m
+  ArmScratch& w = arm_scratch_;
   const int nv = model_->nv;
   const Eigen::Isometry3d X = GripperPose();
   const Eigen::Isometry3d X_goal = arm_.X_WB * arm_robot_->TcpPose(arm_q_);
-  std::vector<mjtNum> jacp(size_t(3 * nv)), jacr(size_t(3 * nv));
   Eigen::Vector3d tcp = X.translation();
-  mj_jac(model_, data_, jacp.data(), jacr.data(), tcp.data(), gripper_body_);
-  Eigen::MatrixXd J(6, nv);
+  mj_jac(model_, data_, w.jacp.data(), w.jacr.data(), tcp.data(), gripper_body_);
   for (int c = 0; c < nv; ++c)
-    for (int r = 0; r < 3; ++r) J(r, c) = jacp[size_t(r * nv + c)], J(r + 3, c) = jacr[size_t(r * nv + c)];
-  Eigen::MatrixXd JT = J.transpose(), MinvJT(nv, 6);
-  mj_solveM(model_, data_, MinvJT.data(), JT.data(), 6);  // column-major: 6 vectors of nv
+    for (int r = 0; r < 3; ++r) w.J(r, c) = w.jacp[r * nv + c], w.J(r + 3, c) = w.jacr[r * nv + c];
+  w.JT = w.J.transpose();
+  mj_solveM(model_, data_, w.MinvJT.data(), w.JT.data(), 6);  // column-major: 6 vectors of nv
   // The TCP's apparent inertia, damped near singularities.
-  const Eigen::Matrix<double, 6, 6> inertia =
-      (J * MinvJT + 1e-6 * Eigen::Matrix<double, 6, 6>::Identity()).inverse();
+  w.JMinvJT.noalias() = w.J * w.MinvJT;
+  const Eigen::Matrix<double, 6, 6> inertia = (w.JMinvJT + 1e-6 * Eigen::Matrix<double, 6, 6>::Identity()).inverse();
   const double mass = inertia.topLeftCorner<3, 3>().trace() / 3, turn_inertia = inertia.bottomRightCorner<3, 3>().trace() / 3;
-  Eigen::VectorXd qvel = Eigen::Map<const Eigen::VectorXd>(data_->qvel, nv), qd_ref = Eigen::VectorXd::Zero(nv),
-                  qdd_ref = Eigen::VectorXd::Zero(nv), servo = Eigen::VectorXd::Zero(nv);
+  w.qvel = Eigen::Map<const Eigen::VectorXd>(data_->qvel, nv);
+  w.qd_ref.setZero();
+  w.qdd_ref.setZero();
+  w.servo.setZero();
   for (size_t k = 0; k < arm_dofs_.size(); ++k) {
     const int dof = arm_dofs_[k], i = int(k);
-    qd_ref[dof] = arm_qd_[i];
-    qdd_ref[dof] = arm_qdd_[i];
-    servo[dof] = arm_kp_ * (arm_q_[i] - data_->qpos[arm_qpos_[k]]) + arm_kd_ * (arm_qd_[i] - qvel[dof]);
+    w.qd_ref[dof] = arm_qd_[i];
+    w.qdd_ref[dof] = arm_qdd_[i];
+    w.servo[dof] = arm_kp_ * (arm_q_[i] - data_->qpos[arm_qpos_[k]]) + arm_kd_ * (arm_qd_[i] - w.qvel[dof]);
   }
-  const Eigen::Matrix<double, 6, 1> twist = J * qvel, goal_twist = J * qd_ref;
-  auto cap = [](Eigen::Vector3d v, double limit) { return v.norm() > limit ? Eigen::Vector3d(v * (limit / v.norm())) : v; };
+  w.six.noalias() = w.J * w.qvel;
+  const Eigen::Matrix<double, 6, 1> twist = w.six;
+  w.six.noalias() = w.J * w.qd_ref;
+  const Eigen::Matrix<double, 6, 1> goal_twist = w.six;
   const Eigen::AngleAxisd error(X_goal.linear() * X.linear().transpose());
   Eigen::Matrix<double, 6, 1> wrench;
-  wrench.head<3>() = cap(kStiffness * (X_goal.translation() - X.translation()) +
-                             2 * std::sqrt(kStiffness * mass) * (goal_twist.head<3>() - twist.head<3>()),
-                         force_limit_);
-  wrench.tail<3>() = cap(kTurnStiffness * error.angle() * error.axis() -
-                             2 * std::sqrt(kTurnStiffness * turn_inertia) * twist.tail<3>(),
-                         force_limit_ * kLever);
+  wrench.head<3>() = Capped(kDriveStiffness * (X_goal.translation() - X.translation()) +
+                                2 * std::sqrt(kDriveStiffness * mass) * (goal_twist.head<3>() - twist.head<3>()),
+                            force_limit_);
+  wrench.tail<3>() = Capped(kDriveTurnStiffness * error.angle() * error.axis() -
+                                2 * std::sqrt(kDriveTurnStiffness * turn_inertia) * twist.tail<3>(),
+                            force_limit_ * kDriveLever);
   // M qdd_ref and M servo, the latter projected off the TCP: N^T = I - J^T Jbar^T, Jbar = M^-1 J^T inertia.
-  std::vector<mjtNum> feedforward(static_cast<size_t>(nv)), servo_torque(static_cast<size_t>(nv));
-  mj_mulM(model_, data_, feedforward.data(), qdd_ref.data());
-  mj_mulM(model_, data_, servo_torque.data(), servo.data());
-  const Eigen::VectorXd servo_tau = Eigen::Map<const Eigen::VectorXd>(servo_torque.data(), nv);
-  const Eigen::VectorXd null_tau = servo_tau - J.transpose() * (inertia * (MinvJT.transpose() * servo_tau));
-  const Eigen::VectorXd torque = J.transpose() * wrench + null_tau;
-  for (size_t k = 0; k < arm_dofs_.size(); ++k) {
-    const int dof = arm_dofs_[k];
-    const double limit = arm_effort_[int(k)];
-    const double tau = feedforward[size_t(dof)] + torque[dof] + data_->qfrc_bias[dof];
-    arm_torque_share_ = std::max(arm_torque_share_, std::abs(tau) / limit);
-    data_->ctrl[arm_actuators_[k]] = std::clamp(tau, -limit, limit);
-  }
+  mj_mulM(model_, data_, w.feedforward.data(), w.qdd_ref.data());
+  mj_mulM(model_, data_, w.servo_torque.data(), w.servo.data());
+  w.six.noalias() = w.MinvJT.transpose() * w.servo_torque;
+  w.six_b.noalias() = inertia * w.six;
+  w.null_torque.noalias() = w.J.transpose() * w.six_b;
+  w.null_torque = w.servo_torque - w.null_torque;
+  w.torque.noalias() = w.J.transpose() * wrench;
+  w.torque += w.null_torque;
+  w.torque = w.feedforward + w.torque;
+  ApplyArmTorques(w.torque);
 }
 
 void Physics::ParkGripper() {

@@ -170,6 +170,9 @@ class Physics {
   // With a force limit: the arm's torques that drive its TCP as DriveGripper
   // drives the free gripper.
   void DriveArmCompliant();
+  // Gravity and Coriolis added to `torque` (per dof of the model), each arm
+  // joint's clamped at its effort and its share of the effort recorded.
+  void ApplyArmTorques(const Eigen::VectorXd& torque);
   std::string ArmContact(bool gripper, int except_object) const;  // ArmLinkContact, GripperContact
   void FindArm();  // the arm's joints, actuators and link geoms in the built model
   Eigen::Isometry3d BodyPose(int body) const;  // in W, from the last kinematics
@@ -180,6 +183,13 @@ class Physics {
   double arm_kp_ = 0, arm_kd_ = 0, arm_torque_share_ = 0;
   std::optional<grasping::RobotModel> arm_robot_;  // the chain with the gripper mounted (its TCP)
   PhysicsArm arm_;
+  // The arm drives' work space, sized once by FindArm: each 1 ms step
+  // allocates nothing.
+  struct ArmScratch {
+    Eigen::VectorXd acceleration, torque, qvel, qd_ref, qdd_ref, servo, feedforward, servo_torque, null_torque;
+    Eigen::VectorXd jacp, jacr, six, six_b;  // MuJoCo's row-major 3 x nv Jacobians; 6-vectors
+    Eigen::MatrixXd J, JT, MinvJT, JMinvJT;  // 6 x nv, nv x 6, nv x 6, 6 x 6
+  } arm_scratch_;
 };
 
 }  // namespace graspdb::sim::detail

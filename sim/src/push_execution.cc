@@ -155,8 +155,12 @@ PushExecution ExecutePush(Scene* scene, int target, const grasping::RobotModel& 
     }
     if (result.arm_contact.empty()) {
       const grasping::JointVector next = joints_at(t + dt);
-      result.arm_contact = simulated_arm ? arm.ContactAlong(scene->ArmJoints(), scene->ArmJoints() + (next - q))
-                                         : arm.ContactAlong(q, next);
+      if (simulated_arm) {  // where the arm is, moved as the plan moves next
+        const grasping::JointVector q_arm = scene->ArmJoints();
+        result.arm_contact = arm.ContactAlong(q_arm, q_arm + (next - q));
+      } else {
+        result.arm_contact = arm.ContactAlong(q, next);
+      }
     }
     if (!result.arm_contact.empty()) {
       result.outcome = PushOutcome::kArmTouched;
