@@ -41,12 +41,18 @@ int main(int argc, char** argv) {
       scene_count = std::atoi(argv[++i]);
     } else if (!std::strcmp(argv[i], "--face-oversize") && i + 1 < argc) {
       options.face_oversize = std::atof(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--models-per-set") && i + 1 < argc) {
+      options.models_per_primitive_set = std::atoi(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--coarse-stride") && i + 1 < argc) {
+      options.coarse_sample_stride = std::atoi(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--coarse-poses") && i + 1 < argc) {
+      options.coarse_poses_kept = std::atoi(argv[++i]);
     } else if (!std::strcmp(argv[i], "--sizes") && i + 1 < argc) {
       sizes.clear();
       std::stringstream list(argv[++i]);
       for (std::string item; std::getline(list, item, ',');) sizes.push_back(std::atoi(item.c_str()));
     } else {
-      std::cerr << "usage: catalog_bench [--scenes N] [--sizes 1,5,10,50] [--face-oversize K]\n";
+      std::cerr << "usage: catalog_bench [--scenes N] [--sizes 1,5,10,50] [--face-oversize K] [--coarse-poses K (0: every pose verified in full)] [--coarse-stride K] [--models-per-set K (0: no catalogue index)]\n";
       return 2;
     }
   }

@@ -7,7 +7,7 @@
 //                     [--ppf-scenes N] [--ppf-sampling F] [--ppf-scene-step F] [--ppf-time-limit S]
 //                     [--stride N] [--noise-off] [--verbose]
 //                     [--catalog FILE [--with-shipped]] [--diagnose] [--before-issue17]
-//                     [--planes-after-round] [--no-lone-sphere-rotations]
+//                     [--planes-after-round] [--no-lone-sphere-rotations] [--no-catalog-index]
 //                     [--pcl-ghv] [--ghv-inlier M] [--ghv-regularizer F] [--ghv-clutter F]
 //                     [--ghv-normal-radius M] [--ghv-no-clutter] [--ghv-on-accepted]
 //                     [--min-points N] [--normal-angle DEG] [--radius-tolerance M]
@@ -74,6 +74,7 @@ struct Args {
   // face larger than the model's.
   bool before_issue17 = false;
   bool planes_after_round = false, no_lone_sphere_rotations = false;  // one of them as before
+  bool no_catalog_index = false;  // every pose of every hypothesis verified in full, as before the catalogue index
 };
 
 bool Parse(int argc, char** argv, Args* a) {
@@ -91,6 +92,8 @@ bool Parse(int argc, char** argv, Args* a) {
       a->planes_after_round = true;
     else if (!std::strcmp(f, "--no-lone-sphere-rotations"))
       a->no_lone_sphere_rotations = true;
+    else if (!std::strcmp(f, "--no-catalog-index"))
+      a->no_catalog_index = true;
     else if (!std::strcmp(f, "--pcl-ghv"))
       a->pcl_ghv = true;
     else if (!std::strcmp(f, "--ghv-on-accepted"))
@@ -507,6 +510,7 @@ int main(int argc, char** argv) {
   }
   if (args.planes_after_round) options.planes_see_round_points = false;
   if (args.no_lone_sphere_rotations) options.sample_lone_sphere_rotations = false;
+  if (args.no_catalog_index) options.coarse_poses_kept = options.models_per_primitive_set = 0;
   if (args.normal_angle_deg >= 0) options.normal_angle = args.normal_angle_deg * M_PI / 180;
   if (args.radius_tolerance >= 0) options.radius_tolerance = args.radius_tolerance;
   if (args.min_points >= 0) options.min_points = size_t(args.min_points);

@@ -8,6 +8,8 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <set>
 
 #include "graspdb/primitives/parallel.h"
 #include "graspdb/primitives/primitive_graph.h"
@@ -136,7 +138,7 @@ SceneGraph BuildSceneGraph(const DetectionResult& detected, const PreparedCloud&
 
 // The scene as one model sees it: a primitive whose radius none of the
 // model's fits, but one of its alternatives does, takes that alternative,
-// and the edges are rebuilt.
+// and the edges' attributes are recomputed.
 void SceneForModel(const schema::ArtifactView& model, const DetectionResult& detected, const SceneGraph& scene,
                    const Pipeline& p, std::vector<Primitive>* primitives, std::vector<PrimitiveEdge>* edges) {
   *primitives = scene.primitives;
@@ -155,9 +157,15 @@ void SceneForModel(const schema::ArtifactView& model, const DetectionResult& det
         break;
       }
   }
-  *edges = substituted
-               ? primitives::BuildPrimitiveGraph(*primitives, scene.supports, p.prepared.points_W, scene.options)
-               : scene.edges;
+  *edges = scene.edges;
+  if (!substituted) return;
+  // Which primitives are neighbours depends on their supports alone, which
+  // a substitution keeps: only the edges' attributes change.
+  for (PrimitiveEdge& e : *edges) {
+    const double gap = e.gap;
+    e = primitives::ComputeEdgeAttributes(*primitives, e.a, e.b, scene.options);
+    e.gap = gap;
+  }
 }
 
 // Time spent verifying, and in the ICP that rescues poses sunk into the
@@ -166,63 +174,136 @@ struct MatchTimes {
   double verify_s = 0, rescue_s = 0;
 };
 
-// Steps 5 and 6a for one hypothesis: every pose its correspondences allow,
-// each verified against the depth image; the best, if any pose is confirmed
-// enough. With a world frame nothing rests in the floor or the walls: a pose
-// of several primitives that does may only carry a poorly fitted axis (a
-// short cylinder strip tilts by degrees and sinks the far end of the
-// object), so ICP gets one chance to fix it.
-bool VerifyHypothesis(const Pipeline& p, size_t d, const std::vector<Primitive>& scene_for_model,
-                      const detail::MatchHypothesis& h, MatchTimes* times, std::size_t* verified, bool* cut_short,
-                      Candidate* best) {
+// One hypothesis through the steps below: the poses its correspondences
+// allow, the coarse look, the full verification.
+struct VerifiedHypothesis {
+  size_t database = 0;
+  const detail::MatchHypothesis* hypothesis = nullptr;
+  const std::vector<Primitive>* scene = nullptr;  // as its model sees it (SceneForModel)
+  std::vector<Eigen::Isometry3d> poses;           // placed in the workspace; after the look, those kept
+  double coarse_value = 0;                        // the best pose's confirmed area in the coarse look (m^2)
+  bool confirmed = false;
+  bool cut_short = false;  // the deadline passed before or while it was verified
+  std::size_t looked = 0, verified = 0;  // poses looked at coarsely, verified in full
+  MatchTimes times;
+  Candidate best{};
+};
+
+// Step 5 for one hypothesis: every pose its correspondences allow that
+// lies in the workspace. With a world frame nothing rests in the floor or
+// the walls: a pose of several primitives that does may only carry a
+// poorly fitted axis (a short cylinder strip tilts by degrees and sinks the
+// far end of the object), so ICP gets one chance to fix it.
+void PlaceHypothesis(const Pipeline& p, VerifiedHypothesis* out) {
   const RecognitionOptions& o = p.options;
+  const size_t d = out->database;
   const schema::ArtifactView& model = p.request.databases[d]->artifact();
   const Eigen::AlignedBox3d& workspace = o.preprocess.workspace_W;
-  const std::vector<Eigen::Isometry3d> poses = detail::PosesFromCorrespondences(
-      model.primitives, scene_for_model, h.pairs, model.symmetries, o.sample_lone_sphere_rotations);
-  *best = Candidate{d, Eigen::Isometry3d::Identity(), {}, {}, p.models.area_per_sample[d]};
-  bool any = false;
-  for (Eigen::Isometry3d X : poses) {
-    if (p.Late()) {
-      *cut_short = true;
-      break;
-    }
+  const detail::MatchHypothesis& h = *out->hypothesis;
+  for (Eigen::Isometry3d X : detail::PosesFromCorrespondences(model.primitives, *out->scene, h.pairs,
+                                                               model.symmetries, o.sample_lone_sphere_rotations)) {
+    if (p.Late()) return void(out->cut_short = true);
     const double outside = o.preprocess.crop ? detail::OutsideWorkspace(model, X, workspace, o.workspace_slack) : 0.0;
     if (outside > o.max_outside) {
       if (h.pairs.size() < 2 || outside > o.rescue_max_outside) continue;  // far off: not a tilt
       const auto i0 = Clock::now();
       X = detail::RefineIcp(model, X, p.prepared.points_W, p.models.bounding_radius[d] + o.search_margin, o);
-      times->rescue_s += SecondsSince(i0);
+      out->times.rescue_s += SecondsSince(i0);
       if (detail::OutsideWorkspace(model, X, workspace, o.workspace_slack) > o.max_outside) continue;
     }
-    detail::Verification v = detail::Verify(model, X, p.X_CW, p.view, o);
-    ++*verified;
-    if (v.supported < o.min_supported_samples) continue;
-    if (!any || v.Score() * v.supported > best->check.Score() * best->check.supported) {
-      best->X_WO = X;
-      best->check = std::move(v);
-      any = true;
-    }
+    out->poses.push_back(X);
   }
-  if (any)
-    for (const auto& c : h.pairs) best->scene_primitives.push_back(c.scene);
-  return any;
 }
 
-// One hypothesis verified on its own (VerifyHypothesis): what it gives.
-struct VerifiedHypothesis {
-  bool confirmed = false;
-  bool cut_short = false;  // the deadline passed before or while it was verified
-  std::size_t verified = 0;
-  MatchTimes times;
-  Candidate best{};
-};
+// Step 6a's coarse look: every pose verified with every
+// coarse_sample_stride-th model sample. Keeps the coarse_poses_kept best
+// (by Score x supported, as the full verification ranks them), in their
+// order, and the best one's confirmed area, by which the catalogue index
+// compares models. A hypothesis of one cylinder or one sphere samples
+// 24-128 poses about and along it, nearly all far off.
+void LookCoarsely(const Pipeline& p, VerifiedHypothesis* out) {
+  const RecognitionOptions& o = p.options;
+  const schema::ArtifactView& model = p.request.databases[out->database]->artifact();
+  std::vector<std::pair<double, size_t>> ranked;
+  for (size_t i = 0; i < out->poses.size(); ++i) {
+    if (p.Late()) return void(out->cut_short = true);
+    const detail::Verification v = detail::Verify(model, out->poses[i], p.X_CW, p.view, o, o.coarse_sample_stride);
+    ++out->looked;
+    ranked.emplace_back(-v.Score() * v.supported, i);
+  }
+  std::stable_sort(ranked.begin(), ranked.end());  // ties keep the poses' order
+  if (!ranked.empty())
+    out->coarse_value = -ranked.front().first * o.coarse_sample_stride * p.models.area_per_sample[out->database];
+  const size_t keep = o.coarse_poses_kept > 0 ? size_t(o.coarse_poses_kept) : ranked.size();
+  std::vector<size_t> kept;
+  for (size_t k = 0; k < ranked.size() && k < keep; ++k) kept.push_back(ranked[k].second);
+  std::sort(kept.begin(), kept.end());
+  std::vector<Eigen::Isometry3d> poses;
+  for (size_t i : kept) poses.push_back(out->poses[i]);
+  out->poses = std::move(poses);
+}
+
+// Step 6a: the poses verified with every sample; the best, if any pose is
+// confirmed enough.
+void VerifyHypothesis(const Pipeline& p, VerifiedHypothesis* out) {
+  const RecognitionOptions& o = p.options;
+  const size_t d = out->database;
+  const schema::ArtifactView& model = p.request.databases[d]->artifact();
+  Candidate& best = out->best;
+  best = Candidate{d, Eigen::Isometry3d::Identity(), {}, {}, p.models.area_per_sample[d]};
+  for (const Eigen::Isometry3d& X : out->poses) {
+    if (p.Late()) return void(out->cut_short = true);
+    detail::Verification v = detail::Verify(model, X, p.X_CW, p.view, o);
+    ++out->verified;
+    if (v.supported < o.min_supported_samples) continue;
+    if (!out->confirmed || v.Score() * v.supported > best.check.Score() * best.check.supported) {
+      best.X_WO = X;
+      best.check = std::move(v);
+      out->confirmed = true;
+    }
+  }
+  if (out->confirmed)
+    for (const auto& c : out->hypothesis->pairs) best.scene_primitives.push_back(c.scene);
+}
+
+// The scene primitives a hypothesis uses, ascending.
+std::vector<uint32_t> SceneSet(const detail::MatchHypothesis& h) {
+  std::vector<uint32_t> set;
+  for (const detail::Correspondence& c : h.pairs) set.push_back(c.scene);
+  std::sort(set.begin(), set.end());
+  return set;
+}
+
+// Step 6a's catalogue index: hypotheses of different models on the same
+// scene primitives compete on their coarse look, and only those of the
+// RecognitionOptions::models_per_primitive_set models with the most
+// confirmed area on that set go on to the full verification (their poses
+// are cleared otherwise). Ties go to the earlier model.
+void IndexHypotheses(const Pipeline& p, std::vector<VerifiedHypothesis>* hypotheses) {
+  const int limit = p.options.models_per_primitive_set;
+  if (limit <= 0) return;
+  std::map<std::vector<uint32_t>, std::map<size_t, double>> best_by_set;  // set -> model -> coarse value
+  for (const VerifiedHypothesis& v : *hypotheses) {
+    double& best = best_by_set[SceneSet(*v.hypothesis)][v.database];
+    best = std::max(best, v.coarse_value);
+  }
+  std::map<std::vector<uint32_t>, std::set<size_t>> chosen;
+  for (const auto& [set, by_model] : best_by_set) {
+    std::vector<std::pair<double, size_t>> ranked;
+    for (const auto& [d, value] : by_model) ranked.emplace_back(-value, d);
+    std::sort(ranked.begin(), ranked.end());
+    for (size_t k = 0; k < ranked.size() && int(k) < limit; ++k) chosen[set].insert(ranked[k].second);
+  }
+  for (VerifiedHypothesis& v : *hypotheses)
+    if (!chosen[SceneSet(*v.hypothesis)].count(v.database)) v.poses.clear();
+}
 
 // Steps 4 to 6a: each model's graph matched into the scene's, every
-// hypothesis' poses verified, the hypotheses of a model split over
-// RecognitionOptions::threads (each verified on its own, the results kept
-// in the hypotheses' order: the same whatever the thread count). False
-// when the deadline passed.
+// hypothesis' poses placed and looked at coarsely, the catalogue index,
+// the full verification of what it kept. The hypotheses are split over
+// RecognitionOptions::threads, each worked on its own and the results kept
+// in the models' and hypotheses' order: the same whatever the thread
+// count. False when the deadline passed.
 bool MatchAndVerifyModels(const Pipeline& p, const DetectionResult& detected, const SceneGraph& scene,
                           std::vector<Candidate>* candidates, RecognitionResult* result) {
   const RecognitionOptions& o = p.options;
@@ -233,33 +314,45 @@ bool MatchAndVerifyModels(const Pipeline& p, const DetectionResult& detected, co
   mo.sample_lone_sphere_rotations = o.sample_lone_sphere_rotations;
   mo.face_oversize = o.face_oversize;
   mo.deadline = p.deadline;
-  bool in_time = true;
-  double verify_wall_s = 0, verify_cpu_s = 0, rescue_cpu_s = 0;
-  for (size_t d = 0; d < p.request.databases.size() && in_time; ++d) {
+  const size_t models = p.request.databases.size();
+  std::vector<std::vector<Primitive>> scene_for_model(models);
+  std::vector<std::vector<detail::MatchHypothesis>> matches(models);
+  for (size_t d = 0; d < models && !p.Late(); ++d) {
     const schema::ArtifactView& model = p.request.databases[d]->artifact();
-    std::vector<Primitive> scene_for_model;
     std::vector<PrimitiveEdge> edges_for_model;
-    SceneForModel(model, detected, scene, p, &scene_for_model, &edges_for_model);
-    const std::vector<detail::MatchHypothesis> hyps =
-        detail::MatchModel(model.primitives, model.edges, scene_for_model, edges_for_model, mo);
-    std::vector<VerifiedHypothesis> verified(hyps.size());
-    const auto v0 = Clock::now();
-    primitives::ParallelFor(o.threads, hyps.size(), [&](size_t i) {
-      VerifiedHypothesis& out = verified[i];
-      if (p.Late()) return void(out.cut_short = true);
-      const auto start = Clock::now();
-      out.confirmed =
-          VerifyHypothesis(p, d, scene_for_model, hyps[i], &out.times, &out.verified, &out.cut_short, &out.best);
-      out.times.verify_s = SecondsSince(start);
-    });
-    verify_wall_s += SecondsSince(v0);
-    for (VerifiedHypothesis& v : verified) {
-      in_time = in_time && !v.cut_short;
-      result->hypotheses += v.verified;
-      verify_cpu_s += v.times.verify_s;
-      rescue_cpu_s += v.times.rescue_s;
-      if (v.confirmed) candidates->push_back(std::move(v.best));
+    SceneForModel(model, detected, scene, p, &scene_for_model[d], &edges_for_model);
+    matches[d] = detail::MatchModel(model.primitives, model.edges, scene_for_model[d], edges_for_model, mo);
+  }
+  std::vector<VerifiedHypothesis> work;
+  for (size_t d = 0; d < models; ++d)
+    for (const detail::MatchHypothesis& h : matches[d]) {
+      work.emplace_back();
+      work.back().database = d, work.back().hypothesis = &h, work.back().scene = &scene_for_model[d];
     }
+  const bool look = o.coarse_poses_kept > 0 || o.models_per_primitive_set > 0;
+  const auto v0 = Clock::now();
+  primitives::ParallelFor(o.threads, work.size(), [&](size_t i) {
+    const auto start = Clock::now();
+    PlaceHypothesis(p, &work[i]);
+    if (look && o.coarse_sample_stride > 1) LookCoarsely(p, &work[i]);
+    work[i].times.verify_s = SecondsSince(start);
+  });
+  IndexHypotheses(p, &work);
+  primitives::ParallelFor(o.threads, work.size(), [&](size_t i) {
+    const auto start = Clock::now();
+    VerifyHypothesis(p, &work[i]);
+    work[i].times.verify_s += SecondsSince(start);
+  });
+  const double verify_wall_s = SecondsSince(v0);
+  bool in_time = !(work.empty() && p.Late());
+  double verify_cpu_s = 0, rescue_cpu_s = 0;
+  for (VerifiedHypothesis& v : work) {
+    in_time = in_time && !v.cut_short;
+    result->hypotheses += v.verified;
+    result->poses_looked_at += v.looked;
+    verify_cpu_s += v.times.verify_s;
+    rescue_cpu_s += v.times.rescue_s;
+    if (v.confirmed) candidates->push_back(std::move(v.best));
   }
   // Wall time, split between verification and the rescue ICP inside it in
   // the proportion of their thread time.
@@ -494,6 +587,9 @@ bool RecognitionOptions::IsValid(std::string* error) const {
       {merge_distance_epsilons > 0 && merge_angle > 0, "merge_distance_epsilons and merge_angle must be > 0"},
       {same_radius > 0, "same_radius must be > 0 m"},
       {face_oversize >= 1, "face_oversize must be >= 1"},
+      {coarse_poses_kept >= 0 && coarse_sample_stride >= 1,
+       "coarse_poses_kept must be >= 0 (0: no coarse look) and coarse_sample_stride >= 1"},
+      {models_per_primitive_set >= 0, "models_per_primitive_set must be >= 0 (0: no catalogue index)"},
       {adjacency_distance > 0 && parallel_angle > 0, "adjacency_distance and parallel_angle must be > 0"},
       {tau_sigmas > 0, "tau_sigmas must be > 0"},
       {facing_cosine >= 0 && facing_cosine < 1, "facing_cosine must be in [0, 1)"},

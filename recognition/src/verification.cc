@@ -32,8 +32,8 @@ bool SeenThroughAround(const DepthView& view, int u, int v, double depth, int sl
 // `measured` is the scan's depth at that pixel (NaN: no return).
 template <class Visit>
 void ForEachFacingSample(const schema::ArtifactView& model, const Eigen::Isometry3d& X_CO, const DepthView& view,
-                         double facing_cosine, Visit&& visit) {
-  for (size_t i = 0; i < model.surface.size(); ++i) {
+                         double facing_cosine, Visit&& visit, size_t stride = 1) {
+  for (size_t i = 0; i < model.surface.size(); i += stride) {
     const SurfaceSample s = model.surface[i];
     const Eigen::Vector3d p = X_CO * s.position.cast<double>();
     const Eigen::Vector3d n = X_CO.linear() * s.normal.cast<double>();
@@ -81,7 +81,7 @@ void BuildDepthView(const ScanCloud& scan, DepthView* view) {
 }
 
 Verification Verify(const schema::ArtifactView& model, const Eigen::Isometry3d& X_WO, const Eigen::Isometry3d& X_CW,
-                    const DepthView& view, const RecognitionOptions& o) {
+                    const DepthView& view, const RecognitionOptions& o, int stride) {
   Verification r;
   ForEachFacingSample(model, X_CW * X_WO, view, o.facing_cosine,
                       [&](const Eigen::Vector3d& p, int u, int v, double measured) {
@@ -104,7 +104,7 @@ Verification Verify(const schema::ArtifactView& model, const Eigen::Isometry3d& 
                           ++r.supported;
                           r.pixels.push_back(v * view.K.width + u);
                         }
-                      });
+                      }, size_t(std::max(1, stride)));
   const int seen = r.supported + r.violated;
   r.overlap = seen ? double(r.supported) / double(seen) : 0.0;
   r.free_space = seen ? double(r.violated) / double(seen) : 1.0;

@@ -36,9 +36,10 @@ struct Verification {
 };
 
 // Places the model's surface samples with X_WO and compares each sample
-// that faces the sensor with the depth measured along its ray.
+// that faces the sensor with the depth measured along its ray; with
+// `stride` k only every k-th sample (a coarse look: counts about 1/k).
 Verification Verify(const schema::ArtifactView& model, const Eigen::Isometry3d& X_WO, const Eigen::Isometry3d& X_CW,
-                    const DepthView& view, const RecognitionOptions& options);
+                    const DepthView& view, const RecognitionOptions& options, int stride = 1);
 
 // How well the placed model's sensor-facing samples agree with the
 // measured depth: the mean of min(r^2, cap^2) over samples, r the depth

@@ -120,6 +120,31 @@ TEST_F(RecognitionTest, SameInputAndSeedGiveIdenticalResultsWhateverTheThreadCou
   EXPECT_EQ(a.background, b.background);
 }
 
+// The coarse look and the catalogue index (RecognitionOptions::
+// coarse_poses_kept, models_per_primitive_set) only spare work: on a pile
+// of the five shipped models they find the same objects at the same poses
+// as every pose verified in full, with fewer full verifications. The
+// catalogue at one model per primitive set verifies fewer still.
+TEST_F(RecognitionTest, TheCoarseLookAndTheCatalogueIndexFindWhatFullVerificationFinds) {
+  const bench::EvalScene e = bench::MakeScene(7, library_, 0.2, true);
+  RecognitionOptions full, indexed, one_model;
+  full.coarse_poses_kept = full.models_per_primitive_set = 0;
+  one_model.models_per_primitive_set = 1;
+  const RecognitionResult a = Run(e.cloud, full), b = Run(e.cloud, indexed), c = Run(e.cloud, one_model);
+  ASSERT_TRUE(a && b && c);
+  EXPECT_EQ(a.poses_looked_at, 0u);
+  EXPECT_GT(b.poses_looked_at, 0u);
+  EXPECT_LT(b.hypotheses, a.hypotheses / 2) << "the coarse look spared less than half the full verifications";
+  EXPECT_LT(c.hypotheses, b.hypotheses);
+  ASSERT_EQ(a.objects.size(), b.objects.size());
+  for (const RecognizedObject& o : a.objects) {
+    const auto same = std::find_if(b.objects.begin(), b.objects.end(), [&](const RecognizedObject& q) {
+      return q.model == o.model && (q.X_WO.translation() - o.X_WO.translation()).norm() < 0.002;
+    });
+    EXPECT_NE(same, b.objects.end()) << o.model << " found with every pose verified, not with the index";
+  }
+}
+
 // The same scene as an unorganized cloud (valid points only, shuffled):
 // normals by k-NN, verification against a z-buffer of the points.
 TEST_F(RecognitionTest, UnorganizedCloudStillFindsObjects) {

@@ -63,6 +63,20 @@ struct RecognitionOptions {
   // model's face at either end of it. 1: no larger than the model's face
   // (before issue 17's third session).
   double face_oversize = 2.0;
+  // Verification of a hypothesis with many poses (a lone cylinder's 24
+  // turns and shifts, a lone sphere's 128 turns): every pose is first
+  // verified with every coarse_sample_stride-th model sample, and only the
+  // coarse_poses_kept best of them with all samples. 0: every pose with all
+  // samples (before issue 16's catalogue work).
+  int coarse_poses_kept = 4;
+  int coarse_sample_stride = 4;
+  // The catalogue index: hypotheses of different models on the same scene
+  // primitives compete on the coarse look, and only those of this many
+  // models per set of scene primitives, the ones confirming the most
+  // surface there, are verified in full. A large catalogue holds models of
+  // one family in neighbouring sizes, whose hypotheses on one object are
+  // near-duplicates. 0: no index (before issue 16's catalogue work).
+  int models_per_primitive_set = 3;
   // A model seen as one sphere, when it is more than that sphere (a knob's
   // head, a dumbbell's end) and symmetric about an axis through it: that
   // axis' direction is sampled (128 directions) and verification picks one.
@@ -215,7 +229,8 @@ struct RecognitionResult {
   std::vector<int> background;                                  // scan points (valid) that support no object
   std::vector<primitives::DetectedPrimitive> scene_primitives;  // in W; supports index the scan
   std::vector<PrimitiveEdge> scene_edges;
-  std::size_t hypotheses = 0;               // poses verified
+  std::size_t hypotheses = 0;               // poses verified (in full)
+  std::size_t poses_looked_at = 0;          // poses verified coarsely (RecognitionOptions::coarse_sample_stride)
   std::vector<CandidateReport> candidates;  // best pose of each hypothesis, if asked for
   RecognitionTimings timings;
   explicit operator bool() const { return status == RecognitionStatus::kOk; }
