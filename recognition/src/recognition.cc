@@ -37,6 +37,7 @@ double Sigma(double z) { return primitives::KinectAxialSigma(z); }
 // of its samples stands for.
 struct ModelGeometry {
   std::vector<double> bounding_radius, area_per_sample;
+  std::vector<detail::SampleCells> cells;  // for OutsideWorkspace, 2 cm cells
 };
 
 ModelGeometry DescribeModels(const std::vector<const Database*>& databases) {
@@ -48,6 +49,7 @@ ModelGeometry DescribeModels(const std::vector<const Database*>& databases) {
     for (size_t i = 0; i < a.surface.size(); ++i) radius = std::max(radius, double(a.surface[i].position.norm()));
     g.bounding_radius.push_back(radius);
     g.area_per_sample.push_back(area / double(std::max<size_t>(1, a.surface.size())));
+    g.cells.push_back(detail::GroupSamples(a, 0.02));
   }
   return g;
 }
@@ -203,13 +205,14 @@ void PlaceHypothesis(const Pipeline& p, VerifiedHypothesis* out) {
   for (Eigen::Isometry3d X : detail::PosesFromCorrespondences(model.primitives, *out->scene, h.pairs,
                                                                model.symmetries, o.sample_lone_sphere_rotations)) {
     if (p.Late()) return void(out->cut_short = true);
-    const double outside = o.preprocess.crop ? detail::OutsideWorkspace(model, X, workspace, o.workspace_slack) : 0.0;
+    const double outside =
+        o.preprocess.crop ? detail::OutsideWorkspace(model, X, workspace, o.workspace_slack, &p.models.cells[d]) : 0.0;
     if (outside > o.max_outside) {
       if (h.pairs.size() < 2 || outside > o.rescue_max_outside) continue;  // far off: not a tilt
       const auto i0 = Clock::now();
       X = detail::RefineIcp(model, X, p.prepared.points_W, p.models.bounding_radius[d] + o.search_margin, o);
       out->times.rescue_s += SecondsSince(i0);
-      if (detail::OutsideWorkspace(model, X, workspace, o.workspace_slack) > o.max_outside) continue;
+      if (detail::OutsideWorkspace(model, X, workspace, o.workspace_slack, &p.models.cells[d]) > o.max_outside) continue;
     }
     out->poses.push_back(X);
   }

@@ -2,6 +2,8 @@
 #include "verification.h"
 
 #include <algorithm>
+#include <array>
+#include <map>
 #include <cmath>
 #include <limits>
 
@@ -178,14 +180,53 @@ double PenetratesAccepted(const schema::ArtifactView& model, const Eigen::Isomet
   return double(inside) / double(model.surface.size());
 }
 
-double OutsideWorkspace(const schema::ArtifactView& model, const Eigen::Isometry3d& X_WO,
-                        const Eigen::AlignedBox3d& box, double slack) {
-  if (model.surface.size() == 0) return 0.0;
-  size_t outside = 0;
+SampleCells GroupSamples(const schema::ArtifactView& model, double cell) {
+  std::map<std::array<long, 3>, std::vector<uint32_t>> by_cell;  // ordered: the same cells every time
   for (size_t i = 0; i < model.surface.size(); ++i) {
-    const Eigen::Vector3d p = X_WO * model.surface[i].position.cast<double>();
-    outside += p.x() < box.min().x() - slack || p.x() > box.max().x() + slack || p.y() < box.min().y() - slack ||
-               p.y() > box.max().y() + slack || p.z() < box.min().z() - slack;
+    const Eigen::Vector3d p = model.surface[i].position.cast<double>();
+    by_cell[{std::lround(std::floor(p.x() / cell)), std::lround(std::floor(p.y() / cell)),
+             std::lround(std::floor(p.z() / cell))}]
+        .push_back(uint32_t(i));
+  }
+  SampleCells cells;
+  for (auto& [key, members] : by_cell) {
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (uint32_t i : members) centre += model.surface[i].position.cast<double>();
+    centre /= double(members.size());
+    double radius = 0;
+    for (uint32_t i : members) radius = std::max(radius, (model.surface[i].position.cast<double>() - centre).norm());
+    cells.centre_O.push_back(centre);
+    cells.radius.push_back(radius + 1e-9);  // rounding in the transforms cannot put a sample outside it
+    cells.members.push_back(std::move(members));
+  }
+  return cells;
+}
+
+double OutsideWorkspace(const schema::ArtifactView& model, const Eigen::Isometry3d& X_WO,
+                        const Eigen::AlignedBox3d& box, double slack, const SampleCells* cells) {
+  if (model.surface.size() == 0) return 0.0;
+  const Eigen::Vector3d lo = box.min() - Eigen::Vector3d::Constant(slack), hi = box.max() + Eigen::Vector3d::Constant(slack);
+  auto out = [&](const Eigen::Vector3d& p) {
+    return p.x() < lo.x() || p.x() > hi.x() || p.y() < lo.y() || p.y() > hi.y() || p.z() < lo.z();
+  };
+  size_t outside = 0;
+  if (!cells) {
+    for (size_t i = 0; i < model.surface.size(); ++i) outside += out(X_WO * model.surface[i].position.cast<double>());
+    return double(outside) / double(model.surface.size());
+  }
+  for (size_t k = 0; k < cells->members.size(); ++k) {
+    const Eigen::Vector3d c = X_WO * cells->centre_O[k];
+    const double r = cells->radius[k];
+    const bool all_in = c.x() - r >= lo.x() && c.x() + r <= hi.x() && c.y() - r >= lo.y() && c.y() + r <= hi.y() &&
+                        c.z() - r >= lo.z();
+    if (all_in) continue;
+    const bool all_out = c.x() + r < lo.x() || c.x() - r > hi.x() || c.y() + r < lo.y() || c.y() - r > hi.y() ||
+                         c.z() + r < lo.z();
+    if (all_out) {
+      outside += cells->members[k].size();
+      continue;
+    }
+    for (uint32_t i : cells->members[k]) outside += out(X_WO * model.surface[i].position.cast<double>());
   }
   return double(outside) / double(model.surface.size());
 }

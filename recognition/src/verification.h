@@ -60,10 +60,22 @@ double PenetratesAccepted(const schema::ArtifactView& model, const Eigen::Isomet
                           const std::vector<RecognizedObject>& accepted, const std::vector<const Database*>& databases,
                           const std::vector<double>& bounding_radii, double depth);
 
+// A model's surface samples grouped by cells of a grid in O, each cell with
+// a sphere about its samples: a test that a whole cell passes or fails
+// decides for all its samples at once.
+struct SampleCells {
+  std::vector<Eigen::Vector3d> centre_O;
+  std::vector<double> radius;
+  std::vector<std::vector<uint32_t>> members;  // sample indices
+};
+SampleCells GroupSamples(const schema::ArtifactView& model, double cell);
+
 // Share of the model's surface samples that a pose puts through the box's
 // floor or walls (more than `slack` outside the workspace's sides and floor).
+// With `cells` (GroupSamples of the same model) the same share, exactly,
+// testing each sample only in cells that straddle a side.
 double OutsideWorkspace(const schema::ArtifactView& model, const Eigen::Isometry3d& X_WO,
-                        const Eigen::AlignedBox3d& box, double slack);
+                        const Eigen::AlignedBox3d& box, double slack, const SampleCells* cells = nullptr);
 
 // ICP (icp_refinement.h) of the scan points within `radius` of the placed
 // model onto its samples. Only scan points near the surface and facing as

@@ -5,6 +5,9 @@
 
 #include "graspdb/recognition/database.h"
 #include "model_matching.h"
+#include "verification.h"
+
+#include <random>
 
 namespace graspdb::recognition::detail {
 namespace {
@@ -75,6 +78,31 @@ void ExpectFoundAtItsPose(const std::string& name) {
 TEST(MatchingTest, TheDumbbellMovedIsFoundAtItsPose) { ExpectFoundAtItsPose("dumbbell"); }
 TEST(MatchingTest, ThePipeTeeMovedIsFoundAtItsPose) { ExpectFoundAtItsPose("pipe_tee"); }
 TEST(MatchingTest, TheBoxMovedIsFoundAtItsPose) { ExpectFoundAtItsPose("box"); }
+
+// The share of samples through the box's sides counted cell by cell
+// (GroupSamples) is the share counted sample by sample, exactly, for poses
+// all over a box and through its walls and floor.
+TEST(MatchingTest, OutsideTheWorkspaceCellByCellIsTheSameShareAsSampleBySample) {
+  const Eigen::AlignedBox3d box(Eigen::Vector3d(-0.2, -0.15, 0.0), Eigen::Vector3d(0.2, 0.15, 0.3));
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> x(-0.3, 0.3), y(-0.25, 0.25), z(-0.1, 0.2), turn(-M_PI, M_PI);
+  for (const char* name : {"pipe_tee", "box", "dumbbell"}) {
+    const Database db = Shipped(name);
+    const SampleCells cells = GroupSamples(db.artifact(), 0.02);
+    int partly = 0;
+    for (int k = 0; k < 300; ++k) {
+      Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+      X.linear() = (Eigen::AngleAxisd(turn(rng), Eigen::Vector3d::UnitZ()) *
+                    Eigen::AngleAxisd(turn(rng), Eigen::Vector3d::UnitX()))
+                       .toRotationMatrix();
+      X.translation() = Eigen::Vector3d(x(rng), y(rng), z(rng));
+      const double each = OutsideWorkspace(db.artifact(), X, box, 0.005);
+      ASSERT_EQ(OutsideWorkspace(db.artifact(), X, box, 0.005, &cells), each) << name << " pose " << k;
+      partly += each > 0 && each < 1;
+    }
+    EXPECT_GT(partly, 30) << name << ": too few poses straddle a side to test the cells that do";
+  }
+}
 
 TEST(MatchingTest, APrimitiveOfAnotherRadiusIsNotMatched) {
   const Database db = Shipped("dumbbell");
