@@ -178,7 +178,8 @@ int Detect(const Args& a) {
     return apps::kExitNegative;
   }
   std::cout << "detect: " << r.objects.size() << " objects, " << r.scene_primitives.size() << " primitives, "
-            << r.hypotheses << " poses verified, " << 1000 * r.timings.total_s << " ms\n";
+            << r.poses_looked_at << " poses looked at, " << r.hypotheses << " verified in full, "
+            << 1000 * r.timings.total_s << " ms\n";
   return apps::kExitOk;
 }
 

@@ -183,6 +183,8 @@ struct VerifiedHypothesis {
   const detail::MatchHypothesis* hypothesis = nullptr;
   const std::vector<Primitive>* scene = nullptr;  // as its model sees it (SceneForModel)
   std::vector<Eigen::Isometry3d> poses;           // placed in the workspace; after the look, those kept
+  std::vector<double> looks;                      // each pose's value in the coarse look, once looked at
+  std::vector<Eigen::Isometry3d> sunk;            // poses through the floor or a wall, for the rescue
   double coarse_value = 0;                        // the best pose's confirmed area in the coarse look (m^2)
   bool confirmed = false;
   bool cut_short = false;  // the deadline passed before or while it was verified
@@ -191,59 +193,97 @@ struct VerifiedHypothesis {
   Candidate best{};
 };
 
+// The sunk poses refined by ICP; those it brings into the workspace join
+// the poses.
+void Rescue(const Pipeline& p, VerifiedHypothesis* out) {
+  const RecognitionOptions& o = p.options;
+  const size_t d = out->database;
+  const schema::ArtifactView& model = p.request.databases[d]->artifact();
+  for (const Eigen::Isometry3d& sunk : out->sunk) {
+    if (p.Late()) return void(out->cut_short = true);
+    const auto i0 = Clock::now();
+    const Eigen::Isometry3d X =
+        detail::RefineIcp(model, sunk, p.prepared.points_W, p.models.bounding_radius[d] + o.search_margin, o);
+    out->times.rescue_s += SecondsSince(i0);
+    if (detail::OutsideWorkspace(model, X, o.preprocess.workspace_W, o.workspace_slack, &p.models.cells[d]) <=
+        o.max_outside)
+      out->poses.push_back(X);
+  }
+  out->sunk.clear();
+}
+
 // Step 5 for one hypothesis: every pose its correspondences allow that
 // lies in the workspace. With a world frame nothing rests in the floor or
 // the walls: a pose of several primitives that does may only carry a
 // poorly fitted axis (a short cylinder strip tilts by degrees and sinks the
-// far end of the object), so ICP gets one chance to fix it.
-void PlaceHypothesis(const Pipeline& p, VerifiedHypothesis* out) {
+// far end of the object), so ICP gets one chance to fix it (Rescue), at
+// once or, with `defer_rescue`, once the catalogue index has kept the
+// hypothesis (the poses wait in `sunk`).
+void PlaceHypothesis(const Pipeline& p, bool defer_rescue, VerifiedHypothesis* out) {
   const RecognitionOptions& o = p.options;
   const size_t d = out->database;
   const schema::ArtifactView& model = p.request.databases[d]->artifact();
-  const Eigen::AlignedBox3d& workspace = o.preprocess.workspace_W;
   const detail::MatchHypothesis& h = *out->hypothesis;
-  for (Eigen::Isometry3d X : detail::PosesFromCorrespondences(model.primitives, *out->scene, h.pairs,
-                                                               model.symmetries, o.sample_lone_sphere_rotations)) {
+  for (const Eigen::Isometry3d& X : detail::PosesFromCorrespondences(model.primitives, *out->scene, h.pairs,
+                                                                      model.symmetries, o.sample_lone_sphere_rotations)) {
     if (p.Late()) return void(out->cut_short = true);
-    const double outside =
-        o.preprocess.crop ? detail::OutsideWorkspace(model, X, workspace, o.workspace_slack, &p.models.cells[d]) : 0.0;
-    if (outside > o.max_outside) {
-      if (h.pairs.size() < 2 || outside > o.rescue_max_outside) continue;  // far off: not a tilt
-      const auto i0 = Clock::now();
-      X = detail::RefineIcp(model, X, p.prepared.points_W, p.models.bounding_radius[d] + o.search_margin, o);
-      out->times.rescue_s += SecondsSince(i0);
-      if (detail::OutsideWorkspace(model, X, workspace, o.workspace_slack, &p.models.cells[d]) > o.max_outside) continue;
+    const double outside = o.preprocess.crop ? detail::OutsideWorkspace(model, X, o.preprocess.workspace_W,
+                                                                         o.workspace_slack, &p.models.cells[d])
+                                             : 0.0;
+    if (outside <= o.max_outside) {
+      out->poses.push_back(X);
+    } else if (h.pairs.size() >= 2 && outside <= o.rescue_max_outside) {  // far off: not a tilt
+      out->sunk.push_back(X);
+      if (!defer_rescue) Rescue(p, out);
     }
-    out->poses.push_back(X);
   }
 }
 
-// Step 6a's coarse look: every pose verified with every
-// coarse_sample_stride-th model sample. Keeps the coarse_poses_kept best
-// (by Score x supported, as the full verification ranks them), in their
-// order, and the best one's confirmed area, by which the catalogue index
-// compares models. A hypothesis of one cylinder or one sphere samples
-// 24-128 poses about and along it, nearly all far off.
-void LookCoarsely(const Pipeline& p, VerifiedHypothesis* out) {
+// Step 6a's coarse look: a pose verified with every coarse_sample_stride-th
+// model sample, valued as the full verification ranks poses (Score x
+// supported).
+double LookAt(const Pipeline& p, const VerifiedHypothesis& h, const Eigen::Isometry3d& X) {
   const RecognitionOptions& o = p.options;
-  const schema::ArtifactView& model = p.request.databases[out->database]->artifact();
-  std::vector<std::pair<double, size_t>> ranked;
-  for (size_t i = 0; i < out->poses.size(); ++i) {
+  const schema::ArtifactView& model = p.request.databases[h.database]->artifact();
+  const detail::Verification v = detail::Verify(model, X, p.X_CW, p.view, o, o.coarse_sample_stride);
+  return v.Score() * v.supported;
+}
+
+// The coarse look at every pose not yet looked at, and at the sunk ones
+// as they are (an object a rescue would fit still shows as confirmed
+// surface). The best one's confirmed area is the hypothesis' coarse value,
+// by which the catalogue index compares models.
+void LookCoarsely(const Pipeline& p, VerifiedHypothesis* out) {
+  const double area = p.options.coarse_sample_stride * p.models.area_per_sample[out->database];
+  for (size_t i = out->looks.size(); i < out->poses.size(); ++i) {
     if (p.Late()) return void(out->cut_short = true);
-    const detail::Verification v = detail::Verify(model, out->poses[i], p.X_CW, p.view, o, o.coarse_sample_stride);
+    out->looks.push_back(LookAt(p, *out, out->poses[i]));
     ++out->looked;
-    ranked.emplace_back(-v.Score() * v.supported, i);
+    out->coarse_value = std::max(out->coarse_value, out->looks.back() * area);
   }
-  std::stable_sort(ranked.begin(), ranked.end());  // ties keep the poses' order
-  if (!ranked.empty())
-    out->coarse_value = -ranked.front().first * o.coarse_sample_stride * p.models.area_per_sample[out->database];
-  const size_t keep = o.coarse_poses_kept > 0 ? size_t(o.coarse_poses_kept) : ranked.size();
+  for (const Eigen::Isometry3d& X : out->sunk) {
+    if (p.Late()) return void(out->cut_short = true);
+    ++out->looked;
+    out->coarse_value = std::max(out->coarse_value, LookAt(p, *out, X) * area);
+  }
+}
+
+// Of the poses looked at, the coarse_poses_kept best, in their order (ties
+// in their order too). A hypothesis of one cylinder or one sphere samples
+// 24-128 poses about and along it, nearly all far off.
+void KeepBestLooks(const Pipeline& p, VerifiedHypothesis* out) {
+  if (p.options.coarse_poses_kept <= 0 || out->looks.size() != out->poses.size()) return;
+  std::vector<std::pair<double, size_t>> ranked;
+  for (size_t i = 0; i < out->looks.size(); ++i) ranked.emplace_back(-out->looks[i], i);
+  std::stable_sort(ranked.begin(), ranked.end());
   std::vector<size_t> kept;
-  for (size_t k = 0; k < ranked.size() && k < keep; ++k) kept.push_back(ranked[k].second);
+  for (size_t k = 0; k < ranked.size() && k < size_t(p.options.coarse_poses_kept); ++k) kept.push_back(ranked[k].second);
   std::sort(kept.begin(), kept.end());
   std::vector<Eigen::Isometry3d> poses;
-  for (size_t i : kept) poses.push_back(out->poses[i]);
+  std::vector<double> looks;
+  for (size_t i : kept) poses.push_back(out->poses[i]), looks.push_back(out->looks[i]);
   out->poses = std::move(poses);
+  out->looks = std::move(looks);
 }
 
 // Step 6a: the poses verified with every sample; the best, if any pose is
@@ -298,7 +338,7 @@ void IndexHypotheses(const Pipeline& p, std::vector<VerifiedHypothesis>* hypothe
     for (size_t k = 0; k < ranked.size() && int(k) < limit; ++k) chosen[set].insert(ranked[k].second);
   }
   for (VerifiedHypothesis& v : *hypotheses)
-    if (!chosen[SceneSet(*v.hypothesis)].count(v.database)) v.poses.clear();
+    if (!chosen[SceneSet(*v.hypothesis)].count(v.database)) v.poses.clear(), v.looks.clear(), v.sunk.clear();
 }
 
 // Steps 4 to 6a: each model's graph matched into the scene's, every
@@ -332,17 +372,22 @@ bool MatchAndVerifyModels(const Pipeline& p, const DetectionResult& detected, co
       work.emplace_back();
       work.back().database = d, work.back().hypothesis = &h, work.back().scene = &scene_for_model[d];
     }
-  const bool look = o.coarse_poses_kept > 0 || o.models_per_primitive_set > 0;
+  const bool look = (o.coarse_poses_kept > 0 || o.models_per_primitive_set > 0) && o.coarse_sample_stride > 1;
   const auto v0 = Clock::now();
   primitives::ParallelFor(o.threads, work.size(), [&](size_t i) {
     const auto start = Clock::now();
-    PlaceHypothesis(p, &work[i]);
-    if (look && o.coarse_sample_stride > 1) LookCoarsely(p, &work[i]);
+    PlaceHypothesis(p, look, &work[i]);
+    if (look) LookCoarsely(p, &work[i]);
     work[i].times.verify_s = SecondsSince(start);
   });
-  IndexHypotheses(p, &work);
+  if (look) IndexHypotheses(p, &work);
   primitives::ParallelFor(o.threads, work.size(), [&](size_t i) {
     const auto start = Clock::now();
+    if (look && !work[i].sunk.empty()) {
+      Rescue(p, &work[i]);
+      LookCoarsely(p, &work[i]);
+    }
+    if (look) KeepBestLooks(p, &work[i]);
     VerifyHypothesis(p, &work[i]);
     work[i].times.verify_s += SecondsSince(start);
   });
