@@ -25,7 +25,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ClearRun, run, objects, cleared, picks, trial
                                    disturbances, lost, pushes, pushes_freed, pushes_force_limited,
                                    push_stroke_peak_force, push_peak_force, camera_scans, camera_corrected,
                                    camera_error, camera_error_rad, link_contacts, tracking_tcp_max, tracking_joint_max,
-                                   arm_torque_share, stop_reason, end, left_recognised, left_unrecognised, left,
+                                   arm_torque_share, tracking_tcp_per_pick, stop_reason, end, left_recognised, left_unrecognised, left,
                                    blockers, failures)
 
 std::string FailureCause(const ExecutionResult& done) {

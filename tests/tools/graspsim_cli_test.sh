@@ -78,7 +78,7 @@ assert "summary" in t and t["summary"]["runs"] == 1
 assert t["execute"] == "physics" and r["executed"] >= len(r["picks"]) and r["grasp_successes"] == len(r["picks"])
 assert {"disturbances", "lost"} <= set(r) and t["summary"]["executed"] == r["executed"]
 # The arm is checked kinematically by default (--arm simulated simulates it).
-assert t["arm"] == "kinematic" and r["link_contacts"] == 0 and r["tracking_tcp_max"] == 0
+assert t["arm"] == "kinematic" and r["link_contacts"] == 0 and r["tracking_tcp_max"] == 0 and r["tracking_tcp_per_pick"] == []
 PY
   grep -q "execution: physics" c/table.md || fail "table.md title: $(head -1 c/table.md)"
   ;;

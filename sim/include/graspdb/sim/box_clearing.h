@@ -148,7 +148,7 @@ struct ClearRun {
   // share of a joint's effort limit its servo asked for.
   int link_contacts = 0;
   double tracking_tcp_max = 0, tracking_joint_max = 0, arm_torque_share = 0;
-  std::vector<double> tracking_tcp_per_pick;  // each executed pick's largest TCP error (m); not in table.json
+  std::vector<double> tracking_tcp_per_pick;  // each executed pick's largest TCP error (m), failed ones too
   std::string stop_reason;  // empty when cleared
   // How the run ended (kRunEndNames): the box empty; objects left of which
   // the last scan recognised none; objects left, recognised, none with a
@@ -206,7 +206,7 @@ ClearTable MakeClearTable(const ClearReport& report);
 // carries "arm" ("kinematic", "simulated"); runs and the summary carry
 // "link_contacts", "tracking_tcp_max", "tracking_joint_max",
 // "arm_torque_share", the summary also "tracking_tcp_median".
-inline const schema::FileFormat kClearTableFormat{"clear_table", 1, 5};
+inline const schema::FileFormat kClearTableFormat{"clear_table", 1, 6};
 
 // The Table-1-style table, and the JSON of every run with a summary
 // (table.json: "format", "objects", "execute", "arm", "errors", "runs", "summary";
