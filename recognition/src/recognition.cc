@@ -182,7 +182,7 @@ struct VerifiedHypothesis {
   size_t database = 0;
   const detail::MatchHypothesis* hypothesis = nullptr;
   const std::vector<Primitive>* scene = nullptr;  // as its model sees it (SceneForModel)
-  std::vector<Eigen::Isometry3d> poses;           // placed in the workspace; after the look, those kept
+  std::vector<Eigen::Isometry3d> poses;           // placed in the workspace; after KeepBestLooks, those kept
   std::vector<double> looks;                      // each pose's value in the coarse look, once looked at
   std::vector<Eigen::Isometry3d> sunk;            // poses through the floor or a wall, for the rescue
   double coarse_value = 0;                        // the best pose's confirmed area in the coarse look (m^2)
@@ -232,7 +232,7 @@ void PlaceHypothesis(const Pipeline& p, bool defer_rescue, VerifiedHypothesis* o
                                              : 0.0;
     if (outside <= o.max_outside) {
       out->poses.push_back(X);
-    } else if (h.pairs.size() >= 2 && outside <= o.rescue_max_outside) {  // far off: not a tilt
+    } else if (h.pairs.size() >= 2 && outside <= o.rescue_max_outside) {  // a little out: perhaps a tilted axis
       out->sunk.push_back(X);
       if (!defer_rescue) Rescue(p, out);
     }
