@@ -12,6 +12,11 @@ find_library(OPENCV_SURFACE_MATCHING_LIBRARY opencv_surface_matching REQUIRED)
 find_library(OPENCV_CORE_LIBRARY opencv_core REQUIRED)
 find_package(orocos_kdl REQUIRED)
 
+# CI compiles the benchmarks to check that they build, and runs none of
+# them: without optimisation they compile in about 70 % of the time. Their
+# timings then mean nothing; never measure with it on.
+option(GRASPDB_BENCHMARKS_COMPILE_CHECK "Compile the benchmarks without optimisation (CI: they build, none is run)" OFF)
+
 # graspdb_add_benchmark(<name> SOURCES ... LIBRARIES ... [INCLUDES ...])
 function(graspdb_add_benchmark name)
   cmake_parse_arguments(PARSE_ARGV 1 ARG "" "" "SOURCES;LIBRARIES;INCLUDES")
@@ -20,6 +25,9 @@ function(graspdb_add_benchmark name)
   target_include_directories(${name} SYSTEM PRIVATE ${ARG_INCLUDES})
   target_compile_definitions(${name} PRIVATE GRASPDB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   graspdb_target_defaults(${name})
+  if(GRASPDB_BENCHMARKS_COMPILE_CHECK)
+    target_compile_options(${name} PRIVATE -O0 -g0)
+  endif()
 endfunction()
 
 graspdb_add_benchmark(compile_bench SOURCES compile_bench.cc LIBRARIES graspdb::compiler

@@ -5,7 +5,9 @@
 #     layering, packaging, fuzzing), the concurrency test, the determinism
 #     tests (picks planned with OMPL to the end, each tool's output files:
 #     7-50 s each under ASan) and the costly pick tests (label costly: a
-#     clearing run, exact sweeps, the reports in a browser);
+#     clearing run, exact sweeps, the reports in a browser); the benchmarks
+#     are compiled there without optimisation, to check that they build
+#     (none is run);
 #  2. the libraries, tools and tests again under AddressSanitizer +
 #     UndefinedBehaviorSanitizer: the unit tests (label core), the pick tests
 #     (grasping) and the command-line tests (tools, browser included);
@@ -23,7 +25,8 @@ stage() { echo "test.sh: $* ($((SECONDS - start)) s)"; }
 # of the suite's time on two cores, is shorter (the heaviest file, PCL's ICP
 # in recognition/src/icp_refinement.cc: 102 s at -O2 -g, 71 s at -O2 -g1).
 lines_only=("-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG")
-configure "$repo/build" -DGRASPDB_WERROR=ON -DGRASPDB_BUILD_UNIT_TESTS=OFF "${lines_only[@]}"
+configure "$repo/build" -DGRASPDB_WERROR=ON -DGRASPDB_BUILD_UNIT_TESTS=OFF -DGRASPDB_BENCHMARKS_COMPILE_CHECK=ON \
+  "${lines_only[@]}"
 build "$repo/build"
 stage "main build done"
 (cd "$repo/build" && ctest -j "$(nproc)" --output-on-failure --timeout 900 -L "integration|concurrency|determinism|costly")

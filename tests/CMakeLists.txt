@@ -201,6 +201,19 @@ if(NOT GRASPDB_SCHEMA_ONLY)
     # and 21 s there). Their retreat, recognition and execution in physics
     # run under ASan in the other pick tests; stage 1 runs them at full speed
     # (cold CI 25 min 12 s with them under ASan).
+    # A thread-count determinism test (14.6 s under ASan; the TSan stage runs
+    # concurrent picks), fingers too weak to hold (11.8 s; execution in
+    # physics runs under ASan in ThePlannedGraspLifts...) and a can rolled
+    # off a wall (12.4 s; the push's planning and refusals stay under ASan):
+    # stage 1 runs them at full speed (cold CI 25 min 45 s with them under
+    # ASan).
+    graspdb_discovered_test_properties(pick_test
+      TESTS PickTest.TheSameInputsGiveTheSamePlanWhateverTheThreadCount
+      LABELS grasping determinism)
+    graspdb_discovered_test_properties(pick_test
+      TESTS PickExecutionTest.FingersTooWeakToHoldTheObjectFailTheGrasp
+            PushTest.ACanAlongAWallIsRolledFreeAndThenHasAGrasp
+      LABELS grasping costly)
     graspdb_discovered_test_properties(pick_test
       TESTS PickTest.AnObjectGoesDownAtTheNextPlaceWhenTheFirstIsBlocked
             PickTest.DetectsAndPicksInOneCall
