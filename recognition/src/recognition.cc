@@ -37,7 +37,6 @@ double Sigma(double z) { return primitives::KinectAxialSigma(z); }
 // of its samples stands for.
 struct ModelGeometry {
   std::vector<double> bounding_radius, area_per_sample;
-  std::vector<detail::SampleCells> cells;  // for OutsideWorkspace, 2 cm cells
 };
 
 ModelGeometry DescribeModels(const std::vector<const Database*>& databases) {
@@ -49,7 +48,6 @@ ModelGeometry DescribeModels(const std::vector<const Database*>& databases) {
     for (size_t i = 0; i < a.surface.size(); ++i) radius = std::max(radius, double(a.surface[i].position.norm()));
     g.bounding_radius.push_back(radius);
     g.area_per_sample.push_back(area / double(std::max<size_t>(1, a.surface.size())));
-    g.cells.push_back(detail::GroupSamples(a, 0.02));
   }
   return g;
 }
@@ -188,7 +186,9 @@ struct VerifiedHypothesis {
   double coarse_value = 0;                        // the best pose's confirmed area in the coarse look (m^2)
   bool confirmed = false;
   bool cut_short = false;  // the deadline passed before or while it was verified
-  std::size_t looked = 0, verified = 0;  // poses looked at coarsely, verified in full
+  // Coarse looks and full verifications done. A sunk pose is looked at as
+  // it is (for the index) and, once rescued, again at its refined pose.
+  std::size_t looked = 0, verified = 0;
   MatchTimes times;
   Candidate best{};
 };
@@ -205,8 +205,8 @@ void Rescue(const Pipeline& p, VerifiedHypothesis* out) {
     const Eigen::Isometry3d X =
         detail::RefineIcp(model, sunk, p.prepared.points_W, p.models.bounding_radius[d] + o.search_margin, o);
     out->times.rescue_s += SecondsSince(i0);
-    if (detail::OutsideWorkspace(model, X, o.preprocess.workspace_W, o.workspace_slack, &p.models.cells[d]) <=
-        o.max_outside)
+    if (detail::OutsideWorkspace(model, X, o.preprocess.workspace_W, o.workspace_slack,
+                                 p.request.databases[d]->sample_cells()) <= o.max_outside)
       out->poses.push_back(X);
   }
   out->sunk.clear();
@@ -224,12 +224,13 @@ void PlaceHypothesis(const Pipeline& p, bool defer_rescue, VerifiedHypothesis* o
   const size_t d = out->database;
   const schema::ArtifactView& model = p.request.databases[d]->artifact();
   const detail::MatchHypothesis& h = *out->hypothesis;
-  for (const Eigen::Isometry3d& X : detail::PosesFromCorrespondences(model.primitives, *out->scene, h.pairs,
-                                                                      model.symmetries, o.sample_lone_sphere_rotations)) {
+  for (const Eigen::Isometry3d& X : detail::PosesFromCorrespondences(
+           model.primitives, *out->scene, h.pairs, model.symmetries, o.sample_lone_sphere_rotations)) {
     if (p.Late()) return void(out->cut_short = true);
-    const double outside = o.preprocess.crop ? detail::OutsideWorkspace(model, X, o.preprocess.workspace_W,
-                                                                         o.workspace_slack, &p.models.cells[d])
-                                             : 0.0;
+    const double outside = o.preprocess.crop
+                               ? detail::OutsideWorkspace(model, X, o.preprocess.workspace_W, o.workspace_slack,
+                                                          p.request.databases[d]->sample_cells())
+                               : 0.0;
     if (outside <= o.max_outside) {
       out->poses.push_back(X);
     } else if (h.pairs.size() >= 2 && outside <= o.rescue_max_outside) {  // a little out: perhaps a tilted axis
@@ -277,7 +278,8 @@ void KeepBestLooks(const Pipeline& p, VerifiedHypothesis* out) {
   for (size_t i = 0; i < out->looks.size(); ++i) ranked.emplace_back(-out->looks[i], i);
   std::stable_sort(ranked.begin(), ranked.end());
   std::vector<size_t> kept;
-  for (size_t k = 0; k < ranked.size() && k < size_t(p.options.coarse_poses_kept); ++k) kept.push_back(ranked[k].second);
+  for (size_t k = 0; k < ranked.size() && k < size_t(p.options.coarse_poses_kept); ++k)
+    kept.push_back(ranked[k].second);
   std::sort(kept.begin(), kept.end());
   std::vector<Eigen::Isometry3d> poses;
   std::vector<double> looks;
@@ -325,20 +327,25 @@ std::vector<uint32_t> SceneSet(const detail::MatchHypothesis& h) {
 void IndexHypotheses(const Pipeline& p, std::vector<VerifiedHypothesis>* hypotheses) {
   const int limit = p.options.models_per_primitive_set;
   if (limit <= 0) return;
+  std::vector<std::vector<uint32_t>> sets;                                // per hypothesis
   std::map<std::vector<uint32_t>, std::map<size_t, double>> best_by_set;  // set -> model -> coarse value
   for (const VerifiedHypothesis& v : *hypotheses) {
-    double& best = best_by_set[SceneSet(*v.hypothesis)][v.database];
+    sets.push_back(SceneSet(*v.hypothesis));
+    double& best = best_by_set[sets.back()][v.database];
     best = std::max(best, v.coarse_value);
   }
-  std::map<std::vector<uint32_t>, std::set<size_t>> chosen;
+  std::map<std::vector<uint32_t>, std::set<size_t>> chosen;  // every set has its entry
   for (const auto& [set, by_model] : best_by_set) {
     std::vector<std::pair<double, size_t>> ranked;
     for (const auto& [d, value] : by_model) ranked.emplace_back(-value, d);
     std::sort(ranked.begin(), ranked.end());
-    for (size_t k = 0; k < ranked.size() && int(k) < limit; ++k) chosen[set].insert(ranked[k].second);
+    std::set<size_t>& kept = chosen[set];
+    for (size_t k = 0; k < ranked.size() && int(k) < limit; ++k) kept.insert(ranked[k].second);
   }
-  for (VerifiedHypothesis& v : *hypotheses)
-    if (!chosen[SceneSet(*v.hypothesis)].count(v.database)) v.poses.clear(), v.looks.clear(), v.sunk.clear();
+  for (size_t i = 0; i < hypotheses->size(); ++i) {
+    VerifiedHypothesis& v = (*hypotheses)[i];
+    if (!chosen.at(sets[i]).count(v.database)) v.poses.clear(), v.looks.clear(), v.sunk.clear();
+  }
 }
 
 // Steps 4 to 6a: each model's graph matched into the scene's, every

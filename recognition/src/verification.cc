@@ -203,30 +203,26 @@ SampleCells GroupSamples(const schema::ArtifactView& model, double cell) {
 }
 
 double OutsideWorkspace(const schema::ArtifactView& model, const Eigen::Isometry3d& X_WO,
-                        const Eigen::AlignedBox3d& box, double slack, const SampleCells* cells) {
+                        const Eigen::AlignedBox3d& box, double slack, const SampleCells& cells) {
   if (model.surface.size() == 0) return 0.0;
   const Eigen::Vector3d lo = box.min() - Eigen::Vector3d::Constant(slack), hi = box.max() + Eigen::Vector3d::Constant(slack);
   auto out = [&](const Eigen::Vector3d& p) {
     return p.x() < lo.x() || p.x() > hi.x() || p.y() < lo.y() || p.y() > hi.y() || p.z() < lo.z();
   };
   size_t outside = 0;
-  if (!cells) {
-    for (size_t i = 0; i < model.surface.size(); ++i) outside += out(X_WO * model.surface[i].position.cast<double>());
-    return double(outside) / double(model.surface.size());
-  }
-  for (size_t k = 0; k < cells->members.size(); ++k) {
-    const Eigen::Vector3d c = X_WO * cells->centre_O[k];
-    const double r = cells->radius[k];
+  for (size_t k = 0; k < cells.members.size(); ++k) {
+    const Eigen::Vector3d c = X_WO * cells.centre_O[k];
+    const double r = cells.radius[k];
     const bool all_in = c.x() - r >= lo.x() && c.x() + r <= hi.x() && c.y() - r >= lo.y() && c.y() + r <= hi.y() &&
                         c.z() - r >= lo.z();
     if (all_in) continue;
     const bool all_out = c.x() + r < lo.x() || c.x() - r > hi.x() || c.y() + r < lo.y() || c.y() - r > hi.y() ||
                          c.z() + r < lo.z();
     if (all_out) {
-      outside += cells->members[k].size();
+      outside += cells.members[k].size();
       continue;
     }
-    for (uint32_t i : cells->members[k]) outside += out(X_WO * model.surface[i].position.cast<double>());
+    for (uint32_t i : cells.members[k]) outside += out(X_WO * model.surface[i].position.cast<double>());
   }
   return double(outside) / double(model.surface.size());
 }

@@ -69,13 +69,14 @@ struct SampleCells {
   std::vector<std::vector<uint32_t>> members;  // sample indices
 };
 SampleCells GroupSamples(const schema::ArtifactView& model, double cell);
+inline constexpr double kSampleCell = 0.02;  // m: Database's cells (a few per primitive, most wholly in or out)
 
 // Share of the model's surface samples that a pose puts through the box's
 // floor or walls (more than `slack` outside the workspace's sides and floor).
-// With `cells` (GroupSamples of the same model) the same share, exactly,
-// testing each sample only in cells that straddle a side.
+// Counted by `cells` (GroupSamples of the same model), exactly: each sample
+// is tested only in cells that straddle a side.
 double OutsideWorkspace(const schema::ArtifactView& model, const Eigen::Isometry3d& X_WO,
-                        const Eigen::AlignedBox3d& box, double slack, const SampleCells* cells = nullptr);
+                        const Eigen::AlignedBox3d& box, double slack, const SampleCells& cells);
 
 // ICP (icp_refinement.h) of the scan points within `radius` of the placed
 // model onto its samples. Only scan points near the surface and facing as

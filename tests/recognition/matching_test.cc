@@ -43,7 +43,8 @@ bool MapsOnto(const Eigen::Isometry3d& X_WO, const std::vector<Primitive>& model
       if (m.direction.dot(s.direction) < 1 - 1e-6 || std::abs((m.position - s.position).dot(s.direction)) > 1e-6)
         return false;
     } else if (m.type == PrimitiveType::kCylinder) {
-      if (std::abs(m.direction.dot(s.direction)) < 1 - 1e-6 || (m.position - s.position).cross(s.direction).norm() > 1e-6)
+      if (std::abs(m.direction.dot(s.direction)) < 1 - 1e-6 ||
+          (m.position - s.position).cross(s.direction).norm() > 1e-6)
         return false;
     } else if ((m.position - s.position).norm() > 1e-6) {
       return false;
@@ -60,7 +61,8 @@ void ExpectFoundAtItsPose(const std::string& name) {
   for (const Primitive& p : model.primitives) scene.push_back(Moved(p, X_WO));
   // Edge attributes are pose-invariant: the scene's graph is the model's.
   const std::vector<PrimitiveEdge> scene_edges = model.edges;
-  const std::vector<MatchHypothesis> hyps = MatchModel(model.primitives, model.edges, scene, scene_edges, MatchOptions());
+  const std::vector<MatchHypothesis> hyps =
+      MatchModel(model.primitives, model.edges, scene, scene_edges, MatchOptions());
   ASSERT_FALSE(hyps.empty()) << name;
   // The best-scoring full match maps the model onto the scene.
   const MatchHypothesis* full = nullptr;
@@ -79,16 +81,30 @@ TEST(MatchingTest, TheDumbbellMovedIsFoundAtItsPose) { ExpectFoundAtItsPose("dum
 TEST(MatchingTest, ThePipeTeeMovedIsFoundAtItsPose) { ExpectFoundAtItsPose("pipe_tee"); }
 TEST(MatchingTest, TheBoxMovedIsFoundAtItsPose) { ExpectFoundAtItsPose("box"); }
 
+// The oracle: the share of the placed samples more than `slack` outside
+// the box's sides and floor, each sample tested.
+double OutsideSampleBySample(const schema::ArtifactView& model, const Eigen::Isometry3d& X_WO,
+                             const Eigen::AlignedBox3d& box, double slack) {
+  const Eigen::Vector3d lo = box.min() - Eigen::Vector3d::Constant(slack),
+                        hi = box.max() + Eigen::Vector3d::Constant(slack);
+  size_t outside = 0;
+  for (size_t i = 0; i < model.surface.size(); ++i) {
+    const Eigen::Vector3d p = X_WO * model.surface[i].position.cast<double>();
+    outside += p.x() < lo.x() || p.x() > hi.x() || p.y() < lo.y() || p.y() > hi.y() || p.z() < lo.z();
+  }
+  return double(outside) / double(model.surface.size());
+}
+
 // The share of samples through the box's sides counted cell by cell
-// (GroupSamples) is the share counted sample by sample, exactly, for poses
-// all over a box and through its walls and floor.
+// (the database's GroupSamples) is the share counted sample by sample,
+// exactly, for poses all over a box and through its walls and floor.
 TEST(MatchingTest, OutsideTheWorkspaceCellByCellIsTheSameShareAsSampleBySample) {
   const Eigen::AlignedBox3d box(Eigen::Vector3d(-0.2, -0.15, 0.0), Eigen::Vector3d(0.2, 0.15, 0.3));
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> x(-0.3, 0.3), y(-0.25, 0.25), z(-0.1, 0.2), turn(-M_PI, M_PI);
   for (const char* name : {"pipe_tee", "box", "dumbbell"}) {
     const Database db = Shipped(name);
-    const SampleCells cells = GroupSamples(db.artifact(), 0.02);
+    const SampleCells& cells = db.sample_cells();
     int partly = 0;
     for (int k = 0; k < 300; ++k) {
       Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
@@ -96,8 +112,8 @@ TEST(MatchingTest, OutsideTheWorkspaceCellByCellIsTheSameShareAsSampleBySample) 
                     Eigen::AngleAxisd(turn(rng), Eigen::Vector3d::UnitX()))
                        .toRotationMatrix();
       X.translation() = Eigen::Vector3d(x(rng), y(rng), z(rng));
-      const double each = OutsideWorkspace(db.artifact(), X, box, 0.005);
-      ASSERT_EQ(OutsideWorkspace(db.artifact(), X, box, 0.005, &cells), each) << name << " pose " << k;
+      const double each = OutsideSampleBySample(db.artifact(), X, box, 0.005);
+      ASSERT_EQ(OutsideWorkspace(db.artifact(), X, box, 0.005, cells), each) << name << " pose " << k;
       partly += each > 0 && each < 1;
     }
     EXPECT_GT(partly, 30) << name << ": too few poses straddle a side to test the cells that do";

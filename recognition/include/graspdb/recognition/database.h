@@ -10,6 +10,10 @@
 
 namespace graspdb::recognition {
 
+namespace detail {
+struct SampleCells;  // recognition's own (verification.h)
+}  // namespace detail
+
 class Database {
  public:
   Database() = default;
@@ -23,9 +27,13 @@ class Database {
   std::string name() const { return loaded_ ? loaded_->view().Meta("name") : std::string(); }
   const schema::ArtifactView& artifact() const { return loaded_->view(); }
   const std::string& path() const { return loaded_->path(); }
+  // The model's surface samples grouped by cells, built once at load (the
+  // workspace test of every pose in every scan uses them).
+  const detail::SampleCells& sample_cells() const { return *sample_cells_; }
 
  private:
   std::shared_ptr<const schema::LoadedArtifact> loaded_;
+  std::shared_ptr<const detail::SampleCells> sample_cells_;
 };
 
 }  // namespace graspdb::recognition

@@ -230,7 +230,9 @@ struct RecognitionResult {
   std::vector<primitives::DetectedPrimitive> scene_primitives;  // in W; supports index the scan
   std::vector<PrimitiveEdge> scene_edges;
   std::size_t hypotheses = 0;               // poses verified (in full)
-  std::size_t poses_looked_at = 0;          // poses verified coarsely (RecognitionOptions::coarse_sample_stride)
+  // Coarse verifications (RecognitionOptions::coarse_sample_stride); a
+  // rescued pose counts again at its refined pose.
+  std::size_t poses_looked_at = 0;
   std::vector<CandidateReport> candidates;  // best pose of each hypothesis, if asked for
   RecognitionTimings timings;
   explicit operator bool() const { return status == RecognitionStatus::kOk; }
