@@ -174,7 +174,7 @@ if(NOT GRASPDB_SCHEMA_ONLY)
     graspdb_discovered_test_properties(pick_test
       TESTS PickDiagnosisTest.EveryRemovedCandidateHasAStageAndItsCollisionsAContact
       LABELS grasping costly)
-    # The costliest of the rest under ASan (21-36 s each there, with the
+    # The costliest of the rest under ASan (12-36 s each there, with the
     # tilted side grasps' larger libraries). What they run, the pick tests
     # left under ASan run too (the second arm, an arm out of reach, the
     # planning scene, a whole plan); stage 1 runs them at full speed.
@@ -185,6 +185,7 @@ if(NOT GRASPDB_SCHEMA_ONLY)
             PickTest.TooManyCandidatesAreRefusedBeforeAnyIsBuilt
             PickTest.TheSameInputsGiveTheSamePlan
             PickTest.ABackedOffSideGraspStillClosesAcrossTheCansWidestLine
+            PickTest.PlansAPickThatTheIndependentCheckConfirms
       LABELS grasping costly)
     # Two pushes executed in physics on a settled pile; the refusals (which
     # plan a push too) stay under ASan. With the arm simulated, a pick and

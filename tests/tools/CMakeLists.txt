@@ -60,3 +60,7 @@ set_tests_properties(graspc_cli.build_catalog grasprt_cli.deterministic grasprt_
 # The clearing table's contract (results, 14 s under ASan, where
 # clear_teleport_and_errors runs a clearing too): at full speed in stage 1.
 set_tests_properties(graspsim_cli.clear_tables PROPERTIES LABELS "tools;costly")
+# The result files' contracts (detect and pick against their schemas:
+# results, 7-11 s each under ASan, where the same detect and pick run in
+# the refusal cases): at full speed in stage 1.
+set_tests_properties(grasprt_cli.detect_contract grasprt_cli.pick_contract PROPERTIES LABELS "tools;costly")
