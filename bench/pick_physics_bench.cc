@@ -10,17 +10,20 @@
 //    one after a single push (planned on the same pile, checked
 //    independently, executed in physics on a fresh copy of it, scanned
 //    again) — issue 14's "after at most one push".
-// Usage: pick_physics_bench [--piles N] [--singles N] [--cans N [--cans-first-seed S]] [--baseline DIR] [--columns] [--push]
+// Usage: pick_physics_bench [--piles N] [--singles N] [--cans N [--cans-first-seed S] [--lone MODEL]] [--baseline DIR] [--columns] [--push]
 //                           [--no-roll] [--arm kinematic|simulated]
 //   --baseline DIR: coverage also with the artifacts in DIR (e.g. an earlier
 //     commit's databases/), in the same run, for a before/after;
 //   --columns: coverage also with the neighbours as height-map columns;
 //   --cans N: N single cans (scene seeds from --cans-first-seed, 7000), the
 //     ones without a grasp pushed (a roll, by a wall) and picked after;
+//     with --lone MODEL, N of MODEL, each the last of 6 dropped (anywhere
+//     in the box, as clearing leaves its last object);
 //   --no-roll: the singles' and cans' pushes are slides only (the roll's A/B);
 //   --arm simulated: picks and pushes executed by the simulated arm
 //     (sim::SceneRequest::arm), not the gripper moved along the TCP path;
 //   --piles 0: no coverage.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -232,6 +235,7 @@ void Coverage(Setup& s, const std::vector<const recognition::Database*>& databas
 
 // The single object's scan and its pick in the default world.
 struct SinglePick {
+  std::size_t object = 0;  // the scene object it is (the only one present)
   recognition::ScanCloud cloud;
   grasping::PickRequest request;
   grasping::PickResult pick;
@@ -252,7 +256,7 @@ void PickSingle(const Setup& s, const sim::Scene& scene, uint64_t noise_seed, Si
 sim::ExecutionResult ExecuteSingle(const Setup& s, sim::Scene* scene, const SinglePick& single) {
   grasping::RobotModel arm = s.robot;
   arm.AttachGripper(s.list.front()->artifact().gripper, single.pick.grasp.opening);
-  return sim::ExecutePick(scene, 0, arm, single.request.world.X_WB, single.pick, sim::ExecutionOptions());
+  return sim::ExecutePick(scene, single.object, arm, single.request.world.X_WB, single.pick, sim::ExecutionOptions());
 }
 
 // As box clearing does when nothing can be grasped: one push of the object,
@@ -268,36 +272,69 @@ bool PushSingle(const Setup& s, sim::Scene* scene, const SinglePick& failed, std
   grasping::RobotModel closed = s.robot;
   closed.AttachGripper(s.list.front()->artifact().gripper, 0.0);
   const Eigen::Isometry3d X_WB = request.world.X_WB;
-  if (sim::CheckMotion(*scene, 0, closed, X_WB, push.segments).colliding)
+  if (sim::CheckMotion(*scene, int(failed.object), closed, X_WB, push.segments).colliding)
     return *why = "push: colliding under the independent check", false;
-  const sim::PushExecution done = sim::ExecutePush(scene, 0, closed, X_WB, push);
+  const sim::PushExecution done = sim::ExecutePush(scene, int(failed.object), closed, X_WB, push);
   if (!done) return *why = "push: " + done.message, false;
   return true;
 }
 
-// Single cans settled at random (scene seeds first_seed...): those without
-// a feasible grasp lie along a wall. Each gets the push box clearing would
-// make (a roll, since the slides have no free start there), checked and
-// executed, then a fresh scan, a pick and its execution in physics.
-void CansByAWall(Setup& s, int scenes, uint64_t first_seed) {
-  std::printf("\nSingle cans (scene seeds %llu-%llu): those without a grasp pushed, scanned again, picked in physics\n",
-              (unsigned long long)first_seed, (unsigned long long)(first_seed + uint64_t(scenes) - 1));
-  int without = 0, rolls = 0, slides = 0, moved = 0, planned_after = 0, held_after = 0;
+// Lone objects: `dropped` objects of one model dropped (scene seeds
+// first_seed...), all but one (seed modulo `dropped`) taken out, the box
+// settled again. One dropped (the cans' experiment, as before) lands over
+// the same corner every time, the scene's first drop cell; the last of a
+// pile of kLoneDrop lies anywhere, by a wall as often as a pile pushes its
+// objects there: as clearing leaves its last object. Each is recognised
+// and picked; those without a grasp diagnosed, pushed (a roll, for a lying
+// can by a wall), scanned again and picked in physics. Each one without a
+// pick is listed with where it lies: its distance to the nearest wall and
+// its z axis' height (+-1: lying flat, for the elbow).
+constexpr int kLoneDrop = 6;
+void LoneObjects(Setup& s, const std::string& model, int dropped, int scenes, uint64_t first_seed) {
+  std::printf("\nLone %s, the last of %d dropped (scene seeds %llu-%llu): recognised and picked; those without a grasp "
+              "pushed, scanned again, picked in physics\n",
+              model.c_str(), dropped, (unsigned long long)first_seed,
+              (unsigned long long)(first_seed + uint64_t(scenes) - 1));
+  int without = 0, unrecognised = 0, rolls = 0, slides = 0, moved = 0, planned_after = 0, held_after = 0;
   std::vector<std::string> failures;
-  report::Progress progress("cans", scenes, s.quiet);
+  grasping::BlockerTally blockers;  // of those without a feasible grasp before any push
+  report::Progress progress("lone objects", scenes, s.quiet);
+  const primitives::TransportBox box;
   for (int k = 0; k < scenes; ++k) {
-    progress.Update(k, "can");
+    progress.Update(k, model);
     const uint64_t seed = first_seed + uint64_t(k);
-    const auto scene = sim::Scene::Create(SceneFor(s, {{"can", 1}}, seed));
+    const auto scene = sim::Scene::Create(SceneFor(s, {{model, dropped}}, seed));
+    const std::size_t kept = std::size_t(seed % uint64_t(dropped));
+    if (dropped > 1) {
+      for (std::size_t i = 0; i < std::size_t(dropped); ++i)
+        if (i != kept) scene->Remove(i);
+      scene->Settle();
+    }
+    const Eigen::Isometry3d& X_WO = scene->objects()[kept].X_WO;
+    char where[160];
+    const double to_wall = std::min(0.5 * box.inner_size.x() - std::abs(X_WO.translation().x()),
+                                    0.5 * box.inner_size.y() - std::abs(X_WO.translation().y()));
+    std::snprintf(where, sizeof where, "seed %llu (at %.3f %.3f %.3f, origin %.0f mm from a wall, z axis %+.2f): ",
+                  (unsigned long long)seed, X_WO.translation().x(), X_WO.translation().y(), X_WO.translation().z(),
+                  1000 * to_wall, X_WO.linear()(2, 2));
+    const std::string label = where;
     SinglePick single;
+    single.object = kept;
     PickSingle(s, *scene, 100 + seed, &single);
+    if (single.pick.status == grasping::PickStatus::kNoObjects) {
+      ++unrecognised;
+      failures.push_back(label + single.pick.message);
+      continue;
+    }
     if (single.pick.status != grasping::PickStatus::kNoFeasibleGrasp) continue;
     ++without;
+    grasping::PickRequest diagnosed = single.request;
+    diagnosed.recognition = &single.pick.recognition;
+    blockers.Add(grasping::DiagnosePick(diagnosed, single.pick));
     std::string why;
     std::optional<grasping::PushKind> kind;
     const bool pushed = PushSingle(s, scene.get(), single, &why, &kind);
     if (kind) ++(*kind == grasping::PushKind::kRoll ? rolls : slides);
-    const std::string label = "seed " + std::to_string(seed) + ": ";
     if (!pushed) {
       failures.push_back(label + why);
       continue;
@@ -314,10 +351,13 @@ void CansByAWall(Setup& s, int scenes, uint64_t first_seed) {
     if (!done) failures.push_back(label + done.message);
   }
   progress.Clear();
-  std::printf("| cans | without a grasp | rolls planned | slides planned | pushed (checked, moved >= 1 cm) | "
-              "grasp planned after | picked and held |\n|---|---|---|---|---|---|---|\n");
-  std::printf("| %d | %d | %d | %d | %d | %d | %d |\n", scenes, without, rolls, slides, moved, planned_after, held_after);
+  std::printf("| objects | not recognised | without a grasp | rolls planned | slides planned | pushed (checked, moved "
+              ">= 1 cm) | grasp planned after | picked and held |\n|---|---|---|---|---|---|---|---|\n");
+  std::printf("| %d | %d | %d | %d | %d | %d | %d | %d |\n", scenes, unrecognised, without, rolls, slides, moved,
+              planned_after, held_after);
   for (const std::string& f : failures) std::printf("  failed: %s\n", f.c_str());
+  if (!blockers.models.empty())
+    std::printf("\nWhy those without a feasible grasp (before a push) have none:\n\n%s\n", blockers.Markdown().c_str());
 }
 
 void SingleObject(Setup& s, int runs) {
@@ -387,7 +427,7 @@ int main(int argc, char** argv) {
   const bool no_roll = bench::TakeFlag(&argc, argv, "--no-roll");
   int piles = 10, singles = 25, cans = 0;
   uint64_t cans_first_seed = 7000;
-  std::string baseline, arm = "kinematic";
+  std::string baseline, arm = "kinematic", lone;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
     if (a == "--piles")
@@ -398,19 +438,26 @@ int main(int argc, char** argv) {
       cans = std::atoi(argv[i + 1]);
     else if (a == "--cans-first-seed")
       cans_first_seed = std::strtoull(argv[i + 1], nullptr, 10);
+    else if (a == "--lone")
+      lone = argv[i + 1];
     else if (a == "--baseline")
       baseline = argv[i + 1];
     else if (a == "--arm" && (std::string(argv[i + 1]) == "kinematic" || std::string(argv[i + 1]) == "simulated"))
       arm = argv[i + 1];
     else {
       std::fprintf(stderr,
-                   "usage: pick_physics_bench [--piles N] [--singles N] [--cans N [--cans-first-seed S]] [--baseline DIR] "
+                   "usage: pick_physics_bench [--piles N] [--singles N] [--cans N [--cans-first-seed S] [--lone MODEL]] "
+                   "[--baseline DIR] "
                    "[--columns] [--push] [--no-roll] [--arm kinematic|simulated] [--quiet]\n");
       return 2;
     }
   }
   if (argc % 2 == 0) {
     std::fprintf(stderr, "pick_physics_bench: %s needs a value\n", argv[argc - 1]);
+    return 2;
+  }
+  if (!lone.empty() && std::none_of(std::begin(kModels), std::end(kModels), [&](const char* m) { return lone == m; })) {
+    std::fprintf(stderr, "pick_physics_bench: --lone %s is not a shipped model\n", lone.c_str());
     return 2;
   }
   if (piles < 0 || singles < 0 || cans < 0) {
@@ -430,7 +477,7 @@ int main(int argc, char** argv) {
   if (!shipped.Load(kSource + "/databases") || (!baseline.empty() && !before.Load(baseline))) return 1;
   s.list = shipped.list;
   if (singles > 0) SingleObject(s, singles);
-  if (cans > 0) CansByAWall(s, cans, cans_first_seed);
+  if (cans > 0) LoneObjects(s, lone.empty() ? "can" : lone, lone.empty() ? 1 : kLoneDrop, cans, cans_first_seed);
   // Before and after in the same run, as asked: the neighbours as map
   // columns, the baseline's artifacts, then the shipped ones as the runtime
   // uses them by default.
