@@ -231,10 +231,38 @@ bool Compatible(const Primitive& m, const Primitive& s, const MatchOptions& o, b
   return true;
 }
 
-std::vector<MatchHypothesis> MatchModel(const std::vector<Primitive>& model,
+namespace {
+
+// The model as the node test sees it: a cylinder that runs into a sphere
+// (the dumbbell's bar into its balls) may look longer in a scan by up to
+// that sphere's radius, since the scene's cylinder takes the sphere's
+// points near the junction. Measured on a lone dumbbell with the pipes'
+// 20 mm radius in the catalogue: its bar 15.6 mm longer than the model's
+// (past length_slack by 0.6 mm), its second ball left with 36 points and
+// fitted as a 20 mm cylinder, so no match of two primitives was left.
+std::vector<Primitive> NodeGates(const std::vector<Primitive>& model) {
+  std::vector<Primitive> gates = model;
+  for (Primitive& c : gates) {
+    if (c.type != T::kCylinder) continue;
+    double extra = 0;
+    for (const Primitive& ball : model) {
+      if (ball.type != T::kSphere) continue;
+      const Eigen::Vector3d r = ball.position - c.position;
+      const double along = std::abs(r.dot(c.direction)), off = (r - r.dot(c.direction) * c.direction).norm();
+      if (off < 0.5 * ball.radius && along - c.half_length < ball.radius) extra = std::max(extra, ball.radius);
+    }
+    c.half_length += extra;
+  }
+  return gates;
+}
+
+}  // namespace
+
+std::vector<MatchHypothesis> MatchModel(const std::vector<Primitive>& model_primitives,
                                         const std::vector<PrimitiveEdge>& model_edges,
                                         const std::vector<Primitive>& scene,
                                         const std::vector<PrimitiveEdge>& scene_edges, const MatchOptions& o) {
+  const std::vector<Primitive> model = NodeGates(model_primitives);  // only Compatible reads the lengths
   const Graph mg(model.size(), model_edges), sg(scene.size(), scene_edges);
   struct Seed {
     double score;

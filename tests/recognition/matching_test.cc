@@ -3,6 +3,7 @@
 // primitive for primitive, and the pose comes back.
 #include <gtest/gtest.h>
 
+#include "graspdb/primitives/primitive_graph.h"
 #include "graspdb/recognition/database.h"
 #include "model_matching.h"
 #include "verification.h"
@@ -135,6 +136,38 @@ TEST(MatchingTest, APrimitiveOfAnotherRadiusIsNotMatched) {
   for (const MatchHypothesis& h : MatchModel(model.primitives, model.edges, scene, model.edges, MatchOptions()))
     for (const Correspondence& c : h.pairs)
       for (uint32_t s : spheres) EXPECT_NE(c.scene, s) << "a sphere of another radius was matched";
+}
+
+// A lone dumbbell's scan (pick_physics_bench --lone dumbbell, seed 7013,
+// with the pipes' radius in the catalogue): the bar took the points of one
+// ball near the junction and looks 15.6 mm longer than the model's, 14.5 mm
+// off centre, and that ball was fitted as another cylinder. The bar and the
+// other ball are still a match of two primitives; a cylinder longer than
+// the bar and a ball's radius besides is not the bar.
+TEST(MatchingTest, ABarThatTookPointsOfItsBallIsStillMatchedWithTheOtherBall) {
+  const Database db = Shipped("dumbbell");
+  const schema::ArtifactView& model = db.artifact();
+  const Eigen::Isometry3d X_WO = SomePose();
+  uint32_t bar = 0, ball = 0;
+  for (uint32_t i = 0; i < model.primitives.size(); ++i) {
+    if (model.primitives[i].type == PrimitiveType::kCylinder) bar = i;
+    if (model.primitives[i].type == PrimitiveType::kSphere && model.primitives[i].position.x() < 0) ball = i;
+  }
+  auto scene_with_bar_longer_by = [&](double extra) {
+    std::vector<Primitive> scene = {Moved(model.primitives[bar], X_WO), Moved(model.primitives[ball], X_WO)};
+    const double towards_ball = (scene[1].position - scene[0].position).dot(scene[0].direction);
+    scene[0].half_length += extra;
+    scene[0].position -= std::copysign(0.0145, towards_ball) * scene[0].direction;  // towards the other ball
+    return scene;
+  };
+  auto matched_as_a_pair = [&](const std::vector<Primitive>& scene) {
+    const std::vector<PrimitiveEdge> edges = {primitives::ComputeEdgeAttributes(scene, 0, 1, primitives::GraphOptions())};
+    for (const MatchHypothesis& h : MatchModel(model.primitives, model.edges, scene, edges, MatchOptions()))
+      if (h.pairs.size() == 2) return true;
+    return false;
+  };
+  EXPECT_TRUE(matched_as_a_pair(scene_with_bar_longer_by(0.0156)));
+  EXPECT_FALSE(matched_as_a_pair(scene_with_bar_longer_by(MatchOptions().length_slack + 0.025 + 0.005)));
 }
 
 TEST(MatchingTest, CompatibleNeedsTheSameTypeAndRadius) {
