@@ -11,7 +11,7 @@
 //    independently, executed in physics on a fresh copy of it, scanned
 //    again) — issue 14's "after at most one push".
 // Usage: pick_physics_bench [--piles N] [--singles N] [--cans N [--cans-first-seed S] [--lone MODEL]] [--baseline DIR] [--columns] [--push]
-//                           [--no-roll] [--arm kinematic|simulated]
+//                           [--no-roll] [--unexplained-columns] [--arm kinematic|simulated]
 //   --baseline DIR: coverage also with the artifacts in DIR (e.g. an earlier
 //     commit's databases/), in the same run, for a before/after;
 //   --columns: coverage also with the neighbours as height-map columns;
@@ -20,6 +20,8 @@
 //     with --lone MODEL, N of MODEL, each the last of 6 dropped (anywhere
 //     in the box, as clearing leaves its last object);
 //   --no-roll: the singles' and cans' pushes are slides only (the roll's A/B);
+//   --unexplained-columns: unexplained scan points raise their columns to
+//     the floor (PickOptions::unexplained_to_floor, the A/B of its bands);
 //   --arm simulated: picks and pushes executed by the simulated arm
 //     (sim::SceneRequest::arm), not the gripper moved along the TCP path;
 //   --piles 0: no coverage.
@@ -83,6 +85,7 @@ struct Setup {
   bool quiet = false;  // no progress line
   bool simulate_arm = false;  // --arm simulated
   grasping::PushOptions push;  // the singles' and cans' pushes (--no-roll: slides only)
+  bool unexplained_to_floor = false;  // --unexplained-columns (PickOptions::unexplained_to_floor)
   sim::ModelLibrary library{kSource + "/models/objects/catalog.json"};
   size_t Index(const std::string& model) const {
     for (size_t i = 0; i < list.size(); ++i)
@@ -123,6 +126,7 @@ grasping::PickRequest PickOf(const Setup& s, const std::vector<const recognition
   request.robot = &s.robot;
   request.world = grasping::DefaultPickWorld(s.robot.dof());
   request.options.exact_neighbours = exact_neighbours;
+  request.options.unexplained_to_floor = s.unexplained_to_floor;
   return request;
 }
 
@@ -249,6 +253,7 @@ void PickSingle(const Setup& s, const sim::Scene& scene, uint64_t noise_seed, Si
   out->request.scan = &out->cloud;
   out->request.robot = &s.robot;
   out->request.world = grasping::DefaultPickWorld(s.robot.dof());
+  out->request.options.unexplained_to_floor = s.unexplained_to_floor;
   out->pick = grasping::Pick(out->request);
 }
 
@@ -425,6 +430,7 @@ int main(int argc, char** argv) {
   const bool columns = bench::TakeFlag(&argc, argv, "--columns");
   const bool push = bench::TakeFlag(&argc, argv, "--push");
   const bool no_roll = bench::TakeFlag(&argc, argv, "--no-roll");
+  const bool unexplained_columns = bench::TakeFlag(&argc, argv, "--unexplained-columns");
   int piles = 10, singles = 25, cans = 0;
   uint64_t cans_first_seed = 7000;
   std::string baseline, arm = "kinematic", lone;
@@ -448,7 +454,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr,
                    "usage: pick_physics_bench [--piles N] [--singles N] [--cans N [--cans-first-seed S] [--lone MODEL]] "
                    "[--baseline DIR] "
-                   "[--columns] [--push] [--no-roll] [--arm kinematic|simulated] [--quiet]\n");
+                   "[--columns] [--push] [--no-roll] [--unexplained-columns] [--arm kinematic|simulated] [--quiet]\n");
       return 2;
     }
   }
@@ -467,6 +473,7 @@ int main(int argc, char** argv) {
   Setup s;
   s.quiet = quiet;
   s.push.roll = !no_roll;
+  s.unexplained_to_floor = unexplained_columns;
   s.simulate_arm = arm == "simulated";
   std::string error;
   if (!io::LoadRobot(kSource + "/models/robots/iiwa14_graspdb.urdf", "", &s.robot, &error)) {

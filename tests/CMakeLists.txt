@@ -186,6 +186,7 @@ if(NOT GRASPDB_SCHEMA_ONLY)
             PickTest.TheSameInputsGiveTheSamePlan
             PickTest.ABackedOffSideGraspStillClosesAcrossTheCansWidestLine
             PickTest.PlansAPickThatTheIndependentCheckConfirms
+            PickTest.AGraspThatMeetsAnUnrecognisedObjectIsRejectedByItsPoints
       LABELS grasping costly)
     # Two pushes executed in physics on a settled pile; the refusals (which
     # plan a push too) stay under ASan. With the arm simulated, a pick and

@@ -567,17 +567,26 @@ TargetScene BuildTargetScene(const std::vector<Eigen::Vector3f>& points_W, const
   // never comes closer to it than that) are the neighbour, which is exact;
   // in the map each occupies only the unseen space behind the neighbour's
   // body: from where its column leaves the body downwards, shadow_depth
-  // deep. Every other point's column reaches the floor.
+  // deep. Every other point (not the target's) occupies the unseen space
+  // behind it as deep, or its column to the floor
+  // (PickOptions::unexplained_to_floor).
   NeighbourShadows computed;
   if (!shadows) computed = ComputeNeighbourShadows(points_W, request), shadows = &computed;
   scene.shadow_depth = ThinnestModel(request.databases);
   std::vector<float>& tops = workspace->tops_W;
   std::vector<float>& bottoms = workspace->bottoms_W;
+  std::vector<char>& neighbour = workspace->neighbour;
   tops.assign(points_W.size(), HeightMap::kFree);
   bottoms.assign(points_W.size(), HeightMap::kFree);
+  neighbour.assign(points_W.size(), 0);
   for (size_t i = 0; i < points_W.size(); ++i) {
     const int owner = shadows->owner[i];
-    if (owner < 0 || size_t(owner) == target || own[i]) continue;
+    if (own[i] || (owner >= 0 && size_t(owner) == target)) continue;
+    if (owner < 0) {  // unexplained
+      if (!options.unexplained_to_floor) bottoms[i] = float(double(points_W[i].z()) - scene.shadow_depth);
+      continue;
+    }
+    neighbour[i] = 1;
     scene.neighbours_top = std::max(scene.neighbours_top, double(points_W[i].z()));
     tops[i] = shadows->under_z[i];
     bottoms[i] = float(double(shadows->under_z[i]) - scene.shadow_depth);

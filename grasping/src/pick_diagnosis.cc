@@ -29,12 +29,12 @@ class ObjectScene {
     const bool exact = request.options.exact_neighbours;
     const std::vector<float>* bottoms = exact ? &workspace.bottoms_W : nullptr;
     const std::vector<float>* tops = exact ? &workspace.tops_W : nullptr;
-    // A neighbour's point: one the pick lowered as a neighbour's, or (without
+    // A neighbour's point: one the pick took as a neighbour's, or (without
     // exact neighbours) one of another recognised object's own points.
     std::vector<char> not_neighbour(points_W.size(), 1), other;
     if (request.options.exact_neighbours) {
       for (size_t i = 0; i < points_W.size(); ++i)
-        if (std::isfinite(workspace.bottoms_W[i])) not_neighbour[i] = 0;
+        if (workspace.neighbour[i]) not_neighbour[i] = 0;
     } else {
       for (size_t n = 0; n < objects.size(); ++n) {
         if (n == o) continue;

@@ -6,6 +6,8 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <map>
+#include <memory>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -679,6 +681,94 @@ TEST(PickDiagnosisTest, EveryRemovedCandidateHasAStageAndItsCollisionsAContact) 
   EXPECT_GT(height_map, 0);
   EXPECT_EQ(tally.models.at("all").objects, infeasible);
   EXPECT_NE(tally.Markdown().find("height map and box"), std::string::npos) << tally.Markdown();
+}
+
+// Issue 14, item 3: scan points no recognised object explains occupy the
+// unseen space behind them, as deep as a neighbour's shadow
+// (PickOptions::unexplained_to_floor = false), not their columns to the
+// floor. The highest tee of a settled pile of ten is taken out of the
+// recognition, its points then unexplained, and every other tee picked
+// alone: no grasp whose gripper truly meets the tee taken out (exact, at
+// the grasp and backed off as far as a pick may back off) is kept, and
+// the first plans near it pass the independent check against the true scene. What
+// the bands keep that the columns do not: HeightMapTest.APointWithABottomOccupiesOnlyItsBand.
+TEST(PickTest, AGraspThatMeetsAnUnrecognisedObjectIsRejectedByItsPoints) {
+  const auto f = MakeFixture(3, 10);
+  const sim::Scan scan = sim::RenderScan(*f->scene, sim::PlacedCamera::KinectLookingDown(1.0), sim::KinectNoise(), 3);
+  const recognition::ScanCloud cloud = sim::ToScanCloud(scan);
+  const recognition::RecognitionResult all = sim::TrueRecognition(scan);
+  size_t n = 0;  // the highest
+  for (size_t i = 0; i < all.objects.size(); ++i)
+    if (all.objects[i].X_WO.translation().z() > all.objects[n].X_WO.translation().z()) n = i;
+  recognition::RecognitionResult without = all;
+  without.objects.erase(without.objects.begin() + long(n));
+  grasping::PickRequest request = Request(*f);
+  request.scan = &cloud;
+  request.recognition = &without;
+  request.options.max_planned = 3;  // the candidates' stage 2 is what is tested; a plan or two is enough
+  const Gripper& gripper = f->db.artifact().gripper;
+  std::map<double, std::unique_ptr<grasping::RobotModel>> arms;  // by opening
+  auto meets_the_tee = [&](double opening, const Eigen::Isometry3d& X_WG) {
+    std::unique_ptr<grasping::RobotModel>& arm = arms[opening];
+    if (!arm) arm = std::make_unique<grasping::RobotModel>(f->robot), arm->AttachGripper(gripper, opening);
+    grasping::CollisionWorld tee(arm.get(), request.world.X_WB, nullptr, {}, 0.0);
+    tee.AddNeighbour(f->db.artifact().distance_grid, all.objects[n].X_WO);
+    return tee.GripperCollides(X_WG, false);
+  };
+  // Its points, as the map of another tee's pick takes them: a band from
+  // each point down, as deep as the shadows, or (unexplained_to_floor) a
+  // column to the floor.
+  {
+    std::vector<Eigen::Vector3f> points_W;
+    grasping::WorldPoints(cloud, &points_W);
+    const grasping::PlacedGrid tee = grasping::PlacedGrid::At(f->db.artifact().distance_grid, all.objects[n].X_WO);
+    for (const bool to_floor : {false, true}) {
+      request.options.unexplained_to_floor = to_floor;
+      grasping::PickWorkspace ws;
+      const grasping::TargetScene scene = grasping::BuildTargetScene(points_W, request, 0, request.world, &ws);
+      int on_the_tee = 0;
+      for (size_t i = 0; i < points_W.size(); ++i) {
+        if (!points_W[i].allFinite() || ws.own[i] || ws.neighbour[i] ||
+            std::abs(grasping::DistanceLowerBound(tee, points_W[i].cast<double>())) > 0.003)
+          continue;
+        ++on_the_tee;
+        if (to_floor)
+          EXPECT_EQ(ws.bottoms_W[i], grasping::HeightMap::kFree);
+        else
+          EXPECT_NEAR(ws.bottoms_W[i], points_W[i].z() - scene.shadow_depth, 1e-6);
+      }
+      EXPECT_GT(on_the_tee, 50);
+    }
+    request.options.unexplained_to_floor = false;
+  }
+  int true_hits = 0, planned = 0;
+  for (size_t o = 0; o < without.objects.size(); ++o) {
+    request.only_object = o;
+    const grasping::PickResult r = grasping::Pick(request);
+    for (size_t k = 0; k < r.all_candidates.size(); ++k) {
+      const grasping::GraspCandidate& c = r.all_candidates[k];
+      Eigen::Isometry3d backed_off = c.X_WG;
+      backed_off.translation() -= request.options.max_grasp_retreat * c.X_WG.linear().col(2);
+      const double approach = gripper.ApproachOpening(c.width);
+      const bool near = (c.X_WG.translation() - all.objects[n].X_WO.translation()).norm() < 0.25;  // gripper + tee
+      if (c.removed_by == grasping::PickStage::kFromBelow || !near || !meets_the_tee(approach, c.X_WG) ||
+          !meets_the_tee(approach, backed_off))
+        continue;
+      ++true_hits;
+      EXPECT_EQ(c.removed_by, grasping::PickStage::kHeightMap) << "object " << o << ": candidate " << k << " meets the tee";
+    }
+    // The first two plans whose grasp lies near the tee taken out (the
+    // independent check takes seconds a plan).
+    if (!r || planned >= 2 || (r.grasp.X_WG.translation() - all.objects[n].X_WO.translation()).norm() > 0.25) continue;
+    ++planned;
+    grasping::RobotModel arm = f->robot;
+    arm.AttachGripper(gripper, r.grasp.opening);
+    const int target = int(o < n ? o : o + 1);  // the truth is in scene order
+    const sim::MotionCheckResult check = sim::CheckMotion(*f->scene, target, arm, request.world.X_WB, r.segments);
+    EXPECT_FALSE(check.colliding) << "object " << o << ": " << check.contact;
+  }
+  EXPECT_GT(true_hits, 0) << "no candidate meets the tee taken out: the test tests nothing";
+  EXPECT_GT(planned, 0);
 }
 
 // What raised a height-map cell is told apart by the recognition: the same

@@ -82,6 +82,15 @@ struct PickOptions {
   // thick); what lies deeper under a neighbour is free.
   // false: every point but the target's raises its column (before issue 14).
   bool exact_neighbours = true;
+  // With exact_neighbours, the scan points no recognised object explains
+  // (an object not recognised, clutter, a sensor's stray pixels) occupy the
+  // unseen space behind them the same way: from the point down, as deep as
+  // a neighbour's shadow. What hides behind a measured surface touches it
+  // and is at least the thinnest loaded model thick. The camera looks
+  // down, so "behind" is taken as straight down (a ray at the box's corner
+  // leans 20 degrees from it). true: their columns reach the floor (the
+  // paper's map, and this project's before issue 14's ninth session).
+  bool unexplained_to_floor = false;
   // Scan points closer than this to the recognised target's surface are its
   // own, not obstacles (m).
   double own_point_distance = 0.01;
@@ -150,6 +159,7 @@ struct PickOptions {
 struct PickWorkspace {
   std::vector<Eigen::Vector3f> points_W;  // the scan in W
   std::vector<char> own;                  // per point: the target's own?
+  std::vector<char> neighbour;            // per point: a recognised neighbour's (exact neighbours)?
   std::vector<float> tops_W;              // per point, where its occupied band ends (exact neighbours)
   std::vector<float> bottoms_W;           // per point, where its occupied band begins (exact neighbours)
 };
