@@ -115,18 +115,25 @@ recognition::RecognitionResult TruthAsRecognised(const Setup& s, const sim::Scan
 }
 
 // The pick of object i alone (the others its neighbours), in the default world.
-grasping::PickRequest PickOf(const Setup& s, const std::vector<const recognition::Database*>& databases,
-                             const recognition::ScanCloud& cloud, const recognition::RecognitionResult& all, size_t i,
-                             bool exact_neighbours) {
+// A pick of `cloud` with `databases` in the default world, the bench's options set.
+grasping::PickRequest BaseRequest(const Setup& s, const std::vector<const recognition::Database*>& databases,
+                                  const recognition::ScanCloud& cloud) {
   grasping::PickRequest request;
   request.databases = databases;
   request.scan = &cloud;
-  request.recognition = &all;
-  request.only_object = i;
   request.robot = &s.robot;
   request.world = grasping::DefaultPickWorld(s.robot.dof());
-  request.options.exact_neighbours = exact_neighbours;
   request.options.unexplained_to_floor = s.unexplained_to_floor;
+  return request;
+}
+
+grasping::PickRequest PickOf(const Setup& s, const std::vector<const recognition::Database*>& databases,
+                             const recognition::ScanCloud& cloud, const recognition::RecognitionResult& all, size_t i,
+                             bool exact_neighbours) {
+  grasping::PickRequest request = BaseRequest(s, databases, cloud);
+  request.recognition = &all;
+  request.only_object = i;
+  request.options.exact_neighbours = exact_neighbours;
   return request;
 }
 
@@ -248,12 +255,7 @@ struct SinglePick {
 void PickSingle(const Setup& s, const sim::Scene& scene, uint64_t noise_seed, SinglePick* out) {
   out->cloud = sim::ToScanCloud(
       sim::RenderScan(scene, sim::PlacedCamera::KinectLookingDown(1.0), sim::KinectNoise(), noise_seed));
-  out->request = grasping::PickRequest();
-  out->request.databases = s.list;
-  out->request.scan = &out->cloud;
-  out->request.robot = &s.robot;
-  out->request.world = grasping::DefaultPickWorld(s.robot.dof());
-  out->request.options.unexplained_to_floor = s.unexplained_to_floor;
+  out->request = BaseRequest(s, s.list, out->cloud);
   out->pick = grasping::Pick(out->request);
 }
 

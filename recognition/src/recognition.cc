@@ -193,6 +193,14 @@ struct VerifiedHypothesis {
   Candidate best{};
 };
 
+// The share of model d's samples that pose X puts through the box's floor
+// or walls.
+double OutsideShare(const Pipeline& p, size_t d, const Eigen::Isometry3d& X) {
+  const Database& db = *p.request.databases[d];
+  return detail::OutsideWorkspace(db.artifact(), X, p.options.preprocess.workspace_W, p.options.workspace_slack,
+                                  db.sample_cells());
+}
+
 // The sunk poses refined by ICP; those it brings into the workspace join
 // the poses.
 void Rescue(const Pipeline& p, VerifiedHypothesis* out) {
@@ -205,9 +213,7 @@ void Rescue(const Pipeline& p, VerifiedHypothesis* out) {
     const Eigen::Isometry3d X =
         detail::RefineIcp(model, sunk, p.prepared.points_W, p.models.bounding_radius[d] + o.search_margin, o);
     out->times.rescue_s += SecondsSince(i0);
-    if (detail::OutsideWorkspace(model, X, o.preprocess.workspace_W, o.workspace_slack,
-                                 p.request.databases[d]->sample_cells()) <= o.max_outside)
-      out->poses.push_back(X);
+    if (OutsideShare(p, d, X) <= o.max_outside) out->poses.push_back(X);
   }
   out->sunk.clear();
 }
@@ -227,10 +233,7 @@ void PlaceHypothesis(const Pipeline& p, bool defer_rescue, VerifiedHypothesis* o
   for (const Eigen::Isometry3d& X : detail::PosesFromCorrespondences(
            model.primitives, *out->scene, h.pairs, model.symmetries, o.sample_lone_sphere_rotations)) {
     if (p.Late()) return void(out->cut_short = true);
-    const double outside = o.preprocess.crop
-                               ? detail::OutsideWorkspace(model, X, o.preprocess.workspace_W, o.workspace_slack,
-                                                          p.request.databases[d]->sample_cells())
-                               : 0.0;
+    const double outside = o.preprocess.crop ? OutsideShare(p, d, X) : 0.0;
     if (outside <= o.max_outside) {
       out->poses.push_back(X);
     } else if (h.pairs.size() >= 2 && outside <= o.rescue_max_outside) {  // a little out: perhaps a tilted axis
